@@ -1,0 +1,69 @@
+//! The bumper contact (spec §7, with its errata): a one-sided spring, with
+//! optional damping, between the `tip` and the platform face.
+//!
+//! The face is a plane through the `platform_face` link's origin whose +x axis is
+//! its outward normal n (towards the vessel). Penetration δ = (p_face − p_tip)·n;
+//! while δ > 0 the force on the tip is F·n with F = K_b δ + c δ̇, never pulling
+//! (F ≥ 0). With the reference scene n = −x_world, so F = K_b (x_tip − 9.29 m).
+
+use crate::params::ContactParams;
+use nalgebra::{Isometry3, Point3, Vector3};
+
+/// Bumper spring and damper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BumperContact {
+    /// K_b, N/m
+    pub stiffness_n_m: f64,
+    /// N·s/m
+    pub damping_n_s_m: f64,
+}
+
+/// The contact's state at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Bumper compression, m (negative: the gap to the face).
+    pub penetration_m: f64,
+    /// Magnitude of the normal force, N (0 out of contact).
+    pub force_n: f64,
+    /// Force the platform exerts on the tip, world frame, N.
+    pub force_on_tip_in_world: Vector3<f64>,
+}
+
+impl ContactForce {
+    pub fn in_contact(&self) -> bool {
+        self.force_n > 0.0
+    }
+}
+
+impl BumperContact {
+    pub fn new(p: &ContactParams) -> Self {
+        Self {
+            stiffness_n_m: p.stiffness_n_m,
+            damping_n_s_m: p.damping_n_s_m,
+        }
+    }
+
+    /// Contact force for a tip at `tip_in_world` moving at `tip_velocity_in_world`
+    /// against the face `world_from_face`.
+    pub fn force(
+        &self,
+        world_from_face: &Isometry3<f64>,
+        tip_in_world: &Point3<f64>,
+        tip_velocity_in_world: &Vector3<f64>,
+    ) -> ContactForce {
+        let normal = world_from_face * Vector3::x();
+        let face = world_from_face * Point3::origin();
+        let penetration_m = (face - tip_in_world).dot(&normal);
+        let force_n = if penetration_m > 0.0 {
+            let rate = -tip_velocity_in_world.dot(&normal);
+            (self.stiffness_n_m * penetration_m + self.damping_n_s_m * rate).max(0.0)
+        } else {
+            0.0
+        };
+        ContactForce {
+            penetration_m,
+            force_n,
+            force_on_tip_in_world: normal * force_n,
+        }
+    }
+}

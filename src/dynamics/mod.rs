@@ -1,0 +1,245 @@
+//! Rigid-body dynamics of the gangway on a moving vessel, computed from the URDF
+//! inertials: mass matrix by the composite-rigid-body algorithm, bias forces by
+//! recursive Newton–Euler, both with the vessel as a prescribed moving base.
+//!
+//! Equation of motion: D(q) q̈ + h(q, q̇, base) = τ, with h = C(q, q̇) q̇ + g(q)
+//! plus every effect of the base's velocity and acceleration (and gravity).
+
+pub mod spatial;
+
+use crate::kinematics::{body_poses_in_base, JointVector};
+use crate::model::{JointKind, Model, NDOF};
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3, Vector6};
+use spatial::{spatial, Force, Motion, RigidInertia, Transform};
+
+/// The vessel's motion as the dynamics needs it, in the vessel (base) frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseMotion {
+    /// Spatial velocity of the base (angular rad/s; linear m/s of its origin).
+    pub velocity: Vector6<f64>,
+    /// Spatial acceleration of the base (Featherstone's: the linear part is the
+    /// classical acceleration of the origin minus ω × v).
+    pub acceleration: Vector6<f64>,
+    /// Gravity in the base frame, m/s².
+    pub gravity_in_base: Vector3<f64>,
+}
+
+impl BaseMotion {
+    /// A base at rest, upright, under gravity `g` (m/s², along −z).
+    pub fn at_rest(gravity_m_s2: f64) -> Self {
+        Self {
+            velocity: Vector6::zeros(),
+            acceleration: Vector6::zeros(),
+            gravity_in_base: Vector3::new(0.0, 0.0, -gravity_m_s2),
+        }
+    }
+
+    /// From the vessel's world-frame motion: pose, origin velocity, angular
+    /// velocity, classical origin acceleration, angular acceleration.
+    pub fn from_world(
+        world_from_vessel: &Isometry3<f64>,
+        velocity_in_world: &Vector3<f64>,
+        angular_velocity_in_world: &Vector3<f64>,
+        acceleration_in_world: &Vector3<f64>,
+        angular_acceleration_in_world: &Vector3<f64>,
+        gravity_m_s2: f64,
+    ) -> Self {
+        let inv = world_from_vessel.rotation.inverse();
+        let w = inv * angular_velocity_in_world;
+        let v = inv * velocity_in_world;
+        let a = inv * acceleration_in_world;
+        let alpha = inv * angular_acceleration_in_world;
+        Self {
+            velocity: spatial(&w, &v),
+            acceleration: spatial(&alpha, &(a - w.cross(&v))),
+            gravity_in_base: inv * Vector3::new(0.0, 0.0, -gravity_m_s2),
+        }
+    }
+}
+
+/// Precomputed rigid-body data of one model.
+#[derive(Debug, Clone)]
+pub struct Dynamics {
+    inertia: [RigidInertia; NDOF],
+    parent: [Option<usize>; NDOF],
+    /// Joint frame in the parent body: rotation matrix and origin.
+    joint_rotation: [Matrix3<f64>; NDOF],
+    joint_origin: [Vector3<f64>; NDOF],
+    joint: [JointKind; NDOF],
+    /// Motion subspace S of each joint in its body frame.
+    subspace: [Motion; NDOF],
+    mass_kg: [f64; NDOF],
+    com_in_body: [Point3<f64>; NDOF],
+    /// Gravity magnitude, m/s².
+    pub gravity_m_s2: f64,
+}
+
+impl Dynamics {
+    pub fn new(model: &Model, gravity_m_s2: f64) -> Self {
+        let b = &model.bodies;
+        Self {
+            inertia: std::array::from_fn(|k| RigidInertia::from_mass_properties(&b[k].mass)),
+            parent: std::array::from_fn(|k| b[k].parent_body),
+            joint_rotation: std::array::from_fn(|k| *b[k].parent_from_joint.rotation.to_rotation_matrix().matrix()),
+            joint_origin: std::array::from_fn(|k| b[k].parent_from_joint.translation.vector),
+            joint: std::array::from_fn(|k| b[k].joint),
+            subspace: std::array::from_fn(|k| match b[k].joint {
+                JointKind::Revolute { axis } => Motion {
+                    ang: axis,
+                    lin: Vector3::zeros(),
+                },
+                JointKind::Prismatic { axis } => Motion {
+                    ang: Vector3::zeros(),
+                    lin: axis,
+                },
+                JointKind::Fixed | JointKind::Floating => Motion::default(),
+            }),
+            mass_kg: std::array::from_fn(|k| b[k].mass.mass_kg),
+            com_in_body: std::array::from_fn(|k| b[k].mass.com_in_link),
+            gravity_m_s2,
+        }
+    }
+
+    /// Body-from-parent transforms at q.
+    fn transforms(&self, q: &JointVector) -> [Transform; NDOF] {
+        std::array::from_fn(|k| match self.joint[k] {
+            JointKind::Revolute { axis } => {
+                // Rodrigues: R(q) = 1 + sin q [a]× + (1 − cos q) [a]×²
+                let (s, c) = q[k].sin_cos();
+                let ax = spatial::skew(&axis);
+                let rot = Matrix3::identity() + ax * s + ax * ax * (1.0 - c);
+                Transform {
+                    e: (self.joint_rotation[k] * rot).transpose(),
+                    r: self.joint_origin[k],
+                }
+            }
+            JointKind::Prismatic { axis } => Transform {
+                e: self.joint_rotation[k].transpose(),
+                r: self.joint_origin[k] + self.joint_rotation[k] * axis * q[k],
+            },
+            JointKind::Fixed | JointKind::Floating => Transform {
+                e: self.joint_rotation[k].transpose(),
+                r: self.joint_origin[k],
+            },
+        })
+    }
+
+    /// Joint-space mass matrix D(q) (composite rigid body algorithm). Units: kg·m²
+    /// for rotations, kg for the telescope, kg·m for the cross terms.
+    pub fn mass_matrix(&self, q: &JointVector) -> Matrix3<f64> {
+        self.mass_matrix_with(&self.transforms(q))
+    }
+
+    fn mass_matrix_with(&self, x: &[Transform; NDOF]) -> Matrix3<f64> {
+        let mut ic = self.inertia;
+        for k in (0..NDOF).rev() {
+            if let Some(p) = self.parent[k] {
+                ic[p] = ic[p].add(&x[k].inertia_to_parent(&ic[k]));
+            }
+        }
+        let mut d = Matrix3::zeros();
+        for i in 0..NDOF {
+            let mut f = ic[i].apply(&self.subspace[i]);
+            d[(i, i)] = self.subspace[i].dot(&f);
+            let mut j = i;
+            while let Some(p) = self.parent[j] {
+                f = x[j].force_to_parent(&f);
+                j = p;
+                d[(i, j)] = self.subspace[j].dot(&f);
+                d[(j, i)] = d[(i, j)];
+            }
+        }
+        d
+    }
+
+    /// Inverse dynamics (recursive Newton–Euler): the joint forces τ that give
+    /// joint accelerations q̈ with the base moving as `base`. Units: N·m for
+    /// slew and luff, N for the telescope.
+    pub fn inverse_dynamics(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        qdd: &JointVector,
+        base: &BaseMotion,
+    ) -> JointVector {
+        self.inverse_dynamics_with(&self.transforms(q), qd, qdd, base)
+    }
+
+    fn inverse_dynamics_with(
+        &self,
+        x: &[Transform; NDOF],
+        qd: &JointVector,
+        qdd: &JointVector,
+        base: &BaseMotion,
+    ) -> JointVector {
+        let v_base = Motion::from_vector6(&base.velocity);
+        let mut a_base = Motion::from_vector6(&base.acceleration);
+        a_base.lin -= base.gravity_in_base;
+        let mut v = [Motion::default(); NDOF];
+        let mut a = [Motion::default(); NDOF];
+        let mut f = [Force::default(); NDOF];
+        for k in 0..NDOF {
+            let (vp, ap) = match self.parent[k] {
+                Some(p) => (v[p], a[p]),
+                None => (v_base, a_base),
+            };
+            let vj = self.subspace[k].scaled(qd[k]);
+            v[k] = x[k].motion(&vp).add(&vj);
+            a[k] = x[k]
+                .motion(&ap)
+                .add(&self.subspace[k].scaled(qdd[k]))
+                .add(&v[k].cross_motion(&vj));
+            f[k] = self.inertia[k]
+                .apply(&a[k])
+                .add(&v[k].cross_force(&self.inertia[k].apply(&v[k])));
+        }
+        let mut tau = JointVector::zeros();
+        for k in (0..NDOF).rev() {
+            tau[k] = self.subspace[k].dot(&f[k]);
+            if let Some(p) = self.parent[k] {
+                f[p] = f[p].add(&x[k].force_to_parent(&f[k]));
+            }
+        }
+        tau
+    }
+
+    /// Bias forces h(q, q̇, base) = inverse dynamics at q̈ = 0: Coriolis,
+    /// centrifugal, gravity and base-motion terms.
+    pub fn bias_forces(&self, q: &JointVector, qd: &JointVector, base: &BaseMotion) -> JointVector {
+        self.inverse_dynamics(q, qd, &JointVector::zeros(), base)
+    }
+
+    /// Gravity vector g(q) = ∂P/∂q for a base at rest.
+    pub fn gravity_forces(&self, q: &JointVector) -> JointVector {
+        self.bias_forces(q, &JointVector::zeros(), &BaseMotion::at_rest(self.gravity_m_s2))
+    }
+
+    /// Forward dynamics: q̈ = D⁻¹ (τ − h).
+    pub fn forward_dynamics(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        tau: &JointVector,
+        base: &BaseMotion,
+    ) -> JointVector {
+        let d = self.mass_matrix(q);
+        let rhs = tau - self.bias_forces(q, qd, base);
+        d.cholesky()
+            .map(|c| c.solve(&rhs))
+            .unwrap_or_else(|| d.lu().solve(&rhs).unwrap_or_else(JointVector::zeros))
+    }
+
+    /// Kinetic energy of the three bodies relative to the base (J): ½ q̇ᵀ D q̇.
+    pub fn kinetic_energy(&self, q: &JointVector, qd: &JointVector) -> f64 {
+        0.5 * qd.dot(&(self.mass_matrix(q) * qd))
+    }
+
+    /// Gravitational potential energy of the three bodies with the base at rest
+    /// (J, zero at the base origin's height).
+    pub fn potential_energy(&self, model: &Model, q: &JointVector) -> f64 {
+        let poses = body_poses_in_base(model, q);
+        (0..NDOF)
+            .map(|k| self.mass_kg[k] * self.gravity_m_s2 * (poses[k] * self.com_in_body[k]).z)
+            .sum()
+    }
+}

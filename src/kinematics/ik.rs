@@ -1,0 +1,81 @@
+//! Inverse kinematics of the tip position (spec §4 with its errata).
+//!
+//! The closed form θ1 = atan2(Y, X), elevation = atan2(Z − L1, r),
+//! ℓ = √(r² + (Z − L1)²) is exact for the contract's geometry; it is evaluated
+//! with L1, the retracted length and the zero directions read from the model, then
+//! polished by Newton steps on the generic forward kinematics, so that an edited
+//! URDF (a pivot offset, say) still round-trips to machine precision.
+
+use super::{tip_in_base, tip_jacobian_in_base, JointVector};
+use crate::model::Model;
+use nalgebra::{Point3, Vector3};
+use std::f64::consts::PI;
+use thiserror::Error;
+
+/// Why a tip position has no joint solution.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum IkError {
+    #[error("target ({0:.3}, {1:.3}, {2:.3}) m is on the slewing axis, where the slew angle is undefined")]
+    OnSlewAxis(f64, f64, f64),
+    #[error("target ({0:.3}, {1:.3}, {2:.3}) m is not a finite point")]
+    NotFinite(f64, f64, f64),
+    #[error("Newton polish did not converge for target ({0:.3}, {1:.3}, {2:.3}) m (residual {3:.3e} m)")]
+    NoConvergence(f64, f64, f64, f64),
+}
+
+/// Joint values that put the tip at `tip_in_base` (base frame {0}, m), with the
+/// slew angle in (−π, π]. Joint limits are not applied: see `within_limits`.
+pub fn inverse_kinematics(model: &Model, tip_in_base: &Point3<f64>) -> Result<JointVector, IkError> {
+    inverse_kinematics_near(model, tip_in_base, 0.0)
+}
+
+/// As [`inverse_kinematics`], with the slew angle on the branch (2π multiple)
+/// nearest to `slew_ref_rad`, so that a continuous slew does not jump.
+pub fn inverse_kinematics_near(model: &Model, target: &Point3<f64>, slew_ref_rad: f64) -> Result<JointVector, IkError> {
+    let (x, y, z) = (target.x, target.y, target.z);
+    if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+        return Err(IkError::NotFinite(x, y, z));
+    }
+    let q0 = JointVector::zeros();
+    let pivot = super::luff_pivot_in_base(model, &q0);
+    let tip0 = tip_in_base(model, &q0);
+    let arm0 = tip0 - pivot;
+    let r_target = (x * x + y * y).sqrt();
+    if r_target < 1e-9 {
+        return Err(IkError::OnSlewAxis(x, y, z));
+    }
+    // Closed form (errata form: valid for every slew quadrant).
+    let slew = y.atan2(x) - tip0.y.atan2(tip0.x);
+    let r_pivot = (pivot.x * pivot.x + pivot.y * pivot.y).sqrt();
+    let horiz = r_target - r_pivot;
+    let vert = z - pivot.z;
+    let elev0 = arm0.z.atan2((arm0.x * arm0.x + arm0.y * arm0.y).sqrt());
+    let luff = vert.atan2(horiz) - elev0;
+    let telescope = (horiz * horiz + vert * vert).sqrt() - arm0.norm();
+    let mut q = Vector3::new(wrap_near(slew, slew_ref_rad), luff, telescope);
+    // Newton polish on the generic kinematics.
+    let mut residual = f64::INFINITY;
+    for _ in 0..8 {
+        let (tip, jac) = tip_jacobian_in_base(model, &q);
+        let err = target - tip;
+        residual = err.norm();
+        if residual < 1e-12 * (1.0 + target.coords.norm()) {
+            return Ok(q);
+        }
+        match jac.lu().solve(&err) {
+            Some(dq) => q += dq,
+            None => break,
+        }
+    }
+    let tol = 1e-9 * (1.0 + target.coords.norm());
+    if residual < tol {
+        Ok(q)
+    } else {
+        Err(IkError::NoConvergence(x, y, z, residual))
+    }
+}
+
+/// `angle` shifted by a multiple of 2π to lie within π of `reference`.
+fn wrap_near(angle: f64, reference: f64) -> f64 {
+    angle - 2.0 * PI * ((angle - reference) / (2.0 * PI)).round()
+}

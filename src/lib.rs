@@ -1,0 +1,17 @@
+//! gangway-sim core: the model, kinematics, dynamics, vessel motion and contact of
+//! an offshore motion-compensated gangway. No graphics code lives here.
+//!
+//! Data flows one way: URDF + parameters → [`model::Model`] → simulation state →
+//! snapshot → renderer and UI.
+
+pub mod contact;
+pub mod dynamics;
+pub mod integrator;
+pub mod kinematics;
+pub mod model;
+pub mod params;
+pub mod scene;
+pub mod vessel;
+
+/// The built-in scene URDF (`assets/gangway.urdf`), compiled in.
+pub const DEFAULT_URDF: &str = include_str!("../assets/gangway.urdf");

@@ -1,0 +1,203 @@
+//! `gangway-sim`: the command-line edge. Errors become messages, never panics.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use gangway_sim::kinematics::JointVector;
+use gangway_sim::scene::Scene;
+use gangway_sim::vessel::{IrregularConfig, RegularConfig, VesselConfig};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "gangway-sim",
+    version,
+    about = "Simulator of an offshore motion-compensated gangway"
+)]
+struct Cli {
+    /// URDF of the scene (default: the built-in assets/gangway.urdf)
+    #[arg(long, global = true)]
+    urdf: Option<PathBuf>,
+    /// Parameter file (default: the built-in assets/params.toml)
+    #[arg(long, global = true)]
+    params: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run the default scene with the gangway on its brakes: print the tip's world
+    /// pose, the bumper force and the holding forces as the vessel moves
+    Passive(PassiveArgs),
+    /// Load the model and print what it contains
+    Info,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct PassiveArgs {
+    /// Simulated time, s
+    #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// Print interval, s
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    every: f64,
+    /// Vessel motion: the spec's reference regular motion, an irregular sea, or none
+    #[arg(long, value_enum, default_value_t = Sea::Regular)]
+    sea: Sea,
+    /// Significant wave height of the irregular sea, m
+    #[arg(long, default_value_t = 2.5, allow_negative_numbers = true)]
+    hs: f64,
+    /// Peak period of the irregular sea, s
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+    tp: f64,
+    /// Wave heading (towards, from the bow axis), deg; 180 = head seas
+    #[arg(long, default_value_t = 180.0, allow_negative_numbers = true)]
+    heading: f64,
+    /// Random seed of the irregular sea
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Joint values: slew (deg), luff (deg), telescope (m); default: the AMC pose
+    #[arg(long, num_args = 3, value_names = ["SLEW_DEG", "LUFF_DEG", "TELESCOPE_M"], default_values_t = [0.0, 0.0, 1.5], allow_negative_numbers = true)]
+    joints: Vec<f64>,
+}
+
+impl Default for PassiveArgs {
+    fn default() -> Self {
+        PassiveArgs {
+            duration: 24.0,
+            every: 1.0,
+            sea: Sea::Regular,
+            hs: 2.5,
+            tp: 8.0,
+            heading: 180.0,
+            seed: 1,
+            joints: vec![0.0, 0.0, 1.5],
+        }
+    }
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq)]
+enum Sea {
+    Regular,
+    Irregular,
+    Still,
+}
+
+fn main() {
+    if let Err(e) = run(Cli::parse()) {
+        eprintln!("gangway-sim: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command.clone() {
+        Some(Command::Info) => info(&cli),
+        Some(Command::Passive(a)) => passive(&cli, &a),
+        None => passive(&cli, &PassiveArgs::default()),
+    }
+}
+
+impl Clone for Command {
+    fn clone(&self) -> Self {
+        match self {
+            Command::Passive(a) => Command::Passive(a.clone()),
+            Command::Info => Command::Info,
+        }
+    }
+}
+
+fn load(cli: &Cli, vessel: &VesselConfig) -> Result<Scene> {
+    Scene::load(cli.urdf.as_deref(), cli.params.as_deref(), vessel).context("loading the scene")
+}
+
+fn info(cli: &Cli) -> Result<()> {
+    let scene = load(cli, &VesselConfig::Still)?;
+    let m = &scene.model;
+    println!("{} links; moving bodies:", m.links.len());
+    for (k, b) in m.bodies.iter().enumerate() {
+        println!(
+            "  {:<10} link {:<10} mass {:8.1} kg  limits [{}, {}]",
+            gangway_sim::model::DOF_NAMES[k],
+            m.links[b.link].name,
+            b.mass.mass_kg,
+            m.limits.lower[k],
+            m.limits.upper[k]
+        );
+    }
+    let q = JointVector::new(0.0, 0.0, 1.5);
+    println!(
+        "D(q) at slew 0, luff 0, telescope 1.5 m:\n{}",
+        scene.dynamics.mass_matrix(&q)
+    );
+    println!("g(q) = {:?}", scene.dynamics.gravity_forces(&q).as_slice());
+    Ok(())
+}
+
+fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
+    anyhow::ensure!(
+        a.duration.is_finite() && a.duration >= 0.0,
+        "--duration must be a non-negative number of seconds"
+    );
+    anyhow::ensure!(
+        a.every.is_finite() && a.every > 0.0,
+        "--every must be a positive number of seconds"
+    );
+    let vessel = match a.sea {
+        Sea::Regular => VesselConfig::Regular(RegularConfig::reference()),
+        Sea::Still => VesselConfig::Still,
+        Sea::Irregular => VesselConfig::Irregular(IrregularConfig {
+            hs_m: a.hs,
+            tp_s: a.tp,
+            gamma: 3.3,
+            heading_deg: a.heading,
+            seed: a.seed,
+            components: 120,
+        }),
+    };
+    let scene = load(cli, &vessel)?;
+    let q = JointVector::new(a.joints[0].to_radians(), a.joints[1].to_radians(), a.joints[2]);
+    anyhow::ensure!(
+        gangway_sim::kinematics::within_limits(&scene.model, &q),
+        "--joints {:?} are outside the joint limits",
+        a.joints
+    );
+    println!(
+        "gangway on its brakes at slew {:.1} deg, luff {:.1} deg, telescope {:.2} m; vessel: {:?}",
+        a.joints[0], a.joints[1], a.joints[2], a.sea
+    );
+    println!(
+        "{:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>11} {:>11} {:>11}",
+        "t_s",
+        "ship_x",
+        "ship_z",
+        "tip_x",
+        "tip_y",
+        "tip_z",
+        "bump_mm",
+        "contact_N",
+        "motor_Nm",
+        "luff_cyl_N",
+        "tele_cyl_N"
+    );
+    let steps = (a.duration / a.every).floor() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * a.every;
+        let s = scene.braked_sample(t, &q);
+        println!(
+            "{:6.2} {:8.3} {:8.3} {:8.3} {:8.3} {:8.3} {:8.1} {:10.0} {:11.1} {:11.0} {:11.0}",
+            t,
+            s.vessel.dof[0],
+            s.vessel.dof[2],
+            s.tip_in_world.x,
+            s.tip_in_world.y,
+            s.tip_in_world.z,
+            s.contact.penetration_m.max(0.0) * 1e3,
+            s.contact.force_n,
+            s.holding_actuator_forces[0],
+            s.holding_actuator_forces[1],
+            s.holding_actuator_forces[2]
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,147 @@
+//! The parameter file (`assets/params.toml`): every number of the model that the
+//! URDF does not carry, loaded and validated at start-up. Errors name the key.
+
+use serde::Deserialize;
+use std::path::Path;
+use thiserror::Error;
+
+/// Why a parameter file was rejected.
+#[derive(Debug, Error)]
+pub enum ParamsError {
+    #[error("{file}: cannot read the parameter file: {error}")]
+    Read { file: String, error: std::io::Error },
+    #[error("{file}: {message}")]
+    Syntax { file: String, message: String },
+    #[error("{file}: key `{key}` = {value}: {reason}")]
+    Range {
+        file: String,
+        key: String,
+        value: f64,
+        reason: String,
+    },
+}
+
+/// All model parameters.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub simulation: SimulationParams,
+    pub environment: EnvironmentParams,
+    pub actuators: ActuatorParams,
+    pub contact: ContactParams,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationParams {
+    /// Default fixed step of the mechanical integrator, s.
+    pub dt_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentParams {
+    /// Gravitational acceleration, m/s² (acts along world −z).
+    pub gravity_m_s2: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorParams {
+    /// Slew gear ratio r (motor angle / slew angle).
+    pub slew_gear_ratio: f64,
+    /// Telescopic cylinder length when fully retracted (s_shortest), m.
+    pub tele_cyl_shortest_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ContactParams {
+    /// Bumper stiffness K_b, N/m.
+    pub stiffness_n_m: f64,
+    /// Bumper damping, N·s/m (0 = the source's pure spring).
+    pub damping_n_s_m: f64,
+}
+
+/// The built-in parameter file, compiled in so the binary runs anywhere.
+pub const DEFAULT_PARAMS_TOML: &str = include_str!("../assets/params.toml");
+
+impl Params {
+    /// The built-in parameters (`assets/params.toml`).
+    pub fn builtin() -> Self {
+        Self::from_toml(DEFAULT_PARAMS_TOML, "assets/params.toml")
+            .expect("the built-in parameter file is valid (tested)")
+    }
+
+    /// Reads and validates a parameter file.
+    pub fn from_file(path: &Path) -> Result<Self, ParamsError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|error| ParamsError::Read {
+            file: file.clone(),
+            error,
+        })?;
+        Self::from_toml(&text, &file)
+    }
+
+    /// Parses and validates parameter TOML; `file` names it in errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, ParamsError> {
+        let params: Params = toml::from_str(text).map_err(|e| ParamsError::Syntax {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        params.validate(file)?;
+        Ok(params)
+    }
+
+    fn validate(&self, file: &str) -> Result<(), ParamsError> {
+        let checks: [(&str, f64, bool, &str); 6] = [
+            (
+                "simulation.dt_s",
+                self.simulation.dt_s,
+                self.simulation.dt_s > 0.0 && self.simulation.dt_s <= 0.01,
+                "the step must be in (0, 0.01] s",
+            ),
+            (
+                "environment.gravity_m_s2",
+                self.environment.gravity_m_s2,
+                self.environment.gravity_m_s2 >= 0.0,
+                "gravity must not be negative",
+            ),
+            (
+                "actuators.slew_gear_ratio",
+                self.actuators.slew_gear_ratio,
+                self.actuators.slew_gear_ratio > 0.0,
+                "the gear ratio must be positive",
+            ),
+            (
+                "actuators.tele_cyl_shortest_m",
+                self.actuators.tele_cyl_shortest_m,
+                self.actuators.tele_cyl_shortest_m > 0.0,
+                "a cylinder length must be positive",
+            ),
+            (
+                "contact.stiffness_n_m",
+                self.contact.stiffness_n_m,
+                self.contact.stiffness_n_m > 0.0,
+                "the bumper stiffness must be positive",
+            ),
+            (
+                "contact.damping_n_s_m",
+                self.contact.damping_n_s_m,
+                self.contact.damping_n_s_m >= 0.0,
+                "damping must not be negative",
+            ),
+        ];
+        for (key, value, ok, reason) in checks {
+            if !(ok && value.is_finite()) {
+                return Err(ParamsError::Range {
+                    file: file.to_string(),
+                    key: key.to_string(),
+                    value,
+                    reason: reason.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,123 @@
+//! A loaded scene: model, parameters and the derived physics objects, plus the
+//! passive (braked) evaluation the binary runs until the hydraulics exist.
+
+use crate::contact::{BumperContact, ContactForce};
+use crate::dynamics::Dynamics;
+use crate::kinematics::{link_poses_in_world, tip_jacobian_in_base, ActuatorMap, JointVector};
+use crate::model::{load_urdf_file, load_urdf_str, Model, ModelError};
+use crate::params::{Params, ParamsError};
+use crate::vessel::{RaoError, VesselConfig, VesselMotion, VesselState};
+use nalgebra::{Isometry3, Point3, Vector3};
+use std::path::Path;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SceneError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Rao(#[from] RaoError),
+    #[error("{0}")]
+    Config(String),
+}
+
+/// Model, parameters and physics of one scene.
+pub struct Scene {
+    pub model: Model,
+    pub params: Params,
+    pub dynamics: Dynamics,
+    pub actuators: ActuatorMap,
+    pub contact: BumperContact,
+    pub vessel: Box<dyn VesselMotion>,
+}
+
+/// What the braked gangway feels at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct BrakedSample {
+    pub t_s: f64,
+    pub vessel: VesselState,
+    pub tip_in_world: Point3<f64>,
+    pub contact: ContactForce,
+    /// Joint torques/forces that hold the joints still (N·m, N·m, N).
+    pub holding_joint_forces: JointVector,
+    /// The same as actuator forces: motor torque (N·m), luffing and telescopic
+    /// cylinder forces (N).
+    pub holding_actuator_forces: Vector3<f64>,
+}
+
+impl Scene {
+    /// The built-in scene: `assets/gangway.urdf`, `assets/params.toml`.
+    pub fn builtin(vessel: &VesselConfig) -> Result<Self, SceneError> {
+        Self::load(None, None, vessel)
+    }
+
+    /// Loads a scene; `None` paths take the built-in files.
+    pub fn load(urdf: Option<&Path>, params: Option<&Path>, vessel: &VesselConfig) -> Result<Self, SceneError> {
+        let model = match urdf {
+            Some(p) => load_urdf_file(p)?,
+            None => load_urdf_str(crate::DEFAULT_URDF, "assets/gangway.urdf")?,
+        };
+        let params = match params {
+            Some(p) => Params::from_file(p)?,
+            None => Params::builtin(),
+        };
+        match vessel {
+            VesselConfig::Regular(c) => c.validate().map_err(SceneError::Config)?,
+            VesselConfig::Irregular(c) => c.validate().map_err(SceneError::Config)?,
+            VesselConfig::Still => {}
+        }
+        let dynamics = Dynamics::new(&model, params.environment.gravity_m_s2);
+        let actuators = ActuatorMap::new(&model, &params.actuators)?;
+        let contact = BumperContact::new(&params.contact);
+        let vessel = vessel.build()?;
+        Ok(Self {
+            model,
+            params,
+            dynamics,
+            actuators,
+            contact,
+            vessel,
+        })
+    }
+
+    /// The platform face pose in the world, if the scene has one.
+    pub fn world_from_face(&self, world_from_vessel: &Isometry3<f64>, q: &JointVector) -> Option<Isometry3<f64>> {
+        let link = self.model.platform_face_link?;
+        Some(link_poses_in_world(&self.model, world_from_vessel, q)[link])
+    }
+
+    /// The gangway held still on its brakes at joint values `q`, at time `t_s`.
+    pub fn braked_sample(&self, t_s: f64, q: &JointVector) -> BrakedSample {
+        let vessel = self.vessel.state(t_s);
+        let pose = vessel.world_from_vessel;
+        let (tip_in_base, jac_in_base) = tip_jacobian_in_base(&self.model, q);
+        let tip_in_world = pose * tip_in_base;
+        let lever = tip_in_world.coords - pose.translation.vector;
+        let tip_velocity = vessel.velocity_in_world + vessel.angular_velocity_in_world.cross(&lever);
+        let contact = match self.world_from_face(&pose, q) {
+            Some(face) => self.contact.force(&face, &tip_in_world, &tip_velocity),
+            None => ContactForce {
+                penetration_m: f64::NEG_INFINITY,
+                force_n: 0.0,
+                force_on_tip_in_world: Vector3::zeros(),
+            },
+        };
+        let base = vessel.base_motion(self.params.environment.gravity_m_s2);
+        let zero = JointVector::zeros();
+        let f_tip_in_base = pose.rotation.inverse() * contact.force_on_tip_in_world;
+        let holding = self.dynamics.inverse_dynamics(q, &zero, &zero, &base) - jac_in_base.transpose() * f_tip_in_base;
+        let t = self.actuators.transmission(q);
+        let holding_actuator_forces =
+            Vector3::new(holding[0] / t[(0, 0)], holding[1] / t[(1, 1)], holding[2] / t[(2, 2)]);
+        BrakedSample {
+            t_s,
+            vessel,
+            tip_in_world,
+            contact,
+            holding_joint_forces: holding,
+            holding_actuator_forces,
+        }
+    }
+}

@@ -1,0 +1,197 @@
+//! Irregular sea: a JONSWAP spectrum split into harmonic components with seeded
+//! random phases, turned into 6-DOF vessel motion through the RAO table.
+//!
+//! Long-crested: every component travels along the same heading. The spectrum is
+//! discretised over [0.5 ωp, 3.5 ωp] into equal bins, each component at a random
+//! frequency inside its bin (so the record does not repeat), and the amplitudes
+//! are scaled so that 4 √m0 of the discrete spectrum equals Hs exactly.
+
+use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState};
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+use std::f64::consts::TAU;
+
+/// g used for the deep-water dispersion relation k = ω²/g, m/s².
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
+
+/// Sea state of an irregular-sea scenario.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IrregularConfig {
+    /// Significant wave height, m.
+    pub hs_m: f64,
+    /// Peak period, s.
+    pub tp_s: f64,
+    /// Peak enhancement factor γ (3.3 = the JONSWAP mean).
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Direction the waves travel towards, from the vessel's +x axis, deg
+    /// (180 = head seas).
+    #[serde(default = "default_heading")]
+    pub heading_deg: f64,
+    /// Seed of the random phases: the same seed gives the same sea.
+    #[serde(default)]
+    pub seed: u64,
+    /// Number of harmonic components.
+    #[serde(default = "default_components")]
+    pub components: usize,
+}
+
+fn default_gamma() -> f64 {
+    3.3
+}
+fn default_heading() -> f64 {
+    180.0
+}
+fn default_components() -> usize {
+    120
+}
+
+impl IrregularConfig {
+    /// Checks the sea state; the message names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.hs_m.is_finite() && self.hs_m >= 0.0 && self.hs_m <= 20.0) {
+            return Err(format!("vessel.hs_m = {}: must be in [0, 20] m", self.hs_m));
+        }
+        if !(self.tp_s.is_finite() && self.tp_s >= 2.0 && self.tp_s <= 30.0) {
+            return Err(format!("vessel.tp_s = {}: must be in [2, 30] s", self.tp_s));
+        }
+        if !(self.gamma.is_finite() && (1.0..=10.0).contains(&self.gamma)) {
+            return Err(format!("vessel.gamma = {}: must be in [1, 10]", self.gamma));
+        }
+        if !self.heading_deg.is_finite() {
+            return Err("vessel.heading_deg: must be finite".into());
+        }
+        if !(8..=2000).contains(&self.components) {
+            return Err(format!("vessel.components = {}: must be in [8, 2000]", self.components));
+        }
+        Ok(())
+    }
+}
+
+/// The JONSWAP spectrum (DNV-RP-C205 form).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jonswap {
+    pub hs_m: f64,
+    pub tp_s: f64,
+    pub gamma: f64,
+}
+
+impl Jonswap {
+    /// Spectral density S(ω), m²·s/rad.
+    pub fn density(&self, omega: f64) -> f64 {
+        if omega <= 0.0 {
+            return 0.0;
+        }
+        let wp = TAU / self.tp_s;
+        let sigma = if omega <= wp { 0.07 } else { 0.09 };
+        let a_gamma = 1.0 - 0.287 * self.gamma.ln();
+        let r = (-0.5 * ((omega - wp) / (sigma * wp)).powi(2)).exp();
+        a_gamma * 5.0 / 16.0
+            * self.hs_m.powi(2)
+            * wp.powi(4)
+            * omega.powi(-5)
+            * (-1.25 * (omega / wp).powi(-4)).exp()
+            * self.gamma.powf(r)
+    }
+}
+
+/// One wave component with its response in each DOF.
+#[derive(Debug, Clone)]
+struct Component {
+    omega: f64,
+    wavenumber: f64,
+    amplitude_m: f64,
+    phase_rad: f64,
+    /// response amplitude × (cos, sin) of its phase, per DOF
+    response: [(f64, f64); 6],
+}
+
+/// Irregular sea state and the vessel's response to it.
+#[derive(Debug, Clone)]
+pub struct IrregularSea {
+    components: Vec<Component>,
+    heading_rad: f64,
+}
+
+impl IrregularSea {
+    pub fn new(config: &IrregularConfig, rao: &RaoTable) -> Result<Self, RaoError> {
+        let spectrum = Jonswap {
+            hs_m: config.hs_m,
+            tp_s: config.tp_s,
+            gamma: config.gamma,
+        };
+        let wp = TAU / config.tp_s;
+        let (w_lo, w_hi) = (0.5 * wp, 3.5 * wp);
+        let n = config.components.max(1);
+        let dw = (w_hi - w_lo) / n as f64;
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut components: Vec<Component> = (0..n)
+            .map(|i| {
+                let omega = w_lo + dw * (i as f64 + uniform());
+                let phase_rad = TAU * uniform();
+                let h = rao.at(omega, config.heading_deg);
+                Component {
+                    omega,
+                    wavenumber: omega * omega / STANDARD_GRAVITY_M_S2,
+                    amplitude_m: (2.0 * spectrum.density(omega) * dw).sqrt(),
+                    phase_rad,
+                    response: std::array::from_fn(|j| (h[j].re, h[j].im)),
+                }
+            })
+            .collect();
+        // Scale to the exact Hs: m0 = Σ a²/2.
+        let m0: f64 = components.iter().map(|c| c.amplitude_m.powi(2) / 2.0).sum();
+        if m0 > 0.0 {
+            let scale = config.hs_m / (4.0 * m0.sqrt());
+            components.iter_mut().for_each(|c| c.amplitude_m *= scale);
+        }
+        Ok(Self {
+            components,
+            heading_rad: config.heading_deg.to_radians(),
+        })
+    }
+
+    /// Significant wave height of the discrete spectrum, 4 √m0, m.
+    pub fn discrete_hs_m(&self) -> f64 {
+        4.0 * self
+            .components
+            .iter()
+            .map(|c| c.amplitude_m.powi(2) / 2.0)
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+impl VesselMotion for IrregularSea {
+    fn state(&self, t_s: f64) -> VesselState {
+        let mut v: Dof6 = [0.0; 6];
+        let mut r: Dof6 = [0.0; 6];
+        let mut a: Dof6 = [0.0; 6];
+        for c in &self.components {
+            // Re{H a e^{i(ωt+ε)}} = a (Hr cos θ − Hi sin θ), θ = ωt + ε
+            let (s, co) = (c.omega * t_s + c.phase_rad).sin_cos();
+            let (aw, aww) = (c.amplitude_m * c.omega, c.amplitude_m * c.omega * c.omega);
+            for j in 0..6 {
+                let (hr, hi) = c.response[j];
+                let x = hr * co - hi * s;
+                let xd = -hr * s - hi * co;
+                v[j] += c.amplitude_m * x;
+                r[j] += aw * xd;
+                a[j] -= aww * x;
+            }
+        }
+        VesselState::from_dofs(v, r, a)
+    }
+
+    fn wave_elevation_m(&self, t_s: f64, x_m: f64, y_m: f64) -> f64 {
+        let (sb, cb) = self.heading_rad.sin_cos();
+        let along = x_m * cb + y_m * sb;
+        self.components
+            .iter()
+            .map(|c| c.amplitude_m * (c.omega * t_s + c.phase_rad - c.wavenumber * along).cos())
+            .sum()
+    }
+}
