@@ -6,11 +6,16 @@
 
 pub mod contact;
 pub mod dynamics;
+pub mod hydraulics;
 pub mod integrator;
 pub mod kinematics;
 pub mod model;
 pub mod params;
+pub mod plot;
+pub mod runner;
+pub mod scenario;
 pub mod scene;
+pub mod sim;
 pub mod vessel;
 
 /// The built-in scene URDF (`assets/gangway.urdf`), compiled in.

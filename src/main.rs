@@ -31,6 +31,26 @@ enum Command {
     Passive(PassiveArgs),
     /// Load the model and print what it contains
     Info,
+    /// Run a scenario headless: writes DIR/trace.csv, DIR/summary.json and PNG plots
+    Run(RunArgs),
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct RunArgs {
+    /// A built-in scenario (slew-test, luff-test, telescope-test) or a path to a TOML file
+    scenario: String,
+    /// Output folder (default: out/SCENARIO)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Simulated time, s (default: the scenario's)
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Fixed step, s (default: the parameter file's)
+    #[arg(long, allow_negative_numbers = true)]
+    dt: Option<f64>,
+    /// Trace rows per simulated second
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    sample_hz: f64,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -94,6 +114,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command.clone() {
         Some(Command::Info) => info(&cli),
         Some(Command::Passive(a)) => passive(&cli, &a),
+        Some(Command::Run(a)) => run_scenario(&cli, &a),
         None => passive(&cli, &PassiveArgs::default()),
     }
 }
@@ -103,6 +124,7 @@ impl Clone for Command {
         match self {
             Command::Passive(a) => Command::Passive(a.clone()),
             Command::Info => Command::Info,
+            Command::Run(a) => Command::Run(a.clone()),
         }
     }
 }
@@ -199,5 +221,38 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
             s.holding_actuator_forces[2]
         );
     }
+    Ok(())
+}
+
+fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
+    anyhow::ensure!(
+        cli.urdf.is_none() && cli.params.is_none(),
+        "run uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
+    );
+    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    // Ctrl-C stops the run cleanly: the trace so far is flushed and the summary written.
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let opts = gangway_sim::runner::RunOptions {
+        out_dir: out.clone(),
+        duration_s: a.duration,
+        dt_s: a.dt,
+        sample_hz: a.sample_hz,
+        progress: true,
+    };
+    let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
+    println!(
+        "{}: {:.1} s simulated in {:.2} s ({:.0}x real time); outputs in {}",
+        summary.scenario,
+        summary.simulated_s,
+        summary.wall_time_s,
+        summary.real_time_factor,
+        out.display()
+    );
     Ok(())
 }

@@ -29,6 +29,7 @@ pub struct Params {
     pub environment: EnvironmentParams,
     pub actuators: ActuatorParams,
     pub contact: ContactParams,
+    pub hydraulics: crate::hydraulics::HydraulicParams,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -132,6 +133,14 @@ impl Params {
                 "damping must not be negative",
             ),
         ];
+        if let Err((key, value, reason)) = self.hydraulics.validate() {
+            return Err(ParamsError::Range {
+                file: file.to_string(),
+                key,
+                value,
+                reason: reason.to_string(),
+            });
+        }
         for (key, value, ok, reason) in checks {
             if !(ok && value.is_finite()) {
                 return Err(ParamsError::Range {

@@ -57,7 +57,7 @@ fn the_builtin_parameters_load() {
 fn bad_parameters_name_the_key() {
     let base = gangway_sim::params::DEFAULT_PARAMS_TOML;
     let cases = [
-        (base.replacen("dt_s = 0.001", "dt_s = 0.0", 1), "simulation.dt_s"),
+        (base.replacen("dt_s = 0.002", "dt_s = 0.0", 1), "simulation.dt_s"),
         (
             base.replacen("stiffness_n_m = 1.0e6", "stiffness_n_m = -5.0", 1),
             "contact.stiffness_n_m",
@@ -67,7 +67,7 @@ fn bad_parameters_name_the_key() {
             "actuators.slew_gear_ratio",
         ),
         (base.replacen("[contact]", "[contact]\nstifness = 3.0", 1), "stifness"),
-        (base.replacen("dt_s = 0.001", "dt_s = \"fast\"", 1), "dt_s"),
+        (base.replacen("dt_s = 0.002", "dt_s = \"fast\"", 1), "dt_s"),
     ];
     for (text, key) in cases {
         let e = Params::from_toml(&text, "params.toml").unwrap_err().to_string();

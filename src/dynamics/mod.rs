@@ -72,6 +72,9 @@ pub struct Dynamics {
     com_in_body: [Point3<f64>; NDOF],
     /// Gravity magnitude, m/s².
     pub gravity_m_s2: f64,
+    /// Reflected rotor inertia added to each joint's diagonal (kg·m² or kg): the
+    /// slew motor spins r times faster than the king, so it adds J_m r².
+    pub armature: [f64; NDOF],
 }
 
 impl Dynamics {
@@ -97,6 +100,7 @@ impl Dynamics {
             mass_kg: std::array::from_fn(|k| b[k].mass.mass_kg),
             com_in_body: std::array::from_fn(|k| b[k].mass.com_in_link),
             gravity_m_s2,
+            armature: [0.0; NDOF],
         }
     }
 
@@ -140,7 +144,7 @@ impl Dynamics {
         let mut d = Matrix3::zeros();
         for i in 0..NDOF {
             let mut f = ic[i].apply(&self.subspace[i]);
-            d[(i, i)] = self.subspace[i].dot(&f);
+            d[(i, i)] = self.subspace[i].dot(&f) + self.armature[i];
             let mut j = i;
             while let Some(p) = self.parent[j] {
                 f = x[j].force_to_parent(&f);

@@ -1,0 +1,25 @@
+//! Hydraulics (spec §6): one power unit feeding three circuits (slew, luff,
+//! telescope), each PCV → 4/3 DCV → actuator with CBVs and relief valves.
+//! Pressures are absolute (Pa); the tank is 1 bar.
+
+mod build;
+mod cylinder;
+mod motor;
+mod network;
+mod params;
+mod pipe;
+mod pump;
+mod valves;
+
+pub use cylinder::Cylinder;
+pub use motor::Motor;
+pub use network::{
+    ActuatorMotion, CylinderCircuit, Network, PowerUnit, SlewCircuit, State, LUFF_NODES, N, P1, P2, QP, QR, R,
+    SLEW_NODES, TELE_NODES,
+};
+pub use params::{
+    CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams, SlewParams, Violation,
+};
+pub use pipe::Pipe;
+pub use pump::Pump;
+pub use valves::{series, signed_root, Cbv, Dcv, Orifice, Pcv, ReliefValve, BAR, L_MIN};

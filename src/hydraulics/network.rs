@@ -1,0 +1,423 @@
+//! The three circuits on one power unit (spec §6), as a network of pressure nodes
+//! joined by flow elements, advanced by a linearly-implicit Euler step.
+//!
+//! Each pressure node obeys ṗ = β_eff/V · (Σ Q_in − V̇); each pipe adds a flow
+//! state I Q̇ = Δp − loss(Q). Every element "stamps" its flow and the flow's
+//! partial derivatives (scalar central differences of its own law) into the
+//! network Jacobian, as circuit simulators do; the step then solves
+//! (1 − h J) Δx = h f(x) — L-stable, so the stiff nodes (small volumes behind big
+//! orifices, eigenvalues to −10⁶ s⁻¹) never limit the step. Valve openings that
+//! depend on slow states (spool commands, the CBV pilots' first-order lag) are
+//! held over the step.
+
+use super::{Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve};
+use nalgebra::{SMatrix, SVector};
+
+/// Number of implicit hydraulic states.
+pub const N: usize = 18;
+/// Pressure-pipe pump end, valve end, its flow; return-line valve end, its flow.
+pub const P1: usize = 0;
+pub const P2: usize = 1;
+pub const QP: usize = 2;
+pub const R: usize = 3;
+pub const QR: usize = 4;
+/// Slew circuit: PCV–DCV node, motor line A, line B.
+pub const SLEW_NODES: [usize; 3] = [5, 6, 7];
+/// Luff circuit: node, line A, chamber A (piston side), line B, chamber B (rod side).
+pub const LUFF_NODES: [usize; 5] = [8, 9, 10, 11, 12];
+/// Telescope circuit: as the luff circuit.
+pub const TELE_NODES: [usize; 5] = [13, 14, 15, 16, 17];
+
+pub type State = SVector<f64, N>;
+type Jac = SMatrix<f64, N, N>;
+
+/// Where a flow goes: a node of the network or the tank.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Port {
+    Node(usize),
+    Tank,
+}
+use Port::{Node, Tank};
+
+/// The slew circuit: PCV, DCV, cross-port reliefs, motor.
+#[derive(Debug, Clone)]
+pub struct SlewCircuit {
+    pub pcv: Pcv,
+    pub dcv: Dcv,
+    pub relief: ReliefValve,
+    pub motor: Motor,
+    pub node_volume_m3: f64,
+    pub hose_volume_m3: f64,
+}
+
+/// A cylinder circuit (luff or telescope): PCV, DCV, hoses, CBV(s), inlet
+/// orifices, piston-side relief, cylinder.
+#[derive(Debug, Clone)]
+pub struct CylinderCircuit {
+    pub pcv: Pcv,
+    pub dcv: Dcv,
+    pub cbv_a: Option<Cbv>,
+    pub cbv_b: Option<Cbv>,
+    pub inlet: Orifice,
+    pub relief: ReliefValve,
+    pub cylinder: Cylinder,
+    pub node_volume_m3: f64,
+    pub hose_volume_m3: f64,
+}
+
+/// Fluid and power unit.
+#[derive(Debug, Clone)]
+pub struct PowerUnit {
+    pub pump: Pump,
+    pub pressure_pipe: Pipe,
+    pub return_pipe: Pipe,
+    pub tank_pa: f64,
+    pub bulk_modulus_pa: f64,
+    pub cavitation_knee_pa: f64,
+}
+
+/// Actuator motion the hydraulics sees over a step: motor speed (rad/s),
+/// cylinder strokes (m from fully retracted) and their speeds (m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ActuatorMotion {
+    pub motor_speed_rad_s: f64,
+    pub luff_stroke_m: f64,
+    pub luff_speed_m_s: f64,
+    pub tele_stroke_m: f64,
+    pub tele_speed_m_s: f64,
+}
+
+/// The whole hydraulic system and its state.
+#[derive(Debug, Clone)]
+pub struct Network {
+    pub power: PowerUnit,
+    pub slew: SlewCircuit,
+    pub luff: CylinderCircuit,
+    pub tele: CylinderCircuit,
+    /// Pressures (Pa, absolute) and pipe flows (m³/s).
+    pub x: State,
+    /// Lagged pilot pressures (Pa, absolute): luff CBV A, telescope CBV A, B.
+    pub pilots: [f64; 3],
+    /// Newton iterations taken so far, and steps that hit the iteration cap.
+    pub newton_iterations: u64,
+    pub unconverged_steps: u64,
+}
+
+/// Newton iteration cap per step, and the convergence bound on the last update
+/// (Pa; flows scaled by 1e9 so 1 Pa ~ 1e-9 m³/s).
+const MAX_NEWTON: usize = 12;
+const NEWTON_TOL_PA: f64 = 100.0;
+
+/// Net flow into each node and its Jacobian, accumulated by the elements.
+struct Stamps {
+    net: State,
+    jac: Jac,
+    /// Whether to compute partial derivatives (a residual-only evaluation skips them).
+    partials: bool,
+}
+
+impl Stamps {
+    /// An element carrying `q(x)` from `from` to `to`; `deps` are the states its
+    /// law depends on. Partials by central differences of the law.
+    fn flow(&mut self, x: &State, from: Port, to: Port, deps: &[usize], q: impl Fn(&State) -> f64) {
+        let value = q(x);
+        if let Node(i) = from {
+            self.net[i] -= value;
+        }
+        if let Node(i) = to {
+            self.net[i] += value;
+        }
+        if !self.partials {
+            return;
+        }
+        let mut xp = *x;
+        for &j in deps {
+            let h = 1.0 + 1e-7 * x[j].abs();
+            xp[j] = x[j] + h;
+            let up = q(&xp);
+            xp[j] = x[j] - h;
+            let down = q(&xp);
+            xp[j] = x[j];
+            let slope = (up - down) / (2.0 * h);
+            if let Node(i) = from {
+                self.jac[(i, j)] -= slope;
+            }
+            if let Node(i) = to {
+                self.jac[(i, j)] += slope;
+            }
+        }
+    }
+}
+
+impl Network {
+    /// Node volumes (m³) at the current strokes.
+    pub fn volumes(&self, m: &ActuatorMotion) -> [f64; N] {
+        let mut v = [f64::NAN; N];
+        v[P1] = self.power.pressure_pipe.volume_m3() / 2.0;
+        v[P2] = v[P1];
+        v[R] = self.power.return_pipe.volume_m3() / 2.0;
+        let [sn, sa, sb] = SLEW_NODES;
+        v[sn] = self.slew.node_volume_m3;
+        v[sa] = self.slew.hose_volume_m3;
+        v[sb] = self.slew.hose_volume_m3;
+        for (c, idx, stroke) in [
+            (&self.luff, LUFF_NODES, m.luff_stroke_m),
+            (&self.tele, TELE_NODES, m.tele_stroke_m),
+        ] {
+            let (va, vb) = c.cylinder.volumes_m3(stroke);
+            v[idx[0]] = c.node_volume_m3;
+            v[idx[1]] = c.hose_volume_m3;
+            v[idx[2]] = va;
+            v[idx[3]] = c.hose_volume_m3;
+            v[idx[4]] = vb;
+        }
+        v
+    }
+
+    /// Volume rates V̇ of each node (m³/s): the actuators' displacement flows.
+    fn volume_rates(&self, m: &ActuatorMotion) -> State {
+        let mut vd = State::zeros();
+        let q_motor = self.slew.motor.flow(m.motor_speed_rad_s);
+        vd[SLEW_NODES[1]] = q_motor;
+        vd[SLEW_NODES[2]] = -q_motor;
+        for (c, idx, speed) in [
+            (&self.luff, LUFF_NODES, m.luff_speed_m_s),
+            (&self.tele, TELE_NODES, m.tele_speed_m_s),
+        ] {
+            vd[idx[2]] = c.cylinder.piston_area_m2 * speed;
+            vd[idx[4]] = -c.cylinder.annulus_area_m2 * speed;
+        }
+        vd
+    }
+
+    /// Net flow into every node (the ΣQ_in of each node equation, before V̇) and
+    /// its Jacobian; for flow states, the pipe law.
+    fn stamps(&self, x: &State, u: &[f64; 3], partials: bool) -> Stamps {
+        let mut s = Stamps {
+            net: State::zeros(),
+            jac: Jac::zeros(),
+            partials,
+        };
+        let pw = &self.power;
+        let t = pw.tank_pa;
+        // pump into the pump end of the pressure pipe, leakage back to tank
+        let pump = pw.pump;
+        s.flow(x, Tank, Node(P1), &[P1], |x| pump.net_flow(x[P1] - t));
+        // pipe flows as flows between their end volumes
+        s.net[P1] -= x[QP];
+        s.jac[(P1, QP)] -= 1.0;
+        s.net[P2] += x[QP];
+        s.jac[(P2, QP)] += 1.0;
+        s.net[R] -= x[QR];
+        s.jac[(R, QR)] -= 1.0;
+        // slew circuit
+        let [sn, sa, sb] = SLEW_NODES;
+        self.stamp_supply(&mut s, x, &self.slew.pcv, &self.slew.dcv, u[0], sn, sa, sb);
+        let relief = self.slew.relief;
+        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| relief.flow(x[sa] - x[sb]));
+        s.flow(x, Node(sb), Node(sa), &[sa, sb], |x| relief.flow(x[sb] - x[sa]));
+        let leak = self.slew.motor.leakage_m3_s_pa;
+        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| leak * (x[sa] - x[sb]));
+        // cylinder circuits
+        for (k, (c, idx, u)) in [(&self.luff, LUFF_NODES, u[1]), (&self.tele, TELE_NODES, u[2])]
+            .into_iter()
+            .enumerate()
+        {
+            let [n, la, ca, lb, cb] = idx;
+            self.stamp_supply(&mut s, x, &c.pcv, &c.dcv, u, n, la, lb);
+            let (pilot_a, pilot_b) = if k == 0 {
+                (self.pilots[0], 0.0)
+            } else {
+                (self.pilots[1], self.pilots[2])
+            };
+            for (line, chamber, cbv, pilot) in [(la, ca, c.cbv_a, pilot_a), (lb, cb, c.cbv_b, pilot_b)] {
+                let inlet = c.inlet;
+                match cbv {
+                    Some(cbv) => {
+                        let opening = cbv.pilot_opening(pilot - t);
+                        s.flow(x, Node(line), Node(chamber), &[line, chamber], |x| {
+                            let dp = x[line] - x[chamber];
+                            let k = super::valves::series(cbv.coefficient(opening, dp), inlet.k);
+                            k * super::valves::signed_root(dp, inlet.laminar_dp_pa)
+                        });
+                    }
+                    None => s.flow(x, Node(line), Node(chamber), &[line, chamber], |x| {
+                        inlet.flow(1.0, x[line] - x[chamber])
+                    }),
+                }
+            }
+            let relief = c.relief;
+            s.flow(x, Node(ca), Node(R), &[ca, R], |x| relief.flow(x[ca] - x[R]));
+        }
+        s
+    }
+
+    /// PCV from the pressure line to the node, and the DCV's four orifices.
+    #[allow(clippy::too_many_arguments)]
+    fn stamp_supply(&self, s: &mut Stamps, x: &State, pcv: &Pcv, dcv: &Dcv, u: f64, n: usize, a: usize, b: usize) {
+        let pcv = *pcv;
+        s.flow(x, Node(P2), Node(n), &[P2, n, a, b], |x| {
+            let load = x[a].max(x[b]);
+            pcv.orifice.flow(pcv.opening(x[n] - load), x[P2] - x[n])
+        });
+        let (plus, minus) = dcv.openings(u);
+        let o = dcv.orifice;
+        if plus > 0.0 {
+            s.flow(x, Node(n), Node(a), &[n, a], |x| o.flow(plus, x[n] - x[a]));
+            s.flow(x, Node(b), Node(R), &[b, R], |x| o.flow(plus, x[b] - x[R]));
+        }
+        if minus > 0.0 {
+            s.flow(x, Node(n), Node(b), &[n, b], |x| o.flow(minus, x[n] - x[b]));
+            s.flow(x, Node(a), Node(R), &[a, R], |x| o.flow(minus, x[a] - x[R]));
+        }
+    }
+
+    /// The state derivative f(x) and its Jacobian.
+    pub fn derivative(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3]) -> (State, SMatrix<f64, N, N>) {
+        self.evaluate(x, m, u, true)
+    }
+
+    fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], partials: bool) -> (State, Jac) {
+        let s = self.stamps(x, u, partials);
+        let vol = self.volumes(m);
+        let vd = self.volume_rates(m);
+        let mut f = State::zeros();
+        let mut jac = Jac::zeros();
+        let (beta, knee) = (self.power.bulk_modulus_pa, self.power.cavitation_knee_pa);
+        for i in 0..N {
+            if i == QP || i == QR {
+                continue;
+            }
+            let inflow = s.net[i] - vd[i];
+            // A draining volume near zero pressure loses its stiffness (released
+            // air, vapour): the pressure cannot pass below zero.
+            let beta_eff = if inflow < 0.0 && x[i] < knee {
+                beta * x[i].max(0.0) / knee
+            } else {
+                beta
+            };
+            let g = beta_eff / vol[i];
+            f[i] = g * inflow;
+            for j in 0..N {
+                jac[(i, j)] = g * s.jac[(i, j)];
+            }
+        }
+        let pw = &self.power;
+        for (qi, a, b, pipe) in [
+            (QP, Some(P1), Some(P2), &pw.pressure_pipe),
+            (QR, Some(R), None, &pw.return_pipe),
+        ] {
+            let inertance = pipe.inertance();
+            let pa = a.map_or(pw.tank_pa, |i| x[i]);
+            let pb = b.map_or(pw.tank_pa, |i| x[i]);
+            f[qi] = (pa - pb - pipe.friction_loss_pa(x[qi])) / inertance;
+            if let Some(a) = a {
+                jac[(qi, a)] = 1.0 / inertance;
+            }
+            if let Some(b) = b {
+                jac[(qi, b)] = -1.0 / inertance;
+            }
+            jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
+        }
+        (f, jac)
+    }
+
+    /// Advances the network by `dt_s` with the actuator motion and spool commands
+    /// held.
+    pub fn step(&mut self, dt_s: f64, m: &ActuatorMotion, u: &[f64; 3]) -> Result<(), String> {
+        // pilot lines: exact first-order lag towards the opposite line's pressure
+        let sources = [self.x[LUFF_NODES[3]], self.x[TELE_NODES[3]], self.x[TELE_NODES[1]]];
+        let taus = [
+            self.luff.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
+            self.tele.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
+            self.tele.cbv_b.map_or(1.0, |c| c.pilot_tau_s),
+        ];
+        for k in 0..3 {
+            self.pilots[k] += (sources[k] - self.pilots[k]) * (1.0 - (-dt_s / taus[k]).exp());
+        }
+        // Backward Euler, x⁺ = x + h f(x⁺), solved by Newton's method: the
+        // orifice and check-valve laws are too curved for a single linearised
+        // step (it chatters between two states).
+        let x0 = self.x;
+        let mut x = x0;
+        let mut converged = false;
+        let residual = |x: &State, f: &State| {
+            let mut g = x - x0 - f * dt_s;
+            g[QP] *= 1e9;
+            g[QR] *= 1e9;
+            g
+        };
+        let (mut f, mut jac) = self.derivative(&x, m, u);
+        for _ in 0..MAX_NEWTON {
+            let g = residual(&x, &f);
+            let w = Jac::identity() - jac * dt_s;
+            let mut dx = w
+                .lu()
+                .solve(&(-(x - x0 - f * dt_s)))
+                .ok_or("the hydraulic step matrix is singular")?;
+            // Backtracking line search on the scaled residual: the PCV and check
+            // valves are piecewise laws, where a full Newton step can cycle.
+            let g_norm = g.amax();
+            let mut trial = x;
+            let mut alpha = 1.0;
+            for _ in 0..6 {
+                trial = x + dx * alpha;
+                for i in 0..N {
+                    if i != QP && i != QR {
+                        // absolute pressure floor: below it the oil cavitates
+                        trial[i] = trial[i].max(0.0);
+                    }
+                }
+                f = self.evaluate(&trial, m, u, false).0;
+                if residual(&trial, &f).amax() < g_norm || g_norm < NEWTON_TOL_PA {
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            dx = trial - x;
+            x = trial;
+            self.newton_iterations += 1;
+            let mut worst: f64 = 0.0;
+            for i in 0..N {
+                worst = worst.max(if i == QP || i == QR {
+                    dx[i].abs() * 1e9
+                } else {
+                    dx[i].abs()
+                });
+            }
+            if worst < NEWTON_TOL_PA {
+                converged = true;
+                break;
+            }
+            (f, jac) = self.derivative(&x, m, u);
+        }
+        if !converged {
+            self.unconverged_steps += 1;
+        }
+        self.x = x;
+        if self.x.iter().any(|v| !v.is_finite()) {
+            return Err("a hydraulic state became non-finite".into());
+        }
+        Ok(())
+    }
+
+    /// Net flow into each node (m³/s) at the current state, before V̇ — for
+    /// volume-balance checks.
+    pub fn node_inflows(&self, u: &[f64; 3]) -> State {
+        self.stamps(&self.x, u, false).net
+    }
+
+    /// Pump delivery into the pressure line at the current state, m³/s.
+    pub fn pump_flow(&self) -> f64 {
+        self.power.pump.net_flow(self.x[P1] - self.power.tank_pa)
+    }
+
+    /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
+    pub fn relief_open(&self) -> [bool; 3] {
+        let [_, sa, sb] = SLEW_NODES;
+        let s = self.slew.relief.flow((self.x[sa] - self.x[sb]).abs()) > 0.0;
+        let l = self.luff.relief.flow(self.x[LUFF_NODES[2]] - self.x[R]) > 0.0;
+        let t = self.tele.relief.flow(self.x[TELE_NODES[2]] - self.x[R]) > 0.0;
+        [s, l, t]
+    }
+}

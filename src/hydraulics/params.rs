@@ -1,0 +1,228 @@
+//! The `[hydraulics]` part of the parameter file, in the units of the spec's
+//! tables (bar, l/min, cm³/rev, litres, as the key names say), converted to SI
+//! when the network is built.
+
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicParams {
+    pub fluid: FluidParams,
+    pub pump: PumpParams,
+    pub pressure_pipe: PipeParams,
+    pub return_pipe: PipeParams,
+    pub slew: SlewParams,
+    pub luff: CylinderCircuitParams,
+    pub telescope: CylinderCircuitParams,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidParams {
+    pub density_kg_m3: f64,
+    pub bulk_modulus_pa: f64,
+    pub viscosity_cst: f64,
+    pub tank_pressure_bar: f64,
+    pub valve_dp_nom_bar: f64,
+    pub orifice_laminar_dp_bar: f64,
+    pub cavitation_knee_bar: f64,
+    pub initial_low_bar: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PumpParams {
+    pub displacement_cm3_rev: f64,
+    pub speed_rpm: f64,
+    pub p_set_bar: f64,
+    pub dp_dev_bar: f64,
+    pub efficiency: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PipeParams {
+    pub length_m: f64,
+    pub diameter_m: f64,
+    pub roughness_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SlewParams {
+    pub pcv_q_nom_l_min: f64,
+    pub pcv_dp_set_bar: f64,
+    pub dcv_q_nom_l_min: f64,
+    pub dcv_dead_band: f64,
+    pub relief_q_nom_l_min: f64,
+    pub relief_crack_bar: f64,
+    pub motor_displacement_cm3_rev: f64,
+    pub motor_inertia_kg_m2: f64,
+    pub motor_viscous_nm_s_rad: f64,
+    pub motor_leakage_l_min_bar: f64,
+    pub static_friction_bar: f64,
+    pub pressure_friction: f64,
+    pub smoothing_speed_rad_s: f64,
+    pub node_volume_l: f64,
+    pub hose_volume_l: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderCircuitParams {
+    pub pcv_q_nom_l_min: f64,
+    pub pcv_dp_set_bar: f64,
+    pub dcv_q_nom_l_min: f64,
+    pub dcv_dead_band: f64,
+    /// Which lines carry a counterbalance valve: "piston" or "both".
+    pub cbv_sides: CbvSides,
+    pub cbv_q_nom_l_min: f64,
+    pub cbv_crack_bar: f64,
+    pub cbv_full_bar: f64,
+    pub cbv_pilot_tau_s: f64,
+    pub check_q_nom_l_min: f64,
+    pub check_full_open_bar: f64,
+    pub relief_q_nom_l_min: f64,
+    pub relief_crack_bar: f64,
+    pub piston_diameter_m: f64,
+    pub rod_diameter_m: f64,
+    pub inlet_q_factor: f64,
+    pub static_friction_bar: f64,
+    pub pressure_friction: f64,
+    pub smoothing_speed_m_s: f64,
+    pub end_stop_stiffness_n_m: f64,
+    pub end_stop_damping_n_s_m: f64,
+    pub node_volume_l: f64,
+    pub hose_volume_l: f64,
+    pub dead_volume_l: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CbvSides {
+    Piston,
+    Both,
+}
+
+/// One failed check: the dotted key, its value and why.
+pub type Violation = (String, f64, &'static str);
+
+impl HydraulicParams {
+    /// Every range check; the first failure names its key.
+    pub fn validate(&self) -> Result<(), Violation> {
+        let mut c = Checker::default();
+        let f = &self.fluid;
+        c.pos("hydraulics.fluid.density_kg_m3", f.density_kg_m3);
+        c.pos("hydraulics.fluid.bulk_modulus_pa", f.bulk_modulus_pa);
+        c.pos("hydraulics.fluid.viscosity_cst", f.viscosity_cst);
+        c.pos("hydraulics.fluid.tank_pressure_bar", f.tank_pressure_bar);
+        c.pos("hydraulics.fluid.valve_dp_nom_bar", f.valve_dp_nom_bar);
+        c.pos("hydraulics.fluid.orifice_laminar_dp_bar", f.orifice_laminar_dp_bar);
+        c.pos("hydraulics.fluid.cavitation_knee_bar", f.cavitation_knee_bar);
+        c.pos("hydraulics.fluid.initial_low_bar", f.initial_low_bar);
+        let p = &self.pump;
+        c.pos("hydraulics.pump.displacement_cm3_rev", p.displacement_cm3_rev);
+        c.pos("hydraulics.pump.speed_rpm", p.speed_rpm);
+        c.pos("hydraulics.pump.p_set_bar", p.p_set_bar);
+        c.pos("hydraulics.pump.dp_dev_bar", p.dp_dev_bar);
+        c.test(
+            "hydraulics.pump.efficiency",
+            p.efficiency,
+            p.efficiency > 0.0 && p.efficiency <= 1.0,
+            "an efficiency must be in (0, 1]",
+        );
+        for (name, pipe) in [
+            ("pressure_pipe", &self.pressure_pipe),
+            ("return_pipe", &self.return_pipe),
+        ] {
+            c.pos(&format!("hydraulics.{name}.length_m"), pipe.length_m);
+            c.pos(&format!("hydraulics.{name}.diameter_m"), pipe.diameter_m);
+            c.non_neg(&format!("hydraulics.{name}.roughness_m"), pipe.roughness_m);
+        }
+        let s = &self.slew;
+        let k = |n: &str| format!("hydraulics.slew.{n}");
+        c.pos(&k("pcv_q_nom_l_min"), s.pcv_q_nom_l_min);
+        c.pos(&k("pcv_dp_set_bar"), s.pcv_dp_set_bar);
+        c.pos(&k("dcv_q_nom_l_min"), s.dcv_q_nom_l_min);
+        c.dead_band(&k("dcv_dead_band"), s.dcv_dead_band);
+        c.pos(&k("relief_q_nom_l_min"), s.relief_q_nom_l_min);
+        c.pos(&k("relief_crack_bar"), s.relief_crack_bar);
+        c.pos(&k("motor_displacement_cm3_rev"), s.motor_displacement_cm3_rev);
+        c.pos(&k("motor_inertia_kg_m2"), s.motor_inertia_kg_m2);
+        c.non_neg(&k("motor_viscous_nm_s_rad"), s.motor_viscous_nm_s_rad);
+        c.non_neg(&k("motor_leakage_l_min_bar"), s.motor_leakage_l_min_bar);
+        c.non_neg(&k("static_friction_bar"), s.static_friction_bar);
+        c.non_neg(&k("pressure_friction"), s.pressure_friction);
+        c.pos(&k("smoothing_speed_rad_s"), s.smoothing_speed_rad_s);
+        c.pos(&k("node_volume_l"), s.node_volume_l);
+        c.pos(&k("hose_volume_l"), s.hose_volume_l);
+        for (name, cc) in [("luff", &self.luff), ("telescope", &self.telescope)] {
+            let k = |n: &str| format!("hydraulics.{name}.{n}");
+            c.pos(&k("pcv_q_nom_l_min"), cc.pcv_q_nom_l_min);
+            c.pos(&k("pcv_dp_set_bar"), cc.pcv_dp_set_bar);
+            c.pos(&k("dcv_q_nom_l_min"), cc.dcv_q_nom_l_min);
+            c.dead_band(&k("dcv_dead_band"), cc.dcv_dead_band);
+            c.pos(&k("cbv_q_nom_l_min"), cc.cbv_q_nom_l_min);
+            c.non_neg(&k("cbv_crack_bar"), cc.cbv_crack_bar);
+            c.test(
+                &k("cbv_crack_bar"),
+                cc.cbv_crack_bar,
+                cc.cbv_crack_bar < cc.cbv_full_bar,
+                "the crack pressure must be below the full-open pressure (cbv_full_bar)",
+            );
+            c.pos(&k("cbv_pilot_tau_s"), cc.cbv_pilot_tau_s);
+            c.pos(&k("check_q_nom_l_min"), cc.check_q_nom_l_min);
+            c.pos(&k("check_full_open_bar"), cc.check_full_open_bar);
+            c.pos(&k("relief_q_nom_l_min"), cc.relief_q_nom_l_min);
+            c.pos(&k("relief_crack_bar"), cc.relief_crack_bar);
+            c.pos(&k("piston_diameter_m"), cc.piston_diameter_m);
+            c.pos(&k("rod_diameter_m"), cc.rod_diameter_m);
+            c.test(
+                &k("rod_diameter_m"),
+                cc.rod_diameter_m,
+                cc.rod_diameter_m < cc.piston_diameter_m,
+                "the rod must be thinner than the piston (a zero annulus area)",
+            );
+            c.pos(&k("inlet_q_factor"), cc.inlet_q_factor);
+            c.non_neg(&k("static_friction_bar"), cc.static_friction_bar);
+            c.non_neg(&k("pressure_friction"), cc.pressure_friction);
+            c.pos(&k("smoothing_speed_m_s"), cc.smoothing_speed_m_s);
+            c.pos(&k("end_stop_stiffness_n_m"), cc.end_stop_stiffness_n_m);
+            c.non_neg(&k("end_stop_damping_n_s_m"), cc.end_stop_damping_n_s_m);
+            c.pos(&k("node_volume_l"), cc.node_volume_l);
+            c.pos(&k("hose_volume_l"), cc.hose_volume_l);
+            c.pos(&k("dead_volume_l"), cc.dead_volume_l);
+        }
+        c.result()
+    }
+}
+
+#[derive(Default)]
+struct Checker {
+    first: Option<Violation>,
+}
+
+impl Checker {
+    fn test(&mut self, key: &str, value: f64, ok: bool, reason: &'static str) {
+        if self.first.is_none() && !(ok && value.is_finite()) {
+            self.first = Some((key.to_string(), value, reason));
+        }
+    }
+    fn pos(&mut self, key: &str, v: f64) {
+        self.test(
+            key,
+            v,
+            v > 0.0,
+            "must be positive (a zero area, volume, flow or pressure setting makes no circuit)",
+        );
+    }
+    fn non_neg(&mut self, key: &str, v: f64) {
+        self.test(key, v, v >= 0.0, "must not be negative");
+    }
+    fn dead_band(&mut self, key: &str, v: f64) {
+        self.test(key, v, (0.0..1.0).contains(&v), "a dead band must lie in [0, 1)");
+    }
+    fn result(self) -> Result<(), Violation> {
+        self.first.map_or(Ok(()), Err)
+    }
+}

@@ -1,0 +1,30 @@
+//! Pressure-compensated pump with internal leakage (spec §6).
+
+use super::valves::Orifice;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pump {
+    /// Q_max = V_p ω / 2π, m³/s.
+    pub q_max_m3_s: f64,
+    /// Compensator setting P_set (gauge), Pa.
+    pub p_set_pa: f64,
+    /// Regulation band ΔP_dev, Pa.
+    pub dp_dev_pa: f64,
+    /// Internal leakage to tank, sized by (1 − η) Q_max at P_set.
+    pub leakage: Orifice,
+}
+
+impl Pump {
+    /// Delivered flow (m³/s) at outlet gauge pressure `p_gauge_pa`, before leakage.
+    pub fn displacement_flow(&self, p_gauge_pa: f64) -> f64 {
+        ((self.p_set_pa - p_gauge_pa) / self.dp_dev_pa).clamp(0.0, 1.0) * self.q_max_m3_s
+    }
+    /// Leakage to tank, m³/s.
+    pub fn leakage_flow(&self, p_gauge_pa: f64) -> f64 {
+        self.leakage.flow(1.0, p_gauge_pa)
+    }
+    /// Net flow into the pressure line, m³/s.
+    pub fn net_flow(&self, p_gauge_pa: f64) -> f64 {
+        self.displacement_flow(p_gauge_pa) - self.leakage_flow(p_gauge_pa)
+    }
+}

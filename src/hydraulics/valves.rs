@@ -1,0 +1,148 @@
+//! Valves as variable orifices (spec §6): Q = ξ K √Δp sign(Δp), with the
+//! square root regularised below a small Δp so that its slope stays finite.
+
+/// Pa per bar.
+pub const BAR: f64 = 1.0e5;
+/// m³/s per l/min.
+pub const L_MIN: f64 = 1.0e-3 / 60.0;
+
+/// A turbulent orifice Q = K · g(Δp) with g the signed square root, made
+/// linear-to-cubic below `laminar_dp_pa` (odd, C¹ at the join, slope 1.25/√Δp_l at 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orifice {
+    /// Flow coefficient K = Q_nom / √Δp_nom, m³/(s·√Pa).
+    pub k: f64,
+    pub laminar_dp_pa: f64,
+}
+
+impl Orifice {
+    /// The orifice that passes `q_nom_m3_s` at `dp_nom_pa`.
+    pub fn from_nominal(q_nom_m3_s: f64, dp_nom_pa: f64, laminar_dp_pa: f64) -> Self {
+        Self {
+            k: q_nom_m3_s / dp_nom_pa.sqrt(),
+            laminar_dp_pa,
+        }
+    }
+
+    /// Flow (m³/s) at pressure drop `dp_pa` with opening ξ ∈ [0, 1].
+    pub fn flow(&self, opening: f64, dp_pa: f64) -> f64 {
+        opening * self.k * signed_root(dp_pa, self.laminar_dp_pa)
+    }
+}
+
+/// g(x) = sign(x) √|x| for |x| ≥ x_l; a x + b x³ below (a = 5/(4√x_l),
+/// b = −1/(4 √x_l x_l²)), matching value and slope at x_l.
+pub fn signed_root(x: f64, x_l: f64) -> f64 {
+    let ax = x.abs();
+    if ax >= x_l {
+        ax.sqrt().copysign(x)
+    } else {
+        let s = x_l.sqrt();
+        x * (1.25 / s - ax * ax / (4.0 * s * x_l * x_l))
+    }
+}
+
+/// Two orifices in series with no volume between them act as one with
+/// K = K₁K₂ / √(K₁² + K₂²).
+pub fn series(k1: f64, k2: f64) -> f64 {
+    if k1 <= 0.0 || k2 <= 0.0 {
+        0.0
+    } else {
+        k1 * k2 / (k1 * k1 + k2 * k2).sqrt()
+    }
+}
+
+/// Pressure-compensator valve: keeps the drop across the DCV near Δp_set,
+/// ξ = clamp((Δp_set − Δp_dcv)/Δp_set, 0, 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pcv {
+    pub orifice: Orifice,
+    pub dp_set_pa: f64,
+}
+
+impl Pcv {
+    /// Opening for a DCV drop `dp_dcv_pa` (PCV outlet minus the higher load port).
+    pub fn opening(&self, dp_dcv_pa: f64) -> f64 {
+        ((self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa).clamp(0.0, 1.0)
+    }
+    /// ∂ξ/∂Δp_dcv (−1/Δp_set inside the band, else 0).
+    pub fn opening_slope(&self, dp_dcv_pa: f64) -> f64 {
+        let x = (self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa;
+        if x > 0.0 && x < 1.0 {
+            -1.0 / self.dp_set_pa
+        } else {
+            0.0
+        }
+    }
+}
+
+/// 4/3 closed-centre directional control valve with a dead band; its four
+/// orifices are equal. Valve dynamics neglected (spec §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dcv {
+    pub orifice: Orifice,
+    /// Dead band as a fraction of full spool travel, in [0, 1).
+    pub dead_band: f64,
+}
+
+impl Dcv {
+    /// Openings (ξ₊ for P→A and B→T, ξ₋ for P→B and A→T) at spool `u` ∈ [−1, 1].
+    pub fn openings(&self, u: f64) -> (f64, f64) {
+        let u = u.clamp(-1.0, 1.0);
+        let xi = ((u.abs() - self.dead_band) / (1.0 - self.dead_band)).clamp(0.0, 1.0);
+        if u > 0.0 {
+            (xi, 0.0)
+        } else {
+            (0.0, xi)
+        }
+    }
+}
+
+/// Counterbalance valve: a check valve in the free direction (towards the
+/// actuator) in parallel with a pilot-to-open valve, whose pilot (from the
+/// opposite line) reaches it through a damping orifice modelled as a first-order
+/// lag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cbv {
+    pub pilot_valve: Orifice,
+    pub crack_pa: f64,
+    pub full_pa: f64,
+    pub check: Orifice,
+    /// Check valve pressure drop at which it is fully open, Pa.
+    pub check_full_open_pa: f64,
+    /// Pilot line time constant τ_pilot, s.
+    pub pilot_tau_s: f64,
+}
+
+impl Cbv {
+    /// Pilot valve opening for a (lagged) pilot pressure above tank.
+    pub fn pilot_opening(&self, pilot_gauge_pa: f64) -> f64 {
+        ((pilot_gauge_pa - self.crack_pa) / (self.full_pa - self.crack_pa)).clamp(0.0, 1.0)
+    }
+
+    /// Flow coefficient between the line and the chamber for a drop `dp_pa`
+    /// (line minus chamber): the check passes only positive drops.
+    pub fn coefficient(&self, pilot_opening: f64, dp_pa: f64) -> f64 {
+        let check = (dp_pa / self.check_full_open_pa).clamp(0.0, 1.0);
+        self.check.k * check + self.pilot_valve.k * pilot_opening
+    }
+}
+
+/// Relief valve: Q = K_rv √(Δp − P_cr) above its crack pressure, else 0; sized to
+/// pass its nominal flow at Δp_nom above crack.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReliefValve {
+    pub orifice: Orifice,
+    pub crack_pa: f64,
+}
+
+impl ReliefValve {
+    pub fn flow(&self, dp_pa: f64) -> f64 {
+        let over = dp_pa - self.crack_pa;
+        if over <= 0.0 {
+            0.0
+        } else {
+            self.orifice.flow(1.0, over)
+        }
+    }
+}

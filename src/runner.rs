@@ -1,0 +1,452 @@
+//! The headless scenario runner: steps the coupled model, writes `trace.csv`,
+//! `summary.json` and PNG plots. On an error or an interrupt the trace written so
+//! far is complete and flushed, and the summary says how the run ended.
+
+use crate::plot::{plot_panels, Panel};
+use crate::scenario::Scenario;
+use crate::scene::{Scene, SceneError};
+use crate::sim::{Sample, SimError, SimOptions, Simulation};
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{path}: cannot write the output: {error}")]
+    Output { path: String, error: String },
+    #[error("{0}")]
+    Option(String),
+    #[error("interrupted at t = {0:.3} s; the trace up to then is written")]
+    Interrupted(f64),
+}
+
+/// How to run a scenario.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    pub duration_s: Option<f64>,
+    pub dt_s: Option<f64>,
+    pub sample_hz: f64,
+    /// Show a progress bar (on a terminal) for runs that take over a second.
+    pub progress: bool,
+}
+
+/// The trace's columns, in order (SI units; documented in the README).
+pub const COLUMNS: [&str; 36] = [
+    "t_s",
+    "slew_rad",
+    "luff_rad",
+    "telescope_m",
+    "slew_rate_rad_s",
+    "luff_rate_rad_s",
+    "telescope_rate_m_s",
+    "motor_speed_rad_s",
+    "luff_cyl_len_m",
+    "luff_cyl_vel_m_s",
+    "tele_cyl_len_m",
+    "tele_cyl_vel_m_s",
+    "p_pump_pa",
+    "p_slew_a_pa",
+    "p_slew_b_pa",
+    "p_luff_a_pa",
+    "p_luff_b_pa",
+    "p_tele_a_pa",
+    "p_tele_b_pa",
+    "u_slew",
+    "u_luff",
+    "u_tele",
+    "ship_x_m",
+    "ship_y_m",
+    "ship_z_m",
+    "ship_roll_rad",
+    "ship_pitch_rad",
+    "ship_yaw_rad",
+    "tip_x_m",
+    "tip_y_m",
+    "tip_z_m",
+    "contact_force_n",
+    "mode",
+    "min_pressure_pa",
+    "relief_open",
+    "alarms",
+];
+
+fn row(s: &Sample) -> Vec<String> {
+    let f = |v: f64| format!("{v:.9e}");
+    let mut r: Vec<String> = [
+        s.t_s,
+        s.q[0],
+        s.q[1],
+        s.q[2],
+        s.qd[0],
+        s.qd[1],
+        s.qd[2],
+        s.motor_speed_rad_s,
+        s.luff_cyl_len_m,
+        s.luff_cyl_vel_m_s,
+        s.tele_cyl_len_m,
+        s.tele_cyl_vel_m_s,
+        s.p_pump_pa,
+        s.p_slew_a_pa,
+        s.p_slew_b_pa,
+        s.p_luff_a_pa,
+        s.p_luff_b_pa,
+        s.p_tele_a_pa,
+        s.p_tele_b_pa,
+        s.u[0],
+        s.u[1],
+        s.u[2],
+        s.ship[0],
+        s.ship[1],
+        s.ship[2],
+        s.ship[3],
+        s.ship[4],
+        s.ship[5],
+        s.tip_in_world.x,
+        s.tip_in_world.y,
+        s.tip_in_world.z,
+        s.contact_force_n,
+    ]
+    .iter()
+    .map(|v| f(*v))
+    .collect();
+    r.push("joint".into());
+    r.push(f(s.min_pressure_pa));
+    let names = ["slew", "luff", "telescope"];
+    let open: Vec<&str> = (0..3).filter(|k| s.relief_open[*k]).map(|k| names[k]).collect();
+    r.push(open.join("+"));
+    r.push(
+        open.iter()
+            .map(|n| format!("relief_open_{n}"))
+            .collect::<Vec<_>>()
+            .join("+"),
+    );
+    r
+}
+
+/// Peak values of one signal.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Range {
+    fn new() -> Self {
+        Self {
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+        }
+    }
+    fn add(&mut self, v: f64) {
+        self.min = self.min.min(v);
+        self.max = self.max.max(v);
+    }
+}
+
+/// `summary.json`: the run's key figures (documented in the README).
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    /// "completed", "interrupted" or "error: …"
+    pub status: String,
+    pub simulated_s: f64,
+    pub dt_s: f64,
+    pub steps: u64,
+    pub wall_time_s: f64,
+    pub real_time_factor: f64,
+    pub motor_speed_rad_s: Range,
+    pub slew_rate_rpm: Range,
+    pub luff_cyl_vel_m_s: Range,
+    pub tele_cyl_vel_m_s: Range,
+    pub p_pump_bar: Range,
+    pub p_slew_a_bar: Range,
+    pub p_slew_b_bar: Range,
+    pub p_luff_a_bar: Range,
+    pub p_luff_b_bar: Range,
+    pub p_tele_a_bar: Range,
+    pub p_tele_b_bar: Range,
+    /// Lowest absolute pressure of any node, Pa (never below zero).
+    pub min_pressure_pa: f64,
+    pub contact_force_n: Range,
+    pub newton_iterations_per_step: f64,
+    pub unconverged_steps: u64,
+}
+
+/// Runs a scenario and writes its outputs into `opts.out_dir`.
+pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Result<Summary, RunError> {
+    let scene = Scene::builtin(&scenario.vessel)?;
+    let dt = opts.dt_s.unwrap_or(scene.params.simulation.dt_s);
+    let duration = opts.duration_s.unwrap_or(scenario.duration_s);
+    if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {
+        return Err(RunError::Option(format!("--dt {dt}: the step must be in (0, 0.01] s")));
+    }
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(RunError::Option(format!(
+            "--duration {duration}: must be a positive number of seconds"
+        )));
+    }
+    if !(opts.sample_hz.is_finite() && opts.sample_hz > 0.0 && opts.sample_hz <= 1.0 / dt + 1e-9) {
+        return Err(RunError::Option(format!(
+            "--sample-hz {}: must be positive and at most the step rate {:.0} Hz",
+            opts.sample_hz,
+            1.0 / dt
+        )));
+    }
+    let out = &opts.out_dir;
+    let out_err = |p: &Path, e: &dyn std::fmt::Display| RunError::Output {
+        path: p.display().to_string(),
+        error: e.to_string(),
+    };
+    std::fs::create_dir_all(out).map_err(|e| out_err(out, &e))?;
+    let trace_path = out.join("trace.csv");
+    let file = std::fs::File::create(&trace_path).map_err(|e| out_err(&trace_path, &e))?;
+    let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(file));
+    csv.write_record(COLUMNS).map_err(|e| out_err(&trace_path, &e))?;
+
+    let i = &scenario.initial;
+    let q0 = Vector3::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
+    let options = SimOptions {
+        dt_s: dt,
+        tip_load_kg: scenario.load.tip_mass_kg,
+        platform_face_x_m: scenario.platform.face_x_m,
+        contact_enabled: scenario.platform.contact,
+    };
+    let mut sim = Simulation::new(scene, q0, options)?;
+    let steps = (duration / dt).round() as u64;
+    let every = ((1.0 / dt) / opts.sample_hz).round().max(1.0) as u64;
+    let mut samples: Vec<Sample> = Vec::with_capacity((steps / every + 2) as usize);
+    let mut next_event = 0;
+    let start = Instant::now();
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let mut outcome: Result<(), RunError> = Ok(());
+    let record = |sim: &Simulation,
+                  csv: &mut csv::Writer<std::io::BufWriter<std::fs::File>>,
+                  samples: &mut Vec<Sample>|
+     -> Result<(), RunError> {
+        let s = sim.sample();
+        csv.write_record(row(&s)).map_err(|e| out_err(&trace_path, &e))?;
+        samples.push(s);
+        Ok(())
+    };
+    apply_events(scenario, &mut sim, &mut next_event);
+    record(&sim, &mut csv, &mut samples)?;
+    for k in 1..=steps {
+        if let Err(e) = sim.step() {
+            outcome = Err(e.into());
+            break;
+        }
+        apply_events(scenario, &mut sim, &mut next_event);
+        if k % every == 0 || k == steps {
+            if let Err(e) = record(&sim, &mut csv, &mut samples) {
+                outcome = Err(e);
+                break;
+            }
+        }
+        if interrupt.load(Ordering::Relaxed) {
+            outcome = Err(RunError::Interrupted(sim.t_s));
+            break;
+        }
+        if opts.progress && k % 500 == 0 {
+            if bar.is_none()
+                && start.elapsed().as_secs_f64() > 1.0
+                && std::io::IsTerminal::is_terminal(&std::io::stderr())
+            {
+                let b = indicatif::ProgressBar::new(steps);
+                b.set_style(
+                    indicatif::ProgressStyle::with_template("{bar:40} {percent}% simulated, eta {eta}")
+                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                );
+                bar = Some(b);
+            }
+            if let Some(b) = &bar {
+                b.set_position(k);
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    csv.flush().map_err(|e| out_err(&trace_path, &e))?;
+    drop(csv);
+    let status = match &outcome {
+        Ok(()) => "completed".to_string(),
+        Err(RunError::Interrupted(_)) => "interrupted".to_string(),
+        Err(e) => format!("error: {e}"),
+    };
+    let summary = summarise(&scenario.name, status, &sim, &samples, dt, wall);
+    let summary_path = out.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| out_err(&summary_path, &e))?;
+    std::fs::File::create(&summary_path)
+        .and_then(|mut f| f.write_all(json.as_bytes()))
+        .map_err(|e| out_err(&summary_path, &e))?;
+    write_plots(out, &scenario.name, &samples)?;
+    outcome.map(|_| summary)
+}
+
+fn apply_events(scenario: &Scenario, sim: &mut Simulation, next: &mut usize) {
+    while let Some(e) = scenario.events.get(*next) {
+        if e.t_s > sim.t_s + 1e-9 {
+            break;
+        }
+        for (k, v) in [e.u_slew, e.u_luff, e.u_tele].into_iter().enumerate() {
+            if let Some(v) = v {
+                sim.u[k] = v;
+            }
+        }
+        *next += 1;
+    }
+}
+
+fn summarise(name: &str, status: String, sim: &Simulation, samples: &[Sample], dt: f64, wall: f64) -> Summary {
+    let mut r: [Range; 11] = [Range::new(); 11];
+    let mut min_p = f64::INFINITY;
+    for s in samples {
+        let vals = [
+            s.motor_speed_rad_s,
+            s.qd[0] * 60.0 / std::f64::consts::TAU,
+            s.luff_cyl_vel_m_s,
+            s.tele_cyl_vel_m_s,
+            s.p_pump_pa / 1e5,
+            s.p_slew_a_pa / 1e5,
+            s.p_slew_b_pa / 1e5,
+            s.p_luff_a_pa / 1e5,
+            s.p_luff_b_pa / 1e5,
+            s.p_tele_a_pa / 1e5,
+            s.p_tele_b_pa / 1e5,
+        ];
+        for (k, v) in vals.iter().enumerate() {
+            r[k].add(*v);
+        }
+        min_p = min_p.min(s.min_pressure_pa);
+    }
+    let mut contact = Range::new();
+    samples.iter().for_each(|s| contact.add(s.contact_force_n));
+    let steps = (sim.t_s / dt).round() as u64;
+    Summary {
+        scenario: name.to_string(),
+        status,
+        simulated_s: sim.t_s,
+        dt_s: dt,
+        steps,
+        wall_time_s: wall,
+        real_time_factor: if wall > 0.0 { sim.t_s / wall } else { f64::INFINITY },
+        motor_speed_rad_s: r[0],
+        slew_rate_rpm: r[1],
+        luff_cyl_vel_m_s: r[2],
+        tele_cyl_vel_m_s: r[3],
+        p_pump_bar: r[4],
+        p_slew_a_bar: r[5],
+        p_slew_b_bar: r[6],
+        p_luff_a_bar: r[7],
+        p_luff_b_bar: r[8],
+        p_tele_a_bar: r[9],
+        p_tele_b_bar: r[10],
+        min_pressure_pa: min_p,
+        contact_force_n: contact,
+        newton_iterations_per_step: sim.net.newton_iterations as f64 / steps.max(1) as f64,
+        unconverged_steps: sim.net.unconverged_steps,
+    }
+}
+
+fn write_plots(out: &Path, name: &str, samples: &[Sample]) -> Result<(), RunError> {
+    let series = |label: &str, f: &dyn Fn(&Sample) -> f64| {
+        (
+            label.to_string(),
+            samples.iter().map(|s| (s.t_s, f(s))).collect::<Vec<_>>(),
+        )
+    };
+    let panel = |title: &str, series: Vec<(String, Vec<(f64, f64)>)>| Panel {
+        title: title.into(),
+        series,
+    };
+    let plots = [
+        (
+            "actuators.png",
+            vec![
+                panel(
+                    "slew rate (rpm) and valve signals",
+                    vec![
+                        series("slew rpm", &|s| s.qd[0] * 60.0 / std::f64::consts::TAU),
+                        series("u_slew", &|s| s.u[0]),
+                        series("u_luff", &|s| s.u[1]),
+                        series("u_tele", &|s| s.u[2]),
+                    ],
+                ),
+                panel(
+                    "cylinder velocities (m/s)",
+                    vec![
+                        series("luff cylinder", &|s| s.luff_cyl_vel_m_s),
+                        series("telescopic cylinder", &|s| s.tele_cyl_vel_m_s),
+                    ],
+                ),
+                panel(
+                    "joints (rad, m)",
+                    vec![
+                        series("slew rad", &|s| s.q[0]),
+                        series("luff rad", &|s| s.q[1]),
+                        series("telescope m", &|s| s.q[2]),
+                    ],
+                ),
+            ],
+        ),
+        (
+            "pressures.png",
+            vec![
+                panel(
+                    "pump and slew lines (bar)",
+                    vec![
+                        series("pump", &|s| s.p_pump_pa / 1e5),
+                        series("slew A", &|s| s.p_slew_a_pa / 1e5),
+                        series("slew B", &|s| s.p_slew_b_pa / 1e5),
+                    ],
+                ),
+                panel(
+                    "luffing cylinder (bar)",
+                    vec![
+                        series("piston side", &|s| s.p_luff_a_pa / 1e5),
+                        series("rod side", &|s| s.p_luff_b_pa / 1e5),
+                    ],
+                ),
+                panel(
+                    "telescopic cylinder (bar)",
+                    vec![
+                        series("piston side", &|s| s.p_tele_a_pa / 1e5),
+                        series("rod side", &|s| s.p_tele_b_pa / 1e5),
+                    ],
+                ),
+            ],
+        ),
+        (
+            "tip.png",
+            vec![
+                panel(
+                    "tip and ship, world x (m)",
+                    vec![series("tip x", &|s| s.tip_in_world.x), series("ship x", &|s| s.ship[0])],
+                ),
+                panel(
+                    "tip and ship, world z (m)",
+                    vec![series("tip z", &|s| s.tip_in_world.z), series("ship z", &|s| s.ship[2])],
+                ),
+                panel("contact force (N)", vec![series("contact", &|s| s.contact_force_n)]),
+            ],
+        ),
+    ];
+    for (file, panels) in plots {
+        let path = out.join(file);
+        plot_panels(&path, &format!("{name}: {file}"), &panels).map_err(|e| RunError::Output {
+            path: path.display().to_string(),
+            error: e,
+        })?;
+    }
+    Ok(())
+}

@@ -1,0 +1,303 @@
+//! The coupled simulation: rigid-body dynamics of the gangway on the moving
+//! vessel, the three hydraulic circuits, the bumper contact and the tip load,
+//! advanced together at a fixed step.
+//!
+//! One step (h = dt): (1) the hydraulic network takes a linearly-implicit step
+//! with the actuator motion at the start of the step; (2) the mechanics take an
+//! RK4 step with the new pressures held, friction, end stops, contact and load
+//! evaluated at every stage. This staggering (pressures from the new state,
+//! motion from the old) is the semi-implicit Euler pattern for the oil-column
+//! springs: stable for ω·h < 2 and without artificial damping.
+
+use crate::contact::ContactForce;
+use crate::hydraulics::{ActuatorMotion, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
+use crate::integrator::{rk4_step, MechState};
+use crate::kinematics::{tip_jacobian_in_base, within_limits, JointVector};
+use crate::model::{LUFF, SLEW, TELESCOPE};
+use crate::scene::Scene;
+use crate::vessel::VesselState;
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SimError {
+    #[error("initial joints {0:?} are outside the joint limits")]
+    InitialOutsideLimits([f64; 3]),
+    #[error("the simulation diverged at t = {t_s:.4} s: {reason}; state: q = {q:?}, q̇ = {qd:?}, pressures (bar) = {pressures_bar:?}")]
+    Diverged {
+        t_s: f64,
+        reason: String,
+        q: [f64; 3],
+        qd: [f64; 3],
+        pressures_bar: Vec<f64>,
+    },
+}
+
+/// Options of a run that are not part of the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// Fixed step, s.
+    pub dt_s: f64,
+    /// Live load at the tip, kg (acts as a force m·g downward, spec §7).
+    pub tip_load_kg: f64,
+    /// The platform face's world x (m), overriding the URDF's; `None` keeps it.
+    pub platform_face_x_m: Option<f64>,
+    /// Whether the bumper can touch the platform at all.
+    pub contact_enabled: bool,
+}
+
+/// Everything the trace records at one instant (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub t_s: f64,
+    pub q: JointVector,
+    pub qd: JointVector,
+    pub motor_speed_rad_s: f64,
+    pub luff_cyl_len_m: f64,
+    pub luff_cyl_vel_m_s: f64,
+    pub tele_cyl_len_m: f64,
+    pub tele_cyl_vel_m_s: f64,
+    pub p_pump_pa: f64,
+    pub p_slew_a_pa: f64,
+    pub p_slew_b_pa: f64,
+    pub p_luff_a_pa: f64,
+    pub p_luff_b_pa: f64,
+    pub p_tele_a_pa: f64,
+    pub p_tele_b_pa: f64,
+    pub u: [f64; 3],
+    pub ship: [f64; 6],
+    pub tip_in_world: Point3<f64>,
+    pub contact_force_n: f64,
+    pub min_pressure_pa: f64,
+    pub relief_open: [bool; 3],
+}
+
+pub struct Simulation {
+    pub scene: Scene,
+    pub net: Network,
+    pub mech: MechState,
+    pub t_s: f64,
+    pub options: SimOptions,
+    /// Spool commands in [−1, 1]: slew, luff, telescope.
+    pub u: [f64; 3],
+    luff_len_min_m: f64,
+    tele_len_min_m: f64,
+    world_from_face: Option<Isometry3<f64>>,
+}
+
+impl Simulation {
+    /// A simulation at rest in joint pose `q0`, pressures preloaded so the
+    /// cylinders hold the static load.
+    pub fn new(mut scene: Scene, q0: JointVector, options: SimOptions) -> Result<Self, SimError> {
+        if !within_limits(&scene.model, &q0) {
+            return Err(SimError::InitialOutsideLimits([q0[0], q0[1], q0[2]]));
+        }
+        let lim = scene.model.limits;
+        let act = &scene.actuators;
+        let luff_len_min_m = act.luff_cylinder(lim.lower[LUFF]).0;
+        let luff_stroke = act.luff_cylinder(lim.upper[LUFF]).0 - luff_len_min_m;
+        let tele_len_min_m = act.tele_shortest_m + lim.lower[TELESCOPE];
+        let tele_stroke = lim.upper[TELESCOPE] - lim.lower[TELESCOPE];
+        let mut net = Network::new(&scene.params.hydraulics, luff_stroke, tele_stroke);
+        let r = act.gear_ratio;
+        scene.dynamics.armature[SLEW] = net.slew.motor.inertia_kg_m2 * r * r;
+        let world_from_face = if options.contact_enabled {
+            scene.world_from_face(&Isometry3::identity(), &q0).map(|mut f| {
+                if let Some(x) = options.platform_face_x_m {
+                    f.translation = Translation3::new(x, f.translation.y, f.translation.z);
+                }
+                f
+            })
+        } else {
+            None
+        };
+        let mut sim = Self {
+            scene,
+            net: net.clone(),
+            mech: MechState {
+                q: q0,
+                qd: JointVector::zeros(),
+            },
+            t_s: 0.0,
+            options,
+            u: [0.0; 3],
+            luff_len_min_m,
+            tele_len_min_m,
+            world_from_face,
+        };
+        // static preload: the joint forces that hold the pose, as cylinder forces
+        let vessel = sim.scene.vessel.state(0.0);
+        let zero = JointVector::zeros();
+        let hold = sim
+            .scene
+            .dynamics
+            .inverse_dynamics(&q0, &zero, &zero, &vessel.base_motion(sim.gravity()))
+            - sim.external_joint_forces(&vessel, &q0, &zero);
+        let t = sim.scene.actuators.transmission(&q0);
+        net.preload(hold[LUFF] / t[(1, 1)], hold[TELESCOPE] / t[(2, 2)]);
+        sim.net = net;
+        Ok(sim)
+    }
+
+    fn gravity(&self) -> f64 {
+        self.scene.params.environment.gravity_m_s2
+    }
+
+    /// Actuator motion (for the hydraulics) at joint state (q, q̇).
+    pub fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
+        let act = &self.scene.actuators;
+        let s = act.actuator_positions(q);
+        let sd = act.actuator_rates(q, qd);
+        ActuatorMotion {
+            motor_speed_rad_s: sd[SLEW],
+            luff_stroke_m: s[LUFF] - self.luff_len_min_m,
+            luff_speed_m_s: sd[LUFF],
+            tele_stroke_m: s[TELESCOPE] - self.tele_len_min_m,
+            tele_speed_m_s: sd[TELESCOPE],
+        }
+    }
+
+    /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
+    pub fn contact(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> ContactForce {
+        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, q);
+        self.contact_with(v, &tip, &(jac * qd))
+    }
+
+    fn contact_with(
+        &self,
+        v: &VesselState,
+        tip_in_base: &Point3<f64>,
+        tip_rate_in_base: &Vector3<f64>,
+    ) -> ContactForce {
+        let pose = v.world_from_vessel;
+        let tip = pose * tip_in_base;
+        let vel = v.velocity_in_world
+            + v.angular_velocity_in_world
+                .cross(&(tip.coords - pose.translation.vector))
+            + pose.rotation * tip_rate_in_base;
+        match &self.world_from_face {
+            Some(face) => self.scene.contact.force(face, &tip, &vel),
+            None => ContactForce {
+                penetration_m: f64::NEG_INFINITY,
+                force_n: 0.0,
+                force_on_tip_in_world: Vector3::zeros(),
+            },
+        }
+    }
+
+    /// Joint forces of the contact and the tip load: Jᵀ F (base frame).
+    fn external_joint_forces(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> JointVector {
+        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, q);
+        let contact = self.contact_with(v, &tip, &(jac * qd));
+        let load = Vector3::new(0.0, 0.0, -self.options.tip_load_kg * self.gravity());
+        let f_base = v.world_from_vessel.rotation.inverse() * (contact.force_on_tip_in_world + load);
+        jac.transpose() * f_base
+    }
+
+    /// Actuator forces on the joints at (q, q̇) with the current pressures.
+    fn actuator_joint_forces(&self, q: &JointVector, qd: &JointVector) -> JointVector {
+        let m = self.actuator_motion(q, qd);
+        let x = &self.net.x;
+        let motor = self
+            .net
+            .slew
+            .motor
+            .shaft_torque(x[SLEW_NODES[1]] - x[SLEW_NODES[2]], m.motor_speed_rad_s);
+        let luff = self
+            .net
+            .luff
+            .cylinder
+            .force(x[LUFF_NODES[2]], x[LUFF_NODES[4]], m.luff_stroke_m, m.luff_speed_m_s);
+        let tele = self
+            .net
+            .tele
+            .cylinder
+            .force(x[TELE_NODES[2]], x[TELE_NODES[4]], m.tele_stroke_m, m.tele_speed_m_s);
+        let t = self.scene.actuators.transmission(q);
+        JointVector::new(t[(0, 0)] * motor, t[(1, 1)] * luff, t[(2, 2)] * tele)
+    }
+
+    /// Advances the whole model by one step.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let dt = self.options.dt_s;
+        let u = self.u.map(|v| v.clamp(-1.0, 1.0));
+        let motion = self.actuator_motion(&self.mech.q, &self.mech.qd);
+        if let Err(reason) = self.net.step(dt, &motion, &u) {
+            return Err(self.diverged(reason));
+        }
+        let g = self.gravity();
+        let t0 = self.t_s;
+        let next = {
+            let this = &*self;
+            rk4_step(&this.mech, t0, dt, |t, q, qd| {
+                let v = this.scene.vessel.state(t);
+                let tau = this.actuator_joint_forces(q, qd) + this.external_joint_forces(&v, q, qd);
+                this.scene.dynamics.forward_dynamics(q, qd, &tau, &v.base_motion(g))
+            })
+        };
+        self.mech = next;
+        self.t_s = t0 + dt;
+        if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
+            return Err(self.diverged("a joint state became non-finite".into()));
+        }
+        if let Some(p) = self
+            .net
+            .x
+            .iter()
+            .enumerate()
+            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > 2.0e8)
+        {
+            return Err(self.diverged(format!("hydraulic node {} reached {:.0} bar", p.0, p.1 / 1e5)));
+        }
+        Ok(())
+    }
+
+    fn diverged(&self, reason: String) -> SimError {
+        SimError::Diverged {
+            t_s: self.t_s,
+            reason,
+            q: [self.mech.q[0], self.mech.q[1], self.mech.q[2]],
+            qd: [self.mech.qd[0], self.mech.qd[1], self.mech.qd[2]],
+            pressures_bar: self.net.x.iter().map(|p| p / 1e5).collect(),
+        }
+    }
+
+    /// The trace row of the current instant.
+    pub fn sample(&self) -> Sample {
+        let (q, qd) = (self.mech.q, self.mech.qd);
+        let v = self.scene.vessel.state(self.t_s);
+        let act = &self.scene.actuators;
+        let s = act.actuator_positions(&q);
+        let sd = act.actuator_rates(&q, &qd);
+        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, &q);
+        let contact = self.contact_with(&v, &tip, &(jac * qd));
+        let x = &self.net.x;
+        let min_pressure_pa = (0..crate::hydraulics::N)
+            .filter(|i| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR)
+            .map(|i| x[i])
+            .fold(f64::INFINITY, f64::min);
+        Sample {
+            t_s: self.t_s,
+            q,
+            qd,
+            motor_speed_rad_s: sd[SLEW],
+            luff_cyl_len_m: s[LUFF],
+            luff_cyl_vel_m_s: sd[LUFF],
+            tele_cyl_len_m: s[TELESCOPE],
+            tele_cyl_vel_m_s: sd[TELESCOPE],
+            p_pump_pa: x[P1],
+            p_slew_a_pa: x[SLEW_NODES[1]],
+            p_slew_b_pa: x[SLEW_NODES[2]],
+            p_luff_a_pa: x[LUFF_NODES[2]],
+            p_luff_b_pa: x[LUFF_NODES[4]],
+            p_tele_a_pa: x[TELE_NODES[2]],
+            p_tele_b_pa: x[TELE_NODES[4]],
+            u: self.u.map(|v| v.clamp(-1.0, 1.0)),
+            ship: v.dof,
+            tip_in_world: v.world_from_vessel * tip,
+            contact_force_n: contact.force_n,
+            min_pressure_pa,
+            relief_open: self.net.relief_open(),
+        }
+    }
+}
