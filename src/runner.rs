@@ -239,11 +239,14 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     };
     apply_events(scenario, &mut sim, &mut next_event);
     record(&sim, &mut csv, &mut samples)?;
+    let mut peaks = Peaks::new();
+    peaks.add(&sim.sample());
     for k in 1..=steps {
         if let Err(e) = sim.step() {
             outcome = Err(e.into());
             break;
         }
+        peaks.add(&sim.sample());
         apply_events(scenario, &mut sim, &mut next_event);
         if k % every == 0 || k == steps {
             if let Err(e) = record(&sim, &mut csv, &mut samples) {
@@ -283,7 +286,7 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
         Err(RunError::Interrupted(_)) => "interrupted".to_string(),
         Err(e) => format!("error: {e}"),
     };
-    let summary = summarise(&scenario.name, status, &sim, &samples, dt, wall);
+    let summary = summarise(&scenario.name, status, &sim, &peaks, dt, wall);
     let summary_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| out_err(&summary_path, &e))?;
     std::fs::File::create(&summary_path)
@@ -307,10 +310,21 @@ fn apply_events(scenario: &Scenario, sim: &mut Simulation, next: &mut usize) {
     }
 }
 
-fn summarise(name: &str, status: String, sim: &Simulation, samples: &[Sample], dt: f64, wall: f64) -> Summary {
-    let mut r: [Range; 11] = [Range::new(); 11];
-    let mut min_p = f64::INFINITY;
-    for s in samples {
+/// Extremes of the summary's signals over every step (not only the trace rows,
+/// which would alias fast transients).
+struct Peaks {
+    r: [Range; 12],
+    min_p: f64,
+}
+
+impl Peaks {
+    fn new() -> Self {
+        Self {
+            r: [Range::new(); 12],
+            min_p: f64::INFINITY,
+        }
+    }
+    fn add(&mut self, s: &Sample) {
         let vals = [
             s.motor_speed_rad_s,
             s.qd[0] * 60.0 / std::f64::consts::TAU,
@@ -323,14 +337,17 @@ fn summarise(name: &str, status: String, sim: &Simulation, samples: &[Sample], d
             s.p_luff_b_pa / 1e5,
             s.p_tele_a_pa / 1e5,
             s.p_tele_b_pa / 1e5,
+            s.contact_force_n,
         ];
         for (k, v) in vals.iter().enumerate() {
-            r[k].add(*v);
+            self.r[k].add(*v);
         }
-        min_p = min_p.min(s.min_pressure_pa);
+        self.min_p = self.min_p.min(s.min_pressure_pa);
     }
-    let mut contact = Range::new();
-    samples.iter().for_each(|s| contact.add(s.contact_force_n));
+}
+
+fn summarise(name: &str, status: String, sim: &Simulation, peaks: &Peaks, dt: f64, wall: f64) -> Summary {
+    let r = &peaks.r;
     let steps = (sim.t_s / dt).round() as u64;
     Summary {
         scenario: name.to_string(),
@@ -351,8 +368,8 @@ fn summarise(name: &str, status: String, sim: &Simulation, samples: &[Sample], d
         p_luff_b_bar: r[8],
         p_tele_a_bar: r[9],
         p_tele_b_bar: r[10],
-        min_pressure_pa: min_p,
-        contact_force_n: contact,
+        min_pressure_pa: peaks.min_p,
+        contact_force_n: r[11],
         newton_iterations_per_step: sim.net.newton_iterations as f64 / steps.max(1) as f64,
         unconverged_steps: sim.net.unconverged_steps,
     }

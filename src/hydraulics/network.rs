@@ -4,8 +4,8 @@
 //! Each pressure node obeys ṗ = β_eff/V · (Σ Q_in − V̇); each pipe adds a flow
 //! state I Q̇ = Δp − loss(Q). Every element "stamps" its flow and the flow's
 //! partial derivatives (scalar central differences of its own law) into the
-//! network Jacobian, as circuit simulators do; the step then solves
-//! (1 − h J) Δx = h f(x) — L-stable, so the stiff nodes (small volumes behind big
+//! network Jacobian, as circuit simulators do; each step solves its implicit
+//! equations by damped Newton iterations on (1 − γ h J) Δx = −G(x) — L-stable, so the stiff nodes (small volumes behind big
 //! orifices, eigenvalues to −10⁶ s⁻¹) never limit the step. Valve openings that
 //! depend on slow states (spool commands, the CBV pilots' first-order lag) are
 //! held over the step.
@@ -338,11 +338,13 @@ impl Network {
         // Backward Euler, x⁺ = x + h f(x⁺), solved by Newton's method: the
         // orifice and check-valve laws are too curved for a single linearised
         // step (it chatters between two states).
+        // Backward Euler (L-stable): x⁺ − x = h f(x⁺).
         let x0 = self.x;
+        let (base, gamma) = (x0, dt_s);
         let mut x = x0;
         let mut converged = false;
         let residual = |x: &State, f: &State| {
-            let mut g = x - x0 - f * dt_s;
+            let mut g = x - base - f * gamma;
             g[QP] *= 1e9;
             g[QR] *= 1e9;
             g

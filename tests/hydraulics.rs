@@ -1,0 +1,254 @@
+//! Hydraulic components against first principles (spec §6), with every expected
+//! number computed from the parameter file.
+
+use gangway_sim::hydraulics::*;
+use gangway_sim::params::Params;
+
+fn params() -> HydraulicParams {
+    Params::builtin().hydraulics
+}
+
+fn network() -> Network {
+    Network::new(&params(), 0.984, 3.0)
+}
+
+#[test]
+fn every_valve_passes_its_nominal_flow_at_its_nominal_drop() {
+    let p = params();
+    let net = network();
+    let dp_nom = p.fluid.valve_dp_nom_bar * BAR;
+    let cases = [
+        (
+            "slew DCV",
+            net.slew.dcv.orifice.flow(1.0, dp_nom),
+            p.slew.dcv_q_nom_l_min,
+        ),
+        (
+            "slew PCV",
+            net.slew.pcv.orifice.flow(1.0, dp_nom),
+            p.slew.pcv_q_nom_l_min,
+        ),
+        (
+            "luff DCV",
+            net.luff.dcv.orifice.flow(1.0, dp_nom),
+            p.luff.dcv_q_nom_l_min,
+        ),
+        (
+            "luff PCV",
+            net.luff.pcv.orifice.flow(1.0, dp_nom),
+            p.luff.pcv_q_nom_l_min,
+        ),
+        (
+            "telescope DCV",
+            net.tele.dcv.orifice.flow(1.0, dp_nom),
+            p.telescope.dcv_q_nom_l_min,
+        ),
+        (
+            "telescope PCV",
+            net.tele.pcv.orifice.flow(1.0, dp_nom),
+            p.telescope.pcv_q_nom_l_min,
+        ),
+        (
+            "luff CBV",
+            net.luff.cbv_a.unwrap().pilot_valve.flow(1.0, dp_nom),
+            p.luff.cbv_q_nom_l_min,
+        ),
+        (
+            "slew relief",
+            net.slew.relief.flow(p.slew.relief_crack_bar * BAR + dp_nom),
+            p.slew.relief_q_nom_l_min,
+        ),
+        (
+            "luff relief",
+            net.luff.relief.flow(p.luff.relief_crack_bar * BAR + dp_nom),
+            p.luff.relief_q_nom_l_min,
+        ),
+        (
+            "telescope relief",
+            net.tele.relief.flow(p.telescope.relief_crack_bar * BAR + dp_nom),
+            p.telescope.relief_q_nom_l_min,
+        ),
+    ];
+    for (name, q, q_nom_l_min) in cases {
+        assert!(
+            (q / L_MIN - q_nom_l_min).abs() < 1e-9 * q_nom_l_min,
+            "{name}: {} l/min",
+            q / L_MIN
+        );
+    }
+    // the relief is shut below its crack pressure
+    assert_eq!(net.luff.relief.flow(p.luff.relief_crack_bar * BAR - 1.0), 0.0);
+    // the DCV's dead band: nothing below it, full opening at ±1
+    let (plus, minus) = net.luff.dcv.openings(p.luff.dcv_dead_band * 0.99);
+    assert_eq!((plus, minus), (0.0, 0.0));
+    assert_eq!(net.luff.dcv.openings(1.0), (1.0, 0.0));
+    assert_eq!(net.luff.dcv.openings(-1.0), (0.0, 1.0));
+}
+
+#[test]
+fn the_regularised_orifice_is_odd_continuous_and_finitely_steep() {
+    let xl = 0.1 * BAR;
+    for x in [1.0, 100.0, 5e3, 9_999.0, 10_001.0, 5e5] {
+        assert_eq!(signed_root(-x, xl), -signed_root(x, xl));
+        if x >= xl {
+            assert!((signed_root(x, xl) - x.sqrt()).abs() < 1e-12);
+        }
+    }
+    // C¹ at the join: value and slope match √x
+    let h = 1e-3;
+    let left = (signed_root(xl, xl) - signed_root(xl - h, xl)) / h;
+    let right = ((xl + h).sqrt() - xl.sqrt()) / h;
+    assert!((left - right).abs() / right < 1e-4, "{left} vs {right}");
+    // finite slope through zero: 1.25 / √x_l
+    let slope0 = signed_root(1e-6, xl) / 1e-6;
+    assert!((slope0 - 1.25 / xl.sqrt()).abs() / slope0 < 1e-6);
+}
+
+#[test]
+fn the_pump_law_and_its_leakage() {
+    let p = params();
+    let net = network();
+    let q_max = p.pump.displacement_cm3_rev * 1e-6 * p.pump.speed_rpm / 60.0;
+    let pump = net.power.pump;
+    assert!((pump.displacement_flow(0.0) - q_max).abs() < 1e-12);
+    assert_eq!(pump.displacement_flow(p.pump.p_set_bar * BAR), 0.0);
+    let half = (p.pump.p_set_bar - 0.5 * p.pump.dp_dev_bar) * BAR;
+    assert!((pump.displacement_flow(half) - 0.5 * q_max).abs() < 1e-12);
+    let leak = pump.leakage_flow(p.pump.p_set_bar * BAR);
+    assert!((leak - (1.0 - p.pump.efficiency) * q_max).abs() < 1e-12);
+}
+
+#[test]
+fn pipe_friction_follows_the_flow_laws() {
+    let net = network();
+    let pipe = net.power.pressure_pipe;
+    let nu = params().fluid.viscosity_cst * 1e-6;
+    // laminar: Hagen–Poiseuille, Δp = 128 μ l Q / (π d⁴)
+    let q = 1e-4;
+    assert!(pipe.reynolds(q) < 2100.0);
+    let hp = 128.0 * nu * pipe.density_kg_m3 * pipe.length_m * q / (std::f64::consts::PI * pipe.diameter_m.powi(4));
+    assert!((pipe.friction_loss_pa(q) - hp).abs() / hp < 1e-12);
+    // turbulent: Swamee–Jain
+    let q = 5e-3;
+    assert!(pipe.reynolds(q) > 4000.0);
+    let (d, v) = (pipe.diameter_m, q / pipe.area_m2());
+    let re = v * d / nu;
+    let f = 0.25 / (pipe.roughness_m / (3.7 * d) + 5.74 / re.powf(0.9)).log10().powi(2);
+    let dw = 0.5 * f * pipe.density_kg_m3 * pipe.length_m / d * v * v;
+    assert!((pipe.friction_loss_pa(q) - dw).abs() / dw < 1e-12);
+    assert!((pipe.friction_loss_pa(-q) + dw).abs() / dw < 1e-12, "odd in the flow");
+    // the blend is continuous through the transition
+    let mut last = pipe.friction_loss_pa(1e-3);
+    for k in 1..400 {
+        let q = 1e-3 + k as f64 * 1e-5;
+        let now = pipe.friction_loss_pa(q);
+        assert!(now > last && now - last < 0.02 * last, "jump at Q = {q}");
+        last = now;
+    }
+}
+
+#[test]
+fn a_blocked_cylinder_chamber_stiffens_as_beta_over_v() {
+    // Both CBVs shut (no pilot), line pressure below the chamber: the piston-side
+    // chamber is sealed, and pushing the piston in at v raises it at β A v / V.
+    let p = params();
+    let mut net = network();
+    net.pilots = [net.power.tank_pa; 3];
+    let [_, la, ca, _, _] = TELE_NODES;
+    net.x[la] = 3.0 * BAR;
+    net.x[ca] = 15.0 * BAR; // below the 20 bar piston-side relief
+    let m = ActuatorMotion {
+        tele_stroke_m: 1.2,
+        tele_speed_m_s: -0.01,
+        ..Default::default()
+    };
+    let (f, _) = net.derivative(&net.x, &m, &[0.0; 3]);
+    let (ap, _) = Cylinder::areas_from_diameters(p.telescope.piston_diameter_m, p.telescope.rod_diameter_m);
+    let v = p.telescope.dead_volume_l * 1e-3 + ap * 1.2;
+    let want = p.fluid.bulk_modulus_pa / v * ap * 0.01;
+    assert!((f[ca] - want).abs() / want < 1e-9, "{} vs {want} Pa/s", f[ca]);
+}
+
+#[test]
+fn volume_is_conserved_by_every_internal_element() {
+    // Σ over all pressure nodes of the net inflow = pump delivery − return flow to
+    // tank: every valve takes from one node what it gives to another.
+    let mut net = network();
+    let mut seed = 12345u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..300 {
+        for i in 0..N {
+            net.x[i] = if i == QP || i == QR {
+                (rnd() - 0.5) * 4e-3
+            } else {
+                rnd() * 210.0 * BAR
+            };
+        }
+        net.pilots = [rnd() * 200.0 * BAR, rnd() * 30.0 * BAR, rnd() * 30.0 * BAR];
+        let u = [rnd() * 2.0 - 1.0, rnd() * 2.0 - 1.0, rnd() * 2.0 - 1.0];
+        let inflow = net.node_inflows(&u);
+        let total: f64 = (0..N).filter(|i| *i != QP && *i != QR).map(|i| inflow[i]).sum();
+        let boundary = net.pump_flow() - net.x[QR];
+        assert!((total - boundary).abs() < 1e-12, "{total} vs {boundary}");
+    }
+}
+
+#[test]
+fn the_cylinder_force_friction_and_end_stops() {
+    let net = network();
+    let c = net.luff.cylinder;
+    let fh = c.hydraulic_force(100.0 * BAR, 10.0 * BAR);
+    assert!((fh - (c.piston_area_m2 * 100.0 * BAR - c.annulus_area_m2 * 10.0 * BAR)).abs() < 1e-6);
+    // friction opposes motion, saturates above v0, vanishes at rest
+    assert!(c.friction(fh, 0.1) < 0.0 && c.friction(fh, -0.1) > 0.0 && c.friction(fh, 0.0) == 0.0);
+    assert!((c.friction(fh, 1.0) + c.static_friction_n + c.pressure_friction * fh).abs() < 1e-9);
+    // end stops push back beyond either end, never pull
+    assert!(c.end_stop(-0.001, 0.0) > 0.0 && c.end_stop(c.stroke_m + 0.001, 0.0) < 0.0);
+    assert_eq!(c.end_stop(0.5, 1.0), 0.0);
+    assert_eq!(
+        c.end_stop(-0.0001, 10.0),
+        0.0,
+        "a fast rebound does not pull the piston back"
+    );
+}
+
+#[test]
+fn bad_hydraulic_parameters_name_their_key() {
+    let base = gangway_sim::params::DEFAULT_PARAMS_TOML;
+    let cases = [
+        (
+            "piston_diameter_m = 0.092",
+            "piston_diameter_m = 0.0",
+            "hydraulics.luff.piston_diameter_m",
+        ),
+        (
+            "hose_volume_l = 0.5 ",
+            "hose_volume_l = -0.5 ",
+            "hydraulics.slew.hose_volume_l",
+        ),
+        (
+            "cbv_crack_bar = 5.0\ncbv_full_bar = 20.0",
+            "cbv_crack_bar = 25.0\ncbv_full_bar = 20.0",
+            "hydraulics.telescope.cbv_crack_bar",
+        ),
+        (
+            "dcv_dead_band = 0.10\nrelief_q_nom_l_min = 20.0",
+            "dcv_dead_band = 1.0\nrelief_q_nom_l_min = 20.0",
+            "hydraulics.slew.dcv_dead_band",
+        ),
+        (
+            "rod_diameter_m = 0.051",
+            "rod_diameter_m = 0.2",
+            "hydraulics.telescope.rod_diameter_m",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(base.contains(from), "edit target {from:?}");
+        let text = base.replacen(from, to, 1);
+        let e = Params::from_toml(&text, "params.toml").unwrap_err().to_string();
+        assert!(e.contains(key), "{e:?} should name {key}");
+    }
+}
