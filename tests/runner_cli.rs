@@ -1,0 +1,162 @@
+//! `gangway-sim run`: outputs, and every kind of bad input as a clear message
+//! with the trace written so far kept.
+
+use std::process::{Command, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+}
+
+fn tmp(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gangway-cli-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_builtin_run_writes_trace_summary_and_plots() {
+    let d = tmp("ok");
+    let out = d.join("tele");
+    let (code, stdout, err) = run(&[
+        "run",
+        "telescope-test",
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "3",
+        "--sample-hz",
+        "50",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("real time"));
+    let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+    let header = trace.lines().next().unwrap();
+    for col in gangway_sim::runner::COLUMNS {
+        assert!(header.split(',').any(|h| h == col), "column {col}");
+    }
+    assert_eq!(
+        trace.lines().count(),
+        1 + 3 * 50 + 1,
+        "a row at t = 0 and 50 per second"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert!(summary["real_time_factor"].as_f64().unwrap() > 1.0);
+    assert!(summary["tele_cyl_vel_m_s"]["max"].as_f64().unwrap() > 0.3);
+    for png in ["actuators.png", "pressures.png", "tip.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+    }
+}
+
+#[test]
+fn a_scenario_file_runs_and_bad_files_are_named() {
+    let d = tmp("files");
+    let good = d.join("hold.toml");
+    std::fs::write(
+        &good,
+        "duration_s = 1.0\n[initial]\nslew_deg = 10\nluff_deg = 5\ntelescope_m = 1.0\n[load]\ntip_mass_kg = 300\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&["run", good.to_str().unwrap(), "--out", d.join("o1").to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let cases = [
+        ("syntax.toml", "duration_s = \n", vec!["syntax.toml", "line 1", "column"]),
+        ("unknown.toml", "duration_s = 1\ncolour = 3\n[initial]\nslew_deg = 0\nluff_deg = 0\ntelescope_m = 1\n", vec!["unknown.toml", "colour"]),
+        ("range.toml", "duration_s = 1\n[initial]\nslew_deg = 0\nluff_deg = 40\ntelescope_m = 1\n", vec!["range.toml", "initial.luff_deg"]),
+        ("spool.toml", "duration_s = 1\n[initial]\nslew_deg = 0\nluff_deg = 0\ntelescope_m = 1\n[[events]]\nt_s = 0.5\nu_luff = 2\n", vec!["events[0].u_luff"]),
+    ];
+    for (name, text, wants) in cases {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        let (code, _, err) = run(&["run", p.to_str().unwrap(), "--out", d.join("o2").to_str().unwrap()]);
+        assert_eq!(code, 1, "{name}");
+        assert!(!err.contains("panicked"), "{err}");
+        for w in wants {
+            assert!(err.contains(w), "{name}: {err:?} should mention {w:?}");
+        }
+    }
+}
+
+#[test]
+fn unknown_scenario_bad_options_and_unwritable_output() {
+    let (code, _, err) = run(&["run", "no-such-scenario"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("unknown scenario 'no-such-scenario'") && err.contains("telescope-test"),
+        "{err}"
+    );
+    let d = tmp("opts");
+    let (code, _, err) = run(&["run", "slew-test", "--dt", "0", "--out", d.join("x").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--dt"), "{err}");
+    let (code, _, err) = run(&[
+        "run",
+        "slew-test",
+        "--sample-hz",
+        "-5",
+        "--out",
+        d.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--sample-hz"), "{err}");
+    // a file where the output folder should be
+    let blocker = d.join("blocker");
+    std::fs::write(&blocker, "x").unwrap();
+    let (code, _, err) = run(&["run", "slew-test", "--out", blocker.join("out").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("cannot write the output") && err.contains("blocker"),
+        "{err}"
+    );
+}
+
+#[test]
+fn ctrl_c_leaves_a_complete_flushed_trace() {
+    let d = tmp("int");
+    let out = d.join("o");
+    let mut child = bin()
+        .args(["run", "slew-test", "--duration", "3000", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait until the run is under way, then interrupt it as Ctrl-C would
+    let trace = out.join("trace.csv");
+    for _ in 0..200 {
+        if trace.metadata().map(|m| m.len() > 10_000).unwrap_or(false) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let result = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    let text = std::fs::read_to_string(&trace).unwrap();
+    assert!(text.ends_with('\n'), "the last row is complete");
+    let widths: Vec<usize> = text.lines().map(|l| l.split(',').count()).collect();
+    assert!(
+        widths.len() > 10 && widths.iter().all(|w| *w == widths[0]),
+        "every row has every column"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+}
