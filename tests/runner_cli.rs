@@ -126,7 +126,7 @@ fn unknown_scenario_bad_options_and_unwritable_output() {
 fn ctrl_c_leaves_a_complete_flushed_trace() {
     let d = tmp("int");
     let out = d.join("o");
-    let mut child = bin()
+    let child = bin()
         .args(["run", "slew-test", "--duration", "3000", "--out", out.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
