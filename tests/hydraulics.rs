@@ -252,3 +252,80 @@ fn bad_hydraulic_parameters_name_their_key() {
         assert!(e.contains(key), "{e:?} should name {key}");
     }
 }
+
+fn extending_telescope(seconds: f64) -> gangway_sim::sim::Simulation {
+    use gangway_sim::scene::Scene;
+    use gangway_sim::sim::{SimOptions, Simulation};
+    let scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let dt = scene.params.simulation.dt_s;
+    let opts = SimOptions {
+        dt_s: dt,
+        tip_load_kg: 0.0,
+        platform_face_x_m: None,
+        contact_enabled: false,
+    };
+    let mut sim = Simulation::new(scene, nalgebra::Vector3::new(0.0, 0.0, 0.0), opts).unwrap();
+    sim.u[2] = 1.0;
+    for _ in 0..(seconds / dt) as usize {
+        sim.step().unwrap();
+    }
+    sim
+}
+
+#[test]
+fn the_pcv_holds_the_dcv_drop_near_its_set_point() {
+    // Steady extension: the drop from the PCV outlet to the higher load port stays
+    // inside (0, Δp_set], and the P→A edge passes what the piston swallows.
+    let p = params();
+    let sim = extending_telescope(2.0);
+    let x = &sim.net.x;
+    let [n, la, _, lb, _] = TELE_NODES;
+    let dp = x[n] - x[la].max(x[lb]);
+    let set = p.telescope.pcv_dp_set_bar * BAR;
+    assert!(
+        dp > 0.8 * set && dp <= set,
+        "Δp over the DCV {:.3} bar, set {:.1} bar",
+        dp / BAR,
+        set / BAR
+    );
+    let q_edge = sim.net.tele.dcv.orifice.flow(1.0, x[n] - x[la]);
+    let q_piston = sim.net.tele.cylinder.piston_area_m2 * sim.mech.qd[2];
+    assert!(
+        (q_edge - q_piston).abs() < 0.01 * q_piston,
+        "{q_edge} vs {q_piston} m³/s"
+    );
+}
+
+#[test]
+fn divergence_is_an_error_with_time_and_state_not_a_hang() {
+    // An absurd end stop (10¹⁴ N/m) at a 10 ms step cannot be integrated: the run
+    // must stop with a message, not produce NaN or loop.
+    use gangway_sim::scene::Scene;
+    use gangway_sim::sim::{SimOptions, Simulation};
+    let text = gangway_sim::params::DEFAULT_PARAMS_TOML
+        .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e14");
+    let path = std::env::temp_dir().join(format!("gangway-params-{}.toml", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let scene = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let opts = SimOptions {
+        dt_s: 0.01,
+        tip_load_kg: 0.0,
+        platform_face_x_m: None,
+        contact_enabled: false,
+    };
+    let mut sim = Simulation::new(scene, nalgebra::Vector3::new(0.0, 0.0, 2.9), opts).unwrap();
+    sim.u[2] = 1.0;
+    let mut error = None;
+    for _ in 0..2000 {
+        if let Err(e) = sim.step() {
+            error = Some(e.to_string());
+            break;
+        }
+    }
+    let msg = error.expect("the run diverges and says so");
+    assert!(
+        msg.contains("diverged at t =") && msg.contains("pressures (bar)"),
+        "{msg}"
+    );
+}

@@ -2,7 +2,7 @@
 //! (3-D parts, never 6×6 matrices) because it runs in the innermost loop.
 //! Motion and force vectors are (angular; linear), in a body frame at its origin.
 
-use crate::model::MassProperties;
+use crate::model::{point_mass_inertia as parallel_axis, MassProperties};
 use nalgebra::{Isometry3, Matrix3, Vector3, Vector6};
 
 /// Skew-symmetric cross-product matrix: `skew(a) * b == a × b`.
@@ -119,11 +119,6 @@ impl Transform {
             about_origin: self.e.transpose() * about_com * self.e + parallel_axis(i.mass, &c_p),
         }
     }
-}
-
-/// m (|c|² 1 − c cᵀ): the inertia of a point mass m at c about the origin.
-fn parallel_axis(m: f64, c: &Vector3<f64>) -> Matrix3<f64> {
-    (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m
 }
 
 /// Spatial inertia of a rigid body about a frame origin: mass (kg), first moment

@@ -37,6 +37,12 @@ pub enum JointKind {
     Floating,
 }
 
+/// m (|c|² 1 − c cᵀ): the inertia of a point mass m at c about the origin
+/// (the parallel-axis term), kg·m².
+pub fn point_mass_inertia(m: f64, c: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m
+}
+
 /// Mass properties of a rigid body, expressed in its link frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassProperties {
@@ -77,10 +83,7 @@ impl MassProperties {
         }
         let com =
             Point3::from((self.com_in_link.coords * self.mass_kg + other.com_in_link.coords * other.mass_kg) / mass_kg);
-        let shift = |m: f64, c: &Point3<f64>| {
-            let d = c - com;
-            (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
-        };
+        let shift = |m: f64, c: &Point3<f64>| point_mass_inertia(m, &(c - com));
         Self {
             mass_kg,
             com_in_link: com,
