@@ -111,21 +111,11 @@ fn main() {
 }
 
 fn run(cli: Cli) -> Result<()> {
-    match cli.command.clone() {
+    match &cli.command {
         Some(Command::Info) => info(&cli),
-        Some(Command::Passive(a)) => passive(&cli, &a),
-        Some(Command::Run(a)) => run_scenario(&cli, &a),
+        Some(Command::Passive(a)) => passive(&cli, a),
+        Some(Command::Run(a)) => run_scenario(&cli, a),
         None => passive(&cli, &PassiveArgs::default()),
-    }
-}
-
-impl Clone for Command {
-    fn clone(&self) -> Self {
-        match self {
-            Command::Passive(a) => Command::Passive(a.clone()),
-            Command::Info => Command::Info,
-            Command::Run(a) => Command::Run(a.clone()),
-        }
     }
 }
 

@@ -228,28 +228,30 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     let start = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
     let mut outcome: Result<(), RunError> = Ok(());
-    let record = |sim: &Simulation,
+    let record = |s: Sample,
                   csv: &mut csv::Writer<std::io::BufWriter<std::fs::File>>,
                   samples: &mut Vec<Sample>|
      -> Result<(), RunError> {
-        let s = sim.sample();
         csv.write_record(row(&s)).map_err(|e| out_err(&trace_path, &e))?;
         samples.push(s);
         Ok(())
     };
-    apply_events(scenario, &mut sim, &mut next_event);
-    record(&sim, &mut csv, &mut samples)?;
+    // one sample per step serves the extremes and, every `every` steps, the trace
     let mut peaks = Peaks::new();
-    peaks.add(&sim.sample());
+    apply_events(scenario, &mut sim, &mut next_event);
+    let first = sim.sample();
+    peaks.add(&first);
+    record(first, &mut csv, &mut samples)?;
     for k in 1..=steps {
         if let Err(e) = sim.step() {
             outcome = Err(e.into());
             break;
         }
-        peaks.add(&sim.sample());
         apply_events(scenario, &mut sim, &mut next_event);
+        let sample = sim.sample();
+        peaks.add(&sample);
         if k % every == 0 || k == steps {
-            if let Err(e) = record(&sim, &mut csv, &mut samples) {
+            if let Err(e) = record(sample, &mut csv, &mut samples) {
                 outcome = Err(e);
                 break;
             }

@@ -98,7 +98,7 @@ impl Simulation {
         let luff_stroke = act.luff_cylinder(lim.upper[LUFF]).0 - luff_len_min_m;
         let tele_len_min_m = act.tele_shortest_m + lim.lower[TELESCOPE];
         let tele_stroke = lim.upper[TELESCOPE] - lim.lower[TELESCOPE];
-        let mut net = Network::new(&scene.params.hydraulics, luff_stroke, tele_stroke);
+        let net = Network::new(&scene.params.hydraulics, luff_stroke, tele_stroke);
         let r = act.gear_ratio;
         scene.dynamics.armature[SLEW] = net.slew.motor.inertia_kg_m2 * r * r;
         let world_from_face = if options.contact_enabled {
@@ -113,7 +113,7 @@ impl Simulation {
         };
         let mut sim = Self {
             scene,
-            net: net.clone(),
+            net,
             mech: MechState {
                 q: q0,
                 qd: JointVector::zeros(),
@@ -134,8 +134,7 @@ impl Simulation {
             .inverse_dynamics(&q0, &zero, &zero, &vessel.base_motion(sim.gravity()))
             - sim.external_joint_forces(&vessel, &q0, &zero);
         let t = sim.scene.actuators.transmission(&q0);
-        net.preload(hold[LUFF] / t[(1, 1)], hold[TELESCOPE] / t[(2, 2)]);
-        sim.net = net;
+        sim.net.preload(hold[LUFF] / t[(1, 1)], hold[TELESCOPE] / t[(2, 2)]);
         Ok(sim)
     }
 
@@ -145,16 +144,20 @@ impl Simulation {
 
     /// Actuator motion (for the hydraulics) at joint state (q, q̇).
     pub fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
-        let act = &self.scene.actuators;
-        let s = act.actuator_positions(q);
-        let sd = act.actuator_rates(q, qd);
-        ActuatorMotion {
-            motor_speed_rad_s: sd[SLEW],
+        self.actuator_motion_and_transmission(q, qd).0
+    }
+
+    /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
+    fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
+        let (s, t) = self.scene.actuators.positions_and_transmission(q);
+        let motion = ActuatorMotion {
+            motor_speed_rad_s: t[SLEW] * qd[SLEW],
             luff_stroke_m: s[LUFF] - self.luff_len_min_m,
-            luff_speed_m_s: sd[LUFF],
+            luff_speed_m_s: t[LUFF] * qd[LUFF],
             tele_stroke_m: s[TELESCOPE] - self.tele_len_min_m,
-            tele_speed_m_s: sd[TELESCOPE],
-        }
+            tele_speed_m_s: t[TELESCOPE] * qd[TELESCOPE],
+        };
+        (motion, t)
     }
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
@@ -196,7 +199,7 @@ impl Simulation {
 
     /// Actuator forces on the joints at (q, q̇) with the current pressures.
     fn actuator_joint_forces(&self, q: &JointVector, qd: &JointVector) -> JointVector {
-        let m = self.actuator_motion(q, qd);
+        let (m, t) = self.actuator_motion_and_transmission(q, qd);
         let x = &self.net.x;
         let motor = self
             .net
@@ -213,8 +216,7 @@ impl Simulation {
             .tele
             .cylinder
             .force(x[TELE_NODES[2]], x[TELE_NODES[4]], m.tele_stroke_m, m.tele_speed_m_s);
-        let t = self.scene.actuators.transmission(q);
-        JointVector::new(t[(0, 0)] * motor, t[(1, 1)] * luff, t[(2, 2)] * tele)
+        JointVector::new(t[SLEW] * motor, t[LUFF] * luff, t[TELESCOPE] * tele)
     }
 
     /// Advances the whole model by one step.

@@ -335,31 +335,27 @@ impl Network {
         for k in 0..3 {
             self.pilots[k] += (sources[k] - self.pilots[k]) * (1.0 - (-dt_s / taus[k]).exp());
         }
-        // Backward Euler, x⁺ = x + h f(x⁺), solved by Newton's method: the
-        // orifice and check-valve laws are too curved for a single linearised
-        // step (it chatters between two states).
-        // Backward Euler (L-stable): x⁺ − x = h f(x⁺).
+        // Backward Euler (L-stable), x⁺ = x + h f(x⁺), solved by Newton's method:
+        // the orifice and check-valve laws are too curved for a single
+        // linearised step (it chatters between two states).
         let x0 = self.x;
-        let (base, gamma) = (x0, dt_s);
         let mut x = x0;
         let mut converged = false;
-        let residual = |x: &State, f: &State| {
-            let mut g = x - base - f * gamma;
+        // the residual, and its norm with flows scaled to compare with pascals
+        let residual = |x: &State, f: &State| x - x0 - f * dt_s;
+        let scaled_norm = |mut g: State| {
             g[QP] *= 1e9;
             g[QR] *= 1e9;
-            g
+            g.amax()
         };
         let (mut f, mut jac) = self.derivative(&x, m, u);
         for _ in 0..MAX_NEWTON {
             let g = residual(&x, &f);
             let w = Jac::identity() - jac * dt_s;
-            let mut dx = w
-                .lu()
-                .solve(&(-(x - x0 - f * dt_s)))
-                .ok_or("the hydraulic step matrix is singular")?;
+            let mut dx = w.lu().solve(&(-g)).ok_or("the hydraulic step matrix is singular")?;
             // Backtracking line search on the scaled residual: the PCV and check
             // valves are piecewise laws, where a full Newton step can cycle.
-            let g_norm = g.amax();
+            let g_norm = scaled_norm(g);
             let mut trial = x;
             let mut alpha = 1.0;
             for _ in 0..6 {
@@ -371,7 +367,7 @@ impl Network {
                     }
                 }
                 f = self.evaluate(&trial, m, u, false).0;
-                if residual(&trial, &f).amax() < g_norm || g_norm < NEWTON_TOL_PA {
+                if scaled_norm(residual(&trial, &f)) < g_norm || g_norm < NEWTON_TOL_PA {
                     break;
                 }
                 alpha *= 0.5;

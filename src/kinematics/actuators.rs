@@ -6,7 +6,7 @@
 //! source; the spec's a1, b1, a2, b2 closed form is the test oracle.
 
 use super::JointVector;
-use crate::model::{joint_from_child, Model, ModelError, LUFF, NDOF, SLEW, TELESCOPE};
+use crate::model::{joint_from_child, Model, ModelError, LUFF, SLEW, TELESCOPE};
 use crate::params::ActuatorParams;
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -76,19 +76,25 @@ impl ActuatorMap {
         (s, d.dot(&rod_velocity_per_rad) / s)
     }
 
+    /// Actuator positions S and the diagonal of T(q) = ∂S/∂q, from one
+    /// evaluation of the luffing geometry.
+    pub fn positions_and_transmission(&self, q: &JointVector) -> (ActuatorVector, Vector3<f64>) {
+        let (luff_len, luff_slope) = self.luff_cylinder(q[LUFF]);
+        (
+            Vector3::new(self.gear_ratio * q[SLEW], luff_len, self.tele_shortest_m + q[TELESCOPE]),
+            Vector3::new(self.gear_ratio, luff_slope, 1.0),
+        )
+    }
+
     /// Actuator positions S for joint values q.
     pub fn actuator_positions(&self, q: &JointVector) -> ActuatorVector {
-        Vector3::new(
-            self.gear_ratio * q[SLEW],
-            self.luff_cylinder(q[LUFF]).0,
-            self.tele_shortest_m + q[TELESCOPE],
-        )
+        self.positions_and_transmission(q).0
     }
 
     /// T(q) = ∂S/∂q, diagonal: Ṡ = T q̇ and τ = T F (F = motor torque N·m,
     /// cylinder forces N).
     pub fn transmission(&self, q: &JointVector) -> Matrix3<f64> {
-        Matrix3::from_diagonal(&Vector3::new(self.gear_ratio, self.luff_cylinder(q[LUFF]).1, 1.0))
+        Matrix3::from_diagonal(&self.positions_and_transmission(q).1)
     }
 
     /// Actuator rates Ṡ for joint rates q̇.
@@ -108,7 +114,6 @@ impl ActuatorMap {
                 break;
             }
         }
-        let _ = NDOF;
         Vector3::new(s[SLEW] / self.gear_ratio, luff, s[TELESCOPE] - self.tele_shortest_m)
     }
 }
