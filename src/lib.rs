@@ -5,6 +5,7 @@
 //! snapshot → renderer and UI.
 
 pub mod contact;
+pub mod control;
 pub mod dynamics;
 pub mod hydraulics;
 pub mod integrator;

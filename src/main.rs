@@ -37,8 +37,12 @@ enum Command {
 
 #[derive(clap::Args, Debug, Clone)]
 struct RunArgs {
-    /// A built-in scenario (slew-test, luff-test, telescope-test) or a path to a TOML file
+    /// A built-in scenario (slew-test, luff-test, telescope-test, amc, amc-loaded,
+    /// amc-contact, bumper, amc-irregular) or a path to a TOML file
     scenario: String,
+    /// Controller preset (reference, enhanced), overriding the scenario's
+    #[arg(long)]
+    controller: Option<String>,
     /// Output folder (default: out/SCENARIO)
     #[arg(long)]
     out: Option<PathBuf>,
@@ -234,15 +238,46 @@ fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         dt_s: a.dt,
         sample_hz: a.sample_hz,
         progress: true,
+        controller: a.controller.clone(),
     };
     let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
+    for r in &summary.refusals {
+        eprintln!("warning: {r}");
+    }
     println!(
-        "{}: {:.1} s simulated in {:.2} s ({:.0}x real time); outputs in {}",
+        "{}: {:.1} s simulated in {:.2} s ({:.0}x real time), controller {}; outputs in {}",
         summary.scenario,
         summary.simulated_s,
         summary.wall_time_s,
         summary.real_time_factor,
+        summary.controller,
         out.display()
     );
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
+    if summary.compensation_x.is_some() || summary.compensation_z.is_some() {
+        println!(
+            "compensation after {:.0} s: x {}, z {}; residual tip range x {:.1} mm, z {:.1} mm",
+            summary.settle_s,
+            pct(summary.compensation_x),
+            pct(summary.compensation_z),
+            summary.residual_tip_range_x_m * 1e3,
+            summary.residual_tip_range_z_m * 1e3
+        );
+    }
+    let f = &summary.contact_force_after_settle_n;
+    if f.max > 0.0 {
+        println!(
+            "contact force after {:.0} s: min {:.0} N, mean {:.0} N, max {:.0} N",
+            summary.settle_s, f.min, f.mean, f.max
+        );
+    }
+    if !summary.alarms.is_empty() {
+        let names: Vec<String> = summary
+            .alarms
+            .iter()
+            .map(|(k, v)| format!("{k} (first at {:.2} s, {:.2} s in all)", v.first_t_s, v.active_s))
+            .collect();
+        println!("alarms: {}", names.join(", "));
+    }
     Ok(())
 }

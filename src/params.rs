@@ -30,6 +30,7 @@ pub struct Params {
     pub actuators: ActuatorParams,
     pub contact: ContactParams,
     pub hydraulics: crate::hydraulics::HydraulicParams,
+    pub control: crate::control::ControlParams,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -134,6 +135,14 @@ impl Params {
             ),
         ];
         if let Err((key, value, reason)) = self.hydraulics.validate() {
+            return Err(ParamsError::Range {
+                file: file.to_string(),
+                key,
+                value,
+                reason: reason.to_string(),
+            });
+        }
+        if let Err((key, value, reason)) = self.control.validate() {
             return Err(ParamsError::Range {
                 file: file.to_string(),
                 key,

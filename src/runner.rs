@@ -5,7 +5,8 @@
 use crate::plot::{plot_panels, Panel};
 use crate::scenario::Scenario;
 use crate::scene::{Scene, SceneError};
-use crate::sim::{Sample, SimError, SimOptions, Simulation};
+use crate::sim::{Rig, RigError, Sample, SimError, SimOptions};
+use std::collections::BTreeMap;
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::io::Write;
@@ -20,6 +21,8 @@ pub enum RunError {
     Scene(#[from] SceneError),
     #[error(transparent)]
     Sim(#[from] SimError),
+    #[error("{0}")]
+    Control(String),
     #[error("{path}: cannot write the output: {error}")]
     Output { path: String, error: String },
     #[error("{0}")]
@@ -37,6 +40,8 @@ pub struct RunOptions {
     pub sample_hz: f64,
     /// Show a progress bar (on a terminal) for runs that take over a second.
     pub progress: bool,
+    /// Controller preset, overriding the scenario's.
+    pub controller: Option<String>,
 }
 
 /// The trace's columns, in order (SI units; documented in the README).
@@ -118,17 +123,12 @@ fn row(s: &Sample) -> Vec<String> {
     .iter()
     .map(|v| f(*v))
     .collect();
-    r.push("joint".into());
+    r.push(s.mode.name().into());
     r.push(f(s.min_pressure_pa));
     let names = ["slew", "luff", "telescope"];
     let open: Vec<&str> = (0..3).filter(|k| s.relief_open[*k]).map(|k| names[k]).collect();
     r.push(open.join("+"));
-    r.push(
-        open.iter()
-            .map(|n| format!("relief_open_{n}"))
-            .collect::<Vec<_>>()
-            .join("+"),
-    );
+    r.push(s.alarms.names());
     r
 }
 
@@ -179,7 +179,44 @@ pub struct Summary {
     pub contact_force_n: Range,
     pub newton_iterations_per_step: f64,
     pub unconverged_steps: u64,
+    /// Controller preset of the run.
+    pub controller: String,
+    /// Spec §8: 1 − p-p(tip, world) / p-p(vessel), per axis, after `settle_s`
+    /// (null when the vessel does not move along that axis).
+    pub settle_s: f64,
+    pub compensation_x: Option<f64>,
+    pub compensation_z: Option<f64>,
+    /// Peak-to-peak tip motion in the world after `settle_s`, m.
+    pub residual_tip_range_x_m: f64,
+    pub residual_tip_range_z_m: f64,
+    /// Peak-to-peak vessel motion after `settle_s`, m.
+    pub vessel_range_x_m: f64,
+    pub vessel_range_z_m: f64,
+    /// Contact force after `settle_s`, N.
+    pub contact_force_after_settle_n: ForceStats,
+    /// First time the bumper left the platform after touching it, s.
+    pub first_contact_loss_t_s: Option<f64>,
+    /// Every alarm raised: when first, and for how long in all.
+    pub alarms: BTreeMap<String, AlarmStat>,
+    /// Mode requests the controller refused, with the time and the reason.
+    pub refusals: Vec<String>,
 }
+
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct ForceStats {
+    pub min: f64,
+    pub mean: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct AlarmStat {
+    pub first_t_s: f64,
+    pub active_s: f64,
+}
+
+/// The window the compensation figures skip (spec §8: after the first 3 s), s.
+pub const SETTLE_S: f64 = 3.0;
 
 /// Runs a scenario and writes its outputs into `opts.out_dir`.
 pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Result<Summary, RunError> {
@@ -220,7 +257,23 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
         platform_face_x_m: scenario.platform.face_x_m,
         contact_enabled: scenario.platform.contact,
     };
-    let mut sim = Simulation::new(scene, q0, options)?;
+    let mut scene = scene;
+    let control = &mut scene.params.control;
+    if let Some(t) = scenario.control.joystick_tau_s {
+        control.joystick_tau_s = t;
+    }
+    if let Some(f) = scenario.control.force_target_n {
+        control.force_target_n = f;
+    }
+    let preset = opts
+        .controller
+        .clone()
+        .or_else(|| scenario.control.preset.clone())
+        .unwrap_or_else(|| control.default_preset.clone());
+    let mut sim = Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
+        RigError::Sim(e) => RunError::Sim(e),
+        RigError::Control(e) => RunError::Control(format!("scenario '{}': control.preset: {e}", scenario.name)),
+    })?;
     let steps = (duration / dt).round() as u64;
     let every = ((1.0 / dt) / opts.sample_hz).round().max(1.0) as u64;
     let mut samples: Vec<Sample> = Vec::with_capacity((steps / every + 2) as usize);
@@ -238,7 +291,8 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     };
     // one sample per step serves the extremes and, every `every` steps, the trace
     let mut peaks = Peaks::new();
-    apply_events(scenario, &mut sim, &mut next_event);
+    let mut refusals = Vec::new();
+    apply_events(scenario, &mut sim, &mut next_event, &mut refusals);
     let first = sim.sample();
     peaks.add(&first);
     record(first, &mut csv, &mut samples)?;
@@ -247,7 +301,7 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
             outcome = Err(e.into());
             break;
         }
-        apply_events(scenario, &mut sim, &mut next_event);
+        apply_events(scenario, &mut sim, &mut next_event, &mut refusals);
         let sample = sim.sample();
         peaks.add(&sample);
         if k % every == 0 || k == steps {
@@ -257,7 +311,7 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
             }
         }
         if interrupt.load(Ordering::Relaxed) {
-            outcome = Err(RunError::Interrupted(sim.t_s));
+            outcome = Err(RunError::Interrupted(sim.t_s()));
             break;
         }
         if opts.progress && k % 500 == 0 {
@@ -288,7 +342,7 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
         Err(RunError::Interrupted(_)) => "interrupted".to_string(),
         Err(e) => format!("error: {e}"),
     };
-    let summary = summarise(&scenario.name, status, &sim, &peaks, dt, wall);
+    let summary = summarise(&scenario.name, status, &sim, &peaks, dt, wall, refusals);
     let summary_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| out_err(&summary_path, &e))?;
     std::fs::File::create(&summary_path)
@@ -298,14 +352,23 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     outcome.map(|_| summary)
 }
 
-fn apply_events(scenario: &Scenario, sim: &mut Simulation, next: &mut usize) {
+fn apply_events(scenario: &Scenario, rig: &mut Rig, next: &mut usize, refusals: &mut Vec<String>) {
     while let Some(e) = scenario.events.get(*next) {
-        if e.t_s > sim.t_s + 1e-9 {
+        if e.t_s > rig.t_s() + 1e-9 {
             break;
         }
         for (k, v) in [e.u_slew, e.u_luff, e.u_tele].into_iter().enumerate() {
             if let Some(v) = v {
-                sim.u[k] = v;
+                rig.controller.joystick[k] = v;
+            }
+        }
+        if let Some(v) = e.tip_vel_m_s {
+            let max = rig.controller.params().tip_speed_max_m_s;
+            rig.controller.joystick = v.map(|c| c / max);
+        }
+        if let Some(mode) = e.mode() {
+            if let Err(reason) = rig.request_mode(mode) {
+                refusals.push(format!("t = {:.3} s: {reason}", rig.t_s()));
             }
         }
         *next += 1;
@@ -317,6 +380,14 @@ fn apply_events(scenario: &Scenario, sim: &mut Simulation, next: &mut usize) {
 struct Peaks {
     r: [Range; 12],
     min_p: f64,
+    /// After the settling window: tip x, tip z, ship x, ship z, force.
+    settled: [Range; 5],
+    force_sum: f64,
+    settled_steps: u64,
+    last_t_s: f64,
+    was_in_contact: bool,
+    first_loss_t_s: Option<f64>,
+    alarms: BTreeMap<String, AlarmStat>,
 }
 
 impl Peaks {
@@ -324,9 +395,38 @@ impl Peaks {
         Self {
             r: [Range::new(); 12],
             min_p: f64::INFINITY,
+            settled: [Range::new(); 5],
+            force_sum: 0.0,
+            settled_steps: 0,
+            last_t_s: 0.0,
+            was_in_contact: false,
+            first_loss_t_s: None,
+            alarms: BTreeMap::new(),
         }
     }
     fn add(&mut self, s: &Sample) {
+        let dt = s.t_s - self.last_t_s;
+        self.last_t_s = s.t_s;
+        if s.t_s >= SETTLE_S - 1e-9 {
+            let vals = [s.tip_in_world.x, s.tip_in_world.z, s.ship[0], s.ship[2], s.contact_force_n];
+            for (r, v) in self.settled.iter_mut().zip(vals) {
+                r.add(v);
+            }
+            self.force_sum += s.contact_force_n;
+            self.settled_steps += 1;
+        }
+        let in_contact = s.contact_force_n > 0.0;
+        if self.was_in_contact && !in_contact && self.first_loss_t_s.is_none() {
+            self.first_loss_t_s = Some(s.t_s);
+        }
+        self.was_in_contact = in_contact;
+        for a in s.alarms.iter() {
+            let stat = self.alarms.entry(a.name().to_string()).or_insert(AlarmStat {
+                first_t_s: s.t_s,
+                active_s: 0.0,
+            });
+            stat.active_s += dt;
+        }
         let vals = [
             s.motor_speed_rad_s,
             s.qd[0] * 60.0 / std::f64::consts::TAU,
@@ -348,8 +448,24 @@ impl Peaks {
     }
 }
 
-fn summarise(name: &str, status: String, sim: &Simulation, peaks: &Peaks, dt: f64, wall: f64) -> Summary {
+fn summarise(
+    name: &str,
+    status: String,
+    rig: &Rig,
+    peaks: &Peaks,
+    dt: f64,
+    wall: f64,
+    refusals: Vec<String>,
+) -> Summary {
+    let sim = &rig.plant;
     let r = &peaks.r;
+    let st = &peaks.settled;
+    let ptp = |r: &Range| if r.max >= r.min { r.max - r.min } else { f64::NAN };
+    let ratio = |tip: &Range, ship: &Range| {
+        let s = ptp(ship);
+        (s > 1e-9).then(|| 1.0 - ptp(tip) / s)
+    };
+    let n = peaks.settled_steps.max(1) as f64;
     let steps = (sim.t_s / dt).round() as u64;
     Summary {
         scenario: name.to_string(),
@@ -374,6 +490,22 @@ fn summarise(name: &str, status: String, sim: &Simulation, peaks: &Peaks, dt: f6
         contact_force_n: r[11],
         newton_iterations_per_step: sim.net.newton_iterations as f64 / steps.max(1) as f64,
         unconverged_steps: sim.net.unconverged_steps,
+        controller: rig.controller.preset_name().to_string(),
+        settle_s: SETTLE_S,
+        compensation_x: ratio(&st[0], &st[2]),
+        compensation_z: ratio(&st[1], &st[3]),
+        residual_tip_range_x_m: ptp(&st[0]),
+        residual_tip_range_z_m: ptp(&st[1]),
+        vessel_range_x_m: ptp(&st[2]),
+        vessel_range_z_m: ptp(&st[3]),
+        contact_force_after_settle_n: ForceStats {
+            min: st[4].min,
+            mean: peaks.force_sum / n,
+            max: st[4].max,
+        },
+        first_contact_loss_t_s: peaks.first_loss_t_s,
+        alarms: peaks.alarms.clone(),
+        refusals,
     }
 }
 

@@ -1,19 +1,22 @@
 //! Scenario files: initial state, vessel motion, tip load, platform and a
 //! timeline of valve commands. Built-ins ship as `assets/scenarios/NAME.toml`.
 
+use crate::control::{Mode, MruConfig};
 use crate::vessel::VesselConfig;
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
 
 /// Built-in scenarios, compiled in: (name, TOML).
-pub const BUILTIN: [(&str, &str); 3] = [
+pub const BUILTIN: [(&str, &str); 8] = [
     ("slew-test", include_str!("../assets/scenarios/slew-test.toml")),
     ("luff-test", include_str!("../assets/scenarios/luff-test.toml")),
-    (
-        "telescope-test",
-        include_str!("../assets/scenarios/telescope-test.toml"),
-    ),
+    ("telescope-test", include_str!("../assets/scenarios/telescope-test.toml")),
+    ("amc", include_str!("../assets/scenarios/amc.toml")),
+    ("amc-loaded", include_str!("../assets/scenarios/amc-loaded.toml")),
+    ("amc-contact", include_str!("../assets/scenarios/amc-contact.toml")),
+    ("bumper", include_str!("../assets/scenarios/bumper.toml")),
+    ("amc-irregular", include_str!("../assets/scenarios/amc-irregular.toml")),
 ];
 
 #[derive(Debug, Error)]
@@ -44,7 +47,24 @@ pub struct Scenario {
     #[serde(default)]
     pub platform: Platform,
     #[serde(default)]
+    pub control: ScenarioControl,
+    #[serde(default)]
+    pub mru: MruConfig,
+    #[serde(default)]
     pub events: Vec<Event>,
+}
+
+/// Controller settings of a scenario (the rest comes from `[control]` in the
+/// parameter file).
+#[derive(Debug, Clone, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioControl {
+    /// Gain preset (`reference`, `enhanced`); default: the parameter file's.
+    pub preset: Option<String>,
+    /// Joint-mode joystick smoothing, s (0: the valve tests' step commands).
+    pub joystick_tau_s: Option<f64>,
+    /// Bumper-mode force target F_d, N.
+    pub force_target_n: Option<f64>,
 }
 
 fn still() -> VesselConfig {
@@ -91,14 +111,27 @@ impl Default for Platform {
     }
 }
 
-/// A command at a time: each valve given is set from then on (spool, −1…1).
+/// An operator action at a time; each field given holds from then on.
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Event {
     pub t_s: f64,
+    /// Joystick axes, −1…1: the valves in joint mode.
     pub u_slew: Option<f64>,
     pub u_luff: Option<f64>,
     pub u_tele: Option<f64>,
+    /// Mode request: "joint", "amc" or "bumper" (a refusal is logged in the summary).
+    pub mode: Option<String>,
+    /// The tip target's world velocity in AMC and bumper mode, m/s (bounded by
+    /// the controller's speed limit).
+    pub tip_vel_m_s: Option<[f64; 3]>,
+}
+
+impl Event {
+    /// The requested mode, if any (validated when the scenario is loaded).
+    pub fn mode(&self) -> Option<Mode> {
+        self.mode.as_deref().and_then(Mode::parse)
+    }
 }
 
 impl Scenario {
@@ -172,6 +205,17 @@ impl Scenario {
                 return Err(bad("platform.face_x_m", format!("{x} m: must be a positive distance")));
             }
         }
+        s.mru.validate().map_err(|e| bad("mru", e))?;
+        if let Some(t) = s.control.joystick_tau_s {
+            if !(t.is_finite() && (0.0..=5.0).contains(&t)) {
+                return Err(bad("control.joystick_tau_s", format!("{t} s: must be in [0, 5]")));
+            }
+        }
+        if let Some(f) = s.control.force_target_n {
+            if !(f.is_finite() && f > 0.0 && f <= 50_000.0) {
+                return Err(bad("control.force_target_n", format!("{f} N: must be in (0, 50000]")));
+            }
+        }
         match &s.vessel {
             VesselConfig::Regular(c) => c.validate().map_err(|e| bad("vessel", e))?,
             VesselConfig::Irregular(c) => c.validate().map_err(|e| bad("vessel", e))?,
@@ -186,6 +230,22 @@ impl Scenario {
                 ));
             }
             last = e.t_s;
+            if let Some(m) = &e.mode {
+                if Mode::parse(m).is_none() {
+                    return Err(bad(
+                        &format!("events[{k}].mode"),
+                        format!("'{m}': the modes are joint, amc and bumper"),
+                    ));
+                }
+            }
+            if let Some(v) = e.tip_vel_m_s {
+                if !v.iter().all(|c| c.is_finite() && c.abs() <= 1.0) {
+                    return Err(bad(
+                        &format!("events[{k}].tip_vel_m_s"),
+                        format!("{v:?}: each component within ±1 m/s"),
+                    ));
+                }
+            }
             for (key, v) in [("u_slew", e.u_slew), ("u_luff", e.u_luff), ("u_tele", e.u_tele)] {
                 if let Some(v) = v {
                     if !(v.is_finite() && (-1.0..=1.0).contains(&v)) {

@@ -410,6 +410,16 @@ impl Network {
         self.power.pump.net_flow(self.x[P1] - self.power.tank_pa)
     }
 
+    /// Relief valve flows, m³/s: slew (either way), luff, telescope.
+    pub fn relief_flows(&self) -> [f64; 3] {
+        let [_, sa, sb] = SLEW_NODES;
+        [
+            self.slew.relief.flow((self.x[sa] - self.x[sb]).abs()),
+            self.luff.relief.flow(self.x[LUFF_NODES[2]] - self.x[R]),
+            self.tele.relief.flow(self.x[TELE_NODES[2]] - self.x[R]),
+        ]
+    }
+
     /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
     pub fn relief_open(&self) -> [bool; 3] {
         let [_, sa, sb] = SLEW_NODES;

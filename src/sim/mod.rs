@@ -9,7 +9,12 @@
 //! motion from the old) is the semi-implicit Euler pattern for the oil-column
 //! springs: stable for ω·h < 2 and without artificial damping.
 
+mod rig;
+
+pub use rig::{Rig, RigError};
+
 use crate::contact::ContactForce;
+use crate::control::{Alarms, Mode};
 use crate::hydraulics::{ActuatorMotion, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
 use crate::integrator::{rk4_step, MechState};
 use crate::kinematics::{tip_jacobian_in_base, within_limits, JointVector};
@@ -69,7 +74,18 @@ pub struct Sample {
     pub tip_in_world: Point3<f64>,
     pub contact_force_n: f64,
     pub min_pressure_pa: f64,
+    /// Highest pressure of any actuator line or chamber, Pa (the pump side,
+    /// which stands at the compensator setting, is not counted).
+    pub max_pressure_pa: f64,
     pub relief_open: [bool; 3],
+    /// Relief valve flows: slew, luff, telescope, m³/s.
+    pub relief_flow_m3_s: [f64; 3],
+    /// Operating mode (the plant alone is always in joint mode).
+    pub mode: Mode,
+    /// Active alarms (filled in by [`Rig`]).
+    pub alarms: Alarms,
+    /// The controller's world tip target, m (NaN in joint mode).
+    pub target_in_world: [f64; 3],
 }
 
 pub struct Simulation {
@@ -158,6 +174,11 @@ impl Simulation {
             tele_speed_m_s: t[TELESCOPE] * qd[TELESCOPE],
         };
         (motion, t)
+    }
+
+    /// World x of the platform face, m (`None` when contact is off or there is no face).
+    pub fn platform_face_x_m(&self) -> Option<f64> {
+        self.world_from_face.map(|f| f.translation.x)
     }
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
@@ -274,10 +295,14 @@ impl Simulation {
         let (tip, jac) = tip_jacobian_in_base(&self.scene.model, &q);
         let contact = self.contact_with(&v, &tip, &(jac * qd));
         let x = &self.net.x;
-        let min_pressure_pa = (0..crate::hydraulics::N)
-            .filter(|i| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR)
-            .map(|i| x[i])
-            .fold(f64::INFINITY, f64::min);
+        let pressures = || {
+            (0..crate::hydraulics::N)
+                .filter(|i| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR)
+                .map(|i| x[i])
+        };
+        let min_pressure_pa = pressures().fold(f64::INFINITY, f64::min);
+        let actuator_side = SLEW_NODES[1..].iter().chain(&LUFF_NODES[1..]).chain(&TELE_NODES[1..]);
+        let max_pressure_pa = actuator_side.map(|i| x[*i]).fold(f64::NEG_INFINITY, f64::max);
         Sample {
             t_s: self.t_s,
             q,
@@ -299,7 +324,12 @@ impl Simulation {
             tip_in_world: v.world_from_vessel * tip,
             contact_force_n: contact.force_n,
             min_pressure_pa,
+            max_pressure_pa,
             relief_open: self.net.relief_open(),
+            relief_flow_m3_s: self.net.relief_flows(),
+            mode: Mode::Joint,
+            alarms: Alarms::none(),
+            target_in_world: [f64::NAN; 3],
         }
     }
 }

@@ -1,0 +1,197 @@
+//! Control parameters (`[control]` in `assets/params.toml`): the controller's
+//! rates and smoothing, the alarm thresholds and the gain presets.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// The `[control]` table.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControlParams {
+    /// Preset used when a scenario names none.
+    pub default_preset: String,
+    /// Controller sample rate, Hz (it runs every ⌈1/(rate·dt)⌉ steps).
+    pub rate_hz: f64,
+    /// Time constant of the joint-mode joystick smoothing, s (0 = none).
+    pub joystick_tau_s: f64,
+    /// Engaging AMC (or bumper mode from joint mode) fades the compensation in
+    /// over this time, s (0 = at once).
+    pub soft_start_s: f64,
+    /// Largest speed of the operator's tip target in AMC and bumper mode, m/s.
+    pub tip_speed_max_m_s: f64,
+    /// Bumper mode is refused when the tip is farther than this from the platform face, m.
+    pub bumper_engage_distance_m: f64,
+    /// Contact force target F_d in bumper mode, N.
+    pub force_target_n: f64,
+    pub alarms: AlarmParams,
+    /// Gain presets by name.
+    pub presets: BTreeMap<String, PresetParams>,
+}
+
+/// Alarm thresholds.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AlarmParams {
+    /// Any actuator line or chamber above this, bar (absolute).
+    pub pressure_high_bar: f64,
+    /// A relief valve is "open" (alarm) when it passes more than this fraction
+    /// of its circuit's DCV nominal flow.
+    pub relief_flow_fraction: f64,
+    /// A joint this close to a limit has reached its end stop (rad or m).
+    pub end_stop_margin: f64,
+    /// Bumper mode: the force is out of band when |F − F_d| > fraction · F_d.
+    pub force_band_fraction: f64,
+    /// The band is checked from this long after bumper mode is engaged, s.
+    pub force_band_settle_s: f64,
+    /// Contact force above this is out of band in any mode, N.
+    pub force_max_n: f64,
+}
+
+/// Gains of one actuator's position loop (spec §7): u = K_ff Ṡ_d + K_p e + K_d ė (+ K_i ∫e).
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorGains {
+    /// Feedforward per unit actuator rate while Ṡ_d ≥ 0 (1/(m/s) or 1/(rad/s) of the motor).
+    pub k_ff_out: f64,
+    /// Feedforward while Ṡ_d < 0.
+    pub k_ff_in: f64,
+    /// Position gain (1/m, or 1/rad of the motor).
+    pub k_p: f64,
+    /// Rate gain (s/m, or s/rad).
+    pub k_d: f64,
+    /// Integral gain (1/(m·s)); 0 in the source.
+    #[serde(default)]
+    pub k_i: f64,
+}
+
+/// One controller preset. The fields after the force gains are the enhanced
+/// controller's additions; zero turns each off (the `reference` preset).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PresetParams {
+    pub slew: ActuatorGains,
+    pub luff: ActuatorGains,
+    pub telescope: ActuatorGains,
+    /// Proportional force gain K_f, m/N.
+    pub force_k_f: f64,
+    /// Integral force gain K_fi, m/(N·s).
+    pub force_k_fi: f64,
+    /// DCV dead band to compensate (fraction of the spool stroke; 0 = none).
+    #[serde(default)]
+    pub dead_band_compensation: f64,
+    /// Lead on the feedforward: K_ff (Ṡ_d + lead · S̈_d), s (0 = none).
+    #[serde(default)]
+    pub feedforward_lead_s: f64,
+    /// Low-pass on the measured force in the force loop, s (0 = none).
+    #[serde(default)]
+    pub force_filter_tau_s: f64,
+    /// Largest magnitude of each position-loop integral term (valve fraction).
+    #[serde(default)]
+    pub integral_limit: f64,
+}
+
+impl PresetParams {
+    pub fn actuator(&self, k: usize) -> &ActuatorGains {
+        match k {
+            0 => &self.slew,
+            1 => &self.luff,
+            _ => &self.telescope,
+        }
+    }
+
+    /// Every number of the preset with its key, for validation.
+    fn numbers(&self) -> Vec<(String, f64, bool)> {
+        let mut v = Vec::new();
+        for (name, g) in [("slew", &self.slew), ("luff", &self.luff), ("telescope", &self.telescope)] {
+            for (key, x) in [
+                ("k_ff_out", g.k_ff_out),
+                ("k_ff_in", g.k_ff_in),
+                ("k_p", g.k_p),
+                ("k_d", g.k_d),
+                ("k_i", g.k_i),
+            ] {
+                v.push((format!("{name}.{key}"), x, x >= 0.0));
+            }
+        }
+        v.push(("force_k_f".into(), self.force_k_f, self.force_k_f >= 0.0));
+        v.push(("force_k_fi".into(), self.force_k_fi, self.force_k_fi >= 0.0));
+        v.push((
+            "dead_band_compensation".into(),
+            self.dead_band_compensation,
+            (0.0..0.5).contains(&self.dead_band_compensation),
+        ));
+        v.push((
+            "feedforward_lead_s".into(),
+            self.feedforward_lead_s,
+            (0.0..=1.0).contains(&self.feedforward_lead_s),
+        ));
+        v.push((
+            "force_filter_tau_s".into(),
+            self.force_filter_tau_s,
+            (0.0..=1.0).contains(&self.force_filter_tau_s),
+        ));
+        v.push((
+            "integral_limit".into(),
+            self.integral_limit,
+            (0.0..=1.0).contains(&self.integral_limit),
+        ));
+        v
+    }
+}
+
+impl ControlParams {
+    /// Checks every value; the error is (key, value, reason).
+    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
+        let a = &self.alarms;
+        let checks: [(&str, f64, bool, &'static str); 12] = [
+            (
+                "control.alarms.relief_flow_fraction",
+                a.relief_flow_fraction,
+                a.relief_flow_fraction >= 0.0,
+                "must not be negative",
+            ),
+            ("control.rate_hz", self.rate_hz, self.rate_hz > 0.0, "must be positive"),
+            ("control.joystick_tau_s", self.joystick_tau_s, self.joystick_tau_s >= 0.0, "must not be negative"),
+            ("control.soft_start_s", self.soft_start_s, (0.0..=30.0).contains(&self.soft_start_s), "must be in [0, 30] s"),
+            ("control.tip_speed_max_m_s", self.tip_speed_max_m_s, self.tip_speed_max_m_s > 0.0, "must be positive"),
+            (
+                "control.bumper_engage_distance_m",
+                self.bumper_engage_distance_m,
+                self.bumper_engage_distance_m >= 0.0,
+                "must not be negative",
+            ),
+            ("control.force_target_n", self.force_target_n, self.force_target_n > 0.0, "must be positive"),
+            ("control.alarms.pressure_high_bar", a.pressure_high_bar, a.pressure_high_bar > 0.0, "must be positive"),
+            ("control.alarms.end_stop_margin", a.end_stop_margin, a.end_stop_margin >= 0.0, "must not be negative"),
+            (
+                "control.alarms.force_band_fraction",
+                a.force_band_fraction,
+                a.force_band_fraction > 0.0,
+                "must be positive",
+            ),
+            (
+                "control.alarms.force_band_settle_s",
+                a.force_band_settle_s,
+                a.force_band_settle_s >= 0.0,
+                "must not be negative",
+            ),
+            ("control.alarms.force_max_n", a.force_max_n, a.force_max_n > 0.0, "must be positive"),
+        ];
+        for (key, value, ok, reason) in checks {
+            if !(ok && value.is_finite()) {
+                return Err((key.to_string(), value, reason));
+            }
+        }
+        if !self.presets.contains_key(&self.default_preset) {
+            return Err(("control.default_preset".into(), f64::NAN, "names no preset in [control.presets]"));
+        }
+        for (name, p) in &self.presets {
+            for (key, value, ok) in p.numbers() {
+                if !(ok && value.is_finite()) {
+                    return Err((format!("control.presets.{name}.{key}"), value, "out of range"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
