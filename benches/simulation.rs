@@ -1,21 +1,27 @@
-//! One simulated second of the full model (dynamics + three hydraulic circuits)
-//! at the default step. Run: `cargo bench --bench simulation`.
+//! One simulated second of the full model at the default step: the open-loop
+//! plant (dynamics + three hydraulic circuits), and the closed loop (plant, MRU,
+//! controller and alarms) in AMC and bumper mode with each preset.
+//! Run: `cargo bench --bench simulation`.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use gangway_sim::control::Mode;
 use gangway_sim::scene::Scene;
-use gangway_sim::sim::{SimOptions, Simulation};
+use gangway_sim::sim::{Rig, SimOptions, Simulation};
 use gangway_sim::vessel::{RegularConfig, VesselConfig};
 use nalgebra::Vector3;
 
+fn options(scene: &Scene, contact: bool) -> SimOptions {
+    SimOptions {
+        dt_s: scene.params.simulation.dt_s,
+        tip_load_kg: 300.0,
+        platform_face_x_m: Some(9.29),
+        contact_enabled: contact,
+    }
+}
+
 fn moving_gangway() -> Simulation {
     let scene = Scene::builtin(&VesselConfig::Regular(RegularConfig::reference())).unwrap();
-    let dt = scene.params.simulation.dt_s;
-    let opts = SimOptions {
-        dt_s: dt,
-        tip_load_kg: 300.0,
-        platform_face_x_m: None,
-        contact_enabled: false,
-    };
+    let opts = options(&scene, false);
     let mut sim = Simulation::new(scene, Vector3::new(0.0, 0.0, 1.0), opts).unwrap();
     // all three circuits flowing, the vessel heaving and surging
     sim.u = [0.6, 0.6, 0.6];
@@ -23,6 +29,18 @@ fn moving_gangway() -> Simulation {
         sim.step().unwrap();
     }
     sim
+}
+
+/// The spec §8 AMC / bumper set-up, 5 s into the run (past the start transient).
+fn compensating(preset: &str, mode: Mode) -> Rig {
+    let scene = Scene::builtin(&VesselConfig::Regular(RegularConfig::reference())).unwrap();
+    let opts = options(&scene, mode == Mode::Bumper);
+    let mut rig = Rig::new(scene, Vector3::new(0.0, 0.0, 1.5), opts, preset, Default::default()).unwrap();
+    rig.request_mode(mode).unwrap();
+    for _ in 0..2500 {
+        rig.step().unwrap();
+    }
+    rig
 }
 
 fn bench(c: &mut Criterion) {
@@ -41,6 +59,27 @@ fn bench(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
+    for (preset, mode) in [
+        ("reference", Mode::Amc),
+        ("enhanced", Mode::Amc),
+        ("reference", Mode::Bumper),
+        ("enhanced", Mode::Bumper),
+    ] {
+        let name = format!("closed loop {} {preset}, one simulated second", mode.name());
+        group.bench_function(&name, |b| {
+            b.iter_batched(
+                || compensating(preset, mode),
+                |mut rig| {
+                    let steps = (1.0 / rig.plant.options.dt_s).round() as usize;
+                    for _ in 0..steps {
+                        rig.step().unwrap();
+                    }
+                    rig
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
     group.finish();
 }
 

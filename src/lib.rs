@@ -4,6 +4,7 @@
 //! Data flows one way: URDF + parameters → [`model::Model`] → simulation state →
 //! snapshot → renderer and UI.
 
+pub mod compare;
 pub mod contact;
 pub mod control;
 pub mod dynamics;

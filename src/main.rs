@@ -33,6 +33,23 @@ enum Command {
     Info,
     /// Run a scenario headless: writes DIR/trace.csv, DIR/summary.json and PNG plots
     Run(RunArgs),
+    /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
+    Compare(CompareArgs),
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct CompareArgs {
+    /// A built-in scenario or a path to a TOML file
+    scenario: String,
+    /// Output folder (default: out/SCENARIO-compare)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Simulated time, s (default: the scenario's)
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Presets to compare, comma-separated
+    #[arg(long, value_delimiter = ',', default_value = "reference,enhanced")]
+    presets: Vec<String>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -119,6 +136,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Info) => info(&cli),
         Some(Command::Passive(a)) => passive(&cli, a),
         Some(Command::Run(a)) => run_scenario(&cli, a),
+        Some(Command::Compare(a)) => compare(&cli, a),
         None => passive(&cli, &PassiveArgs::default()),
     }
 }
@@ -218,20 +236,34 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
     Ok(())
 }
 
-fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
+/// The scenario of a headless command (which uses the built-in model) and the
+/// Ctrl-C flag: Ctrl-C stops the run cleanly, the trace so far flushed and the
+/// summary written.
+fn headless_setup(
+    cli: &Cli,
+    command: &str,
+    scenario: &str,
+) -> Result<(
+    gangway_sim::scenario::Scenario,
+    std::sync::Arc<std::sync::atomic::AtomicBool>,
+)> {
     anyhow::ensure!(
         cli.urdf.is_none() && cli.params.is_none(),
-        "run uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
+        "{command} uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
     );
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let scenario = gangway_sim::scenario::Scenario::load(scenario)?;
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    Ok((scenario, interrupt))
+}
+
+fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
+    let (scenario, interrupt) = headless_setup(cli, "run", &a.scenario)?;
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = interrupt.clone();
-    // Ctrl-C stops the run cleanly: the trace so far is flushed and the summary written.
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
     let opts = gangway_sim::runner::RunOptions {
         out_dir: out.clone(),
         duration_s: a.duration,
@@ -279,5 +311,52 @@ fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
             .collect();
         println!("alarms: {}", names.join(", "));
     }
+    Ok(())
+}
+
+fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
+    let (scenario, interrupt) = headless_setup(cli, "compare", &a.scenario)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", scenario.name)));
+    let opts = gangway_sim::runner::RunOptions {
+        out_dir: out.clone(),
+        duration_s: a.duration,
+        dt_s: None,
+        sample_hz: 100.0,
+        progress: true,
+        controller: None,
+    };
+    let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
+    println!(
+        "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | alarms |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for s in &summaries {
+        let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
+        let f = &s.contact_force_after_settle_n;
+        let force = if f.max > 0.0 {
+            format!("{:.0} / {:.0} / {:.0}", f.min, f.mean, f.max)
+        } else {
+            "-".into()
+        };
+        let alarms: Vec<&str> = s.alarms.keys().map(String::as_str).collect();
+        println!(
+            "| {} | {} | {} | {:.1} | {:.1} | {} | {} |",
+            s.controller,
+            pct(s.compensation_x),
+            pct(s.compensation_z),
+            s.residual_tip_range_x_m * 1e3,
+            s.residual_tip_range_z_m * 1e3,
+            force,
+            if alarms.is_empty() {
+                "none".into()
+            } else {
+                alarms.join(", ")
+            }
+        );
+    }
+    println!("plot: {}", out.join("compare.png").display());
     Ok(())
 }

@@ -6,9 +6,9 @@ use crate::plot::{plot_panels, Panel};
 use crate::scenario::Scenario;
 use crate::scene::{Scene, SceneError};
 use crate::sim::{Rig, RigError, Sample, SimError, SimOptions};
-use std::collections::BTreeMap;
 use nalgebra::Vector3;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -408,7 +408,13 @@ impl Peaks {
         let dt = s.t_s - self.last_t_s;
         self.last_t_s = s.t_s;
         if s.t_s >= SETTLE_S - 1e-9 {
-            let vals = [s.tip_in_world.x, s.tip_in_world.z, s.ship[0], s.ship[2], s.contact_force_n];
+            let vals = [
+                s.tip_in_world.x,
+                s.tip_in_world.z,
+                s.ship[0],
+                s.ship[2],
+                s.contact_force_n,
+            ];
             for (r, v) in self.settled.iter_mut().zip(vals) {
                 r.add(v);
             }

@@ -11,7 +11,10 @@ use thiserror::Error;
 pub const BUILTIN: [(&str, &str); 8] = [
     ("slew-test", include_str!("../assets/scenarios/slew-test.toml")),
     ("luff-test", include_str!("../assets/scenarios/luff-test.toml")),
-    ("telescope-test", include_str!("../assets/scenarios/telescope-test.toml")),
+    (
+        "telescope-test",
+        include_str!("../assets/scenarios/telescope-test.toml"),
+    ),
     ("amc", include_str!("../assets/scenarios/amc.toml")),
     ("amc-loaded", include_str!("../assets/scenarios/amc-loaded.toml")),
     ("amc-contact", include_str!("../assets/scenarios/amc-contact.toml")),

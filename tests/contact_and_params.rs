@@ -68,6 +68,19 @@ fn bad_parameters_name_the_key() {
         ),
         (base.replacen("[contact]", "[contact]\nstifness = 3.0", 1), "stifness"),
         (base.replacen("dt_s = 0.002", "dt_s = \"fast\"", 1), "dt_s"),
+        (
+            base.replacen("default_preset = \"reference\"", "default_preset = \"turbo\"", 1),
+            "control.default_preset",
+        ),
+        (base.replacen("rate_hz = 500.0", "rate_hz = -1.0", 1), "control.rate_hz"),
+        (
+            base.replacen("dead_band_compensation = 0.10", "dead_band_compensation = 0.9", 1),
+            "control.presets.enhanced.dead_band_compensation",
+        ),
+        (
+            base.replacen("force_k_fi = 1.0e-4", "force_k_fi = -1.0e-4", 1),
+            "control.presets.reference.force_k_fi",
+        ),
     ];
     for (text, key) in cases {
         let e = Params::from_toml(&text, "params.toml").unwrap_err().to_string();

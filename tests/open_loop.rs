@@ -34,6 +34,7 @@ fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
         dt_s: dt,
         sample_hz: 100.0,
         progress: false,
+        controller: None,
     };
     let summary = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let mut reader = csv::Reader::from_path(dir.join("trace.csv")).unwrap();
@@ -290,6 +291,7 @@ fn runs_are_deterministic_bit_for_bit() {
             dt_s: None,
             sample_hz: 500.0,
             progress: false,
+            controller: None,
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let text = std::fs::read(dir.join("trace.csv")).unwrap();

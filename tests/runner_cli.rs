@@ -160,3 +160,27 @@ fn ctrl_c_leaves_a_complete_flushed_trace() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "interrupted");
 }
+
+#[test]
+fn compare_runs_each_preset_and_plots_them_together() {
+    let d = tmp("compare");
+    let (code, stdout, err) = run(&["compare", "amc", "--out", d.to_str().unwrap(), "--duration", "4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("| reference |") && stdout.contains("| enhanced |"),
+        "{stdout}"
+    );
+    assert!(d.join("compare.png").metadata().unwrap().len() > 10_000);
+    for p in ["reference", "enhanced"] {
+        let summary = std::fs::read_to_string(d.join(p).join("summary.json")).unwrap();
+        assert!(summary.contains(&format!("\"controller\": \"{p}\"")), "{summary}");
+        assert!(summary.contains("\"compensation_x\""));
+    }
+    let (code, _, err) = run(&["run", "amc", "--controller", "turbo", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("turbo") && err.contains("enhanced") && err.contains("reference"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

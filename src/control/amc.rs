@@ -14,6 +14,9 @@ use crate::model::{Model, NDOF};
 use crate::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
 
+/// How far ahead (in time, at the operator's speed) the target's reach is checked, s.
+pub const LOOK_AHEAD_S: f64 = 0.5;
+
 /// What the loop needs to know at one controller cycle.
 #[derive(Debug, Clone, Copy)]
 pub struct LoopInput<'a> {
@@ -57,7 +60,13 @@ pub struct AmcLoop {
 impl AmcLoop {
     /// Engages at `t_s` with the tip held where it is now (no jump); the
     /// compensation fades in over `soft_start_s`.
-    pub fn engage(tip_in_world: Point3<f64>, tip_in_base: Point3<f64>, q: &JointVector, t_s: f64, soft_start_s: f64) -> Self {
+    pub fn engage(
+        tip_in_world: Point3<f64>,
+        tip_in_base: Point3<f64>,
+        q: &JointVector,
+        t_s: f64,
+        soft_start_s: f64,
+    ) -> Self {
         Self {
             hold_in_base: tip_in_base,
             engaged_t_s: t_s,
@@ -82,16 +91,32 @@ impl AmcLoop {
         target_in_world: &Point3<f64>,
         target_rate_in_world: &Vector3<f64>,
     ) -> Desired {
+        self.desired_blended(inp, target_in_world, target_rate_in_world, true)
+    }
+
+    /// As [`desired`](Self::desired); `soft_start = false` ignores the fade-in
+    /// (where the target itself lies, for the reach check).
+    fn desired_blended(
+        &self,
+        inp: &LoopInput,
+        target_in_world: &Point3<f64>,
+        target_rate_in_world: &Vector3<f64>,
+        soft_start: bool,
+    ) -> Desired {
         let pose = inp.vessel.world_from_vessel;
         let rel = target_in_world - Point3::from(pose.translation.vector);
         let comp = Point3::from(pose.rotation.inverse() * rel);
-        let rate_rel = target_rate_in_world - inp.vessel.velocity_in_world - inp.vessel.angular_velocity_in_world.cross(&rel);
+        let rate_rel =
+            target_rate_in_world - inp.vessel.velocity_in_world - inp.vessel.angular_velocity_in_world.cross(&rel);
         let comp_rate = pose.rotation.inverse() * rate_rel;
         // soft start: blend from holding the engagement pose on the vessel to
         // full compensation with a smoothstep w(τ) = 3τ² − 2τ³
-        let (w, w_rate) = if self.soft_start_s > 0.0 {
+        let (w, w_rate) = if soft_start && self.soft_start_s > 0.0 {
             let tau = ((inp.t_s - self.engaged_t_s) / self.soft_start_s).clamp(0.0, 1.0);
-            (tau * tau * (3.0 - 2.0 * tau), 6.0 * tau * (1.0 - tau) / self.soft_start_s)
+            (
+                tau * tau * (3.0 - 2.0 * tau),
+                6.0 * tau * (1.0 - tau) / self.soft_start_s,
+            )
         } else {
             (1.0, 0.0)
         };
@@ -125,16 +150,25 @@ impl AmcLoop {
         }
     }
 
-    /// Moves the target by `v_op · dt` unless that would take it out of reach
-    /// (then the target stays, and the operator's push is refused).
-    pub fn advance_target(&mut self, inp: &LoopInput, v_op: &Vector3<f64>) {
+    /// Moves the target at `v_op`, slowing down as it nears the workspace limit:
+    /// the speed is halved until a look-ahead of [`LOOK_AHEAD_S`] at that speed
+    /// stays in reach, so the target approaches the limit with a time constant
+    /// of about `LOOK_AHEAD_S` and the booms do not overshoot into a stop.
+    /// Returns the speed actually used.
+    pub fn advance_target(&mut self, inp: &LoopInput, v_op: &Vector3<f64>) -> Vector3<f64> {
         if v_op.norm() == 0.0 {
-            return;
+            return Vector3::zeros();
         }
-        let moved = self.target_in_world + v_op * inp.dt_s;
-        if !self.desired(inp, &moved, v_op).saturated {
-            self.target_in_world = moved;
+        let mut v = *v_op;
+        for _ in 0..8 {
+            let ahead = self.target_in_world + v * LOOK_AHEAD_S;
+            if !self.desired_blended(inp, &ahead, &v, false).saturated {
+                self.target_in_world += v * inp.dt_s;
+                return v;
+            }
+            v *= 0.5;
         }
+        Vector3::zeros()
     }
 
     /// Valve signals (before smoothing) that drive the actuators to hold the

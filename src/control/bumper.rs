@@ -39,15 +39,7 @@ impl ForceLoop {
 
     /// One controller cycle: `force_n` from the load cell, `tip_rate_x_m_s` the
     /// tip's world x velocity (for Ḟ).
-    pub fn update(
-        &mut self,
-        force_n: f64,
-        tip_rate_x_m_s: f64,
-        gains: &PresetParams,
-        f_d: f64,
-        k_b: f64,
-        dt_s: f64,
-    ) {
+    pub fn update(&mut self, force_n: f64, tip_rate_x_m_s: f64, gains: &PresetParams, f_d: f64, k_b: f64, dt_s: f64) {
         self.force_filtered_n = low_pass(self.force_filtered_n, force_n, gains.force_filter_tau_s, dt_s);
         let in_contact = force_n > 0.0;
         self.had_contact |= in_contact;

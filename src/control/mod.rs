@@ -151,6 +151,10 @@ impl Controller {
         let offset = self.force.as_ref().map_or(0.0, |f| f.offset_m);
         self.amc.as_ref().map(|a| a.target_in_world + Vector3::x() * offset)
     }
+    /// The desired joint state of the last AMC cycle.
+    pub fn desired(&self) -> Option<amc::Desired> {
+        self.amc.as_ref().map(|a| a.desired)
+    }
     /// Bumper mode's target offset along world x, m.
     pub fn bumper_offset_m(&self) -> Option<f64> {
         self.force.as_ref().map(|f| f.offset_m)
@@ -269,9 +273,10 @@ impl Controller {
                         }
                     }
                 }
-                amc.advance_target(&inp, &v_op);
-                let raw = amc.valve_signals(&inp, &v_op, &offset, &offset_rate);
-                alarms.set(Alarm::TargetOutOfReach, amc.desired.saturated);
+                let v_allowed = amc.advance_target(&inp, &v_op);
+                let held_back = v_allowed.norm() < v_op.norm();
+                let raw = amc.valve_signals(&inp, &v_allowed, &offset, &offset_rate);
+                alarms.set(Alarm::TargetOutOfReach, amc.desired.saturated || held_back);
                 self.u = raw.map(|v| v.clamp(-1.0, 1.0));
             }
         }

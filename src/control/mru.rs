@@ -54,7 +54,10 @@ impl MruConfig {
             return Err(format!("latency_s = {}: at most 2 s", self.latency_s));
         }
         if self.bias_position_m.iter().any(|b| !b.is_finite() || b.abs() > 10.0) {
-            return Err(format!("bias_position_m = {:?}: each within ±10 m", self.bias_position_m));
+            return Err(format!(
+                "bias_position_m = {:?}: each within ±10 m",
+                self.bias_position_m
+            ));
         }
         Ok(())
     }
@@ -85,10 +88,11 @@ impl Mru {
     }
 
     pub fn is_ideal(&self) -> bool {
-        self.config == MruConfig {
-            seed: self.config.seed,
-            ..Default::default()
-        }
+        self.config
+            == MruConfig {
+                seed: self.config.seed,
+                ..Default::default()
+            }
     }
 
     /// The measurement at `t_s`, given the true state then.

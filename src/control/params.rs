@@ -102,7 +102,11 @@ impl PresetParams {
     /// Every number of the preset with its key, for validation.
     fn numbers(&self) -> Vec<(String, f64, bool)> {
         let mut v = Vec::new();
-        for (name, g) in [("slew", &self.slew), ("luff", &self.luff), ("telescope", &self.telescope)] {
+        for (name, g) in [
+            ("slew", &self.slew),
+            ("luff", &self.luff),
+            ("telescope", &self.telescope),
+        ] {
             for (key, x) in [
                 ("k_ff_out", g.k_ff_out),
                 ("k_ff_in", g.k_ff_in),
@@ -151,18 +155,48 @@ impl ControlParams {
                 "must not be negative",
             ),
             ("control.rate_hz", self.rate_hz, self.rate_hz > 0.0, "must be positive"),
-            ("control.joystick_tau_s", self.joystick_tau_s, self.joystick_tau_s >= 0.0, "must not be negative"),
-            ("control.soft_start_s", self.soft_start_s, (0.0..=30.0).contains(&self.soft_start_s), "must be in [0, 30] s"),
-            ("control.tip_speed_max_m_s", self.tip_speed_max_m_s, self.tip_speed_max_m_s > 0.0, "must be positive"),
+            (
+                "control.joystick_tau_s",
+                self.joystick_tau_s,
+                self.joystick_tau_s >= 0.0,
+                "must not be negative",
+            ),
+            (
+                "control.soft_start_s",
+                self.soft_start_s,
+                (0.0..=30.0).contains(&self.soft_start_s),
+                "must be in [0, 30] s",
+            ),
+            (
+                "control.tip_speed_max_m_s",
+                self.tip_speed_max_m_s,
+                self.tip_speed_max_m_s > 0.0,
+                "must be positive",
+            ),
             (
                 "control.bumper_engage_distance_m",
                 self.bumper_engage_distance_m,
                 self.bumper_engage_distance_m >= 0.0,
                 "must not be negative",
             ),
-            ("control.force_target_n", self.force_target_n, self.force_target_n > 0.0, "must be positive"),
-            ("control.alarms.pressure_high_bar", a.pressure_high_bar, a.pressure_high_bar > 0.0, "must be positive"),
-            ("control.alarms.end_stop_margin", a.end_stop_margin, a.end_stop_margin >= 0.0, "must not be negative"),
+            (
+                "control.force_target_n",
+                self.force_target_n,
+                self.force_target_n > 0.0,
+                "must be positive",
+            ),
+            (
+                "control.alarms.pressure_high_bar",
+                a.pressure_high_bar,
+                a.pressure_high_bar > 0.0,
+                "must be positive",
+            ),
+            (
+                "control.alarms.end_stop_margin",
+                a.end_stop_margin,
+                a.end_stop_margin >= 0.0,
+                "must not be negative",
+            ),
             (
                 "control.alarms.force_band_fraction",
                 a.force_band_fraction,
@@ -175,7 +209,12 @@ impl ControlParams {
                 a.force_band_settle_s >= 0.0,
                 "must not be negative",
             ),
-            ("control.alarms.force_max_n", a.force_max_n, a.force_max_n > 0.0, "must be positive"),
+            (
+                "control.alarms.force_max_n",
+                a.force_max_n,
+                a.force_max_n > 0.0,
+                "must be positive",
+            ),
         ];
         for (key, value, ok, reason) in checks {
             if !(ok && value.is_finite()) {
@@ -183,7 +222,11 @@ impl ControlParams {
             }
         }
         if !self.presets.contains_key(&self.default_preset) {
-            return Err(("control.default_preset".into(), f64::NAN, "names no preset in [control.presets]"));
+            return Err((
+                "control.default_preset".into(),
+                f64::NAN,
+                "names no preset in [control.presets]",
+            ));
         }
         for (name, p) in &self.presets {
             for (key, value, ok) in p.numbers() {

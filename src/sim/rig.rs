@@ -67,7 +67,7 @@ impl Rig {
 
     /// Advances one plant step (the controller runs on its own cycle).
     pub fn step(&mut self) -> Result<(), SimError> {
-        if self.steps % self.control_every == 0 {
+        if self.steps.is_multiple_of(self.control_every) {
             let m = read_sensors(&self.plant, &mut self.mru);
             let dt = self.control_period_s();
             let scene = &self.plant.scene;
@@ -103,7 +103,11 @@ impl Rig {
         alarms.set(Alarm::EndStopLuff, at_stop(LUFF));
         alarms.set(Alarm::EndStopTelescope, at_stop(TELESCOPE));
         let h = &self.plant.scene.params.hydraulics;
-        let dcv_l_min = [h.slew.dcv_q_nom_l_min, h.luff.dcv_q_nom_l_min, h.telescope.dcv_q_nom_l_min];
+        let dcv_l_min = [
+            h.slew.dcv_q_nom_l_min,
+            h.luff.dcv_q_nom_l_min,
+            h.telescope.dcv_q_nom_l_min,
+        ];
         let dumping = |k: usize| s.relief_flow_m3_s[k] * 60_000.0 > a.relief_flow_fraction * dcv_l_min[k];
         alarms.set(Alarm::ReliefOpenSlew, dumping(0));
         alarms.set(Alarm::ReliefOpenLuff, dumping(1));
