@@ -4,6 +4,8 @@
 //! Data flows one way: URDF + parameters → [`model::Model`] → simulation state →
 //! snapshot → renderer and UI.
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod compare;
 pub mod contact;
 pub mod control;
@@ -14,10 +16,16 @@ pub mod kinematics;
 pub mod model;
 pub mod params;
 pub mod plot;
+#[cfg(feature = "gui")]
+pub mod render;
 pub mod runner;
 pub mod scenario;
 pub mod scene;
+#[cfg(feature = "gui")]
+pub mod screenshot;
 pub mod sim;
+#[cfg(feature = "gui")]
+pub mod ui;
 pub mod vessel;
 
 /// The built-in scene URDF (`assets/gangway.urdf`), compiled in.

@@ -35,6 +35,53 @@ enum Command {
     Run(RunArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
+    /// Run a scenario headless to a time and render that instant to a PNG (no window)
+    #[cfg(feature = "gui")]
+    Screenshot(ScreenshotArgs),
+    /// Open the interactive 3-D window (the default command)
+    #[cfg(feature = "gui")]
+    Window(WindowArgs),
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+struct ScreenshotArgs {
+    /// A built-in scenario or a path to a TOML file (default: demo, the default scene)
+    #[arg(default_value = "demo")]
+    scenario: String,
+    /// Simulated time of the picture, s
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    time: f64,
+    /// Camera preset: overview, operator, side, tip, platform
+    #[arg(long, default_value = "overview")]
+    camera: String,
+    /// Image size, WIDTHxHEIGHT pixels
+    #[arg(long, default_value = "1280x720")]
+    size: String,
+    /// Output PNG
+    #[arg(long, default_value = "screenshot.png")]
+    out: PathBuf,
+    /// Leave the egui panels out
+    #[arg(long)]
+    no_ui: bool,
+    /// Controller preset (reference, enhanced), overriding the scenario's
+    #[arg(long)]
+    controller: Option<String>,
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone, Default)]
+struct WindowArgs {
+    /// A built-in scenario or a path to a TOML file (default: demo)
+    #[arg(default_value = "demo")]
+    scenario: String,
+    /// Controller preset (reference, enhanced)
+    #[arg(long)]
+    controller: Option<String>,
+    /// Quit after this many seconds of wall time and print the frame rate and the
+    /// simulation's drift against wall time (the `--bench` report)
+    #[arg(long, allow_negative_numbers = true)]
+    bench: Option<f64>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -137,6 +184,19 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Passive(a)) => passive(&cli, a),
         Some(Command::Run(a)) => run_scenario(&cli, a),
         Some(Command::Compare(a)) => compare(&cli, a),
+        #[cfg(feature = "gui")]
+        Some(Command::Screenshot(a)) => screenshot(&cli, a),
+        #[cfg(feature = "gui")]
+        Some(Command::Window(a)) => window(&cli, a),
+        #[cfg(feature = "gui")]
+        None => window(
+            &cli,
+            &WindowArgs {
+                scenario: "demo".into(),
+                ..Default::default()
+            },
+        ),
+        #[cfg(not(feature = "gui"))]
         None => passive(&cli, &PassiveArgs::default()),
     }
 }
@@ -358,5 +418,73 @@ fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         );
     }
     println!("plot: {}", out.join("compare.png").display());
+    Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn parse_size(s: &str) -> Result<(u32, u32)> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .with_context(|| format!("--size {s}: write it as WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .with_context(|| format!("--size {s}: width '{w}' is not a whole number"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .with_context(|| format!("--size {s}: height '{h}' is not a whole number"))?;
+    Ok((w, h))
+}
+
+#[cfg(feature = "gui")]
+fn camera_preset(name: &str) -> Result<gangway_sim::render::CameraPreset> {
+    use gangway_sim::render::CameraPreset;
+    CameraPreset::parse(name).with_context(|| {
+        let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
+        format!("--camera {name}: the presets are {}", names.join(", "))
+    })
+}
+
+#[cfg(feature = "gui")]
+fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
+    anyhow::ensure!(
+        cli.urdf.is_none() && cli.params.is_none(),
+        "screenshot uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
+    );
+    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let opts = gangway_sim::screenshot::ShotOptions {
+        time_s: a.time,
+        camera: camera_preset(&a.camera)?,
+        size: parse_size(&a.size)?,
+        ui: !a.no_ui,
+        controller: a.controller.clone(),
+    };
+    let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
+    shot.image
+        .save(&a.out)
+        .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
+    println!(
+        "{}: {} at t = {:.2} s, camera {}, {}x{} in {:.0} ms on {}",
+        a.out.display(),
+        scenario.name,
+        shot.sample.t_s,
+        a.camera,
+        opts.size.0,
+        opts.size.1,
+        shot.render_s * 1e3,
+        shot.adapter
+    );
+    Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
+    anyhow::ensure!(
+        cli.urdf.is_none() && cli.params.is_none(),
+        "the window uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
+    );
+    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    gangway_sim::app::run(scenario, a.controller.clone(), a.bench)?;
     Ok(())
 }

@@ -249,31 +249,7 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(file));
     csv.write_record(COLUMNS).map_err(|e| out_err(&trace_path, &e))?;
 
-    let i = &scenario.initial;
-    let q0 = Vector3::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
-    let options = SimOptions {
-        dt_s: dt,
-        tip_load_kg: scenario.load.tip_mass_kg,
-        platform_face_x_m: scenario.platform.face_x_m,
-        contact_enabled: scenario.platform.contact,
-    };
-    let mut scene = scene;
-    let control = &mut scene.params.control;
-    if let Some(t) = scenario.control.joystick_tau_s {
-        control.joystick_tau_s = t;
-    }
-    if let Some(f) = scenario.control.force_target_n {
-        control.force_target_n = f;
-    }
-    let preset = opts
-        .controller
-        .clone()
-        .or_else(|| scenario.control.preset.clone())
-        .unwrap_or_else(|| control.default_preset.clone());
-    let mut sim = Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
-        RigError::Sim(e) => RunError::Sim(e),
-        RigError::Control(e) => RunError::Control(format!("scenario '{}': control.preset: {e}", scenario.name)),
-    })?;
+    let mut sim = rig_for(scenario, scene, dt, opts.controller.as_deref())?;
     let steps = (duration / dt).round() as u64;
     let every = ((1.0 / dt) / opts.sample_hz).round().max(1.0) as u64;
     let mut samples: Vec<Sample> = Vec::with_capacity((steps / every + 2) as usize);
@@ -352,7 +328,39 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     outcome.map(|_| summary)
 }
 
-fn apply_events(scenario: &Scenario, rig: &mut Rig, next: &mut usize, refusals: &mut Vec<String>) {
+/// The rig a scenario starts from: initial joints, load, platform, the
+/// scenario's control settings and the preset (`controller` overrides the
+/// scenario's, which overrides the parameter file's default).
+pub fn rig_for(scenario: &Scenario, scene: Scene, dt: f64, controller: Option<&str>) -> Result<Rig, RunError> {
+    let i = &scenario.initial;
+    let q0 = Vector3::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
+    let options = SimOptions {
+        dt_s: dt,
+        tip_load_kg: scenario.load.tip_mass_kg,
+        platform_face_x_m: scenario.platform.face_x_m,
+        contact_enabled: scenario.platform.contact,
+    };
+    let mut scene = scene;
+    let control = &mut scene.params.control;
+    if let Some(t) = scenario.control.joystick_tau_s {
+        control.joystick_tau_s = t;
+    }
+    if let Some(f) = scenario.control.force_target_n {
+        control.force_target_n = f;
+    }
+    let preset = controller
+        .map(str::to_string)
+        .or_else(|| scenario.control.preset.clone())
+        .unwrap_or_else(|| control.default_preset.clone());
+    Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
+        RigError::Sim(e) => RunError::Sim(e),
+        RigError::Control(e) => RunError::Control(format!("scenario '{}': control.preset: {e}", scenario.name)),
+    })
+}
+
+/// Applies the scenario's events that are due at the rig's time; `next` is the
+/// first event not yet applied. Refused mode requests are appended to `refusals`.
+pub fn apply_events(scenario: &Scenario, rig: &mut Rig, next: &mut usize, refusals: &mut Vec<String>) {
     while let Some(e) = scenario.events.get(*next) {
         if e.t_s > rig.t_s() + 1e-9 {
             break;

@@ -8,7 +8,8 @@ use std::path::Path;
 use thiserror::Error;
 
 /// Built-in scenarios, compiled in: (name, TOML).
-pub const BUILTIN: [(&str, &str); 8] = [
+pub const BUILTIN: [(&str, &str); 9] = [
+    ("demo", include_str!("../assets/scenarios/demo.toml")),
     ("slew-test", include_str!("../assets/scenarios/slew-test.toml")),
     ("luff-test", include_str!("../assets/scenarios/luff-test.toml")),
     (

@@ -1,0 +1,108 @@
+// Lit, shadowed meshes and the sea surface (gangway-sim).
+// Colours are linear; the target is sRGB, so the hardware encodes on write.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    light_view_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    // xyz: unit vector towards the sun; w: shadow map texel size
+    sun_dir: vec4<f32>,
+    // rgb: fog / horizon colour; w: fog density (1/m)
+    fog: vec4<f32>,
+    sky_top: vec4<f32>,
+};
+
+struct Object {
+    model: mat4x4<f32>,
+    normal_matrix: mat4x4<f32>,
+    color: vec4<f32>,
+    // x: 1 for the sea (water shading), y: 1 to skip the shadow lookup
+    params: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> g: Globals;
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
+@group(1) @binding(0) var<uniform> obj: Object;
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+@vertex
+fn vs_main(@location(0) pos: vec3<f32>, @location(1) normal: vec3<f32>) -> VsOut {
+    var out: VsOut;
+    let world = obj.model * vec4<f32>(pos, 1.0);
+    out.world = world.xyz;
+    out.normal = normalize((obj.normal_matrix * vec4<f32>(normal, 0.0)).xyz);
+    out.clip = g.view_proj * world;
+    return out;
+}
+
+fn shadow_factor(world: vec3<f32>, n_dot_l: f32) -> f32 {
+    let p = g.light_view_proj * vec4<f32>(world, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0 || ndc.z > 1.0) {
+        return 1.0;
+    }
+    let bias = 0.0015 + 0.004 * (1.0 - n_dot_l);
+    let t = g.sun_dir.w;
+    var sum = 0.0;
+    for (var dy = -1; dy <= 1; dy += 2) {
+        for (var dx = -1; dx <= 1; dx += 2) {
+            let o = vec2<f32>(f32(dx), f32(dy)) * 0.5 * t;
+            sum += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, ndc.z - bias);
+        }
+    }
+    return sum * 0.25;
+}
+
+@fragment
+fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var n = normalize(in.normal);
+    if (!front) {
+        n = -n;
+    }
+    let l = g.sun_dir.xyz;
+    let v = normalize(g.eye.xyz - in.world);
+    let n_dot_l = max(dot(n, l), 0.0);
+    var lit = 1.0;
+    if (obj.params.y < 0.5) {
+        lit = shadow_factor(in.world, n_dot_l);
+    }
+    let sun = vec3<f32>(1.0, 0.96, 0.88) * 1.7;
+    // hemisphere ambient: sky from above, sea bounce from below
+    let ambient = mix(vec3<f32>(0.10, 0.13, 0.16), vec3<f32>(0.32, 0.40, 0.50), n.z * 0.5 + 0.5);
+    var base = obj.color.rgb;
+    var color: vec3<f32>;
+    if (obj.params.x > 0.5) {
+        // water: diffuse body colour, Fresnel sky reflection, sun glint
+        let fresnel = 0.02 + 0.98 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
+        let r = reflect(-v, n);
+        let sky = mix(g.fog.rgb, g.sky_top.rgb, clamp(r.z * 2.0, 0.0, 1.0));
+        let h = normalize(l + v);
+        let glint = pow(max(dot(n, h), 0.0), 180.0) * 3.0 * lit;
+        color = base * (ambient + sun * n_dot_l * 0.35 * lit) * (1.0 - fresnel) + sky * fresnel + vec3<f32>(glint);
+    } else {
+        let h = normalize(l + v);
+        let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25 * lit * n_dot_l;
+        color = base * (ambient + sun * n_dot_l * lit) + vec3<f32>(spec);
+    }
+    // aerial perspective: exponential fog towards the horizon colour
+    let dist = length(g.eye.xyz - in.world);
+    let fog = 1.0 - exp(-dist * g.fog.w);
+    color = mix(color, g.fog.rgb, clamp(fog, 0.0, 1.0));
+    // a gentle tone map keeps the sunlit yellow from clipping
+    color = color / (1.0 + 0.15 * color);
+    return vec4<f32>(color, 1.0);
+}
+
+// Depth only, from the sun.
+@vertex
+fn vs_shadow(@location(0) pos: vec3<f32>, @location(1) normal: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return g.light_view_proj * (obj.model * vec4<f32>(pos, 1.0));
+}

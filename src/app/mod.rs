@@ -1,0 +1,483 @@
+//! The interactive window (feature `gui`): winit + wgpu draw the scene and the
+//! egui panels; the simulation runs in its own thread (`sim_thread`); keyboard,
+//! mouse (and a gamepad with feature `gamepad`) go back as commands.
+
+pub mod sim_thread;
+
+use crate::control::Mode;
+use crate::model::Model;
+use crate::render::offscreen::{device, instance, RenderError};
+use crate::render::{CameraPreset, OrbitCamera, Renderer, SceneView, UiPaint};
+use crate::scenario::Scenario;
+use crate::scene::Scene;
+use crate::ui::{self, Command, History, UiState};
+use crate::vessel::VesselMotion;
+use sim_thread::SimHandle;
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::Instant;
+use thiserror::Error;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{KeyCode, ModifiersState, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+#[derive(Debug, Error)]
+pub enum AppError {
+    #[error(
+        "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. The window needs X11 or Wayland \
+         (on a server: `xvfb-run -s \"-screen 0 1280x720x24\" gangway-sim`). Without a display, use the \
+         headless commands: `gangway-sim run SCENARIO` (trace, summary, plots) or \
+         `gangway-sim screenshot SCENARIO --time T --out FILE.png`"
+    )]
+    NoDisplay,
+    #[error("cannot open the window: {0}")]
+    Window(String),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("{0}")]
+    Sim(String),
+}
+
+/// Opens the window on `scenario` and runs until it is closed (or, with
+/// `bench_s`, for that many seconds, then prints the frame rate and drift).
+pub fn run(scenario: Scenario, controller: Option<String>, bench_s: Option<f64>) -> Result<(), AppError> {
+    if cfg!(target_os = "linux")
+        && std::env::var_os("DISPLAY").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        return Err(AppError::NoDisplay);
+    }
+    let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App {
+        scenario,
+        controller,
+        bench_s,
+        running: None,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| AppError::Window(e.to_string()))?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct App {
+    scenario: Scenario,
+    controller: Option<String>,
+    bench_s: Option<f64>,
+    running: Option<Running>,
+    error: Option<AppError>,
+}
+
+struct Running {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    renderer: Renderer,
+    view: SceneView,
+    model: Model,
+    motion: Box<dyn VesselMotion>,
+    epoch: u64,
+    egui_ctx: egui::Context,
+    egui_state: egui_winit::State,
+    ui_state: UiState,
+    history: History,
+    sim: SimHandle,
+    orbit: Option<OrbitCamera>,
+    keys: HashSet<KeyCode>,
+    modifiers: ModifiersState,
+    joystick: [f64; 3],
+    drag: Option<(MouseButton, (f64, f64))>,
+    cursor: (f64, f64),
+    frames: u32,
+    fps_since: Instant,
+    fps: f32,
+    started: Instant,
+    total_frames: u64,
+    /// Panel texture changes of frames that could not be drawn.
+    pending_textures: egui::TexturesDelta,
+    #[cfg(feature = "gamepad")]
+    gamepad: Option<gilrs::Gilrs>,
+}
+
+impl App {
+    fn start(&mut self, el: &ActiveEventLoop) -> Result<Running, AppError> {
+        let attrs = Window::default_attributes()
+            .with_title(format!("gangway-sim — {}", self.scenario.name))
+            .with_inner_size(winit::dpi::PhysicalSize::new(1280, 720));
+        let window = Arc::new(el.create_window(attrs).map_err(|e| AppError::Window(e.to_string()))?);
+        let inst = instance();
+        let surface = inst
+            .create_surface(window.clone())
+            .map_err(|e| AppError::Window(format!("no drawing surface: {e}")))?;
+        let (adapter, device, queue) = device(&inst, Some(&surface))?;
+        let caps = surface.get_capabilities(&adapter);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or_else(|| AppError::Window("the surface offers no format".into()))?;
+        let size = window.inner_size();
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            color_space: wgpu::SurfaceColorSpace::Auto,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+        };
+        surface.configure(&device, &config);
+        let scene = Scene::builtin(&self.scenario.vessel).map_err(|e| AppError::Sim(e.to_string()))?;
+        let view = SceneView::new(&scene.model).map_err(|e| AppError::Sim(e.to_string()))?;
+        let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea);
+        let sim = sim_thread::spawn(self.scenario.clone(), self.controller.clone()).map_err(AppError::Sim)?;
+        let egui_ctx = egui::Context::default();
+        ui::headless::setup(&egui_ctx);
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        let published = sim.latest();
+        let motion = published.vessel.build().map_err(|e| AppError::Sim(e.to_string()))?;
+        Ok(Running {
+            window,
+            surface,
+            config,
+            renderer,
+            view,
+            model: scene.model,
+            motion,
+            epoch: published.epoch,
+            egui_ctx,
+            egui_state,
+            ui_state: UiState::new(&self.scenario.name),
+            history: History::default(),
+            sim,
+            orbit: None,
+            keys: HashSet::new(),
+            modifiers: ModifiersState::empty(),
+            joystick: [0.0; 3],
+            drag: None,
+            cursor: (0.0, 0.0),
+            frames: 0,
+            fps_since: Instant::now(),
+            fps: 0.0,
+            started: Instant::now(),
+            total_frames: 0,
+            pending_textures: Default::default(),
+            #[cfg(feature = "gamepad")]
+            gamepad: gilrs::Gilrs::new().ok(),
+        })
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, el: &ActiveEventLoop) {
+        if self.running.is_some() {
+            return;
+        }
+        match self.start(el) {
+            Ok(r) => self.running = Some(r),
+            Err(e) => {
+                self.error = Some(e);
+                el.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(r) = self.running.as_mut() else { return };
+        let consumed = r.egui_state.on_window_event(&r.window, &event).consumed;
+        match event {
+            WindowEvent::CloseRequested => el.exit(),
+            WindowEvent::Resized(size) => {
+                // a minimised window has size zero: keep the old surface until it comes back
+                if size.width > 0 && size.height > 0 {
+                    r.config.width = size.width;
+                    r.config.height = size.height;
+                    r.surface.configure(&r.renderer.device, &r.config);
+                }
+            }
+            WindowEvent::ModifiersChanged(m) => r.modifiers = m.state(),
+            WindowEvent::KeyboardInput { event, .. } if !consumed || !r.egui_ctx.egui_wants_keyboard_input() => {
+                if let PhysicalKey::Code(code) = event.physical_key {
+                    if event.state == ElementState::Pressed {
+                        if !event.repeat && r.key_pressed(code) {
+                            el.exit();
+                        }
+                        r.keys.insert(code);
+                    } else {
+                        r.keys.remove(&code);
+                    }
+                }
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let (x, y) = (position.x, position.y);
+                if let Some((button, last)) = r.drag {
+                    let size = r.window.inner_size();
+                    let (dx, dy) = ((x - last.0) as f32, (y - last.1) as f32);
+                    r.ensure_orbit();
+                    if let Some(o) = r.orbit.as_mut() {
+                        if button == MouseButton::Left {
+                            o.orbit(-dx * 0.005, dy * 0.005);
+                        } else {
+                            o.pan(dx / size.width.max(1) as f32, dy / size.height.max(1) as f32);
+                        }
+                    }
+                    r.drag = Some((button, (x, y)));
+                }
+                r.cursor = (x, y);
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                if state == ElementState::Pressed && !consumed && !r.egui_ctx.egui_wants_pointer_input() {
+                    r.drag = Some((button, r.cursor));
+                } else if state == ElementState::Released {
+                    r.drag = None;
+                }
+            }
+            WindowEvent::MouseWheel { delta, .. } if !consumed && !r.egui_ctx.egui_wants_pointer_input() => {
+                let lines = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                r.ensure_orbit();
+                if let Some(o) = r.orbit.as_mut() {
+                    o.zoom(0.9f32.powf(lines));
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                r.frame();
+                if let Some(limit) = self.bench_s {
+                    let wall = r.started.elapsed().as_secs_f64();
+                    if wall >= limit {
+                        let p = r.sim.latest();
+                        println!(
+                            "window bench: {:.1} FPS over {:.1} s at {}x{}; simulation drift against wall time {:+.2} % (speed {}x)",
+                            r.total_frames as f64 / wall,
+                            wall,
+                            r.config.width,
+                            r.config.height,
+                            p.status.drift_pct,
+                            p.status.speed
+                        );
+                        el.exit();
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+        if let Some(r) = &self.running {
+            r.window.request_redraw();
+        }
+    }
+}
+
+impl Running {
+    fn send(&self, c: Command) {
+        let _ = self.sim.commands.send(c);
+    }
+
+    /// Switches from a preset to the mouse's orbit camera, seeing the same view.
+    fn ensure_orbit(&mut self) {
+        if self.orbit.is_none() {
+            let p = self.sim.latest();
+            let s = &p.status.sample;
+            let preset = self.ui_state.camera.unwrap_or(CameraPreset::Overview);
+            let cam = preset.camera(&SceneView::world_from_vessel(s), &s.tip_in_world);
+            self.orbit = Some(OrbitCamera::from_camera(&cam));
+            self.ui_state.camera = None;
+        }
+    }
+
+    /// One-shot keys; returns true to quit.
+    fn key_pressed(&mut self, code: KeyCode) -> bool {
+        let status = self.sim.latest().status.clone();
+        match code {
+            KeyCode::Escape => return true,
+            KeyCode::Digit1 => self.send(Command::SetMode(Mode::Joint)),
+            KeyCode::Digit2 => self.send(Command::SetMode(Mode::Amc)),
+            KeyCode::Digit3 => self.send(Command::SetMode(Mode::Bumper)),
+            KeyCode::KeyP | KeyCode::Space => self.send(Command::Pause(!status.paused)),
+            KeyCode::KeyN => self.send(Command::SingleStep),
+            KeyCode::Equal | KeyCode::NumpadAdd => self.send(Command::Speed((status.speed * 2.0).min(4.0))),
+            KeyCode::Minus | KeyCode::NumpadSubtract => self.send(Command::Speed((status.speed / 2.0).max(0.25))),
+            KeyCode::KeyR => self.send(Command::Reset {
+                scenario: self.ui_state.scenario.clone(),
+                vessel: self.ui_state.vessel,
+            }),
+            KeyCode::KeyH => self.ui_state.show_help = !self.ui_state.show_help,
+            KeyCode::F1 | KeyCode::F2 | KeyCode::F3 | KeyCode::F4 | KeyCode::F5 => {
+                let i = [KeyCode::F1, KeyCode::F2, KeyCode::F3, KeyCode::F4, KeyCode::F5]
+                    .iter()
+                    .position(|k| *k == code)
+                    .unwrap_or(0);
+                self.ui_state.camera = Some(CameraPreset::ALL[i]);
+                self.orbit = None;
+            }
+            _ => {}
+        }
+        false
+    }
+
+    /// Joystick axes from the held keys (and the gamepad's sticks).
+    fn joystick_axes(&mut self, mode: Mode) -> [f64; 3] {
+        let k = |a: KeyCode, b: KeyCode| (self.keys.contains(&b) as i32 - self.keys.contains(&a) as i32) as f64;
+        let scale = if self.modifiers.shift_key() { 0.5 } else { 1.0 };
+        let (ad, ws, qe) = (
+            k(KeyCode::KeyA, KeyCode::KeyD),
+            k(KeyCode::KeyS, KeyCode::KeyW),
+            k(KeyCode::KeyQ, KeyCode::KeyE),
+        );
+        #[allow(unused_mut)]
+        let mut axes = match mode {
+            Mode::Joint => [ad, ws, qe],
+            // AMC / bumper: world x (E/Q), y (A/D: −y/+y), z (W/S)
+            _ => [qe, -ad, ws],
+        }
+        .map(|v| v * scale);
+        #[cfg(feature = "gamepad")]
+        if let Some(g) = self.gamepad.as_mut() {
+            while g.next_event().is_some() {}
+            if let Some((_, pad)) = g.gamepads().next() {
+                let ax = |a: gilrs::Axis| pad.value(a) as f64;
+                let dz = |v: f64| if v.abs() < 0.15 { 0.0 } else { v };
+                let pad_axes = [
+                    dz(ax(gilrs::Axis::LeftStickX)),
+                    dz(ax(gilrs::Axis::LeftStickY)),
+                    dz(ax(gilrs::Axis::RightStickY)),
+                ];
+                for k in 0..3 {
+                    if pad_axes[k] != 0.0 {
+                        axes[k] = pad_axes[k];
+                    }
+                }
+            }
+        }
+        axes
+    }
+
+    fn frame(&mut self) {
+        let published = self.sim.latest();
+        if published.epoch != self.epoch {
+            if let Ok(m) = published.vessel.build() {
+                self.motion = m;
+            }
+            self.epoch = published.epoch;
+            self.history.clear();
+        }
+        while let Ok(s) = self.sim.samples.try_recv() {
+            self.history.push(s);
+        }
+        let axes = self.joystick_axes(published.status.sample.mode);
+        if axes != self.joystick {
+            self.joystick = axes;
+            self.send(Command::Joystick(axes));
+        }
+        let mut status = published.status.clone();
+        status.fps = self.fps;
+        #[cfg(feature = "gamepad")]
+        {
+            status.gamepad = self
+                .gamepad
+                .as_ref()
+                .and_then(|g| g.gamepads().next().map(|(_, p)| p.name().to_string()));
+        }
+        let sample = status.sample;
+        let camera = match (&self.orbit, self.ui_state.camera) {
+            (Some(o), _) => {
+                let c = o.camera();
+                Box::new(move |_: &_, _: &_| c) as Box<dyn FnOnce(&_, &_) -> _>
+            }
+            (None, p) => {
+                let p = p.unwrap_or(CameraPreset::Overview);
+                Box::new(move |pose: &_, tip: &_| p.camera(pose, tip))
+            }
+        };
+        let frame = self.view.frame(&self.model, self.motion.as_ref(), &sample, camera);
+        // the panels
+        let input = self.egui_state.take_egui_input(&self.window);
+        let (ui_state, history) = (&mut self.ui_state, &self.history);
+        let mut cmds = Vec::new();
+        let mut out = self.egui_ctx.run_ui(input, |ui| {
+            cmds = ui::draw(ui, ui_state, &status, history);
+        });
+        if self.ui_state.camera.is_some() {
+            self.orbit = None;
+        }
+        for c in cmds {
+            self.send(c);
+        }
+        self.egui_state
+            .handle_platform_output(&self.window, out.platform_output);
+        let ppp = out.pixels_per_point;
+        let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
+        let textures = std::mem::take(&mut out.textures_delta);
+        let texture = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            other => {
+                // outdated or lost: reconfigure; timeout or occluded: try the next frame.
+                // The panel textures are kept for that frame.
+                if matches!(
+                    other,
+                    wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost
+                ) {
+                    self.surface.configure(&self.renderer.device, &self.config);
+                }
+                self.pending_textures.append(textures);
+                return;
+            }
+        };
+        let mut all = std::mem::take(&mut self.pending_textures);
+        all.append(textures);
+        let target = texture.texture.create_view(&Default::default());
+        self.renderer.render(
+            &target,
+            (self.config.width, self.config.height),
+            &frame.input(),
+            Some(UiPaint {
+                primitives: &primitives,
+                textures: all,
+                pixels_per_point: ppp,
+            }),
+        );
+        self.window.pre_present_notify();
+        self.renderer.queue.present(texture);
+        self.frames += 1;
+        self.total_frames += 1;
+        let el = self.fps_since.elapsed().as_secs_f32();
+        if el >= 1.0 {
+            self.fps = self.frames as f32 / el;
+            self.frames = 0;
+            self.fps_since = Instant::now();
+        }
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        // texture changes of undrawn frames are of no use once the window is gone
+        self.pending_textures.clear();
+    }
+}

@@ -1,0 +1,207 @@
+//! Cameras: an orbit camera (mouse orbit, pan, zoom) and the presets an
+//! operator needs (operator's view from the deck, side view, tip close-up, view
+//! from the platform). Matrices are right-handed, z up, with wgpu's depth range
+//! 0..1; `project` maps a world point to a pixel, for the semantic screenshot tests.
+
+use nalgebra::{Isometry3, Matrix4, Point3, Vector3, Vector4};
+
+/// Where the camera is and what it looks at (world frame, m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Point3<f32>,
+    pub target: Point3<f32>,
+    /// Vertical field of view, rad.
+    pub fov_y_rad: f32,
+}
+
+impl Camera {
+    pub const NEAR_M: f32 = 0.3;
+    pub const FAR_M: f32 = 3000.0;
+
+    pub fn view(&self) -> Matrix4<f32> {
+        Matrix4::look_at_rh(&self.eye, &self.target, &Vector3::z())
+    }
+
+    /// Perspective projection with depth 0 at the near plane and 1 at the far one.
+    pub fn projection(&self, aspect: f32) -> Matrix4<f32> {
+        perspective_zo(self.fov_y_rad, aspect.max(1e-3), Self::NEAR_M, Self::FAR_M)
+    }
+
+    pub fn view_projection(&self, aspect: f32) -> Matrix4<f32> {
+        self.projection(aspect) * self.view()
+    }
+
+    /// The pixel (x right, y down, from the top-left corner) where `p` appears in
+    /// an image of `width` × `height`; `None` behind the camera.
+    pub fn project(&self, p: &Point3<f64>, width: u32, height: u32) -> Option<(f32, f32)> {
+        let vp = self.view_projection(width as f32 / height as f32);
+        let c = vp * Vector4::new(p.x as f32, p.y as f32, p.z as f32, 1.0);
+        if c.w <= 1e-6 {
+            return None;
+        }
+        let (x, y) = (c.x / c.w, c.y / c.w);
+        Some(((x + 1.0) * 0.5 * width as f32, (1.0 - y) * 0.5 * height as f32))
+    }
+}
+
+/// A right-handed perspective matrix with depth in 0..1 (wgpu's convention).
+pub fn perspective_zo(fov_y: f32, aspect: f32, near: f32, far: f32) -> Matrix4<f32> {
+    let f = 1.0 / (0.5 * fov_y).tan();
+    Matrix4::new(
+        f / aspect,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        f,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        far / (near - far),
+        near * far / (near - far),
+        0.0,
+        0.0,
+        -1.0,
+        0.0,
+    )
+}
+
+/// A right-handed orthographic matrix (view space looks along −z), depth 0..1.
+pub fn orthographic_zo(half_width: f32, half_height: f32, near: f32, far: f32) -> Matrix4<f32> {
+    Matrix4::new(
+        1.0 / half_width,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0 / half_height,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0 / (near - far),
+        near / (near - far),
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
+}
+
+/// The camera presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CameraPreset {
+    /// The whole scene from astern and above.
+    Overview,
+    /// The operator's view from the deck, behind the pedestal (moves with the vessel).
+    Operator,
+    /// From the side, fixed in the world: the vessel moves, the tip should not.
+    Side,
+    /// Close to the tip and the platform.
+    TipCloseUp,
+    /// From the turbine's platform, looking back at the gangway.
+    Platform,
+}
+
+impl CameraPreset {
+    pub const ALL: [CameraPreset; 5] = [
+        CameraPreset::Overview,
+        CameraPreset::Operator,
+        CameraPreset::Side,
+        CameraPreset::TipCloseUp,
+        CameraPreset::Platform,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            CameraPreset::Overview => "overview",
+            CameraPreset::Operator => "operator",
+            CameraPreset::Side => "side",
+            CameraPreset::TipCloseUp => "tip",
+            CameraPreset::Platform => "platform",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == s)
+    }
+
+    /// The camera for this preset with the vessel at `world_from_vessel` and the tip at `tip`.
+    pub fn camera(self, world_from_vessel: &Isometry3<f64>, tip: &Point3<f64>) -> Camera {
+        let f = |p: Point3<f64>| Point3::new(p.x as f32, p.y as f32, p.z as f32);
+        let (eye, target, fov) = match self {
+            CameraPreset::Overview => (Point3::new(-4.0, -34.0, 14.0), Point3::new(7.0, 0.0, 0.0), 50.0f32),
+            CameraPreset::Operator => (
+                world_from_vessel * Point3::new(-5.0, -2.5, 2.6),
+                world_from_vessel * Point3::new(9.0, 0.0, 1.8),
+                60.0,
+            ),
+            CameraPreset::Side => (Point3::new(6.0, -32.0, 4.0), Point3::new(6.0, 0.0, 1.5), 45.0),
+            CameraPreset::TipCloseUp => (tip + Vector3::new(-2.5, -4.5, 2.0), *tip, 55.0),
+            CameraPreset::Platform => (Point3::new(12.5, 2.5, 3.8), *tip + Vector3::new(-2.0, 0.0, -0.5), 65.0),
+        };
+        Camera {
+            eye: f(eye),
+            target: f(target),
+            fov_y_rad: fov.to_radians(),
+        }
+    }
+}
+
+/// A camera the mouse moves: orbit about a target, pan it, zoom in and out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitCamera {
+    pub target: Point3<f32>,
+    /// Azimuth of the eye about the target, rad (0: eye on +x).
+    pub yaw_rad: f32,
+    /// Elevation of the eye, rad.
+    pub pitch_rad: f32,
+    pub distance_m: f32,
+    pub fov_y_rad: f32,
+}
+
+impl OrbitCamera {
+    /// The orbit camera that sees what `c` sees.
+    pub fn from_camera(c: &Camera) -> Self {
+        let d = c.eye - c.target;
+        let distance_m = d.norm().max(0.5);
+        Self {
+            target: c.target,
+            yaw_rad: d.y.atan2(d.x),
+            pitch_rad: (d.z / distance_m).clamp(-1.0, 1.0).asin(),
+            distance_m,
+            fov_y_rad: c.fov_y_rad,
+        }
+    }
+
+    pub fn camera(&self) -> Camera {
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        let (sp, cp) = self.pitch_rad.sin_cos();
+        let eye = self.target + Vector3::new(cy * cp, sy * cp, sp) * self.distance_m;
+        Camera {
+            eye,
+            target: self.target,
+            fov_y_rad: self.fov_y_rad,
+        }
+    }
+
+    /// Rotates by a mouse drag (rad).
+    pub fn orbit(&mut self, d_yaw: f32, d_pitch: f32) {
+        self.yaw_rad += d_yaw;
+        self.pitch_rad = (self.pitch_rad + d_pitch).clamp(-1.45, 1.45);
+    }
+
+    /// Moves the target in the view plane by a drag of (dx, dy) fractions of the view.
+    pub fn pan(&mut self, dx: f32, dy: f32) {
+        let c = self.camera();
+        let forward = (c.target - c.eye).normalize();
+        let right = forward.cross(&Vector3::z()).normalize();
+        let up = right.cross(&forward);
+        let scale = self.distance_m * (0.5 * self.fov_y_rad).tan() * 2.0;
+        self.target += (-right * dx + up * dy) * scale;
+    }
+
+    /// Zooms by a factor (< 1 closer).
+    pub fn zoom(&mut self, factor: f32) {
+        self.distance_m = (self.distance_m * factor).clamp(1.0, 2000.0);
+    }
+}

@@ -1,0 +1,272 @@
+//! What one frame draws, computed on the CPU from the model and a snapshot: every
+//! URDF visual at its link's world pose, the two hydraulic cylinders (barrel and
+//! rod placed between their mounts), the AMC target marker, and the sea surface
+//! from the vessel-motion model's wave elevation (the vessel rides that wave).
+
+use super::mesh::{resolve_mesh_path, Mesh, MeshError};
+use crate::kinematics::{link_poses_in_world, JointVector};
+use crate::model::{Geometry, Model};
+use crate::vessel::VesselMotion;
+use nalgebra::{Isometry3, Matrix4, Point3, Vector3};
+use std::path::Path;
+
+pub const MESH_BOX: usize = 0;
+pub const MESH_CYLINDER: usize = 1;
+pub const MESH_SPHERE: usize = 2;
+
+/// Still-water level in the world, m (the URDF's waterline is 4 m below the deck).
+pub const STILL_WATER_Z_M: f64 = -4.0;
+
+/// One mesh to draw with its placement and colour (linear RGBA).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrawItem {
+    pub mesh: usize,
+    pub world_from_mesh: Matrix4<f32>,
+    pub rgba: [f32; 4],
+}
+
+#[derive(Debug, Clone)]
+struct PlacedVisual {
+    link: usize,
+    link_from_mesh: Matrix4<f32>,
+    mesh: usize,
+    rgba: [f32; 4],
+}
+
+/// A hydraulic cylinder drawn between two mount links.
+#[derive(Debug, Clone, Copy)]
+struct HydraulicCylinder {
+    base_link: usize,
+    rod_link: usize,
+    barrel_length_m: f32,
+    barrel_radius_m: f32,
+    rod_length_m: f32,
+    rod_radius_m: f32,
+}
+
+/// The meshes of a scene and where each goes.
+#[derive(Debug, Clone)]
+pub struct SceneGeometry {
+    pub meshes: Vec<Mesh>,
+    visuals: Vec<PlacedVisual>,
+    cylinders: Vec<HydraulicCylinder>,
+}
+
+/// Linear colours of the drawn-in parts.
+const STEEL: [f32; 4] = [0.26, 0.28, 0.31, 1.0];
+const CHROME: [f32; 4] = [0.65, 0.68, 0.72, 1.0];
+const TARGET_GREEN: [f32; 4] = [0.02, 0.75, 0.05, 1.0];
+
+/// URDF colours are written as display (sRGB) values; the renderer lights in linear.
+pub fn srgb_to_linear(c: [f32; 4]) -> [f32; 4] {
+    let f = |v: f32| {
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    [f(c[0]), f(c[1]), f(c[2]), c[3]]
+}
+
+fn to_f32(m: &Matrix4<f64>) -> Matrix4<f32> {
+    m.map(|v| v as f32)
+}
+
+impl SceneGeometry {
+    /// Meshes for every visual of `model`; mesh files are read relative to the URDF.
+    pub fn new(model: &Model) -> Result<Self, MeshError> {
+        let mut meshes = vec![Mesh::unit_box(), Mesh::unit_cylinder(32), Mesh::unit_sphere(12, 24)];
+        let urdf_dir = Path::new(&model.source)
+            .parent()
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        let mut visuals = Vec::new();
+        for (li, link) in model.links.iter().enumerate() {
+            for v in &link.visuals {
+                let place = to_f32(&v.link_from_visual.to_homogeneous());
+                let (mesh, scale) = match &v.geometry {
+                    Geometry::Box { size_m } => (MESH_BOX, [size_m.x, size_m.y, size_m.z]),
+                    Geometry::Cylinder { radius_m, length_m } => (MESH_CYLINDER, [*radius_m, *radius_m, *length_m]),
+                    Geometry::Sphere { radius_m } => (MESH_SPHERE, [*radius_m; 3]),
+                    Geometry::Capsule { radius_m, length_m } => {
+                        meshes.push(Mesh::capsule(*radius_m as f32, *length_m as f32, 12, 24));
+                        (meshes.len() - 1, [1.0; 3])
+                    }
+                    Geometry::Mesh { path, scale } => {
+                        let file = resolve_mesh_path(path, &urdf_dir);
+                        meshes.push(Mesh::load(&file, [scale.x as f32, scale.y as f32, scale.z as f32])?);
+                        (meshes.len() - 1, [1.0; 3])
+                    }
+                };
+                let s =
+                    Matrix4::new_nonuniform_scaling(&Vector3::new(scale[0] as f32, scale[1] as f32, scale[2] as f32));
+                visuals.push(PlacedVisual {
+                    link: li,
+                    link_from_mesh: place * s,
+                    mesh,
+                    rgba: srgb_to_linear(v.rgba),
+                });
+            }
+        }
+        let mut cylinders = Vec::new();
+        for (base, rod, barrel_r, rod_r) in [
+            ("luff_cyl_base_mount", "luff_cyl_rod_mount", 0.13f32, 0.07f32),
+            ("tele_cyl_base_mount", "tele_cyl_rod_mount", 0.10, 0.05),
+        ] {
+            if let (Some(b), Some(r)) = (model.link_index(base), model.link_index(rod)) {
+                cylinders.push(HydraulicCylinder {
+                    base_link: b,
+                    rod_link: r,
+                    barrel_length_m: 0.0,
+                    barrel_radius_m: barrel_r,
+                    rod_length_m: 0.0,
+                    rod_radius_m: rod_r,
+                });
+            }
+        }
+        let mut g = Self {
+            meshes,
+            visuals,
+            cylinders,
+        };
+        g.size_cylinders(model);
+        Ok(g)
+    }
+
+    /// Barrel and rod lengths from the mount distance at the joint limits: the
+    /// barrel is as long as the shortest cylinder, the rod covers the stroke.
+    fn size_cylinders(&mut self, model: &Model) {
+        let lim = model.limits;
+        let poses = |q: JointVector| link_poses_in_world(model, &Isometry3::identity(), &q);
+        let lo = poses(JointVector::new(0.0, lim.lower[1], lim.lower[2]));
+        let hi = poses(JointVector::new(0.0, lim.upper[1], lim.upper[2]));
+        for c in &mut self.cylinders {
+            let len =
+                |p: &[Isometry3<f64>]| (p[c.rod_link].translation.vector - p[c.base_link].translation.vector).norm();
+            let (short, long) = (len(&lo).min(len(&hi)) as f32, len(&lo).max(len(&hi)) as f32);
+            c.barrel_length_m = (short - 0.05).max(0.1);
+            c.rod_length_m = (long - short + 0.15).max(0.1);
+        }
+    }
+
+    /// The draw list for joint values `q` with the vessel at `world_from_vessel`;
+    /// `target` adds the AMC target marker.
+    pub fn draw_items(
+        &self,
+        model: &Model,
+        world_from_vessel: &Isometry3<f64>,
+        q: &JointVector,
+        target: Option<&Point3<f64>>,
+    ) -> Vec<DrawItem> {
+        let poses = link_poses_in_world(model, world_from_vessel, q);
+        let mut items: Vec<DrawItem> = self
+            .visuals
+            .iter()
+            .map(|v| DrawItem {
+                mesh: v.mesh,
+                world_from_mesh: to_f32(&poses[v.link].to_homogeneous()) * v.link_from_mesh,
+                rgba: v.rgba,
+            })
+            .collect();
+        for c in &self.cylinders {
+            let a = poses[c.base_link].translation.vector;
+            let b = poses[c.rod_link].translation.vector;
+            let axis = b - a;
+            let len = axis.norm();
+            if len < 1e-6 {
+                continue;
+            }
+            let dir = axis / len;
+            let rot = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &dir)
+                .unwrap_or_else(|| nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+            let place = |start: Vector3<f64>, length: f32, radius: f32| {
+                let centre = start + dir * (length as f64 * 0.5);
+                let iso = Isometry3::from_parts(nalgebra::Translation3::from(centre), rot);
+                to_f32(&iso.to_homogeneous()) * Matrix4::new_nonuniform_scaling(&Vector3::new(radius, radius, length))
+            };
+            let barrel = c.barrel_length_m.min(len as f32);
+            let rod = c.rod_length_m.min(len as f32);
+            items.push(DrawItem {
+                mesh: MESH_CYLINDER,
+                world_from_mesh: place(a, barrel, c.barrel_radius_m),
+                rgba: STEEL,
+            });
+            items.push(DrawItem {
+                mesh: MESH_CYLINDER,
+                world_from_mesh: place(b - dir * rod as f64, rod, c.rod_radius_m),
+                rgba: CHROME,
+            });
+        }
+        if let Some(t) = target {
+            let iso = Isometry3::translation(t.x, t.y, t.z);
+            items.push(DrawItem {
+                mesh: MESH_SPHERE,
+                world_from_mesh: to_f32(&iso.to_homogeneous()) * Matrix4::new_scaling(0.12),
+                rgba: TARGET_GREEN,
+            });
+        }
+        items
+    }
+}
+
+/// The sea surface: a square grid around a centre, its heights from the wave model.
+#[derive(Debug, Clone)]
+pub struct SeaGrid {
+    /// Vertices per side.
+    pub n: usize,
+    /// Side length, m.
+    pub extent_m: f64,
+    pub indices: Vec<u32>,
+}
+
+impl SeaGrid {
+    pub fn new(n: usize, extent_m: f64) -> Self {
+        let mut indices = Vec::with_capacity((n - 1) * (n - 1) * 6);
+        for j in 0..n - 1 {
+            for i in 0..n - 1 {
+                let a = (j * n + i) as u32;
+                let b = a + n as u32;
+                indices.extend([a, a + 1, b + 1, a, b + 1, b]);
+            }
+        }
+        Self { n, extent_m, indices }
+    }
+
+    /// Vertex positions and normals at time `t_s`, centred on (cx, cy).
+    pub fn surface(&self, motion: &dyn VesselMotion, t_s: f64, cx: f64, cy: f64) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+        let n = self.n;
+        let step = self.extent_m / (n - 1) as f64;
+        // snap the centre to the grid so the surface does not swim as the view moves
+        let (ox, oy) = (
+            (cx / step).round() * step - 0.5 * self.extent_m,
+            (cy / step).round() * step - 0.5 * self.extent_m,
+        );
+        let mut heights = vec![0.0f64; n * n];
+        for j in 0..n {
+            for i in 0..n {
+                let (x, y) = (ox + i as f64 * step, oy + j as f64 * step);
+                heights[j * n + i] = STILL_WATER_Z_M + motion.wave_elevation_m(t_s, x, y);
+            }
+        }
+        let mut pos = Vec::with_capacity(n * n);
+        let mut nor = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                let h = |ii: usize, jj: usize| heights[jj.min(n - 1) * n + ii.min(n - 1)];
+                let dhdx =
+                    (h(i + 1, j) - h(i.saturating_sub(1), j)) / (step * if i == 0 || i == n - 1 { 1.0 } else { 2.0 });
+                let dhdy =
+                    (h(i, j + 1) - h(i, j.saturating_sub(1))) / (step * if j == 0 || j == n - 1 { 1.0 } else { 2.0 });
+                let nv = Vector3::new(-dhdx, -dhdy, 1.0).normalize();
+                pos.push([
+                    (ox + i as f64 * step) as f32,
+                    (oy + j as f64 * step) as f32,
+                    heights[j * n + i] as f32,
+                ]);
+                nor.push([nv.x as f32, nv.y as f32, nv.z as f32]);
+            }
+        }
+        (pos, nor)
+    }
+}

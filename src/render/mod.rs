@@ -1,0 +1,17 @@
+//! The 3-D view (feature `gui`): meshes from the URDF, cameras, the per-frame draw
+//! list, the wgpu renderer and offscreen rendering. It reads the model and
+//! snapshots; nothing in the core depends on it.
+
+pub mod camera;
+pub mod frame;
+pub mod gpu;
+pub mod mesh;
+pub mod offscreen;
+pub mod view;
+
+pub use camera::{Camera, CameraPreset, OrbitCamera};
+pub use frame::{DrawItem, SceneGeometry, SeaGrid};
+pub use gpu::{FrameInput, Renderer, UiPaint};
+pub use mesh::{Mesh, MeshError};
+pub use offscreen::{Offscreen, RenderError};
+pub use view::{FrameData, SceneView};

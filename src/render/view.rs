@@ -1,0 +1,80 @@
+//! From a snapshot to the renderer's input: the draw list at the snapshot's
+//! joints and vessel pose, the sea at its time, and the camera.
+
+use super::camera::Camera;
+use super::frame::{DrawItem, SceneGeometry, SeaGrid};
+use super::gpu::FrameInput;
+use super::mesh::MeshError;
+use crate::model::Model;
+use crate::sim::Sample;
+use crate::vessel::{VesselMotion, VesselState};
+use nalgebra::{Isometry3, Point3};
+
+/// The scene's meshes and the sea grid, made once.
+pub struct SceneView {
+    pub geometry: SceneGeometry,
+    pub sea: SeaGrid,
+}
+
+/// One frame's data (owned; [`FrameData::input`] borrows it for the renderer).
+pub struct FrameData {
+    pub items: Vec<DrawItem>,
+    pub sea_positions: Vec<[f32; 3]>,
+    pub sea_normals: Vec<[f32; 3]>,
+    pub camera: Camera,
+    pub world_from_vessel: Isometry3<f64>,
+}
+
+impl FrameData {
+    pub fn input(&self) -> FrameInput<'_> {
+        FrameInput {
+            items: &self.items,
+            sea_positions: &self.sea_positions,
+            sea_normals: &self.sea_normals,
+            camera: self.camera,
+            shadow_centre: Point3::new(5.0, 0.0, 0.0),
+        }
+    }
+}
+
+impl SceneView {
+    /// Sea: a 96 × 96 grid over 600 m (6.3 m spacing: 16 points per 100 m wave).
+    pub fn new(model: &Model) -> Result<Self, MeshError> {
+        Ok(Self {
+            geometry: SceneGeometry::new(model)?,
+            sea: SeaGrid::new(96, 600.0),
+        })
+    }
+
+    /// The vessel pose of a sample (from its six DOFs).
+    pub fn world_from_vessel(sample: &Sample) -> Isometry3<f64> {
+        VesselState::from_dofs(sample.ship, [0.0; 6], [0.0; 6]).world_from_vessel
+    }
+
+    /// The frame for `sample`; `camera` gets the vessel pose and the tip.
+    pub fn frame(
+        &self,
+        model: &Model,
+        motion: &dyn VesselMotion,
+        sample: &Sample,
+        camera: impl FnOnce(&Isometry3<f64>, &Point3<f64>) -> Camera,
+    ) -> FrameData {
+        let pose = Self::world_from_vessel(sample);
+        let target = sample.target_in_world;
+        let target = target
+            .iter()
+            .all(|v| v.is_finite())
+            .then(|| Point3::new(target[0], target[1], target[2]));
+        let items = self.geometry.draw_items(model, &pose, &sample.q, target.as_ref());
+        let (sea_positions, sea_normals) = self
+            .sea
+            .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);
+        FrameData {
+            items,
+            sea_positions,
+            sea_normals,
+            camera: camera(&pose, &sample.tip_in_world),
+            world_from_vessel: pose,
+        }
+    }
+}

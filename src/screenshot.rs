@@ -1,0 +1,116 @@
+//! `gangway-sim screenshot`: run a scenario headless to a time, then render that
+//! instant offscreen (panels included unless asked not to) into a PNG.
+
+use crate::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
+use crate::runner::{apply_events, rig_for, RunError};
+use crate::scenario::Scenario;
+use crate::scene::Scene;
+use crate::sim::Sample;
+use crate::ui::{headless, History, Status, UiState, VesselChoice};
+use nalgebra::Isometry3;
+use std::time::Instant;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum ScreenshotError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    #[error("{0}")]
+    Option(String),
+}
+
+#[derive(Debug, Clone)]
+pub struct ShotOptions {
+    /// Simulated time of the picture, s.
+    pub time_s: f64,
+    pub camera: CameraPreset,
+    /// Width and height, pixels.
+    pub size: (u32, u32),
+    /// Draw the egui panels.
+    pub ui: bool,
+    pub controller: Option<String>,
+}
+
+/// The picture and what it shows.
+pub struct Shot {
+    pub image: image::RgbaImage,
+    pub camera: Camera,
+    pub sample: Sample,
+    pub world_from_vessel: Isometry3<f64>,
+    /// Device creation and rendering (not the simulation), s.
+    pub render_s: f64,
+    pub adapter: String,
+}
+
+/// Runs `scenario` to `opts.time_s` and renders it.
+pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, ScreenshotError> {
+    let (w, h) = opts.size;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(ScreenshotError::Option(format!(
+            "--size {w}x{h}: each side must be 16 to 8192 pixels"
+        )));
+    }
+    if !(opts.time_s.is_finite() && opts.time_s >= 0.0 && opts.time_s <= scenario.duration_s) {
+        return Err(ScreenshotError::Option(format!(
+            "--time {}: must be within the scenario's 0 to {} s",
+            opts.time_s, scenario.duration_s
+        )));
+    }
+    let scene = Scene::builtin(&scenario.vessel).map_err(RunError::from)?;
+    let dt = scene.params.simulation.dt_s;
+    let mut rig = rig_for(scenario, scene, dt, opts.controller.as_deref())?;
+    let mut history = History::default();
+    let mut next = 0;
+    let mut refusals = Vec::new();
+    apply_events(scenario, &mut rig, &mut next, &mut refusals);
+    history.push(rig.sample());
+    let steps = (opts.time_s / dt).round() as u64;
+    let every = (0.02 / dt).round().max(1.0) as u64;
+    for k in 1..=steps {
+        rig.step().map_err(RunError::from)?;
+        apply_events(scenario, &mut rig, &mut next, &mut refusals);
+        if k % every == 0 {
+            history.push(rig.sample());
+        }
+    }
+    let sample = rig.sample();
+    let start = Instant::now();
+    let view = SceneView::new(&rig.plant.scene.model)?;
+    let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size)?;
+    let frame = view.frame(
+        &rig.plant.scene.model,
+        rig.plant.scene.vessel.as_ref(),
+        &sample,
+        |pose, tip| opts.camera.camera(pose, tip),
+    );
+    let image = if opts.ui {
+        let mut status = Status::from_rig(&rig, &scenario.name, VesselChoice::Scenario);
+        status.refusal = refusals.last().cloned();
+        status.paused = true;
+        let mut state = UiState::new(&scenario.name);
+        state.camera = Some(opts.camera);
+        let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
+        off.render(
+            &frame.input(),
+            Some(crate::render::UiPaint {
+                primitives: &painted.primitives,
+                textures: painted.textures,
+                pixels_per_point: painted.pixels_per_point,
+            }),
+        )?
+    } else {
+        off.render(&frame.input(), None)?
+    };
+    Ok(Shot {
+        image,
+        camera: frame.camera,
+        sample,
+        world_from_vessel: frame.world_from_vessel,
+        render_s: start.elapsed().as_secs_f64(),
+        adapter: off.adapter_name.clone(),
+    })
+}

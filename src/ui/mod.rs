@@ -1,0 +1,410 @@
+//! The egui panels (feature `gui`): mode, status, controller preset and gains,
+//! scenario and vessel, simulation speed, camera presets, help, and the live
+//! plots. `draw` only reads a [`Status`] and returns [`Command`]s: the window and
+//! the offscreen screenshot share it.
+
+pub mod headless;
+mod plots;
+
+pub use plots::History;
+
+use crate::control::{Alarms, Mode, PresetParams};
+use crate::render::CameraPreset;
+use crate::sim::Sample;
+
+/// What the operator asks for; the simulation thread carries it out.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    SetMode(Mode),
+    /// Joystick axes in [−1, 1] (joint mode: valves; AMC/bumper: tip target velocity).
+    Joystick([f64; 3]),
+    SetPreset(String),
+    SetGains(Box<PresetParams>),
+    SetForceTarget(f64),
+    Pause(bool),
+    SingleStep,
+    /// Simulation speed relative to wall time (0.25–4).
+    Speed(f64),
+    /// Restart with a scenario (built-in name) and a vessel motion.
+    Reset {
+        scenario: String,
+        vessel: VesselChoice,
+    },
+}
+
+/// The vessel motions the panel offers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VesselChoice {
+    /// The scenario's own.
+    Scenario,
+    Still,
+    /// Spec §8's reference motion.
+    Regular,
+    Irregular {
+        hs_m: f64,
+        tp_s: f64,
+    },
+}
+
+/// What the panels show.
+#[derive(Debug, Clone)]
+pub struct Status {
+    pub sample: Sample,
+    pub preset: String,
+    pub presets: Vec<String>,
+    pub gains: PresetParams,
+    pub force_target_n: f64,
+    /// The last refused mode request, with its reason.
+    pub refusal: Option<String>,
+    pub paused: bool,
+    pub speed: f64,
+    pub scenario: String,
+    pub scenarios: Vec<String>,
+    pub vessel: VesselChoice,
+    /// Simulated time behind (+) or ahead of wall time × speed since the last reset, %.
+    pub drift_pct: f64,
+    pub fps: f32,
+    /// Whether a gamepad is connected (feature `gamepad`).
+    pub gamepad: Option<String>,
+}
+
+impl Status {
+    /// The status of `rig` now; the caller fills in what only it knows
+    /// (pause, speed, drift, frame rate, gamepad).
+    pub fn from_rig(rig: &crate::sim::Rig, scenario: &str, vessel: VesselChoice) -> Self {
+        let c = &rig.controller;
+        Self {
+            sample: rig.sample(),
+            preset: c.preset_name().to_string(),
+            presets: c.preset_names(),
+            gains: c.gains.clone(),
+            force_target_n: c.force_target_n,
+            refusal: None,
+            paused: false,
+            speed: 1.0,
+            scenario: scenario.to_string(),
+            scenarios: crate::scenario::BUILTIN.iter().map(|(n, _)| n.to_string()).collect(),
+            vessel,
+            drift_pct: 0.0,
+            fps: 0.0,
+            gamepad: None,
+        }
+    }
+}
+
+/// The panels' own state (what is open, edits in progress).
+#[derive(Debug, Clone)]
+pub struct UiState {
+    pub show_help: bool,
+    pub show_plots: bool,
+    pub camera: Option<CameraPreset>,
+    pub scenario: String,
+    pub vessel: VesselChoice,
+    pub hs_m: f64,
+    pub tp_s: f64,
+}
+
+impl UiState {
+    pub fn new(scenario: &str) -> Self {
+        Self {
+            show_help: false,
+            show_plots: true,
+            camera: Some(CameraPreset::Overview),
+            scenario: scenario.to_string(),
+            vessel: VesselChoice::Scenario,
+            hs_m: 2.5,
+            tp_s: 8.0,
+        }
+    }
+}
+
+const RED: egui::Color32 = egui::Color32::from_rgb(230, 70, 60);
+const GREEN: egui::Color32 = egui::Color32::from_rgb(90, 200, 110);
+
+/// Draws every panel into the root `ui` (the 3-D view shows through the
+/// middle); returns the operator's commands.
+pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &History) -> Vec<Command> {
+    let mut cmds = Vec::new();
+    egui::Panel::left("control")
+        .resizable(false)
+        .default_size(250.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| control_panel(ui, state, status, &mut cmds));
+        });
+    egui::Panel::right("status")
+        .resizable(false)
+        .default_size(240.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| status_panel(ui, status));
+        });
+    if state.show_plots {
+        egui::Panel::bottom("plots")
+            .resizable(false)
+            .exact_size(200.0)
+            .show(ui, |ui| plots::draw(ui, history, status.force_target_n));
+    }
+    if state.show_help {
+        egui::Window::new("Help: keyboard joystick")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ui.ctx(), help);
+    }
+    cmds
+}
+
+fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: &mut Vec<Command>) {
+    ui.heading("gangway-sim");
+    ui.label(format!("t = {:.2} s   {:.0} FPS", status.sample.t_s, status.fps));
+    ui.separator();
+    ui.strong("Mode");
+    ui.horizontal(|ui| {
+        for (mode, label) in [
+            (Mode::Joint, "Joint (1)"),
+            (Mode::Amc, "AMC (2)"),
+            (Mode::Bumper, "Bumper (3)"),
+        ] {
+            if ui.selectable_label(status.sample.mode == mode, label).clicked() {
+                cmds.push(Command::SetMode(mode));
+            }
+        }
+    });
+    if let Some(r) = &status.refusal {
+        ui.colored_label(RED, r);
+    }
+    ui.separator();
+    ui.strong("Simulation");
+    ui.horizontal(|ui| {
+        let label = if status.paused { "Resume (P)" } else { "Pause (P)" };
+        if ui.button(label).clicked() {
+            cmds.push(Command::Pause(!status.paused));
+        }
+        if ui.add_enabled(status.paused, egui::Button::new("Step (N)")).clicked() {
+            cmds.push(Command::SingleStep);
+        }
+    });
+    let mut speed = status.speed;
+    if ui
+        .add(
+            egui::Slider::new(&mut speed, 0.25..=4.0)
+                .logarithmic(true)
+                .text("× real time"),
+        )
+        .changed()
+    {
+        cmds.push(Command::Speed(speed));
+    }
+    ui.label(format!("drift against wall time: {:+.2} %", status.drift_pct));
+    ui.separator();
+    ui.strong("Scenario and sea");
+    egui::ComboBox::from_id_salt("scenario")
+        .selected_text(state.scenario.clone())
+        .show_ui(ui, |ui| {
+            for s in &status.scenarios {
+                ui.selectable_value(&mut state.scenario, s.clone(), s);
+            }
+        });
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut state.vessel, VesselChoice::Scenario, "scenario's");
+        ui.radio_value(&mut state.vessel, VesselChoice::Still, "still");
+    });
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut state.vessel, VesselChoice::Regular, "regular");
+        let irregular = matches!(state.vessel, VesselChoice::Irregular { .. });
+        if ui.radio(irregular, "sea state").clicked() {
+            state.vessel = VesselChoice::Irregular {
+                hs_m: state.hs_m,
+                tp_s: state.tp_s,
+            };
+        }
+    });
+    if let VesselChoice::Irregular { .. } = state.vessel {
+        ui.add(egui::Slider::new(&mut state.hs_m, 0.5..=4.0).text("Hs m"));
+        ui.add(egui::Slider::new(&mut state.tp_s, 4.0..=14.0).text("Tp s"));
+        state.vessel = VesselChoice::Irregular {
+            hs_m: state.hs_m,
+            tp_s: state.tp_s,
+        };
+    }
+    if ui.button("Reset (R)").clicked() {
+        cmds.push(Command::Reset {
+            scenario: state.scenario.clone(),
+            vessel: state.vessel,
+        });
+    }
+    ui.separator();
+    ui.strong("Controller");
+    egui::ComboBox::from_id_salt("preset")
+        .selected_text(status.preset.clone())
+        .show_ui(ui, |ui| {
+            for p in &status.presets {
+                if ui.selectable_label(*p == status.preset, p).clicked() {
+                    cmds.push(Command::SetPreset(p.clone()));
+                }
+            }
+        });
+    let mut g = status.gains.clone();
+    let mut changed = false;
+    egui::CollapsingHeader::new("gains").default_open(false).show(ui, |ui| {
+        for (name, a) in [
+            ("slew", &mut g.slew),
+            ("luff", &mut g.luff),
+            ("telescope", &mut g.telescope),
+        ] {
+            ui.label(name);
+            changed |= ui.add(egui::Slider::new(&mut a.k_p, 0.0..=100.0).text("K_p")).changed();
+            changed |= ui.add(egui::Slider::new(&mut a.k_d, 0.0..=20.0).text("K_d")).changed();
+            changed |= ui.add(egui::Slider::new(&mut a.k_i, 0.0..=300.0).text("K_i")).changed();
+        }
+        ui.label("force loop");
+        changed |= ui
+            .add(
+                egui::Slider::new(&mut g.force_k_fi, 0.0..=2e-4)
+                    .logarithmic(true)
+                    .text("K_fi m/(N s)"),
+            )
+            .changed();
+        changed |= ui
+            .add(
+                egui::Slider::new(&mut g.force_k_f, 0.0..=1e-6)
+                    .logarithmic(true)
+                    .text("K_f m/N"),
+            )
+            .changed();
+        changed |= ui
+            .add(egui::Slider::new(&mut g.dead_band_compensation, 0.0..=0.2).text("dead band inverse"))
+            .changed();
+    });
+    if changed {
+        cmds.push(Command::SetGains(Box::new(g)));
+    }
+    let mut f = status.force_target_n;
+    if ui
+        .add(egui::Slider::new(&mut f, 500.0..=10_000.0).text("F_d N"))
+        .changed()
+    {
+        cmds.push(Command::SetForceTarget(f));
+    }
+    ui.separator();
+    ui.strong("Camera (F1–F5, drag to orbit)");
+    ui.horizontal_wrapped(|ui| {
+        for p in CameraPreset::ALL {
+            if ui.selectable_label(state.camera == Some(p), p.name()).clicked() {
+                state.camera = Some(p);
+            }
+        }
+    });
+    ui.separator();
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.show_plots, "plots");
+        ui.checkbox(&mut state.show_help, "help (H)");
+    });
+    if let Some(g) = &status.gamepad {
+        ui.label(format!("gamepad: {g}"));
+    }
+}
+
+fn status_panel(ui: &mut egui::Ui, status: &Status) {
+    let s = &status.sample;
+    ui.heading("Status");
+    ui.label(format!("mode: {}", s.mode.name()));
+    ui.separator();
+    ui.strong("Alarms");
+    alarm_list(ui, &s.alarms);
+    ui.separator();
+    ui.strong("Joints");
+    egui::Grid::new("joints").num_columns(2).show(ui, |ui| {
+        let rows = [
+            ("slew", format!("{:+.2}°", s.q[0].to_degrees())),
+            ("luff", format!("{:+.2}°", s.q[1].to_degrees())),
+            ("telescope", format!("{:.3} m", s.q[2])),
+            ("luff cylinder", format!("{:.3} m", s.luff_cyl_len_m)),
+            ("tele cylinder", format!("{:.3} m", s.tele_cyl_len_m)),
+            (
+                "slew rate",
+                format!("{:+.2} rpm", s.qd[0] * 60.0 / std::f64::consts::TAU),
+            ),
+        ];
+        for (k, v) in rows {
+            ui.label(k);
+            ui.monospace(v);
+            ui.end_row();
+        }
+    });
+    ui.separator();
+    ui.strong("Hydraulics (bar)");
+    egui::Grid::new("pressures").num_columns(3).show(ui, |ui| {
+        ui.label("");
+        ui.label("A");
+        ui.label("B");
+        ui.end_row();
+        for (k, a, b) in [
+            ("slew", s.p_slew_a_pa, s.p_slew_b_pa),
+            ("luff", s.p_luff_a_pa, s.p_luff_b_pa),
+            ("telescope", s.p_tele_a_pa, s.p_tele_b_pa),
+        ] {
+            ui.label(k);
+            ui.monospace(format!("{:6.1}", a / 1e5));
+            ui.monospace(format!("{:6.1}", b / 1e5));
+            ui.end_row();
+        }
+        ui.label("pump");
+        ui.monospace(format!("{:6.1}", s.p_pump_pa / 1e5));
+        ui.end_row();
+    });
+    ui.label(format!("valves: {:+.2} {:+.2} {:+.2}", s.u[0], s.u[1], s.u[2]));
+    ui.separator();
+    ui.strong("Tip and contact");
+    ui.monospace(format!(
+        "tip  {:7.3} {:7.3} {:7.3} m",
+        s.tip_in_world.x, s.tip_in_world.y, s.tip_in_world.z
+    ));
+    ui.monospace(format!(
+        "ship {:+7.3} {:+7.3} {:+7.3} m",
+        s.ship[0], s.ship[1], s.ship[2]
+    ));
+    let f = s.contact_force_n;
+    let color = if s.mode == Mode::Bumper && (f - status.force_target_n).abs() > 0.1 * status.force_target_n {
+        RED
+    } else {
+        GREEN
+    };
+    ui.colored_label(color, format!("contact force {f:.0} N"));
+}
+
+fn alarm_list(ui: &mut egui::Ui, alarms: &Alarms) {
+    if alarms.is_empty() {
+        ui.colored_label(GREEN, "none");
+    }
+    for a in alarms.iter() {
+        ui.colored_label(RED, format!("⚠ {}", a.text()));
+    }
+}
+
+/// The help panel: every key.
+pub fn help(ui: &mut egui::Ui) {
+    egui::Grid::new("keys").num_columns(2).striped(true).show(ui, |ui| {
+        for (k, v) in HELP_KEYS {
+            ui.monospace(*k);
+            ui.label(*v);
+            ui.end_row();
+        }
+    });
+}
+
+/// Keys and what they do (also printed by `--help-keys`).
+pub const HELP_KEYS: &[(&str, &str)] = &[
+    ("1 / 2 / 3", "joint mode / AMC / bumper mode"),
+    ("A / D", "joint: slew −/+ · AMC: target −y/+y"),
+    ("W / S", "joint: luff up/down · AMC: target +z/−z"),
+    ("E / Q", "joint: telescope out/in · AMC: target +x/−x"),
+    ("Shift", "half speed (fine control)"),
+    ("P / Space", "pause / resume"),
+    ("N", "one step while paused"),
+    ("+ / −", "simulation speed ×2 / ÷2 (0.25–4×)"),
+    ("R", "reset the scenario"),
+    ("F1 … F5", "camera: overview, operator, side, tip, platform"),
+    ("mouse", "left drag: orbit · right drag: pan · wheel: zoom"),
+    ("H", "this help"),
+    ("Esc", "quit"),
+];
