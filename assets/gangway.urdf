@@ -195,13 +195,13 @@
       <inertia ixx="75" ixy="0" ixz="0" iyy="888" iyz="0" izz="958"/>
     </inertial>
     <visual name="box_section">
-      <origin xyz="2.825 0 0.05" rpy="0 0 0"/>
-      <geometry><box size="5.65 0.9 0.7"/></geometry>
+      <origin xyz="2.625 0 0.05" rpy="0 0 0"/>
+      <geometry><box size="5.25 0.9 0.7"/></geometry>
       <material name="gangway_yellow"/>
     </visual>
     <visual name="walkway">
-      <origin xyz="2.825 0 0.41" rpy="0 0 0"/>
-      <geometry><box size="5.65 0.8 0.02"/></geometry>
+      <origin xyz="2.625 0 0.41" rpy="0 0 0"/>
+      <geometry><box size="5.25 0.8 0.02"/></geometry>
       <material name="grating"/>
     </visual>
   </link>
@@ -217,9 +217,10 @@
     <origin xyz="5.65 0 0" rpy="0 0 0"/>
   </joint>
   <link name="tip">
+    <!-- the bumper's front surface is the tip point (the contact point) -->
     <visual name="bumper">
-      <origin xyz="-0.15 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.2" length="0.8"/></geometry>
+      <origin xyz="-0.2 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.2" length="1.0"/></geometry>
       <material name="rubber"/>
     </visual>
   </link>

@@ -1,11 +1,32 @@
 #!/usr/bin/env bash
 # The whole test suite, as the README gives it. Installs what the tests need on a
-# fresh Debian machine (run as root there), then runs every test.
+# fresh Debian/Ubuntu machine (as root, or with sudo), then runs every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The simulation core needs no system packages: the Rust toolchain is enough.
 if ! command -v cargo >/dev/null 2>&1; then
     echo "scripts/test.sh: cargo not found; install Rust (https://rustup.rs)" >&2
     exit 1
+fi
+# The screenshot tests render on Mesa's software Vulkan (lavapipe): no GPU and
+# no display needed, only the driver.
+if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
+    pkgs="mesa-vulkan-drivers libvulkan1 libegl1 libgl1-mesa-dri"
+    sudo=""
+    if [ "$(id -u)" != 0 ]; then
+        if command -v sudo >/dev/null 2>&1; then sudo="sudo"; else
+            echo "scripts/test.sh: Mesa's lavapipe is missing; install as root: apt-get install $pkgs" >&2
+            exit 1
+        fi
+    fi
+    echo "scripts/test.sh: installing Mesa's software Vulkan ($pkgs)" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq || true
+    $sudo apt-get install -y -qq --no-install-recommends $pkgs >/dev/null
+fi
+# winit and Mesa warn without a runtime directory; give them a private one
+if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
+    XDG_RUNTIME_DIR="$(mktemp -d)"
+    chmod 700 "$XDG_RUNTIME_DIR"
+    export XDG_RUNTIME_DIR
 fi
 cargo test --locked "$@"

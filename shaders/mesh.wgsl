@@ -50,15 +50,8 @@ fn shadow_factor(world: vec3<f32>, n_dot_l: f32) -> f32 {
         return 1.0;
     }
     let bias = 0.0015 + 0.004 * (1.0 - n_dot_l);
-    let t = g.sun_dir.w;
-    var sum = 0.0;
-    for (var dy = -1; dy <= 1; dy += 2) {
-        for (var dx = -1; dx <= 1; dx += 2) {
-            let o = vec2<f32>(f32(dx), f32(dy)) * 0.5 * t;
-            sum += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, ndc.z - bias);
-        }
-    }
-    return sum * 0.25;
+    // one linear comparison tap: the sampler's bilinear filter gives 2x2 PCF
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z - bias);
 }
 
 @fragment

@@ -67,6 +67,9 @@ struct ScreenshotArgs {
     /// Controller preset (reference, enhanced), overriding the scenario's
     #[arg(long)]
     controller: Option<String>,
+    /// Samples per pixel of the 3-D view: 4 (MSAA) or 1
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
 }
 
 #[cfg(feature = "gui")]
@@ -82,6 +85,9 @@ struct WindowArgs {
     /// simulation's drift against wall time (the `--bench` report)
     #[arg(long, allow_negative_numbers = true)]
     bench: Option<f64>,
+    /// Samples per pixel of the 3-D view, 4 (MSAA) or 1 (default: 4 on a GPU, 1 on a software renderer)
+    #[arg(long)]
+    msaa: Option<u32>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -459,6 +465,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         size: parse_size(&a.size)?,
         ui: !a.no_ui,
         controller: a.controller.clone(),
+        msaa: a.msaa,
     };
     let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
     shot.image
@@ -485,6 +492,6 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
         "the window uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
     );
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    gangway_sim::app::run(scenario, a.controller.clone(), a.bench)?;
+    gangway_sim::app::run(scenario, a.controller.clone(), a.bench, a.msaa)?;
     Ok(())
 }

@@ -33,6 +33,8 @@ pub struct ShotOptions {
     /// Draw the egui panels.
     pub ui: bool,
     pub controller: Option<String>,
+    /// Samples per pixel of the 3-D view (1 or 4).
+    pub msaa: u32,
 }
 
 /// The picture and what it shows.
@@ -80,8 +82,8 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     let sample = rig.sample();
     let start = Instant::now();
     let view = SceneView::new(&rig.plant.scene.model)?;
-    let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size)?;
-    let frame = view.frame(
+    let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size, opts.msaa)?;
+    let mut frame = view.frame(
         &rig.plant.scene.model,
         rig.plant.scene.vessel.as_ref(),
         &sample,
@@ -94,6 +96,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
         let mut state = UiState::new(&scenario.name);
         state.camera = Some(opts.camera);
         let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
+        frame.viewport = Some(painted.viewport);
         off.render(
             &frame.input(),
             Some(crate::render::UiPaint {

@@ -184,3 +184,54 @@ fn compare_runs_each_preset_and_plots_them_together() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[cfg(feature = "gui")]
+#[test]
+fn without_a_display_the_window_says_what_to_do_instead() {
+    let out = bin()
+        .arg("window")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("no display") && err.contains("xvfb-run") && err.contains("gangway-sim run"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn screenshot_writes_a_png_and_bad_options_are_named() {
+    let d = tmp("shot");
+    let png = d.join("s.png");
+    let (code, stdout, err) = run(&[
+        "screenshot",
+        "amc",
+        "--time",
+        "1",
+        "--camera",
+        "side",
+        "--size",
+        "200x120",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("200x120"), "{stdout}");
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (200, 120));
+    let (code, _, err) = run(&["screenshot", "--camera", "drone"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("drone") && err.contains("overview, operator, side, tip, platform"),
+        "{err}"
+    );
+    let (code, _, err) = run(&["screenshot", "--size", "big"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("WIDTHxHEIGHT"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -42,7 +42,14 @@ pub enum AppError {
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
 /// `bench_s`, for that many seconds, then prints the frame rate and drift).
-pub fn run(scenario: Scenario, controller: Option<String>, bench_s: Option<f64>) -> Result<(), AppError> {
+/// `msaa`: samples per pixel of the 3-D view; `None` picks 4 on a GPU and 1 on a
+/// CPU (software) adapter, where 4× costs about 2.5× the frame time (measured).
+pub fn run(
+    scenario: Scenario,
+    controller: Option<String>,
+    bench_s: Option<f64>,
+    msaa: Option<u32>,
+) -> Result<(), AppError> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()
         && std::env::var_os("WAYLAND_DISPLAY").is_none()
@@ -55,6 +62,7 @@ pub fn run(scenario: Scenario, controller: Option<String>, bench_s: Option<f64>)
         scenario,
         controller,
         bench_s,
+        msaa,
         running: None,
         error: None,
     };
@@ -71,6 +79,7 @@ struct App {
     scenario: Scenario,
     controller: Option<String>,
     bench_s: Option<f64>,
+    msaa: Option<u32>,
     running: Option<Running>,
     error: Option<AppError>,
 }
@@ -144,7 +153,14 @@ impl App {
         surface.configure(&device, &config);
         let scene = Scene::builtin(&self.scenario.vessel).map_err(|e| AppError::Sim(e.to_string()))?;
         let view = SceneView::new(&scene.model).map_err(|e| AppError::Sim(e.to_string()))?;
-        let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea);
+        let msaa = self
+            .msaa
+            .unwrap_or(if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+                1
+            } else {
+                crate::render::gpu::MSAA
+            });
+        let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
         let sim = sim_thread::spawn(self.scenario.clone(), self.controller.clone()).map_err(AppError::Sim)?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
@@ -209,13 +225,11 @@ impl ApplicationHandler for App {
         let consumed = r.egui_state.on_window_event(&r.window, &event).consumed;
         match event {
             WindowEvent::CloseRequested => el.exit(),
-            WindowEvent::Resized(size) => {
-                // a minimised window has size zero: keep the old surface until it comes back
-                if size.width > 0 && size.height > 0 {
-                    r.config.width = size.width;
-                    r.config.height = size.height;
-                    r.surface.configure(&r.renderer.device, &r.config);
-                }
+            // a minimised window has size zero: keep the old surface until it comes back
+            WindowEvent::Resized(size) if size.width > 0 && size.height > 0 => {
+                r.config.width = size.width;
+                r.config.height = size.height;
+                r.surface.configure(&r.renderer.device, &r.config);
             }
             WindowEvent::ModifiersChanged(m) => r.modifiers = m.state(),
             WindowEvent::KeyboardInput { event, .. } if !consumed || !r.egui_ctx.egui_wants_keyboard_input() => {
@@ -415,7 +429,7 @@ impl Running {
                 Box::new(move |pose: &_, tip: &_| p.camera(pose, tip))
             }
         };
-        let frame = self.view.frame(&self.model, self.motion.as_ref(), &sample, camera);
+        let mut frame = self.view.frame(&self.model, self.motion.as_ref(), &sample, camera);
         // the panels
         let input = self.egui_state.take_egui_input(&self.window);
         let (ui_state, history) = (&mut self.ui_state, &self.history);
@@ -432,6 +446,11 @@ impl Running {
         self.egui_state
             .handle_platform_output(&self.window, out.platform_output);
         let ppp = out.pixels_per_point;
+        frame.viewport = Some(ui::headless::central_viewport(
+            &self.ui_state,
+            (self.config.width, self.config.height),
+            ppp,
+        ));
         let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
         let textures = std::mem::take(&mut out.textures_delta);
         let texture = match self.surface.get_current_texture() {

@@ -136,7 +136,7 @@ impl CameraPreset {
                 60.0,
             ),
             CameraPreset::Side => (Point3::new(6.0, -32.0, 4.0), Point3::new(6.0, 0.0, 1.5), 45.0),
-            CameraPreset::TipCloseUp => (tip + Vector3::new(-2.5, -4.5, 2.0), *tip, 55.0),
+            CameraPreset::TipCloseUp => (tip + Vector3::new(-2.0, -4.5, 1.0), *tip, 50.0),
             CameraPreset::Platform => (Point3::new(12.5, 2.5, 3.8), *tip + Vector3::new(-2.0, 0.0, -0.5), 65.0),
         };
         Camera {

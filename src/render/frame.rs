@@ -77,10 +77,12 @@ impl SceneGeometry {
     /// Meshes for every visual of `model`; mesh files are read relative to the URDF.
     pub fn new(model: &Model) -> Result<Self, MeshError> {
         let mut meshes = vec![Mesh::unit_box(), Mesh::unit_cylinder(32), Mesh::unit_sphere(12, 24)];
-        let urdf_dir = Path::new(&model.source)
-            .parent()
-            .unwrap_or(Path::new("."))
-            .to_path_buf();
+        // `source` is the directory the URDF was read from (empty: built in)
+        let urdf_dir = if model.source.is_empty() {
+            Path::new(".").to_path_buf()
+        } else {
+            Path::new(&model.source).to_path_buf()
+        };
         let mut visuals = Vec::new();
         for (li, link) in model.links.iter().enumerate() {
             for v in &link.visuals {

@@ -1,5 +1,5 @@
 //! The wgpu renderer: a shadow pass from the sun, the sky, the lit meshes and the
-//! sea with 4× MSAA, resolved into the target, then the egui panels on top.
+//! sea with 4× MSAA (or none), resolved into the target, then the egui panels on top.
 //! The same code draws into the window's surface and into an offscreen texture.
 
 use super::camera::{orthographic_zo, Camera};
@@ -9,10 +9,10 @@ use bytemuck::{Pod, Zeroable};
 use nalgebra::{Matrix3, Matrix4, Point3, Vector3};
 use wgpu::util::DeviceExt;
 
-/// Samples per pixel of the 3-D pass.
+/// Samples per pixel of the 3-D pass by default (1 or 4 are supported).
 pub const MSAA: u32 = 4;
 const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-const SHADOW_SIZE: u32 = 2048;
+const SHADOW_SIZE: u32 = 1024;
 /// Uniform slots are 256 bytes apart (wgpu's minimum dynamic-offset alignment).
 const SLOT: u64 = 256;
 
@@ -68,6 +68,9 @@ pub struct FrameInput<'a> {
     pub camera: Camera,
     /// Centre of the area the shadow map covers (world, m).
     pub shadow_centre: Point3<f32>,
+    /// The part of the target the 3-D view fills: x, y, width, height in pixels
+    /// (`None`: all of it). The panels cover the rest, so it is not drawn.
+    pub viewport: Option<[u32; 4]>,
 }
 
 /// egui's output for this frame.
@@ -94,6 +97,7 @@ pub struct Renderer {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub format: wgpu::TextureFormat,
+    msaa: u32,
     mesh_pipeline: wgpu::RenderPipeline,
     shadow_pipeline: wgpu::RenderPipeline,
     sky_pipeline: wgpu::RenderPipeline,
@@ -120,7 +124,9 @@ impl Renderer {
         format: wgpu::TextureFormat,
         geometry: &SceneGeometry,
         sea: &SeaGrid,
+        msaa: u32,
     ) -> Self {
+        let msaa = if msaa >= 4 { 4 } else { 1 };
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
@@ -264,7 +270,7 @@ impl Renderer {
                 bias: Default::default(),
             }),
             multisample: wgpu::MultisampleState {
-                count: MSAA,
+                count: msaa,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {
@@ -334,7 +340,7 @@ impl Renderer {
                 bias: Default::default(),
             }),
             multisample: wgpu::MultisampleState {
-                count: MSAA,
+                count: msaa,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {
@@ -400,6 +406,7 @@ impl Renderer {
             device,
             queue,
             format,
+            msaa,
             mesh_pipeline,
             shadow_pipeline,
             sky_pipeline,
@@ -460,7 +467,7 @@ impl Renderer {
                         depth_or_array_layers: 1,
                     },
                     mip_level_count: 1,
-                    sample_count: MSAA,
+                    sample_count: self.msaa,
                     dimension: wgpu::TextureDimension::D2,
                     format,
                     usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -479,7 +486,15 @@ impl Renderer {
     pub fn render(&mut self, target: &wgpu::TextureView, size: (u32, u32), frame: &FrameInput, ui: Option<UiPaint>) {
         let size = (size.0.max(1), size.1.max(1));
         self.ensure_targets(size);
-        let aspect = size.0 as f32 / size.1 as f32;
+        let [vx, vy, vw, vh] = frame
+            .viewport
+            .map(|[x, y, w, h]| {
+                let x = x.min(size.0 - 1);
+                let y = y.min(size.1 - 1);
+                [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)]
+            })
+            .unwrap_or([0, 0, size.0, size.1]);
+        let aspect = vw as f32 / vh as f32;
         let vp = frame.camera.view_projection(aspect);
         let sun = Vector3::new(-0.45f32, -0.55, 0.70).normalize();
         let c = frame.shadow_centre;
@@ -563,14 +578,26 @@ impl Renderer {
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.color,
-                    depth_slice: None,
-                    resolve_target: Some(target),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Discard,
-                    },
+                color_attachments: &[Some(if self.msaa > 1 {
+                    wgpu::RenderPassColorAttachment {
+                        view: &targets.color,
+                        depth_slice: None,
+                        resolve_target: Some(target),
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Discard,
+                        },
+                    }
+                } else {
+                    wgpu::RenderPassColorAttachment {
+                        view: target,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    }
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
@@ -582,6 +609,8 @@ impl Renderer {
                 }),
                 ..Default::default()
             });
+            pass.set_viewport(vx as f32, vy as f32, vw as f32, vh as f32, 0.0, 1.0);
+            pass.set_scissor_rect(vx, vy, vw, vh);
             pass.set_pipeline(&self.mesh_pipeline);
             pass.set_bind_group(0, &self.globals_bg, &[]);
             let draws = frame

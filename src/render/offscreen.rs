@@ -57,13 +57,14 @@ pub struct Offscreen {
 }
 
 impl Offscreen {
-    pub fn new(geometry: &SceneGeometry, sea: &SeaGrid, size: (u32, u32)) -> Result<Self, RenderError> {
+    /// An offscreen renderer of `size` pixels with `msaa` samples (1 or 4).
+    pub fn new(geometry: &SceneGeometry, sea: &SeaGrid, size: (u32, u32), msaa: u32) -> Result<Self, RenderError> {
         let inst = instance();
         let (adapter, device, queue) = device(&inst, None)?;
         let info = adapter.get_info();
         let texture = make_texture(&device, size);
         Ok(Self {
-            renderer: Renderer::new(device, queue, OFFSCREEN_FORMAT, geometry, sea),
+            renderer: Renderer::new(device, queue, OFFSCREEN_FORMAT, geometry, sea, msaa),
             adapter_name: format!("{} ({:?}, {:?})", info.name, info.device_type, info.backend),
             texture,
             size,

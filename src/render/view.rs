@@ -23,6 +23,8 @@ pub struct FrameData {
     pub sea_normals: Vec<[f32; 3]>,
     pub camera: Camera,
     pub world_from_vessel: Isometry3<f64>,
+    /// Where in the image the 3-D view goes (pixels; `None`: everywhere).
+    pub viewport: Option<[u32; 4]>,
 }
 
 impl FrameData {
@@ -33,6 +35,7 @@ impl FrameData {
             sea_normals: &self.sea_normals,
             camera: self.camera,
             shadow_centre: Point3::new(5.0, 0.0, 0.0),
+            viewport: self.viewport,
         }
     }
 }
@@ -75,6 +78,7 @@ impl SceneView {
             sea_normals,
             camera: camera(&pose, &sample.tip_in_world),
             world_from_vessel: pose,
+            viewport: None,
         }
     }
 }

@@ -8,6 +8,8 @@ pub struct Painted {
     pub primitives: Vec<egui::ClippedPrimitive>,
     pub textures: egui::TexturesDelta,
     pub pixels_per_point: f32,
+    /// The area the panels leave for the 3-D view, pixels (x, y, width, height).
+    pub viewport: [u32; 4],
 }
 
 /// Lays the panels out for a `size` (pixels) image and tessellates them.
@@ -43,6 +45,7 @@ pub fn paint(
         primitives,
         textures,
         pixels_per_point,
+        viewport: central_viewport(state, size, pixels_per_point),
     }
 }
 
@@ -50,4 +53,14 @@ pub fn paint(
 pub fn setup(ctx: &egui::Context) {
     ctx.set_theme(egui::Theme::Dark);
     ctx.all_styles_mut(|s| s.animation_time = 0.0);
+}
+
+/// The central area the panels left free, in pixels (x, y, width, height);
+/// all of `size` before the first pass.
+pub fn central_viewport(state: &UiState, size: (u32, u32), pixels_per_point: f32) -> [u32; 4] {
+    let Some(r) = state.central else {
+        return [0, 0, size.0, size.1];
+    };
+    let px = |v: f32| (v * pixels_per_point).round().max(0.0) as u32;
+    [px(r.min.x), px(r.min.y), px(r.width()).max(1), px(r.height()).max(1)]
 }

@@ -102,6 +102,8 @@ pub struct UiState {
     pub vessel: VesselChoice,
     pub hs_m: f64,
     pub tp_s: f64,
+    /// The area the panels left for the 3-D view in the last pass, points.
+    pub central: Option<egui::Rect>,
 }
 
 impl UiState {
@@ -114,6 +116,7 @@ impl UiState {
             vessel: VesselChoice::Scenario,
             hs_m: 2.5,
             tp_s: 8.0,
+            central: None,
         }
     }
 }
@@ -150,6 +153,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ui.ctx(), help);
     }
+    state.central = Some(ui.available_rect_before_wrap());
     cmds
 }
 

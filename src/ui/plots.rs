@@ -33,8 +33,13 @@ impl History {
     pub fn clear(&mut self) {
         self.samples.clear();
     }
+    /// At most this many points per plotted line (tessellating thousands of
+    /// points per frame costs more than the 3-D view on a software renderer).
+    const MAX_POINTS: usize = 300;
+
     fn line(&self, name: &str, f: impl Fn(&Sample) -> f64) -> Line<'static> {
-        let pts: PlotPoints = self.samples.iter().map(|s| [s.t_s, f(s)]).collect();
+        let stride = self.samples.len().div_ceil(Self::MAX_POINTS).max(1);
+        let pts: PlotPoints = self.samples.iter().step_by(stride).map(|s| [s.t_s, f(s)]).collect();
         Line::new(name.to_string(), pts)
     }
 }

@@ -1,0 +1,271 @@
+//! Screenshot tests on the software GPU (Mesa's lavapipe, which the test command
+//! installs): golden images compared with a stated tolerance, and semantic
+//! checks that a blank or wrong image cannot pass — the kinematics says where
+//! the tip, the booms and the platform are, and those pixels must have their
+//! colours; the sky must be above and the sea below.
+//!
+//! Regenerate the goldens on purpose with
+//! `GANGWAY_UPDATE_GOLDENS=1 cargo test --test screenshot` (then look at them).
+#![cfg(feature = "gui")]
+
+use gangway_sim::kinematics::link_poses_in_world;
+use gangway_sim::render::CameraPreset;
+use gangway_sim::scenario::Scenario;
+use gangway_sim::screenshot::{screenshot, Shot, ShotOptions};
+use image::{Rgba, RgbaImage};
+use nalgebra::Point3;
+use std::path::PathBuf;
+
+fn shot(scenario: &Scenario, time_s: f64, camera: CameraPreset, size: (u32, u32), ui: bool) -> Shot {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let d = std::env::temp_dir().join("gangway-xdg");
+        let _ = std::fs::create_dir_all(&d);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o700));
+        }
+        // tests run this before any thread reads the environment
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", d) };
+    }
+    let opts = ShotOptions {
+        time_s,
+        camera,
+        size,
+        ui,
+        controller: None,
+        msaa: 4,
+    };
+    screenshot(scenario, &opts).unwrap_or_else(|e| panic!("rendering failed (is Mesa's lavapipe installed?): {e}"))
+}
+
+fn builtin(name: &str) -> Scenario {
+    Scenario::load(name).unwrap()
+}
+
+// ---------------------------------------------------------------------------
+// Goldens
+
+/// Tolerance: mean absolute channel difference at most 1.5/255, and at most
+/// 0.5 % of the pixels differing by more than 48 in any channel (Vulkan and GL,
+/// or two Mesa versions, differ by a handful of edge pixels).
+const MEAN_TOL: f64 = 1.5;
+const OUTLIER_LEVEL: u8 = 48;
+const OUTLIER_FRACTION: f64 = 0.005;
+
+fn compare_golden(name: &str, img: &RgbaImage) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(format!("{name}.png"));
+    if std::env::var_os("GANGWAY_UPDATE_GOLDENS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        img.save(&path).unwrap();
+        eprintln!("wrote {}", path.display());
+        return;
+    }
+    let golden = image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (GANGWAY_UPDATE_GOLDENS=1 makes it)", path.display()))
+        .to_rgba8();
+    assert_eq!(golden.dimensions(), img.dimensions(), "{name}: size");
+    let (mut sum, mut outliers) = (0u64, 0u64);
+    for (a, b) in golden.pixels().zip(img.pixels()) {
+        let mut worst = 0u8;
+        for c in 0..3 {
+            let d = a[c].abs_diff(b[c]);
+            sum += d as u64;
+            worst = worst.max(d);
+        }
+        if worst > OUTLIER_LEVEL {
+            outliers += 1;
+        }
+    }
+    let n = (img.width() * img.height()) as f64;
+    let mean = sum as f64 / (3.0 * n);
+    let frac = outliers as f64 / n;
+    if mean > MEAN_TOL || frac > OUTLIER_FRACTION {
+        let out = std::env::temp_dir().join(format!("gangway-{name}-actual.png"));
+        let _ = img.save(&out);
+        panic!(
+            "{name}: differs from its golden (mean {mean:.2}/255, {:.2} % outliers); the image is in {}",
+            100.0 * frac,
+            out.display()
+        );
+    }
+    println!("{name}: mean difference {mean:.3}/255, outliers {:.3} %", 100.0 * frac);
+}
+
+#[test]
+fn golden_default_scene_at_rest() {
+    let s = shot(&builtin("demo"), 0.0, CameraPreset::Overview, (320, 180), false);
+    compare_golden("default-rest", &s.image);
+}
+
+#[test]
+fn golden_amc_at_a_wave_crest() {
+    // heave sin(2π t / 12) peaks at t = 3 s
+    let s = shot(&builtin("amc"), 3.0, CameraPreset::Side, (320, 180), false);
+    assert!(
+        (s.sample.ship[2] - 1.0).abs() < 1e-6,
+        "crest: heave {}",
+        s.sample.ship[2]
+    );
+    compare_golden("amc-crest", &s.image);
+}
+
+#[test]
+fn golden_bumper_in_contact() {
+    let s = shot(&builtin("bumper"), 6.0, CameraPreset::TipCloseUp, (320, 180), false);
+    assert!(
+        s.sample.contact_force_n > 2000.0,
+        "in contact: {} N",
+        s.sample.contact_force_n
+    );
+    compare_golden("bumper-contact", &s.image);
+}
+
+#[test]
+fn golden_ui_panels() {
+    let s = shot(&builtin("demo"), 2.0, CameraPreset::Overview, (960, 540), true);
+    compare_golden("ui-panels", &s.image);
+}
+
+// ---------------------------------------------------------------------------
+// Semantic checks
+
+fn pixel(img: &RgbaImage, (x, y): (f32, f32)) -> Rgba<u8> {
+    let (x, y) = (x.round() as i64, y.round() as i64);
+    assert!(
+        x >= 0 && y >= 0 && (x as u32) < img.width() && (y as u32) < img.height(),
+        "({x}, {y}) is outside the image"
+    );
+    *img.get_pixel(x as u32, y as u32)
+}
+
+fn is_yellow(p: Rgba<u8>) -> bool {
+    p[0] > 140 && p[1] > 90 && (p[2] as i32) < (p[1] as i32) - 60
+}
+fn is_whitish(p: Rgba<u8>) -> bool {
+    p[0] > 150 && p[1] > 150 && p[2] > 150
+}
+fn is_sky(p: Rgba<u8>) -> bool {
+    p[2] > p[0] && p[2] > 120
+}
+fn is_sea(p: Rgba<u8>) -> bool {
+    p[2] >= p[0] && (p[0] as u32 + p[1] as u32 + p[2] as u32) < 3 * 130
+}
+
+/// A point fixed in a link, in the world, for the shot's joints and vessel pose.
+fn point_on(shot: &Shot, link: &str, local: [f64; 3]) -> Point3<f64> {
+    let scene = gangway_sim::scene::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let model = &scene.model;
+    let i = model.link_index(link).unwrap();
+    let poses = link_poses_in_world(model, &shot.world_from_vessel, &shot.sample.q);
+    poses[i] * Point3::new(local[0], local[1], local[2])
+}
+
+#[test]
+fn known_points_have_their_colours_where_the_kinematics_puts_them() {
+    let size = (480, 270);
+    let s = shot(&builtin("amc"), 3.0, CameraPreset::Side, size, false);
+    let img = &s.image;
+    let px = |p: Point3<f64>| s.camera.project(&p, size.0, size.1).expect("in front of the camera");
+    // the telescopic boom's starboard face (yellow), the luffing boom's (white)
+    let tele = pixel(img, px(point_on(&s, "tele_boom", [4.5, -0.45, 0.05])));
+    assert!(is_yellow(tele), "telescopic boom: {tele:?}");
+    let luff = pixel(img, px(point_on(&s, "luff_boom", [4.5, -0.55, 0.0])));
+    assert!(is_whitish(luff), "luffing boom: {luff:?}");
+    // the turbine tower (white) and its transition piece (yellow), fixed in the world
+    let tower = pixel(img, px(Point3::new(16.29, -2.8, 12.0)));
+    assert!(is_whitish(tower), "tower: {tower:?}");
+    let tp = pixel(img, px(Point3::new(16.29, -3.0, -1.5)));
+    assert!(is_yellow(tp), "transition piece: {tp:?}");
+    // sky at the top, sea at the bottom
+    let top = pixel(img, (size.0 as f32 * 0.15, 3.0));
+    assert!(is_sky(top), "sky: {top:?}");
+    let bottom = pixel(img, (size.0 as f32 * 0.8, size.1 as f32 - 3.0));
+    assert!(is_sea(bottom), "sea: {bottom:?}");
+}
+
+#[test]
+fn the_tip_close_up_centres_the_bumper() {
+    let size = (320, 240);
+    let s = shot(&builtin("bumper"), 6.0, CameraPreset::TipCloseUp, size, false);
+    // the camera looks at the tip: it projects to the centre...
+    let (x, y) = s.camera.project(&s.sample.tip_in_world, size.0, size.1).unwrap();
+    assert!((x - 160.0).abs() < 0.5 && (y - 120.0).abs() < 0.5, "({x}, {y})");
+    // ...and the black rubber bumper is just behind it, on the boom's end
+    let bumper = point_on(&s, "tip", [-0.2, 0.0, 0.47]);
+    let p = pixel(&s.image, s.camera.project(&bumper, size.0, size.1).unwrap());
+    assert!((p[0] as u32 + p[1] as u32 + p[2] as u32) < 3 * 70, "bumper: {p:?}");
+}
+
+#[test]
+fn the_image_changes_when_a_joint_moves_and_only_near_the_gangway() {
+    let at = |luff_deg: f64| {
+        let text = format!(
+            "duration_s = 1.0\n[initial]\nslew_deg = 0.0\nluff_deg = {luff_deg}\ntelescope_m = 1.5\n[platform]\ncontact = false\n"
+        );
+        let sc = Scenario::from_toml(&text, "still.toml").unwrap();
+        shot(&sc, 0.0, CameraPreset::Side, (320, 180), false)
+    };
+    let (a, b) = (at(0.0), at(12.0));
+    let mut changed = 0;
+    let (mut lo_x, mut hi_x) = (u32::MAX, 0);
+    for (x, y, pa) in a.image.enumerate_pixels() {
+        let pb = b.image.get_pixel(x, y);
+        if (0..3).any(|c| pa[c].abs_diff(pb[c]) > 40) {
+            changed += 1;
+            lo_x = lo_x.min(x);
+            hi_x = hi_x.max(x);
+        }
+    }
+    assert!(changed > 300, "only {changed} pixels changed");
+    // the change lies between the pedestal and the tip's two positions, not everywhere
+    let xs: Vec<f32> = [&a, &b]
+        .iter()
+        .flat_map(|s| {
+            [
+                s.camera.project(&Point3::new(0.0, 0.0, 1.82), 320, 180).unwrap().0,
+                s.camera.project(&s.sample.tip_in_world, 320, 180).unwrap().0,
+            ]
+        })
+        .collect();
+    let (min, max) = xs.iter().fold((f32::MAX, f32::MIN), |(l, h), v| (l.min(*v), h.max(*v)));
+    assert!(
+        lo_x as f32 >= min - 15.0 && hi_x as f32 <= max + 15.0,
+        "changed x {lo_x}..{hi_x}, gangway {min}..{max}"
+    );
+}
+
+#[test]
+fn an_odd_width_reads_back_correctly() {
+    // 301 px: rows are padded to 256 bytes in the readback
+    let s = shot(&builtin("demo"), 0.0, CameraPreset::Side, (301, 151), false);
+    assert_eq!(s.image.dimensions(), (301, 151));
+    let top = pixel(&s.image, (150.0, 2.0));
+    let right_top = pixel(&s.image, (299.0, 2.0));
+    assert!(is_sky(top) && is_sky(right_top), "{top:?} {right_top:?}");
+}
+
+#[test]
+fn bad_screenshot_options_are_refused() {
+    let sc = builtin("demo");
+    let bad = |time_s: f64, size: (u32, u32)| {
+        screenshot(
+            &sc,
+            &ShotOptions {
+                time_s,
+                camera: CameraPreset::Overview,
+                size,
+                ui: false,
+                controller: None,
+                msaa: 4,
+            },
+        )
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default()
+    };
+    assert!(bad(-1.0, (64, 64)).contains("--time"));
+    assert!(bad(0.0, (4, 64)).contains("--size"));
+}
