@@ -7,6 +7,7 @@
 //! (F ≥ 0). With the reference scene n = −x_world, so F = K_b (x_tip − 9.29 m).
 
 use crate::params::ContactParams;
+use crate::vessel::VesselState;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// Bumper spring and damper.
@@ -32,6 +33,15 @@ pub struct ContactForce {
 impl ContactForce {
     pub fn in_contact(&self) -> bool {
         self.force_n > 0.0
+    }
+
+    /// No face to touch: no force, the gap infinite.
+    pub fn none() -> Self {
+        Self {
+            penetration_m: f64::NEG_INFINITY,
+            force_n: 0.0,
+            force_on_tip_in_world: Vector3::zeros(),
+        }
     }
 }
 
@@ -65,5 +75,28 @@ impl BumperContact {
             force_n,
             force_on_tip_in_world: normal * force_n,
         }
+    }
+
+    /// Contact force for the tip at `tip_in_base` moving at `tip_rate_in_base`
+    /// relative to the vessel (base frame {0}), with the vessel at `vessel`,
+    /// against `world_from_face` (`None`: nothing to touch).
+    pub fn tip_force(
+        &self,
+        world_from_face: Option<&Isometry3<f64>>,
+        vessel: &VesselState,
+        tip_in_base: &Point3<f64>,
+        tip_rate_in_base: &Vector3<f64>,
+    ) -> ContactForce {
+        let Some(face) = world_from_face else {
+            return ContactForce::none();
+        };
+        let pose = vessel.world_from_vessel;
+        let tip = pose * tip_in_base;
+        let velocity = vessel.velocity_in_world
+            + vessel
+                .angular_velocity_in_world
+                .cross(&(tip.coords - pose.translation.vector))
+            + pose.rotation * tip_rate_in_base;
+        self.force(face, &tip, &velocity)
     }
 }

@@ -94,16 +94,10 @@ impl Scene {
         let pose = vessel.world_from_vessel;
         let (tip_in_base, jac_in_base) = tip_jacobian_in_base(&self.model, q);
         let tip_in_world = pose * tip_in_base;
-        let lever = tip_in_world.coords - pose.translation.vector;
-        let tip_velocity = vessel.velocity_in_world + vessel.angular_velocity_in_world.cross(&lever);
-        let contact = match self.world_from_face(&pose, q) {
-            Some(face) => self.contact.force(&face, &tip_in_world, &tip_velocity),
-            None => ContactForce {
-                penetration_m: f64::NEG_INFINITY,
-                force_n: 0.0,
-                force_on_tip_in_world: Vector3::zeros(),
-            },
-        };
+        let face = self.world_from_face(&pose, q);
+        let contact = self
+            .contact
+            .tip_force(face.as_ref(), &vessel, &tip_in_base, &Vector3::zeros());
         let base = vessel.base_motion(self.params.environment.gravity_m_s2);
         let zero = JointVector::zeros();
         let f_tip_in_base = pose.rotation.inverse() * contact.force_on_tip_in_world;

@@ -111,6 +111,8 @@ pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle
     let join = std::thread::Builder::new()
         .name("simulation".into())
         .spawn(move || {
+            // the scenario the window opened on (it may be a file: a reset by its name reuses it)
+            let original = scenario.clone();
             let mut s = match start_session(scenario, VesselChoice::Scenario, controller.as_deref(), 0) {
                 Ok(s) => s,
                 Err(e) => {
@@ -120,6 +122,9 @@ pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle
             };
             let publish = |s: &Session, paused: bool, speed: f64, drift: f64| {
                 let mut status = Status::from_rig(&s.rig, &s.scenario.name, s.choice);
+                if !status.scenarios.contains(&original.name) {
+                    status.scenarios.insert(0, original.name.clone());
+                }
                 status.refusal = s.refusal.clone();
                 status.paused = paused;
                 status.speed = speed;
@@ -154,7 +159,12 @@ pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle
                         Command::SingleStep => single_step = true,
                         Command::Speed(v) => speed = v.clamp(0.25, 4.0),
                         Command::Reset { scenario, vessel } => {
-                            let next = Scenario::load(&scenario).map_err(|e| e.to_string()).and_then(|sc| {
+                            let loaded = if scenario == original.name {
+                                Ok(original.clone())
+                            } else {
+                                Scenario::load(&scenario).map_err(|e| e.to_string())
+                            };
+                            let next = loaded.and_then(|sc| {
                                 start_session(sc, vessel, Some(s.rig.controller.preset_name()), s.epoch + 1)
                             });
                             match next {

@@ -193,20 +193,9 @@ impl Simulation {
         tip_in_base: &Point3<f64>,
         tip_rate_in_base: &Vector3<f64>,
     ) -> ContactForce {
-        let pose = v.world_from_vessel;
-        let tip = pose * tip_in_base;
-        let vel = v.velocity_in_world
-            + v.angular_velocity_in_world
-                .cross(&(tip.coords - pose.translation.vector))
-            + pose.rotation * tip_rate_in_base;
-        match &self.world_from_face {
-            Some(face) => self.scene.contact.force(face, &tip, &vel),
-            None => ContactForce {
-                penetration_m: f64::NEG_INFINITY,
-                force_n: 0.0,
-                force_on_tip_in_world: Vector3::zeros(),
-            },
-        }
+        self.scene
+            .contact
+            .tip_force(self.world_from_face.as_ref(), v, tip_in_base, tip_rate_in_base)
     }
 
     /// Joint forces of the contact and the tip load: Jᵀ F (base frame).

@@ -1,0 +1,105 @@
+//! The window's simulation thread, without a window: commands change what it
+//! publishes, pause holds the time, a single step advances exactly one step,
+//! a reset starts over, and a refused mode shows its reason.
+#![cfg(feature = "gui")]
+
+use gangway_sim::app::sim_thread::{spawn, SimHandle};
+use gangway_sim::control::Mode;
+use gangway_sim::scenario::Scenario;
+use gangway_sim::ui::{Command, VesselChoice};
+use std::time::{Duration, Instant};
+
+/// Waits (up to 10 s) until the published status satisfies `ok`.
+fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread::Published) -> bool) {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(10) {
+        if ok(&h.latest()) {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("timed out waiting for: {what}");
+}
+
+#[test]
+fn commands_drive_the_simulation_thread() {
+    let h = spawn(Scenario::load("demo").unwrap(), None).unwrap();
+    wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
+    assert_eq!(h.latest().status.sample.mode, Mode::Amc, "demo starts in AMC");
+    // pause: the time stops
+    h.commands.send(Command::Pause(true)).unwrap();
+    wait_for(&h, "paused", |p| p.status.paused);
+    let t0 = h.latest().status.sample.t_s;
+    std::thread::sleep(Duration::from_millis(100));
+    assert_eq!(h.latest().status.sample.t_s, t0);
+    // one step: exactly dt
+    h.commands.send(Command::SingleStep).unwrap();
+    wait_for(&h, "one step", |p| p.status.sample.t_s > t0);
+    assert!((h.latest().status.sample.t_s - t0 - 0.002).abs() < 1e-9);
+    // speed is clamped to 0.25–4
+    h.commands.send(Command::Speed(10.0)).unwrap();
+    wait_for(&h, "speed", |p| p.status.speed == 4.0);
+    // bumper mode half a metre from the platform is refused, with the reason shown
+    h.commands.send(Command::SetMode(Mode::Bumper)).unwrap();
+    wait_for(&h, "refusal", |p| {
+        p.status
+            .refusal
+            .as_deref()
+            .is_some_and(|r| r.contains("bumper mode refused"))
+    });
+    assert_eq!(h.latest().status.sample.mode, Mode::Amc);
+    // preset and joystick
+    h.commands.send(Command::SetPreset("enhanced".into())).unwrap();
+    wait_for(&h, "preset", |p| p.status.preset == "enhanced");
+    // reset onto another scenario and a still sea: time starts over, the epoch moves on
+    let epoch = h.latest().epoch;
+    h.commands
+        .send(Command::Reset {
+            scenario: "amc".into(),
+            vessel: VesselChoice::Still,
+        })
+        .unwrap();
+    wait_for(&h, "reset", |p| p.epoch == epoch + 1);
+    let p = h.latest();
+    assert_eq!(p.status.scenario, "amc");
+    assert_eq!(p.status.preset, "enhanced", "the preset survives a reset");
+    assert!(p.status.sample.t_s < 0.01);
+    assert_eq!(p.vessel, gangway_sim::vessel::VesselConfig::Still);
+    // resume: plot samples arrive
+    h.commands.send(Command::Pause(false)).unwrap();
+    let start = Instant::now();
+    let mut got = 0;
+    while got < 3 && start.elapsed() < Duration::from_secs(10) {
+        if h.samples.recv_timeout(Duration::from_millis(100)).is_ok() {
+            got += 1;
+        }
+    }
+    assert_eq!(got, 3, "plot samples");
+}
+
+#[test]
+fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
+    let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
+    let sc = Scenario::from_toml(text, "bad.toml").unwrap();
+    let err = spawn(sc, None).err().unwrap_or_default();
+    assert!(err.contains("turbo"), "{err}");
+}
+
+#[test]
+fn a_scenario_file_can_be_reset_to() {
+    let text = "name = \"mine\"\nduration_s = 50.0\n[initial]\nslew_deg = 10.0\nluff_deg = 0.0\ntelescope_m = 1.0\n";
+    let h = spawn(Scenario::from_toml(text, "mine.toml").unwrap(), None).unwrap();
+    wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
+    assert!(h.latest().status.scenarios.contains(&"mine".to_string()));
+    let epoch = h.latest().epoch;
+    h.commands
+        .send(Command::Reset {
+            scenario: "mine".into(),
+            vessel: VesselChoice::Scenario,
+        })
+        .unwrap();
+    wait_for(&h, "reset", |p| p.epoch == epoch + 1);
+    let p = h.latest();
+    assert!(p.status.refusal.is_none(), "{:?}", p.status.refusal);
+    assert!((p.status.sample.q[0] - 10f64.to_radians()).abs() < 1e-6);
+}
