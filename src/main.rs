@@ -302,21 +302,22 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
     Ok(())
 }
 
-/// The scenario of a headless command (which uses the built-in model) and the
-/// Ctrl-C flag: Ctrl-C stops the run cleanly, the trace so far flushed and the
-/// summary written.
+/// The URDF and parameter files the command line names (built-in otherwise).
+fn source(cli: &Cli) -> gangway_sim::scene::SceneSource {
+    gangway_sim::scene::SceneSource {
+        urdf: cli.urdf.clone(),
+        params: cli.params.clone(),
+    }
+}
+
+/// The scenario of a headless command and the Ctrl-C flag: Ctrl-C stops the run
+/// cleanly, the trace so far flushed and the summary written.
 fn headless_setup(
-    cli: &Cli,
-    command: &str,
     scenario: &str,
 ) -> Result<(
     gangway_sim::scenario::Scenario,
     std::sync::Arc<std::sync::atomic::AtomicBool>,
 )> {
-    anyhow::ensure!(
-        cli.urdf.is_none() && cli.params.is_none(),
-        "{command} uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
-    );
     let scenario = gangway_sim::scenario::Scenario::load(scenario)?;
     let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = interrupt.clone();
@@ -325,7 +326,7 @@ fn headless_setup(
 }
 
 fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
-    let (scenario, interrupt) = headless_setup(cli, "run", &a.scenario)?;
+    let (scenario, interrupt) = headless_setup(&a.scenario)?;
     let out = a
         .out
         .clone()
@@ -337,6 +338,7 @@ fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         sample_hz: a.sample_hz,
         progress: true,
         controller: a.controller.clone(),
+        scene: source(cli),
     };
     let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
     for r in &summary.refusals {
@@ -381,7 +383,7 @@ fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
 }
 
 fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
-    let (scenario, interrupt) = headless_setup(cli, "compare", &a.scenario)?;
+    let (scenario, interrupt) = headless_setup(&a.scenario)?;
     let out = a
         .out
         .clone()
@@ -393,6 +395,7 @@ fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         sample_hz: 100.0,
         progress: true,
         controller: None,
+        scene: source(cli),
     };
     let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
     println!(
@@ -454,10 +457,6 @@ fn camera_preset(name: &str) -> Result<gangway_sim::render::CameraPreset> {
 
 #[cfg(feature = "gui")]
 fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
-    anyhow::ensure!(
-        cli.urdf.is_none() && cli.params.is_none(),
-        "screenshot uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
-    );
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
     let opts = gangway_sim::screenshot::ShotOptions {
         time_s: a.time,
@@ -466,6 +465,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         ui: !a.no_ui,
         controller: a.controller.clone(),
         msaa: a.msaa,
+        scene: source(cli),
     };
     let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
     shot.image
@@ -487,11 +487,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
-    anyhow::ensure!(
-        cli.urdf.is_none() && cli.params.is_none(),
-        "the window uses the built-in URDF and parameters (--urdf/--params apply to passive and info)"
-    );
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    gangway_sim::app::run(scenario, a.controller.clone(), a.bench, a.msaa)?;
+    gangway_sim::app::run(source(cli), scenario, a.controller.clone(), a.bench, a.msaa)?;
     Ok(())
 }

@@ -42,6 +42,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Controller preset, overriding the scenario's.
     pub controller: Option<String>,
+    /// The URDF and parameter files (built-in by default).
+    pub scene: crate::scene::SceneSource,
 }
 
 /// The trace's columns, in order (SI units; documented in the README).
@@ -220,7 +222,7 @@ pub const SETTLE_S: f64 = 3.0;
 
 /// Runs a scenario and writes its outputs into `opts.out_dir`.
 pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Result<Summary, RunError> {
-    let scene = Scene::builtin(&scenario.vessel)?;
+    let scene = opts.scene.load(&scenario.vessel)?;
     let dt = opts.dt_s.unwrap_or(scene.params.simulation.dt_s);
     let duration = opts.duration_s.unwrap_or(scenario.duration_s);
     if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {

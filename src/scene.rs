@@ -47,6 +47,20 @@ pub struct BrakedSample {
     pub holding_actuator_forces: Vector3<f64>,
 }
 
+/// Where a scene's files come from: a URDF and a parameter file, each the
+/// built-in one when `None`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SceneSource {
+    pub urdf: Option<std::path::PathBuf>,
+    pub params: Option<std::path::PathBuf>,
+}
+
+impl SceneSource {
+    pub fn load(&self, vessel: &VesselConfig) -> Result<Scene, SceneError> {
+        Scene::load(self.urdf.as_deref(), self.params.as_deref(), vessel)
+    }
+}
+
 impl Scene {
     /// The built-in scene: `assets/gangway.urdf`, `assets/params.toml`.
     pub fn builtin(vessel: &VesselConfig) -> Result<Self, SceneError> {

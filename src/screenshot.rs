@@ -4,7 +4,6 @@
 use crate::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
 use crate::runner::{apply_events, rig_for, RunError};
 use crate::scenario::Scenario;
-use crate::scene::Scene;
 use crate::sim::Sample;
 use crate::ui::{headless, History, Status, UiState, VesselChoice};
 use nalgebra::Isometry3;
@@ -35,6 +34,8 @@ pub struct ShotOptions {
     pub controller: Option<String>,
     /// Samples per pixel of the 3-D view (1 or 4).
     pub msaa: u32,
+    /// The URDF and parameter files (built-in by default).
+    pub scene: crate::scene::SceneSource,
 }
 
 /// The picture and what it shows.
@@ -62,7 +63,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
             opts.time_s, scenario.duration_s
         )));
     }
-    let scene = Scene::builtin(&scenario.vessel).map_err(RunError::from)?;
+    let scene = opts.scene.load(&scenario.vessel).map_err(RunError::from)?;
     let dt = scene.params.simulation.dt_s;
     let mut rig = rig_for(scenario, scene, dt, opts.controller.as_deref())?;
     let mut history = History::default();

@@ -32,6 +32,7 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
         sample_hz: 20.0,
         progress: false,
         controller: Some(preset.into()),
+        scene: Default::default(),
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let _ = std::fs::remove_dir_all(&dir);
@@ -476,6 +477,7 @@ fn closed_loop_runs_are_deterministic_with_a_noisy_mru() {
             sample_hz: 500.0,
             progress: false,
             controller: Some("enhanced".into()),
+            scene: Default::default(),
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let t = std::fs::read(dir.join("trace.csv")).unwrap();
@@ -519,6 +521,7 @@ fn bad_control_input_in_a_scenario_is_named() {
         sample_hz: 10.0,
         progress: false,
         controller: None,
+        scene: Default::default(),
     };
     let err = run(&scenario, &opts, &AtomicBool::new(false)).unwrap_err().to_string();
     assert!(
@@ -540,6 +543,7 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
         sample_hz: 10.0,
         progress: false,
         controller: None,
+        scene: Default::default(),
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);

@@ -35,6 +35,7 @@ fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
         sample_hz: 100.0,
         progress: false,
         controller: None,
+        scene: Default::default(),
     };
     let summary = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let mut reader = csv::Reader::from_path(dir.join("trace.csv")).unwrap();
@@ -292,6 +293,7 @@ fn runs_are_deterministic_bit_for_bit() {
             sample_hz: 500.0,
             progress: false,
             controller: None,
+            scene: Default::default(),
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let text = std::fs::read(dir.join("trace.csv")).unwrap();

@@ -235,3 +235,58 @@ fn screenshot_writes_a_png_and_bad_options_are_named() {
     assert!(err.contains("WIDTHxHEIGHT"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[cfg(feature = "gui")]
+#[test]
+fn a_user_urdf_with_a_mesh_runs_and_renders() {
+    let d = tmp("user-urdf");
+    // a cube as OBJ, hung on the king as a "cabin"
+    let obj = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n\
+               f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+    std::fs::create_dir_all(d.join("meshes")).unwrap();
+    std::fs::write(d.join("meshes/cabin.obj"), obj).unwrap();
+    let urdf = gangway_sim::DEFAULT_URDF.replacen(
+        "<visual name=\"head\">",
+        "<visual name=\"cabin\"><origin xyz=\"-1.2 0 1.6\" rpy=\"0 0 0\"/><geometry><mesh filename=\"package://gangway/meshes/cabin.obj\" scale=\"0.5 0.5 0.5\"/></geometry><material name=\"tp_yellow\"/></visual>\n    <visual name=\"head\">",
+        1,
+    );
+    let path = d.join("gangway.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    let png = d.join("u.png");
+    let (code, _, err) = run(&[
+        "--urdf",
+        path.to_str().unwrap(),
+        "screenshot",
+        "amc",
+        "--no-ui",
+        "--size",
+        "160x90",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(png.exists());
+    let (code, _, err) = run(&[
+        "--urdf",
+        path.to_str().unwrap(),
+        "run",
+        "amc",
+        "--duration",
+        "1",
+        "--out",
+        d.join("run").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // a missing mesh is named, not a panic
+    std::fs::remove_file(d.join("meshes/cabin.obj")).unwrap();
+    let (code, _, err) = run(&[
+        "--urdf",
+        path.to_str().unwrap(),
+        "screenshot",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cabin.obj") && !err.contains("panicked"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -35,6 +35,7 @@ fn shot(scenario: &Scenario, time_s: f64, camera: CameraPreset, size: (u32, u32)
         ui,
         controller: None,
         msaa: 4,
+        scene: Default::default(),
     };
     screenshot(scenario, &opts).unwrap_or_else(|e| panic!("rendering failed (is Mesa's lavapipe installed?): {e}"))
 }
@@ -260,6 +261,7 @@ fn bad_screenshot_options_are_refused() {
                 ui: false,
                 controller: None,
                 msaa: 4,
+                scene: Default::default(),
             },
         )
         .err()

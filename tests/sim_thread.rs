@@ -23,7 +23,7 @@ fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread
 
 #[test]
 fn commands_drive_the_simulation_thread() {
-    let h = spawn(Scenario::load("demo").unwrap(), None).unwrap();
+    let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None).unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
     assert_eq!(h.latest().status.sample.mode, Mode::Amc, "demo starts in AMC");
     // pause: the time stops
@@ -81,14 +81,19 @@ fn commands_drive_the_simulation_thread() {
 fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
     let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
     let sc = Scenario::from_toml(text, "bad.toml").unwrap();
-    let err = spawn(sc, None).err().unwrap_or_default();
+    let err = spawn(Default::default(), sc, None).err().unwrap_or_default();
     assert!(err.contains("turbo"), "{err}");
 }
 
 #[test]
 fn a_scenario_file_can_be_reset_to() {
     let text = "name = \"mine\"\nduration_s = 50.0\n[initial]\nslew_deg = 10.0\nluff_deg = 0.0\ntelescope_m = 1.0\n";
-    let h = spawn(Scenario::from_toml(text, "mine.toml").unwrap(), None).unwrap();
+    let h = spawn(
+        Default::default(),
+        Scenario::from_toml(text, "mine.toml").unwrap(),
+        None,
+    )
+    .unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
     assert!(h.latest().status.scenarios.contains(&"mine".to_string()));
     let epoch = h.latest().epoch;

@@ -9,7 +9,7 @@ use crate::model::Model;
 use crate::render::offscreen::{device, instance, RenderError};
 use crate::render::{CameraPreset, OrbitCamera, Renderer, SceneView, UiPaint};
 use crate::scenario::Scenario;
-use crate::scene::Scene;
+use crate::scene::SceneSource;
 use crate::ui::{self, Command, History, UiState};
 use crate::vessel::VesselMotion;
 use sim_thread::SimHandle;
@@ -45,6 +45,7 @@ pub enum AppError {
 /// `msaa`: samples per pixel of the 3-D view; `None` picks 4 on a GPU and 1 on a
 /// CPU (software) adapter, where 4× costs about 2.5× the frame time (measured).
 pub fn run(
+    source: SceneSource,
     scenario: Scenario,
     controller: Option<String>,
     bench_s: Option<f64>,
@@ -59,6 +60,7 @@ pub fn run(
     let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let mut app = App {
+        source,
         scenario,
         controller,
         bench_s,
@@ -76,6 +78,7 @@ pub fn run(
 }
 
 struct App {
+    source: SceneSource,
     scenario: Scenario,
     controller: Option<String>,
     bench_s: Option<f64>,
@@ -151,7 +154,10 @@ impl App {
             view_formats: vec![],
         };
         surface.configure(&device, &config);
-        let scene = Scene::builtin(&self.scenario.vessel).map_err(|e| AppError::Sim(e.to_string()))?;
+        let scene = self
+            .source
+            .load(&self.scenario.vessel)
+            .map_err(|e| AppError::Sim(e.to_string()))?;
         let view = SceneView::new(&scene.model).map_err(|e| AppError::Sim(e.to_string()))?;
         let msaa = self
             .msaa
@@ -161,7 +167,8 @@ impl App {
                 crate::render::gpu::MSAA
             });
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
-        let sim = sim_thread::spawn(self.scenario.clone(), self.controller.clone()).map_err(AppError::Sim)?;
+        let sim = sim_thread::spawn(self.source.clone(), self.scenario.clone(), self.controller.clone())
+            .map_err(AppError::Sim)?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
         let egui_state = egui_winit::State::new(

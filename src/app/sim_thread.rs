@@ -4,7 +4,7 @@
 
 use crate::runner::{apply_events, rig_for};
 use crate::scenario::Scenario;
-use crate::scene::Scene;
+use crate::scene::SceneSource;
 use crate::sim::{Rig, Sample};
 use crate::ui::{Command, Status, VesselChoice};
 use crate::vessel::{RegularConfig, VesselConfig};
@@ -76,6 +76,7 @@ struct Session {
 }
 
 fn start_session(
+    source: &SceneSource,
     scenario: Scenario,
     choice: VesselChoice,
     controller: Option<&str>,
@@ -83,7 +84,7 @@ fn start_session(
 ) -> Result<Session, String> {
     let mut scenario = scenario;
     scenario.vessel = vessel_config(choice, &scenario.vessel);
-    let scene = Scene::builtin(&scenario.vessel).map_err(|e| e.to_string())?;
+    let scene = source.load(&scenario.vessel).map_err(|e| e.to_string())?;
     let dt = scene.params.simulation.dt_s;
     let mut rig = rig_for(&scenario, scene, dt, controller).map_err(|e| e.to_string())?;
     let mut next_event = 0;
@@ -100,8 +101,9 @@ fn start_session(
     })
 }
 
-/// Starts the thread on `scenario`; fails (with the reason) if the rig cannot be built.
-pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle, String> {
+/// Starts the thread on `scenario` with the scene from `source`; fails (with the
+/// reason) if the rig cannot be built.
+pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>) -> Result<SimHandle, String> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
     type Latest = Arc<Mutex<Arc<Published>>>;
@@ -113,7 +115,7 @@ pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle
         .spawn(move || {
             // the scenario the window opened on (it may be a file: a reset by its name reuses it)
             let original = scenario.clone();
-            let mut s = match start_session(scenario, VesselChoice::Scenario, controller.as_deref(), 0) {
+            let mut s = match start_session(&source, scenario, VesselChoice::Scenario, controller.as_deref(), 0) {
                 Ok(s) => s,
                 Err(e) => {
                     let _ = ready_tx.send(Err(e));
@@ -165,7 +167,7 @@ pub fn spawn(scenario: Scenario, controller: Option<String>) -> Result<SimHandle
                                 Scenario::load(&scenario).map_err(|e| e.to_string())
                             };
                             let next = loaded.and_then(|sc| {
-                                start_session(sc, vessel, Some(s.rig.controller.preset_name()), s.epoch + 1)
+                                start_session(&source, sc, vessel, Some(s.rig.controller.preset_name()), s.epoch + 1)
                             });
                             match next {
                                 Ok(n) => {
