@@ -179,3 +179,25 @@ fn a_bad_rao_table_is_refused_with_the_key() {
     let e = RaoTable::from_toml(&text, "rao.toml").unwrap_err().to_string();
     assert!(e.contains("surge.amplitude"), "{e}");
 }
+
+#[test]
+fn the_separable_sea_grid_equals_point_by_point_elevation() {
+    // heading 150°: both grid axes matter; the default (point-by-point) trait method is the oracle
+    let sea = irregular(7);
+    let xs: Vec<f64> = (0..23).map(|i| -180.0 + 17.3 * i as f64).collect();
+    let ys: Vec<f64> = (0..19).map(|j| -95.0 + 11.1 * j as f64).collect();
+    for t in [0.0, 13.7, 301.2] {
+        let grid = sea.wave_elevation_grid_m(t, &xs, &ys);
+        assert_eq!(grid.len(), xs.len() * ys.len());
+        for (j, y) in ys.iter().enumerate() {
+            for (i, x) in xs.iter().enumerate() {
+                let point = sea.wave_elevation_m(t, *x, *y);
+                assert!((grid[j * xs.len() + i] - point).abs() < 1e-9, "t {t}, ({x}, {y})");
+            }
+        }
+    }
+    // and the regular sea's default grid is its own point values
+    let reg = RegularMotion::new(RegularConfig::reference());
+    let g = reg.wave_elevation_grid_m(2.0, &xs, &ys);
+    assert_eq!(g[5 * xs.len() + 3], reg.wave_elevation_m(2.0, xs[3], ys[5]));
+}

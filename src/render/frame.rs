@@ -244,13 +244,13 @@ impl SeaGrid {
             (cx / step).round() * step - 0.5 * self.extent_m,
             (cy / step).round() * step - 0.5 * self.extent_m,
         );
-        let mut heights = vec![0.0f64; n * n];
-        for j in 0..n {
-            for i in 0..n {
-                let (x, y) = (ox + i as f64 * step, oy + j as f64 * step);
-                heights[j * n + i] = STILL_WATER_Z_M + motion.wave_elevation_m(t_s, x, y);
-            }
-        }
+        let xs: Vec<f64> = (0..n).map(|i| ox + i as f64 * step).collect();
+        let ys: Vec<f64> = (0..n).map(|j| oy + j as f64 * step).collect();
+        let heights: Vec<f64> = motion
+            .wave_elevation_grid_m(t_s, &xs, &ys)
+            .into_iter()
+            .map(|h| STILL_WATER_Z_M + h)
+            .collect();
         let mut pos = Vec::with_capacity(n * n);
         let mut nor = Vec::with_capacity(n * n);
         for j in 0..n {

@@ -194,4 +194,37 @@ impl VesselMotion for IrregularSea {
             .map(|c| c.amplitude_m * (c.omega * t_s + c.phase_rad - c.wavenumber * along).cos())
             .sum()
     }
+
+    /// Separable: cos(θ − k·(x cos β + y sin β)) = Re(e^{iθ} e^{−ik x cos β} e^{−ik y sin β}),
+    /// so one sine and cosine per component per row and per column, then a
+    /// multiply-add per component per point (instead of a cosine).
+    fn wave_elevation_grid_m(&self, t_s: f64, xs: &[f64], ys: &[f64]) -> Vec<f64> {
+        let (sb, cb) = self.heading_rad.sin_cos();
+        let nc = self.components.len();
+        // per column i and component c: a e^{iθ} e^{−ik x cos β}
+        let mut p = vec![(0.0, 0.0); xs.len() * nc];
+        for (i, x) in xs.iter().enumerate() {
+            for (k, c) in self.components.iter().enumerate() {
+                let (s, co) = (c.omega * t_s + c.phase_rad - c.wavenumber * x * cb).sin_cos();
+                p[i * nc + k] = (c.amplitude_m * co, c.amplitude_m * s);
+            }
+        }
+        // per row j: e^{−ik y sin β}
+        let mut q = vec![(0.0, 0.0); ys.len() * nc];
+        for (j, y) in ys.iter().enumerate() {
+            for (k, c) in self.components.iter().enumerate() {
+                let (s, co) = (-c.wavenumber * y * sb).sin_cos();
+                q[j * nc + k] = (co, s);
+            }
+        }
+        let mut out = Vec::with_capacity(xs.len() * ys.len());
+        for j in 0..ys.len() {
+            let row = &q[j * nc..(j + 1) * nc];
+            for i in 0..xs.len() {
+                let col = &p[i * nc..(i + 1) * nc];
+                out.push(col.iter().zip(row).map(|(a, b)| a.0 * b.0 - a.1 * b.1).sum());
+            }
+        }
+        out
+    }
 }

@@ -94,6 +94,16 @@ pub trait VesselMotion: Send + Sync {
     /// Sea-surface elevation (m, above still water) at world (x, y) at time `t_s`,
     /// consistent with the motion (for drawing the sea).
     fn wave_elevation_m(&self, t_s: f64, x_m: f64, y_m: f64) -> f64;
+
+    /// The elevation on a grid: element `j * xs.len() + i` is at (xs[i], ys[j]).
+    /// Models with many components override it with something faster than
+    /// point-by-point evaluation.
+    fn wave_elevation_grid_m(&self, t_s: f64, xs: &[f64], ys: &[f64]) -> Vec<f64> {
+        ys.iter()
+            .flat_map(|y| xs.iter().map(move |x| (*x, *y)))
+            .map(|(x, y)| self.wave_elevation_m(t_s, x, y))
+            .collect()
+    }
 }
 
 /// Vessel motion as a scenario file or the CLI gives it.
