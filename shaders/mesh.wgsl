@@ -1,17 +1,6 @@
 // Lit, shadowed meshes and the sea surface (gangway-sim).
 // Colours are linear; the target is sRGB, so the hardware encodes on write.
-
-struct Globals {
-    view_proj: mat4x4<f32>,
-    light_view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    // xyz: unit vector towards the sun; w: shadow map texel size
-    sun_dir: vec4<f32>,
-    // rgb: fog / horizon colour; w: fog density (1/m)
-    fog: vec4<f32>,
-    sky_top: vec4<f32>,
-};
+// `globals.wgsl` is prepended (the Globals uniform).
 
 struct Object {
     model: mat4x4<f32>,

@@ -1,14 +1,5 @@
 // Sky: a full-screen triangle, coloured by the view ray's elevation (gangway-sim).
-
-struct Globals {
-    view_proj: mat4x4<f32>,
-    light_view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    sun_dir: vec4<f32>,
-    fog: vec4<f32>,
-    sky_top: vec4<f32>,
-};
+// `globals.wgsl` is prepended (the Globals uniform).
 
 @group(0) @binding(0) var<uniform> g: Globals;
 

@@ -103,8 +103,8 @@ pub struct Renderer {
     sky_pipeline: wgpu::RenderPipeline,
     globals_buf: wgpu::Buffer,
     globals_bg: wgpu::BindGroup,
-    sky_bg: wgpu::BindGroup,
-    shadow_globals_bg: wgpu::BindGroup,
+    /// The globals alone (shadow and sky passes, which sample no shadow map).
+    globals_only_bg: wgpu::BindGroup,
     object_layout: wgpu::BindGroupLayout,
     object_buf: wgpu::Buffer,
     object_bg: wgpu::BindGroup,
@@ -129,11 +129,23 @@ impl Renderer {
         let msaa = if msaa >= 4 { 4 } else { 1 };
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/mesh.wgsl")
+                )
+                .into(),
+            ),
         });
         let sky_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("sky.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/sky.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/sky.wgsl")
+                )
+                .into(),
+            ),
         });
         let uniform = |binding: u32, dynamic: bool, vis: wgpu::ShaderStages| wgpu::BindGroupLayoutEntry {
             binding,
@@ -168,8 +180,8 @@ impl Renderer {
                 },
             ],
         });
-        let shadow_globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow globals"),
+        let globals_only_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals only"),
             entries: &[uniform(0, false, vf)],
         });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -222,17 +234,9 @@ impl Renderer {
                 },
             ],
         });
-        let shadow_globals_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow globals"),
-            layout: &shadow_globals_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals_buf.as_entire_binding(),
-            }],
-        });
-        let sky_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky globals"),
-            layout: &shadow_globals_layout,
+        let globals_only_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals only"),
+            layout: &globals_only_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: globals_buf.as_entire_binding(),
@@ -252,6 +256,24 @@ impl Renderer {
             cull_mode: None,
             ..Default::default()
         };
+        let color_targets = [Some(wgpu::ColorTargetState {
+            format,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let depth = |write: bool, compare: wgpu::CompareFunction, bias: wgpu::DepthBiasState| {
+            Some(wgpu::DepthStencilState {
+                format: DEPTH,
+                depth_write_enabled: Some(write),
+                depth_compare: Some(compare),
+                stencil: Default::default(),
+                bias,
+            })
+        };
+        let multisample = wgpu::MultisampleState {
+            count: msaa,
+            ..Default::default()
+        };
         let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("mesh"),
             layout: Some(&mesh_layout),
@@ -262,33 +284,20 @@ impl Renderer {
                 buffers: &[Some(vertex_layout.clone())],
             },
             primitive,
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: msaa,
-                ..Default::default()
-            },
+            depth_stencil: depth(true, wgpu::CompareFunction::Less, Default::default()),
+            multisample,
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
+                targets: &color_targets,
             }),
             multiview_mask: None,
             cache: None,
         });
         let shadow_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shadow"),
-            bind_group_layouts: &[Some(&shadow_globals_layout), Some(&object_layout)],
+            bind_group_layouts: &[Some(&globals_only_layout), Some(&object_layout)],
             immediate_size: 0,
         });
         let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -301,17 +310,15 @@ impl Renderer {
                 buffers: &[Some(vertex_layout)],
             },
             primitive,
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: wgpu::DepthBiasState {
+            depth_stencil: depth(
+                true,
+                wgpu::CompareFunction::Less,
+                wgpu::DepthBiasState {
                     constant: 2,
                     slope_scale: 2.0,
                     clamp: 0.0,
                 },
-            }),
+            ),
             multisample: Default::default(),
             fragment: None,
             multiview_mask: None,
@@ -319,7 +326,7 @@ impl Renderer {
         });
         let sky_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("sky"),
-            bind_group_layouts: &[Some(&shadow_globals_layout)],
+            bind_group_layouts: &[Some(&globals_only_layout)],
             immediate_size: 0,
         });
         let sky_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -332,26 +339,13 @@ impl Renderer {
                 buffers: &[],
             },
             primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: msaa,
-                ..Default::default()
-            },
+            depth_stencil: depth(false, wgpu::CompareFunction::LessEqual, Default::default()),
+            multisample,
             fragment: Some(wgpu::FragmentState {
                 module: &sky_shader,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
+                targets: &color_targets,
             }),
             multiview_mask: None,
             cache: None,
@@ -412,8 +406,7 @@ impl Renderer {
             sky_pipeline,
             globals_buf,
             globals_bg,
-            sky_bg,
-            shadow_globals_bg,
+            globals_only_bg,
             object_layout,
             object_buf,
             object_bg,
@@ -565,7 +558,7 @@ impl Renderer {
                 ..Default::default()
             });
             pass.set_pipeline(&self.shadow_pipeline);
-            pass.set_bind_group(0, &self.shadow_globals_bg, &[]);
+            pass.set_bind_group(0, &self.globals_only_bg, &[]);
             for (k, item) in frame.items.iter().enumerate() {
                 let m = &self.meshes[item.mesh];
                 pass.set_bind_group(1, &self.object_bg, &[(k as u64 * SLOT) as u32]);
@@ -627,7 +620,7 @@ impl Renderer {
             }
             // the sky last, only where nothing was drawn (depth still at the far plane)
             pass.set_pipeline(&self.sky_pipeline);
-            pass.set_bind_group(0, &self.sky_bg, &[]);
+            pass.set_bind_group(0, &self.globals_only_bg, &[]);
             pass.draw(0..3, 0..1);
         }
         let mut extra = Vec::new();
