@@ -334,7 +334,8 @@ impl Running {
 
     /// One-shot keys; returns true to quit.
     fn key_pressed(&mut self, code: KeyCode) -> bool {
-        let status = self.sim.latest().status.clone();
+        let latest = self.sim.latest();
+        let status = &latest.status;
         match code {
             KeyCode::Escape => return true,
             KeyCode::Digit1 => self.send(Command::SetMode(Mode::Joint)),

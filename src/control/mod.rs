@@ -218,12 +218,7 @@ impl Controller {
         Ok(())
     }
 
-    /// One controller cycle of length `dt_s`: the new valve signals.
-    pub fn update(&mut self, m: &Measurements, model: &Model, actuators: &ActuatorMap) -> [f64; 3] {
-        self.update_with_dt(m, model, actuators, 1.0 / self.params.rate_hz)
-    }
-
-    /// As [`update`](Self::update) with an explicit cycle length.
+    /// One controller cycle of length `dt_s` (the rig's control period): the new valve signals.
     pub fn update_with_dt(&mut self, m: &Measurements, model: &Model, actuators: &ActuatorMap, dt_s: f64) -> [f64; 3] {
         let p = &self.params;
         let mut alarms = Alarms::none();

@@ -422,10 +422,6 @@ impl Network {
 
     /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
     pub fn relief_open(&self) -> [bool; 3] {
-        let [_, sa, sb] = SLEW_NODES;
-        let s = self.slew.relief.flow((self.x[sa] - self.x[sb]).abs()) > 0.0;
-        let l = self.luff.relief.flow(self.x[LUFF_NODES[2]] - self.x[R]) > 0.0;
-        let t = self.tele.relief.flow(self.x[TELE_NODES[2]] - self.x[R]) > 0.0;
-        [s, l, t]
+        self.relief_flows().map(|q| q > 0.0)
     }
 }

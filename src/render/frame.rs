@@ -111,45 +111,35 @@ impl SceneGeometry {
                 });
             }
         }
+        // Barrel and rod lengths from the mount distance at the joint limits: the
+        // barrel is as long as the shortest cylinder, the rod covers the stroke.
+        let lim = model.limits;
+        let poses = |q: JointVector| link_poses_in_world(model, &Isometry3::identity(), &q);
+        let lo = poses(JointVector::new(0.0, lim.lower[1], lim.lower[2]));
+        let hi = poses(JointVector::new(0.0, lim.upper[1], lim.upper[2]));
         let mut cylinders = Vec::new();
         for (base, rod, barrel_r, rod_r) in [
             ("luff_cyl_base_mount", "luff_cyl_rod_mount", 0.13f32, 0.07f32),
             ("tele_cyl_base_mount", "tele_cyl_rod_mount", 0.10, 0.05),
         ] {
             if let (Some(b), Some(r)) = (model.link_index(base), model.link_index(rod)) {
+                let len = |p: &[Isometry3<f64>]| (p[r].translation.vector - p[b].translation.vector).norm() as f32;
+                let (short, long) = (len(&lo).min(len(&hi)), len(&lo).max(len(&hi)));
                 cylinders.push(HydraulicCylinder {
                     base_link: b,
                     rod_link: r,
-                    barrel_length_m: 0.0,
+                    barrel_length_m: (short - 0.05).max(0.1),
                     barrel_radius_m: barrel_r,
-                    rod_length_m: 0.0,
+                    rod_length_m: (long - short + 0.15).max(0.1),
                     rod_radius_m: rod_r,
                 });
             }
         }
-        let mut g = Self {
+        Ok(Self {
             meshes,
             visuals,
             cylinders,
-        };
-        g.size_cylinders(model);
-        Ok(g)
-    }
-
-    /// Barrel and rod lengths from the mount distance at the joint limits: the
-    /// barrel is as long as the shortest cylinder, the rod covers the stroke.
-    fn size_cylinders(&mut self, model: &Model) {
-        let lim = model.limits;
-        let poses = |q: JointVector| link_poses_in_world(model, &Isometry3::identity(), &q);
-        let lo = poses(JointVector::new(0.0, lim.lower[1], lim.lower[2]));
-        let hi = poses(JointVector::new(0.0, lim.upper[1], lim.upper[2]));
-        for c in &mut self.cylinders {
-            let len =
-                |p: &[Isometry3<f64>]| (p[c.rod_link].translation.vector - p[c.base_link].translation.vector).norm();
-            let (short, long) = (len(&lo).min(len(&hi)) as f32, len(&lo).max(len(&hi)) as f32);
-            c.barrel_length_m = (short - 0.05).max(0.1);
-            c.rod_length_m = (long - short + 0.15).max(0.1);
-        }
+        })
     }
 
     /// The draw list for joint values `q` with the vessel at `world_from_vessel`;
