@@ -23,24 +23,26 @@ pub struct MechState {
     pub qd: JointVector,
 }
 
-/// One RK4 step of q̈ = accel(t, q, q̇) from `t_s` over `dt_s`.
-pub fn rk4_step(
+/// One RK4 step of q̈ = accel(t, q, q̇) from `t_s` over `dt_s`. The
+/// acceleration can fail (a singular mass matrix): the first failing stage's
+/// error ends the step.
+pub fn rk4_step<E>(
     state: &MechState,
     t_s: f64,
     dt_s: f64,
-    mut accel: impl FnMut(f64, &JointVector, &JointVector) -> JointVector,
-) -> MechState {
+    mut accel: impl FnMut(f64, &JointVector, &JointVector) -> Result<JointVector, E>,
+) -> Result<MechState, E> {
     let h = dt_s;
     let (q, v) = (state.q, state.qd);
-    let a1 = accel(t_s, &q, &v);
+    let a1 = accel(t_s, &q, &v)?;
     let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-    let a2 = accel(t_s + h / 2.0, &q2, &v2);
+    let a2 = accel(t_s + h / 2.0, &q2, &v2)?;
     let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-    let a3 = accel(t_s + h / 2.0, &q3, &v3);
+    let a3 = accel(t_s + h / 2.0, &q3, &v3)?;
     let (q4, v4) = (q + v3 * h, v + a3 * h);
-    let a4 = accel(t_s + h, &q4, &v4);
-    MechState {
+    let a4 = accel(t_s + h, &q4, &v4)?;
+    Ok(MechState {
         q: q + (v + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0),
         qd: v + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0),
-    }
+    })
 }

@@ -23,10 +23,19 @@ pub mod scenario;
 pub mod scene;
 #[cfg(feature = "gui")]
 pub mod screenshot;
+pub mod session;
 pub mod sim;
+pub mod trace;
 #[cfg(feature = "gui")]
 pub mod ui;
+pub mod units;
+pub mod validate;
 pub mod vessel;
 
 /// The built-in scene URDF (`assets/gangway.urdf`), compiled in.
 pub const DEFAULT_URDF: &str = include_str!("../assets/gangway.urdf");
+
+pub use scenario::Scenario;
+pub use scene::Scene;
+pub use session::{Action, Session};
+pub use sim::Sample;

@@ -179,9 +179,25 @@ enum Sea {
 
 fn main() {
     if let Err(e) = run(Cli::parse()) {
-        eprintln!("gangway-sim: error: {e:#}");
+        eprintln!("gangway-sim: error: {}", report(&e));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes, each cause only where the message above it does
+/// not already quote it (the library's messages name their sources).
+fn report(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&c);
+        }
+    }
+    text
 }
 
 fn run(cli: Cli) -> Result<()> {

@@ -1,6 +1,7 @@
 //! The parameter file (`assets/params.toml`): every number of the model that the
 //! URDF does not carry, loaded and validated at start-up. Errors name the key.
 
+use crate::validate::{Checker, Invalid};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -12,12 +13,11 @@ pub enum ParamsError {
     Read { file: String, error: std::io::Error },
     #[error("{file}: {message}")]
     Syntax { file: String, message: String },
-    #[error("{file}: key `{key}` = {value}: {reason}")]
-    Range {
+    #[error("{file}: key {source}")]
+    Invalid {
         file: String,
-        key: String,
-        value: f64,
-        reason: String,
+        #[source]
+        source: Invalid,
     },
 }
 
@@ -65,6 +65,11 @@ pub struct ContactParams {
     pub damping_n_s_m: f64,
 }
 
+/// The longest fixed step accepted, s: a bound on user input, not a
+/// stability proof (the convergence tests verify 2 ms against 0.5 ms; the
+/// divergence guard stops a run whose step is too long for its oil columns).
+pub const DT_MAX_S: f64 = 0.01;
+
 /// The built-in parameter file, compiled in so the binary runs anywhere.
 pub const DEFAULT_PARAMS_TOML: &str = include_str!("../assets/params.toml");
 
@@ -96,70 +101,43 @@ impl Params {
     }
 
     fn validate(&self, file: &str) -> Result<(), ParamsError> {
-        let checks: [(&str, f64, bool, &str); 6] = [
-            (
-                "simulation.dt_s",
-                self.simulation.dt_s,
-                self.simulation.dt_s > 0.0 && self.simulation.dt_s <= 0.01,
-                "the step must be in (0, 0.01] s",
-            ),
-            (
-                "environment.gravity_m_s2",
-                self.environment.gravity_m_s2,
-                self.environment.gravity_m_s2 >= 0.0,
-                "gravity must not be negative",
-            ),
-            (
-                "actuators.slew_gear_ratio",
-                self.actuators.slew_gear_ratio,
-                self.actuators.slew_gear_ratio > 0.0,
-                "the gear ratio must be positive",
-            ),
-            (
-                "actuators.tele_cyl_shortest_m",
-                self.actuators.tele_cyl_shortest_m,
-                self.actuators.tele_cyl_shortest_m > 0.0,
-                "a cylinder length must be positive",
-            ),
-            (
-                "contact.stiffness_n_m",
-                self.contact.stiffness_n_m,
-                self.contact.stiffness_n_m > 0.0,
-                "the bumper stiffness must be positive",
-            ),
-            (
-                "contact.damping_n_s_m",
-                self.contact.damping_n_s_m,
-                self.contact.damping_n_s_m >= 0.0,
-                "damping must not be negative",
-            ),
-        ];
-        if let Err((key, value, reason)) = self.hydraulics.validate() {
-            return Err(ParamsError::Range {
-                file: file.to_string(),
-                key,
-                value,
-                reason: reason.to_string(),
-            });
-        }
-        if let Err((key, value, reason)) = self.control.validate() {
-            return Err(ParamsError::Range {
-                file: file.to_string(),
-                key,
-                value,
-                reason: reason.to_string(),
-            });
-        }
-        for (key, value, ok, reason) in checks {
-            if !(ok && value.is_finite()) {
-                return Err(ParamsError::Range {
-                    file: file.to_string(),
-                    key: key.to_string(),
-                    value,
-                    reason: reason.to_string(),
-                });
-            }
-        }
-        Ok(())
+        let mut c = Checker::new("");
+        c.nested(self.hydraulics.validate());
+        c.nested(self.control.validate());
+        c.above_up_to("simulation.dt_s", self.simulation.dt_s, 0.0, DT_MAX_S, "s");
+        c.check(
+            "environment.gravity_m_s2",
+            self.environment.gravity_m_s2,
+            self.environment.gravity_m_s2 >= 0.0,
+            "gravity must not be negative",
+        );
+        c.check(
+            "actuators.slew_gear_ratio",
+            self.actuators.slew_gear_ratio,
+            self.actuators.slew_gear_ratio > 0.0,
+            "the gear ratio must be positive",
+        );
+        c.check(
+            "actuators.tele_cyl_shortest_m",
+            self.actuators.tele_cyl_shortest_m,
+            self.actuators.tele_cyl_shortest_m > 0.0,
+            "a cylinder length must be positive",
+        );
+        c.check(
+            "contact.stiffness_n_m",
+            self.contact.stiffness_n_m,
+            self.contact.stiffness_n_m > 0.0,
+            "the bumper stiffness must be positive",
+        );
+        c.check(
+            "contact.damping_n_s_m",
+            self.contact.damping_n_s_m,
+            self.contact.damping_n_s_m >= 0.0,
+            "damping must not be negative",
+        );
+        c.finish().map_err(|source| ParamsError::Invalid {
+            file: file.to_string(),
+            source,
+        })
     }
 }

@@ -1,7 +1,17 @@
 //! PNG plots of a run's main signals (plotters, bitmap backend, a bundled font).
 
 use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// A plot could not be drawn or written.
+#[derive(Debug, Error)]
+#[error("{}: cannot draw the plot: {message}", path.display())]
+pub struct PlotError {
+    pub path: PathBuf,
+    /// plotters' own message (its error types are generic over the backend).
+    pub message: String,
+}
 
 /// DejaVu Sans (see assets/fonts/DejaVu-LICENSE.txt), so text renders on any machine.
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -20,11 +30,14 @@ fn register_font() {
 }
 
 /// Draws the panels stacked vertically into a PNG at `path`.
-pub fn plot_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
+pub fn plot_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<(), PlotError> {
     register_font();
     let height = 40 + 260 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: cannot draw the plot: {e}", path.display());
+    let err = |e: &dyn std::fmt::Display| PlotError {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| err(&e))?;
     let areas = root.split_evenly((panels.len(), 1));

@@ -2,6 +2,8 @@
 //! timeline of valve commands. Built-ins ship as `assets/scenarios/NAME.toml`.
 
 use crate::control::{Mode, MruConfig};
+use crate::session::{Action, Axis, FORCE_TARGET_RANGE_N};
+use crate::validate::{Checker, Invalid};
 use crate::vessel::VesselConfig;
 use serde::Deserialize;
 use std::path::Path;
@@ -31,8 +33,12 @@ pub enum ScenarioError {
     Read { file: String, error: std::io::Error },
     #[error("{file}: {message}")]
     Syntax { file: String, message: String },
-    #[error("{file}: `{key}`: {reason}")]
-    Invalid { file: String, key: String, reason: String },
+    #[error("{file}: {source}")]
+    Invalid {
+        file: String,
+        #[source]
+        source: Invalid,
+    },
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -40,6 +46,9 @@ pub enum ScenarioError {
 pub struct Scenario {
     #[serde(default)]
     pub name: String,
+    /// The file it was read from, for messages (not part of the format).
+    #[serde(skip)]
+    pub file: String,
     #[serde(default)]
     pub description: String,
     pub duration_s: f64,
@@ -136,9 +145,91 @@ impl Event {
     pub fn mode(&self) -> Option<Mode> {
         self.mode.as_deref().and_then(Mode::parse)
     }
+
+    /// The actions this event stands for, in the order they apply: joystick
+    /// axes, then the tip velocity, then the mode request.
+    pub fn actions(&self) -> Vec<Action> {
+        let axes = [
+            (Axis::Slew, self.u_slew),
+            (Axis::Luff, self.u_luff),
+            (Axis::Telescope, self.u_tele),
+        ];
+        let mut out: Vec<Action> = axes
+            .into_iter()
+            .filter_map(|(axis, v)| v.map(|value| Action::JoystickAxis { axis, value }))
+            .collect();
+        out.extend(self.tip_vel_m_s.map(Action::TipVelocity));
+        out.extend(self.mode().map(Action::RequestMode));
+        out
+    }
 }
 
+/// The longest scenario, s (a day: sessions longer than that are split).
+pub const DURATION_MAX_S: f64 = 86_400.0;
+/// The heaviest live load at the tip, kg (the spec's rated SWL is well below).
+pub const TIP_LOAD_MAX_KG: f64 = 1000.0;
+/// A scenario's tip velocity command, per component, m/s.
+pub const TIP_VEL_MAX_M_S: f64 = 1.0;
+/// The joystick smoothing a scenario may set, s.
+pub const JOYSTICK_TAU_MAX_S: f64 = 5.0;
+
 impl Scenario {
+    /// Every field's range (the initial joints are checked against the loaded
+    /// model when a session starts, not here). Keys are as written in the file.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("");
+        c.above_up_to("duration_s", self.duration_s, 0.0, DURATION_MAX_S, "s");
+        c.finite("initial.slew_deg", self.initial.slew_deg);
+        c.finite("initial.luff_deg", self.initial.luff_deg);
+        c.finite("initial.telescope_m", self.initial.telescope_m);
+        c.within("load.tip_mass_kg", self.load.tip_mass_kg, 0.0, TIP_LOAD_MAX_KG, "kg");
+        if let Some(x) = self.platform.face_x_m {
+            c.check("platform.face_x_m", x, x > 0.0, "must be a positive distance");
+        }
+        c.nested(self.mru.validate());
+        if let Some(t) = self.control.joystick_tau_s {
+            c.within("control.joystick_tau_s", t, 0.0, JOYSTICK_TAU_MAX_S, "s");
+        }
+        if let Some(f) = self.control.force_target_n {
+            let (lo, hi) = FORCE_TARGET_RANGE_N;
+            c.within("control.force_target_n", f, lo, hi, "N");
+        }
+        c.nested(self.vessel.validate());
+        let mut last = 0.0;
+        for (k, e) in self.events.iter().enumerate() {
+            let key = |f: &str| format!("events[{k}].{f}");
+            c.check(
+                &key("t_s"),
+                e.t_s,
+                e.t_s >= last && e.t_s <= self.duration_s,
+                "events must be in time order within [0, duration_s]",
+            );
+            last = e.t_s;
+            if let Some(m) = &e.mode {
+                c.check_shown(
+                    &key("mode"),
+                    m,
+                    Mode::parse(m).is_some(),
+                    "the modes are joint, amc and bumper",
+                );
+            }
+            if let Some(v) = e.tip_vel_m_s {
+                c.check_shown(
+                    &key("tip_vel_m_s"),
+                    format!("{v:?}"),
+                    v.iter().all(|x| x.is_finite() && x.abs() <= TIP_VEL_MAX_M_S),
+                    format!("each component within ±{TIP_VEL_MAX_M_S} m/s"),
+                );
+            }
+            for (f, v) in [("u_slew", e.u_slew), ("u_luff", e.u_luff), ("u_tele", e.u_tele)] {
+                if let Some(v) = v {
+                    c.within(&key(f), v, -1.0, 1.0, "(a spool command)");
+                }
+            }
+        }
+        c.finish()
+    }
+
     /// A built-in name or a path to a TOML file.
     pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
         if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
@@ -170,97 +261,15 @@ impl Scenario {
 
     /// Parses and validates scenario TOML; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+        let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             file: file.into(),
             message: e.to_string(),
         })?;
-        let bad = |key: &str, reason: String| ScenarioError::Invalid {
+        s.file = file.to_string();
+        s.validate().map_err(|source| ScenarioError::Invalid {
             file: file.into(),
-            key: key.into(),
-            reason,
-        };
-        if !(s.duration_s.is_finite() && s.duration_s > 0.0 && s.duration_s <= 86_400.0) {
-            return Err(bad("duration_s", format!("{} s: must be in (0, 86400]", s.duration_s)));
-        }
-        let i = &s.initial;
-        if !i.slew_deg.is_finite() {
-            return Err(bad("initial.slew_deg", "must be finite".into()));
-        }
-        if !(-15.0..=25.0).contains(&i.luff_deg) {
-            return Err(bad(
-                "initial.luff_deg",
-                format!("{}°: the boom luffs from −15° to +25°", i.luff_deg),
-            ));
-        }
-        if !(0.0..=3.0).contains(&i.telescope_m) {
-            return Err(bad(
-                "initial.telescope_m",
-                format!("{} m: the telescope extends 0 to 3 m", i.telescope_m),
-            ));
-        }
-        if !(s.load.tip_mass_kg.is_finite() && (0.0..=1000.0).contains(&s.load.tip_mass_kg)) {
-            return Err(bad(
-                "load.tip_mass_kg",
-                format!("{} kg: must be in [0, 1000]", s.load.tip_mass_kg),
-            ));
-        }
-        if let Some(x) = s.platform.face_x_m {
-            if !(x.is_finite() && x > 0.0) {
-                return Err(bad("platform.face_x_m", format!("{x} m: must be a positive distance")));
-            }
-        }
-        s.mru.validate().map_err(|e| bad("mru", e))?;
-        if let Some(t) = s.control.joystick_tau_s {
-            if !(t.is_finite() && (0.0..=5.0).contains(&t)) {
-                return Err(bad("control.joystick_tau_s", format!("{t} s: must be in [0, 5]")));
-            }
-        }
-        if let Some(f) = s.control.force_target_n {
-            if !(f.is_finite() && f > 0.0 && f <= 50_000.0) {
-                return Err(bad("control.force_target_n", format!("{f} N: must be in (0, 50000]")));
-            }
-        }
-        match &s.vessel {
-            VesselConfig::Regular(c) => c.validate().map_err(|e| bad("vessel", e))?,
-            VesselConfig::Irregular(c) => c.validate().map_err(|e| bad("vessel", e))?,
-            VesselConfig::Still => {}
-        }
-        let mut last = 0.0;
-        for (k, e) in s.events.iter().enumerate() {
-            if !(e.t_s.is_finite() && e.t_s >= last && e.t_s <= s.duration_s) {
-                return Err(bad(
-                    &format!("events[{k}].t_s"),
-                    format!("{} s: events must be in time order within [0, duration_s]", e.t_s),
-                ));
-            }
-            last = e.t_s;
-            if let Some(m) = &e.mode {
-                if Mode::parse(m).is_none() {
-                    return Err(bad(
-                        &format!("events[{k}].mode"),
-                        format!("'{m}': the modes are joint, amc and bumper"),
-                    ));
-                }
-            }
-            if let Some(v) = e.tip_vel_m_s {
-                if !v.iter().all(|c| c.is_finite() && c.abs() <= 1.0) {
-                    return Err(bad(
-                        &format!("events[{k}].tip_vel_m_s"),
-                        format!("{v:?}: each component within ±1 m/s"),
-                    ));
-                }
-            }
-            for (key, v) in [("u_slew", e.u_slew), ("u_luff", e.u_luff), ("u_tele", e.u_tele)] {
-                if let Some(v) = v {
-                    if !(v.is_finite() && (-1.0..=1.0).contains(&v)) {
-                        return Err(bad(
-                            &format!("events[{k}].{key}"),
-                            format!("{v}: a spool command is in [−1, 1]"),
-                        ));
-                    }
-                }
-            }
-        }
+            source,
+        })?;
         Ok(s)
     }
 }

@@ -19,8 +19,8 @@ pub enum SceneError {
     Params(#[from] ParamsError),
     #[error(transparent)]
     Rao(#[from] RaoError),
-    #[error("{0}")]
-    Config(String),
+    #[error("vessel motion: {0}")]
+    Vessel(#[from] crate::validate::Invalid),
 }
 
 /// Model, parameters and physics of one scene.
@@ -77,11 +77,7 @@ impl Scene {
             Some(p) => Params::from_file(p)?,
             None => Params::builtin(),
         };
-        match vessel {
-            VesselConfig::Regular(c) => c.validate().map_err(SceneError::Config)?,
-            VesselConfig::Irregular(c) => c.validate().map_err(SceneError::Config)?,
-            VesselConfig::Still => {}
-        }
+        vessel.validate()?;
         let dynamics = Dynamics::new(&model, params.environment.gravity_m_s2);
         let actuators = ActuatorMap::new(&model, &params.actuators)?;
         let contact = BumperContact::new(&params.contact);

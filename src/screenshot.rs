@@ -2,9 +2,10 @@
 //! instant offscreen (panels included unless asked not to) into a PNG.
 
 use crate::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
-use crate::runner::{apply_events, rig_for, RunError};
 use crate::scenario::Scenario;
-use crate::sim::Sample;
+use crate::session::{Session, SessionError, SessionOptions};
+use crate::sim::{Sample, SimError};
+use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
 use crate::ui::{headless, History, Status, UiState, VesselChoice};
 use nalgebra::Isometry3;
 use std::time::Instant;
@@ -13,13 +14,19 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum ScreenshotError {
     #[error(transparent)]
-    Run(#[from] RunError),
+    Session(#[from] SessionError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error(transparent)]
     Mesh(#[from] MeshError),
-    #[error("{0}")]
-    Option(String),
+    #[error("{option} {value}: {reason}")]
+    Option {
+        option: &'static str,
+        value: String,
+        reason: String,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -53,46 +60,45 @@ pub struct Shot {
 pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, ScreenshotError> {
     let (w, h) = opts.size;
     if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
-        return Err(ScreenshotError::Option(format!(
-            "--size {w}x{h}: each side must be 16 to 8192 pixels"
-        )));
+        return Err(ScreenshotError::Option {
+            option: "--size",
+            value: format!("{w}x{h}"),
+            reason: "each side must be 16 to 8192 pixels".into(),
+        });
     }
     if !(opts.time_s.is_finite() && opts.time_s >= 0.0 && opts.time_s <= scenario.duration_s) {
-        return Err(ScreenshotError::Option(format!(
-            "--time {}: must be within the scenario's 0 to {} s",
-            opts.time_s, scenario.duration_s
-        )));
+        return Err(ScreenshotError::Option {
+            option: "--time",
+            value: opts.time_s.to_string(),
+            reason: format!("must be within the scenario's 0 to {} s", scenario.duration_s),
+        });
     }
-    let scene = opts.scene.load(&scenario.vessel).map_err(RunError::from)?;
-    let dt = scene.params.simulation.dt_s;
-    let mut rig = rig_for(scenario, scene, dt, opts.controller.as_deref())?;
+    let session_opts = SessionOptions {
+        dt_s: None,
+        controller: opts.controller.clone(),
+    };
+    let mut session = Session::load(scenario.clone(), &opts.scene, &session_opts)?;
+    let dt = session.dt_s();
     let mut history = History::default();
-    let mut next = 0;
-    let mut refusals = Vec::new();
-    apply_events(scenario, &mut rig, &mut next, &mut refusals);
-    history.push(rig.sample());
+    history.push(session.sample());
     let steps = (opts.time_s / dt).round() as u64;
-    let every = (0.02 / dt).round().max(1.0) as u64;
+    let every = decimation(dt, 1.0 / PLOT_SAMPLE_PERIOD_S);
     for k in 1..=steps {
-        rig.step().map_err(RunError::from)?;
-        apply_events(scenario, &mut rig, &mut next, &mut refusals);
+        session.step()?;
         if k % every == 0 {
-            history.push(rig.sample());
+            history.push(session.sample());
         }
     }
-    let sample = rig.sample();
+    let sample = session.sample();
+    let scene = session.scene();
     let start = Instant::now();
-    let view = SceneView::new(&rig.plant.scene.model)?;
+    let view = SceneView::new(&scene.model)?;
     let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size, opts.msaa)?;
-    let mut frame = view.frame(
-        &rig.plant.scene.model,
-        rig.plant.scene.vessel.as_ref(),
-        &sample,
-        |pose, tip| opts.camera.camera(pose, tip),
-    );
+    let mut frame = view.frame(&scene.model, scene.vessel.as_ref(), &sample, |pose, tip| {
+        opts.camera.camera(pose, tip)
+    });
     let image = if opts.ui {
-        let mut status = Status::from_rig(&rig, &scenario.name, VesselChoice::Scenario);
-        status.refusal = refusals.last().cloned();
+        let mut status = Status::from_session(&session, VesselChoice::Scenario);
         status.paused = true;
         let mut state = UiState::new(&scenario.name);
         state.camera = Some(opts.camera);

@@ -168,12 +168,16 @@ fn entering_amc_holds_the_tip_where_it_is_and_starts_softly() {
         "target = tip at engagement"
     );
     let d = r.controller.desired().unwrap();
-    assert!((d.q - before.q).norm() < 1e-12);
+    assert!((d.q - before.joints.position).norm() < 1e-12);
     r.step().unwrap();
     let first = r.sample();
     // the soft start: the first valve signals are a small fraction of full
-    assert!(first.u.iter().all(|u| u.abs() < 0.05), "{:?}", first.u);
-    assert_eq!(first.mode, Mode::Amc);
+    assert!(
+        first.valve_signals.iter().all(|u| u.abs() < 0.05),
+        "{:?}",
+        first.valve_signals
+    );
+    assert_eq!(first.control.mode, Mode::Amc);
     steps(&mut r, 2500); // 5 s: fully compensating
     let s = r.sample();
     assert!(
@@ -194,7 +198,7 @@ fn leaving_amc_eases_the_valves_to_the_joystick() {
     );
     r.request_mode(Mode::Amc).unwrap();
     steps(&mut r, 2000);
-    let u_amc = r.sample().u;
+    let u_amc = r.sample().valve_signals;
     assert!(u_amc.iter().any(|u| u.abs() > 0.1), "compensating: {u_amc:?}");
     r.request_mode(Mode::Joint).unwrap();
     let mut prev = u_amc;
@@ -202,7 +206,7 @@ fn leaving_amc_eases_the_valves_to_the_joystick() {
     let tau = r.controller.params().joystick_tau_s;
     for _ in 0..10 {
         r.step().unwrap();
-        let u = r.sample().u;
+        let u = r.sample().valve_signals;
         for k in 0..3 {
             // a first-order decay, not a step: each cycle removes dt/τ of it
             let expected = prev[k] * (-dt / tau).exp();
@@ -224,11 +228,11 @@ fn bumper_mode_is_refused_far_from_the_platform_and_without_one() {
         Some(10.0),
         MruConfig::default(),
     );
-    let err = r.request_mode(Mode::Bumper).unwrap_err();
+    let err = r.request_mode(Mode::Bumper).unwrap_err().to_string();
     assert!(err.contains("0.70 m") && err.contains("0.30 m"), "{err}");
     assert_eq!(r.controller.mode(), Mode::Joint, "a refusal changes nothing");
     let mut none = rig("reference", amc_pose(), vessel.clone(), None, MruConfig::default());
-    let err = none.request_mode(Mode::Bumper).unwrap_err();
+    let err = none.request_mode(Mode::Bumper).unwrap_err().to_string();
     assert!(err.contains("no platform"), "{err}");
     // within reach (face 0.2 m ahead) it is granted; in contact too
     let mut near = rig(
@@ -286,17 +290,17 @@ fn a_target_out_of_reach_saturates_with_an_alarm_not_the_end_stop() {
     for _ in 0..(6 * 500) {
         r.step().unwrap();
         let s = r.sample();
-        assert!(s.q.iter().all(|v| v.is_finite()) && s.u.iter().all(|v| v.is_finite()));
+        assert!(s.joints.position.iter().all(|v| v.is_finite()) && s.valve_signals.iter().all(|v| v.is_finite()));
         assert!(
-            !s.alarms.contains(Alarm::EndStopTelescope),
+            !s.control.alarms.contains(Alarm::EndStopTelescope),
             "drove into the stop at {}",
             s.t_s
         );
-        saw_alarm |= s.alarms.contains(Alarm::TargetOutOfReach);
+        saw_alarm |= s.control.alarms.contains(Alarm::TargetOutOfReach);
     }
     assert!(saw_alarm, "target out of reach raised");
     let lim = r.plant.scene.model.limits.upper[2];
-    let q = r.sample().q[2];
+    let q = r.sample().joints.position[2];
     assert!(q < lim && q > lim - 0.02, "held at the limit: {q}");
     // the target stopped where the workspace ends (telescope 1.5 m → tip 9.30 m), it did not run away
     let t = r.controller.target_in_world().unwrap();

@@ -194,7 +194,8 @@ fn energy_is_conserved_over_600_s_at_the_default_step() {
     for i in 0..steps {
         s = rk4_step(&s, i as f64 * dt, dt, |_, q, qd| {
             dyn_.forward_dynamics(q, qd, &spring(q), &base)
-        });
+        })
+        .expect("the mass matrix is regular");
         if i % 100 == 0 {
             drift = drift.max((energy(&s) - e0).abs());
             ke_max = ke_max.max(dyn_.kinetic_energy(&s.q, &s.qd));

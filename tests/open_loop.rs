@@ -263,15 +263,19 @@ fn key_results_hold_at_a_quarter_of_the_step() {
         for (what, x, y) in [
             (
                 "peak luff cyl speed",
-                sa.luff_cyl_vel_m_s.max.abs().max(sa.luff_cyl_vel_m_s.min.abs()),
-                sb.luff_cyl_vel_m_s.max.abs().max(sb.luff_cyl_vel_m_s.min.abs()),
+                extreme(&sa, "luff_cyl_vel_m_s").peak_abs(),
+                extreme(&sb, "luff_cyl_vel_m_s").peak_abs(),
             ),
             (
                 "peak tele cyl speed",
-                sa.tele_cyl_vel_m_s.max.abs().max(sa.tele_cyl_vel_m_s.min.abs()),
-                sb.tele_cyl_vel_m_s.max.abs().max(sb.tele_cyl_vel_m_s.min.abs()),
+                extreme(&sa, "tele_cyl_vel_m_s").peak_abs(),
+                extreme(&sb, "tele_cyl_vel_m_s").peak_abs(),
             ),
-            ("peak pump pressure", sa.p_pump_bar.max, sb.p_pump_bar.max),
+            (
+                "peak pump pressure",
+                extreme(&sa, "p_pump_bar").max,
+                extreme(&sb, "p_pump_bar").max,
+            ),
         ] {
             eprintln!(
                 "{name}: transient {what}: {x:.4} at dt, {y:.4} at dt/4 ({:+.2} %)",
@@ -301,4 +305,8 @@ fn runs_are_deterministic_bit_for_bit() {
         text
     };
     assert_eq!(read("det-a"), read("det-b"));
+}
+
+fn extreme(s: &gangway_sim::runner::Summary, key: &str) -> gangway_sim::trace::Range {
+    s.extreme(key).unwrap_or_else(|| panic!("summary has no {key}"))
 }

@@ -41,9 +41,12 @@ fn a_builtin_run_writes_trace_summary_and_plots() {
     assert!(stdout.contains("real time"));
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
     let header = trace.lines().next().unwrap();
-    for col in gangway_sim::runner::COLUMNS {
-        assert!(header.split(',').any(|h| h == col), "column {col}");
-    }
+    let want: Vec<&str> = gangway_sim::trace::COLUMNS.iter().map(|c| c.name).collect();
+    assert_eq!(
+        header.split(',').collect::<Vec<_>>(),
+        want,
+        "the schema's columns, in order"
+    );
     assert_eq!(
         trace.lines().count(),
         1 + 3 * 50 + 1,

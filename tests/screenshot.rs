@@ -106,9 +106,9 @@ fn golden_amc_at_a_wave_crest() {
     // heave sin(2π t / 12) peaks at t = 3 s
     let s = shot(&builtin("amc"), 3.0, CameraPreset::Side, (320, 180), false);
     assert!(
-        (s.sample.ship[2] - 1.0).abs() < 1e-6,
+        (s.sample.vessel.heave_m - 1.0).abs() < 1e-6,
         "crest: heave {}",
-        s.sample.ship[2]
+        s.sample.vessel.heave_m
     );
     compare_golden("amc-crest", &s.image);
 }
@@ -160,7 +160,7 @@ fn point_on(shot: &Shot, link: &str, local: [f64; 3]) -> Point3<f64> {
     let scene = gangway_sim::scene::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
     let model = &scene.model;
     let i = model.link_index(link).unwrap();
-    let poses = link_poses_in_world(model, &shot.world_from_vessel, &shot.sample.q);
+    let poses = link_poses_in_world(model, &shot.world_from_vessel, &shot.sample.joints.position);
     poses[i] * Point3::new(local[0], local[1], local[2])
 }
 

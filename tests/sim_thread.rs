@@ -25,7 +25,7 @@ fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread
 fn commands_drive_the_simulation_thread() {
     let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None).unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
-    assert_eq!(h.latest().status.sample.mode, Mode::Amc, "demo starts in AMC");
+    assert_eq!(h.latest().status.sample.control.mode, Mode::Amc, "demo starts in AMC");
     // pause: the time stops
     h.commands.send(Command::Pause(true)).unwrap();
     wait_for(&h, "paused", |p| p.status.paused);
@@ -47,7 +47,7 @@ fn commands_drive_the_simulation_thread() {
             .as_deref()
             .is_some_and(|r| r.contains("bumper mode refused"))
     });
-    assert_eq!(h.latest().status.sample.mode, Mode::Amc);
+    assert_eq!(h.latest().status.sample.control.mode, Mode::Amc);
     // preset and joystick
     h.commands.send(Command::SetPreset("enhanced".into())).unwrap();
     wait_for(&h, "preset", |p| p.status.preset == "enhanced");
@@ -81,7 +81,10 @@ fn commands_drive_the_simulation_thread() {
 fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
     let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
     let sc = Scenario::from_toml(text, "bad.toml").unwrap();
-    let err = spawn(Default::default(), sc, None).err().unwrap_or_default();
+    let err = spawn(Default::default(), sc, None)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(err.contains("turbo"), "{err}");
 }
 
@@ -106,5 +109,5 @@ fn a_scenario_file_can_be_reset_to() {
     wait_for(&h, "reset", |p| p.epoch == epoch + 1);
     let p = h.latest();
     assert!(p.status.refusal.is_none(), "{:?}", p.status.refusal);
-    assert!((p.status.sample.q[0] - 10f64.to_radians()).abs() < 1e-6);
+    assert!((p.status.sample.joints.position[0] - 10f64.to_radians()).abs() < 1e-6);
 }

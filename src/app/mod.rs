@@ -33,11 +33,19 @@ pub enum AppError {
     )]
     NoDisplay,
     #[error("cannot open the window: {0}")]
-    Window(String),
+    Window(#[source] Box<dyn std::error::Error + Send + Sync>),
+    #[error("no drawing surface: {0}")]
+    Surface(#[source] wgpu::CreateSurfaceError),
     #[error(transparent)]
     Render(#[from] RenderError),
-    #[error("{0}")]
-    Sim(String),
+    #[error(transparent)]
+    Sim(#[from] sim_thread::SimThreadError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    #[error(transparent)]
+    Mesh(#[from] crate::render::MeshError),
+    #[error(transparent)]
+    Sea(#[from] crate::vessel::RaoError),
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -57,7 +65,7 @@ pub fn run(
     {
         return Err(AppError::NoDisplay);
     }
-    let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
+    let event_loop = EventLoop::new().map_err(|e| AppError::Window(Box::new(e)))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let mut app = App {
         source,
@@ -70,7 +78,7 @@ pub fn run(
     };
     event_loop
         .run_app(&mut app)
-        .map_err(|e| AppError::Window(e.to_string()))?;
+        .map_err(|e| AppError::Window(Box::new(e)))?;
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -123,11 +131,9 @@ impl App {
         let attrs = Window::default_attributes()
             .with_title(format!("gangway-sim — {}", self.scenario.name))
             .with_inner_size(winit::dpi::PhysicalSize::new(1280, 720));
-        let window = Arc::new(el.create_window(attrs).map_err(|e| AppError::Window(e.to_string()))?);
+        let window = Arc::new(el.create_window(attrs).map_err(|e| AppError::Window(Box::new(e)))?);
         let inst = instance();
-        let surface = inst
-            .create_surface(window.clone())
-            .map_err(|e| AppError::Window(format!("no drawing surface: {e}")))?;
+        let surface = inst.create_surface(window.clone()).map_err(AppError::Surface)?;
         let (adapter, device, queue) = device(&inst, Some(&surface))?;
         let caps = surface.get_capabilities(&adapter);
         let format = caps
@@ -154,11 +160,8 @@ impl App {
             view_formats: vec![],
         };
         surface.configure(&device, &config);
-        let scene = self
-            .source
-            .load(&self.scenario.vessel)
-            .map_err(|e| AppError::Sim(e.to_string()))?;
-        let view = SceneView::new(&scene.model).map_err(|e| AppError::Sim(e.to_string()))?;
+        let scene = self.source.load(&self.scenario.vessel)?;
+        let view = SceneView::new(&scene.model)?;
         let msaa = self
             .msaa
             .unwrap_or(if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
@@ -167,8 +170,7 @@ impl App {
                 crate::render::gpu::MSAA
             });
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
-        let sim = sim_thread::spawn(self.source.clone(), self.scenario.clone(), self.controller.clone())
-            .map_err(AppError::Sim)?;
+        let sim = sim_thread::spawn(self.source.clone(), self.scenario.clone(), self.controller.clone())?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
         let egui_state = egui_winit::State::new(
@@ -180,7 +182,7 @@ impl App {
             None,
         );
         let published = sim.latest();
-        let motion = published.vessel.build().map_err(|e| AppError::Sim(e.to_string()))?;
+        let motion = published.vessel.build()?;
         Ok(Running {
             window,
             surface,
@@ -343,8 +345,12 @@ impl Running {
             KeyCode::Digit3 => self.send(Command::SetMode(Mode::Bumper)),
             KeyCode::KeyP | KeyCode::Space => self.send(Command::Pause(!status.paused)),
             KeyCode::KeyN => self.send(Command::SingleStep),
-            KeyCode::Equal | KeyCode::NumpadAdd => self.send(Command::Speed((status.speed * 2.0).min(4.0))),
-            KeyCode::Minus | KeyCode::NumpadSubtract => self.send(Command::Speed((status.speed / 2.0).max(0.25))),
+            KeyCode::Equal | KeyCode::NumpadAdd => {
+                self.send(Command::Speed((status.speed * 2.0).min(ui::SPEED_RANGE.1)))
+            }
+            KeyCode::Minus | KeyCode::NumpadSubtract => {
+                self.send(Command::Speed((status.speed / 2.0).max(ui::SPEED_RANGE.0)))
+            }
             KeyCode::KeyR => self.send(Command::Reset {
                 scenario: self.ui_state.scenario.clone(),
                 vessel: self.ui_state.vessel,
@@ -412,7 +418,7 @@ impl Running {
         while let Ok(s) = self.sim.samples.try_recv() {
             self.history.push(s);
         }
-        let axes = self.joystick_axes(published.status.sample.mode);
+        let axes = self.joystick_axes(published.status.sample.control.mode);
         if axes != self.joystick {
             self.joystick = axes;
             self.send(Command::Joystick(axes));

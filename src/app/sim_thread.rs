@@ -1,18 +1,34 @@
-//! The simulation thread: steps the rig at its fixed step, paced to wall time ×
-//! speed, applies the UI's commands, and publishes the latest status without
-//! ever waiting for the renderer (a slow frame never slows the simulation).
+//! The simulation thread: steps a [`Session`] at its fixed step, paced to wall
+//! time × speed, applies the UI's commands, and publishes the latest status
+//! without ever waiting for the renderer (a slow frame never slows the
+//! simulation). [`SimThread`] is the thread's state: `handle(command)`,
+//! `advance()` and `publish()`; [`spawn`] runs it.
 
-use crate::runner::{apply_events, rig_for};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use crate::scene::SceneSource;
-use crate::sim::{Rig, Sample};
-use crate::ui::{Command, Status, VesselChoice};
-use crate::vessel::{RegularConfig, VesselConfig};
+use crate::session::{Action, Session, SessionError, SessionOptions};
+use crate::sim::Sample;
+use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
+use crate::ui::{Command, Status, VesselChoice, SPEED_RANGE};
+use crate::vessel::{IrregularConfig, RegularConfig, VesselConfig};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SimThreadError {
+    #[error(transparent)]
+    Session(#[from] SessionError),
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error("cannot start the simulation thread: {0}")]
+    Spawn(#[source] std::io::Error),
+    #[error("the simulation thread ended before it started")]
+    Ended,
+}
 
 /// What the simulation thread publishes (the latest wins).
 #[derive(Debug, Clone)]
@@ -24,9 +40,11 @@ pub struct Published {
     pub epoch: u64,
 }
 
+type Latest = Arc<Mutex<Arc<Published>>>;
+
 pub struct SimHandle {
     pub commands: Sender<Command>,
-    pub latest: Arc<Mutex<Arc<Published>>>,
+    pub latest: Latest,
     /// Samples at 50 Hz of simulated time, for the plots.
     pub samples: Receiver<Sample>,
     stop: Arc<AtomicBool>,
@@ -52,181 +70,267 @@ impl Drop for SimHandle {
     }
 }
 
+/// The seed of the panel's irregular sea (a fixed one: the same choice gives
+/// the same sea).
+const PANEL_SEA_SEED: u64 = 1;
+
 /// The vessel configuration a panel choice stands for.
 pub fn vessel_config(choice: VesselChoice, scenario: &VesselConfig) -> VesselConfig {
     match choice {
         VesselChoice::Scenario => scenario.clone(),
         VesselChoice::Still => VesselConfig::Still,
         VesselChoice::Regular => VesselConfig::Regular(RegularConfig::reference()),
-        VesselChoice::Irregular { hs_m, tp_s } => toml::from_str(&format!(
-            "kind = \"irregular\"\nhs_m = {hs_m}\ntp_s = {tp_s}\nseed = 1\n"
-        ))
-        .unwrap_or(VesselConfig::Still),
+        VesselChoice::Irregular { hs_m, tp_s } => VesselConfig::Irregular(IrregularConfig {
+            seed: PANEL_SEA_SEED,
+            ..IrregularConfig::new(hs_m, tp_s)
+        }),
     }
 }
 
-struct Session {
-    rig: Rig,
-    scenario: Scenario,
+/// At most this much simulated time per pass when catching up, s (a stalled
+/// machine does not make the thread spin for ever).
+const MAX_CATCH_UP_S: f64 = 0.25;
+
+/// The simulation thread's state.
+pub struct SimThread {
+    source: SceneSource,
+    /// The scenario the window opened on (it may be a file: a reset by its name reuses it).
+    original: Scenario,
+    session: Session,
     choice: VesselChoice,
-    next_event: usize,
-    refusals: Vec<String>,
-    refusal: Option<String>,
     epoch: u64,
+    /// What the panel shows in red: the last refusal, a failed reset, a stop.
+    notice: Option<String>,
+    refusals_seen: usize,
+    paused: bool,
+    speed: f64,
+    single_step: bool,
+    failed: bool,
+    /// Pacing anchor: wall time and simulated time when the pace last changed.
+    wall0: Instant,
+    sim0: f64,
+    sample_every: u64,
+    samples: Sender<Sample>,
 }
 
-fn start_session(
+impl SimThread {
+    pub fn new(
+        source: SceneSource,
+        scenario: Scenario,
+        controller: Option<String>,
+        samples: Sender<Sample>,
+    ) -> Result<Self, SimThreadError> {
+        let session = start(&source, scenario.clone(), VesselChoice::Scenario, controller)?;
+        let sample_every = decimation(session.dt_s(), 1.0 / PLOT_SAMPLE_PERIOD_S);
+        let mut t = Self {
+            source,
+            original: scenario,
+            sim0: session.t_s(),
+            session,
+            choice: VesselChoice::Scenario,
+            epoch: 0,
+            notice: None,
+            refusals_seen: 0,
+            paused: false,
+            speed: 1.0,
+            single_step: false,
+            failed: false,
+            wall0: Instant::now(),
+            sample_every,
+            samples,
+        };
+        t.note_refusals();
+        Ok(t)
+    }
+
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    fn note_refusals(&mut self) {
+        let r = self.session.refusals();
+        if r.len() > self.refusals_seen {
+            self.notice = r.last().map(|r| r.to_string());
+            self.refusals_seen = r.len();
+        }
+    }
+
+    fn reanchor(&mut self) {
+        (self.wall0, self.sim0) = (Instant::now(), self.session.t_s());
+    }
+
+    /// Carries out one command from the UI.
+    pub fn handle(&mut self, cmd: Command) {
+        let action = match cmd {
+            Command::SetMode(m) => Some(Action::RequestMode(m)),
+            Command::Joystick(axes) => Some(Action::Joystick(axes)),
+            Command::SetPreset(p) => Some(Action::SetPreset(p)),
+            Command::SetGains(g) => Some(Action::SetGains(g)),
+            Command::SetForceTarget(f) => Some(Action::SetForceTarget(f)),
+            Command::Pause(p) => {
+                self.paused = p;
+                self.reanchor();
+                None
+            }
+            Command::SingleStep => {
+                self.single_step = true;
+                None
+            }
+            Command::Speed(v) => {
+                self.speed = v.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+                self.reanchor();
+                None
+            }
+            Command::Reset { scenario, vessel } => {
+                self.reset(&scenario, vessel);
+                self.reanchor();
+                None
+            }
+        };
+        if let Some(a) = action {
+            let mode_or_preset = matches!(a, Action::RequestMode(_) | Action::SetPreset(_));
+            if self.session.apply(a).is_ok() && mode_or_preset {
+                self.notice = None;
+            }
+            self.note_refusals();
+        }
+    }
+
+    fn reset(&mut self, name: &str, vessel: VesselChoice) {
+        let loaded = if name == self.original.name {
+            Ok(self.original.clone())
+        } else {
+            Scenario::load(name).map_err(SimThreadError::from)
+        };
+        let preset = self.session.rig().controller.preset_name().to_string();
+        match loaded.and_then(|sc| start(&self.source, sc, vessel, Some(preset))) {
+            Ok(s) => {
+                self.session = s;
+                self.choice = vessel;
+                self.epoch += 1;
+                self.failed = false;
+                self.notice = None;
+                self.refusals_seen = 0;
+                self.note_refusals();
+            }
+            Err(e) => self.notice = Some(format!("reset failed: {e}")),
+        }
+    }
+
+    fn step_once(&mut self) {
+        if self.failed {
+            return;
+        }
+        if let Err(e) = self.session.step() {
+            self.notice = Some(format!("the simulation stopped: {e}"));
+            self.failed = true;
+            return;
+        }
+        self.note_refusals();
+        if self.session.steps().is_multiple_of(self.sample_every) {
+            let _ = self.samples.send(self.session.sample());
+        }
+    }
+
+    /// Steps as far as wall time × speed asks (or once, when paused and a
+    /// single step was asked for).
+    pub fn advance(&mut self) {
+        if self.paused {
+            if std::mem::take(&mut self.single_step) {
+                self.step_once();
+            }
+            self.reanchor();
+            return;
+        }
+        self.single_step = false;
+        let dt = self.session.dt_s();
+        let target = self.sim0 + self.wall0.elapsed().as_secs_f64() * self.speed;
+        let max_steps = (MAX_CATCH_UP_S / dt) as u32;
+        let mut stepped = 0;
+        while self.session.t_s() + 0.5 * dt < target && stepped < max_steps && !self.failed {
+            self.step_once();
+            stepped += 1;
+        }
+    }
+
+    /// The status to publish now.
+    pub fn publish(&self) -> Arc<Published> {
+        let mut status = Status::from_session(&self.session, self.choice);
+        if !status.scenarios.contains(&self.original.name) {
+            status.scenarios.insert(0, self.original.name.clone());
+        }
+        status.refusal = self.notice.clone();
+        status.paused = self.paused;
+        status.speed = self.speed;
+        let wall = self.wall0.elapsed().as_secs_f64();
+        status.drift_pct = if wall > 0.5 && !self.paused {
+            100.0 * ((self.sim0 + wall * self.speed) - self.session.t_s()) / (wall * self.speed)
+        } else {
+            0.0
+        };
+        Arc::new(Published {
+            status,
+            vessel: self.session.scenario().vessel.clone(),
+            epoch: self.epoch,
+        })
+    }
+
+    /// How long the loop sleeps between passes.
+    fn nap(&self) -> Duration {
+        Duration::from_millis(if self.paused || self.failed { 10 } else { 2 })
+    }
+}
+
+fn start(
     source: &SceneSource,
     scenario: Scenario,
     choice: VesselChoice,
-    controller: Option<&str>,
-    epoch: u64,
-) -> Result<Session, String> {
+    controller: Option<String>,
+) -> Result<Session, SimThreadError> {
     let mut scenario = scenario;
     scenario.vessel = vessel_config(choice, &scenario.vessel);
-    let scene = source.load(&scenario.vessel).map_err(|e| e.to_string())?;
-    let dt = scene.params.simulation.dt_s;
-    let mut rig = rig_for(&scenario, scene, dt, controller).map_err(|e| e.to_string())?;
-    let mut next_event = 0;
-    let mut refusals = Vec::new();
-    apply_events(&scenario, &mut rig, &mut next_event, &mut refusals);
-    Ok(Session {
-        rig,
+    Ok(Session::load(
         scenario,
-        choice,
-        next_event,
-        refusal: refusals.last().cloned(),
-        refusals,
-        epoch,
-    })
+        source,
+        &SessionOptions { dt_s: None, controller },
+    )?)
 }
 
 /// Starts the thread on `scenario` with the scene from `source`; fails (with the
-/// reason) if the rig cannot be built.
-pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>) -> Result<SimHandle, String> {
+/// reason) if the session cannot be built.
+pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
-    type Latest = Arc<Mutex<Arc<Published>>>;
-    let (ready_tx, ready_rx) = channel::<Result<Latest, String>>();
+    let (ready_tx, ready_rx) = channel::<Result<Latest, SimThreadError>>();
     let stop = Arc::new(AtomicBool::new(false));
     let stop_flag = stop.clone();
     let join = std::thread::Builder::new()
         .name("simulation".into())
         .spawn(move || {
-            // the scenario the window opened on (it may be a file: a reset by its name reuses it)
-            let original = scenario.clone();
-            let mut s = match start_session(&source, scenario, VesselChoice::Scenario, controller.as_deref(), 0) {
-                Ok(s) => s,
+            let mut t = match SimThread::new(source, scenario, controller, sample_tx) {
+                Ok(t) => t,
                 Err(e) => {
                     let _ = ready_tx.send(Err(e));
                     return;
                 }
             };
-            let publish = |s: &Session, paused: bool, speed: f64, drift: f64| {
-                let mut status = Status::from_rig(&s.rig, &s.scenario.name, s.choice);
-                if !status.scenarios.contains(&original.name) {
-                    status.scenarios.insert(0, original.name.clone());
-                }
-                status.refusal = s.refusal.clone();
-                status.paused = paused;
-                status.speed = speed;
-                status.drift_pct = drift;
-                Arc::new(Published {
-                    status,
-                    vessel: s.scenario.vessel.clone(),
-                    epoch: s.epoch,
-                })
-            };
-            let latest = Arc::new(Mutex::new(publish(&s, false, 1.0, 0.0)));
+            let latest = Arc::new(Mutex::new(t.publish()));
             let _ = ready_tx.send(Ok(latest.clone()));
-            let dt = s.rig.plant.options.dt_s;
-            let sample_every = (0.02 / dt).round().max(1.0) as u64;
-            let mut steps: u64 = 0;
-            let (mut paused, mut speed) = (false, 1.0f64);
-            // pacing anchor: wall time and simulated time when the pace last changed
-            let (mut wall0, mut sim0) = (Instant::now(), s.rig.t_s());
-            let mut failed = false;
             while !stop_flag.load(Ordering::Relaxed) {
-                let mut single_step = false;
                 while let Ok(cmd) = cmd_rx.try_recv() {
-                    match cmd {
-                        Command::SetMode(m) => s.refusal = s.rig.request_mode(m).err(),
-                        Command::Joystick(axes) => s.rig.controller.joystick = axes,
-                        Command::SetPreset(p) => {
-                            s.refusal = s.rig.controller.set_preset(&p).err().map(|e| e.to_string());
-                        }
-                        Command::SetGains(g) => s.rig.controller.gains = *g,
-                        Command::SetForceTarget(f) => s.rig.controller.force_target_n = f.clamp(100.0, 50_000.0),
-                        Command::Pause(p) => paused = p,
-                        Command::SingleStep => single_step = true,
-                        Command::Speed(v) => speed = v.clamp(0.25, 4.0),
-                        Command::Reset { scenario, vessel } => {
-                            let loaded = if scenario == original.name {
-                                Ok(original.clone())
-                            } else {
-                                Scenario::load(&scenario).map_err(|e| e.to_string())
-                            };
-                            let next = loaded.and_then(|sc| {
-                                start_session(&source, sc, vessel, Some(s.rig.controller.preset_name()), s.epoch + 1)
-                            });
-                            match next {
-                                Ok(n) => {
-                                    s = n;
-                                    failed = false;
-                                }
-                                Err(e) => s.refusal = Some(format!("reset failed: {e}")),
-                            }
-                        }
-                    }
-                    (wall0, sim0) = (Instant::now(), s.rig.t_s());
+                    t.handle(cmd);
                 }
-                let mut stepped = 0u32;
-                let mut advance = |s: &mut Session, failed: &mut bool| {
-                    if *failed {
-                        return;
-                    }
-                    if let Err(e) = s.rig.step() {
-                        s.refusal = Some(format!("the simulation stopped: {e}"));
-                        *failed = true;
-                        return;
-                    }
-                    apply_events(&s.scenario, &mut s.rig, &mut s.next_event, &mut s.refusals);
-                    steps += 1;
-                    if steps.is_multiple_of(sample_every) {
-                        let _ = sample_tx.send(s.rig.sample());
-                    }
-                };
-                if paused {
-                    if single_step {
-                        advance(&mut s, &mut failed);
-                    }
-                    (wall0, sim0) = (Instant::now(), s.rig.t_s());
-                } else {
-                    let target = sim0 + wall0.elapsed().as_secs_f64() * speed;
-                    // catch up, but at most 0.25 s of simulation per pass
-                    while s.rig.t_s() + 0.5 * dt < target && stepped < (0.25 / dt) as u32 && !failed {
-                        advance(&mut s, &mut failed);
-                        stepped += 1;
-                    }
-                }
-                let wall = wall0.elapsed().as_secs_f64();
-                let drift = if wall > 0.5 && !paused {
-                    100.0 * ((sim0 + wall * speed) - s.rig.t_s()) / (wall * speed)
-                } else {
-                    0.0
-                };
-                let p = publish(&s, paused, speed, drift);
+                t.advance();
+                let p = t.publish();
                 match latest.lock() {
                     Ok(mut g) => *g = p,
                     Err(poisoned) => *poisoned.into_inner() = p,
                 }
-                std::thread::sleep(Duration::from_millis(if paused || failed { 10 } else { 2 }));
+                std::thread::sleep(t.nap());
             }
         })
-        .map_err(|e| format!("cannot start the simulation thread: {e}"))?;
-    let latest = ready_rx
-        .recv()
-        .map_err(|_| "the simulation thread ended before it started".to_string())??;
+        .map_err(SimThreadError::Spawn)?;
+    let latest = ready_rx.recv().map_err(|_| SimThreadError::Ended)??;
     Ok(SimHandle {
         commands: cmd_tx,
         latest,

@@ -50,6 +50,17 @@ impl Mode {
     }
 }
 
+/// Why a mode request was refused (a refusal changes nothing).
+#[derive(Debug, Error, Clone, Copy, PartialEq)]
+pub enum ModeRefusal {
+    #[error("bumper mode refused: there is no platform in this scene")]
+    NoPlatform,
+    #[error(
+        "bumper mode refused: the tip is {gap_m:.2} m from the platform face (at most {limit_m:.2} m, or in contact)"
+    )]
+    TooFar { gap_m: f64, limit_m: f64 },
+}
+
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ControlError {
     #[error("unknown controller preset '{0}': the presets are {1}")]
@@ -162,7 +173,7 @@ impl Controller {
 
     /// Asks for a mode. Bumper mode needs the tip in contact or within the set
     /// distance of the platform face; a refusal says why and changes nothing.
-    pub fn request_mode(&mut self, mode: Mode, m: &Measurements, model: &Model) -> Result<(), String> {
+    pub fn request_mode(&mut self, mode: Mode, m: &Measurements, model: &Model) -> Result<(), ModeRefusal> {
         if mode == self.mode {
             return Ok(());
         }
@@ -193,14 +204,15 @@ impl Controller {
             }
             Mode::Bumper => {
                 let Some(face_x) = m.face_x_m else {
-                    return Err("bumper mode refused: there is no platform in this scene".into());
+                    return Err(ModeRefusal::NoPlatform);
                 };
                 let gap = face_x - tip.x;
                 let limit = self.params.bumper_engage_distance_m;
                 if m.contact_force_n <= 0.0 && gap > limit {
-                    return Err(format!(
-                        "bumper mode refused: the tip is {gap:.2} m from the platform face (at most {limit:.2} m, or in contact)"
-                    ));
+                    return Err(ModeRefusal::TooFar {
+                        gap_m: gap,
+                        limit_m: limit,
+                    });
                 }
                 if self.amc.is_none() {
                     self.amc = Some(AmcLoop::engage(tip, tip_base, &m.q, m.t_s, soft));

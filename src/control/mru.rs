@@ -3,6 +3,7 @@
 //! and a sample-and-hold rate, so compensation can be tried with sensor faults.
 //! The noise is seeded, so a run is reproducible bit for bit.
 
+use crate::validate::{Checker, Invalid};
 use crate::vessel::{Dof6, VesselState};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -37,29 +38,21 @@ pub struct MruConfig {
 }
 
 impl MruConfig {
-    pub fn validate(&self) -> Result<(), String> {
-        let vals = [
-            ("noise_position_m", self.noise_position_m),
-            ("noise_velocity_m_s", self.noise_velocity_m_s),
-            ("noise_angle_rad", self.noise_angle_rad),
-            ("latency_s", self.latency_s),
-            ("rate_hz", self.rate_hz),
-        ];
-        for (k, v) in vals {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{k} = {v}: must be a finite number ≥ 0"));
-            }
-        }
-        if self.latency_s > 2.0 {
-            return Err(format!("latency_s = {}: at most 2 s", self.latency_s));
-        }
-        if self.bias_position_m.iter().any(|b| !b.is_finite() || b.abs() > 10.0) {
-            return Err(format!(
-                "bias_position_m = {:?}: each within ±10 m",
-                self.bias_position_m
-            ));
-        }
-        Ok(())
+    /// Checks the sensor settings; keys are written `mru.…`.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("mru");
+        c.non_negative("noise_position_m", self.noise_position_m);
+        c.non_negative("noise_velocity_m_s", self.noise_velocity_m_s);
+        c.non_negative("noise_angle_rad", self.noise_angle_rad);
+        c.within("latency_s", self.latency_s, 0.0, 2.0, "s");
+        c.non_negative("rate_hz", self.rate_hz);
+        c.check_shown(
+            "bias_position_m",
+            format!("{:?}", self.bias_position_m),
+            self.bias_position_m.iter().all(|b| b.is_finite() && b.abs() <= 10.0),
+            "each within ±10 m",
+        );
+        c.finish()
     }
 }
 

@@ -1,6 +1,7 @@
 //! Control parameters (`[control]` in `assets/params.toml`): the controller's
 //! rates and smoothing, the alarm thresholds and the gain presets.
 
+use crate::validate::{Checker, Invalid};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -144,97 +145,33 @@ impl PresetParams {
 }
 
 impl ControlParams {
-    /// Checks every value; the error is (key, value, reason).
-    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
+    /// Checks every value; the first failure names its key.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("control");
         let a = &self.alarms;
-        let checks: [(&str, f64, bool, &'static str); 12] = [
-            (
-                "control.alarms.relief_flow_fraction",
-                a.relief_flow_fraction,
-                a.relief_flow_fraction >= 0.0,
-                "must not be negative",
-            ),
-            ("control.rate_hz", self.rate_hz, self.rate_hz > 0.0, "must be positive"),
-            (
-                "control.joystick_tau_s",
-                self.joystick_tau_s,
-                self.joystick_tau_s >= 0.0,
-                "must not be negative",
-            ),
-            (
-                "control.soft_start_s",
-                self.soft_start_s,
-                (0.0..=30.0).contains(&self.soft_start_s),
-                "must be in [0, 30] s",
-            ),
-            (
-                "control.tip_speed_max_m_s",
-                self.tip_speed_max_m_s,
-                self.tip_speed_max_m_s > 0.0,
-                "must be positive",
-            ),
-            (
-                "control.bumper_engage_distance_m",
-                self.bumper_engage_distance_m,
-                self.bumper_engage_distance_m >= 0.0,
-                "must not be negative",
-            ),
-            (
-                "control.force_target_n",
-                self.force_target_n,
-                self.force_target_n > 0.0,
-                "must be positive",
-            ),
-            (
-                "control.alarms.pressure_high_bar",
-                a.pressure_high_bar,
-                a.pressure_high_bar > 0.0,
-                "must be positive",
-            ),
-            (
-                "control.alarms.end_stop_margin",
-                a.end_stop_margin,
-                a.end_stop_margin >= 0.0,
-                "must not be negative",
-            ),
-            (
-                "control.alarms.force_band_fraction",
-                a.force_band_fraction,
-                a.force_band_fraction > 0.0,
-                "must be positive",
-            ),
-            (
-                "control.alarms.force_band_settle_s",
-                a.force_band_settle_s,
-                a.force_band_settle_s >= 0.0,
-                "must not be negative",
-            ),
-            (
-                "control.alarms.force_max_n",
-                a.force_max_n,
-                a.force_max_n > 0.0,
-                "must be positive",
-            ),
-        ];
-        for (key, value, ok, reason) in checks {
-            if !(ok && value.is_finite()) {
-                return Err((key.to_string(), value, reason));
-            }
-        }
-        if !self.presets.contains_key(&self.default_preset) {
-            return Err((
-                "control.default_preset".into(),
-                f64::NAN,
-                "names no preset in [control.presets]",
-            ));
-        }
+        c.non_negative("alarms.relief_flow_fraction", a.relief_flow_fraction);
+        c.positive("rate_hz", self.rate_hz);
+        c.non_negative("joystick_tau_s", self.joystick_tau_s);
+        c.within("soft_start_s", self.soft_start_s, 0.0, 30.0, "s");
+        c.positive("tip_speed_max_m_s", self.tip_speed_max_m_s);
+        c.non_negative("bumper_engage_distance_m", self.bumper_engage_distance_m);
+        c.positive("force_target_n", self.force_target_n);
+        c.positive("alarms.pressure_high_bar", a.pressure_high_bar);
+        c.non_negative("alarms.end_stop_margin", a.end_stop_margin);
+        c.positive("alarms.force_band_fraction", a.force_band_fraction);
+        c.non_negative("alarms.force_band_settle_s", a.force_band_settle_s);
+        c.positive("alarms.force_max_n", a.force_max_n);
+        c.check_shown(
+            "default_preset",
+            &self.default_preset,
+            self.presets.contains_key(&self.default_preset),
+            "names no preset in [control.presets]",
+        );
         for (name, p) in &self.presets {
             for (key, value, ok) in p.numbers() {
-                if !(ok && value.is_finite()) {
-                    return Err((format!("control.presets.{name}.{key}"), value, "out of range"));
-                }
+                c.check(&format!("presets.{name}.{key}"), value, ok, "out of range");
             }
         }
-        Ok(())
+        c.finish()
     }
 }

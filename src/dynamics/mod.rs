@@ -57,6 +57,13 @@ impl BaseMotion {
     }
 }
 
+/// The mass matrix could not be inverted at this pose.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("the mass matrix is singular at q = {q:?} (a link without mass or inertia?)")]
+pub struct SingularMassMatrix {
+    pub q: [f64; 3],
+}
+
 /// Precomputed rigid-body data of one model.
 #[derive(Debug, Clone)]
 pub struct Dynamics {
@@ -218,19 +225,22 @@ impl Dynamics {
         self.bias_forces(q, &JointVector::zeros(), &BaseMotion::at_rest(self.gravity_m_s2))
     }
 
-    /// Forward dynamics: q̈ = D⁻¹ (τ − h).
+    /// Forward dynamics: q̈ = D⁻¹ (τ − h). D is symmetric positive definite
+    /// for any model with positive masses (Cholesky); one that is not — a
+    /// degenerate inertia — is an error, never a silent zero acceleration.
     pub fn forward_dynamics(
         &self,
         q: &JointVector,
         qd: &JointVector,
         tau: &JointVector,
         base: &BaseMotion,
-    ) -> JointVector {
+    ) -> Result<JointVector, SingularMassMatrix> {
         let d = self.mass_matrix(q);
         let rhs = tau - self.bias_forces(q, qd, base);
         d.cholesky()
             .map(|c| c.solve(&rhs))
-            .unwrap_or_else(|| d.lu().solve(&rhs).unwrap_or_else(JointVector::zeros))
+            .or_else(|| d.lu().solve(&rhs))
+            .ok_or(SingularMassMatrix { q: [q[0], q[1], q[2]] })
     }
 
     /// Kinetic energy of the three bodies relative to the base (J): ½ q̇ᵀ D q̇.

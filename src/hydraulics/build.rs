@@ -5,9 +5,7 @@ use super::network::{
 };
 use super::params::{CbvSides, CylinderCircuitParams, HydraulicParams};
 use super::{Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve, BAR, L_MIN};
-use std::f64::consts::TAU;
-
-const LITRE: f64 = 1e-3;
+use crate::units::{cm3_rev_to_m3_rad, cm3_to_m3, cst_to_m2_s, LITRE, S_PER_MIN};
 
 impl Network {
     /// Builds the network; strokes of the luffing and telescopic cylinders come
@@ -17,14 +15,14 @@ impl Network {
         let dp_nom = f.valve_dp_nom_bar * BAR;
         let lam = f.orifice_laminar_dp_bar * BAR;
         let orifice = |q_l_min: f64| Orifice::from_nominal(q_l_min * L_MIN, dp_nom, lam);
-        let q_max = p.pump.displacement_cm3_rev * 1e-6 * p.pump.speed_rpm / 60.0;
+        let q_max = cm3_to_m3(p.pump.displacement_cm3_rev) * p.pump.speed_rpm / S_PER_MIN;
         let p_set = p.pump.p_set_bar * BAR;
         let pipe = |pp: &super::PipeParams| Pipe {
             length_m: pp.length_m,
             diameter_m: pp.diameter_m,
             roughness_m: pp.roughness_m,
             density_kg_m3: f.density_kg_m3,
-            viscosity_m2_s: f.viscosity_cst * 1e-6,
+            viscosity_m2_s: cst_to_m2_s(f.viscosity_cst),
         };
         let power = PowerUnit {
             pump: Pump {
@@ -40,7 +38,7 @@ impl Network {
             cavitation_knee_pa: f.cavitation_knee_bar * BAR,
         };
         let s = &p.slew;
-        let d_m = s.motor_displacement_cm3_rev * 1e-6 / TAU;
+        let d_m = cm3_rev_to_m3_rad(s.motor_displacement_cm3_rev);
         let slew = SlewCircuit {
             pcv: Pcv {
                 orifice: orifice(s.pcv_q_nom_l_min),
@@ -119,6 +117,7 @@ impl Network {
             pilots: [low; 3],
             newton_iterations: 0,
             unconverged_steps: 0,
+            solver: super::SolverSettings::default(),
         };
         net.x[super::QP] = 0.0;
         net.x[super::QR] = 0.0;

@@ -14,12 +14,10 @@ mod valves;
 pub use cylinder::Cylinder;
 pub use motor::Motor;
 pub use network::{
-    ActuatorMotion, CylinderCircuit, Network, PowerUnit, SlewCircuit, State, LUFF_NODES, N, P1, P2, QP, QR, R,
-    SLEW_NODES, TELE_NODES,
+    ActuatorMotion, CylinderCircuit, HydraulicError, Network, PowerUnit, SlewCircuit, SolverSettings, State,
+    LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
 };
-pub use params::{
-    CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams, SlewParams, Violation,
-};
+pub use params::{CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams, SlewParams};
 pub use pipe::Pipe;
 pub use pump::Pump;
 pub use valves::{series, signed_root, Cbv, Dcv, Orifice, Pcv, ReliefValve, BAR, L_MIN};

@@ -101,12 +101,47 @@ pub struct Network {
     /// Newton iterations taken so far, and steps that hit the iteration cap.
     pub newton_iterations: u64,
     pub unconverged_steps: u64,
+    pub solver: SolverSettings,
 }
 
-/// Newton iteration cap per step, and the convergence bound on the last update
-/// (Pa; flows scaled by 1e9 so 1 Pa ~ 1e-9 m³/s).
-const MAX_NEWTON: usize = 12;
-const NEWTON_TOL_PA: f64 = 100.0;
+/// The settings of the hydraulic step's Newton solver, in one place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Newton iterations per step at most (the valve laws converge in 2–7
+    /// where the state is smooth; the cap bounds a step's cost).
+    pub max_iterations: usize,
+    /// Convergence: the last update below this, Pa (flows scaled by
+    /// `flow_scale_pa_per_m3_s`); 100 Pa is 1e-4 of the working pressures.
+    pub tolerance_pa: f64,
+    /// Backtracking halvings of a Newton step at most (1/64 of the step).
+    pub line_search_halvings: usize,
+    /// Pa per m³/s when flows and pressures share one norm (1 Pa ~ 1e-9 m³/s).
+    pub flow_scale_pa_per_m3_s: f64,
+    /// A node above this pressure means the run diverged, Pa (2000 bar: ten
+    /// times the pump setting, far beyond any relief).
+    pub divergence_bound_pa: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            max_iterations: 12,
+            tolerance_pa: 100.0,
+            line_search_halvings: 6,
+            flow_scale_pa_per_m3_s: 1e9,
+            divergence_bound_pa: 2.0e8,
+        }
+    }
+}
+
+/// Why a hydraulic step failed.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum HydraulicError {
+    #[error("the hydraulic step matrix is singular")]
+    Singular,
+    #[error("a hydraulic state became non-finite")]
+    NonFinite,
+}
 
 /// Net flow into each node and its Jacobian, accumulated by the elements.
 struct Stamps {
@@ -324,7 +359,7 @@ impl Network {
 
     /// Advances the network by `dt_s` with the actuator motion and spool commands
     /// held.
-    pub fn step(&mut self, dt_s: f64, m: &ActuatorMotion, u: &[f64; 3]) -> Result<(), String> {
+    pub fn step(&mut self, dt_s: f64, m: &ActuatorMotion, u: &[f64; 3]) -> Result<(), HydraulicError> {
         // pilot lines: exact first-order lag towards the opposite line's pressure
         let sources = [self.x[LUFF_NODES[3]], self.x[TELE_NODES[3]], self.x[TELE_NODES[1]]];
         let taus = [
@@ -343,22 +378,24 @@ impl Network {
         let mut converged = false;
         // the residual, and its norm with flows scaled to compare with pascals
         let residual = |x: &State, f: &State| x - x0 - f * dt_s;
+        let cfg = self.solver;
+        let scale = cfg.flow_scale_pa_per_m3_s;
         let scaled_norm = |mut g: State| {
-            g[QP] *= 1e9;
-            g[QR] *= 1e9;
+            g[QP] *= scale;
+            g[QR] *= scale;
             g.amax()
         };
         let (mut f, mut jac) = self.derivative(&x, m, u);
-        for _ in 0..MAX_NEWTON {
+        for _ in 0..cfg.max_iterations {
             let g = residual(&x, &f);
             let w = Jac::identity() - jac * dt_s;
-            let mut dx = w.lu().solve(&(-g)).ok_or("the hydraulic step matrix is singular")?;
+            let mut dx = w.lu().solve(&(-g)).ok_or(HydraulicError::Singular)?;
             // Backtracking line search on the scaled residual: the PCV and check
             // valves are piecewise laws, where a full Newton step can cycle.
             let g_norm = scaled_norm(g);
             let mut trial = x;
             let mut alpha = 1.0;
-            for _ in 0..6 {
+            for _ in 0..cfg.line_search_halvings {
                 trial = x + dx * alpha;
                 for i in 0..N {
                     if i != QP && i != QR {
@@ -367,7 +404,7 @@ impl Network {
                     }
                 }
                 f = self.evaluate(&trial, m, u, false).0;
-                if scaled_norm(residual(&trial, &f)) < g_norm || g_norm < NEWTON_TOL_PA {
+                if scaled_norm(residual(&trial, &f)) < g_norm || g_norm < cfg.tolerance_pa {
                     break;
                 }
                 alpha *= 0.5;
@@ -378,12 +415,12 @@ impl Network {
             let mut worst: f64 = 0.0;
             for i in 0..N {
                 worst = worst.max(if i == QP || i == QR {
-                    dx[i].abs() * 1e9
+                    dx[i].abs() * scale
                 } else {
                     dx[i].abs()
                 });
             }
-            if worst < NEWTON_TOL_PA {
+            if worst < cfg.tolerance_pa {
                 converged = true;
                 break;
             }
@@ -394,7 +431,7 @@ impl Network {
         }
         self.x = x;
         if self.x.iter().any(|v| !v.is_finite()) {
-            return Err("a hydraulic state became non-finite".into());
+            return Err(HydraulicError::NonFinite);
         }
         Ok(())
     }

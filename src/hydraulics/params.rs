@@ -2,6 +2,7 @@
 //! tables (bar, l/min, cm³/rev, litres, as the key names say), converted to SI
 //! when the network is built.
 
+use crate::validate::{Checker, Invalid};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -104,13 +105,10 @@ pub enum CbvSides {
     Both,
 }
 
-/// One failed check: the dotted key, its value and why.
-pub type Violation = (String, f64, &'static str);
-
 impl HydraulicParams {
     /// Every range check; the first failure names its key.
-    pub fn validate(&self) -> Result<(), Violation> {
-        let mut c = Checker::default();
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("");
         let f = &self.fluid;
         c.pos("hydraulics.fluid.density_kg_m3", f.density_kg_m3);
         c.pos("hydraulics.fluid.bulk_modulus_pa", f.bulk_modulus_pa);
@@ -125,7 +123,7 @@ impl HydraulicParams {
         c.pos("hydraulics.pump.speed_rpm", p.speed_rpm);
         c.pos("hydraulics.pump.p_set_bar", p.p_set_bar);
         c.pos("hydraulics.pump.dp_dev_bar", p.dp_dev_bar);
-        c.test(
+        c.check(
             "hydraulics.pump.efficiency",
             p.efficiency,
             p.efficiency > 0.0 && p.efficiency <= 1.0,
@@ -137,7 +135,7 @@ impl HydraulicParams {
         ] {
             c.pos(&format!("hydraulics.{name}.length_m"), pipe.length_m);
             c.pos(&format!("hydraulics.{name}.diameter_m"), pipe.diameter_m);
-            c.non_neg(&format!("hydraulics.{name}.roughness_m"), pipe.roughness_m);
+            c.non_negative(&format!("hydraulics.{name}.roughness_m"), pipe.roughness_m);
         }
         let s = &self.slew;
         let k = |n: &str| format!("hydraulics.slew.{n}");
@@ -149,10 +147,10 @@ impl HydraulicParams {
         c.pos(&k("relief_crack_bar"), s.relief_crack_bar);
         c.pos(&k("motor_displacement_cm3_rev"), s.motor_displacement_cm3_rev);
         c.pos(&k("motor_inertia_kg_m2"), s.motor_inertia_kg_m2);
-        c.non_neg(&k("motor_viscous_nm_s_rad"), s.motor_viscous_nm_s_rad);
-        c.non_neg(&k("motor_leakage_l_min_bar"), s.motor_leakage_l_min_bar);
-        c.non_neg(&k("static_friction_bar"), s.static_friction_bar);
-        c.non_neg(&k("pressure_friction"), s.pressure_friction);
+        c.non_negative(&k("motor_viscous_nm_s_rad"), s.motor_viscous_nm_s_rad);
+        c.non_negative(&k("motor_leakage_l_min_bar"), s.motor_leakage_l_min_bar);
+        c.non_negative(&k("static_friction_bar"), s.static_friction_bar);
+        c.non_negative(&k("pressure_friction"), s.pressure_friction);
         c.pos(&k("smoothing_speed_rad_s"), s.smoothing_speed_rad_s);
         c.pos(&k("node_volume_l"), s.node_volume_l);
         c.pos(&k("hose_volume_l"), s.hose_volume_l);
@@ -163,8 +161,8 @@ impl HydraulicParams {
             c.pos(&k("dcv_q_nom_l_min"), cc.dcv_q_nom_l_min);
             c.dead_band(&k("dcv_dead_band"), cc.dcv_dead_band);
             c.pos(&k("cbv_q_nom_l_min"), cc.cbv_q_nom_l_min);
-            c.non_neg(&k("cbv_crack_bar"), cc.cbv_crack_bar);
-            c.test(
+            c.non_negative(&k("cbv_crack_bar"), cc.cbv_crack_bar);
+            c.check(
                 &k("cbv_crack_bar"),
                 cc.cbv_crack_bar,
                 cc.cbv_crack_bar < cc.cbv_full_bar,
@@ -177,52 +175,42 @@ impl HydraulicParams {
             c.pos(&k("relief_crack_bar"), cc.relief_crack_bar);
             c.pos(&k("piston_diameter_m"), cc.piston_diameter_m);
             c.pos(&k("rod_diameter_m"), cc.rod_diameter_m);
-            c.test(
+            c.check(
                 &k("rod_diameter_m"),
                 cc.rod_diameter_m,
                 cc.rod_diameter_m < cc.piston_diameter_m,
                 "the rod must be thinner than the piston (a zero annulus area)",
             );
             c.pos(&k("inlet_q_factor"), cc.inlet_q_factor);
-            c.non_neg(&k("static_friction_bar"), cc.static_friction_bar);
-            c.non_neg(&k("pressure_friction"), cc.pressure_friction);
+            c.non_negative(&k("static_friction_bar"), cc.static_friction_bar);
+            c.non_negative(&k("pressure_friction"), cc.pressure_friction);
             c.pos(&k("smoothing_speed_m_s"), cc.smoothing_speed_m_s);
             c.pos(&k("end_stop_stiffness_n_m"), cc.end_stop_stiffness_n_m);
-            c.non_neg(&k("end_stop_damping_n_s_m"), cc.end_stop_damping_n_s_m);
+            c.non_negative(&k("end_stop_damping_n_s_m"), cc.end_stop_damping_n_s_m);
             c.pos(&k("node_volume_l"), cc.node_volume_l);
             c.pos(&k("hose_volume_l"), cc.hose_volume_l);
             c.pos(&k("dead_volume_l"), cc.dead_volume_l);
         }
-        c.result()
+        c.finish()
     }
 }
 
-#[derive(Default)]
-struct Checker {
-    first: Option<Violation>,
+/// The hydraulic tables' own rules on top of the shared checker.
+trait HydraulicChecks {
+    fn pos(&mut self, key: &str, v: f64);
+    fn dead_band(&mut self, key: &str, v: f64);
 }
 
-impl Checker {
-    fn test(&mut self, key: &str, value: f64, ok: bool, reason: &'static str) {
-        if self.first.is_none() && !(ok && value.is_finite()) {
-            self.first = Some((key.to_string(), value, reason));
-        }
-    }
+impl HydraulicChecks for Checker {
     fn pos(&mut self, key: &str, v: f64) {
-        self.test(
+        self.check(
             key,
             v,
             v > 0.0,
             "must be positive (a zero area, volume, flow or pressure setting makes no circuit)",
         );
     }
-    fn non_neg(&mut self, key: &str, v: f64) {
-        self.test(key, v, v >= 0.0, "must not be negative");
-    }
     fn dead_band(&mut self, key: &str, v: f64) {
-        self.test(key, v, (0.0..1.0).contains(&v), "a dead band must lie in [0, 1)");
-    }
-    fn result(self) -> Result<(), Violation> {
-        self.first.map_or(Ok(()), Err)
+        self.check(key, v, (0.0..1.0).contains(&v), "a dead band must lie in [0, 1)");
     }
 }

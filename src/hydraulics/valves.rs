@@ -1,10 +1,7 @@
 //! Valves as variable orifices (spec §6): Q = ξ K √Δp sign(Δp), with the
 //! square root regularised below a small Δp so that its slope stays finite.
 
-/// Pa per bar.
-pub const BAR: f64 = 1.0e5;
-/// m³/s per l/min.
-pub const L_MIN: f64 = 1.0e-3 / 60.0;
+pub use crate::units::{BAR, L_MIN};
 
 /// A turbulent orifice Q = K · g(Δp) with g the signed square root, made
 /// linear-to-cubic below `laminar_dp_pa` (odd, C¹ at the join, slope 1.25/√Δp_l at 0).

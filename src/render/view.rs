@@ -51,7 +51,7 @@ impl SceneView {
 
     /// The vessel pose of a sample (from its six DOFs).
     pub fn world_from_vessel(sample: &Sample) -> Isometry3<f64> {
-        VesselState::from_dofs(sample.ship, [0.0; 6], [0.0; 6]).world_from_vessel
+        VesselState::from_dofs(sample.vessel.dofs(), [0.0; 6], [0.0; 6]).world_from_vessel
     }
 
     /// The frame for `sample`; `camera` gets the vessel pose and the tip.
@@ -63,12 +63,10 @@ impl SceneView {
         camera: impl FnOnce(&Isometry3<f64>, &Point3<f64>) -> Camera,
     ) -> FrameData {
         let pose = Self::world_from_vessel(sample);
-        let target = sample.target_in_world;
-        let target = target
-            .iter()
-            .all(|v| v.is_finite())
-            .then(|| Point3::new(target[0], target[1], target[2]));
-        let items = self.geometry.draw_items(model, &pose, &sample.q, target.as_ref());
+        let target = sample.control.target_in_world;
+        let items = self
+            .geometry
+            .draw_items(model, &pose, &sample.joints.position, target.as_ref());
         let (sea_positions, sea_normals) = self
             .sea
             .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);

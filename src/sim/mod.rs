@@ -10,16 +10,19 @@
 //! springs: stable for ω·h < 2 and without artificial damping.
 
 mod rig;
+mod sample;
 
 pub use rig::{Rig, RigError};
+pub use sample::{Actuators, ControlState, CylinderState, Joints, LinePair, Pressures, Reliefs, Sample, VesselPose};
 
 use crate::contact::ContactForce;
-use crate::control::{Alarms, Mode};
-use crate::hydraulics::{ActuatorMotion, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
+use crate::dynamics::SingularMassMatrix;
+use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
 use crate::integrator::{rk4_step, MechState};
 use crate::kinematics::{tip_jacobian_in_base, within_limits, JointVector};
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::scene::Scene;
+use crate::units::pa_to_bar;
 use crate::vessel::VesselState;
 use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use thiserror::Error;
@@ -28,14 +31,28 @@ use thiserror::Error;
 pub enum SimError {
     #[error("initial joints {0:?} are outside the joint limits")]
     InitialOutsideLimits([f64; 3]),
-    #[error("the simulation diverged at t = {t_s:.4} s: {reason}; state: q = {q:?}, q̇ = {qd:?}, pressures (bar) = {pressures_bar:?}")]
+    #[error("the simulation diverged at t = {t_s:.4} s: {cause}; state: q = {q:?}, q̇ = {qd:?}, pressures (bar) = {pressures_bar:?}")]
     Diverged {
         t_s: f64,
-        reason: String,
+        #[source]
+        cause: Divergence,
         q: [f64; 3],
         qd: [f64; 3],
         pressures_bar: Vec<f64>,
     },
+}
+
+/// What made a step fail.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum Divergence {
+    #[error(transparent)]
+    Hydraulics(#[from] HydraulicError),
+    #[error(transparent)]
+    Dynamics(#[from] SingularMassMatrix),
+    #[error("a joint state became non-finite")]
+    NonFiniteJoints,
+    #[error("hydraulic node {node} reached {bar:.0} bar")]
+    PressureBound { node: usize, bar: f64 },
 }
 
 /// Options of a run that are not part of the model.
@@ -49,43 +66,6 @@ pub struct SimOptions {
     pub platform_face_x_m: Option<f64>,
     /// Whether the bumper can touch the platform at all.
     pub contact_enabled: bool,
-}
-
-/// Everything the trace records at one instant (SI units).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    pub t_s: f64,
-    pub q: JointVector,
-    pub qd: JointVector,
-    pub motor_speed_rad_s: f64,
-    pub luff_cyl_len_m: f64,
-    pub luff_cyl_vel_m_s: f64,
-    pub tele_cyl_len_m: f64,
-    pub tele_cyl_vel_m_s: f64,
-    pub p_pump_pa: f64,
-    pub p_slew_a_pa: f64,
-    pub p_slew_b_pa: f64,
-    pub p_luff_a_pa: f64,
-    pub p_luff_b_pa: f64,
-    pub p_tele_a_pa: f64,
-    pub p_tele_b_pa: f64,
-    pub u: [f64; 3],
-    pub ship: [f64; 6],
-    pub tip_in_world: Point3<f64>,
-    pub contact_force_n: f64,
-    pub min_pressure_pa: f64,
-    /// Highest pressure of any actuator line or chamber, Pa (the pump side,
-    /// which stands at the compensator setting, is not counted).
-    pub max_pressure_pa: f64,
-    pub relief_open: [bool; 3],
-    /// Relief valve flows: slew, luff, telescope, m³/s.
-    pub relief_flow_m3_s: [f64; 3],
-    /// Operating mode (the plant alone is always in joint mode).
-    pub mode: Mode,
-    /// Active alarms (filled in by [`Rig`]).
-    pub alarms: Alarms,
-    /// The controller's world tip target, m (NaN in joint mode).
-    pub target_in_world: [f64; 3],
 }
 
 pub struct Simulation {
@@ -234,8 +214,8 @@ impl Simulation {
         let dt = self.options.dt_s;
         let u = self.u.map(|v| v.clamp(-1.0, 1.0));
         let motion = self.actuator_motion(&self.mech.q, &self.mech.qd);
-        if let Err(reason) = self.net.step(dt, &motion, &u) {
-            return Err(self.diverged(reason));
+        if let Err(e) = self.net.step(dt, &motion, &u) {
+            return Err(self.diverged(e.into()));
         }
         let g = self.gravity();
         let t0 = self.t_s;
@@ -247,35 +227,39 @@ impl Simulation {
                 this.scene.dynamics.forward_dynamics(q, qd, &tau, &v.base_motion(g))
             })
         };
-        self.mech = next;
+        self.mech = next.map_err(|e| self.diverged(e.into()))?;
         self.t_s = t0 + dt;
         if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
-            return Err(self.diverged("a joint state became non-finite".into()));
+            return Err(self.diverged(Divergence::NonFiniteJoints));
         }
-        if let Some(p) = self
+        let bound = self.net.solver.divergence_bound_pa;
+        if let Some((node, p)) = self
             .net
             .x
             .iter()
             .enumerate()
-            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > 2.0e8)
+            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > bound)
         {
-            return Err(self.diverged(format!("hydraulic node {} reached {:.0} bar", p.0, p.1 / 1e5)));
+            return Err(self.diverged(Divergence::PressureBound {
+                node,
+                bar: pa_to_bar(*p),
+            }));
         }
         Ok(())
     }
 
-    fn diverged(&self, reason: String) -> SimError {
+    fn diverged(&self, cause: Divergence) -> SimError {
         SimError::Diverged {
             t_s: self.t_s,
-            reason,
+            cause,
             q: [self.mech.q[0], self.mech.q[1], self.mech.q[2]],
             qd: [self.mech.qd[0], self.mech.qd[1], self.mech.qd[2]],
-            pressures_bar: self.net.x.iter().map(|p| p / 1e5).collect(),
+            pressures_bar: self.net.x.iter().map(|p| pa_to_bar(*p)).collect(),
         }
     }
 
-    /// The trace row of the current instant.
-    pub fn sample(&self) -> Sample {
+    /// The plant's state now, with the control system's `control` state.
+    pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
         let v = self.scene.vessel.state(self.t_s);
         let act = &self.scene.actuators;
@@ -289,36 +273,41 @@ impl Simulation {
                 .filter(|i| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR)
                 .map(|i| x[i])
         };
-        let min_pressure_pa = pressures().fold(f64::INFINITY, f64::min);
+        let min_pa = pressures().fold(f64::INFINITY, f64::min);
         let actuator_side = SLEW_NODES[1..].iter().chain(&LUFF_NODES[1..]).chain(&TELE_NODES[1..]);
-        let max_pressure_pa = actuator_side.map(|i| x[*i]).fold(f64::NEG_INFINITY, f64::max);
+        let max_actuator_pa = actuator_side.map(|i| x[*i]).fold(f64::NEG_INFINITY, f64::max);
+        let pair = |a: usize, b: usize| LinePair { a_pa: x[a], b_pa: x[b] };
         Sample {
             t_s: self.t_s,
-            q,
-            qd,
-            motor_speed_rad_s: sd[SLEW],
-            luff_cyl_len_m: s[LUFF],
-            luff_cyl_vel_m_s: sd[LUFF],
-            tele_cyl_len_m: s[TELESCOPE],
-            tele_cyl_vel_m_s: sd[TELESCOPE],
-            p_pump_pa: x[P1],
-            p_slew_a_pa: x[SLEW_NODES[1]],
-            p_slew_b_pa: x[SLEW_NODES[2]],
-            p_luff_a_pa: x[LUFF_NODES[2]],
-            p_luff_b_pa: x[LUFF_NODES[4]],
-            p_tele_a_pa: x[TELE_NODES[2]],
-            p_tele_b_pa: x[TELE_NODES[4]],
-            u: self.u.map(|v| v.clamp(-1.0, 1.0)),
-            ship: v.dof,
+            joints: Joints { position: q, rate: qd },
+            actuators: Actuators {
+                motor_speed_rad_s: sd[SLEW],
+                luff_cylinder: CylinderState {
+                    length_m: s[LUFF],
+                    velocity_m_s: sd[LUFF],
+                },
+                tele_cylinder: CylinderState {
+                    length_m: s[TELESCOPE],
+                    velocity_m_s: sd[TELESCOPE],
+                },
+            },
+            valve_signals: self.u.map(|v| v.clamp(-1.0, 1.0)),
+            pressures: Pressures {
+                pump_pa: x[P1],
+                slew: pair(SLEW_NODES[1], SLEW_NODES[2]),
+                luff: pair(LUFF_NODES[2], LUFF_NODES[4]),
+                tele: pair(TELE_NODES[2], TELE_NODES[4]),
+                min_pa,
+                max_actuator_pa,
+            },
+            reliefs: Reliefs {
+                open: self.net.relief_open(),
+                flow_m3_s: self.net.relief_flows(),
+            },
+            vessel: VesselPose::from_dofs(v.dof),
             tip_in_world: v.world_from_vessel * tip,
             contact_force_n: contact.force_n,
-            min_pressure_pa,
-            max_pressure_pa,
-            relief_open: self.net.relief_open(),
-            relief_flow_m3_s: self.net.relief_flows(),
-            mode: Mode::Joint,
-            alarms: Alarms::none(),
-            target_in_world: [f64::NAN; 3],
+            control,
         }
     }
 }

@@ -2,11 +2,12 @@
 //! control system (MRU → controller → valves) and the alarms. The runner, the
 //! window and the screenshot command all drive a `Rig`.
 
-use super::{Sample, SimError, SimOptions, Simulation};
-use crate::control::{Alarm, Alarms, ControlError, Controller, Measurements, Mode, Mru, MruConfig};
+use super::{ControlState, Sample, SimError, SimOptions, Simulation};
+use crate::control::{Alarm, Alarms, ControlError, Controller, Measurements, Mode, ModeRefusal, Mru, MruConfig};
 use crate::kinematics::JointVector;
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::scene::Scene;
+use crate::units::{bar_to_pa, m3_s_to_l_min};
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -60,7 +61,7 @@ impl Rig {
 
     /// Asks for a mode; a refusal says why and changes nothing. (The MRU is
     /// read on a copy: a mode switch must not advance the sensor's clock.)
-    pub fn request_mode(&mut self, mode: Mode) -> Result<(), String> {
+    pub fn request_mode(&mut self, mode: Mode) -> Result<(), ModeRefusal> {
         let m = read_sensors(&self.plant, &mut self.mru.clone());
         self.controller.request_mode(mode, &m, &self.plant.scene.model)
     }
@@ -79,25 +80,28 @@ impl Rig {
         Ok(())
     }
 
-    /// The snapshot of now: the plant's sample with the mode, the target and
-    /// every active alarm.
+    /// The snapshot of now: the plant's state with the mode, the target and
+    /// every active alarm (the plant's and the controller's).
     pub fn sample(&self) -> Sample {
-        let mut s = self.plant.sample();
-        s.mode = self.controller.mode();
-        s.alarms = self.plant_alarms(&s).union(self.controller.alarms());
-        if let Some(t) = self.controller.target_in_world() {
-            s.target_in_world = [t.x, t.y, t.z];
-        }
+        let c = &self.controller;
+        let mut s = self.plant.sample(ControlState {
+            mode: c.mode(),
+            alarms: c.alarms(),
+            target_in_world: c.target_in_world(),
+        });
+        s.control.alarms = self.plant_alarms(&s).union(s.control.alarms);
         s
     }
 
+    /// End stops, open reliefs and high pressure.
     fn plant_alarms(&self, s: &Sample) -> Alarms {
         let a = &self.plant.scene.params.control.alarms;
         let lim = &self.plant.scene.model.limits;
+        let q = &s.joints.position;
         let mut alarms = Alarms::none();
         let at_stop = |k: usize| {
-            (lim.lower[k].is_finite() && s.q[k] <= lim.lower[k] + a.end_stop_margin)
-                || (lim.upper[k].is_finite() && s.q[k] >= lim.upper[k] - a.end_stop_margin)
+            (lim.lower[k].is_finite() && q[k] <= lim.lower[k] + a.end_stop_margin)
+                || (lim.upper[k].is_finite() && q[k] >= lim.upper[k] - a.end_stop_margin)
         };
         alarms.set(Alarm::EndStopSlew, at_stop(SLEW));
         alarms.set(Alarm::EndStopLuff, at_stop(LUFF));
@@ -108,11 +112,14 @@ impl Rig {
             h.luff.dcv_q_nom_l_min,
             h.telescope.dcv_q_nom_l_min,
         ];
-        let dumping = |k: usize| s.relief_flow_m3_s[k] * 60_000.0 > a.relief_flow_fraction * dcv_l_min[k];
+        let dumping = |k: usize| m3_s_to_l_min(s.reliefs.flow_m3_s[k]) > a.relief_flow_fraction * dcv_l_min[k];
         alarms.set(Alarm::ReliefOpenSlew, dumping(0));
         alarms.set(Alarm::ReliefOpenLuff, dumping(1));
         alarms.set(Alarm::ReliefOpenTelescope, dumping(2));
-        alarms.set(Alarm::PressureHigh, s.max_pressure_pa > a.pressure_high_bar * 1e5);
+        alarms.set(
+            Alarm::PressureHigh,
+            s.pressures.max_actuator_pa > bar_to_pa(a.pressure_high_bar),
+        );
         alarms
     }
 }

@@ -11,6 +11,11 @@ pub use plots::History;
 use crate::control::{Alarms, Mode, PresetParams};
 use crate::render::CameraPreset;
 use crate::sim::Sample;
+use crate::units::{pa_to_bar, rad_s_to_rpm};
+
+/// The simulation speeds the window offers, relative to wall time (slower than
+/// a quarter is a pause; faster than 4× outruns a software renderer's frames).
+pub const SPEED_RANGE: (f64, f64) = (0.25, 4.0);
 
 /// What the operator asks for; the simulation thread carries it out.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,20 +74,20 @@ pub struct Status {
 }
 
 impl Status {
-    /// The status of `rig` now; the caller fills in what only it knows
-    /// (pause, speed, drift, frame rate, gamepad).
-    pub fn from_rig(rig: &crate::sim::Rig, scenario: &str, vessel: VesselChoice) -> Self {
-        let c = &rig.controller;
+    /// The status of `session` now, with its last refusal; the caller fills in
+    /// what only it knows (pause, speed, drift, frame rate, gamepad).
+    pub fn from_session(session: &crate::session::Session, vessel: VesselChoice) -> Self {
+        let c = &session.rig().controller;
         Self {
-            sample: rig.sample(),
+            sample: session.sample(),
             preset: c.preset_name().to_string(),
             presets: c.preset_names(),
             gains: c.gains.clone(),
             force_target_n: c.force_target_n,
-            refusal: None,
+            refusal: session.refusals().last().map(|r| r.to_string()),
             paused: false,
             speed: 1.0,
-            scenario: scenario.to_string(),
+            scenario: session.scenario().name.clone(),
             scenarios: crate::scenario::BUILTIN.iter().map(|(n, _)| n.to_string()).collect(),
             vessel,
             drift_pct: 0.0,
@@ -168,7 +173,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
             (Mode::Amc, "AMC (2)"),
             (Mode::Bumper, "Bumper (3)"),
         ] {
-            if ui.selectable_label(status.sample.mode == mode, label).clicked() {
+            if ui.selectable_label(status.sample.control.mode == mode, label).clicked() {
                 cmds.push(Command::SetMode(mode));
             }
         }
@@ -190,7 +195,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
     let mut speed = status.speed;
     if ui
         .add(
-            egui::Slider::new(&mut speed, 0.25..=4.0)
+            egui::Slider::new(&mut speed, SPEED_RANGE.0..=SPEED_RANGE.1)
                 .logarithmic(true)
                 .text("× real time"),
         )
@@ -311,23 +316,20 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
 fn status_panel(ui: &mut egui::Ui, status: &Status) {
     let s = &status.sample;
     ui.heading("Status");
-    ui.label(format!("mode: {}", s.mode.name()));
+    ui.label(format!("mode: {}", s.control.mode.name()));
     ui.separator();
     ui.strong("Alarms");
-    alarm_list(ui, &s.alarms);
+    alarm_list(ui, &s.control.alarms);
     ui.separator();
     ui.strong("Joints");
     egui::Grid::new("joints").num_columns(2).show(ui, |ui| {
         let rows = [
-            ("slew", format!("{:+.2}°", s.q[0].to_degrees())),
-            ("luff", format!("{:+.2}°", s.q[1].to_degrees())),
-            ("telescope", format!("{:.3} m", s.q[2])),
-            ("luff cylinder", format!("{:.3} m", s.luff_cyl_len_m)),
-            ("tele cylinder", format!("{:.3} m", s.tele_cyl_len_m)),
-            (
-                "slew rate",
-                format!("{:+.2} rpm", s.qd[0] * 60.0 / std::f64::consts::TAU),
-            ),
+            ("slew", format!("{:+.2}°", s.joints.position[0].to_degrees())),
+            ("luff", format!("{:+.2}°", s.joints.position[1].to_degrees())),
+            ("telescope", format!("{:.3} m", s.joints.position[2])),
+            ("luff cylinder", format!("{:.3} m", s.actuators.luff_cylinder.length_m)),
+            ("tele cylinder", format!("{:.3} m", s.actuators.tele_cylinder.length_m)),
+            ("slew rate", format!("{:+.2} rpm", rad_s_to_rpm(s.joints.rate[0]))),
         ];
         for (k, v) in rows {
             ui.label(k);
@@ -342,21 +344,24 @@ fn status_panel(ui: &mut egui::Ui, status: &Status) {
         ui.label("A");
         ui.label("B");
         ui.end_row();
-        for (k, a, b) in [
-            ("slew", s.p_slew_a_pa, s.p_slew_b_pa),
-            ("luff", s.p_luff_a_pa, s.p_luff_b_pa),
-            ("telescope", s.p_tele_a_pa, s.p_tele_b_pa),
+        for (k, p) in [
+            ("slew", s.pressures.slew),
+            ("luff", s.pressures.luff),
+            ("telescope", s.pressures.tele),
         ] {
             ui.label(k);
-            ui.monospace(format!("{:6.1}", a / 1e5));
-            ui.monospace(format!("{:6.1}", b / 1e5));
+            ui.monospace(format!("{:6.1}", pa_to_bar(p.a_pa)));
+            ui.monospace(format!("{:6.1}", pa_to_bar(p.b_pa)));
             ui.end_row();
         }
         ui.label("pump");
-        ui.monospace(format!("{:6.1}", s.p_pump_pa / 1e5));
+        ui.monospace(format!("{:6.1}", pa_to_bar(s.pressures.pump_pa)));
         ui.end_row();
     });
-    ui.label(format!("valves: {:+.2} {:+.2} {:+.2}", s.u[0], s.u[1], s.u[2]));
+    ui.label(format!(
+        "valves: {:+.2} {:+.2} {:+.2}",
+        s.valve_signals[0], s.valve_signals[1], s.valve_signals[2]
+    ));
     ui.separator();
     ui.strong("Tip and contact");
     ui.monospace(format!(
@@ -365,10 +370,10 @@ fn status_panel(ui: &mut egui::Ui, status: &Status) {
     ));
     ui.monospace(format!(
         "ship {:+7.3} {:+7.3} {:+7.3} m",
-        s.ship[0], s.ship[1], s.ship[2]
+        s.vessel.surge_m, s.vessel.sway_m, s.vessel.heave_m
     ));
     let f = s.contact_force_n;
-    let color = if s.mode == Mode::Bumper && (f - status.force_target_n).abs() > 0.1 * status.force_target_n {
+    let color = if s.control.mode == Mode::Bumper && (f - status.force_target_n).abs() > 0.1 * status.force_target_n {
         RED
     } else {
         GREEN

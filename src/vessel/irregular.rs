@@ -7,6 +7,7 @@
 //! are scaled so that 4 √m0 of the discrete spectrum equals Hs exactly.
 
 use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState};
+use crate::validate::{Checker, Invalid};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -49,24 +50,33 @@ fn default_components() -> usize {
 }
 
 impl IrregularConfig {
+    /// A JONSWAP sea of `hs_m` and `tp_s` with the file format's defaults (γ, heading,
+    /// seed 0, component count).
+    pub fn new(hs_m: f64, tp_s: f64) -> Self {
+        Self {
+            hs_m,
+            tp_s,
+            gamma: default_gamma(),
+            heading_deg: default_heading(),
+            seed: 0,
+            components: default_components(),
+        }
+    }
+
     /// Checks the sea state; the message names the key.
-    pub fn validate(&self) -> Result<(), String> {
-        if !(self.hs_m.is_finite() && self.hs_m >= 0.0 && self.hs_m <= 20.0) {
-            return Err(format!("vessel.hs_m = {}: must be in [0, 20] m", self.hs_m));
-        }
-        if !(self.tp_s.is_finite() && self.tp_s >= 2.0 && self.tp_s <= 30.0) {
-            return Err(format!("vessel.tp_s = {}: must be in [2, 30] s", self.tp_s));
-        }
-        if !(self.gamma.is_finite() && (1.0..=10.0).contains(&self.gamma)) {
-            return Err(format!("vessel.gamma = {}: must be in [1, 10]", self.gamma));
-        }
-        if !self.heading_deg.is_finite() {
-            return Err("vessel.heading_deg: must be finite".into());
-        }
-        if !(8..=2000).contains(&self.components) {
-            return Err(format!("vessel.components = {}: must be in [8, 2000]", self.components));
-        }
-        Ok(())
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("vessel");
+        c.within("hs_m", self.hs_m, 0.0, 20.0, "m");
+        c.within("tp_s", self.tp_s, 2.0, 30.0, "s");
+        c.within("gamma", self.gamma, 1.0, 10.0, "");
+        c.finite("heading_deg", self.heading_deg);
+        c.check_shown(
+            "components",
+            self.components,
+            (8..=2000).contains(&self.components),
+            "must be in [8, 2000]",
+        );
+        c.finish()
     }
 }
 

@@ -119,6 +119,15 @@ pub enum VesselConfig {
 }
 
 impl VesselConfig {
+    /// Checks the motion's settings; keys are written `vessel.…`.
+    pub fn validate(&self) -> Result<(), crate::validate::Invalid> {
+        match self {
+            VesselConfig::Still => Ok(()),
+            VesselConfig::Regular(c) => c.validate(),
+            VesselConfig::Irregular(c) => c.validate(),
+        }
+    }
+
     /// Builds the motion model; `rao_toml` is the RAO table text for irregular seas.
     pub fn build(&self) -> Result<Box<dyn VesselMotion>, RaoError> {
         Ok(match self {

@@ -1,6 +1,7 @@
 //! Regular (harmonic) vessel motion: each DOF = A sin(2π t / T + φ).
 
 use super::{Dof6, VesselMotion, VesselState};
+use crate::validate::{Checker, Invalid};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 
@@ -98,19 +99,19 @@ impl RegularConfig {
     }
 
     /// Checks amplitudes and periods; the message names the DOF.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("vessel");
         for (name, h) in self.named() {
-            if !(h.amplitude.is_finite() && h.phase_rad.is_finite()) {
-                return Err(format!("vessel.{name}: amplitude and phase must be finite"));
-            }
-            if !(h.period_s.is_finite() && h.period_s > 0.0) {
-                return Err(format!(
-                    "vessel.{name}.period_s = {}: a period must be positive",
-                    h.period_s
-                ));
-            }
+            c.finite(&format!("{name}.amplitude"), h.amplitude);
+            c.finite(&format!("{name}.phase_rad"), h.phase_rad);
+            c.check(
+                &format!("{name}.period_s"),
+                h.period_s,
+                h.period_s > 0.0,
+                "a period must be positive",
+            );
         }
-        Ok(())
+        c.finish()
     }
 
     fn named(&self) -> [(&'static str, &Harmonic); 6] {

@@ -1,0 +1,72 @@
+//! [`Action`]: every input that reaches the plant, from an operator, an
+//! instructor or a scenario's timeline. A session is its scenario plus the
+//! actions it received, each at its step.
+
+use crate::control::{ControlError, Mode, ModeRefusal, PresetParams};
+use thiserror::Error;
+
+/// One joystick axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    Slew = 0,
+    Luff = 1,
+    Telescope = 2,
+}
+
+/// An input to a [`super::Session`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// All three joystick axes in [−1, 1] (joint mode: valves; AMC/bumper: the
+    /// tip target's velocity as a fraction of the speed limit).
+    Joystick([f64; 3]),
+    /// One joystick axis in [−1, 1]; the others keep their values.
+    JoystickAxis {
+        axis: Axis,
+        value: f64,
+    },
+    /// The tip target's world velocity, m/s (AMC and bumper mode; bounded by
+    /// the controller's speed limit).
+    TipVelocity([f64; 3]),
+    RequestMode(Mode),
+    /// Switch gain preset (the loops keep their state).
+    SetPreset(String),
+    /// Live gains.
+    SetGains(Box<PresetParams>),
+    /// Bumper-mode force target F_d, N (held within [`FORCE_TARGET_RANGE_N`]).
+    SetForceTarget(f64),
+}
+
+/// The force targets an operator can set, N: from a light touch to twice the
+/// contact parameters' rated force.
+pub const FORCE_TARGET_RANGE_N: (f64, f64) = (100.0, 50_000.0);
+
+/// Why an action was refused (nothing changed).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Refusal {
+    #[error(transparent)]
+    Mode(#[from] ModeRefusal),
+    #[error(transparent)]
+    Preset(#[from] ControlError),
+}
+
+/// A refusal and when it happened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedRefusal {
+    pub t_s: f64,
+    pub refusal: Refusal,
+}
+
+impl std::fmt::Display for TimedRefusal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "t = {:.3} s: {}", self.t_s, self.refusal)
+    }
+}
+
+/// An action as a session received it: its step index and time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AppliedAction {
+    pub step: u64,
+    pub t_s: f64,
+    pub action: Action,
+    pub outcome: Result<(), Refusal>,
+}

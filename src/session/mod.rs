@@ -1,0 +1,266 @@
+//! [`Session`]: one run of the simulator. It holds the loaded scene (inside its
+//! rig), the scenario, the event cursor and the refusals; it advances with one
+//! [`Session::step`] and takes every input through one [`Session::apply`].
+//! The runner, `compare`, `screenshot` and the window's simulation thread only
+//! drive a session, so each input is seen, in order, in one place.
+
+mod action;
+
+pub use action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
+
+use crate::control::ControlError;
+use crate::kinematics::JointVector;
+use crate::scenario::Scenario;
+use crate::scene::{Scene, SceneError, SceneSource};
+use crate::sim::{Rig, RigError, Sample, SimError, SimOptions};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SessionError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{file}: {source}")]
+    Initial {
+        file: String,
+        #[source]
+        source: crate::validate::Invalid,
+    },
+    #[error("scenario '{scenario}': control.preset: {source}")]
+    Preset {
+        scenario: String,
+        #[source]
+        source: ControlError,
+    },
+}
+
+/// How a session is set up beyond its scenario.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SessionOptions {
+    /// Fixed step, s (default: the parameter file's).
+    pub dt_s: Option<f64>,
+    /// Controller preset, overriding the scenario's (which overrides the
+    /// parameter file's default).
+    pub controller: Option<String>,
+}
+
+/// Something that wants to see every action a session receives (a recorder).
+pub type ActionObserver = Box<dyn FnMut(&AppliedAction) + Send>;
+
+pub struct Session {
+    scenario: Scenario,
+    rig: Rig,
+    /// The first scenario event not yet applied.
+    next_event: usize,
+    refusals: Vec<TimedRefusal>,
+    steps: u64,
+    observer: Option<ActionObserver>,
+}
+
+impl Session {
+    /// Loads the scene for `scenario` from `source` and starts a session.
+    pub fn load(scenario: Scenario, source: &SceneSource, opts: &SessionOptions) -> Result<Self, SessionError> {
+        let scene = source.load(&scenario.vessel)?;
+        Self::new(scenario, scene, opts)
+    }
+
+    /// A session at t = 0: the rig at the scenario's initial state, with the
+    /// scenario's events due at t = 0 applied.
+    pub fn new(scenario: Scenario, scene: Scene, opts: &SessionOptions) -> Result<Self, SessionError> {
+        let rig = rig_for(&scenario, scene, opts)?;
+        let mut s = Self {
+            scenario,
+            rig,
+            next_event: 0,
+            refusals: Vec::new(),
+            steps: 0,
+            observer: None,
+        };
+        s.apply_due_events();
+        Ok(s)
+    }
+
+    /// Every action from now on is also given to `observer`.
+    pub fn observe(&mut self, observer: ActionObserver) {
+        self.observer = Some(observer);
+    }
+
+    /// Advances one fixed step, then applies the scenario's events that have
+    /// become due.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.rig.step()?;
+        self.steps += 1;
+        self.apply_due_events();
+        Ok(())
+    }
+
+    /// Applies an operator's or instructor's action now (at this step). A
+    /// refusal says why, changes nothing and is kept in [`Self::refusals`].
+    pub fn apply(&mut self, action: Action) -> Result<(), Refusal> {
+        let c = &mut self.rig.controller;
+        let outcome = match &action {
+            Action::Joystick(axes) => {
+                c.joystick = *axes;
+                Ok(())
+            }
+            Action::JoystickAxis { axis, value } => {
+                c.joystick[*axis as usize] = *value;
+                Ok(())
+            }
+            Action::TipVelocity(v) => {
+                let max = c.params().tip_speed_max_m_s;
+                c.joystick = v.map(|x| x / max);
+                Ok(())
+            }
+            Action::RequestMode(m) => self.rig.request_mode(*m).map_err(Refusal::from),
+            Action::SetPreset(p) => c.set_preset(p).map_err(Refusal::from),
+            Action::SetGains(g) => {
+                c.gains = (**g).clone();
+                Ok(())
+            }
+            Action::SetForceTarget(f) => {
+                let (lo, hi) = FORCE_TARGET_RANGE_N;
+                c.force_target_n = f.clamp(lo, hi);
+                Ok(())
+            }
+        };
+        if let Err(r) = &outcome {
+            self.refusals.push(TimedRefusal {
+                t_s: self.t_s(),
+                refusal: r.clone(),
+            });
+        }
+        if let Some(obs) = self.observer.as_mut() {
+            obs(&AppliedAction {
+                step: self.steps,
+                t_s: self.rig.t_s(),
+                action,
+                outcome: outcome.clone(),
+            });
+        }
+        outcome
+    }
+
+    fn apply_due_events(&mut self) {
+        while let Some(e) = self.scenario.events.get(self.next_event) {
+            if e.t_s > self.rig.t_s() + 1e-9 {
+                break;
+            }
+            for a in e.actions() {
+                // a refusal is logged; the timeline goes on
+                let _ = self.apply(a);
+            }
+            self.next_event += 1;
+        }
+    }
+
+    /// The snapshot of now.
+    pub fn sample(&self) -> Sample {
+        self.rig.sample()
+    }
+
+    /// Simulated time, s.
+    pub fn t_s(&self) -> f64 {
+        self.rig.t_s()
+    }
+
+    /// Steps taken since t = 0.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The fixed step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.rig.plant.options.dt_s
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The plant, its sensors and its controller (read-only: inputs go through
+    /// [`Self::apply`]).
+    pub fn rig(&self) -> &Rig {
+        &self.rig
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.rig.plant.scene
+    }
+
+    /// Every refused action so far, in order.
+    pub fn refusals(&self) -> &[TimedRefusal] {
+        &self.refusals
+    }
+}
+
+/// The rig a scenario starts from: initial joints, load, platform, the
+/// scenario's control settings and the preset.
+fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<Rig, SessionError> {
+    check_initial(scenario, &scene.model)?;
+    let i = &scenario.initial;
+    let q0 = JointVector::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
+    let options = SimOptions {
+        dt_s: opts.dt_s.unwrap_or(scene.params.simulation.dt_s),
+        tip_load_kg: scenario.load.tip_mass_kg,
+        platform_face_x_m: scenario.platform.face_x_m,
+        contact_enabled: scenario.platform.contact,
+    };
+    let mut scene = scene;
+    let control = &mut scene.params.control;
+    if let Some(t) = scenario.control.joystick_tau_s {
+        control.joystick_tau_s = t;
+    }
+    if let Some(f) = scenario.control.force_target_n {
+        control.force_target_n = f;
+    }
+    let preset = opts
+        .controller
+        .clone()
+        .or_else(|| scenario.control.preset.clone())
+        .unwrap_or_else(|| control.default_preset.clone());
+    Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
+        RigError::Sim(e) => SessionError::Sim(e),
+        RigError::Control(source) => SessionError::Preset {
+            scenario: scenario.name.clone(),
+            source,
+        },
+    })
+}
+
+/// The scenario's initial joints against the loaded model's limits (a user's
+/// URDF may have other ranges than the built-in one).
+fn check_initial(scenario: &Scenario, model: &crate::model::Model) -> Result<(), SessionError> {
+    use crate::model::{LUFF, SLEW, TELESCOPE};
+    let i = &scenario.initial;
+    let lim = &model.limits;
+    let mut c = crate::validate::Checker::new("initial");
+    for (key, value, k, to_model, unit) in [
+        ("slew_deg", i.slew_deg, SLEW, f64::to_radians as fn(f64) -> f64, "°"),
+        ("luff_deg", i.luff_deg, LUFF, f64::to_radians, "°"),
+        ("telescope_m", i.telescope_m, TELESCOPE, |v| v, "m"),
+    ] {
+        let (lo, hi) = (lim.lower[k], lim.upper[k]);
+        let shown = |v: f64| if unit == "°" { v.to_degrees() } else { v };
+        let q = to_model(value);
+        c.check(
+            key,
+            value,
+            q >= lo && q <= hi,
+            format!(
+                "the model's joint runs from {:.4} to {:.4} {unit}",
+                shown(lo),
+                shown(hi)
+            ),
+        );
+    }
+    c.finish().map_err(|source| SessionError::Initial {
+        file: if scenario.file.is_empty() {
+            format!("scenario '{}'", scenario.name)
+        } else {
+            scenario.file.clone()
+        },
+        source,
+    })
+}

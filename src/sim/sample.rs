@@ -1,0 +1,124 @@
+//! [`Sample`]: everything the trace, the summary, the plots, the renderer and
+//! the panels read about one instant, typed and grouped (SI units).
+
+use crate::control::{Alarms, Mode};
+use crate::kinematics::JointVector;
+use nalgebra::Point3;
+
+/// The joints: slew (rad), luff (rad), telescope (m), in URDF coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joints {
+    pub position: JointVector,
+    /// rad/s, rad/s, m/s.
+    pub rate: JointVector,
+}
+
+/// A hydraulic cylinder between its mounts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderState {
+    pub length_m: f64,
+    pub velocity_m_s: f64,
+}
+
+/// The actuators' motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Actuators {
+    /// Slew motor shaft speed (the gear ratio times the slew rate), rad/s.
+    pub motor_speed_rad_s: f64,
+    pub luff_cylinder: CylinderState,
+    pub tele_cylinder: CylinderState,
+}
+
+/// The two sides of one actuator, absolute Pa: motor lines A/B, or a cylinder's
+/// piston side (A) and rod side (B).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinePair {
+    pub a_pa: f64,
+    pub b_pa: f64,
+}
+
+/// Pressures of the network, absolute Pa.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pressures {
+    /// Pump outlet (pressure pipe, pump end).
+    pub pump_pa: f64,
+    pub slew: LinePair,
+    pub luff: LinePair,
+    pub tele: LinePair,
+    /// Lowest pressure of any node (never below zero).
+    pub min_pa: f64,
+    /// Highest pressure of any actuator line or chamber (the pump side, which
+    /// stands at the compensator setting, is not counted).
+    pub max_actuator_pa: f64,
+}
+
+/// The relief valves of the slew, luff and telescope circuits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reliefs {
+    pub open: [bool; 3],
+    /// m³/s.
+    pub flow_m3_s: [f64; 3],
+}
+
+/// The vessel's six degrees of freedom in the world (spec §2): surge, sway,
+/// heave (m) and roll, pitch, yaw (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VesselPose {
+    pub surge_m: f64,
+    pub sway_m: f64,
+    pub heave_m: f64,
+    pub roll_rad: f64,
+    pub pitch_rad: f64,
+    pub yaw_rad: f64,
+}
+
+impl VesselPose {
+    pub fn from_dofs(d: [f64; 6]) -> Self {
+        Self {
+            surge_m: d[0],
+            sway_m: d[1],
+            heave_m: d[2],
+            roll_rad: d[3],
+            pitch_rad: d[4],
+            yaw_rad: d[5],
+        }
+    }
+    pub fn dofs(&self) -> [f64; 6] {
+        [
+            self.surge_m,
+            self.sway_m,
+            self.heave_m,
+            self.roll_rad,
+            self.pitch_rad,
+            self.yaw_rad,
+        ]
+    }
+}
+
+/// What the control system is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlState {
+    pub mode: Mode,
+    /// Every active alarm (the plant's and the controller's).
+    pub alarms: Alarms,
+    /// The world tip target in AMC and bumper mode, m.
+    pub target_in_world: Option<Point3<f64>>,
+}
+
+/// One instant of the simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub t_s: f64,
+    pub joints: Joints,
+    pub actuators: Actuators,
+    /// Spool commands on the DCVs in [−1, 1]: slew, luff, telescope.
+    pub valve_signals: [f64; 3],
+    pub pressures: Pressures,
+    pub reliefs: Reliefs,
+    pub vessel: VesselPose,
+    /// The bumper point in the world, m.
+    pub tip_in_world: Point3<f64>,
+    /// Bumper normal force on the platform, N (≥ 0).
+    pub contact_force_n: f64,
+    pub control: ControlState,
+}

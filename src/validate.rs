@@ -1,0 +1,125 @@
+//! One way to validate every parameter table and scenario field: a [`Checker`]
+//! collects the first failure as an [`Invalid`] with the dotted key, the value
+//! and the rule it broke (and so the allowed range).
+
+use std::fmt::Display;
+use thiserror::Error;
+
+/// One failed check.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("`{key}` = {value}: {reason}")]
+pub struct Invalid {
+    /// Dotted key, as written in the file (`hydraulics.pump.p_set_bar`, `events[2].mode`).
+    pub key: String,
+    /// The value as given.
+    pub value: String,
+    /// The rule, with the allowed range.
+    pub reason: String,
+}
+
+/// Checks fields in order and keeps the first failure.
+#[derive(Debug, Default)]
+pub struct Checker {
+    prefix: String,
+    first: Option<Invalid>,
+}
+
+impl Checker {
+    /// Keys are written `prefix.key` (no prefix: as given).
+    pub fn new(prefix: &str) -> Self {
+        Self {
+            prefix: prefix.to_string(),
+            first: None,
+        }
+    }
+
+    fn key(&self, key: &str) -> String {
+        if self.prefix.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.prefix)
+        }
+    }
+
+    /// Any value: fails unless `ok`.
+    pub fn check_shown(&mut self, key: &str, value: impl Display, ok: bool, reason: impl Display) {
+        if self.first.is_none() && !ok {
+            self.first = Some(Invalid {
+                key: self.key(key),
+                value: value.to_string(),
+                reason: reason.to_string(),
+            });
+        }
+    }
+
+    /// A number: fails unless it is finite and `ok`.
+    pub fn check(&mut self, key: &str, value: f64, ok: bool, reason: impl Display) {
+        self.check_shown(key, value, ok && value.is_finite(), reason);
+    }
+
+    pub fn finite(&mut self, key: &str, v: f64) {
+        self.check(key, v, true, "must be a finite number");
+    }
+
+    pub fn positive(&mut self, key: &str, v: f64) {
+        self.check(key, v, v > 0.0, "must be positive");
+    }
+
+    pub fn non_negative(&mut self, key: &str, v: f64) {
+        self.check(key, v, v >= 0.0, "must not be negative");
+    }
+
+    /// `lo ≤ v ≤ hi`, stated with its unit.
+    pub fn within(&mut self, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        self.check(key, v, (lo..=hi).contains(&v), format!("must be in [{lo}, {hi}]{unit}"));
+    }
+
+    /// `lo < v ≤ hi`, stated with its unit.
+    pub fn above_up_to(&mut self, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        self.check(key, v, v > lo && v <= hi, format!("must be in ({lo}, {hi}]{unit}"));
+    }
+
+    /// Takes the first failure of a nested check (already keyed).
+    pub fn nested(&mut self, r: Result<(), Invalid>) {
+        if let (None, Err(e)) = (&self.first, r) {
+            self.first = Some(e);
+        }
+    }
+
+    pub fn finish(self) -> Result<(), Invalid> {
+        self.first.map_or(Ok(()), Err)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_failure_names_key_value_and_range() {
+        let mut c = Checker::new("pump");
+        c.positive("speed_rpm", 1500.0);
+        c.within("efficiency", 1.5, 0.0, 1.0, "");
+        c.positive("p_set_bar", -1.0);
+        let e = c.finish().unwrap_err();
+        assert_eq!(e.key, "pump.efficiency");
+        assert_eq!(e.to_string(), "`pump.efficiency` = 1.5: must be in [0, 1]");
+    }
+
+    #[test]
+    fn non_finite_numbers_fail_every_check() {
+        let mut c = Checker::new("");
+        c.check("x", f64::NAN, true, "anything");
+        assert_eq!(c.finish().unwrap_err().key, "x");
+    }
+}
