@@ -53,8 +53,10 @@
       <geometry><box size="71.7 18.1 0.6"/></geometry>
       <material name="hull_dark"/>
     </visual>
+    <!-- the deck plate lies on the hull (its top 0.1 m above the hull's): coplanar
+         top faces z-fight, and the colour seen would depend on float rounding -->
     <visual name="deck">
-      <origin xyz="-39.2 0 -0.05" rpy="0 0 0"/>
+      <origin xyz="-39.2 0 0.05" rpy="0 0 0"/>
       <geometry><box size="71.6 17.8 0.1"/></geometry>
       <material name="deck_grey"/>
     </visual>

@@ -15,7 +15,7 @@ pub mod integrator;
 pub mod kinematics;
 pub mod model;
 pub mod params;
-pub mod plot;
+pub(crate) mod plot;
 #[cfg(feature = "gui")]
 pub mod render;
 pub mod runner;

@@ -36,11 +36,6 @@ pub fn rad_s_to_rpm(w_rad_s: f64) -> f64 {
     w_rad_s * S_PER_MIN / TAU
 }
 
-/// rpm → rev/s.
-pub fn rpm_to_rev_s(n_rpm: f64) -> f64 {
-    n_rpm / S_PER_MIN
-}
-
 /// A displacement in cm³/rev → m³/rev.
 pub fn cm3_to_m3(v_cm3: f64) -> f64 {
     v_cm3 * CM3
@@ -65,7 +60,6 @@ mod tests {
         assert!((bar_to_pa(pa_to_bar(123_456.0)) - 123_456.0).abs() < 1e-9);
         assert!((m3_s_to_l_min(L_MIN) - 1.0).abs() < 1e-12);
         assert!((rad_s_to_rpm(TAU) - 60.0).abs() < 1e-12);
-        assert!((rpm_to_rev_s(1500.0) - 25.0).abs() < 1e-12);
         assert!((cm3_rev_to_m3_rad(TAU * 1e6) - 1.0).abs() < 1e-12);
     }
 }

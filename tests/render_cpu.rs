@@ -8,7 +8,7 @@ use gangway_sim::render::frame::{SceneGeometry, SeaGrid, MESH_CYLINDER, STILL_WA
 use gangway_sim::render::{CameraPreset, Mesh};
 use gangway_sim::scene::Scene;
 use gangway_sim::vessel::{RegularConfig, VesselConfig};
-use nalgebra::{Isometry3, Point3, Vector3, Vector4};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("gangway-mesh-{}", std::process::id()));
@@ -131,8 +131,8 @@ fn the_cylinders_span_their_mounts_at_any_pose() {
             ("tele_cyl_base_mount", "tele_cyl_rod_mount"),
         ] {
             let (a, b) = (at(base), at(rod));
-            let end = |m: &nalgebra::Matrix4<f32>, z: f32| {
-                let v = m * Vector4::new(0.0, 0.0, z, 1.0);
+            let end = |m: &glam::Mat4, z: f32| {
+                let v = m.transform_point3(glam::Vec3::new(0.0, 0.0, z));
                 Vector3::new(v.x as f64, v.y as f64, v.z as f64)
             };
             // a barrel starts at the base mount; a rod ends at the rod mount
@@ -168,7 +168,7 @@ fn presets_look_at_their_subject_and_the_orbit_camera_round_trips() {
         );
         assert_eq!(CameraPreset::parse(p.name()), Some(p));
         let o = OrbitCamera::from_camera(&c).camera();
-        assert!((o.eye - c.eye).norm() < 1e-3, "{}", p.name());
+        assert!((o.eye - c.eye).length() < 1e-3, "{}", p.name());
     }
     // the tip close-up sees the tip in the middle
     let c = CameraPreset::TipCloseUp.camera(&pose, &tip);

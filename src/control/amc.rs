@@ -15,7 +15,7 @@ use crate::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
 
 /// How far ahead (in time, at the operator's speed) the target's reach is checked, s.
-pub const LOOK_AHEAD_S: f64 = 0.5;
+pub(crate) const LOOK_AHEAD_S: f64 = 0.5;
 
 /// What the loop needs to know at one controller cycle.
 #[derive(Debug, Clone, Copy)]

@@ -166,10 +166,6 @@ impl Controller {
     pub fn desired(&self) -> Option<amc::Desired> {
         self.amc.as_ref().map(|a| a.desired)
     }
-    /// Bumper mode's target offset along world x, m.
-    pub fn bumper_offset_m(&self) -> Option<f64> {
-        self.force.as_ref().map(|f| f.offset_m)
-    }
 
     /// Asks for a mode. Bumper mode needs the tip in contact or within the set
     /// distance of the platform face; a refusal says why and changes nothing.

@@ -80,7 +80,7 @@ impl Mru {
         }
     }
 
-    pub fn is_ideal(&self) -> bool {
+    pub(crate) fn is_ideal(&self) -> bool {
         self.config
             == MruConfig {
                 seed: self.config.seed,

@@ -3,7 +3,7 @@
 //! Motion and force vectors are (angular; linear), in a body frame at its origin.
 
 use crate::model::{point_mass_inertia as parallel_axis, MassProperties};
-use nalgebra::{Isometry3, Matrix3, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Skew-symmetric cross-product matrix: `skew(a) * b == a × b`.
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
@@ -83,13 +83,6 @@ pub struct Transform {
 }
 
 impl Transform {
-    /// From `parent_from_child` (the child frame's pose in the parent).
-    pub fn from_pose(parent_from_child: &Isometry3<f64>) -> Self {
-        Self {
-            e: parent_from_child.rotation.to_rotation_matrix().matrix().transpose(),
-            r: parent_from_child.translation.vector,
-        }
-    }
     /// A motion vector in parent coordinates → child coordinates.
     pub fn motion(&self, m: &Motion) -> Motion {
         Motion {

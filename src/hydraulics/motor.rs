@@ -21,7 +21,7 @@ pub struct Motor {
 
 impl Motor {
     /// Hydraulic torque (V_m/2π)(p_A − p_B), N·m.
-    pub fn hydraulic_torque(&self, dp_pa: f64) -> f64 {
+    pub(crate) fn hydraulic_torque(&self, dp_pa: f64) -> f64 {
         self.displacement_m3_rad * dp_pa
     }
     /// Flow swallowed at speed ω, m³/s.

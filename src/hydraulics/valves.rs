@@ -62,15 +62,6 @@ impl Pcv {
     pub fn opening(&self, dp_dcv_pa: f64) -> f64 {
         ((self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa).clamp(0.0, 1.0)
     }
-    /// ∂ξ/∂Δp_dcv (−1/Δp_set inside the band, else 0).
-    pub fn opening_slope(&self, dp_dcv_pa: f64) -> f64 {
-        let x = (self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa;
-        if x > 0.0 && x < 1.0 {
-            -1.0 / self.dp_set_pa
-        } else {
-            0.0
-        }
-    }
 }
 
 /// 4/3 closed-centre directional control valve with a dead band; its four

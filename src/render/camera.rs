@@ -3,13 +3,15 @@
 //! from the platform). Matrices are right-handed, z up, with wgpu's depth range
 //! 0..1; `project` maps a world point to a pixel, for the semantic screenshot tests.
 
-use nalgebra::{Isometry3, Matrix4, Point3, Vector3, Vector4};
+use super::convert::vec3;
+use glam::{Mat4, Vec3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 /// Where the camera is and what it looks at (world frame, m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
-    pub eye: Point3<f32>,
-    pub target: Point3<f32>,
+    pub eye: Vec3,
+    pub target: Vec3,
     /// Vertical field of view, rad.
     pub fov_y_rad: f32,
 }
@@ -18,24 +20,25 @@ impl Camera {
     pub const NEAR_M: f32 = 0.3;
     pub const FAR_M: f32 = 3000.0;
 
-    pub fn view(&self) -> Matrix4<f32> {
-        Matrix4::look_at_rh(&self.eye, &self.target, &Vector3::z())
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_at_rh(self.eye, self.target, Vec3::Z)
     }
 
-    /// Perspective projection with depth 0 at the near plane and 1 at the far one.
-    pub fn projection(&self, aspect: f32) -> Matrix4<f32> {
-        perspective_zo(self.fov_y_rad, aspect.max(1e-3), Self::NEAR_M, Self::FAR_M)
+    /// Perspective projection with depth 0 at the near plane and 1 at the far one
+    /// (glam's `perspective_rh` is wgpu's convention).
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        Mat4::perspective_rh(self.fov_y_rad, aspect.max(1e-3), Self::NEAR_M, Self::FAR_M)
     }
 
-    pub fn view_projection(&self, aspect: f32) -> Matrix4<f32> {
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
     }
 
-    /// The pixel (x right, y down, from the top-left corner) where `p` appears in
-    /// an image of `width` × `height`; `None` behind the camera.
+    /// The pixel (x right, y down, from the top-left corner) where the world
+    /// point `p` appears in an image of `width` × `height`; `None` behind the camera.
     pub fn project(&self, p: &Point3<f64>, width: u32, height: u32) -> Option<(f32, f32)> {
         let vp = self.view_projection(width as f32 / height as f32);
-        let c = vp * Vector4::new(p.x as f32, p.y as f32, p.z as f32, 1.0);
+        let c = vp * vec3(p).extend(1.0);
         if c.w <= 1e-6 {
             return None;
         }
@@ -44,49 +47,9 @@ impl Camera {
     }
 }
 
-/// A right-handed perspective matrix with depth in 0..1 (wgpu's convention).
-pub fn perspective_zo(fov_y: f32, aspect: f32, near: f32, far: f32) -> Matrix4<f32> {
-    let f = 1.0 / (0.5 * fov_y).tan();
-    Matrix4::new(
-        f / aspect,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        f,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        far / (near - far),
-        near * far / (near - far),
-        0.0,
-        0.0,
-        -1.0,
-        0.0,
-    )
-}
-
 /// A right-handed orthographic matrix (view space looks along −z), depth 0..1.
-pub fn orthographic_zo(half_width: f32, half_height: f32, near: f32, far: f32) -> Matrix4<f32> {
-    Matrix4::new(
-        1.0 / half_width,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0 / half_height,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0 / (near - far),
-        near / (near - far),
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-    )
+pub fn orthographic_zo(half_width: f32, half_height: f32, near: f32, far: f32) -> Mat4 {
+    Mat4::orthographic_rh(-half_width, half_width, -half_height, half_height, near, far)
 }
 
 /// The camera presets.
@@ -127,7 +90,6 @@ impl CameraPreset {
 
     /// The camera for this preset with the vessel at `world_from_vessel` and the tip at `tip`.
     pub fn camera(self, world_from_vessel: &Isometry3<f64>, tip: &Point3<f64>) -> Camera {
-        let f = |p: Point3<f64>| Point3::new(p.x as f32, p.y as f32, p.z as f32);
         let (eye, target, fov) = match self {
             CameraPreset::Overview => (Point3::new(-4.0, -34.0, 14.0), Point3::new(7.0, 0.0, 0.0), 50.0f32),
             CameraPreset::Operator => (
@@ -140,8 +102,8 @@ impl CameraPreset {
             CameraPreset::Platform => (Point3::new(12.5, 2.5, 3.8), *tip + Vector3::new(-2.0, 0.0, -0.5), 65.0),
         };
         Camera {
-            eye: f(eye),
-            target: f(target),
+            eye: vec3(&eye),
+            target: vec3(&target),
             fov_y_rad: fov.to_radians(),
         }
     }
@@ -150,7 +112,7 @@ impl CameraPreset {
 /// A camera the mouse moves: orbit about a target, pan it, zoom in and out.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitCamera {
-    pub target: Point3<f32>,
+    pub target: Vec3,
     /// Azimuth of the eye about the target, rad (0: eye on +x).
     pub yaw_rad: f32,
     /// Elevation of the eye, rad.
@@ -163,7 +125,7 @@ impl OrbitCamera {
     /// The orbit camera that sees what `c` sees.
     pub fn from_camera(c: &Camera) -> Self {
         let d = c.eye - c.target;
-        let distance_m = d.norm().max(0.5);
+        let distance_m = d.length().max(0.5);
         Self {
             target: c.target,
             yaw_rad: d.y.atan2(d.x),
@@ -176,7 +138,7 @@ impl OrbitCamera {
     pub fn camera(&self) -> Camera {
         let (sy, cy) = self.yaw_rad.sin_cos();
         let (sp, cp) = self.pitch_rad.sin_cos();
-        let eye = self.target + Vector3::new(cy * cp, sy * cp, sp) * self.distance_m;
+        let eye = self.target + Vec3::new(cy * cp, sy * cp, sp) * self.distance_m;
         Camera {
             eye,
             target: self.target,
@@ -194,8 +156,8 @@ impl OrbitCamera {
     pub fn pan(&mut self, dx: f32, dy: f32) {
         let c = self.camera();
         let forward = (c.target - c.eye).normalize();
-        let right = forward.cross(&Vector3::z()).normalize();
-        let up = right.cross(&forward);
+        let right = forward.cross(Vec3::Z).normalize();
+        let up = right.cross(forward);
         let scale = self.distance_m * (0.5 * self.fov_y_rad).tan() * 2.0;
         self.target += (-right * dx + up * dy) * scale;
     }

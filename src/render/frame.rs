@@ -3,11 +3,13 @@
 //! rod placed between their mounts), the AMC target marker, and the sea surface
 //! from the vessel-motion model's wave elevation (the vessel rides that wave).
 
+use super::convert::mat4_from_isometry;
 use super::mesh::{resolve_mesh_path, Mesh, MeshError};
 use crate::kinematics::{link_poses_in_world, JointVector};
 use crate::model::{Geometry, Model};
 use crate::vessel::VesselMotion;
-use nalgebra::{Isometry3, Matrix4, Point3, Vector3};
+use glam::{Mat4, Vec3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use std::path::Path;
 
 pub const MESH_BOX: usize = 0;
@@ -21,14 +23,14 @@ pub const STILL_WATER_Z_M: f64 = -4.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrawItem {
     pub mesh: usize,
-    pub world_from_mesh: Matrix4<f32>,
+    pub world_from_mesh: Mat4,
     pub rgba: [f32; 4],
 }
 
 #[derive(Debug, Clone)]
 struct PlacedVisual {
     link: usize,
-    link_from_mesh: Matrix4<f32>,
+    link_from_mesh: Mat4,
     mesh: usize,
     rgba: [f32; 4],
 }
@@ -58,7 +60,7 @@ const CHROME: [f32; 4] = [0.65, 0.68, 0.72, 1.0];
 const TARGET_GREEN: [f32; 4] = [0.02, 0.75, 0.05, 1.0];
 
 /// URDF colours are written as display (sRGB) values; the renderer lights in linear.
-pub fn srgb_to_linear(c: [f32; 4]) -> [f32; 4] {
+pub(crate) fn srgb_to_linear(c: [f32; 4]) -> [f32; 4] {
     let f = |v: f32| {
         if v <= 0.04045 {
             v / 12.92
@@ -67,10 +69,6 @@ pub fn srgb_to_linear(c: [f32; 4]) -> [f32; 4] {
         }
     };
     [f(c[0]), f(c[1]), f(c[2]), c[3]]
-}
-
-fn to_f32(m: &Matrix4<f64>) -> Matrix4<f32> {
-    m.map(|v| v as f32)
 }
 
 impl SceneGeometry {
@@ -86,7 +84,7 @@ impl SceneGeometry {
         let mut visuals = Vec::new();
         for (li, link) in model.links.iter().enumerate() {
             for v in &link.visuals {
-                let place = to_f32(&v.link_from_visual.to_homogeneous());
+                let place = mat4_from_isometry(&v.link_from_visual);
                 let (mesh, scale) = match &v.geometry {
                     Geometry::Box { size_m } => (MESH_BOX, [size_m.x, size_m.y, size_m.z]),
                     Geometry::Cylinder { radius_m, length_m } => (MESH_CYLINDER, [*radius_m, *radius_m, *length_m]),
@@ -101,8 +99,7 @@ impl SceneGeometry {
                         (meshes.len() - 1, [1.0; 3])
                     }
                 };
-                let s =
-                    Matrix4::new_nonuniform_scaling(&Vector3::new(scale[0] as f32, scale[1] as f32, scale[2] as f32));
+                let s = Mat4::from_scale(Vec3::new(scale[0] as f32, scale[1] as f32, scale[2] as f32));
                 visuals.push(PlacedVisual {
                     link: li,
                     link_from_mesh: place * s,
@@ -157,7 +154,7 @@ impl SceneGeometry {
             .iter()
             .map(|v| DrawItem {
                 mesh: v.mesh,
-                world_from_mesh: to_f32(&poses[v.link].to_homogeneous()) * v.link_from_mesh,
+                world_from_mesh: mat4_from_isometry(&poses[v.link]) * v.link_from_mesh,
                 rgba: v.rgba,
             })
             .collect();
@@ -175,7 +172,7 @@ impl SceneGeometry {
             let place = |start: Vector3<f64>, length: f32, radius: f32| {
                 let centre = start + dir * (length as f64 * 0.5);
                 let iso = Isometry3::from_parts(nalgebra::Translation3::from(centre), rot);
-                to_f32(&iso.to_homogeneous()) * Matrix4::new_nonuniform_scaling(&Vector3::new(radius, radius, length))
+                mat4_from_isometry(&iso) * Mat4::from_scale(Vec3::new(radius, radius, length))
             };
             let barrel = c.barrel_length_m.min(len as f32);
             let rod = c.rod_length_m.min(len as f32);
@@ -194,7 +191,7 @@ impl SceneGeometry {
             let iso = Isometry3::translation(t.x, t.y, t.z);
             items.push(DrawItem {
                 mesh: MESH_SPHERE,
-                world_from_mesh: to_f32(&iso.to_homogeneous()) * Matrix4::new_scaling(0.12),
+                world_from_mesh: mat4_from_isometry(&iso) * Mat4::from_scale(Vec3::splat(0.12)),
                 rgba: TARGET_GREEN,
             });
         }

@@ -3,6 +3,7 @@
 //! snapshots; nothing in the core depends on it.
 
 pub mod camera;
+pub(crate) mod convert;
 pub mod frame;
 pub mod gpu;
 pub mod mesh;

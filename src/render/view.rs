@@ -34,7 +34,7 @@ impl FrameData {
             sea_positions: &self.sea_positions,
             sea_normals: &self.sea_normals,
             camera: self.camera,
-            shadow_centre: Point3::new(5.0, 0.0, 0.0),
+            shadow_centre: glam::Vec3::new(5.0, 0.0, 0.0),
             viewport: self.viewport,
         }
     }

@@ -264,3 +264,122 @@ fn check_initial(scenario: &Scenario, model: &crate::model::Model) -> Result<(),
         source,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::Mode;
+    use std::sync::{Arc, Mutex};
+
+    const TOML: &str = r#"
+name = "t"
+duration_s = 2.0
+[initial]
+slew_deg = 0.0
+luff_deg = 0.0
+telescope_m = 1.5
+[vessel]
+kind = "regular"
+[platform]
+contact = false
+[[events]]
+t_s = 0.0
+mode = "amc"
+[[events]]
+t_s = 0.5
+tip_vel_m_s = [0.0, 0.0, 0.05]
+[[events]]
+t_s = 1.0
+mode = "bumper"
+"#;
+
+    fn scenario() -> Scenario {
+        Scenario::from_toml(TOML, "t.toml").expect("test scenario")
+    }
+
+    fn session(sc: Scenario) -> Session {
+        Session::load(sc, &SceneSource::default(), &SessionOptions::default()).expect("starts")
+    }
+
+    fn log_of(s: &mut Session) -> Arc<Mutex<Vec<AppliedAction>>> {
+        let log = Arc::new(Mutex::new(Vec::new()));
+        let sink = log.clone();
+        s.observe(Box::new(move |a| sink.lock().expect("log").push(a.clone())));
+        log
+    }
+
+    #[test]
+    fn events_arrive_as_actions_at_their_step_and_refusals_are_kept() {
+        let mut s = session(scenario());
+        assert_eq!(s.rig().controller.mode(), Mode::Amc, "the t = 0 event applied at start");
+        let log = log_of(&mut s);
+        while s.t_s() < 1.2 {
+            s.step().expect("steps");
+        }
+        let log = log.lock().expect("log");
+        let dt = s.dt_s();
+        assert_eq!(log.len(), 2, "{log:?}");
+        assert_eq!(log[0].action, Action::TipVelocity([0.0, 0.0, 0.05]));
+        assert_eq!(log[0].step, (0.5 / dt).round() as u64);
+        assert_eq!(log[1].action, Action::RequestMode(Mode::Bumper));
+        // no platform in this scenario: the interlock refuses, and the refusal is kept with its time
+        let r = log[1].outcome.clone().unwrap_err();
+        assert_eq!(s.refusals().len(), 1);
+        assert!((s.refusals()[0].t_s - 1.0).abs() < 1e-9, "{}", s.refusals()[0]);
+        assert_eq!(s.refusals()[0].refusal, r);
+        assert_eq!(s.rig().controller.mode(), Mode::Amc, "a refusal changes nothing");
+    }
+
+    #[test]
+    fn a_refused_action_is_logged_with_its_reason() {
+        let mut sc = scenario();
+        sc.events.clear();
+        let mut s = session(sc);
+        let r = s.apply(Action::RequestMode(Mode::Bumper)).unwrap_err();
+        assert_eq!(r, Refusal::Mode(crate::control::ModeRefusal::NoPlatform));
+        assert_eq!(s.refusals()[0].to_string(), format!("t = 0.000 s: {r}"));
+        assert!(s.apply(Action::SetPreset("turbo".into())).is_err());
+        assert_eq!(s.refusals().len(), 2);
+    }
+
+    #[test]
+    fn the_actions_a_session_received_replay_it_bit_for_bit() {
+        // live: the scenario's events plus an operator's joystick input
+        let mut live = session(scenario());
+        let log = log_of(&mut live);
+        let mut samples = Vec::new();
+        for k in 0..800 {
+            if k == 300 {
+                live.apply(Action::Joystick([0.0, 0.2, 0.0])).expect("joystick");
+            }
+            live.step().expect("steps");
+            samples.push(live.sample());
+        }
+        // replay: the same scenario without its timeline, fed the logged actions
+        let mut sc = scenario();
+        sc.events.retain(|e| e.t_s == 0.0);
+        let mut replay = session(sc);
+        let log = log.lock().expect("log").clone();
+        let mut next = 0;
+        for want in &samples {
+            while next < log.len() && log[next].step == replay.steps() {
+                let _ = replay.apply(log[next].action.clone());
+                next += 1;
+            }
+            replay.step().expect("steps");
+            assert_eq!(&replay.sample(), want, "t = {}", want.t_s);
+        }
+        assert_eq!(next, log.len());
+    }
+
+    #[test]
+    fn initial_joints_are_checked_against_the_loaded_model() {
+        let mut sc = scenario();
+        sc.initial.luff_deg = 40.0;
+        let e = Session::load(sc, &SceneSource::default(), &SessionOptions::default())
+            .err()
+            .expect("refused");
+        let text = e.to_string();
+        assert!(text.contains("t.toml") && text.contains("initial.luff_deg"), "{text}");
+    }
+}

@@ -139,7 +139,7 @@ impl Simulation {
     }
 
     /// Actuator motion (for the hydraulics) at joint state (q, q̇).
-    pub fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
+    pub(crate) fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
         self.actuator_motion_and_transmission(q, qd).0
     }
 

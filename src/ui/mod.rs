@@ -391,7 +391,7 @@ fn alarm_list(ui: &mut egui::Ui, alarms: &Alarms) {
 }
 
 /// The help panel: every key.
-pub fn help(ui: &mut egui::Ui) {
+fn help(ui: &mut egui::Ui) {
     egui::Grid::new("keys").num_columns(2).striped(true).show(ui, |ui| {
         for (k, v) in HELP_KEYS {
             ui.monospace(*k);
@@ -402,7 +402,7 @@ pub fn help(ui: &mut egui::Ui) {
 }
 
 /// Keys and what they do (also printed by `--help-keys`).
-pub const HELP_KEYS: &[(&str, &str)] = &[
+const HELP_KEYS: &[(&str, &str)] = &[
     ("1 / 2 / 3", "joint mode / AMC / bumper mode"),
     ("A / D", "joint: slew −/+ · AMC: target −y/+y"),
     ("W / S", "joint: luff up/down · AMC: target +z/−z"),

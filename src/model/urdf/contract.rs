@@ -7,12 +7,12 @@ use super::Builder;
 use nalgebra::Vector3;
 
 /// Boom elevation range of the contract, rad: [−15°, +25°].
-pub const LUFF_RANGE_RAD: [f64; 2] = [
+const LUFF_RANGE_RAD: [f64; 2] = [
     -15.0 * std::f64::consts::PI / 180.0,
     25.0 * std::f64::consts::PI / 180.0,
 ];
 /// Telescope extension range of the contract, m: d3 ∈ [2.15, 5.15].
-pub const TELESCOPE_RANGE_M: [f64; 2] = [0.0, 3.0];
+const TELESCOPE_RANGE_M: [f64; 2] = [0.0, 3.0];
 /// How far a limit may stray from the contract: tight enough that a limit
 /// written to four decimals (0.2618 for 15°) is refused, as spec §2 asks.
 const LIMIT_TOLERANCE: f64 = 1e-9;
