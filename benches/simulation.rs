@@ -80,6 +80,27 @@ fn bench(c: &mut Criterion) {
             )
         });
     }
+    // the same through a Session (scenario events, refusals, the action path)
+    group.bench_function("session amc scenario, one simulated second", |b| {
+        b.iter_batched(
+            || {
+                let sc = gangway_sim::Scenario::load("amc").unwrap();
+                let mut s = gangway_sim::Session::load(sc, &Default::default(), &Default::default()).unwrap();
+                for _ in 0..2500 {
+                    s.step().unwrap();
+                }
+                s
+            },
+            |mut s| {
+                let steps = (1.0 / s.dt_s()).round() as usize;
+                for _ in 0..steps {
+                    s.step().unwrap();
+                }
+                s
+            },
+            BatchSize::LargeInput,
+        )
+    });
     group.finish();
 }
 

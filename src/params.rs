@@ -10,9 +10,17 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum ParamsError {
     #[error("{file}: cannot read the parameter file: {error}")]
-    Read { file: String, error: std::io::Error },
-    #[error("{file}: {message}")]
-    Syntax { file: String, message: String },
+    Read {
+        file: String,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{file}: {error}")]
+    Syntax {
+        file: String,
+        #[source]
+        error: toml::de::Error,
+    },
     #[error("{file}: key {source}")]
     Invalid {
         file: String,
@@ -94,7 +102,7 @@ impl Params {
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ParamsError> {
         let params: Params = toml::from_str(text).map_err(|e| ParamsError::Syntax {
             file: file.to_string(),
-            message: e.to_string(),
+            error: e,
         })?;
         params.validate(file)?;
         Ok(params)

@@ -30,9 +30,17 @@ pub enum ScenarioError {
     #[error("unknown scenario '{0}': give a path to a TOML file or one of the built-ins: {1}")]
     Unknown(String, String),
     #[error("{file}: cannot read the scenario: {error}")]
-    Read { file: String, error: std::io::Error },
-    #[error("{file}: {message}")]
-    Syntax { file: String, message: String },
+    Read {
+        file: String,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{file}: {error}")]
+    Syntax {
+        file: String,
+        #[source]
+        error: toml::de::Error,
+    },
     #[error("{file}: {source}")]
     Invalid {
         file: String,
@@ -263,7 +271,7 @@ impl Scenario {
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
         let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
             file: file.into(),
-            message: e.to_string(),
+            error: e,
         })?;
         s.file = file.to_string();
         s.validate().map_err(|source| ScenarioError::Invalid {

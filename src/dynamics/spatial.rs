@@ -6,6 +6,7 @@ use crate::model::{point_mass_inertia as parallel_axis, MassProperties};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Skew-symmetric cross-product matrix: `skew(a) * b == a × b`.
+#[inline]
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
@@ -26,6 +27,7 @@ pub struct Force {
 }
 
 impl Motion {
+    #[inline]
     pub fn from_vector6(v: &Vector6<f64>) -> Self {
         Self {
             ang: Vector3::new(v[0], v[1], v[2]),
@@ -33,6 +35,7 @@ impl Motion {
         }
     }
     /// Motion cross product self ×ₘ u.
+    #[inline]
     pub fn cross_motion(&self, u: &Motion) -> Motion {
         Motion {
             ang: self.ang.cross(&u.ang),
@@ -40,18 +43,21 @@ impl Motion {
         }
     }
     /// Force cross product self ×_f f.
+    #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
         Force {
             ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
             lin: self.ang.cross(&f.lin),
         }
     }
+    #[inline]
     pub fn scaled(&self, s: f64) -> Motion {
         Motion {
             ang: self.ang * s,
             lin: self.lin * s,
         }
     }
+    #[inline]
     pub fn add(&self, o: &Motion) -> Motion {
         Motion {
             ang: self.ang + o.ang,
@@ -59,12 +65,14 @@ impl Motion {
         }
     }
     /// Power pairing ⟨self, f⟩.
+    #[inline]
     pub fn dot(&self, f: &Force) -> f64 {
         self.ang.dot(&f.ang) + self.lin.dot(&f.lin)
     }
 }
 
 impl Force {
+    #[inline]
     pub fn add(&self, o: &Force) -> Force {
         Force {
             ang: self.ang + o.ang,
@@ -84,6 +92,7 @@ pub struct Transform {
 
 impl Transform {
     /// A motion vector in parent coordinates → child coordinates.
+    #[inline]
     pub fn motion(&self, m: &Motion) -> Motion {
         Motion {
             ang: self.e * m.ang,
@@ -91,6 +100,7 @@ impl Transform {
         }
     }
     /// A force vector in child coordinates → parent coordinates.
+    #[inline]
     pub fn force_to_parent(&self, f: &Force) -> Force {
         let lin = self.e.tr_mul(&f.lin);
         Force {
@@ -99,6 +109,7 @@ impl Transform {
         }
     }
     /// A rigid-body inertia in child coordinates → parent coordinates.
+    #[inline]
     pub fn inertia_to_parent(&self, i: &RigidInertia) -> RigidInertia {
         if i.mass <= 0.0 {
             return RigidInertia::zero();
@@ -124,6 +135,7 @@ pub struct RigidInertia {
 }
 
 impl RigidInertia {
+    #[inline]
     pub fn zero() -> Self {
         Self {
             mass: 0.0,
@@ -131,6 +143,7 @@ impl RigidInertia {
             about_origin: Matrix3::zeros(),
         }
     }
+    #[inline]
     pub fn from_mass_properties(m: &MassProperties) -> Self {
         let c = m.com_in_link.coords;
         Self {
@@ -140,12 +153,14 @@ impl RigidInertia {
         }
     }
     /// Momentum I·v of a body moving with v.
+    #[inline]
     pub fn apply(&self, v: &Motion) -> Force {
         Force {
             ang: self.about_origin * v.ang + self.h.cross(&v.lin),
             lin: v.lin * self.mass - self.h.cross(&v.ang),
         }
     }
+    #[inline]
     pub fn add(&self, o: &RigidInertia) -> RigidInertia {
         RigidInertia {
             mass: self.mass + o.mass,
@@ -156,6 +171,7 @@ impl RigidInertia {
 }
 
 /// A spatial vector from its angular and linear parts.
+#[inline]
 pub fn spatial(angular: &Vector3<f64>, linear: &Vector3<f64>) -> Vector6<f64> {
     Vector6::new(angular.x, angular.y, angular.z, linear.x, linear.y, linear.z)
 }

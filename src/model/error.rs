@@ -23,9 +23,17 @@ impl std::fmt::Display for Location {
 #[derive(Debug, Error)]
 pub enum ModelError {
     #[error("{file}: cannot read the URDF: {error}")]
-    Read { file: String, error: std::io::Error },
-    #[error("{file}: malformed URDF XML: {message}")]
-    Xml { file: String, message: String },
+    Read {
+        file: String,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{file}: malformed URDF XML: {error}")]
+    Xml {
+        file: String,
+        #[source]
+        error: urdf_rs::UrdfError,
+    },
     #[error("{at}: {element} '{name}': {reason}")]
     Invalid {
         at: Location,

@@ -11,8 +11,12 @@ pub const DEFAULT_RAO_TOML: &str = include_str!("../../assets/rao.toml");
 
 #[derive(Debug, Error)]
 pub enum RaoError {
-    #[error("{file}: {message}")]
-    Syntax { file: String, message: String },
+    #[error("{file}: {error}")]
+    Syntax {
+        file: String,
+        #[source]
+        error: toml::de::Error,
+    },
     #[error("{file}: {key}: {reason}")]
     Shape { file: String, key: String, reason: String },
 }
@@ -58,7 +62,7 @@ impl RaoTable {
     pub fn from_toml(text: &str, file: &str) -> Result<Self, RaoError> {
         let raw: RaoFile = toml::from_str(text).map_err(|e| RaoError::Syntax {
             file: file.into(),
-            message: e.to_string(),
+            error: e,
         })?;
         let shape = |key: &str, reason: String| RaoError::Shape {
             file: file.into(),

@@ -33,7 +33,7 @@ pub fn load_urdf_file(path: &Path) -> Result<Model, ModelError> {
 pub fn load_urdf_str(text: &str, file: &str) -> Result<Model, ModelError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Xml {
         file: file.to_string(),
-        message: e.to_string(),
+        error: e,
     })?;
     Builder {
         text,

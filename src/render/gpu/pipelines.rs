@@ -57,6 +57,47 @@ fn layout(device: &wgpu::Device, label: &str, groups: &[&wgpu::BindGroupLayout])
     })
 }
 
+/// One pipeline's description.
+struct Spec<'a> {
+    label: &'a str,
+    layout: &'a wgpu::PipelineLayout,
+    module: &'a wgpu::ShaderModule,
+    vertex_entry: &'a str,
+    /// `None`: depth only.
+    fragment_entry: Option<&'a str>,
+    /// `None`: no vertex buffer (the sky's full-screen triangle).
+    vertex_layout: Option<wgpu::VertexBufferLayout<'a>>,
+    primitive: wgpu::PrimitiveState,
+    depth: Option<wgpu::DepthStencilState>,
+    multisample: wgpu::MultisampleState,
+    targets: &'a [Option<wgpu::ColorTargetState>],
+}
+
+fn pipeline(device: &wgpu::Device, spec: &Spec<'_>) -> wgpu::RenderPipeline {
+    let buffers: Vec<Option<wgpu::VertexBufferLayout>> = spec.vertex_layout.iter().cloned().map(Some).collect();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(spec.label),
+        layout: Some(spec.layout),
+        vertex: wgpu::VertexState {
+            module: spec.module,
+            entry_point: Some(spec.vertex_entry),
+            compilation_options: Default::default(),
+            buffers: &buffers,
+        },
+        primitive: spec.primitive,
+        depth_stencil: spec.depth.clone(),
+        multisample: spec.multisample,
+        fragment: spec.fragment_entry.map(|entry| wgpu::FragmentState {
+            module: spec.module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            targets: spec.targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl Pipelines {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, msaa: u32) -> Self {
         let mesh_shader = shader(device, "mesh.wgsl", include_str!("../../../shaders/mesh.wgsl"));
@@ -109,70 +150,57 @@ impl Pipelines {
             count: msaa,
             ..Default::default()
         };
-        let mesh = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&layout(device, "mesh", &[&globals_layout, &object_layout])),
-            vertex: wgpu::VertexState {
+        let mesh = pipeline(
+            device,
+            &Spec {
+                label: "mesh",
+                layout: &layout(device, "mesh", &[&globals_layout, &object_layout]),
                 module: &mesh_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout.clone())],
-            },
-            primitive,
-            depth_stencil: depth(true, wgpu::CompareFunction::Less, Default::default()),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &mesh_shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_main",
+                fragment_entry: Some("fs_main"),
+                vertex_layout: Some(vertex_layout.clone()),
+                primitive,
+                depth: depth(true, wgpu::CompareFunction::Less, Default::default()),
+                multisample,
                 targets: &color_targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+            },
+        );
         // depth bias against shadow acne on the lit faces
         let shadow_bias = wgpu::DepthBiasState {
             constant: 2,
             slope_scale: 2.0,
             clamp: 0.0,
         };
-        let shadow = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(&layout(device, "shadow", &[&globals_only_layout, &object_layout])),
-            vertex: wgpu::VertexState {
+        let shadow = pipeline(
+            device,
+            &Spec {
+                label: "shadow",
+                layout: &layout(device, "shadow", &[&globals_only_layout, &object_layout]),
                 module: &mesh_shader,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout)],
+                vertex_entry: "vs_shadow",
+                fragment_entry: None,
+                vertex_layout: Some(vertex_layout),
+                primitive,
+                depth: depth(true, wgpu::CompareFunction::Less, shadow_bias),
+                multisample: Default::default(),
+                targets: &[],
             },
-            primitive,
-            depth_stencil: depth(true, wgpu::CompareFunction::Less, shadow_bias),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        let sky = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("sky"),
-            layout: Some(&layout(device, "sky", &[&globals_only_layout])),
-            vertex: wgpu::VertexState {
+        );
+        let sky = pipeline(
+            device,
+            &Spec {
+                label: "sky",
+                layout: &layout(device, "sky", &[&globals_only_layout]),
                 module: &sky_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: depth(false, wgpu::CompareFunction::LessEqual, Default::default()),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &sky_shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_main",
+                fragment_entry: Some("fs_main"),
+                vertex_layout: None,
+                primitive: Default::default(),
+                depth: depth(false, wgpu::CompareFunction::LessEqual, Default::default()),
+                multisample,
                 targets: &color_targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+            },
+        );
         Self {
             mesh,
             shadow,
