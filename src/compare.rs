@@ -8,7 +8,7 @@ use crate::runner::{run_with, RunError, RunOptions, Summary};
 use crate::scenario::Scenario;
 use crate::sim::Sample;
 use crate::trace::plots::COMPARE_PLOTS;
-use crate::trace::Series;
+use crate::trace::{Series, Thinned, PLOT_POINTS};
 use std::sync::atomic::AtomicBool;
 
 /// Runs `scenario` once per preset into `opts.out_dir/PRESET` and plots them together.
@@ -24,9 +24,9 @@ pub fn compare(
         let mut o = opts.clone();
         o.out_dir = opts.out_dir.join(p);
         o.controller = Some(p.clone());
-        let mut rows = Vec::new();
+        let mut rows = Thinned::new(PLOT_POINTS);
         summaries.push(run_with(scenario, &o, interrupt, &mut |s| rows.push(*s))?);
-        runs.push((p.clone(), rows));
+        runs.push((p.clone(), rows.samples()));
     }
     let any_contact = summaries
         .iter()

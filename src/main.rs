@@ -125,6 +125,9 @@ struct RunArgs {
     /// Trace rows per simulated second
     #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
+    /// Write no PNG plots (trace and summary only)
+    #[arg(long)]
+    no_plots: bool,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -355,6 +358,7 @@ fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         progress: true,
         controller: a.controller.clone(),
         scene: source(cli),
+        plots: !a.no_plots,
     };
     let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
     for r in &summary.refusals {
@@ -412,6 +416,7 @@ fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         progress: true,
         controller: None,
         scene: source(cli),
+        plots: true,
     };
     let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
     println!(

@@ -8,7 +8,7 @@ use crate::scenario::Scenario;
 use crate::session::{Session, SessionError, SessionOptions};
 use crate::sim::{Sample, SimError};
 use crate::trace::plots::PNG_PLOTS;
-use crate::trace::{decimation, RunInfo, SummaryBuilder, TraceWriter};
+use crate::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -61,6 +61,8 @@ pub struct RunOptions {
     pub controller: Option<String>,
     /// The URDF and parameter files (built-in by default).
     pub scene: crate::scene::SceneSource,
+    /// Write the PNG plots (a sweep or a soak does not need them).
+    pub plots: bool,
 }
 
 fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunError> {
@@ -112,11 +114,12 @@ pub fn run_with(
 
     let steps = (duration / dt).round() as u64;
     let every = decimation(dt, opts.sample_hz);
-    let mut samples: Vec<Sample> = Vec::with_capacity((steps / every + 2) as usize);
+    // the plots' samples, thinned: memory stays flat however long the run
+    let mut samples = Thinned::new(PLOT_POINTS);
     let start = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
     let mut outcome: Result<(), RunError> = Ok(());
-    let mut record = |s: Sample, trace: &mut TraceWriter<_>, samples: &mut Vec<Sample>| -> Result<(), RunError> {
+    let mut record = |s: Sample, trace: &mut TraceWriter<_>, samples: &mut Thinned| -> Result<(), RunError> {
         trace.write(&s).map_err(|e| output_error(&trace_path, e))?;
         on_row(&s);
         samples.push(s);
@@ -176,7 +179,9 @@ pub fn run_with(
     std::fs::File::create(&summary_path)
         .and_then(|mut f| f.write_all(json.as_bytes()))
         .map_err(|e| output_error(&summary_path, e))?;
-    write_plots(out, &scenario.name, &samples)?;
+    if opts.plots {
+        write_plots(out, &scenario.name, &samples.samples())?;
+    }
     outcome.map(|_| summary)
 }
 

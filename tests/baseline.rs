@@ -64,6 +64,7 @@ fn check(scenario: &str) {
             progress: false,
             controller: Some(preset.into()),
             scene: Default::default(),
+            plots: false,
         };
         let sc = Scenario::load(scenario).expect("built-in loads");
         let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("runs");

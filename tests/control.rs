@@ -33,6 +33,7 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
         progress: false,
         controller: Some(preset.into()),
         scene: Default::default(),
+        plots: true,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let _ = std::fs::remove_dir_all(&dir);
@@ -482,6 +483,7 @@ fn closed_loop_runs_are_deterministic_with_a_noisy_mru() {
             progress: false,
             controller: Some("enhanced".into()),
             scene: Default::default(),
+            plots: true,
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let t = std::fs::read(dir.join("trace.csv")).unwrap();
@@ -526,6 +528,7 @@ fn bad_control_input_in_a_scenario_is_named() {
         progress: false,
         controller: None,
         scene: Default::default(),
+        plots: true,
     };
     let err = run(&scenario, &opts, &AtomicBool::new(false)).unwrap_err().to_string();
     assert!(
@@ -548,6 +551,7 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
         progress: false,
         controller: None,
         scene: Default::default(),
+        plots: true,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);

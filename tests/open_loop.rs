@@ -36,6 +36,7 @@ fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
         progress: false,
         controller: None,
         scene: Default::default(),
+        plots: true,
     };
     let summary = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let mut reader = csv::Reader::from_path(dir.join("trace.csv")).unwrap();
@@ -298,6 +299,7 @@ fn runs_are_deterministic_bit_for_bit() {
             progress: false,
             controller: None,
             scene: Default::default(),
+            plots: true,
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let text = std::fs::read(dir.join("trace.csv")).unwrap();

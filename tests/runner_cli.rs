@@ -64,6 +64,26 @@ fn a_builtin_run_writes_trace_summary_and_plots() {
 }
 
 #[test]
+fn no_plots_writes_the_trace_and_summary_only() {
+    let d = tmp("noplots");
+    let out = d.join("o");
+    let (code, _, err) = run(&[
+        "run",
+        "slew-test",
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "1",
+        "--no-plots",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.join("trace.csv").exists() && out.join("summary.json").exists());
+    for png in ["actuators.png", "pressures.png", "tip.png"] {
+        assert!(!out.join(png).exists(), "{png} written");
+    }
+}
+
+#[test]
 fn a_scenario_file_runs_and_bad_files_are_named() {
     let d = tmp("files");
     let good = d.join("hold.toml");

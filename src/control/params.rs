@@ -100,9 +100,8 @@ impl PresetParams {
         }
     }
 
-    /// Every number of the preset with its key, for validation.
-    fn numbers(&self) -> Vec<(String, f64, bool)> {
-        let mut v = Vec::new();
+    /// Checks every number of the preset; keys are written `prefix.…`.
+    fn check(&self, c: &mut Checker, prefix: &str) {
         for (name, g) in [
             ("slew", &self.slew),
             ("luff", &self.luff),
@@ -115,32 +114,24 @@ impl PresetParams {
                 ("k_d", g.k_d),
                 ("k_i", g.k_i),
             ] {
-                v.push((format!("{name}.{key}"), x, x >= 0.0));
+                c.non_negative(&format!("{prefix}.{name}.{key}"), x);
             }
         }
-        v.push(("force_k_f".into(), self.force_k_f, self.force_k_f >= 0.0));
-        v.push(("force_k_fi".into(), self.force_k_fi, self.force_k_fi >= 0.0));
-        v.push((
-            "dead_band_compensation".into(),
+        c.non_negative(&format!("{prefix}.force_k_f"), self.force_k_f);
+        c.non_negative(&format!("{prefix}.force_k_fi"), self.force_k_fi);
+        c.check(
+            &format!("{prefix}.dead_band_compensation"),
             self.dead_band_compensation,
             (0.0..0.5).contains(&self.dead_band_compensation),
-        ));
-        v.push((
-            "feedforward_lead_s".into(),
-            self.feedforward_lead_s,
-            (0.0..=1.0).contains(&self.feedforward_lead_s),
-        ));
-        v.push((
-            "force_filter_tau_s".into(),
-            self.force_filter_tau_s,
-            (0.0..=1.0).contains(&self.force_filter_tau_s),
-        ));
-        v.push((
-            "integral_limit".into(),
-            self.integral_limit,
-            (0.0..=1.0).contains(&self.integral_limit),
-        ));
-        v
+            "must be in [0, 0.5)",
+        );
+        for (key, v) in [
+            ("feedforward_lead_s", self.feedforward_lead_s),
+            ("force_filter_tau_s", self.force_filter_tau_s),
+            ("integral_limit", self.integral_limit),
+        ] {
+            c.within(&format!("{prefix}.{key}"), v, 0.0, 1.0, "");
+        }
     }
 }
 
@@ -168,9 +159,7 @@ impl ControlParams {
             "names no preset in [control.presets]",
         );
         for (name, p) in &self.presets {
-            for (key, value, ok) in p.numbers() {
-                c.check(&format!("presets.{name}.{key}"), value, ok, "out of range");
-            }
+            p.check(&mut c, &format!("presets.{name}"));
         }
         c.finish()
     }

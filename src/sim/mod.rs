@@ -79,6 +79,10 @@ pub struct Simulation {
     luff_len_min_m: f64,
     tele_len_min_m: f64,
     world_from_face: Option<Isometry3<f64>>,
+    /// The vessel's state at `t_s`: a step's last RK4 stage is the next
+    /// step's first, the sensors' and the sample's, so it is evaluated once (an
+    /// irregular sea costs 120 components × 6 DOF an evaluation).
+    vessel_now: VesselState,
 }
 
 impl Simulation {
@@ -107,6 +111,7 @@ impl Simulation {
         } else {
             None
         };
+        let vessel_now = scene.vessel.state(0.0);
         let mut sim = Self {
             scene,
             net,
@@ -120,9 +125,10 @@ impl Simulation {
             luff_len_min_m,
             tele_len_min_m,
             world_from_face,
+            vessel_now,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
-        let vessel = sim.scene.vessel.state(0.0);
+        let vessel = sim.vessel_now;
         let zero = JointVector::zeros();
         let hold = sim
             .scene
@@ -154,6 +160,11 @@ impl Simulation {
             tele_speed_m_s: t[TELESCOPE] * qd[TELESCOPE],
         };
         (motion, t)
+    }
+
+    /// The vessel's true state now.
+    pub fn vessel_state(&self) -> VesselState {
+        self.vessel_now
     }
 
     /// World x of the platform face, m (`None` when contact is off or there is no face).
@@ -219,16 +230,28 @@ impl Simulation {
         }
         let g = self.gravity();
         let t0 = self.t_s;
+        // the RK4 stages' times, written as `rk4_step` computes them
+        let (t_half, t_end) = (t0 + dt / 2.0, t0 + dt);
+        let vessel = &self.scene.vessel;
+        let stages = [
+            (t0, self.vessel_now),
+            (t_half, vessel.state(t_half)),
+            (t_end, vessel.state(t_end)),
+        ];
         let next = {
             let this = &*self;
             rk4_step(&this.mech, t0, dt, |t, q, qd| {
-                let v = this.scene.vessel.state(t);
+                let v = match stages.iter().find(|(ts, _)| *ts == t) {
+                    Some((_, v)) => *v,
+                    None => this.scene.vessel.state(t),
+                };
                 let tau = this.actuator_joint_forces(q, qd) + this.external_joint_forces(&v, q, qd);
                 this.scene.dynamics.forward_dynamics(q, qd, &tau, &v.base_motion(g))
             })
         };
         self.mech = next.map_err(|e| self.diverged(e.into()))?;
-        self.t_s = t0 + dt;
+        self.t_s = t_end;
+        self.vessel_now = stages[2].1;
         if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
             return Err(self.diverged(Divergence::NonFiniteJoints));
         }
@@ -261,7 +284,7 @@ impl Simulation {
     /// The plant's state now, with the control system's `control` state.
     pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
-        let v = self.scene.vessel.state(self.t_s);
+        let v = self.vessel_now;
         let act = &self.scene.actuators;
         let s = act.actuator_positions(&q);
         let sd = act.actuator_rates(&q, &qd);

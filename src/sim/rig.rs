@@ -126,7 +126,7 @@ impl Rig {
 
 /// What the sensors read now: encoders, the bumper's load cell and the MRU.
 fn read_sensors(p: &Simulation, mru: &mut Mru) -> Measurements {
-    let truth = p.scene.vessel.state(p.t_s);
+    let truth = p.vessel_state();
     let (q, qd) = (p.mech.q, p.mech.qd);
     Measurements {
         t_s: p.t_s,

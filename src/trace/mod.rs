@@ -5,9 +5,11 @@
 pub mod plots;
 pub mod schema;
 pub mod summary;
+mod thinned;
 
 pub use schema::{column, Column, PanelSpec, Scale, Series, COLUMNS};
 pub use summary::{AlarmStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
+pub use thinned::Thinned;
 
 use crate::sim::Sample;
 use std::io::Write;
@@ -30,6 +32,10 @@ impl<W: Write> TraceWriter<W> {
         self.csv.flush()
     }
 }
+
+/// Points a PNG plot keeps at least (1100 px wide: two points a pixel and more);
+/// a longer run is thinned evenly, so memory does not grow with its length.
+pub const PLOT_POINTS: usize = 4000;
 
 /// Trace rows and live-plot points are this far apart in simulated time unless
 /// asked otherwise, s (50 Hz: smooth lines for the 0.1–1 Hz motions).
