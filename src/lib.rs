@@ -25,6 +25,7 @@ pub mod scene;
 pub mod screenshot;
 pub mod session;
 pub mod sim;
+pub mod sweep;
 pub mod trace;
 #[cfg(feature = "gui")]
 pub mod ui;

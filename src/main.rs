@@ -35,6 +35,9 @@ enum Command {
     Run(RunArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
+    /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
+    /// or `sweep merge SHARD_DIR... --out DIR`
+    Sweep(SweepArgs),
     /// Run a scenario headless to a time and render that instant to a PNG (no window)
     #[cfg(feature = "gui")]
     Screenshot(ScreenshotArgs),
@@ -88,6 +91,23 @@ struct WindowArgs {
     /// Samples per pixel of the 3-D view, 4 (MSAA) or 1 (default: 4 on a GPU, 1 on a software renderer)
     #[arg(long)]
     msaa: Option<u32>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct SweepArgs {
+    /// A sweep file (or the built-in `standard`); or `merge` followed by shard folders
+    #[arg(required = true, num_args = 1..)]
+    inputs: Vec<String>,
+    /// Output folder
+    #[arg(long)]
+    out: PathBuf,
+    /// Worker threads (default: every core)
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run the K-th of N deterministic slices (default: from SLURM_ARRAY_TASK_ID /
+    /// SLURM_ARRAY_TASK_COUNT or JOB_COMPLETION_INDEX / JOB_COMPLETIONS when set)
+    #[arg(long)]
+    shard: Option<String>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -209,6 +229,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Passive(a)) => passive(&cli, a),
         Some(Command::Run(a)) => run_scenario(&cli, a),
         Some(Command::Compare(a)) => compare(&cli, a),
+        Some(Command::Sweep(a)) => sweep(&cli, a),
         #[cfg(feature = "gui")]
         Some(Command::Screenshot(a)) => screenshot(&cli, a),
         #[cfg(feature = "gui")]
@@ -448,6 +469,60 @@ fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         );
     }
     println!("plot: {}", out.join("compare.png").display());
+    Ok(())
+}
+
+fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
+    use gangway_sim::sweep::{self, Shard, SweepOptions, SweepSpec};
+    if a.inputs[0] == "merge" {
+        let dirs: Vec<PathBuf> = a.inputs[1..].iter().map(PathBuf::from).collect();
+        let done = sweep::merge(&dirs, &a.out)?;
+        println!(
+            "merged {} cases from {} shards into {}",
+            done.cases,
+            dirs.len(),
+            a.out.display()
+        );
+        return Ok(());
+    }
+    if a.inputs.len() > 1 {
+        anyhow::bail!(
+            "sweep: one sweep file at a time (got {:?}); `sweep merge DIR...` joins shards",
+            a.inputs
+        );
+    }
+    let (spec, text) = SweepSpec::load(&a.inputs[0])?;
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
+    };
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let opts = SweepOptions {
+        out_dir: a.out.clone(),
+        jobs: a.jobs,
+        shard,
+        scene: source(cli),
+        progress: true,
+    };
+    let start = std::time::Instant::now();
+    let done = sweep::run(&spec, &text, &opts, &interrupt)?;
+    println!(
+        "{}: shard {}/{}, {} cases ({} run now, {} on disk already) in {:.1} s; {}",
+        spec.name,
+        shard.index,
+        shard.count,
+        done.cases,
+        done.ran,
+        done.cases - done.ran,
+        start.elapsed().as_secs_f64(),
+        if done.report {
+            format!("report in {}", a.out.join("operability.csv").display())
+        } else {
+            "merge the shards with `gangway-sim sweep merge DIR...`".to_string()
+        }
+    );
     Ok(())
 }
 

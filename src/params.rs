@@ -1,7 +1,7 @@
 //! The parameter file (`assets/params.toml`): every number of the model that the
 //! URDF does not carry, loaded and validated at start-up. Errors name the key.
 
-use crate::validate::{Checker, Invalid};
+use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -9,18 +9,8 @@ use thiserror::Error;
 /// Why a parameter file was rejected.
 #[derive(Debug, Error)]
 pub enum ParamsError {
-    #[error("{file}: cannot read the parameter file: {error}")]
-    Read {
-        file: String,
-        #[source]
-        error: std::io::Error,
-    },
-    #[error("{file}: {error}")]
-    Syntax {
-        file: String,
-        #[source]
-        error: toml::de::Error,
-    },
+    #[error(transparent)]
+    File(#[from] FileError),
     #[error("{file}: key {source}")]
     Invalid {
         file: String,
@@ -91,19 +81,13 @@ impl Params {
     /// Reads and validates a parameter file.
     pub fn from_file(path: &Path) -> Result<Self, ParamsError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|error| ParamsError::Read {
-            file: file.clone(),
-            error,
-        })?;
+        let text = read_text(path, "parameter file")?;
         Self::from_toml(&text, &file)
     }
 
     /// Parses and validates parameter TOML; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ParamsError> {
-        let params: Params = toml::from_str(text).map_err(|e| ParamsError::Syntax {
-            file: file.to_string(),
-            error: e,
-        })?;
+        let params: Params = parse_toml(text, file)?;
         params.validate(file)?;
         Ok(params)
     }

@@ -29,8 +29,13 @@ fn register_font() {
     });
 }
 
-/// Draws the panels stacked vertically into a PNG at `path`.
+/// Draws the panels stacked vertically into a PNG at `path`, against time.
 pub fn plot_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<(), PlotError> {
+    plot_panels_with(path, title, "t (s)", panels)
+}
+
+/// [`plot_panels`] with another quantity along x.
+pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]) -> Result<(), PlotError> {
     register_font();
     let height = 40 + 260 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
@@ -72,7 +77,7 @@ pub fn plot_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Plo
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
-            .x_desc("t (s)")
+            .x_desc(x_desc)
             .label_style(("sans-serif", 12))
             .draw()
             .map_err(|e| err(&e))?;

@@ -3,7 +3,7 @@
 
 use crate::control::{Mode, MruConfig};
 use crate::session::{Action, Axis, FORCE_TARGET_RANGE_N};
-use crate::validate::{Checker, Invalid};
+use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use crate::vessel::VesselConfig;
 use serde::Deserialize;
 use std::path::Path;
@@ -29,18 +29,8 @@ pub const BUILTIN: [(&str, &str); 9] = [
 pub enum ScenarioError {
     #[error("unknown scenario '{0}': give a path to a TOML file or one of the built-ins: {1}")]
     Unknown(String, String),
-    #[error("{file}: cannot read the scenario: {error}")]
-    Read {
-        file: String,
-        #[source]
-        error: std::io::Error,
-    },
-    #[error("{file}: {error}")]
-    Syntax {
-        file: String,
-        #[source]
-        error: toml::de::Error,
-    },
+    #[error(transparent)]
+    File(#[from] FileError),
     #[error("{file}: {source}")]
     Invalid {
         file: String,
@@ -253,10 +243,7 @@ impl Scenario {
             return Err(ScenarioError::Unknown(name_or_path.to_string(), names.join(", ")));
         }
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Read {
-            file: file.clone(),
-            error,
-        })?;
+        let text = read_text(path, "scenario")?;
         let mut s = Self::from_toml(&text, &file)?;
         if s.name.is_empty() {
             s.name = path
@@ -269,10 +256,7 @@ impl Scenario {
 
     /// Parses and validates scenario TOML; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
-            file: file.into(),
-            error: e,
-        })?;
+        let mut s: Scenario = parse_toml(text, file)?;
         s.file = file.to_string();
         s.validate().map_err(|source| ScenarioError::Invalid {
             file: file.into(),

@@ -123,3 +123,39 @@ mod tests {
         assert_eq!(c.finish().unwrap_err().key, "x");
     }
 }
+
+/// A data file that could not be read or parsed (the scenario, the parameter
+/// file, a sweep file, the RAO table): the file, and the reader's own error.
+#[derive(Debug, Error)]
+pub enum FileError {
+    #[error("{file}: cannot read the {what}: {error}")]
+    Read {
+        file: String,
+        what: &'static str,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{file}: {error}")]
+    Syntax {
+        file: String,
+        #[source]
+        error: toml::de::Error,
+    },
+}
+
+/// Reads a text file; `what` names it in the error ("scenario", "sweep file").
+pub fn read_text(path: &std::path::Path, what: &'static str) -> Result<String, FileError> {
+    std::fs::read_to_string(path).map_err(|error| FileError::Read {
+        file: path.display().to_string(),
+        what,
+        error,
+    })
+}
+
+/// Parses TOML text; `file` names it in the error (with the line and column).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, FileError> {
+    toml::from_str(text).map_err(|error| FileError::Syntax {
+        file: file.to_string(),
+        error,
+    })
+}

@@ -11,12 +11,8 @@ pub const DEFAULT_RAO_TOML: &str = include_str!("../../assets/rao.toml");
 
 #[derive(Debug, Error)]
 pub enum RaoError {
-    #[error("{file}: {error}")]
-    Syntax {
-        file: String,
-        #[source]
-        error: toml::de::Error,
-    },
+    #[error(transparent)]
+    File(#[from] crate::validate::FileError),
     #[error("{file}: {key}: {reason}")]
     Shape { file: String, key: String, reason: String },
 }
@@ -60,10 +56,7 @@ impl RaoTable {
 
     /// Parses and checks a table; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, RaoError> {
-        let raw: RaoFile = toml::from_str(text).map_err(|e| RaoError::Syntax {
-            file: file.into(),
-            error: e,
-        })?;
+        let raw: RaoFile = crate::validate::parse_toml(text, file)?;
         let shape = |key: &str, reason: String| RaoError::Shape {
             file: file.into(),
             key: key.into(),

@@ -1,0 +1,387 @@
+//! Operability sweeps: which sea states can this gangway work in? A sweep file
+//! ([`spec`]) gives the axes and the criteria; every case ([`case`]) is a
+//! closed-loop run reduced to a few figures. Cases run on every core (rayon),
+//! can be split into deterministic shards (`--shard K/N`, or a Slurm job
+//! array, or a Kubernetes Indexed Job) and merged; the outputs are the same,
+//! bit for bit, however the work was split.
+//!
+//! An output folder holds `sweep.toml` (the file), `sweep.json` (its
+//! fingerprint and the shard), `cases/NNNNN.json` (one per finished case: an
+//! interrupted sweep keeps them, and a re-run does only the missing ones) and,
+//! once every case is there, `operability.csv`, `operability.json` and
+//! `operability.png`.
+
+pub mod case;
+mod report;
+pub mod spec;
+
+pub use case::CaseResult;
+pub use spec::{Case, SpecError, SweepMode, SweepSpec};
+
+use crate::scene::{SceneError, SceneSource};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SweepError {
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("--shard {given}: {reason}")]
+    Shard { given: String, reason: String },
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: {reason}", path.display())]
+    Corrupt { path: PathBuf, reason: String },
+    #[error("{}: holds the sweep '{found}' (fingerprint {found_fp}), not '{want}' ({want_fp}): use another --out", dir.display())]
+    OtherSweep {
+        dir: PathBuf,
+        found: String,
+        found_fp: String,
+        want: String,
+        want_fp: String,
+    },
+    #[error("merge: {0}")]
+    Merge(String),
+    #[error("control.preset: no preset '{0}' in the parameter file")]
+    Preset(String),
+    #[error("interrupted: {done} of {total} cases are on disk; run the same command again to finish")]
+    Interrupted { done: usize, total: usize },
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+    move |source| SweepError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The K-th of N deterministic slices: the cases whose index is K modulo N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// `K/N` as written on the command line.
+    pub fn parse(s: &str) -> Result<Self, SweepError> {
+        let bad = |reason: &str| SweepError::Shard {
+            given: s.to_string(),
+            reason: reason.to_string(),
+        };
+        let (k, n) = s.split_once('/').ok_or_else(|| bad("write it as K/N, e.g. 0/4"))?;
+        let k: usize = k.trim().parse().map_err(|_| bad("K is not a whole number"))?;
+        let n: usize = n.trim().parse().map_err(|_| bad("N is not a whole number"))?;
+        Self::new(k, n).map_err(|r| bad(&r))
+    }
+
+    fn new(index: usize, count: usize) -> Result<Self, String> {
+        if count == 0 {
+            return Err("N must be at least 1".into());
+        }
+        if index >= count {
+            return Err(format!(
+                "K = {index} is out of range: the shards are 0 to {}",
+                count - 1
+            ));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The shard a cluster gives this task, if any: a Slurm job array
+    /// (`SLURM_ARRAY_TASK_ID` − `SLURM_ARRAY_TASK_MIN` of `SLURM_ARRAY_TASK_COUNT`)
+    /// or a Kubernetes Indexed Job (`JOB_COMPLETION_INDEX` of `JOB_COMPLETIONS`).
+    pub fn from_env(get: impl Fn(&str) -> Option<String>) -> Result<Option<Self>, SweepError> {
+        let num = |key: &str| -> Result<Option<usize>, SweepError> {
+            match get(key) {
+                None => Ok(None),
+                Some(v) => v.trim().parse().map(Some).map_err(|_| SweepError::Shard {
+                    given: format!("{key}={v}"),
+                    reason: "not a whole number".into(),
+                }),
+            }
+        };
+        let pair = |k: Option<usize>, n: Option<usize>, what: &str| -> Result<Option<Self>, SweepError> {
+            match (k, n) {
+                (Some(k), Some(n)) => Self::new(k, n).map(Some).map_err(|reason| SweepError::Shard {
+                    given: what.to_string(),
+                    reason,
+                }),
+                _ => Ok(None),
+            }
+        };
+        if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+            let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let k = id.checked_sub(min);
+            return pair(k, num("SLURM_ARRAY_TASK_COUNT")?, "SLURM_ARRAY_TASK_ID");
+        }
+        if let Some(k) = num("JOB_COMPLETION_INDEX")? {
+            return pair(
+                Some(k),
+                num("JOB_COMPLETIONS")?,
+                "JOB_COMPLETION_INDEX (with JOB_COMPLETIONS)",
+            );
+        }
+        Ok(None)
+    }
+
+    pub fn holds(&self, case: usize) -> bool {
+        case % self.count == self.index
+    }
+}
+
+/// `sweep.json`: what an output folder holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub sweep: String,
+    pub fingerprint: String,
+    pub shard: Shard,
+    pub cases_in_sweep: usize,
+}
+
+/// How a sweep is run.
+#[derive(Debug, Clone)]
+pub struct SweepOptions {
+    pub out_dir: PathBuf,
+    /// Worker threads (default: every core).
+    pub jobs: Option<usize>,
+    pub shard: Shard,
+    pub scene: SceneSource,
+    pub progress: bool,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    /// Cases of this shard.
+    pub cases: usize,
+    /// Of those, run now (the rest were on disk already).
+    pub ran: usize,
+    /// Whether the operability outputs were written (a whole sweep, not a shard).
+    pub report: bool,
+}
+
+fn case_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join("cases").join(format!("{index:05}.json"))
+}
+
+fn read_case(path: &Path) -> Result<CaseResult, SweepError> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })
+}
+
+fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(io(path))
+}
+
+/// Prepares `dir` for `spec`: a new folder gets the file and the manifest; one
+/// that holds the same sweep and shard is resumed; anything else is refused.
+fn prepare(dir: &Path, spec: &SweepSpec, text: &str, shard: Shard) -> Result<(), SweepError> {
+    std::fs::create_dir_all(dir.join("cases")).map_err(io(dir))?;
+    let manifest = Manifest {
+        sweep: spec.name.clone(),
+        fingerprint: spec.fingerprint(),
+        shard,
+        cases_in_sweep: spec.cases().len(),
+    };
+    let path = dir.join("sweep.json");
+    if path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+        let found: Manifest = serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+        if found.fingerprint != manifest.fingerprint || found.shard != shard {
+            return Err(SweepError::OtherSweep {
+                dir: dir.to_path_buf(),
+                found: format!("{} shard {}/{}", found.sweep, found.shard.index, found.shard.count),
+                found_fp: found.fingerprint,
+                want: format!("{} shard {}/{}", manifest.sweep, shard.index, shard.count),
+                want_fp: manifest.fingerprint,
+            });
+        }
+        return Ok(());
+    }
+    std::fs::write(dir.join("sweep.toml"), text).map_err(io(dir))?;
+    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    write_atomically(&path, &json)
+}
+
+/// Runs the cases of `opts.shard` that are not on disk yet; a whole sweep then
+/// writes the operability report.
+pub fn run(
+    spec: &SweepSpec,
+    text: &str,
+    opts: &SweepOptions,
+    interrupt: &AtomicBool,
+) -> Result<SweepOutcome, SweepError> {
+    // the scene once, to check the preset and fail early on a bad file
+    let probe = opts.scene.load(&crate::vessel::VesselConfig::Still)?;
+    if let Some(p) = &spec.preset {
+        if !probe.params.control.presets.contains_key(p) {
+            return Err(SweepError::Preset(p.clone()));
+        }
+    }
+    let dir = &opts.out_dir;
+    prepare(dir, spec, text, opts.shard)?;
+    let mine: Vec<Case> = spec.cases().into_iter().filter(|c| opts.shard.holds(c.index)).collect();
+    let todo: Vec<Case> = mine
+        .iter()
+        .filter(|c| !case_path(dir, c.index).exists())
+        .copied()
+        .collect();
+    let bar = (opts.progress && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let b = indicatif::ProgressBar::new(todo.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases, eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let work = || -> Result<usize, SweepError> {
+        todo.par_iter()
+            .map(|c| {
+                let scene = opts.scene.load(&crate::vessel::VesselConfig::Irregular(spec.sea(c)))?;
+                let Some(r) = case::run_case(spec, c, scene, interrupt) else {
+                    return Ok(0);
+                };
+                let json = serde_json::to_string_pretty(&r).unwrap_or_default();
+                write_atomically(&case_path(dir, c.index), &json)?;
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+                Ok(1)
+            })
+            .try_reduce(|| 0, |a, b| Ok(a + b))
+    };
+    let ran = match opts.jobs {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| SweepError::Merge(format!("cannot start {n} worker threads: {e}")))?
+            .install(work)?,
+        None => work()?,
+    };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let done = mine.iter().filter(|c| case_path(dir, c.index).exists()).count();
+    if done < mine.len() {
+        return Err(SweepError::Interrupted {
+            done,
+            total: mine.len(),
+        });
+    }
+    let report = opts.shard == Shard::WHOLE;
+    if report {
+        let results = mine
+            .iter()
+            .map(|c| read_case(&case_path(dir, c.index)))
+            .collect::<Result<Vec<_>, _>>()?;
+        report::write(dir, spec, &results)?;
+    }
+    Ok(SweepOutcome {
+        cases: mine.len(),
+        ran,
+        report,
+    })
+}
+
+/// Joins shard folders into `out`: refuses shards of different sweep files,
+/// overlapping shards and missing cases.
+pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError> {
+    let first = shards
+        .first()
+        .ok_or_else(|| SweepError::Merge("no shard folders given".into()))?;
+    let mut manifests = Vec::new();
+    for d in shards {
+        let path = d.join("sweep.json");
+        let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+        manifests.push(m);
+    }
+    let m0 = &manifests[0];
+    for (d, m) in shards.iter().zip(&manifests).skip(1) {
+        if m.fingerprint != m0.fingerprint {
+            return Err(SweepError::Merge(format!(
+                "{} is sweep '{}' ({}), {} is sweep '{}' ({}): shards of different sweep files",
+                d.display(),
+                m.sweep,
+                m.fingerprint,
+                first.display(),
+                m0.sweep,
+                m0.fingerprint
+            )));
+        }
+    }
+    let spec_path = first.join("sweep.toml");
+    let text = std::fs::read_to_string(&spec_path).map_err(io(&spec_path))?;
+    let spec = SweepSpec::from_toml(&text, &spec_path.display().to_string())?;
+    if spec.fingerprint() != m0.fingerprint {
+        return Err(SweepError::Corrupt {
+            path: spec_path,
+            reason: "the sweep file does not match the fingerprint in sweep.json".into(),
+        });
+    }
+    let total = spec.cases().len();
+    let mut owner: Vec<Option<usize>> = vec![None; total];
+    let mut results: Vec<Option<CaseResult>> = vec![None; total];
+    for (k, d) in shards.iter().enumerate() {
+        for c in spec.cases().iter().filter(|c| manifests[k].shard.holds(c.index)) {
+            let p = case_path(d, c.index);
+            if !p.exists() {
+                continue;
+            }
+            if let Some(other) = owner[c.index] {
+                return Err(SweepError::Merge(format!(
+                    "case {} is in both {} and {}: overlapping shards",
+                    c.index,
+                    shards[other].display(),
+                    d.display()
+                )));
+            }
+            owner[c.index] = Some(k);
+            results[c.index] = Some(read_case(&p)?);
+        }
+    }
+    let missing: Vec<usize> = (0..total).filter(|i| results[*i].is_none()).collect();
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(8).map(|i| i.to_string()).collect();
+        return Err(SweepError::Merge(format!(
+            "{} of {total} cases are missing (cases {}{}): a shard is missing or unfinished",
+            missing.len(),
+            shown.join(", "),
+            if missing.len() > 8 { ", …" } else { "" }
+        )));
+    }
+    let results: Vec<CaseResult> = results.into_iter().flatten().collect();
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    std::fs::write(out.join("sweep.toml"), &text).map_err(io(out))?;
+    report::write(out, &spec, &results)?;
+    Ok(SweepOutcome {
+        cases: total,
+        ran: 0,
+        report: true,
+    })
+}

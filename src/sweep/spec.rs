@@ -1,0 +1,212 @@
+//! The sweep file: the axes (Hs, Tp, heading, seeds), the set-up every case
+//! shares (mode, preset, tip load, duration) and the workability criteria.
+
+use crate::scenario::{DURATION_MAX_S, TIP_LOAD_MAX_KG};
+use crate::session::FORCE_TARGET_RANGE_N;
+use crate::trace::SETTLE_S;
+use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
+use crate::vessel::IrregularConfig;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SpecError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error("{file}: {source}")]
+    Invalid {
+        file: String,
+        #[source]
+        source: Invalid,
+    },
+}
+
+/// What the gangway does in every case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepMode {
+    /// AMC clear of the platform: the tip held still in the world.
+    Amc,
+    /// Bumper mode on the platform at the force target.
+    Bumper,
+}
+
+/// When a case is workable.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Criteria {
+    /// The tip's largest distance from its target after the settling time, m.
+    pub max_tip_excursion_m: f64,
+    /// Bumper mode: the contact force within ±this fraction of F_d after settling.
+    #[serde(default = "default_force_band")]
+    pub force_band_fraction: f64,
+    /// The largest stroke usage of the luff and the telescope (0 at mid-stroke,
+    /// 1 at an end stop).
+    #[serde(default = "default_stroke")]
+    pub max_stroke_usage: f64,
+    /// No alarm after the settling time.
+    #[serde(default = "yes")]
+    pub no_alarm: bool,
+}
+
+fn default_force_band() -> f64 {
+    0.25
+}
+fn default_stroke() -> f64 {
+    0.9
+}
+fn yes() -> bool {
+    true
+}
+
+/// A sweep file.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub name: String,
+    pub mode: SweepMode,
+    /// Controller preset (default: the parameter file's).
+    #[serde(default)]
+    pub preset: Option<String>,
+    pub duration_s: f64,
+    #[serde(default)]
+    pub tip_mass_kg: f64,
+    /// Bumper-mode force target, N (default: the parameter file's).
+    #[serde(default)]
+    pub force_target_n: Option<f64>,
+    pub hs_m: Vec<f64>,
+    pub tp_s: Vec<f64>,
+    pub heading_deg: Vec<f64>,
+    pub seeds: Vec<u64>,
+    /// JONSWAP peak enhancement γ of every case (default 3.3).
+    #[serde(default)]
+    pub gamma: Option<f64>,
+    pub criteria: Criteria,
+}
+
+/// The built-in sweep files: (name, TOML).
+pub const BUILTIN: [(&str, &str); 1] = [("standard", include_str!("../../assets/sweeps/standard.toml"))];
+
+impl SweepSpec {
+    /// A built-in name or a path.
+    pub fn load(name_or_path: &str) -> Result<(Self, String), SpecError> {
+        if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+            let spec = Self::from_toml(text, &format!("assets/sweeps/{name}.toml"))?;
+            return Ok((spec, text.to_string()));
+        }
+        let text = read_text(std::path::Path::new(name_or_path), "sweep file")?;
+        Ok((Self::from_toml(&text, name_or_path)?, text))
+    }
+
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, SpecError> {
+        let spec: SweepSpec = parse_toml(text, file)?;
+        spec.validate().map_err(|source| SpecError::Invalid {
+            file: file.to_string(),
+            source,
+        })?;
+        Ok(spec)
+    }
+
+    fn validate(&self) -> Result<(), Invalid> {
+        let mut c = Checker::new("");
+        c.check_shown("name", &self.name, !self.name.trim().is_empty(), "must not be empty");
+        c.check(
+            "duration_s",
+            self.duration_s,
+            self.duration_s > SETTLE_S && self.duration_s <= DURATION_MAX_S,
+            format!("must be in ({SETTLE_S}, {DURATION_MAX_S}] s (the figures start after {SETTLE_S} s)"),
+        );
+        c.within("tip_mass_kg", self.tip_mass_kg, 0.0, TIP_LOAD_MAX_KG, "kg");
+        if let Some(f) = self.force_target_n {
+            let (lo, hi) = FORCE_TARGET_RANGE_N;
+            c.within("force_target_n", f, lo, hi, "N");
+        }
+        for (key, n) in [
+            ("hs_m", self.hs_m.len()),
+            ("tp_s", self.tp_s.len()),
+            ("heading_deg", self.heading_deg.len()),
+            ("seeds", self.seeds.len()),
+        ] {
+            c.check_shown(key, "[]", n > 0, "an axis must list at least one value");
+        }
+        // every sea state must be one the spectrum and the RAO table can represent
+        for (k, hs) in self.hs_m.iter().enumerate() {
+            c.check(
+                &format!("hs_m[{k}]"),
+                *hs,
+                *hs > 0.0 && *hs <= 20.0,
+                "must be in (0, 20] m",
+            );
+        }
+        for (k, tp) in self.tp_s.iter().enumerate() {
+            c.within(&format!("tp_s[{k}]"), *tp, 2.0, 30.0, "s");
+        }
+        for (k, h) in self.heading_deg.iter().enumerate() {
+            c.finite(&format!("heading_deg[{k}]"), *h);
+        }
+        if let Some(g) = self.gamma {
+            c.within("gamma", g, 1.0, 10.0, "");
+        }
+        for (key, v) in [
+            ("criteria.max_tip_excursion_m", self.criteria.max_tip_excursion_m),
+            ("criteria.force_band_fraction", self.criteria.force_band_fraction),
+            ("criteria.max_stroke_usage", self.criteria.max_stroke_usage),
+        ] {
+            c.positive(key, v);
+        }
+        c.finish()
+    }
+
+    /// Every case, in the sweep's fixed order (Hs, then Tp, heading, seed).
+    pub fn cases(&self) -> Vec<Case> {
+        let mut out = Vec::new();
+        for &hs_m in &self.hs_m {
+            for &tp_s in &self.tp_s {
+                for &heading_deg in &self.heading_deg {
+                    for &seed in &self.seeds {
+                        out.push(Case {
+                            index: out.len(),
+                            hs_m,
+                            tp_s,
+                            heading_deg,
+                            seed,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The sea of a case.
+    pub fn sea(&self, case: &Case) -> IrregularConfig {
+        IrregularConfig {
+            heading_deg: case.heading_deg,
+            seed: case.seed,
+            gamma: self.gamma.unwrap_or(IrregularConfig::new(1.0, 8.0).gamma),
+            ..IrregularConfig::new(case.hs_m, case.tp_s)
+        }
+    }
+
+    /// A fingerprint of the parsed spec (FNV-1a over its canonical JSON): shards
+    /// and resumed runs must carry the same one.
+    pub fn fingerprint(&self) -> String {
+        let json = serde_json::to_string(self).unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in json.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    pub index: usize,
+    pub hs_m: f64,
+    pub tp_s: f64,
+    pub heading_deg: f64,
+    pub seed: u64,
+}

@@ -1,0 +1,209 @@
+//! Operability sweeps: the same report whatever the threads or the shards,
+//! resuming an interrupted sweep, and every kind of bad input named.
+
+use gangway_sim::sweep::{self, Shard, SweepError, SweepOptions, SweepSpec};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+const SPEC: &str = r#"
+name = "tiny"
+mode = "bumper"
+preset = "enhanced"
+duration_s = 6.0
+tip_mass_kg = 300.0
+hs_m = [1.0, 3.0]
+tp_s = [8.0]
+heading_deg = [150.0, 180.0]
+seeds = [1]
+[criteria]
+max_tip_excursion_m = 0.10
+force_band_fraction = 0.25
+max_stroke_usage = 0.9
+"#;
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gangway-sweep-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn opts(dir: &Path, jobs: usize, shard: Shard) -> SweepOptions {
+    SweepOptions {
+        out_dir: dir.to_path_buf(),
+        jobs: Some(jobs),
+        shard,
+        scene: Default::default(),
+        progress: false,
+    }
+}
+
+fn spec(text: &str) -> SweepSpec {
+    SweepSpec::from_toml(text, "tiny.toml").expect("valid sweep")
+}
+
+fn read(dir: &Path, file: &str) -> Vec<u8> {
+    std::fs::read(dir.join(file)).unwrap_or_else(|e| panic!("{}/{file}: {e}", dir.display()))
+}
+
+const REPORT: [&str; 3] = ["operability.csv", "operability.json", "operability.png"];
+
+#[test]
+fn threads_and_shards_give_the_same_report_bit_for_bit() {
+    let s = spec(SPEC);
+    let no = AtomicBool::new(false);
+    let one = tmp("one");
+    let out = sweep::run(&s, SPEC, &opts(&one, 1, Shard::WHOLE), &no).unwrap();
+    assert_eq!((out.cases, out.ran, out.report), (4, 4, true));
+    let two = tmp("two");
+    sweep::run(&s, SPEC, &opts(&two, 2, Shard::WHOLE), &no).unwrap();
+    let shards: Vec<PathBuf> = (0..3).map(|k| tmp(&format!("shard{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        let out = sweep::run(&s, SPEC, &opts(d, 1, Shard::parse(&format!("{k}/3")).unwrap()), &no).unwrap();
+        assert!(!out.report, "a shard writes no report");
+    }
+    let merged = tmp("merged");
+    sweep::merge(&shards, &merged).unwrap();
+    for f in REPORT {
+        assert_eq!(read(&one, f), read(&two, f), "{f}: 1 vs 2 threads");
+        assert_eq!(read(&one, f), read(&merged, f), "{f}: whole vs 3 shards merged");
+    }
+    // each row is judged by the criteria, and the limits follow from the rows
+    let csv = String::from_utf8(read(&one, "operability.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    let num = |r: &Vec<&str>, k: usize| r[k].parse::<f64>().unwrap();
+    for r in &rows {
+        let ok = r[5] == "completed" && num(r, 6) <= 0.10 && num(r, 7) <= 0.25 && num(r, 8) <= 0.9 && r[9].is_empty();
+        assert_eq!(r[11], if ok { "yes" } else { "no" }, "{r:?}");
+    }
+    let json: serde_json::Value = serde_json::from_slice(&read(&one, "operability.json")).unwrap();
+    for l in json["limits"].as_array().unwrap() {
+        let heading = l["heading_deg"].as_f64().unwrap();
+        let workable = |hs: f64| {
+            rows.iter()
+                .filter(|r| num(r, 1) == hs && num(r, 3) == heading)
+                .all(|r| r[11] == "yes")
+        };
+        let want = if !workable(1.0) {
+            serde_json::Value::Null
+        } else if !workable(3.0) {
+            1.0.into()
+        } else {
+            3.0.into()
+        };
+        assert_eq!(l["limiting_hs_m"], want, "{l}");
+    }
+    for d in [one, two, merged].iter().chain(&shards) {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn an_interrupted_sweep_keeps_its_cases_and_a_rerun_does_only_the_missing_ones() {
+    let s = spec(SPEC);
+    let d = tmp("resume");
+    let stop = AtomicBool::new(true);
+    let e = sweep::run(&s, SPEC, &opts(&d, 1, Shard::WHOLE), &stop).unwrap_err();
+    assert!(matches!(e, SweepError::Interrupted { done: 0, total: 4 }), "{e}");
+    let no = AtomicBool::new(false);
+    sweep::run(&s, SPEC, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    let before = read(&d, "operability.csv");
+    std::fs::remove_file(d.join("cases/00002.json")).unwrap();
+    let out = sweep::run(&s, SPEC, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    assert_eq!(out.ran, 1, "only the missing case runs again");
+    assert_eq!(read(&d, "operability.csv"), before);
+    // another sweep into the same folder is refused, naming both
+    let other = SPEC.replace("name = \"tiny\"", "name = \"other\"");
+    let e = sweep::run(&spec(&other), &other, &opts(&d, 1, Shard::WHOLE), &no).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("tiny") && msg.contains("other"), "{msg}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn merge_refuses_gaps_overlaps_and_other_sweeps() {
+    let s = spec(SPEC);
+    let no = AtomicBool::new(false);
+    let a = tmp("m0");
+    sweep::run(&s, SPEC, &opts(&a, 1, Shard::parse("0/2").unwrap()), &no).unwrap();
+    let gap = sweep::merge(std::slice::from_ref(&a), &tmp("mout"))
+        .unwrap_err()
+        .to_string();
+    assert!(gap.contains("missing") && gap.contains("cases 1, 3"), "{gap}");
+    let overlap = sweep::merge(&[a.clone(), a.clone()], &tmp("mout"))
+        .unwrap_err()
+        .to_string();
+    assert!(overlap.contains("overlapping"), "{overlap}");
+    let other = SPEC.replace("seeds = [1]", "seeds = [2]");
+    let b = tmp("m1");
+    sweep::run(&spec(&other), &other, &opts(&b, 1, Shard::parse("1/2").unwrap()), &no).unwrap();
+    let mismatch = sweep::merge(&[a.clone(), b.clone()], &tmp("mout"))
+        .unwrap_err()
+        .to_string();
+    assert!(mismatch.contains("different sweep files"), "{mismatch}");
+    for d in [a, b, tmp("mout")] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn bad_sweep_files_name_the_key() {
+    let cases = [
+        (SPEC.replace("seeds = [1]", "seeds = [1]\nwave_dir = [0.0]"), "wave_dir"),
+        (SPEC.replace("hs_m = [1.0, 3.0]", "hs_m = []"), "hs_m"),
+        (SPEC.replace("hs_m = [1.0, 3.0]", "hs_m = [1.0, 25.0]"), "hs_m[1]"),
+        (SPEC.replace("tp_s = [8.0]", "tp_s = [1.0]"), "tp_s[0]"),
+        (SPEC.replace("mode = \"bumper\"", "mode = \"hover\""), "hover"),
+        (SPEC.replace("duration_s = 6.0", "duration_s = 2.0"), "duration_s"),
+        (
+            SPEC.replace("max_stroke_usage = 0.9", "max_stroke_usage = -1"),
+            "criteria.max_stroke_usage",
+        ),
+    ];
+    for (text, key) in cases {
+        let e = SweepSpec::from_toml(&text, "bad.toml").unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains(key), "{key}: {e}");
+    }
+    let bad_preset = spec(&SPEC.replace("preset = \"enhanced\"", "preset = \"turbo\""));
+    let e = sweep::run(
+        &bad_preset,
+        SPEC,
+        &opts(&tmp("p"), 1, Shard::WHOLE),
+        &AtomicBool::new(false),
+    );
+    assert!(e.unwrap_err().to_string().contains("turbo"));
+    for (s, want) in [
+        ("3/2", "out of range"),
+        ("1-2", "K/N"),
+        ("0/0", "at least 1"),
+        ("a/2", "whole"),
+    ] {
+        let e = Shard::parse(s).unwrap_err().to_string();
+        assert!(e.contains(want), "{s}: {e}");
+    }
+}
+
+#[test]
+fn a_cluster_task_finds_its_shard_in_the_environment() {
+    let env = |pairs: &'static [(&'static str, &'static str)]| {
+        move |k: &str| pairs.iter().find(|(n, _)| *n == k).map(|(_, v)| v.to_string())
+    };
+    // a Slurm array --array=1-4: ids 1..4, min 1
+    let slurm = Shard::from_env(env(&[
+        ("SLURM_ARRAY_TASK_ID", "3"),
+        ("SLURM_ARRAY_TASK_MIN", "1"),
+        ("SLURM_ARRAY_TASK_COUNT", "4"),
+    ]));
+    assert_eq!(slurm.unwrap(), Some(Shard { index: 2, count: 4 }));
+    let k8s = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "0"), ("JOB_COMPLETIONS", "5")]));
+    assert_eq!(k8s.unwrap(), Some(Shard { index: 0, count: 5 }));
+    assert_eq!(Shard::from_env(env(&[])).unwrap(), None);
+    let bad = Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "9"), ("SLURM_ARRAY_TASK_COUNT", "4")]));
+    assert!(bad.unwrap_err().to_string().contains("out of range"));
+}
+
+#[test]
+fn the_standard_sweep_file_loads() {
+    let (s, _) = SweepSpec::load("standard").unwrap();
+    assert_eq!(s.cases().len(), 5 * 3 * 3 * 2);
+}
