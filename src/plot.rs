@@ -22,6 +22,16 @@ pub struct Panel {
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
+/// Line colours, in order (matplotlib's first six).
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(23, 190, 207),
+];
+
 fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
@@ -46,14 +56,7 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| err(&e))?;
     let areas = root.split_evenly((panels.len(), 1));
-    let colours = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(255, 127, 14),
-        RGBColor(148, 103, 189),
-        RGBColor(23, 190, 207),
-    ];
+    let colours = COLOURS;
     for (area, panel) in areas.iter().zip(panels) {
         let pts = panel.series.iter().flat_map(|(_, s)| s.iter());
         let (mut t0, mut t1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -95,6 +98,85 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
             .border_style(BLACK)
             .label_font(("sans-serif", 12))
             .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// A polar chart of limits against direction: each series is (label, points of
+/// (direction in degrees, radius)). The direction `top_deg` is drawn at the top
+/// and angles grow clockwise; rings mark the radius every `ring_step`.
+pub fn plot_polar(
+    path: &Path,
+    title: &str,
+    radius_label: &str,
+    top_deg: f64,
+    ring_step: f64,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), PlotError> {
+    register_font();
+    let err = |e: &dyn std::fmt::Display| PlotError {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let (w, h) = (760u32, 720u32);
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+    let (cx, cy, r_px) = (w as f64 / 2.0 - 60.0, h as f64 / 2.0 - 10.0, 280.0);
+    let r_max = series
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|(_, r)| *r))
+        .fold(ring_step, f64::max);
+    let rings = (r_max / ring_step).ceil().max(1.0);
+    let scale = r_px / (rings * ring_step);
+    let at = |deg: f64, r: f64| {
+        let a = (deg - top_deg).to_radians();
+        ((cx + r * scale * a.sin()) as i32, (cy - r * scale * a.cos()) as i32)
+    };
+    let grey = RGBColor(200, 200, 200);
+    for k in 1..=rings as usize {
+        let r = k as f64 * ring_step;
+        let ring: Vec<(i32, i32)> = (0..=72).map(|i| at(i as f64 * 5.0, r)).collect();
+        root.draw(&PathElement::new(ring, grey.stroke_width(1)))
+            .map_err(|e| err(&e))?;
+        let (x, y) = at(top_deg, r);
+        root.draw(&Text::new(
+            format!("{r} {radius_label}"),
+            (x + 4, y + 2),
+            ("sans-serif", 12),
+        ))
+        .map_err(|e| err(&e))?;
+    }
+    for i in 0..12 {
+        let deg = i as f64 * 30.0;
+        root.draw(&PathElement::new(
+            vec![at(deg, 0.0), at(deg, rings * ring_step)],
+            grey.stroke_width(1),
+        ))
+        .map_err(|e| err(&e))?;
+        let (x, y) = at(deg, rings * ring_step * 1.08);
+        root.draw(&Text::new(format!("{deg:.0}°"), (x - 12, y - 6), ("sans-serif", 12)))
+            .map_err(|e| err(&e))?;
+    }
+    for (k, (label, pts)) in series.iter().enumerate() {
+        let c = COLOURS[k % COLOURS.len()];
+        let mut sorted = pts.clone();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let line: Vec<(i32, i32)> = sorted.iter().map(|(d, r)| at(*d, *r)).collect();
+        root.draw(&PathElement::new(line.clone(), c.stroke_width(3)))
+            .map_err(|e| err(&e))?;
+        for p in line {
+            root.draw(&Circle::new(p, 4, c.filled())).map_err(|e| err(&e))?;
+        }
+        let ly = 40 + 22 * k as i32;
+        root.draw(&PathElement::new(
+            vec![(w as i32 - 140, ly), (w as i32 - 116, ly)],
+            c.stroke_width(3),
+        ))
+        .map_err(|e| err(&e))?;
+        root.draw(&Text::new(label.clone(), (w as i32 - 110, ly - 7), ("sans-serif", 14)))
             .map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;

@@ -39,6 +39,57 @@ pub enum RunError {
     },
     #[error("interrupted at t = {0:.3} s; the trace up to then is written")]
     Interrupted(f64),
+    #[error("{}: another run (process {pid}) is writing there; give another --out, or remove {LOCK_FILE} if that process is gone", dir.display())]
+    Busy { dir: PathBuf, pid: u32 },
+}
+
+/// The file that marks an output folder as in use, with the writer's process id.
+pub const LOCK_FILE: &str = ".gangway-sim.lock";
+
+/// One run at a time writes to an output folder: two would interleave their
+/// rows. The lock is released when dropped; one left by a process that died is
+/// taken over.
+struct OutputLock(PathBuf);
+
+impl OutputLock {
+    fn acquire(dir: &Path) -> Result<Self, RunError> {
+        let path = dir.join(LOCK_FILE);
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(mut f) => {
+                    let _ = write!(f, "{}", std::process::id());
+                    return Ok(Self(path));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let pid: Option<u32> = std::fs::read_to_string(&path).ok().and_then(|t| t.trim().parse().ok());
+                    let alive = pid.is_some_and(|p| Path::new(&format!("/proc/{p}")).exists());
+                    match pid {
+                        Some(pid) if alive => {
+                            return Err(RunError::Busy {
+                                dir: dir.to_path_buf(),
+                                pid,
+                            })
+                        }
+                        // a stale lock (its process is gone, or it is unreadable): take it over
+                        _ => {
+                            let _ = std::fs::remove_file(&path);
+                        }
+                    }
+                }
+                Err(e) => return Err(output_error(&path, e)),
+            }
+        }
+        Err(output_error(
+            &path,
+            std::io::Error::other("cannot take the output lock"),
+        ))
+    }
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 fn output_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> RunError {
@@ -108,6 +159,7 @@ pub fn run_with(
     check_options(opts, dt, duration)?;
     let out = &opts.out_dir;
     std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
+    let _lock = OutputLock::acquire(out)?;
     let trace_path = out.join("trace.csv");
     let file = std::fs::File::create(&trace_path).map_err(|e| output_error(&trace_path, e))?;
     let mut trace = TraceWriter::new(std::io::BufWriter::new(file)).map_err(|e| output_error(&trace_path, e))?;

@@ -147,7 +147,16 @@ fn unknown_scenario_bad_options_and_unwritable_output() {
 
 #[test]
 fn ctrl_c_leaves_a_complete_flushed_trace() {
-    let d = tmp("int");
+    interrupted_by("-INT");
+}
+
+#[test]
+fn sigterm_is_handled_as_ctrl_c() {
+    interrupted_by("-TERM");
+}
+
+fn interrupted_by(signal: &str) {
+    let d = tmp(&format!("int{signal}"));
     let out = d.join("o");
     let child = bin()
         .args(["run", "slew-test", "--duration", "3000", "--out", out.to_str().unwrap()])
@@ -164,7 +173,7 @@ fn ctrl_c_leaves_a_complete_flushed_trace() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([signal, &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
@@ -182,6 +191,29 @@ fn ctrl_c_leaves_a_complete_flushed_trace() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "interrupted");
+    assert!(!out.join(".gangway-sim.lock").exists(), "the lock is released");
+}
+
+#[test]
+fn two_runs_never_write_to_one_folder() {
+    let d = tmp("lock");
+    let out = d.join("o");
+    std::fs::create_dir_all(&out).unwrap();
+    let lock = out.join(gangway_sim::runner::LOCK_FILE);
+    // a live writer (this test's own process) holds it: refused, nothing written
+    std::fs::write(&lock, std::process::id().to_string()).unwrap();
+    let (code, _, err) = run(&["run", "slew-test", "--duration", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("another run") && err.contains(&std::process::id().to_string()),
+        "{err}"
+    );
+    assert!(!out.join("trace.csv").exists());
+    // a lock left by a process that is gone is taken over
+    std::fs::write(&lock, "4000000000").unwrap();
+    let (code, _, err) = run(&["run", "slew-test", "--duration", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.join("trace.csv").exists() && !lock.exists());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use super::case::CaseResult;
 use super::spec::SweepSpec;
 use super::SweepError;
-use crate::plot::{plot_panels_with, Panel};
+use crate::plot::plot_polar;
 use serde::Serialize;
 use std::path::Path;
 
@@ -114,8 +114,8 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
     };
     let json = dir.join("operability.json");
     std::fs::write(&json, serde_json::to_string_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
-    // heading × limiting Hs, one line per Tp (0 where not even the lowest Hs works)
-    let series = spec
+    // one line per Tp (radius 0 where not even the lowest Hs works)
+    let series: Vec<(String, Vec<(f64, f64)>)> = spec
         .tp_s
         .iter()
         .map(|tp| {
@@ -127,15 +127,22 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
             (format!("Tp {tp} s"), pts)
         })
         .collect();
-    let panel = Panel {
-        title: "limiting Hs (m) against wave heading (deg, 180 = head seas)".into(),
-        series,
+    // heading on the compass (head seas, 180°, at the top), limiting Hs as the radius
+    let step = if spec.hs_m.iter().fold(0.0f64, |a, b| a.max(*b)) > 4.0 {
+        1.0
+    } else {
+        0.5
     };
-    plot_panels_with(
+    plot_polar(
         &dir.join("operability.png"),
-        &format!("{}: operability ({:?})", spec.name, spec.mode),
-        "wave heading (deg)",
-        &[panel],
+        &format!(
+            "{}: limiting Hs by wave heading ({:?}; 180° = head seas)",
+            spec.name, spec.mode
+        ),
+        "m",
+        180.0,
+        step,
+        &series,
     )?;
     Ok(())
 }
