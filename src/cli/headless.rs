@@ -1,0 +1,190 @@
+//! The headless commands of the binary: `run`, `compare` and `sweep` (the
+//! printing around the library's runner, comparison and sweep).
+
+use super::{Cli, CompareArgs, RunArgs, SweepArgs};
+use anyhow::Result;
+use std::path::PathBuf;
+
+/// The URDF and parameter files the command line names (built-in otherwise).
+pub(crate) fn source(cli: &Cli) -> gangway_sim::scene::SceneSource {
+    gangway_sim::scene::SceneSource {
+        urdf: cli.urdf.clone(),
+        params: cli.params.clone(),
+    }
+}
+
+/// The scenario of a headless command and the Ctrl-C flag: Ctrl-C stops the run
+/// cleanly, the trace so far flushed and the summary written.
+fn headless_setup(
+    scenario: &str,
+) -> Result<(
+    gangway_sim::scenario::Scenario,
+    std::sync::Arc<std::sync::atomic::AtomicBool>,
+)> {
+    let scenario = gangway_sim::scenario::Scenario::load(scenario)?;
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    Ok((scenario, interrupt))
+}
+
+pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
+    let (scenario, interrupt) = headless_setup(&a.scenario)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    let opts = gangway_sim::runner::RunOptions {
+        out_dir: out.clone(),
+        duration_s: a.duration,
+        dt_s: a.dt,
+        sample_hz: a.sample_hz,
+        progress: true,
+        controller: a.controller.clone(),
+        scene: source(cli),
+        plots: !a.no_plots,
+    };
+    let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
+    for r in &summary.refusals {
+        eprintln!("warning: {r}");
+    }
+    println!(
+        "{}: {:.1} s simulated in {:.2} s ({:.0}x real time), controller {}; outputs in {}",
+        summary.scenario,
+        summary.simulated_s,
+        summary.wall_time_s,
+        summary.real_time_factor,
+        summary.controller,
+        out.display()
+    );
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
+    if summary.compensation_x.is_some() || summary.compensation_z.is_some() {
+        println!(
+            "compensation after {:.0} s: x {}, z {}; residual tip range x {:.1} mm, z {:.1} mm",
+            summary.settle_s,
+            pct(summary.compensation_x),
+            pct(summary.compensation_z),
+            summary.residual_tip_range_x_m * 1e3,
+            summary.residual_tip_range_z_m * 1e3
+        );
+    }
+    let f = &summary.contact_force_after_settle_n;
+    if f.max > 0.0 {
+        println!(
+            "contact force after {:.0} s: min {:.0} N, mean {:.0} N, max {:.0} N",
+            summary.settle_s, f.min, f.mean, f.max
+        );
+    }
+    if !summary.alarms.is_empty() {
+        let names: Vec<String> = summary
+            .alarms
+            .iter()
+            .map(|(k, v)| format!("{k} (first at {:.2} s, {:.2} s in all)", v.first_t_s, v.active_s))
+            .collect();
+        println!("alarms: {}", names.join(", "));
+    }
+    Ok(())
+}
+
+pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
+    let (scenario, interrupt) = headless_setup(&a.scenario)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", scenario.name)));
+    let opts = gangway_sim::runner::RunOptions {
+        out_dir: out.clone(),
+        duration_s: a.duration,
+        dt_s: None,
+        sample_hz: 100.0,
+        progress: true,
+        controller: None,
+        scene: source(cli),
+        plots: true,
+    };
+    let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
+    println!(
+        "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | alarms |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for s in &summaries {
+        let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
+        let f = &s.contact_force_after_settle_n;
+        let force = if f.max > 0.0 {
+            format!("{:.0} / {:.0} / {:.0}", f.min, f.mean, f.max)
+        } else {
+            "-".into()
+        };
+        let alarms: Vec<&str> = s.alarms.keys().map(String::as_str).collect();
+        println!(
+            "| {} | {} | {} | {:.1} | {:.1} | {} | {} |",
+            s.controller,
+            pct(s.compensation_x),
+            pct(s.compensation_z),
+            s.residual_tip_range_x_m * 1e3,
+            s.residual_tip_range_z_m * 1e3,
+            force,
+            if alarms.is_empty() {
+                "none".into()
+            } else {
+                alarms.join(", ")
+            }
+        );
+    }
+    println!("plot: {}", out.join("compare.png").display());
+    Ok(())
+}
+
+pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
+    use gangway_sim::sweep::{self, Shard, SweepOptions, SweepSpec};
+    if a.inputs[0] == "merge" {
+        let dirs: Vec<PathBuf> = a.inputs[1..].iter().map(PathBuf::from).collect();
+        let done = sweep::merge(&dirs, &a.out)?;
+        println!(
+            "merged {} cases from {} shards into {}",
+            done.cases,
+            dirs.len(),
+            a.out.display()
+        );
+        return Ok(());
+    }
+    if a.inputs.len() > 1 {
+        anyhow::bail!(
+            "sweep: one sweep file at a time (got {:?}); `sweep merge DIR...` joins shards",
+            a.inputs
+        );
+    }
+    let (spec, text) = SweepSpec::load(&a.inputs[0])?;
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
+    };
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let opts = SweepOptions {
+        out_dir: a.out.clone(),
+        jobs: a.jobs,
+        shard,
+        scene: source(cli),
+        progress: true,
+    };
+    let start = std::time::Instant::now();
+    let done = sweep::run(&spec, &text, &opts, &interrupt)?;
+    println!(
+        "{}: shard {}/{}, {} cases ({} run now, {} on disk already) in {:.1} s; {}",
+        spec.name,
+        shard.index,
+        shard.count,
+        done.cases,
+        done.ran,
+        done.cases - done.ran,
+        start.elapsed().as_secs_f64(),
+        if done.report {
+            format!("report in {}", a.out.join("operability.csv").display())
+        } else {
+            "merge the shards with `gangway-sim sweep merge DIR...`".to_string()
+        }
+    );
+    Ok(())
+}
