@@ -1,6 +1,12 @@
-//! Results unchanged: every built-in scenario, with both presets, gives the
-//! `summary.json` figures stored in `tests/data/baseline_summaries.json` before
-//! the `Session` redesign (within 1e-9 relative; strings and counts exactly).
+//! Results unchanged. Every built-in scenario, with both presets:
+//! - gives the `summary.json` of `tests/data/reference_summaries.json` exactly
+//!   (within 1e-9 relative; strings and counts equal): a refactor that moves a
+//!   result by a bit is caught;
+//! - keeps its key figures within 0.2 % of `tests/data/baseline_summaries.json`,
+//!   stored before the `Session` redesign (commit `deeefde`). The two differ by
+//!   one numerical fix since: the hydraulic Jacobian's stiffness term below the
+//!   cavitation knee, which made thousands of unconverged Newton steps converge.
+//!
 //! Wall time and real-time factor are not results and are not stored.
 
 use gangway_sim::runner::{run, RunOptions};
@@ -9,7 +15,50 @@ use serde_json::Value;
 use std::sync::atomic::AtomicBool;
 
 const BASELINE: &str = include_str!("data/baseline_summaries.json");
+const REFERENCE: &str = include_str!("data/reference_summaries.json");
 const REL_TOL: f64 = 1e-9;
+/// Issue 12's bound on the key figures after a numerical change.
+const KEY_REL_TOL: f64 = 2e-3;
+/// Below this the difference of two figures is numerical noise in every unit
+/// used (m, m/s, rpm, bar, N, ratio): slew speeds of 1e-16 in a luff test.
+const KEY_ABS_TOL: f64 = 1e-6;
+
+/// The key figures of a summary (issue 12): compensation, residuals, force
+/// extremes, peak speeds and pressures.
+fn key_figures(s: &Value) -> Vec<(String, Option<f64>)> {
+    let mut out = Vec::new();
+    for k in [
+        "compensation_x",
+        "compensation_z",
+        "residual_tip_range_x_m",
+        "residual_tip_range_z_m",
+    ] {
+        out.push((k.to_string(), s[k].as_f64()));
+    }
+    for k in ["min", "mean", "max"] {
+        out.push((
+            format!("contact_force_after_settle_n.{k}"),
+            s["contact_force_after_settle_n"][k].as_f64(),
+        ));
+    }
+    out.push(("contact_force_n.max".into(), s["contact_force_n"]["max"].as_f64()));
+    for k in [
+        "luff_cyl_vel_m_s",
+        "tele_cyl_vel_m_s",
+        "slew_rate_rpm",
+        "motor_speed_rad_s",
+    ] {
+        for m in ["min", "max"] {
+            out.push((format!("{k}.{m}"), s[k][m].as_f64()));
+        }
+    }
+    if let Some(obj) = s.as_object() {
+        for (k, v) in obj.iter().filter(|(k, _)| k.ends_with("_bar")) {
+            out.push((format!("{k}.max"), v["max"].as_f64()));
+        }
+    }
+    out
+}
 
 /// Every difference between `want` and `got`, as "path: want vs got".
 fn diff(path: &str, want: &Value, got: &Value, out: &mut Vec<String>) {
@@ -44,16 +93,21 @@ fn diff(path: &str, want: &Value, got: &Value, out: &mut Vec<String>) {
     }
 }
 
-fn check(scenario: &str) {
-    let baseline: Value = serde_json::from_str(BASELINE).expect("baseline parses");
-    let runs: Vec<&Value> = baseline["runs"]
+fn runs<'a>(file: &'a Value, scenario: &str) -> Vec<&'a Value> {
+    file["runs"]
         .as_array()
         .expect("runs")
         .iter()
         .filter(|r| r["scenario"] == scenario)
-        .collect();
-    assert_eq!(runs.len(), 2, "{scenario}: one baseline per preset");
-    for r in runs {
+        .collect()
+}
+
+fn check(scenario: &str) {
+    let reference: Value = serde_json::from_str(REFERENCE).expect("reference parses");
+    let baseline: Value = serde_json::from_str(BASELINE).expect("baseline parses");
+    let want = runs(&reference, scenario);
+    assert_eq!(want.len(), 2, "{scenario}: one reference per preset");
+    for r in want {
         let preset = r["preset"].as_str().expect("preset");
         let dir = std::env::temp_dir().join(format!("gangway-baseline-{}-{scenario}-{preset}", std::process::id()));
         let opts = RunOptions {
@@ -73,6 +127,44 @@ fn check(scenario: &str) {
         let mut diffs = Vec::new();
         diff("summary", &r["summary"], &got, &mut diffs);
         assert!(diffs.is_empty(), "{scenario} / {preset} changed:\n{}", diffs.join("\n"));
+        // and within 0.2 % of the figures from before the redesign
+        let old = runs(&baseline, scenario)
+            .into_iter()
+            .find(|b| b["preset"] == preset)
+            .expect("a baseline per preset");
+        let old = key_figures(&old["summary"]);
+        let new = key_figures(&got);
+        assert_eq!(old.len(), new.len());
+        for ((k, a), (_, b)) in old.iter().zip(&new) {
+            let ok = match (a, b) {
+                (Some(a), Some(b)) => {
+                    (a - b).abs() <= KEY_REL_TOL * a.abs().max(b.abs()) || (a - b).abs() <= KEY_ABS_TOL
+                }
+                (a, b) => a == b,
+            };
+            assert!(
+                ok,
+                "{scenario} / {preset}: {k} moved from {a:?} to {b:?} (more than 0.2 %)"
+            );
+        }
+        assert_eq!(summary.alarms.keys().collect::<Vec<_>>(), {
+            let a = &runs(&baseline, scenario)
+                .into_iter()
+                .find(|b| b["preset"] == preset)
+                .expect("baseline")["summary"]["alarms"];
+            a.as_object().expect("alarms").keys().collect::<Vec<_>>()
+        });
+        // no step is accepted unconverged, but for the two still open (issue 12)
+        let allowed = match (scenario, preset) {
+            ("telescope-test", _) => 1,
+            ("bumper", "reference") => 46,
+            _ => 0,
+        };
+        assert!(
+            summary.unconverged_steps <= allowed,
+            "{scenario} / {preset}: {} unconverged steps",
+            summary.unconverged_steps
+        );
     }
 }
 

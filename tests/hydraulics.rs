@@ -329,3 +329,36 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
         "{msg}"
     );
 }
+
+#[test]
+fn the_jacobian_matches_finite_differences_below_the_cavitation_knee() {
+    // A sealed piston-side chamber being drained (the piston pulled out) at a
+    // pressure below the cavitation knee: there the stiffness itself depends on
+    // the pressure, and the Jacobian must carry that term (without it Newton
+    // converged only linearly, and thousands of steps were left unconverged).
+    let mut net = network();
+    net.pilots = [net.power.tank_pa; 3];
+    let [_, la, ca, _, _] = TELE_NODES;
+    let knee = net.power.cavitation_knee_pa;
+    net.x[la] = 0.1 * knee; // below the chamber: its check valve stays shut
+    net.x[ca] = 0.4 * knee;
+    let m = ActuatorMotion {
+        tele_stroke_m: 1.2,
+        tele_speed_m_s: 0.01,
+        ..Default::default()
+    };
+    let u = [0.0; 3];
+    let (f, jac) = net.derivative(&net.x, &m, &u);
+    assert!(f[ca] < 0.0, "the chamber drains: {}", f[ca]);
+    let h = 1e-3 * knee;
+    let (mut up, mut down) = (net.x, net.x);
+    up[ca] += h;
+    down[ca] -= h;
+    let fd = (net.derivative(&up, &m, &u).0[ca] - net.derivative(&down, &m, &u).0[ca]) / (2.0 * h);
+    let rel = (jac[(ca, ca)] - fd).abs() / fd.abs();
+    assert!(
+        rel < 1e-4,
+        "∂f/∂p: Jacobian {} vs finite difference {fd} ({rel:.1e})",
+        jac[(ca, ca)]
+    );
+}

@@ -336,6 +336,11 @@ impl Network {
             for j in 0..N {
                 jac[(i, j)] = g * s.jac[(i, j)];
             }
+            // below the knee the stiffness itself depends on the pressure:
+            // ∂f/∂p = g ∂inflow/∂p + (β / (knee V)) inflow
+            if partials && inflow < 0.0 && x[i] > 0.0 && x[i] < knee {
+                jac[(i, i)] += beta / (knee * vol[i]) * inflow;
+            }
         }
         let pw = &self.power;
         for (qi, a, b, pipe) in [
