@@ -4,8 +4,9 @@
 //!   result by a bit is caught;
 //! - keeps its key figures within 0.2 % of `tests/data/baseline_summaries.json`,
 //!   stored before the `Session` redesign (commit `deeefde`). The two differ by
-//!   one numerical fix since: the hydraulic Jacobian's stiffness term below the
-//!   cavitation knee, which made thousands of unconverged Newton steps converge.
+//!   two numerical changes since: the hydraulic Jacobian's stiffness term below the
+//!   cavitation knee and a Newton cap of 24, which made thousands of
+//!   unconverged steps converge.
 //!
 //! Wall time and real-time factor are not results and are not stored.
 
@@ -156,8 +157,7 @@ fn check(scenario: &str) {
         });
         // no step is accepted unconverged, but for the two still open (issue 12)
         let allowed = match (scenario, preset) {
-            ("telescope-test", _) => 1,
-            ("bumper", "reference") => 46,
+            ("bumper", "reference") => 4,
             _ => 0,
         };
         assert!(

@@ -107,8 +107,10 @@ pub struct Network {
 /// The settings of the hydraulic step's Newton solver, in one place.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
-    /// Newton iterations per step at most (the valve laws converge in 2–7
-    /// where the state is smooth; the cap bounds a step's cost).
+    /// Newton iterations per step at most. The valve laws converge in 2–7
+    /// where the state is smooth; near a valve's kink the slowest steps of the
+    /// built-in runs need up to about 20 (measured: 24 leaves 4 of them
+    /// unconverged, in `bumper`/reference, and 40 the same 4, which cycle).
     pub max_iterations: usize,
     /// Convergence: the last update below this, Pa (flows scaled by
     /// `flow_scale_pa_per_m3_s`); 100 Pa is 1e-4 of the working pressures.
@@ -125,7 +127,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            max_iterations: 12,
+            max_iterations: 24,
             tolerance_pa: 100.0,
             line_search_halvings: 6,
             flow_scale_pa_per_m3_s: 1e9,
