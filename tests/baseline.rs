@@ -148,7 +148,9 @@ fn check(scenario: &str) {
                 "{scenario} / {preset}: {k} moved from {a:?} to {b:?} (more than 0.2 %)"
             );
         }
-        assert_eq!(summary.alarms.keys().collect::<Vec<_>>(), {
+        // the same alarms (the solver's own alarm is new: it reports the steps above)
+        let raised: Vec<&String> = summary.alarms.keys().filter(|k| *k != "solver_unconverged").collect();
+        assert_eq!(raised, {
             let a = &runs(&baseline, scenario)
                 .into_iter()
                 .find(|b| b["preset"] == preset)
@@ -164,6 +166,12 @@ fn check(scenario: &str) {
             summary.unconverged_steps <= allowed,
             "{scenario} / {preset}: {} unconverged steps",
             summary.unconverged_steps
+        );
+        // and none is silent: each is listed with its time and raises the alarm
+        assert_eq!(summary.unconverged_at_s.len() as u64, summary.unconverged_steps);
+        assert_eq!(
+            summary.alarms.contains_key("solver_unconverged"),
+            summary.unconverged_steps > 0
         );
     }
 }

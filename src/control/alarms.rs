@@ -14,10 +14,13 @@ pub enum Alarm {
     ContactForceOutOfBand,
     TargetOutOfReach,
     ContactLost,
+    /// The hydraulic step's Newton iteration did not converge (the step was
+    /// accepted; the results near it are less accurate).
+    SolverUnconverged,
 }
 
 impl Alarm {
-    pub const ALL: [Alarm; 10] = [
+    pub const ALL: [Alarm; 11] = [
         Alarm::EndStopSlew,
         Alarm::EndStopLuff,
         Alarm::EndStopTelescope,
@@ -28,6 +31,7 @@ impl Alarm {
         Alarm::ContactForceOutOfBand,
         Alarm::TargetOutOfReach,
         Alarm::ContactLost,
+        Alarm::SolverUnconverged,
     ];
 
     /// The name used in the trace and the summary.
@@ -43,6 +47,7 @@ impl Alarm {
             Alarm::ContactForceOutOfBand => "contact_force_out_of_band",
             Alarm::TargetOutOfReach => "target_out_of_reach",
             Alarm::ContactLost => "contact_lost",
+            Alarm::SolverUnconverged => "solver_unconverged",
         }
     }
 
@@ -59,6 +64,7 @@ impl Alarm {
             Alarm::ContactForceOutOfBand => "contact force out of band",
             Alarm::TargetOutOfReach => "target out of reach: holding at the workspace limit",
             Alarm::ContactLost => "contact with the platform lost",
+            Alarm::SolverUnconverged => "simulation: a hydraulic step did not converge",
         }
     }
 

@@ -83,6 +83,8 @@ pub struct Simulation {
     /// step's first, the sensors' and the sample's, so it is evaluated once (an
     /// irregular sea costs 120 components × 6 DOF an evaluation).
     vessel_now: VesselState,
+    /// Whether the last step's hydraulic Newton iteration ran out of iterations.
+    pub last_step_unconverged: bool,
 }
 
 impl Simulation {
@@ -126,6 +128,7 @@ impl Simulation {
             tele_len_min_m,
             world_from_face,
             vessel_now,
+            last_step_unconverged: false,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -225,9 +228,11 @@ impl Simulation {
         let dt = self.options.dt_s;
         let u = self.u.map(|v| v.clamp(-1.0, 1.0));
         let motion = self.actuator_motion(&self.mech.q, &self.mech.qd);
+        let unconverged_before = self.net.unconverged_steps;
         if let Err(e) = self.net.step(dt, &motion, &u) {
             return Err(self.diverged(e.into()));
         }
+        self.last_step_unconverged = self.net.unconverged_steps > unconverged_before;
         let g = self.gravity();
         let t0 = self.t_s;
         // the RK4 stages' times, written as `rk4_step` computes them
@@ -330,6 +335,7 @@ impl Simulation {
             vessel: VesselPose::from_dofs(v.dof),
             tip_in_world: v.world_from_vessel * tip,
             contact_force_n: contact.force_n,
+            solver_unconverged: self.last_step_unconverged,
             control,
         }
     }

@@ -25,7 +25,13 @@ pub struct Rig {
     /// The controller runs every this many plant steps.
     control_every: u64,
     steps: u64,
+    /// The solver's alarm shows until then, s (held so that an operator sees it).
+    solver_alarm_until_s: f64,
 }
+
+/// How long the `solver_unconverged` alarm stays up after such a step, s: one
+/// step is 2 ms, far shorter than a frame of the panel.
+pub const SOLVER_ALARM_HOLD_S: f64 = 1.0;
 
 impl Rig {
     /// A rig at rest in joint mode with the named controller preset.
@@ -47,6 +53,7 @@ impl Rig {
             mru: Mru::new(mru),
             control_every,
             steps: 0,
+            solver_alarm_until_s: f64::NEG_INFINITY,
         })
     }
 
@@ -77,6 +84,9 @@ impl Rig {
         }
         self.plant.step()?;
         self.steps += 1;
+        if self.plant.last_step_unconverged {
+            self.solver_alarm_until_s = self.plant.t_s + SOLVER_ALARM_HOLD_S;
+        }
         Ok(())
     }
 
@@ -116,6 +126,7 @@ impl Rig {
         alarms.set(Alarm::ReliefOpenSlew, dumping(0));
         alarms.set(Alarm::ReliefOpenLuff, dumping(1));
         alarms.set(Alarm::ReliefOpenTelescope, dumping(2));
+        alarms.set(Alarm::SolverUnconverged, s.t_s <= self.solver_alarm_until_s);
         alarms.set(
             Alarm::PressureHigh,
             s.pressures.max_actuator_pa > bar_to_pa(a.pressure_high_bar),

@@ -120,5 +120,8 @@ pub struct Sample {
     pub tip_in_world: Point3<f64>,
     /// Bumper normal force on the platform, N (≥ 0).
     pub contact_force_n: f64,
+    /// The step that led here ended with its hydraulic Newton iteration
+    /// unconverged (it was accepted; see `summary.json`'s `unconverged_at_s`).
+    pub solver_unconverged: bool,
     pub control: ControlState,
 }

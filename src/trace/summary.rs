@@ -74,6 +74,9 @@ pub struct Summary {
     pub min_pressure_pa: f64,
     pub newton_iterations_per_step: f64,
     pub unconverged_steps: u64,
+    /// When those steps ended, s (the first [`UNCONVERGED_LISTED`]); each also
+    /// raises the `solver_unconverged` alarm.
+    pub unconverged_at_s: Vec<f64>,
     /// Controller preset of the run.
     pub controller: String,
     /// Spec §8: 1 − p-p(tip, world) / p-p(vessel), per axis, after `settle_s`
@@ -104,6 +107,9 @@ impl Summary {
     }
 }
 
+/// How many unconverged-step times the summary lists at most.
+pub const UNCONVERGED_LISTED: usize = 100;
+
 /// What the run itself knows at its end.
 #[derive(Debug, Clone)]
 pub struct RunInfo {
@@ -133,6 +139,7 @@ pub struct SummaryBuilder {
     was_in_contact: bool,
     first_loss_t_s: Option<f64>,
     alarms: BTreeMap<String, AlarmStat>,
+    unconverged_at_s: Vec<f64>,
 }
 
 impl Default for SummaryBuilder {
@@ -162,6 +169,7 @@ impl SummaryBuilder {
             was_in_contact: false,
             first_loss_t_s: None,
             alarms: BTreeMap::new(),
+            unconverged_at_s: Vec::new(),
         }
     }
 
@@ -182,6 +190,9 @@ impl SummaryBuilder {
             self.first_loss_t_s = Some(s.t_s);
         }
         self.was_in_contact = in_contact;
+        if s.solver_unconverged && self.unconverged_at_s.len() < UNCONVERGED_LISTED {
+            self.unconverged_at_s.push(s.t_s);
+        }
         for a in s.control.alarms.iter() {
             let stat = self.alarms.entry(a.name().to_string()).or_insert(AlarmStat {
                 first_t_s: s.t_s,
@@ -221,6 +232,7 @@ impl SummaryBuilder {
             min_pressure_pa: self.min_pressure_pa,
             newton_iterations_per_step: run.newton_iterations as f64 / steps.max(1) as f64,
             unconverged_steps: run.unconverged_steps,
+            unconverged_at_s: self.unconverged_at_s.clone(),
             controller: run.controller,
             settle_s: SETTLE_S,
             compensation_x: ratio(&self.tip_x, &self.ship_x),
