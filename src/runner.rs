@@ -150,13 +150,13 @@ pub fn run_with(
         dt_s: opts.dt_s,
         controller: opts.controller.clone(),
     };
-    if let Some(dt) = opts.dt_s {
-        check_options(opts, dt, opts.duration_s.unwrap_or(scenario.duration_s))?;
-    }
-    let mut session = Session::load(scenario.clone(), &opts.scene, &session_opts)?;
-    let dt = session.dt_s();
+    // the options are checked once, against the step the run will take, before
+    // any rig is built on them
+    let scene = opts.scene.load(&scenario.vessel).map_err(SessionError::from)?;
+    let dt = opts.dt_s.unwrap_or(scene.params.simulation.dt_s);
     let duration = opts.duration_s.unwrap_or(scenario.duration_s);
     check_options(opts, dt, duration)?;
+    let mut session = Session::new(scenario.clone(), scene, &session_opts)?;
     let out = &opts.out_dir;
     std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
     let _lock = OutputLock::acquire(out)?;

@@ -22,10 +22,15 @@ fn headless_setup(
     std::sync::Arc<std::sync::atomic::AtomicBool>,
 )> {
     let scenario = gangway_sim::scenario::Scenario::load(scenario)?;
+    Ok((scenario, interrupt_flag()))
+}
+
+/// A flag that Ctrl-C or SIGTERM sets: the command then stops cleanly.
+fn interrupt_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
     let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = interrupt.clone();
     let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
-    Ok((scenario, interrupt))
+    interrupt
 }
 
 pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
@@ -159,9 +164,7 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
         Some(s) => Shard::parse(s)?,
         None => Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
     };
-    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = interrupt.clone();
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let interrupt = interrupt_flag();
     let opts = SweepOptions {
         out_dir: a.out.clone(),
         jobs: a.jobs,

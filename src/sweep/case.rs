@@ -2,7 +2,7 @@
 //! to the figures the criteria judge.
 
 use super::spec::{Case, Criteria, SweepMode, SweepSpec};
-use crate::control::{ControlParams, MruConfig};
+use crate::control::MruConfig;
 use crate::model::{LUFF, TELESCOPE};
 use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
 use crate::scene::Scene;
@@ -97,8 +97,7 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str>
 
 /// Runs one case on `scene` (a fresh copy per case: cases share nothing).
 pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicBool) -> Option<CaseResult> {
-    let control: ControlParams = scene.params.control.clone();
-    let f_d = spec.force_target_n.unwrap_or(control.force_target_n);
+    let f_d = spec.force_target_n.unwrap_or(scene.params.control.force_target_n);
     let lim = scene.model.limits;
     let mut result = CaseResult {
         case: *case,

@@ -344,11 +344,12 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError>
             reason: "the sweep file does not match the fingerprint in sweep.json".into(),
         });
     }
-    let total = spec.cases().len();
+    let cases = spec.cases();
+    let total = cases.len();
     let mut owner: Vec<Option<usize>> = vec![None; total];
     let mut results: Vec<Option<CaseResult>> = vec![None; total];
     for (k, d) in shards.iter().enumerate() {
-        for c in spec.cases().iter().filter(|c| manifests[k].shard.holds(c.index)) {
+        for c in cases.iter().filter(|c| manifests[k].shard.holds(c.index)) {
             let p = case_path(d, c.index);
             if !p.exists() {
                 continue;
