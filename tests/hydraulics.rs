@@ -362,3 +362,52 @@ fn the_jacobian_matches_finite_differences_below_the_cavitation_knee() {
         jac[(ca, ca)]
     );
 }
+
+#[test]
+fn after_a_pump_trip_the_accumulator_delivers_what_its_gas_law_says() {
+    // Extend the telescope, trip the pump and open the accumulator's isolating
+    // valve: the oil the accumulator passes to the line (its flow integrated
+    // over the steps) equals the oil its polytropic gas law releases between
+    // its start and end pressures, V₀ p₀^(1/k) (p₂^(−1/k) − p₁^(−1/k)).
+    let mut sim = extending_telescope(1.0);
+    sim.net.faults.pump_tripped = true;
+    sim.net.accumulator_valve_open = true;
+    let acc = sim.net.power.accumulator;
+    let p_start = sim.net.x[ACC];
+    let dt = sim.options.dt_s;
+    let mut delivered_m3 = 0.0;
+    for _ in 0..(3.0 / dt) as usize {
+        sim.step().unwrap();
+        // backward Euler: the flow at the step's end carried the step
+        delivered_m3 += sim.net.accumulator_flow() * dt;
+    }
+    let p_end = sim.net.x[ACC];
+    let oracle_m3 = acc.usable_oil_m3(p_start, p_end);
+    assert!(
+        p_end < p_start - 5.0 * BAR,
+        "the accumulator fed the telescope: {p_start} → {p_end} Pa"
+    );
+    assert!(
+        sim.mech.qd[2] > 0.05,
+        "still extending on stored oil: {} m/s",
+        sim.mech.qd[2]
+    );
+    // the only difference is the port oil's compression, V_port Δp / β
+    let port_m3 = acc.port_volume_m3 * (p_start - p_end) / params().fluid.bulk_modulus_pa;
+    assert!(
+        (delivered_m3 - oracle_m3 - port_m3).abs() < 2e-3 * oracle_m3,
+        "delivered {delivered_m3:.6} m³, gas law {oracle_m3:.6} m³ (+ port {port_m3:.2e})"
+    );
+    assert_eq!(sim.net.pump_flow(), 0.0, "a tripped pump delivers nothing");
+}
+
+#[test]
+fn an_isolated_accumulator_takes_no_part_in_normal_work() {
+    let sim = extending_telescope(1.0);
+    assert_eq!(sim.net.accumulator_flow(), 0.0);
+    assert_eq!(
+        sim.net.x[ACC],
+        Network::new(&params(), 0.984, 3.0).x[ACC],
+        "charge kept"
+    );
+}

@@ -4,7 +4,7 @@ use super::network::{
     CylinderCircuit, Network, PowerUnit, SlewCircuit, State, LUFF_NODES, P1, P2, R, SLEW_NODES, TELE_NODES,
 };
 use super::params::{CbvSides, CylinderCircuitParams, HydraulicParams};
-use super::{Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve, BAR, L_MIN};
+use super::{Accumulator, Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve, BAR, L_MIN};
 use crate::units::{cm3_rev_to_m3_rad, cm3_to_m3, cst_to_m2_s, LITRE, S_PER_MIN};
 
 impl Network {
@@ -36,6 +36,19 @@ impl Network {
             tank_pa: f.tank_pressure_bar * BAR,
             bulk_modulus_pa: f.bulk_modulus_pa,
             cavitation_knee_pa: f.cavitation_knee_bar * BAR,
+            accumulator: {
+                let a = &p.accumulator;
+                Accumulator {
+                    volume_m3: a.volume_l * LITRE,
+                    precharge_pa: a.precharge_bar * BAR,
+                    polytropic_index: a.polytropic_index,
+                    port_volume_m3: a.port_volume_l * LITRE,
+                    check: orifice(a.check_q_nom_l_min),
+                    check_crack_pa: a.check_crack_bar * BAR,
+                    check_full_open_pa: a.check_full_open_bar * BAR,
+                    charge: orifice(a.charge_q_nom_l_min),
+                }
+            },
         };
         let s = &p.slew;
         let d_m = cm3_rev_to_m3_rad(s.motor_displacement_cm3_rev);
@@ -118,11 +131,15 @@ impl Network {
             newton_iterations: 0,
             unconverged_steps: 0,
             solver: super::SolverSettings::default(),
+            faults: Default::default(),
+            accumulator_valve_open: false,
         };
         net.x[super::QP] = 0.0;
         net.x[super::QR] = 0.0;
         net.x[P1] = net.power.tank_pa + p_set;
         net.x[P2] = net.x[P1];
+        // charged by the pump before the gangway starts work
+        net.x[super::ACC] = net.x[P1];
         net.x[R] = net.power.tank_pa;
         net
     }

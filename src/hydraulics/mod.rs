@@ -2,6 +2,7 @@
 //! telescope), each PCV → 4/3 DCV → actuator with CBVs and relief valves.
 //! Pressures are absolute (Pa); the tank is 1 bar.
 
+mod accumulator;
 mod build;
 mod cylinder;
 mod motor;
@@ -11,13 +12,17 @@ mod pipe;
 mod pump;
 mod valves;
 
+pub use accumulator::Accumulator;
 pub use cylinder::Cylinder;
 pub use motor::Motor;
 pub use network::{
-    ActuatorMotion, CylinderCircuit, HydraulicError, Network, PowerUnit, SlewCircuit, SolverSettings, State,
-    LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
+    ActuatorMotion, CylinderCircuit, HydraulicError, HydraulicFaults, Network, PowerUnit, SlewCircuit, SolverSettings,
+    State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
 };
-pub use params::{CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams, SlewParams};
+pub use params::{
+    AccumulatorParams, CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams,
+    SlewParams,
+};
 pub use pipe::Pipe;
 pub use pump::Pump;
 pub use valves::{series, signed_root, Cbv, Dcv, Orifice, Pcv, ReliefValve, BAR, L_MIN};

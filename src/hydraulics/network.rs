@@ -10,11 +10,11 @@
 //! depend on slow states (spool commands, the CBV pilots' first-order lag) are
 //! held over the step.
 
-use super::{Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve};
+use super::{Accumulator, Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve};
 use nalgebra::{SMatrix, SVector};
 
 /// Number of implicit hydraulic states.
-pub const N: usize = 18;
+pub const N: usize = 19;
 /// Pressure-pipe pump end, valve end, its flow; return-line valve end, its flow.
 pub const P1: usize = 0;
 pub const P2: usize = 1;
@@ -27,6 +27,8 @@ pub const SLEW_NODES: [usize; 3] = [5, 6, 7];
 pub const LUFF_NODES: [usize; 5] = [8, 9, 10, 11, 12];
 /// Telescope circuit: as the luff circuit.
 pub const TELE_NODES: [usize; 5] = [13, 14, 15, 16, 17];
+/// The emergency accumulator's gas-side pressure (its oil port).
+pub const ACC: usize = 18;
 
 pub type State = SVector<f64, N>;
 type Jac = SMatrix<f64, N, N>;
@@ -74,6 +76,20 @@ pub struct PowerUnit {
     pub tank_pa: f64,
     pub bulk_modulus_pa: f64,
     pub cavitation_knee_pa: f64,
+    /// The emergency accumulator at the valve end of the pressure line.
+    pub accumulator: Accumulator,
+}
+
+/// Failures of hydraulic components an instructor can inject (physical
+/// effects, not outcomes).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HydraulicFaults {
+    /// The pump's motor has stopped: no delivery, and its outlet check valve
+    /// keeps the line from draining back through the pump.
+    pub pump_tripped: bool,
+    /// A relief valve's poppet is stuck off its seat (open at any pressure):
+    /// slew (its A→B cross-port valve), luff, telescope (piston side).
+    pub relief_stuck_open: [bool; 3],
 }
 
 /// Actuator motion the hydraulics sees over a step: motor speed (rad/s),
@@ -102,6 +118,12 @@ pub struct Network {
     pub newton_iterations: u64,
     pub unconverged_steps: u64,
     pub solver: SolverSettings,
+    pub faults: HydraulicFaults,
+    /// The accumulator's isolating valve (normally closed, a solenoid the
+    /// control system opens when it sees the pump stop and closes once the
+    /// pump has recharged it): closed, the accumulator is cut off from the
+    /// line, so normal work is not changed by it.
+    pub accumulator_valve_open: bool,
 }
 
 /// The settings of the hydraulic step's Newton solver, in one place.
@@ -193,6 +215,7 @@ impl Network {
         v[P1] = self.power.pressure_pipe.volume_m3() / 2.0;
         v[P2] = v[P1];
         v[R] = self.power.return_pipe.volume_m3() / 2.0;
+        v[ACC] = self.power.accumulator.port_volume_m3;
         let [sn, sa, sb] = SLEW_NODES;
         v[sn] = self.slew.node_volume_m3;
         v[sa] = self.slew.hose_volume_m3;
@@ -239,7 +262,15 @@ impl Network {
         let t = pw.tank_pa;
         // pump into the pump end of the pressure pipe, leakage back to tank
         let pump = pw.pump;
-        s.flow(x, Tank, Node(P1), &[P1], |x| pump.net_flow(x[P1] - t));
+        if !self.faults.pump_tripped {
+            s.flow(x, Tank, Node(P1), &[P1], |x| pump.net_flow(x[P1] - t));
+        }
+        // the accumulator on the valve end of the pressure line
+        let acc = pw.accumulator;
+        let open = self.accumulator_valve_open;
+        s.flow(x, Node(ACC), Node(P2), &[ACC, P2], |x| {
+            acc.flow_to_line_m3_s(x[ACC], x[P2], open)
+        });
         // pipe flows as flows between their end volumes
         s.net[P1] -= x[QP];
         s.jac[(P1, QP)] -= 1.0;
@@ -251,7 +282,9 @@ impl Network {
         let [sn, sa, sb] = SLEW_NODES;
         self.stamp_supply(&mut s, x, &self.slew.pcv, &self.slew.dcv, u[0], sn, sa, sb);
         let relief = self.slew.relief;
-        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| relief.flow(x[sa] - x[sb]));
+        let stuck = self.faults.relief_stuck_open;
+        let slew_ab = stuck_open(relief, stuck[0]);
+        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| slew_ab.flow(x[sa] - x[sb]));
         s.flow(x, Node(sb), Node(sa), &[sa, sb], |x| relief.flow(x[sb] - x[sa]));
         let leak = self.slew.motor.leakage_m3_s_pa;
         s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| leak * (x[sa] - x[sb]));
@@ -283,7 +316,7 @@ impl Network {
                     }),
                 }
             }
-            let relief = c.relief;
+            let relief = stuck_open(c.relief, stuck[k + 1]);
             s.flow(x, Node(ca), Node(R), &[ca, R], |x| relief.flow(x[ca] - x[R]));
         }
         s
@@ -326,6 +359,19 @@ impl Network {
                 continue;
             }
             let inflow = s.net[i] - vd[i];
+            if i == ACC {
+                // the gas spring: dp/dt = (dp/dV_oil) · Q_in
+                let acc = &self.power.accumulator;
+                let g = acc.stiffness_pa_m3(x[i], beta);
+                f[i] = g * inflow;
+                for j in 0..N {
+                    jac[(i, j)] = g * s.jac[(i, j)];
+                }
+                if partials {
+                    jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
+                }
+                continue;
+            }
             // A draining volume near zero pressure loses its stiffness (released
             // air, vapour): the pressure cannot pass below zero.
             let beta_eff = if inflow < 0.0 && x[i] < knee {
@@ -451,21 +497,45 @@ impl Network {
 
     /// Pump delivery into the pressure line at the current state, m³/s.
     pub fn pump_flow(&self) -> f64 {
+        if self.faults.pump_tripped {
+            return 0.0;
+        }
         self.power.pump.net_flow(self.x[P1] - self.power.tank_pa)
+    }
+
+    /// Net flow from the accumulator into the pressure line, m³/s.
+    pub fn accumulator_flow(&self) -> f64 {
+        self.power
+            .accumulator
+            .flow_to_line_m3_s(self.x[ACC], self.x[P2], self.accumulator_valve_open)
     }
 
     /// Relief valve flows, m³/s: slew (either way), luff, telescope.
     pub fn relief_flows(&self) -> [f64; 3] {
         let [_, sa, sb] = SLEW_NODES;
+        let stuck = self.faults.relief_stuck_open;
+        let dp_ab = self.x[sa] - self.x[sb];
         [
-            self.slew.relief.flow((self.x[sa] - self.x[sb]).abs()),
-            self.luff.relief.flow(self.x[LUFF_NODES[2]] - self.x[R]),
-            self.tele.relief.flow(self.x[TELE_NODES[2]] - self.x[R]),
+            stuck_open(self.slew.relief, stuck[0]).flow(dp_ab) + self.slew.relief.flow(-dp_ab),
+            stuck_open(self.luff.relief, stuck[1]).flow(self.x[LUFF_NODES[2]] - self.x[R]),
+            stuck_open(self.tele.relief, stuck[2]).flow(self.x[TELE_NODES[2]] - self.x[R]),
         ]
     }
 
     /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
     pub fn relief_open(&self) -> [bool; 3] {
         self.relief_flows().map(|q| q > 0.0)
+    }
+}
+
+/// A relief valve whose poppet is stuck off its seat opens at any pressure.
+fn stuck_open(relief: ReliefValve, stuck: bool) -> ReliefValve {
+    if stuck {
+        ReliefValve {
+            crack_pa: 0.0,
+            ..relief
+        }
+    } else {
+        relief
     }
 }

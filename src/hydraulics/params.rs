@@ -15,6 +15,21 @@ pub struct HydraulicParams {
     pub slew: SlewParams,
     pub luff: CylinderCircuitParams,
     pub telescope: CylinderCircuitParams,
+    pub accumulator: AccumulatorParams,
+}
+
+/// `[hydraulics.accumulator]`: the emergency accumulator on the pressure line.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AccumulatorParams {
+    pub volume_l: f64,
+    pub precharge_bar: f64,
+    pub polytropic_index: f64,
+    pub port_volume_l: f64,
+    pub check_q_nom_l_min: f64,
+    pub check_crack_bar: f64,
+    pub check_full_open_bar: f64,
+    pub charge_q_nom_l_min: f64,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -191,6 +206,27 @@ impl HydraulicParams {
             c.pos(&k("hose_volume_l"), cc.hose_volume_l);
             c.pos(&k("dead_volume_l"), cc.dead_volume_l);
         }
+        let a = &self.accumulator;
+        let k = |n: &str| format!("hydraulics.accumulator.{n}");
+        c.pos(&k("volume_l"), a.volume_l);
+        c.pos(&k("precharge_bar"), a.precharge_bar);
+        c.check(
+            &k("precharge_bar"),
+            a.precharge_bar,
+            a.precharge_bar < self.pump.p_set_bar,
+            "the precharge must be below the pump setting (pump.p_set_bar), or the accumulator never takes oil",
+        );
+        c.check(
+            &k("polytropic_index"),
+            a.polytropic_index,
+            (1.0..=1.67).contains(&a.polytropic_index),
+            "a gas's polytropic index lies in [1 (isothermal), 1.67 (monatomic adiabatic)]",
+        );
+        c.pos(&k("port_volume_l"), a.port_volume_l);
+        c.pos(&k("check_q_nom_l_min"), a.check_q_nom_l_min);
+        c.non_negative(&k("check_crack_bar"), a.check_crack_bar);
+        c.pos(&k("check_full_open_bar"), a.check_full_open_bar);
+        c.pos(&k("charge_q_nom_l_min"), a.charge_q_nom_l_min);
         c.finish()
     }
 }
