@@ -19,6 +19,7 @@ pub(crate) mod plot;
 #[cfg(feature = "gui")]
 pub mod render;
 pub mod runner;
+pub mod safety;
 pub mod scenario;
 pub mod scene;
 #[cfg(feature = "gui")]

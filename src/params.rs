@@ -29,6 +29,7 @@ pub struct Params {
     pub contact: ContactParams,
     pub hydraulics: crate::hydraulics::HydraulicParams,
     pub control: crate::control::ControlParams,
+    pub safety: crate::safety::SafetyParams,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -96,6 +97,7 @@ impl Params {
         let mut c = Checker::new("");
         c.nested(self.hydraulics.validate());
         c.nested(self.control.validate());
+        c.nested(self.safety.validate());
         c.above_up_to("simulation.dt_s", self.simulation.dt_s, 0.0, DT_MAX_S, "s");
         c.check(
             "environment.gravity_m_s2",

@@ -2,6 +2,7 @@
 //! timeline of valve commands. Built-ins ship as `assets/scenarios/NAME.toml`.
 
 use crate::control::{Mode, MruConfig};
+use crate::safety::{Fault, FaultKind};
 use crate::session::{Action, Axis, FORCE_TARGET_RANGE_N};
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use crate::vessel::VesselConfig;
@@ -63,6 +64,51 @@ pub struct Scenario {
     pub mru: MruConfig,
     #[serde(default)]
     pub events: Vec<Event>,
+    /// Instructor faults on the timeline.
+    #[serde(default)]
+    pub faults: Vec<ScenarioFault>,
+    #[serde(default)]
+    pub safety: ScenarioSafety,
+}
+
+/// `[safety]` in a scenario.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSafety {
+    /// false: an engineering test's bypass; the safety system raises and
+    /// counts down as ever, and logs the lift-off it would have started.
+    #[serde(default = "yes")]
+    pub auto_lift_off: bool,
+}
+
+impl Default for ScenarioSafety {
+    fn default() -> Self {
+        Self { auto_lift_off: true }
+    }
+}
+
+/// `[[faults]]`: a fault injected at `t_s`, cleared at `clear_t_s` if given.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFault {
+    pub t_s: f64,
+    pub kind: String,
+    /// `slew`, `luff` or `telescope`, for the faults on one axis.
+    pub axis: Option<String>,
+    /// Growth rate of a drift: m/s (`mru_drift`), N/s (`load_cell_drift`).
+    pub rate: Option<f64>,
+    pub clear_t_s: Option<f64>,
+}
+
+impl ScenarioFault {
+    /// The fault, once validated.
+    pub fn fault(&self) -> Option<Fault> {
+        Some(Fault {
+            kind: FaultKind::parse(&self.kind)?,
+            axis: self.axis.as_deref().and_then(Axis::parse),
+            rate: self.rate.unwrap_or(0.0),
+        })
+    }
 }
 
 /// Controller settings of a scenario (the rest comes from `[control]` in the
@@ -136,6 +182,10 @@ pub struct Event {
     /// The tip target's world velocity in AMC and bumper mode, m/s (bounded by
     /// the controller's speed limit).
     pub tip_vel_m_s: Option<[f64; 3]>,
+    /// The sea's significant wave height from now, m (an irregular sea),
+    /// reached over `hs_ramp_s` (default at once).
+    pub hs_m: Option<f64>,
+    pub hs_ramp_s: Option<f64>,
 }
 
 impl Event {
@@ -158,6 +208,10 @@ impl Event {
             .collect();
         out.extend(self.tip_vel_m_s.map(Action::TipVelocity));
         out.extend(self.mode().map(Action::RequestMode));
+        out.extend(self.hs_m.map(|hs_m| Action::SetSeaState {
+            hs_m,
+            ramp_s: self.hs_ramp_s.unwrap_or(0.0),
+        }));
         out
     }
 }
@@ -170,6 +224,8 @@ pub const TIP_LOAD_MAX_KG: f64 = 1000.0;
 pub const TIP_VEL_MAX_M_S: f64 = 1.0;
 /// The joystick smoothing a scenario may set, s.
 pub const JOYSTICK_TAU_MAX_S: f64 = 5.0;
+/// The largest Hs, m (as `vessel.hs_m` allows).
+pub const HS_MAX_M: f64 = 20.0;
 
 impl Scenario {
     /// Every field's range (the initial joints are checked against the loaded
@@ -224,11 +280,117 @@ impl Scenario {
                     c.within(&key(f), v, -1.0, 1.0, "(a spool command)");
                 }
             }
+            if let Some(h) = e.hs_m {
+                c.check(
+                    &key("hs_m"),
+                    h,
+                    matches!(self.vessel, VesselConfig::Irregular(_)),
+                    "an Hs change needs an irregular sea (vessel.kind = \"irregular\")",
+                );
+                c.within(&key("hs_m"), h, 0.0, HS_MAX_M, "m");
+            }
+            if let Some(r) = e.hs_ramp_s {
+                c.within(&key("hs_ramp_s"), r, 0.0, self.duration_s, "s (at most the run)");
+            }
+        }
+        for (k, f) in self.faults.iter().enumerate() {
+            self.validate_fault(&mut c, k, f);
         }
         c.finish()
     }
 
     /// A built-in name or a path to a TOML file.
+    fn validate_fault(&self, c: &mut Checker, k: usize, f: &ScenarioFault) {
+        let key = |n: &str| format!("faults[{k}].{n}");
+        let names: Vec<&str> = FaultKind::ALL.iter().map(|k| k.name()).collect();
+        let kind = FaultKind::parse(&f.kind);
+        c.check_shown(
+            &key("kind"),
+            &f.kind,
+            kind.is_some(),
+            format!("unknown fault; the faults are {}", names.join(", ")),
+        );
+        c.check(
+            &key("t_s"),
+            f.t_s,
+            f.t_s >= 0.0 && f.t_s <= self.duration_s,
+            format!("a fault must come within the run, [0, {}] s", self.duration_s),
+        );
+        if let Some(t) = f.clear_t_s {
+            c.check(
+                &key("clear_t_s"),
+                t,
+                t > f.t_s && t <= self.duration_s,
+                format!("must come after t_s and within the run (≤ {} s)", self.duration_s),
+            );
+        }
+        let Some(kind) = kind else { return };
+        match (&f.axis, kind.needs_axis()) {
+            (None, true) => c.check_shown(
+                &key("axis"),
+                "(missing)",
+                false,
+                format!(
+                    "{} hits one axis: give axis = \"slew\", \"luff\" or \"telescope\"",
+                    kind.name()
+                ),
+            ),
+            (Some(a), true) => c.check_shown(
+                &key("axis"),
+                a,
+                Axis::parse(a).is_some(),
+                "the axes are slew, luff and telescope",
+            ),
+            (Some(a), false) => c.check_shown(&key("axis"), a, false, format!("{} has no axis", kind.name())),
+            (None, false) => {}
+        }
+        match (kind.rate_unit(), f.rate) {
+            (Some(unit), Some(r)) => c.check(
+                &key("rate"),
+                r,
+                r != 0.0 && r.abs() <= if unit == "m/s" { 1.0 } else { 1e5 },
+                format!(
+                    "a drift's rate, non-zero, within ±{} {unit}",
+                    if unit == "m/s" { "1" } else { "1e5" }
+                ),
+            ),
+            (Some(unit), None) => c.check_shown(
+                &key("rate"),
+                "(missing)",
+                false,
+                format!("{} needs a rate in {unit}", kind.name()),
+            ),
+            (None, Some(r)) => c.check(&key("rate"), r, false, format!("{} has no rate", kind.name())),
+            (None, None) => {}
+        }
+    }
+
+    /// The timeline's actions in time order: the events' and the faults'.
+    pub fn timeline(&self) -> Vec<(f64, Action)> {
+        let mut out: Vec<(f64, Action)> = self
+            .events
+            .iter()
+            .flat_map(|e| e.actions().into_iter().map(move |a| (e.t_s, a)))
+            .collect();
+        for f in &self.faults {
+            if let Some(fault) = f.fault() {
+                out.push((f.t_s, Action::InjectFault(fault)));
+                if let Some(t) = f.clear_t_s {
+                    out.push((
+                        t,
+                        Action::ClearFault {
+                            kind: fault.kind,
+                            axis: fault.axis,
+                        },
+                    ));
+                }
+            }
+        }
+        // stable: at one time, events before faults, each in file order
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        out
+    }
+
     pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
         if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
             let mut s = Self::from_toml(text, &format!("assets/scenarios/{name}.toml"))?;

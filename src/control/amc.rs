@@ -58,6 +58,12 @@ pub struct AmcLoop {
 }
 
 impl AmcLoop {
+    /// Whether the compensation has fully faded in at `t_s`, `settle_s` after
+    /// its soft start (before that the tip still moves with the vessel).
+    pub fn settled(&self, t_s: f64, settle_s: f64) -> bool {
+        t_s - self.engaged_t_s >= self.soft_start_s + settle_s
+    }
+
     /// Engages at `t_s` with the tip held where it is now (no jump); the
     /// compensation fades in over `soft_start_s`.
     pub fn engage(

@@ -9,6 +9,7 @@ pub mod alarms;
 pub mod amc;
 pub mod bumper;
 pub mod joint;
+pub mod liftoff;
 pub mod mru;
 pub mod params;
 
@@ -23,6 +24,28 @@ use amc::{AmcLoop, LoopInput};
 use bumper::ForceLoop;
 use nalgebra::{Point3, Vector3};
 use thiserror::Error;
+
+/// One of the gangway's three axes (a joystick axis, a valve, a joint).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Axis {
+    Slew = 0,
+    Luff = 1,
+    Telescope = 2,
+}
+
+impl Axis {
+    pub const ALL: [Axis; 3] = [Axis::Slew, Axis::Luff, Axis::Telescope];
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Slew => "slew",
+            Axis::Luff => "luff",
+            Axis::Telescope => "telescope",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Axis> {
+        Axis::ALL.into_iter().find(|a| a.name() == s)
+    }
+}
 
 /// Operating mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -59,6 +82,8 @@ pub enum ModeRefusal {
         "bumper mode refused: the tip is {gap_m:.2} m from the platform face (at most {limit_m:.2} m, or in contact)"
     )]
     TooFar { gap_m: f64, limit_m: f64 },
+    #[error("mode change refused: the safety system holds the valves (lift-off or E-stop); reset first")]
+    SafetyHold,
 }
 
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -76,8 +101,11 @@ pub struct Measurements {
     pub qd: JointVector,
     /// The vessel's motion as the MRU reports it.
     pub vessel: VesselState,
-    /// Bumper load cell, N (≥ 0).
+    /// Bumper force, N (≥ 0): the load cell, or the bumper's deflection once
+    /// the safety system has found the load cell implausible.
     pub contact_force_n: f64,
+    /// The landed switch at the tip.
+    pub landed: bool,
     /// World x of the platform face, m (`None`: no platform to touch).
     pub face_x_m: Option<f64>,
 }
@@ -100,6 +128,20 @@ pub struct Controller {
     amc: Option<AmcLoop>,
     force: Option<ForceLoop>,
     alarms: Alarms,
+    /// The safety system's hold on the valves, above every mode.
+    hold: Hold,
+}
+
+/// What the safety system makes of the valves.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Hold {
+    /// The modes drive the valves.
+    #[default]
+    None,
+    /// The lift-off sequence drives them.
+    LiftOff(liftoff::LiftOff),
+    /// E-stop: every valve centred.
+    Estop,
 }
 
 impl Controller {
@@ -118,6 +160,7 @@ impl Controller {
             amc: None,
             force: None,
             alarms: Alarms::none(),
+            hold: Hold::None,
         })
     }
 
@@ -162,9 +205,34 @@ impl Controller {
         let offset = self.force.as_ref().map_or(0.0, |f| f.offset_m);
         self.amc.as_ref().map(|a| a.target_in_world + Vector3::x() * offset)
     }
+    /// Whether AMC runs and has settled `settle_s` after its soft start.
+    pub fn compensation_settled(&self, t_s: f64, settle_s: f64) -> bool {
+        self.amc.as_ref().is_some_and(|a| a.settled(t_s, settle_s))
+    }
+
     /// The desired joint state of the last AMC cycle.
     pub fn desired(&self) -> Option<amc::Desired> {
         self.amc.as_ref().map(|a| a.desired)
+    }
+
+    /// The safety system's hold on the valves.
+    pub fn hold(&self) -> Hold {
+        self.hold
+    }
+
+    /// The safety system takes the valves (`Hold::None` gives them back, in
+    /// joint mode with the joystick centred).
+    pub fn set_hold(&mut self, hold: Hold) {
+        if hold != Hold::None {
+            self.amc = None;
+            self.force = None;
+            self.mode = Mode::Joint;
+        }
+        self.joystick = [0.0; 3];
+        if hold == Hold::Estop {
+            self.u = [0.0; 3];
+        }
+        self.hold = hold;
     }
 
     /// Asks for a mode. Bumper mode needs the tip in contact or within the set
@@ -172,6 +240,9 @@ impl Controller {
     pub fn request_mode(&mut self, mode: Mode, m: &Measurements, model: &Model) -> Result<(), ModeRefusal> {
         if mode == self.mode {
             return Ok(());
+        }
+        if self.hold != Hold::None {
+            return Err(ModeRefusal::SafetyHold);
         }
         let tip = tip_in_world(model, m);
         let tip_base = crate::kinematics::tip_in_base(model, &m.q);
@@ -204,7 +275,7 @@ impl Controller {
                 };
                 let gap = face_x - tip.x;
                 let limit = self.params.bumper_engage_distance_m;
-                if m.contact_force_n <= 0.0 && gap > limit {
+                if !m.landed && m.contact_force_n <= 0.0 && gap > limit {
                     return Err(ModeRefusal::TooFar {
                         gap_m: gap,
                         limit_m: limit,
@@ -231,6 +302,19 @@ impl Controller {
         let p = &self.params;
         let mut alarms = Alarms::none();
         alarms.set(Alarm::ContactForceOutOfBand, m.contact_force_n > p.alarms.force_max_n);
+        match self.hold {
+            Hold::Estop => {
+                self.u = [0.0; 3];
+                self.alarms = alarms;
+                return self.u;
+            }
+            Hold::LiftOff(seq) => {
+                self.u = seq.valve_signals(&m.q);
+                self.alarms = alarms;
+                return self.u;
+            }
+            Hold::None => {}
+        }
         match (self.mode, self.amc.as_mut()) {
             (Mode::Joint, _) | (_, None) => {
                 self.u = joint::valve_signals(&self.u, &self.joystick, p.joystick_tau_s, dt_s);

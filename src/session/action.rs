@@ -2,16 +2,10 @@
 //! instructor or a scenario's timeline. A session is its scenario plus the
 //! actions it received, each at its step.
 
+pub use crate::control::Axis;
 use crate::control::{ControlError, Mode, ModeRefusal, PresetParams};
+use crate::safety::{Fault, FaultKind, SafetyRefusal};
 use thiserror::Error;
-
-/// One joystick axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Axis {
-    Slew = 0,
-    Luff = 1,
-    Telescope = 2,
-}
 
 /// An input to a [`super::Session`].
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +28,28 @@ pub enum Action {
     SetGains(Box<PresetParams>),
     /// Bumper-mode force target F_d, N (held within [`FORCE_TARGET_RANGE_N`]).
     SetForceTarget(f64),
+    /// The instructor injects a fault now.
+    InjectFault(Fault),
+    /// The instructor clears a fault.
+    ClearFault {
+        kind: FaultKind,
+        axis: Option<Axis>,
+    },
+    /// The sea's Hs, m, reached over `ramp_s` (an irregular sea only).
+    SetSeaState {
+        hs_m: f64,
+        ramp_s: f64,
+    },
+    /// The operator acknowledges the alarms (the horn stops).
+    Acknowledge,
+    /// The operator extends the countdown, once.
+    ExtendCountdown,
+    /// The operator lifts off now.
+    LiftOff,
+    /// The E-stop button.
+    EStop,
+    /// Back to normal after a finished lift-off or an E-stop.
+    SafetyReset,
 }
 
 /// The force targets an operator can set, N: from a light touch to twice the
@@ -47,6 +63,10 @@ pub enum Refusal {
     Mode(#[from] ModeRefusal),
     #[error(transparent)]
     Preset(#[from] ControlError),
+    #[error(transparent)]
+    Safety(#[from] SafetyRefusal),
+    #[error("no fault {0} is active to clear")]
+    NoSuchFault(String),
 }
 
 /// A refusal and when it happened.

@@ -51,7 +51,9 @@ pub type ActionObserver = Box<dyn FnMut(&AppliedAction) + Send>;
 pub struct Session {
     scenario: Scenario,
     rig: Rig,
-    /// The first scenario event not yet applied.
+    /// The scenario's timeline (events and faults) in time order, and the
+    /// first entry not yet applied.
+    timeline: Vec<(f64, Action)>,
     next_event: usize,
     refusals: Vec<TimedRefusal>,
     steps: u64,
@@ -70,6 +72,7 @@ impl Session {
     pub fn new(scenario: Scenario, scene: Scene, opts: &SessionOptions) -> Result<Self, SessionError> {
         let rig = rig_for(&scenario, scene, opts)?;
         let mut s = Self {
+            timeline: scenario.timeline(),
             scenario,
             rig,
             next_event: 0,
@@ -124,6 +127,38 @@ impl Session {
                 c.force_target_n = f.clamp(lo, hi);
                 Ok(())
             }
+            Action::InjectFault(f) => {
+                self.rig.inject(*f);
+                Ok(())
+            }
+            Action::ClearFault { kind, axis } => {
+                if self.rig.clear_fault(*kind, *axis) {
+                    Ok(())
+                } else {
+                    let label = crate::safety::Fault {
+                        kind: *kind,
+                        axis: *axis,
+                        rate: 0.0,
+                    }
+                    .label();
+                    Err(Refusal::NoSuchFault(label))
+                }
+            }
+            Action::SetSeaState { hs_m, ramp_s } => self.rig.set_hs(*hs_m, *ramp_s).map_err(Refusal::from),
+            Action::Acknowledge => {
+                self.rig.acknowledge();
+                Ok(())
+            }
+            Action::ExtendCountdown => self.rig.extend_countdown().map_err(Refusal::from),
+            Action::LiftOff => {
+                self.rig.lift_off_now();
+                Ok(())
+            }
+            Action::EStop => {
+                self.rig.press_estop();
+                Ok(())
+            }
+            Action::SafetyReset => self.rig.reset_safety().map_err(Refusal::from),
         };
         if let Err(r) = &outcome {
             self.refusals.push(TimedRefusal {
@@ -143,14 +178,13 @@ impl Session {
     }
 
     fn apply_due_events(&mut self) {
-        while let Some(e) = self.scenario.events.get(self.next_event) {
-            if e.t_s > self.rig.t_s() + 1e-9 {
+        while let Some((t_s, a)) = self.timeline.get(self.next_event) {
+            if *t_s > self.rig.t_s() + 1e-9 {
                 break;
             }
-            for a in e.actions() {
-                // a refusal is logged; the timeline goes on
-                let _ = self.apply(a);
-            }
+            // a refusal is logged; the timeline goes on
+            let a = a.clone();
+            let _ = self.apply(a);
             self.next_event += 1;
         }
     }
@@ -220,13 +254,19 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
         .clone()
         .or_else(|| scenario.control.preset.clone())
         .unwrap_or_else(|| control.default_preset.clone());
-    Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
+    let mut rig = Rig::new(scene, q0, options, &preset, scenario.mru.clone()).map_err(|e| match e {
         RigError::Sim(e) => SessionError::Sim(e),
         RigError::Control(source) => SessionError::Preset {
             scenario: scenario.name.clone(),
             source,
         },
-    })
+    })?;
+    rig.set_sea_state(match &scenario.vessel {
+        crate::vessel::VesselConfig::Irregular(c) => Some(c.hs_m),
+        _ => None,
+    });
+    rig.safety.set_auto_lift_off(scenario.safety.auto_lift_off);
+    Ok(rig)
 }
 
 /// The scenario's initial joints against the loaded model's limits (a user's

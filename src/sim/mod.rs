@@ -9,11 +9,16 @@
 //! motion from the old) is the semi-implicit Euler pattern for the oil-column
 //! springs: stable for ω·h < 2 and without artificial damping.
 
+mod monitor;
 mod rig;
 mod sample;
+mod sensors;
 
-pub use rig::{Rig, RigError};
-pub use sample::{Actuators, ControlState, CylinderState, Joints, LinePair, Pressures, Reliefs, Sample, VesselPose};
+pub use rig::{Rig, RigError, SOLVER_ALARM_HOLD_S};
+pub use sample::{
+    Actuators, ControlState, CylinderState, Joints, LinePair, Pressures, Reliefs, SafetySample, Sample, VesselPose,
+};
+pub use sensors::{Reading, Sensors};
 
 use crate::contact::ContactForce;
 use crate::dynamics::SingularMassMatrix;
@@ -68,6 +73,48 @@ pub struct SimOptions {
     pub contact_enabled: bool,
 }
 
+/// Mechanical and valve faults of the plant (the hydraulic ones are in
+/// [`crate::hydraulics::HydraulicFaults`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantFaults {
+    /// A spool frozen at this position, per axis.
+    pub spool_stuck: [Option<f64>; 3],
+    /// The telescope's sliding section jammed: its joint is locked.
+    pub telescope_locked: bool,
+    /// The slew motor's drive lost: no torque on the slewing ring.
+    pub slew_torque_lost: bool,
+}
+
+/// A linear ramp of the sea's scale from `from` at `t0_s` to `to` at `t1_s`
+/// (a linear sea: motions scale with the wave height, so Hs × s is the sea).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeaScale {
+    pub from: f64,
+    pub to: f64,
+    pub t0_s: f64,
+    pub t1_s: f64,
+}
+
+impl SeaScale {
+    pub const ONE: SeaScale = SeaScale {
+        from: 1.0,
+        to: 1.0,
+        t0_s: 0.0,
+        t1_s: 0.0,
+    };
+    /// Scale and its rate at `t_s`.
+    pub fn at(&self, t_s: f64) -> (f64, f64) {
+        if t_s >= self.t1_s || self.t1_s <= self.t0_s {
+            (self.to, 0.0)
+        } else if t_s <= self.t0_s {
+            (self.from, 0.0)
+        } else {
+            let rate = (self.to - self.from) / (self.t1_s - self.t0_s);
+            (self.from + rate * (t_s - self.t0_s), rate)
+        }
+    }
+}
+
 pub struct Simulation {
     pub scene: Scene,
     pub net: Network,
@@ -85,6 +132,8 @@ pub struct Simulation {
     vessel_now: VesselState,
     /// Whether the last step's hydraulic Newton iteration ran out of iterations.
     pub last_step_unconverged: bool,
+    pub faults: PlantFaults,
+    sea: SeaScale,
 }
 
 impl Simulation {
@@ -129,6 +178,8 @@ impl Simulation {
             world_from_face,
             vessel_now,
             last_step_unconverged: false,
+            faults: PlantFaults::default(),
+            sea: SeaScale::ONE,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -170,6 +221,61 @@ impl Simulation {
         self.vessel_now
     }
 
+    /// The vessel's state at `t_s` with the sea's scale applied.
+    fn vessel_at(&self, t_s: f64) -> VesselState {
+        let v = self.scene.vessel.state(t_s);
+        if self.sea == SeaScale::ONE {
+            return v;
+        }
+        let (k, kd) = self.sea.at(t_s);
+        let mut dof = [0.0; 6];
+        let mut rate = [0.0; 6];
+        let mut acc = [0.0; 6];
+        for i in 0..6 {
+            dof[i] = k * v.dof[i];
+            rate[i] = k * v.dof_rate[i] + kd * v.dof[i];
+            acc[i] = k * v.dof_acc[i] + 2.0 * kd * v.dof_rate[i];
+        }
+        VesselState::from_dofs(dof, rate, acc)
+    }
+
+    /// The sea's scale now (1 = the scenario's sea).
+    pub fn sea_scale(&self) -> f64 {
+        self.sea.at(self.t_s).0
+    }
+
+    /// Ramps the sea's scale to `to` over `ramp_s` from now.
+    pub fn ramp_sea(&mut self, to: f64, ramp_s: f64) {
+        let from = self.sea_scale();
+        self.sea = SeaScale {
+            from,
+            to,
+            t0_s: self.t_s,
+            t1_s: self.t_s + ramp_s.max(0.0),
+        };
+        self.vessel_now = self.vessel_at(self.t_s);
+    }
+
+    /// Spool positions on the valves now: the commands, or where a stuck
+    /// spool froze.
+    pub fn spools(&self) -> [f64; 3] {
+        let mut u = self.u.map(|v| v.clamp(-1.0, 1.0));
+        for (k, stuck) in self.faults.spool_stuck.iter().enumerate() {
+            if let Some(s) = stuck {
+                u[k] = *s;
+            }
+        }
+        u
+    }
+
+    /// Locks or frees the telescope (a jam stops it at once).
+    pub fn lock_telescope(&mut self, locked: bool) {
+        self.faults.telescope_locked = locked;
+        if locked {
+            self.mech.qd[TELESCOPE] = 0.0;
+        }
+    }
+
     /// World x of the platform face, m (`None` when contact is off or there is no face).
     pub fn platform_face_x_m(&self) -> Option<f64> {
         self.world_from_face.map(|f| f.translation.x)
@@ -205,11 +311,14 @@ impl Simulation {
     fn actuator_joint_forces(&self, q: &JointVector, qd: &JointVector) -> JointVector {
         let (m, t) = self.actuator_motion_and_transmission(q, qd);
         let x = &self.net.x;
-        let motor = self
-            .net
-            .slew
-            .motor
-            .shaft_torque(x[SLEW_NODES[1]] - x[SLEW_NODES[2]], m.motor_speed_rad_s);
+        let motor = if self.faults.slew_torque_lost {
+            0.0
+        } else {
+            self.net
+                .slew
+                .motor
+                .shaft_torque(x[SLEW_NODES[1]] - x[SLEW_NODES[2]], m.motor_speed_rad_s)
+        };
         let luff = self
             .net
             .luff
@@ -226,7 +335,7 @@ impl Simulation {
     /// Advances the whole model by one step.
     pub fn step(&mut self) -> Result<(), SimError> {
         let dt = self.options.dt_s;
-        let u = self.u.map(|v| v.clamp(-1.0, 1.0));
+        let u = self.spools();
         let motion = self.actuator_motion(&self.mech.q, &self.mech.qd);
         let unconverged_before = self.net.unconverged_steps;
         if let Err(e) = self.net.step(dt, &motion, &u) {
@@ -237,24 +346,37 @@ impl Simulation {
         let t0 = self.t_s;
         // the RK4 stages' times, written as `rk4_step` computes them
         let (t_half, t_end) = (t0 + dt / 2.0, t0 + dt);
-        let vessel = &self.scene.vessel;
         let stages = [
             (t0, self.vessel_now),
-            (t_half, vessel.state(t_half)),
-            (t_end, vessel.state(t_end)),
+            (t_half, self.vessel_at(t_half)),
+            (t_end, self.vessel_at(t_end)),
         ];
         let next = {
             let this = &*self;
             rk4_step(&this.mech, t0, dt, |t, q, qd| {
                 let v = match stages.iter().find(|(ts, _)| *ts == t) {
                     Some((_, v)) => *v,
-                    None => this.scene.vessel.state(t),
+                    None => this.vessel_at(t),
                 };
                 let tau = this.actuator_joint_forces(q, qd) + this.external_joint_forces(&v, q, qd);
-                this.scene.dynamics.forward_dynamics(q, qd, &tau, &v.base_motion(g))
+                let base = v.base_motion(g);
+                let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
+                    this.scene.dynamics.forward_dynamics(q, qd, tau, &base)
+                };
+                let free = fd(&tau)?;
+                if !this.faults.telescope_locked {
+                    return Ok(free);
+                }
+                // a locked joint: the constraint force λ along it that makes its
+                // acceleration zero, from the response to a unit force there
+                // (q̈ is affine in τ: q̈(τ + e) − q̈(τ) = D⁻¹ e)
+                let mut unit = tau;
+                unit[TELESCOPE] += 1.0;
+                let col = fd(&unit)? - free;
+                Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
             })
         };
-        self.mech = next.map_err(|e| self.diverged(e.into()))?;
+        self.mech = next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))?;
         self.t_s = t_end;
         self.vessel_now = stages[2].1;
         if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
@@ -319,7 +441,7 @@ impl Simulation {
                     velocity_m_s: sd[TELESCOPE],
                 },
             },
-            valve_signals: self.u.map(|v| v.clamp(-1.0, 1.0)),
+            valve_signals: self.spools(),
             pressures: Pressures {
                 pump_pa: x[P1],
                 slew: pair(SLEW_NODES[1], SLEW_NODES[2]),

@@ -1,13 +1,18 @@
 //! The gangway as an operator meets it: the plant ([`Simulation`]) with its
-//! control system (MRU → controller → valves) and the alarms. The runner, the
-//! window and the screenshot command all drive a `Rig`.
+//! sensors, its control system (MRU → controller → valves), its safety system
+//! and the instructor's faults. The runner, the window and the screenshot
+//! command all drive a `Rig` (through a session).
 
-use super::{ControlState, Sample, SimError, SimOptions, Simulation};
-use crate::control::{Alarm, Alarms, ControlError, Controller, Measurements, Mode, ModeRefusal, Mru, MruConfig};
+use super::monitor::Monitor;
+use super::sensors::Sensors;
+use super::{ControlState, SafetySample, Sample, SimError, SimOptions, Simulation};
+use crate::control::liftoff::LiftOff;
+use crate::control::{Alarm, Alarms, ControlError, Controller, Hold, Mode, ModeRefusal, MruConfig};
 use crate::kinematics::JointVector;
 use crate::model::{LUFF, SLEW, TELESCOPE};
+use crate::safety::{Fault, FaultKind, Faults, LiftOffCause, SafetyRefusal, SafetyState, SafetySystem};
 use crate::scene::Scene;
-use crate::units::{bar_to_pa, m3_s_to_l_min};
+use crate::units::{bar_to_pa, m3_s_to_l_min, BAR};
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -21,17 +26,29 @@ pub enum RigError {
 pub struct Rig {
     pub plant: Simulation,
     pub controller: Controller,
-    pub mru: Mru,
+    pub sensors: Sensors,
+    pub safety: SafetySystem,
+    faults: Faults,
+    monitor: Monitor,
     /// The controller runs every this many plant steps.
     control_every: u64,
     steps: u64,
     /// The solver's alarm shows until then, s (held so that an operator sees it).
     solver_alarm_until_s: f64,
+    /// The E-stop was pressed with its circuit failed (until a reset).
+    estop_failed: bool,
+    /// The sea's significant wave height as scenario and instructor set it, m
+    /// (`None`: a prescribed motion, not a sea state).
+    base_hs_m: Option<f64>,
 }
 
 /// How long the `solver_unconverged` alarm stays up after such a step, s: one
 /// step is 2 ms, far shorter than a frame of the panel.
 pub const SOLVER_ALARM_HOLD_S: f64 = 1.0;
+
+/// The accumulator's isolating valve closes once it is within this of the
+/// line again after a pump restart (recharged), Pa.
+const RECHARGED_PA: f64 = 2.0 * BAR;
 
 impl Rig {
     /// A rig at rest in joint mode with the named controller preset.
@@ -43,6 +60,7 @@ impl Rig {
         mru: MruConfig,
     ) -> Result<Self, RigError> {
         let control = scene.params.control.clone();
+        let safety = scene.params.safety.clone();
         let k_b = scene.params.contact.stiffness_n_m;
         let control_every = (1.0 / (control.rate_hz * options.dt_s)).round().max(1.0) as u64;
         let plant = Simulation::new(scene, q0, options)?;
@@ -50,11 +68,22 @@ impl Rig {
         Ok(Self {
             plant,
             controller,
-            mru: Mru::new(mru),
+            sensors: Sensors::new(mru),
+            monitor: Monitor::new(&safety),
+            safety: SafetySystem::new(safety),
+            faults: Faults::default(),
             control_every,
             steps: 0,
             solver_alarm_until_s: f64::NEG_INFINITY,
+            estop_failed: false,
+            base_hs_m: None,
         })
+    }
+
+    /// The sea state the motion was made for (`vessel` an irregular sea):
+    /// its Hs is monitored and can be ramped.
+    pub fn set_sea_state(&mut self, hs_m: Option<f64>) {
+        self.base_hs_m = hs_m;
     }
 
     pub fn t_s(&self) -> f64 {
@@ -66,21 +95,137 @@ impl Rig {
         self.control_every as f64 * self.plant.options.dt_s
     }
 
-    /// Asks for a mode; a refusal says why and changes nothing. (The MRU is
-    /// read on a copy: a mode switch must not advance the sensor's clock.)
-    pub fn request_mode(&mut self, mode: Mode) -> Result<(), ModeRefusal> {
-        let m = read_sensors(&self.plant, &mut self.mru.clone());
-        self.controller.request_mode(mode, &m, &self.plant.scene.model)
+    pub fn faults(&self) -> &Faults {
+        &self.faults
     }
 
-    /// Advances one plant step (the controller runs on its own cycle).
+    /// The sea's significant wave height now, m (`None` for a prescribed motion).
+    pub fn hs_m(&self) -> Option<f64> {
+        self.base_hs_m.map(|h| h * self.plant.sea_scale())
+    }
+
+    /// Asks for a mode; a refusal says why and changes nothing. (The sensors
+    /// are read on a copy: a mode switch must not advance their clocks.)
+    pub fn request_mode(&mut self, mode: Mode) -> Result<(), ModeRefusal> {
+        let r = self
+            .sensors
+            .clone()
+            .read(&self.plant, &self.faults, self.safety.params());
+        self.controller
+            .request_mode(mode, &r.measurements, &self.plant.scene.model)
+    }
+
+    /// Injects a fault now.
+    pub fn inject(&mut self, fault: Fault) {
+        let t = self.t_s();
+        self.faults.inject(fault, t);
+        self.apply_plant_faults();
+    }
+
+    /// Clears a fault; whether it was active.
+    pub fn clear_fault(&mut self, kind: FaultKind, axis: Option<crate::control::Axis>) -> bool {
+        let was = self.faults.clear(kind, axis);
+        self.apply_plant_faults();
+        was
+    }
+
+    /// The plant's side of the faults: pump, reliefs, spools, jams, drive.
+    fn apply_plant_faults(&mut self) {
+        let f = &self.faults;
+        let p = &mut self.plant;
+        p.net.faults.pump_tripped = f.has(FaultKind::PumpTrip);
+        for axis in crate::control::Axis::ALL {
+            let k = axis as usize;
+            p.net.faults.relief_stuck_open[k] = f.on_axis(FaultKind::ReliefStuckOpen, axis).is_some();
+            let stuck = f.on_axis(FaultKind::DcvStuck, axis).is_some();
+            p.faults.spool_stuck[k] = match (stuck, p.faults.spool_stuck[k]) {
+                (true, Some(s)) => Some(s),
+                (true, None) => Some(p.u[k].clamp(-1.0, 1.0)),
+                (false, _) => None,
+            };
+        }
+        let jam = f.has(FaultKind::TelescopeFreeze);
+        if jam != p.faults.telescope_locked {
+            p.lock_telescope(jam);
+        }
+        p.faults.slew_torque_lost = f.has(FaultKind::SlewMotorLoss);
+    }
+
+    /// Ramps the sea to `hs_m` over `ramp_s`; refused for a prescribed motion.
+    pub fn set_hs(&mut self, hs_m: f64, ramp_s: f64) -> Result<(), SafetyRefusal> {
+        let base = self.base_hs_m.ok_or(SafetyRefusal::NoSeaState)?;
+        self.plant.ramp_sea(hs_m / base, ramp_s);
+        Ok(())
+    }
+
+    /// The operator acknowledges the alarms.
+    pub fn acknowledge(&mut self) {
+        self.safety.acknowledge(self.t_s());
+    }
+
+    pub fn extend_countdown(&mut self) -> Result<(), SafetyRefusal> {
+        self.safety.extend(self.t_s())
+    }
+
+    /// The operator lifts off at once.
+    pub fn lift_off_now(&mut self) {
+        let d = self.safety.lift_off_now(self.t_s());
+        if d.start_lift_off.is_some() {
+            self.begin_lift_off();
+        }
+    }
+
+    /// The E-stop button.
+    pub fn press_estop(&mut self) {
+        let works = !self.faults.has(FaultKind::EstopFail);
+        self.safety.press_estop(self.t_s(), works);
+        if works {
+            self.controller.set_hold(Hold::Estop);
+        } else {
+            self.estop_failed = true;
+        }
+    }
+
+    /// Whether the lift-off sequence has reached its pose with the bumper clear.
+    pub fn lift_off_done(&self) -> bool {
+        match self.controller.hold() {
+            Hold::LiftOff(seq) => {
+                let p = &self.plant;
+                let force = p.contact(&p.vessel_state(), &p.mech.q, &p.mech.qd).force_n;
+                seq.reached(&p.mech.q) && force == 0.0
+            }
+            _ => false,
+        }
+    }
+
+    /// Back to normal (joint mode) from a finished lift-off or an E-stop.
+    pub fn reset_safety(&mut self) -> Result<(), SafetyRefusal> {
+        let done = self.lift_off_done();
+        self.safety.reset(self.t_s(), done)?;
+        self.estop_failed = false;
+        self.controller.set_hold(Hold::None);
+        Ok(())
+    }
+
+    fn begin_lift_off(&mut self) {
+        let lim = &self.plant.scene.model.limits;
+        let sp = self.safety.params();
+        let seq = LiftOff::plan(
+            &self.plant.mech.q,
+            &JointVector::from(lim.lower),
+            &JointVector::from(lim.upper),
+            sp.lift_off_luff_deg.to_radians(),
+            sp.lift_off_telescope_margin_m,
+            sp.lift_off_valve_max,
+        );
+        self.controller.set_hold(Hold::LiftOff(seq));
+    }
+
+    /// Advances one plant step (the controller and the safety system run on
+    /// their own cycle).
     pub fn step(&mut self) -> Result<(), SimError> {
         if self.steps.is_multiple_of(self.control_every) {
-            let m = read_sensors(&self.plant, &mut self.mru);
-            let dt = self.control_period_s();
-            let scene = &self.plant.scene;
-            let u = self.controller.update_with_dt(&m, &scene.model, &scene.actuators, dt);
-            self.plant.u = u;
+            self.control_cycle();
         }
         self.plant.step()?;
         self.steps += 1;
@@ -90,17 +235,78 @@ impl Rig {
         Ok(())
     }
 
-    /// The snapshot of now: the plant's state with the mode, the target and
-    /// every active alarm (the plant's and the controller's).
+    fn control_cycle(&mut self) {
+        let dt = self.control_period_s();
+        let sp = self.safety.params().clone();
+        let reading = self.sensors.read(&self.plant, &self.faults, &sp);
+        let mut m = reading.measurements;
+        // a load cell found implausible is replaced by the bumper's deflection
+        if self.safety.level(crate::safety::Cond::LoadCell).is_some() {
+            m.contact_force_n = reading.deflection_force_n.unwrap_or(0.0);
+        }
+        let scene = &self.plant.scene;
+        let u = self.controller.update_with_dt(&m, &scene.model, &scene.actuators, dt);
+        self.plant.u = u;
+        let acc_pa = self.plant.net.x[crate::hydraulics::ACC];
+        let (readings, raw) = self.monitor.assess(
+            &self.plant,
+            &self.controller,
+            &reading,
+            &m,
+            &sp,
+            self.hs_m(),
+            !self.faults.has(FaultKind::PumpTrip),
+            acc_pa,
+            self.estop_failed,
+        );
+        let force_limit = self.plant.scene.params.control.alarms.force_max_n;
+        let demands = self.safety.update(&readings, &raw, force_limit);
+        if demands.estop && self.controller.hold() != Hold::Estop {
+            self.controller.set_hold(Hold::Estop);
+        }
+        if demands.start_lift_off.is_some() {
+            self.begin_lift_off();
+        }
+        // the accumulator's isolating valve: open when the pump stops, closed
+        // again once the pump has recharged it
+        let net = &mut self.plant.net;
+        let line_pa = net.x[crate::hydraulics::P2];
+        if readings.pump_running {
+            if net.accumulator_valve_open && acc_pa >= line_pa - RECHARGED_PA {
+                net.accumulator_valve_open = false;
+            }
+        } else {
+            net.accumulator_valve_open = true;
+        }
+    }
+
+    /// Why the current lift-off started, if one runs.
+    pub fn lift_off_cause(&self) -> Option<LiftOffCause> {
+        self.safety.lift_off_cause()
+    }
+
+    /// The snapshot of now: the plant's state with the mode, the target,
+    /// every active alarm (the plant's and the controller's) and the safety state.
     pub fn sample(&self) -> Sample {
         let c = &self.controller;
         let mut s = self.plant.sample(ControlState {
             mode: c.mode(),
             alarms: c.alarms(),
             target_in_world: c.target_in_world(),
+            safety: SafetySample {
+                state: self.safety.state(),
+                warning_remaining_s: self.safety.warning_remaining_s(),
+                faults: self.faults.set(),
+                horn: self.safety.horn(),
+            },
         });
         s.control.alarms = self.plant_alarms(&s).union(s.control.alarms);
         s
+    }
+
+    /// Whether the safety state lets people cross (green).
+    pub fn safety_state(&self) -> SafetyState {
+        self.safety.state()
     }
 
     /// End stops, open reliefs and high pressure.
@@ -132,19 +338,5 @@ impl Rig {
             s.pressures.max_actuator_pa > bar_to_pa(a.pressure_high_bar),
         );
         alarms
-    }
-}
-
-/// What the sensors read now: encoders, the bumper's load cell and the MRU.
-fn read_sensors(p: &Simulation, mru: &mut Mru) -> Measurements {
-    let truth = p.vessel_state();
-    let (q, qd) = (p.mech.q, p.mech.qd);
-    Measurements {
-        t_s: p.t_s,
-        q,
-        qd,
-        vessel: mru.measure(p.t_s, &truth),
-        contact_force_n: p.contact(&truth, &q, &qd).force_n,
-        face_x_m: p.platform_face_x_m(),
     }
 }

@@ -103,6 +103,19 @@ pub struct ControlState {
     pub alarms: Alarms,
     /// The world tip target in AMC and bumper mode, m.
     pub target_in_world: Option<Point3<f64>>,
+    pub safety: SafetySample,
+}
+
+/// The safety system's state in a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SafetySample {
+    pub state: crate::safety::SafetyState,
+    /// Time left to the automatic lift-off while `alarm` counts down, s.
+    pub warning_remaining_s: Option<f64>,
+    /// Faults in effect (the instructor's, not what the system has found).
+    pub faults: crate::safety::FaultSet,
+    /// The alarm horn sounds.
+    pub horn: bool,
 }
 
 /// One instant of the simulation.

@@ -68,7 +68,13 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
             u_tele: None,
             mode: Some(if bumper { "bumper" } else { "amc" }.into()),
             tip_vel_m_s: None,
+            hs_m: None,
+            hs_ramp_s: None,
         }],
+        faults: Vec::new(),
+        // an operability analysis asks what the compensation can do: the
+        // safety system raises and logs, but does not lift off
+        safety: crate::scenario::ScenarioSafety { auto_lift_off: false },
     }
 }
 
