@@ -225,6 +225,8 @@ pub fn run_with(
         unconverged_steps: net.unconverged_steps,
         controller: session.rig().controller.preset_name().to_string(),
         refusals: session.refusals().iter().map(|r| r.to_string()).collect(),
+        alarm_log: session.rig().safety.log().to_vec(),
+        alarm_log_dropped: session.rig().safety.log_dropped(),
     });
     let summary_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| output_error(&summary_path, e))?;

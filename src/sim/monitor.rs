@@ -26,6 +26,8 @@ pub struct Monitor {
     force_history: VecDeque<(f64, f64)>,
     horizon_s: f64,
     saturated_since_s: Option<f64>,
+    /// Whether the force came from the bumper's deflection last cycle.
+    force_from_deflection: bool,
 }
 
 /// The level of a rising quantity against its limits.
@@ -60,6 +62,7 @@ impl Monitor {
             force_history: VecDeque::new(),
             horizon_s: p.hard_limit_horizon_s,
             saturated_since_s: None,
+            force_from_deflection: false,
         }
     }
 
@@ -91,7 +94,13 @@ impl Monitor {
         // the tracking quantities count once the compensation has faded in
         let tracking = compensating && c.compensation_settled(t, SETTLE_S);
         // the force's trend over the horizon: a stiff bumper's instantaneous
-        // rate at a landing says nothing of where the force is going
+        // rate at a landing says nothing of where the force is going (and a
+        // switch from the load cell to the deflection starts a new trend)
+        let from_deflection = m.contact_force_n != r.measurements.contact_force_n;
+        if from_deflection != self.force_from_deflection {
+            self.force_history.clear();
+            self.force_from_deflection = from_deflection;
+        }
         self.force_history.push_back((t, m.contact_force_n));
         while self.force_history.len() > 1 && self.force_history[0].0 < t - self.horizon_s - 1e-9 {
             self.force_history.pop_front();

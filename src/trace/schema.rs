@@ -91,7 +91,7 @@ fn relief_names(s: &Sample) -> String {
 }
 
 /// Every trace column, in CSV order.
-pub static COLUMNS: [Column; 36] = [
+pub static COLUMNS: [Column; 40] = [
     num("t_s", "s", "simulated time", |s| s.t_s),
     num("slew_rad", "rad", "slew angle (URDF coordinates)", |s| {
         s.joints.position[0]
@@ -233,6 +233,31 @@ pub static COLUMNS: [Column; 36] = [
         "alarms",
         "active alarms joined by `+` (the names are listed below)",
         |s| s.control.alarms.names(),
+    ),
+    text(
+        "safety_state",
+        "`normal`, `prealarm`, `alarm`, `lift_off` or `estop`",
+        |s| s.control.safety.state.name().into(),
+    ),
+    text(
+        "traffic_light",
+        "the light at the gangway root: `green`, `yellow` or `red`",
+        |s| s.control.safety.state.light().name().into(),
+    ),
+    text(
+        "warning_remaining_s",
+        "s to the automatic lift-off while `alarm` counts down (empty otherwise)",
+        |s| {
+            s.control
+                .safety
+                .warning_remaining_s
+                .map_or(String::new(), |v| format!("{v:.3}"))
+        },
+    ),
+    text(
+        "faults",
+        "injected faults in effect, joined by `+` (`kind` or `kind:axis`; empty when none)",
+        |s| s.control.safety.faults.names(),
     ),
 ];
 

@@ -98,6 +98,15 @@ pub struct Summary {
     pub alarms: BTreeMap<String, AlarmStat>,
     /// Mode requests the controller refused, with the time and the reason.
     pub refusals: Vec<String>,
+    /// The safety state at the end of the run.
+    pub safety_state: String,
+    /// Time spent in each safety state, s.
+    pub safety_state_s: BTreeMap<String, f64>,
+    /// The alarm log: every raise, escalation, acknowledgement and clear, and
+    /// every safety-state change, in time order.
+    pub alarm_log: Vec<crate::safety::LogEntry>,
+    /// Log entries past its capacity (counted, not kept).
+    pub alarm_log_dropped: u64,
 }
 
 impl Summary {
@@ -122,6 +131,8 @@ pub struct RunInfo {
     pub unconverged_steps: u64,
     pub controller: String,
     pub refusals: Vec<String>,
+    pub alarm_log: Vec<crate::safety::LogEntry>,
+    pub alarm_log_dropped: u64,
 }
 
 /// Gathers the summary from one sample per step.
@@ -140,6 +151,8 @@ pub struct SummaryBuilder {
     first_loss_t_s: Option<f64>,
     alarms: BTreeMap<String, AlarmStat>,
     unconverged_at_s: Vec<f64>,
+    safety_s: BTreeMap<&'static str, f64>,
+    last_safety: &'static str,
 }
 
 impl Default for SummaryBuilder {
@@ -170,6 +183,8 @@ impl SummaryBuilder {
             first_loss_t_s: None,
             alarms: BTreeMap::new(),
             unconverged_at_s: Vec::new(),
+            safety_s: BTreeMap::new(),
+            last_safety: "normal",
         }
     }
 
@@ -193,6 +208,9 @@ impl SummaryBuilder {
         if s.solver_unconverged && self.unconverged_at_s.len() < UNCONVERGED_LISTED {
             self.unconverged_at_s.push(s.t_s);
         }
+        let state = s.control.safety.state.name();
+        *self.safety_s.entry(state).or_insert(0.0) += dt;
+        self.last_safety = state;
         for a in s.control.alarms.iter() {
             let stat = self.alarms.entry(a.name().to_string()).or_insert(AlarmStat {
                 first_t_s: s.t_s,
@@ -249,6 +267,10 @@ impl SummaryBuilder {
             first_contact_loss_t_s: self.first_loss_t_s,
             alarms: self.alarms.clone(),
             refusals: run.refusals,
+            safety_state: self.last_safety.to_string(),
+            safety_state_s: self.safety_s.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+            alarm_log: run.alarm_log,
+            alarm_log_dropped: run.alarm_log_dropped,
         }
     }
 }
