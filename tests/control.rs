@@ -277,7 +277,10 @@ fn bumper_mode_pushes_to_the_platform_from_a_gap_and_back_to_amc_without_a_jump(
 
 #[test]
 fn a_target_out_of_reach_saturates_with_an_alarm_not_the_end_stop() {
-    // telescope nearly out; the operator pushes the target outwards at full speed
+    // telescope nearly out; the operator pushes the target outwards at full
+    // speed. The controller's own limit is under test: the safety system's
+    // lift-off is bypassed (with it, the same push ends in a hard-limit
+    // lift-off: the next test)
     let mut r = rig(
         "reference",
         Vector3::new(0.0, 0.0, 2.8),
@@ -285,6 +288,7 @@ fn a_target_out_of_reach_saturates_with_an_alarm_not_the_end_stop() {
         None,
         MruConfig::default(),
     );
+    r.safety.set_auto_lift_off(false);
     r.request_mode(Mode::Amc).unwrap();
     r.controller.joystick = [1.0, 0.0, 0.0];
     let mut saw_alarm = false;
@@ -307,6 +311,41 @@ fn a_target_out_of_reach_saturates_with_an_alarm_not_the_end_stop() {
     let t = r.controller.target_in_world().unwrap();
     let reach = 9.30 + (lim - 1.5);
     assert!(t.x <= reach && t.x > reach - 0.02, "target {t:?}, reach {reach}");
+}
+
+#[test]
+fn with_the_safety_system_the_same_push_lifts_off_before_the_end_stop() {
+    let mut r = rig(
+        "reference",
+        Vector3::new(0.0, 0.0, 2.8),
+        VesselConfig::Still,
+        None,
+        MruConfig::default(),
+    );
+    r.request_mode(Mode::Amc).unwrap();
+    r.controller.joystick = [1.0, 0.0, 0.0];
+    // the retraction runs at 60 % valve, about 0.2 m/s over 2.7 m
+    for _ in 0..(25 * 500) {
+        r.step().unwrap();
+        let s = r.sample();
+        assert!(
+            !s.control.alarms.contains(Alarm::EndStopTelescope),
+            "end stop at {}",
+            s.t_s
+        );
+    }
+    let log = r.safety.log();
+    let lift = log.iter().find(|e| e.name == "lift_off").expect("lifted off");
+    // stroke usage passed its alarm limit first; the countdown or the hard limit ended it
+    assert!(
+        log.iter().any(|e| e.name == "telescope_stroke" && e.t_s <= lift.t_s),
+        "{log:?}"
+    );
+    assert!(
+        r.lift_off_done(),
+        "retracted: {:?}, {lift:?}",
+        r.sample().joints.position
+    );
 }
 
 #[test]
