@@ -96,6 +96,9 @@ struct WindowArgs {
     /// Samples per pixel of the 3-D view, 4 (MSAA) or 1 (default: 4 on a GPU, 1 on a software renderer)
     #[arg(long)]
     msaa: Option<u32>,
+    /// Open the instructor station (faults, sea state, alarm log); `I` toggles it
+    #[arg(long)]
+    instructor: bool,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -405,6 +408,13 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
 #[cfg(feature = "gui")]
 fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    gangway_sim::app::run(source(cli), scenario, a.controller.clone(), a.bench, a.msaa)?;
+    gangway_sim::app::run(
+        source(cli),
+        scenario,
+        a.controller.clone(),
+        a.bench,
+        a.msaa,
+        a.instructor,
+    )?;
     Ok(())
 }

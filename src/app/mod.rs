@@ -58,6 +58,7 @@ pub fn run(
     controller: Option<String>,
     bench_s: Option<f64>,
     msaa: Option<u32>,
+    instructor: bool,
 ) -> Result<(), AppError> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()
@@ -73,6 +74,7 @@ pub fn run(
         controller,
         bench_s,
         msaa,
+        instructor,
         running: None,
         error: None,
     };
@@ -91,6 +93,8 @@ struct App {
     controller: Option<String>,
     bench_s: Option<f64>,
     msaa: Option<u32>,
+    /// Open the instructor station at start.
+    instructor: bool,
     running: Option<Running>,
     error: Option<AppError>,
 }
@@ -194,7 +198,11 @@ impl App {
             epoch: published.epoch,
             egui_ctx,
             egui_state,
-            ui_state: UiState::new(&self.scenario.name),
+            ui_state: {
+                let mut u = UiState::new(&self.scenario.name);
+                u.instructor.open = self.instructor;
+                u
+            },
             history: History::default(),
             sim,
             orbit: None,
@@ -356,6 +364,7 @@ impl Running {
                 vessel: self.ui_state.vessel,
             }),
             KeyCode::KeyH => self.ui_state.show_help = !self.ui_state.show_help,
+            KeyCode::KeyI => self.ui_state.instructor.open = !self.ui_state.instructor.open,
             KeyCode::F1 | KeyCode::F2 | KeyCode::F3 | KeyCode::F4 | KeyCode::F5 => {
                 let i = [KeyCode::F1, KeyCode::F2, KeyCode::F3, KeyCode::F4, KeyCode::F5]
                     .iter()

@@ -167,6 +167,7 @@ impl SimThread {
             Command::SetPreset(p) => Some(Action::SetPreset(p)),
             Command::SetGains(g) => Some(Action::SetGains(g)),
             Command::SetForceTarget(f) => Some(Action::SetForceTarget(f)),
+            Command::Session(a) => Some(a),
             Command::Pause(p) => {
                 self.paused = p;
                 self.reanchor();

@@ -5,6 +5,7 @@
 
 pub mod headless;
 mod plots;
+pub mod safety;
 
 pub use plots::History;
 
@@ -35,6 +36,8 @@ pub enum Command {
         scenario: String,
         vessel: VesselChoice,
     },
+    /// An action for the session as it is (safety buttons, instructor faults, sea state).
+    Session(crate::session::Action),
 }
 
 /// The vessel motions the panel offers.
@@ -71,6 +74,7 @@ pub struct Status {
     pub fps: f32,
     /// Whether a gamepad is connected (feature `gamepad`).
     pub gamepad: Option<String>,
+    pub safety: safety::SafetyView,
 }
 
 impl Status {
@@ -93,6 +97,7 @@ impl Status {
             drift_pct: 0.0,
             fps: 0.0,
             gamepad: None,
+            safety: safety::SafetyView::of(session),
         }
     }
 }
@@ -109,6 +114,8 @@ pub struct UiState {
     pub tp_s: f64,
     /// The area the panels left for the 3-D view in the last pass, points.
     pub central: Option<egui::Rect>,
+    /// The instructor station (hidden from the trainee's view until opened).
+    pub instructor: safety::InstructorState,
 }
 
 impl UiState {
@@ -122,6 +129,7 @@ impl UiState {
             hs_m: 2.5,
             tp_s: 8.0,
             central: None,
+            instructor: safety::InstructorState::default(),
         }
     }
 }
@@ -143,7 +151,11 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
         .resizable(false)
         .default_size(240.0)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| status_panel(ui, status));
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                safety::trainee_panel(ui, status, &mut cmds);
+                ui.separator();
+                status_panel(ui, status)
+            });
         });
     if state.show_plots {
         egui::Panel::bottom("plots")
@@ -158,6 +170,8 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ui.ctx(), help);
     }
+    safety::countdown_banner(ui.ctx(), status);
+    safety::instructor_window(ui.ctx(), &mut state.instructor, status, &mut cmds);
     state.central = Some(ui.available_rect_before_wrap());
     cmds
 }
@@ -414,6 +428,7 @@ const HELP_KEYS: &[(&str, &str)] = &[
     ("R", "reset the scenario"),
     ("F1 … F5", "camera: overview, operator, side, tip, platform"),
     ("mouse", "left drag: orbit · right drag: pan · wheel: zoom"),
+    ("I", "instructor station (faults, sea state, alarm log)"),
     ("H", "this help"),
     ("Esc", "quit"),
 ];

@@ -1,0 +1,356 @@
+//! The safety system in the panels: the trainee's traffic light, countdown
+//! banner, stroke-usage bar, force gauge, alarm list and safety buttons; and
+//! the instructor station (a window the trainee's view hides, `I` or
+//! `--instructor`): the fault menu, live or scheduled, sea-state ramps, the
+//! alarm log.
+
+use super::Command;
+use crate::control::Axis;
+use crate::safety::{Fault, FaultKind, Level, LogEntry, SafetyState, TrafficLight};
+use crate::session::{Action, Session};
+
+/// What the panels show of the safety system.
+#[derive(Debug, Clone, Default)]
+pub struct SafetyView {
+    /// Active conditions: name, text, level, acknowledged.
+    pub active: Vec<(&'static str, &'static str, Level, bool)>,
+    /// The last entries of the alarm log, oldest first.
+    pub log_tail: Vec<LogEntry>,
+    /// Telescope stroke used from mid-stroke (1 = at the end stop).
+    pub stroke_usage: f64,
+    /// The force limit, N (the gauge's full scale).
+    pub force_limit_n: f64,
+    pub hs_m: Option<f64>,
+    /// Whether the lift-off has finished (a reset is possible).
+    pub lift_off_done: bool,
+}
+
+/// Log entries the panels show.
+const LOG_SHOWN: usize = 40;
+
+impl SafetyView {
+    pub fn of(session: &Session) -> Self {
+        let rig = session.rig();
+        let lim = &rig.plant.scene.model.limits;
+        let q = rig.plant.mech.q[2];
+        let (lo, hi) = (lim.lower[2], lim.upper[2]);
+        let log = rig.safety.log();
+        Self {
+            active: rig
+                .safety
+                .active()
+                .map(|(c, l, ack)| (c.name(), c.text(), l, ack))
+                .collect(),
+            log_tail: log[log.len().saturating_sub(LOG_SHOWN)..].to_vec(),
+            stroke_usage: ((q - 0.5 * (lo + hi)).abs() / (0.5 * (hi - lo))).min(1.0),
+            force_limit_n: rig.plant.scene.params.control.alarms.force_max_n,
+            hs_m: rig.hs_m(),
+            lift_off_done: rig.lift_off_done(),
+        }
+    }
+}
+
+/// The instructor station's edits in progress.
+#[derive(Debug, Clone)]
+pub struct InstructorState {
+    pub open: bool,
+    pub kind: FaultKind,
+    pub axis: Axis,
+    pub rate: f64,
+    /// Delay before a scheduled fault, s.
+    pub delay_s: f64,
+    /// Faults waiting for their time (sim time s, fault).
+    pub scheduled: Vec<(f64, Fault)>,
+    pub hs_m: f64,
+    pub ramp_s: f64,
+}
+
+impl Default for InstructorState {
+    fn default() -> Self {
+        Self {
+            open: false,
+            kind: FaultKind::PumpTrip,
+            axis: Axis::Telescope,
+            rate: 0.02,
+            delay_s: 10.0,
+            scheduled: Vec::new(),
+            hs_m: 3.0,
+            ramp_s: 60.0,
+        }
+    }
+}
+
+pub fn light_color(l: TrafficLight) -> egui::Color32 {
+    match l {
+        TrafficLight::Green => egui::Color32::from_rgb(60, 200, 90),
+        TrafficLight::Yellow => egui::Color32::from_rgb(240, 200, 40),
+        TrafficLight::Red => egui::Color32::from_rgb(230, 50, 40),
+    }
+}
+
+/// The trainee's safety block: light, state, gauges, alarms and buttons.
+pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<Command>) {
+    let safety = &status.sample.control.safety;
+    let v = &status.safety;
+    let light = safety.state.light();
+    ui.horizontal(|ui| {
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 22.0), egui::Sense::hover());
+        ui.painter().circle_filled(rect.center(), 10.0, light_color(light));
+        ui.strong(format!("{} ({})", safety.state.name(), light.name()));
+    });
+    if let Some(left) = safety.warning_remaining_s {
+        ui.colored_label(light_color(TrafficLight::Red), format!("lift-off in {left:.1} s"));
+    }
+    if !safety.faults.is_empty() {
+        ui.small(format!("faults in effect: {}", safety.faults.names()));
+    }
+    ui.add(egui::ProgressBar::new(v.stroke_usage as f32).text(format!("stroke {:.0} %", v.stroke_usage * 100.0)));
+    let f = status.sample.contact_force_n;
+    let frac = (f / v.force_limit_n.max(1.0)).clamp(0.0, 1.0) as f32;
+    ui.add(egui::ProgressBar::new(frac).text(format!(
+        "force {:.1} kN (F_d {:.1})",
+        f / 1e3,
+        status.force_target_n / 1e3
+    )));
+    for (_, text, level, ack) in &v.active {
+        let color = if *level >= Level::Alarm {
+            light_color(TrafficLight::Red)
+        } else {
+            light_color(TrafficLight::Yellow)
+        };
+        let mark = if *ack { "" } else { " ●" };
+        ui.colored_label(color, format!("{}: {text}{mark}", level.name()));
+    }
+    ui.horizontal_wrapped(|ui| {
+        let unacked = v.active.iter().any(|a| !a.3);
+        if ui.add_enabled(unacked, egui::Button::new("Acknowledge")).clicked() {
+            cmds.push(Command::Session(Action::Acknowledge));
+        }
+        if ui
+            .add_enabled(safety.warning_remaining_s.is_some(), egui::Button::new("Extend"))
+            .clicked()
+        {
+            cmds.push(Command::Session(Action::ExtendCountdown));
+        }
+        let can_lift = !matches!(safety.state, SafetyState::LiftOff | SafetyState::Estop);
+        if ui.add_enabled(can_lift, egui::Button::new("Lift off")).clicked() {
+            cmds.push(Command::Session(Action::LiftOff));
+        }
+        let estop = egui::Button::new(egui::RichText::new("E-STOP").strong().color(egui::Color32::WHITE))
+            .fill(egui::Color32::from_rgb(180, 20, 20));
+        if ui.add(estop).clicked() {
+            cmds.push(Command::Session(Action::EStop));
+        }
+        let resettable =
+            safety.state == SafetyState::Estop || (safety.state == SafetyState::LiftOff && v.lift_off_done);
+        if ui.add_enabled(resettable, egui::Button::new("Reset")).clicked() {
+            cmds.push(Command::Session(Action::SafetyReset));
+        }
+    });
+}
+
+/// The red banner while `alarm` counts down; it flashes while the horn sounds
+/// (the visual strobe: no audio device is assumed).
+pub fn countdown_banner(ctx: &egui::Context, status: &super::Status) {
+    let safety = &status.sample.control.safety;
+    let Some(left) = safety.warning_remaining_s else {
+        return;
+    };
+    let flash = safety.horn && (status.sample.t_s * 2.0).fract() < 0.5;
+    let fill = if flash {
+        egui::Color32::from_rgb(255, 230, 0)
+    } else {
+        egui::Color32::from_rgb(200, 30, 30)
+    };
+    egui::Area::new(egui::Id::unique("countdown"))
+        .anchor(egui::Align2::CENTER_TOP, [0.0, 12.0])
+        .show(ctx, |ui| {
+            egui::Frame::new().fill(fill).inner_margin(10.0).show(ui, |ui| {
+                ui.label(
+                    egui::RichText::new(format!("CLEAR THE GANGWAY: lift-off in {left:.1} s"))
+                        .size(22.0)
+                        .strong()
+                        .color(egui::Color32::WHITE),
+                );
+            });
+        });
+}
+
+/// The instructor station.
+pub fn instructor_window(
+    ctx: &egui::Context,
+    st: &mut InstructorState,
+    status: &super::Status,
+    cmds: &mut Vec<Command>,
+) {
+    let t = status.sample.t_s;
+    // scheduled faults whose time has come
+    let (due, later): (Vec<_>, Vec<_>) = st.scheduled.drain(..).partition(|(at, _)| *at <= t);
+    st.scheduled = later;
+    cmds.extend(due.into_iter().map(|(_, f)| Command::Session(Action::InjectFault(f))));
+    if !st.open {
+        return;
+    }
+    let mut open = st.open;
+    egui::Window::new("Instructor station")
+        .open(&mut open)
+        .default_pos([300.0, 80.0])
+        .show(ctx, |ui| {
+            let safety = &status.sample.control.safety;
+            ui.horizontal(|ui| {
+                ui.label("trainee:");
+                ui.colored_label(light_color(safety.state.light()), safety.state.name());
+                if let Some(h) = status.safety.hs_m {
+                    ui.label(format!("Hs {h:.2} m"));
+                }
+            });
+            ui.separator();
+            ui.strong("Faults");
+            egui::ComboBox::from_id_salt("fault-kind")
+                .selected_text(st.kind.name())
+                .show_ui(ui, |ui| {
+                    for k in FaultKind::ALL {
+                        ui.selectable_value(&mut st.kind, k, k.name());
+                    }
+                });
+            if st.kind.needs_axis() {
+                egui::ComboBox::from_id_salt("fault-axis")
+                    .selected_text(st.axis.name())
+                    .show_ui(ui, |ui| {
+                        for a in Axis::ALL {
+                            ui.selectable_value(&mut st.axis, a, a.name());
+                        }
+                    });
+            }
+            if let Some(unit) = st.kind.rate_unit() {
+                ui.add(
+                    egui::DragValue::new(&mut st.rate)
+                        .speed(0.01)
+                        .suffix(format!(" {unit}")),
+                );
+            }
+            let fault = Fault {
+                kind: st.kind,
+                axis: st.kind.needs_axis().then_some(st.axis),
+                rate: if st.kind.rate_unit().is_some() { st.rate } else { 0.0 },
+            };
+            ui.horizontal(|ui| {
+                if ui.button("Inject now").clicked() {
+                    cmds.push(Command::Session(Action::InjectFault(fault)));
+                }
+                ui.add(egui::DragValue::new(&mut st.delay_s).range(0.0..=600.0).suffix(" s"));
+                if ui.button("Schedule").clicked() {
+                    st.scheduled.push((t + st.delay_s, fault));
+                }
+            });
+            for (at, f) in &st.scheduled {
+                ui.small(format!("{} at t = {at:.1} s", f.label()));
+            }
+            let active = safety.faults.names();
+            if !active.is_empty() {
+                ui.label(format!("in effect: {active}"));
+                if ui.button("Clear the selected fault").clicked() {
+                    cmds.push(Command::Session(Action::ClearFault {
+                        kind: fault.kind,
+                        axis: fault.axis,
+                    }));
+                }
+            }
+            ui.separator();
+            ui.strong("Sea state");
+            ui.add_enabled_ui(status.safety.hs_m.is_some(), |ui| {
+                ui.add(egui::Slider::new(&mut st.hs_m, 0.0..=6.0).text("Hs (m)"));
+                ui.add(egui::Slider::new(&mut st.ramp_s, 0.0..=600.0).text("ramp (s)"));
+                if ui.button("Apply").clicked() {
+                    cmds.push(Command::Session(Action::SetSeaState {
+                        hs_m: st.hs_m,
+                        ramp_s: st.ramp_s,
+                    }));
+                }
+            });
+            if status.safety.hs_m.is_none() {
+                ui.small("a prescribed motion: load an irregular sea to change Hs");
+            }
+            ui.separator();
+            ui.strong("Alarm log");
+            egui::ScrollArea::vertical().max_height(180.0).show(ui, |ui| {
+                for e in status.safety.log_tail.iter().rev() {
+                    ui.small(format!("{:8.2} {} {} {}", e.t_s, e.event, e.name, e.severity));
+                }
+            });
+        });
+    st.open = open;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ui::{draw, History, Status, UiState, VesselChoice};
+
+    /// Every text the panels lay out for `status`, and the commands of the pass.
+    fn texts(state: &mut UiState, status: &Status) -> (Vec<String>, Vec<Command>) {
+        let ctx = egui::Context::default();
+        let mut cmds = Vec::new();
+        let mut out = None;
+        for _ in 0..3 {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
+                ..Default::default()
+            };
+            out = Some(ctx.run_ui(input, |ui| cmds.extend(draw(ui, state, status, &History::default()))));
+        }
+        let shapes = out.expect("ran").shapes;
+        let mut found = Vec::new();
+        for s in shapes {
+            if let egui::epaint::Shape::Text(t) = s.shape {
+                found.push(t.galley.text().to_string());
+            }
+        }
+        (found, cmds)
+    }
+
+    fn alarmed_session() -> Session {
+        let sc = crate::Scenario::load("bumper").expect("built-in");
+        let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
+        s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))
+            .expect("fails");
+        while s.rig().safety_state() != SafetyState::Alarm {
+            s.step().expect("steps");
+        }
+        s
+    }
+
+    #[test]
+    fn the_trainee_sees_light_countdown_and_alarm_and_the_instructor_station_hides() {
+        let session = alarmed_session();
+        let status = Status::from_session(&session, VesselChoice::Scenario);
+        let mut state = UiState::new("bumper");
+        let (found, _) = texts(&mut state, &status);
+        let has = |t: &str| found.iter().any(|f| f.contains(t));
+        assert!(has("alarm (red)"), "{found:?}");
+        assert!(has("CLEAR THE GANGWAY: lift-off in"), "the countdown banner");
+        assert!(has("load cell disagrees"), "the alarm list");
+        assert!(has("faults in effect: load_cell_fail"));
+        assert!(!has("Instructor station"), "hidden from the trainee by default");
+        state.instructor.open = true;
+        let (found, _) = texts(&mut state, &status);
+        assert!(found.iter().any(|f| f.contains("Instructor station")));
+        assert!(found.iter().any(|f| f.contains("Alarm log")));
+    }
+
+    #[test]
+    fn a_scheduled_fault_is_sent_when_its_time_comes() {
+        let session = alarmed_session();
+        let status = Status::from_session(&session, VesselChoice::Scenario);
+        let mut state = UiState::new("bumper");
+        let f = Fault::new(FaultKind::PumpTrip);
+        state.instructor.scheduled = vec![(status.sample.t_s - 0.1, f), (status.sample.t_s + 5.0, f)];
+        let (_, cmds) = texts(&mut state, &status);
+        assert_eq!(
+            cmds,
+            vec![Command::Session(Action::InjectFault(f))],
+            "the due one, once"
+        );
+        assert_eq!(state.instructor.scheduled.len(), 1, "the later one waits");
+    }
+}
