@@ -6,7 +6,8 @@ struct Object {
     model: mat4x4<f32>,
     normal_matrix: mat4x4<f32>,
     color: vec4<f32>,
-    // x: 1 for the sea (water shading), y: 1 to skip the shadow lookup
+    // x: 1 for the sea (water shading), y: 1 to skip the shadow lookup,
+    // z: 1 for a lamp (its colour as it is)
     params: vec4<f32>,
 };
 
@@ -69,6 +70,9 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
         let h = normalize(l + v);
         let glint = pow(max(dot(n, h), 0.0), 180.0) * 3.0 * lit;
         color = base * (ambient + sun * n_dot_l * 0.35 * lit) * (1.0 - fresnel) + sky * fresnel + vec3<f32>(glint);
+    } else if (obj.params.z > 0.5) {
+        // a lamp lit from inside, brightest where it faces the eye
+        color = base * (0.8 + 0.4 * max(dot(n, v), 0.0));
     } else {
         let h = normalize(l + v);
         let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25 * lit * n_dot_l;

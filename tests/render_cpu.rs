@@ -122,7 +122,7 @@ fn the_cylinders_span_their_mounts_at_any_pose() {
     let pose = Isometry3::translation(0.3, -0.2, 0.8);
     for (luff, tele) in [(-0.26, 0.0), (0.0, 1.5), (0.43, 3.0)] {
         let q = JointVector::new(0.4, luff, tele);
-        let items = g.draw_items(model, &pose, &q, None);
+        let items = g.draw_items(model, &pose, &q, None, None);
         let poses = link_poses_in_world(model, &pose, &q);
         let at = |name: &str| poses[model.link_index(name).unwrap()].translation.vector;
         let cyl: Vec<_> = items.iter().filter(|i| i.mesh == MESH_CYLINDER).collect();

@@ -271,3 +271,30 @@ fn bad_screenshot_options_are_refused() {
     assert!(bad(-1.0, (64, 64)).contains("--time"));
     assert!(bad(0.0, (4, 64)).contains("--size"));
 }
+
+#[test]
+fn the_traffic_light_shows_the_safety_state() {
+    // the bumper scenario; a load-cell failure at 1 s raises an alarm (red) after 0.5 s
+    let text = format!(
+        "{}\n[[faults]]\nt_s = 1.0\nkind = \"load_cell_fail\"\n",
+        include_str!("../assets/scenarios/bumper.toml")
+    );
+    let sc = Scenario::from_toml(&text, "bumper-fault.toml").unwrap();
+    let size = (480, 270);
+    let lamp_pixel = |t: f64| {
+        let s = shot(&sc, t, CameraPreset::Side, size, false);
+        let scene = gangway_sim::scene::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+        let poses = link_poses_in_world(&scene.model, &s.world_from_vessel, &s.sample.joints.position);
+        let lamp = gangway_sim::render::traffic_light_in_world(&scene.model, &poses);
+        let p = s.camera.project(&lamp, size.0, size.1).expect("in front of the camera");
+        (pixel(&s.image, p), s.sample.control.safety.state)
+    };
+    let (green, state) = lamp_pixel(0.5);
+    assert_eq!(state.light(), gangway_sim::safety::TrafficLight::Green);
+    let (r, g, b) = (green[0] as i32, green[1] as i32, green[2] as i32);
+    assert!(g > 150 && g > r + 60 && g > b + 60, "green lamp: {green:?}");
+    let (red, state) = lamp_pixel(2.5);
+    assert_eq!(state.light(), gangway_sim::safety::TrafficLight::Red, "{state:?}");
+    let (r, g, b) = (red[0] as i32, red[1] as i32, red[2] as i32);
+    assert!(r > 150 && r > g + 80 && r > b + 80, "red lamp: {red:?}");
+}

@@ -25,6 +25,8 @@ pub struct DrawItem {
     pub mesh: usize,
     pub world_from_mesh: Mat4,
     pub rgba: [f32; 4],
+    /// Lit from inside (a lamp): its colour is shown as it is, not shaded.
+    pub emissive: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -58,6 +60,32 @@ pub struct SceneGeometry {
 const STEEL: [f32; 4] = [0.26, 0.28, 0.31, 1.0];
 const CHROME: [f32; 4] = [0.65, 0.68, 0.72, 1.0];
 const TARGET_GREEN: [f32; 4] = [0.02, 0.75, 0.05, 1.0];
+const LAMP_HOUSING: [f32; 4] = [0.05, 0.05, 0.05, 1.0];
+
+/// The traffic light at the gangway root, in the frame of the slew body's
+/// parent (the pedestal), m: beside the king, facing aft and outboard where
+/// people queue to cross.
+pub const TRAFFIC_LIGHT_IN_PEDESTAL_M: [f64; 3] = [-0.75, -1.2, 1.5];
+/// The lamp's radius, m.
+pub const TRAFFIC_LIGHT_RADIUS_M: f32 = 0.2;
+
+/// The lamp's colour for a light (display values, bright: it is lit from inside).
+pub fn traffic_light_rgba(light: crate::safety::TrafficLight) -> [f32; 4] {
+    use crate::safety::TrafficLight::*;
+    match light {
+        Green => [0.1, 1.0, 0.2, 1.0],
+        Yellow => [1.0, 0.85, 0.0, 1.0],
+        Red => [1.0, 0.05, 0.02, 1.0],
+    }
+}
+
+/// Where the traffic light's lamp is in the world, m.
+pub fn traffic_light_in_world(model: &Model, poses: &[Isometry3<f64>]) -> Point3<f64> {
+    let king = model.bodies[0].link;
+    let base = model.links[king].parent.unwrap_or(model.vessel_link);
+    let [x, y, z] = TRAFFIC_LIGHT_IN_PEDESTAL_M;
+    poses[base] * Point3::new(x, y, z)
+}
 
 /// URDF colours are written as display (sRGB) values; the renderer lights in linear.
 pub(crate) fn srgb_to_linear(c: [f32; 4]) -> [f32; 4] {
@@ -140,13 +168,14 @@ impl SceneGeometry {
     }
 
     /// The draw list for joint values `q` with the vessel at `world_from_vessel`;
-    /// `target` adds the AMC target marker.
+    /// `target` adds the AMC target marker, `light` the traffic light's lamp.
     pub fn draw_items(
         &self,
         model: &Model,
         world_from_vessel: &Isometry3<f64>,
         q: &JointVector,
         target: Option<&Point3<f64>>,
+        light: Option<crate::safety::TrafficLight>,
     ) -> Vec<DrawItem> {
         let poses = link_poses_in_world(model, world_from_vessel, q);
         let mut items: Vec<DrawItem> = self
@@ -156,6 +185,7 @@ impl SceneGeometry {
                 mesh: v.mesh,
                 world_from_mesh: mat4_from_isometry(&poses[v.link]) * v.link_from_mesh,
                 rgba: v.rgba,
+                emissive: false,
             })
             .collect();
         for c in &self.cylinders {
@@ -180,11 +210,13 @@ impl SceneGeometry {
                 mesh: MESH_CYLINDER,
                 world_from_mesh: place(a, barrel, c.barrel_radius_m),
                 rgba: STEEL,
+                emissive: false,
             });
             items.push(DrawItem {
                 mesh: MESH_CYLINDER,
                 world_from_mesh: place(b - dir * rod as f64, rod, c.rod_radius_m),
                 rgba: CHROME,
+                emissive: false,
             });
         }
         if let Some(t) = target {
@@ -193,6 +225,25 @@ impl SceneGeometry {
                 mesh: MESH_SPHERE,
                 world_from_mesh: mat4_from_isometry(&iso) * Mat4::from_scale(Vec3::splat(0.12)),
                 rgba: TARGET_GREEN,
+                emissive: false,
+            });
+        }
+        if let Some(light) = light {
+            let p = traffic_light_in_world(model, &poses);
+            let rot = poses[model.vessel_link].rotation;
+            let at = |dz: f64| Isometry3::from_parts(nalgebra::Translation3::new(p.x, p.y, p.z + dz), rot);
+            // a dark housing on a post, the lamp in front of it
+            items.push(DrawItem {
+                mesh: MESH_CYLINDER,
+                world_from_mesh: mat4_from_isometry(&at(-0.75)) * Mat4::from_scale(Vec3::new(0.05, 0.05, 1.5)),
+                rgba: LAMP_HOUSING,
+                emissive: false,
+            });
+            items.push(DrawItem {
+                mesh: MESH_SPHERE,
+                world_from_mesh: mat4_from_isometry(&at(0.0)) * Mat4::from_scale(Vec3::splat(TRAFFIC_LIGHT_RADIUS_M)),
+                rgba: traffic_light_rgba(light),
+                emissive: true,
             });
         }
         items

@@ -11,7 +11,9 @@ pub mod offscreen;
 pub mod view;
 
 pub use camera::{Camera, CameraPreset, OrbitCamera};
-pub use frame::{DrawItem, SceneGeometry, SeaGrid};
+pub use frame::{
+    traffic_light_in_world, traffic_light_rgba, DrawItem, SceneGeometry, SeaGrid, TRAFFIC_LIGHT_IN_PEDESTAL_M,
+};
 pub use gpu::{FrameInput, Renderer, UiPaint};
 pub use mesh::{Mesh, MeshError};
 pub use offscreen::{Offscreen, RenderError};

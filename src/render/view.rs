@@ -64,9 +64,13 @@ impl SceneView {
     ) -> FrameData {
         let pose = Self::world_from_vessel(sample);
         let target = sample.control.target_in_world;
-        let items = self
-            .geometry
-            .draw_items(model, &pose, &sample.joints.position, target.as_ref());
+        let items = self.geometry.draw_items(
+            model,
+            &pose,
+            &sample.joints.position,
+            target.as_ref(),
+            Some(sample.control.safety.state.light()),
+        );
         let (sea_positions, sea_normals) = self
             .sea
             .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);

@@ -299,7 +299,7 @@ impl Renderer {
         let mut objects: Vec<Object> = frame
             .items
             .iter()
-            .map(|item| Object::new(item.world_from_mesh, item.rgba, false))
+            .map(|item| Object::shaded(item.world_from_mesh, item.rgba, false, item.emissive))
             .collect();
         let sea_slot = objects.len();
         objects.push(Object::new(Mat4::IDENTITY, SEA_BLUE, true));

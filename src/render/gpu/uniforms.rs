@@ -20,7 +20,7 @@ pub(super) struct Globals {
     pub sky_top: Vec4,
 }
 
-/// Per draw: placement, normal matrix, colour; params.x = 1 for water.
+/// Per draw: placement, normal matrix, colour; params.x = 1 for water, params.z = 1 for a lamp (unshaded).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(super) struct Object {
@@ -32,6 +32,11 @@ pub(super) struct Object {
 
 impl Object {
     pub fn new(model: Mat4, color: [f32; 4], water: bool) -> Self {
+        Self::shaded(model, color, water, false)
+    }
+
+    /// As [`Self::new`]; `emissive` shows the colour unshaded (a lamp).
+    pub fn shaded(model: Mat4, color: [f32; 4], water: bool, emissive: bool) -> Self {
         let upper = Mat3::from_mat4(model);
         // a degenerate placement (zero scale) keeps its normals as they are
         let normal = if upper.determinant().abs() > f32::EPSILON {
@@ -43,7 +48,12 @@ impl Object {
             model,
             normal_matrix: Mat4::from_mat3(normal),
             color: Vec4::from_array(color),
-            params: Vec4::new(if water { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0),
+            params: Vec4::new(
+                if water { 1.0 } else { 0.0 },
+                0.0,
+                if emissive { 1.0 } else { 0.0 },
+                0.0,
+            ),
         }
     }
 }
