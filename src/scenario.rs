@@ -186,6 +186,9 @@ pub struct Event {
     /// reached over `hs_ramp_s` (default at once).
     pub hs_m: Option<f64>,
     pub hs_ramp_s: Option<f64>,
+    /// With `hs_m`: a new peak period, s, and heading, deg (the new sea fades in).
+    pub tp_s: Option<f64>,
+    pub heading_deg: Option<f64>,
 }
 
 impl Event {
@@ -210,6 +213,8 @@ impl Event {
         out.extend(self.mode().map(Action::RequestMode));
         out.extend(self.hs_m.map(|hs_m| Action::SetSeaState {
             hs_m,
+            tp_s: self.tp_s,
+            heading_deg: self.heading_deg,
             ramp_s: self.hs_ramp_s.unwrap_or(0.0),
         }));
         out
@@ -288,6 +293,19 @@ impl Scenario {
                     "an Hs change needs an irregular sea (vessel.kind = \"irregular\")",
                 );
                 c.within(&key("hs_m"), h, 0.0, HS_MAX_M, "m");
+            }
+            for (f, v) in [("tp_s", e.tp_s), ("heading_deg", e.heading_deg)] {
+                if let Some(v) = v {
+                    c.check(
+                        &key(f),
+                        v,
+                        e.hs_m.is_some(),
+                        "give it with hs_m (the sea state's height)",
+                    );
+                }
+            }
+            if let Some(t) = e.tp_s {
+                c.within(&key("tp_s"), t, 2.0, 30.0, "s");
             }
             if let Some(r) = e.hs_ramp_s {
                 c.within(&key("hs_ramp_s"), r, 0.0, self.duration_s, "s (at most the run)");

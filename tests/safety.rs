@@ -378,3 +378,111 @@ mode = "amc"
     assert!(first(log, "raise", "pump_stopped", 5.0).is_some());
     assert!(first(log, "clear", "pump_stopped", 12.0).is_some());
 }
+
+fn irregular(duration_s: f64) -> Scenario {
+    let toml = format!(
+        r#"
+name = "sea"
+duration_s = {duration_s}
+[initial]
+slew_deg = 0.0
+luff_deg = 0.0
+telescope_m = 1.5
+[vessel]
+kind = "irregular"
+hs_m = 2.0
+tp_s = 8.0
+heading_deg = 180.0
+seed = 3
+[platform]
+contact = false
+"#
+    );
+    Scenario::from_toml(&toml, "sea.toml").expect("test scenario")
+}
+
+#[test]
+fn an_hs_ramp_scales_the_sea_and_the_monitor_sees_the_new_hs() {
+    let mut a = session(irregular(40.0));
+    let mut b = session(irregular(40.0));
+    a.apply(Action::SetSeaState {
+        hs_m: 3.0,
+        tp_s: None,
+        heading_deg: None,
+        ramp_s: 10.0,
+    })
+    .expect("an irregular sea");
+    run_to(&mut a, 12.0, |_| {});
+    run_to(&mut b, 12.0, |_| {});
+    // linear response: after the ramp the motion is 1.5 times the same sea's
+    let (va, vb) = (a.rig().plant.vessel_state(), b.rig().plant.vessel_state());
+    for k in 0..6 {
+        assert!(
+            (va.dof[k] - 1.5 * vb.dof[k]).abs() <= 1e-12 * (1.0 + vb.dof[k].abs()),
+            "dof {k}: {} vs 1.5 × {}",
+            va.dof[k],
+            vb.dof[k]
+        );
+    }
+    assert_eq!(a.rig().hs_m(), Some(3.0));
+    let log = a.rig().safety.log();
+    assert!(
+        first(log, "raise", "sea_state", 0.0).is_some(),
+        "Hs above the in-service limit"
+    );
+}
+
+#[test]
+fn a_new_heading_fades_in_without_a_jump_and_then_is_the_sea() {
+    let mut s = session(irregular(40.0));
+    run_to(&mut s, 5.0, |_| {});
+    let before = s.rig().plant.vessel_state();
+    s.apply(Action::SetSeaState {
+        hs_m: 2.0,
+        tp_s: Some(9.0),
+        heading_deg: Some(150.0),
+        ramp_s: 20.0,
+    })
+    .expect("a valid sea");
+    assert_eq!(
+        s.rig().plant.vessel_state().dof,
+        before.dof,
+        "no jump at the start of the fade"
+    );
+    // during the fade the rates and accelerations are the derivatives of the
+    // motion (central differences over the 2 ms steps)
+    let mut states = Vec::new();
+    run_to(&mut s, 26.0, |s| states.push(s.rig().plant.vessel_state()));
+    let dt = s.dt_s();
+    let mut worst: f64 = 0.0;
+    for w in states.windows(3).step_by(97) {
+        for k in 0..6 {
+            let fd = (w[2].dof[k] - w[0].dof[k]) / (2.0 * dt);
+            let fdd = (w[2].dof_rate[k] - w[0].dof_rate[k]) / (2.0 * dt);
+            worst = worst
+                .max((fd - w[1].dof_rate[k]).abs() / (1.0 + w[1].dof_rate[k].abs()))
+                .max((fdd - w[1].dof_acc[k]).abs() / (1.0 + w[1].dof_acc[k].abs()));
+        }
+    }
+    assert!(worst < 1e-4, "rates consistent with the motion: {worst:e}");
+    assert!(!s.rig().plant.fading(), "the fade ended");
+    // the new sea alone now: the same as a session started in it
+    let mut fresh_sc = irregular(40.0);
+    if let gangway_sim::vessel::VesselConfig::Irregular(c) = &mut fresh_sc.vessel {
+        c.tp_s = 9.0;
+        c.heading_deg = 150.0;
+    }
+    let mut fresh = session(fresh_sc);
+    run_to(&mut fresh, 26.0, |_| {});
+    assert_eq!(s.rig().plant.vessel_state().dof, fresh.rig().plant.vessel_state().dof);
+    let bad = s.apply(Action::SetSeaState {
+        hs_m: 2.0,
+        tp_s: Some(50.0),
+        heading_deg: None,
+        ramp_s: 1.0,
+    });
+    assert!(
+        bad.is_err_and(|e| e.to_string().contains("tp_s")),
+        "a Tp out of range is refused"
+    );
+}

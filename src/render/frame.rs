@@ -79,6 +79,16 @@ pub fn traffic_light_rgba(light: crate::safety::TrafficLight) -> [f32; 4] {
     }
 }
 
+/// The lamp's colour at `t_s`: the light's, flashing white at 2 Hz while the
+/// alarm horn sounds (the strobe for a scene without audio).
+pub fn lamp_rgba(light: crate::safety::TrafficLight, horn: bool, t_s: f64) -> [f32; 4] {
+    if horn && (t_s * 2.0).fract() >= 0.5 {
+        [1.0, 1.0, 1.0, 1.0]
+    } else {
+        traffic_light_rgba(light)
+    }
+}
+
 /// Where the traffic light's lamp is in the world, m.
 pub fn traffic_light_in_world(model: &Model, poses: &[Isometry3<f64>]) -> Point3<f64> {
     let king = model.bodies[0].link;
@@ -168,14 +178,15 @@ impl SceneGeometry {
     }
 
     /// The draw list for joint values `q` with the vessel at `world_from_vessel`;
-    /// `target` adds the AMC target marker, `light` the traffic light's lamp.
+    /// `target` adds the AMC target marker, `lamp` the traffic light's lamp in
+    /// that colour (see [`lamp_rgba`]).
     pub fn draw_items(
         &self,
         model: &Model,
         world_from_vessel: &Isometry3<f64>,
         q: &JointVector,
         target: Option<&Point3<f64>>,
-        light: Option<crate::safety::TrafficLight>,
+        lamp: Option<[f32; 4]>,
     ) -> Vec<DrawItem> {
         let poses = link_poses_in_world(model, world_from_vessel, q);
         let mut items: Vec<DrawItem> = self
@@ -228,7 +239,7 @@ impl SceneGeometry {
                 emissive: false,
             });
         }
-        if let Some(light) = light {
+        if let Some(rgba) = lamp {
             let p = traffic_light_in_world(model, &poses);
             let rot = poses[model.vessel_link].rotation;
             let at = |dz: f64| Isometry3::from_parts(nalgebra::Translation3::new(p.x, p.y, p.z + dz), rot);
@@ -242,7 +253,7 @@ impl SceneGeometry {
             items.push(DrawItem {
                 mesh: MESH_SPHERE,
                 world_from_mesh: mat4_from_isometry(&at(0.0)) * Mat4::from_scale(Vec3::splat(TRAFFIC_LIGHT_RADIUS_M)),
-                rgba: traffic_light_rgba(light),
+                rgba,
                 emissive: true,
             });
         }
@@ -308,5 +319,19 @@ impl SeaGrid {
             }
         }
         (pos, nor)
+    }
+}
+
+#[cfg(test)]
+mod lamp_tests {
+    use super::*;
+    use crate::safety::TrafficLight;
+
+    #[test]
+    fn the_lamp_strobes_only_while_the_horn_sounds() {
+        let red = traffic_light_rgba(TrafficLight::Red);
+        assert_eq!(lamp_rgba(TrafficLight::Red, false, 0.75), red);
+        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.25), red);
+        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.75), [1.0; 4]);
     }
 }

@@ -69,7 +69,11 @@ impl SceneView {
             &pose,
             &sample.joints.position,
             target.as_ref(),
-            Some(sample.control.safety.state.light()),
+            Some(super::frame::lamp_rgba(
+                sample.control.safety.state.light(),
+                sample.control.safety.horn,
+                sample.t_s,
+            )),
         );
         let (sea_positions, sea_normals) = self
             .sea

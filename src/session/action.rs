@@ -35,9 +35,12 @@ pub enum Action {
         kind: FaultKind,
         axis: Option<Axis>,
     },
-    /// The sea's Hs, m, reached over `ramp_s` (an irregular sea only).
+    /// The sea's Hs, m, and optionally a new peak period and heading, reached
+    /// over `ramp_s` (an irregular sea only).
     SetSeaState {
         hs_m: f64,
+        tp_s: Option<f64>,
+        heading_deg: Option<f64>,
         ramp_s: f64,
     },
     /// The operator acknowledges the alarms (the horn stops).
@@ -67,6 +70,10 @@ pub enum Refusal {
     Safety(#[from] SafetyRefusal),
     #[error("no fault {0} is active to clear")]
     NoSuchFault(String),
+    #[error("sea state refused: {0}")]
+    Sea(#[source] crate::validate::Invalid),
+    #[error("sea state refused: {0}")]
+    SeaModel(String),
 }
 
 /// A refusal and when it happened.

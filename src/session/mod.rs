@@ -144,7 +144,12 @@ impl Session {
                     Err(Refusal::NoSuchFault(label))
                 }
             }
-            Action::SetSeaState { hs_m, ramp_s } => self.rig.set_hs(*hs_m, *ramp_s).map_err(Refusal::from),
+            Action::SetSeaState {
+                hs_m,
+                tp_s,
+                heading_deg,
+                ramp_s,
+            } => self.rig.change_sea(*hs_m, *tp_s, *heading_deg, *ramp_s),
             Action::Acknowledge => {
                 self.rig.acknowledge();
                 Ok(())
@@ -262,7 +267,7 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
         },
     })?;
     rig.set_sea_state(match &scenario.vessel {
-        crate::vessel::VesselConfig::Irregular(c) => Some(c.hs_m),
+        crate::vessel::VesselConfig::Irregular(c) => Some(c.clone()),
         _ => None,
     });
     rig.safety.set_auto_lift_off(scenario.safety.auto_lift_off);

@@ -85,8 +85,9 @@ pub struct PlantFaults {
     pub slew_torque_lost: bool,
 }
 
-/// A linear ramp of the sea's scale from `from` at `t0_s` to `to` at `t1_s`
-/// (a linear sea: motions scale with the wave height, so Hs × s is the sea).
+/// A smooth ramp (smoothstep: no jump in the motion's rate) of the sea's
+/// scale from `from` at `t0_s` to `to` at `t1_s` (a linear sea: motions scale
+/// with the wave height, so Hs × s is the sea).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeaScale {
     pub from: f64,
@@ -102,16 +103,45 @@ impl SeaScale {
         t0_s: 0.0,
         t1_s: 0.0,
     };
-    /// Scale and its rate at `t_s`.
-    pub fn at(&self, t_s: f64) -> (f64, f64) {
+    /// Scale, its rate and its second derivative at `t_s`.
+    pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
         if t_s >= self.t1_s || self.t1_s <= self.t0_s {
-            (self.to, 0.0)
+            (self.to, 0.0, 0.0)
         } else if t_s <= self.t0_s {
-            (self.from, 0.0)
+            (self.from, 0.0, 0.0)
         } else {
-            let rate = (self.to - self.from) / (self.t1_s - self.t0_s);
-            (self.from + rate * (t_s - self.t0_s), rate)
+            let span = self.t1_s - self.t0_s;
+            let d = self.to - self.from;
+            let u = (t_s - self.t0_s) / span;
+            // s(u) = 3u² − 2u³: s'(0) = s'(1) = 0
+            let s = u * u * (3.0 - 2.0 * u);
+            let s1 = 6.0 * u * (1.0 - u) / span;
+            let s2 = (6.0 - 12.0 * u) / (span * span);
+            (self.from + d * s, d * s1, d * s2)
         }
+    }
+}
+
+/// Another sea fading in over the current one (a new Tp or heading on the
+/// fly): motion = (1 − w) old + w new, w from 0 to 1 over the ramp. Both are
+/// linear responses, so the blend is a valid motion; its Hs dips mid-ramp to
+/// √((1 − w)² + w²) of the two (0.71 at the middle), which a 1-minute fade hides.
+pub struct SeaFade {
+    pub next: Box<dyn crate::vessel::VesselMotion>,
+    pub t0_s: f64,
+    pub t1_s: f64,
+}
+
+impl SeaFade {
+    /// The weight of the new sea and its two derivatives at `t_s`.
+    fn weight(&self, t_s: f64) -> (f64, f64, f64) {
+        SeaScale {
+            from: 0.0,
+            to: 1.0,
+            t0_s: self.t0_s,
+            t1_s: self.t1_s,
+        }
+        .at(t_s)
     }
 }
 
@@ -134,6 +164,7 @@ pub struct Simulation {
     pub last_step_unconverged: bool,
     pub faults: PlantFaults,
     sea: SeaScale,
+    fade: Option<SeaFade>,
 }
 
 impl Simulation {
@@ -180,6 +211,7 @@ impl Simulation {
             last_step_unconverged: false,
             faults: PlantFaults::default(),
             sea: SeaScale::ONE,
+            fade: None,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -221,24 +253,90 @@ impl Simulation {
         self.vessel_now
     }
 
-    /// The vessel's state at `t_s` with the sea's scale applied.
+    /// The vessel's state at `t_s` with the sea's scale and any fade applied.
     fn vessel_at(&self, t_s: f64) -> VesselState {
         let v = self.scene.vessel.state(t_s);
-        if self.sea == SeaScale::ONE {
-            return v;
+        let v = if self.sea == SeaScale::ONE {
+            v
+        } else {
+            let (k, kd, kdd) = self.sea.at(t_s);
+            scaled(&v, k, kd, kdd)
+        };
+        match &self.fade {
+            None => v,
+            Some(f) => {
+                let (w, wd, wdd) = f.weight(t_s);
+                blend(&v, &f.next.state(t_s), w, wd, wdd)
+            }
         }
-        let (k, kd) = self.sea.at(t_s);
-        let mut dof = [0.0; 6];
-        let mut rate = [0.0; 6];
-        let mut acc = [0.0; 6];
-        for i in 0..6 {
-            dof[i] = k * v.dof[i];
-            rate[i] = k * v.dof_rate[i] + kd * v.dof[i];
-            acc[i] = k * v.dof_acc[i] + 2.0 * kd * v.dof_rate[i];
-        }
-        VesselState::from_dofs(dof, rate, acc)
     }
 
+    /// Fades the sea into `next` over `ramp_s` from now; the current scale
+    /// holds for the old sea meanwhile, and `next` is taken at scale 1.
+    pub fn fade_sea(&mut self, next: Box<dyn crate::vessel::VesselMotion>, ramp_s: f64) {
+        self.finish_fade();
+        let k = self.sea_scale();
+        self.sea = SeaScale {
+            from: k,
+            to: k,
+            t0_s: self.t_s,
+            t1_s: self.t_s,
+        };
+        self.fade = Some(SeaFade {
+            next,
+            t0_s: self.t_s,
+            t1_s: self.t_s + ramp_s.max(self.options.dt_s),
+        });
+        self.vessel_now = self.vessel_at(self.t_s);
+    }
+
+    /// Once a fade has run its ramp, the new sea is the sea.
+    fn finish_fade(&mut self) {
+        if self.fade.as_ref().is_some_and(|f| self.t_s >= f.t1_s) {
+            if let Some(f) = self.fade.take() {
+                self.scene.vessel = f.next;
+                self.sea = SeaScale::ONE;
+            }
+        }
+    }
+
+    /// Whether a sea fade is running.
+    pub fn fading(&self) -> bool {
+        self.fade.is_some()
+    }
+}
+
+/// A motion scaled by k(t): x = k x₀, ẋ = k ẋ₀ + k̇ x₀, ẍ = k ẍ₀ + 2 k̇ ẋ₀ + k̈ x₀.
+fn scaled(v: &VesselState, k: f64, kd: f64, kdd: f64) -> VesselState {
+    let mut dof = [0.0; 6];
+    let mut rate = [0.0; 6];
+    let mut acc = [0.0; 6];
+    for i in 0..6 {
+        dof[i] = k * v.dof[i];
+        rate[i] = k * v.dof_rate[i] + kd * v.dof[i];
+        acc[i] = k * v.dof_acc[i] + 2.0 * kd * v.dof_rate[i] + kdd * v.dof[i];
+    }
+    VesselState::from_dofs(dof, rate, acc)
+}
+
+/// (1 − w) a + w b with w(t): the rates gain ẇ (b − a), the accelerations
+/// 2 ẇ (ḃ − ȧ) + ẅ (b − a).
+fn blend(a: &VesselState, b: &VesselState, w: f64, wd: f64, wdd: f64) -> VesselState {
+    let mut dof = [0.0; 6];
+    let mut rate = [0.0; 6];
+    let mut acc = [0.0; 6];
+    for i in 0..6 {
+        dof[i] = (1.0 - w) * a.dof[i] + w * b.dof[i];
+        rate[i] = (1.0 - w) * a.dof_rate[i] + w * b.dof_rate[i] + wd * (b.dof[i] - a.dof[i]);
+        acc[i] = (1.0 - w) * a.dof_acc[i]
+            + w * b.dof_acc[i]
+            + 2.0 * wd * (b.dof_rate[i] - a.dof_rate[i])
+            + wdd * (b.dof[i] - a.dof[i]);
+    }
+    VesselState::from_dofs(dof, rate, acc)
+}
+
+impl Simulation {
     /// The sea's scale now (1 = the scenario's sea).
     pub fn sea_scale(&self) -> f64 {
         self.sea.at(self.t_s).0
@@ -379,6 +477,7 @@ impl Simulation {
         self.mech = next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))?;
         self.t_s = t_end;
         self.vessel_now = stages[2].1;
+        self.finish_fade();
         if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
             return Err(self.diverged(Divergence::NonFiniteJoints));
         }

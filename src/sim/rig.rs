@@ -37,9 +37,9 @@ pub struct Rig {
     solver_alarm_until_s: f64,
     /// The E-stop was pressed with its circuit failed (until a reset).
     estop_failed: bool,
-    /// The sea's significant wave height as scenario and instructor set it, m
-    /// (`None`: a prescribed motion, not a sea state).
-    base_hs_m: Option<f64>,
+    /// The sea as scenario and instructor set it (`None`: a prescribed
+    /// motion, not a sea state); its Hs is the base of the plant's scale.
+    sea: Option<crate::vessel::IrregularConfig>,
 }
 
 /// How long the `solver_unconverged` alarm stays up after such a step, s: one
@@ -76,14 +76,22 @@ impl Rig {
             steps: 0,
             solver_alarm_until_s: f64::NEG_INFINITY,
             estop_failed: false,
-            base_hs_m: None,
+            sea: None,
         })
     }
 
     /// The sea state the motion was made for (`vessel` an irregular sea):
-    /// its Hs is monitored and can be ramped.
-    pub fn set_sea_state(&mut self, hs_m: Option<f64>) {
-        self.base_hs_m = hs_m;
+    /// its Hs is monitored, and Hs, Tp and heading can change on the fly.
+    pub fn set_sea_state(&mut self, sea: Option<crate::vessel::IrregularConfig>) {
+        self.sea = sea;
+    }
+
+    /// The sea now (its Hs as ramped so far).
+    pub fn sea(&self) -> Option<crate::vessel::IrregularConfig> {
+        self.sea.clone().map(|mut c| {
+            c.hs_m = self.hs_m().unwrap_or(c.hs_m);
+            c
+        })
     }
 
     pub fn t_s(&self) -> f64 {
@@ -99,9 +107,15 @@ impl Rig {
         &self.faults
     }
 
-    /// The sea's significant wave height now, m (`None` for a prescribed motion).
+    /// The sea's significant wave height now, m (`None` for a prescribed
+    /// motion; during a Tp or heading fade, the new sea's).
     pub fn hs_m(&self) -> Option<f64> {
-        self.base_hs_m.map(|h| h * self.plant.sea_scale())
+        let k = if self.plant.fading() {
+            1.0
+        } else {
+            self.plant.sea_scale()
+        };
+        self.sea.as_ref().map(|c| c.hs_m * k)
     }
 
     /// Asks for a mode; a refusal says why and changes nothing. (The sensors
@@ -151,10 +165,32 @@ impl Rig {
         p.faults.slew_torque_lost = f.has(FaultKind::SlewMotorLoss);
     }
 
-    /// Ramps the sea to `hs_m` over `ramp_s`; refused for a prescribed motion.
-    pub fn set_hs(&mut self, hs_m: f64, ramp_s: f64) -> Result<(), SafetyRefusal> {
-        let base = self.base_hs_m.ok_or(SafetyRefusal::NoSeaState)?;
-        self.plant.ramp_sea(hs_m / base, ramp_s);
+    /// Changes the sea over `ramp_s`: Hs alone is a ramp of the same sea's
+    /// scale; a new Tp or heading fades a new sea (same seed) in over the old.
+    /// Refused for a prescribed motion or a sea the RAO table cannot make.
+    pub fn change_sea(
+        &mut self,
+        hs_m: f64,
+        tp_s: Option<f64>,
+        heading_deg: Option<f64>,
+        ramp_s: f64,
+    ) -> Result<(), crate::session::Refusal> {
+        use crate::session::Refusal;
+        let base = self.sea.clone().ok_or(SafetyRefusal::NoSeaState)?;
+        let mut next = base.clone();
+        next.hs_m = hs_m;
+        next.tp_s = tp_s.unwrap_or(base.tp_s);
+        next.heading_deg = heading_deg.unwrap_or(base.heading_deg);
+        next.validate().map_err(Refusal::Sea)?;
+        let same_spectrum = next.tp_s == base.tp_s && next.heading_deg == base.heading_deg && !self.plant.fading();
+        if same_spectrum && base.hs_m > 0.0 {
+            self.plant.ramp_sea(hs_m / base.hs_m, ramp_s);
+        } else {
+            let sea = crate::vessel::IrregularSea::new(&next, &crate::vessel::RaoTable::builtin())
+                .map_err(|e| Refusal::SeaModel(e.to_string()))?;
+            self.plant.fade_sea(Box::new(sea), ramp_s);
+            self.sea = Some(next);
+        }
         Ok(())
     }
 

@@ -70,6 +70,8 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
             tip_vel_m_s: None,
             hs_m: None,
             hs_ramp_s: None,
+            tp_s: None,
+            heading_deg: None,
         }],
         faults: Vec::new(),
         // an operability analysis asks what the compensation can do: the

@@ -62,6 +62,8 @@ pub struct InstructorState {
     /// Faults waiting for their time (sim time s, fault).
     pub scheduled: Vec<(f64, Fault)>,
     pub hs_m: f64,
+    pub tp_s: f64,
+    pub heading_deg: f64,
     pub ramp_s: f64,
 }
 
@@ -75,6 +77,8 @@ impl Default for InstructorState {
             delay_s: 10.0,
             scheduled: Vec::new(),
             hs_m: 3.0,
+            tp_s: 8.0,
+            heading_deg: 180.0,
             ramp_s: 60.0,
         }
     }
@@ -260,10 +264,14 @@ pub fn instructor_window(
             ui.strong("Sea state");
             ui.add_enabled_ui(status.safety.hs_m.is_some(), |ui| {
                 ui.add(egui::Slider::new(&mut st.hs_m, 0.0..=6.0).text("Hs (m)"));
+                ui.add(egui::Slider::new(&mut st.tp_s, 3.0..=16.0).text("Tp (s)"));
+                ui.add(egui::Slider::new(&mut st.heading_deg, 0.0..=360.0).text("heading (deg)"));
                 ui.add(egui::Slider::new(&mut st.ramp_s, 0.0..=600.0).text("ramp (s)"));
                 if ui.button("Apply").clicked() {
                     cmds.push(Command::Session(Action::SetSeaState {
                         hs_m: st.hs_m,
+                        tp_s: Some(st.tp_s),
+                        heading_deg: Some(st.heading_deg),
                         ramp_s: st.ramp_s,
                     }));
                 }
