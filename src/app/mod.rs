@@ -2,6 +2,7 @@
 //! egui panels; the simulation runs in its own thread (`sim_thread`); keyboard,
 //! mouse (and a gamepad with feature `gamepad`) go back as commands.
 
+mod horn;
 pub mod sim_thread;
 
 use crate::control::Mode;
@@ -128,6 +129,8 @@ struct Running {
     pending_textures: egui::TexturesDelta,
     #[cfg(feature = "gamepad")]
     gamepad: Option<gilrs::Gilrs>,
+    /// The alarm horn (feature `horn` and an audio device).
+    horn: Option<horn::Horn>,
 }
 
 impl App {
@@ -219,6 +222,7 @@ impl App {
             pending_textures: Default::default(),
             #[cfg(feature = "gamepad")]
             gamepad: gilrs::Gilrs::new().ok(),
+            horn: horn::Horn::open(),
         })
     }
 }
@@ -434,6 +438,9 @@ impl Running {
         }
         let mut status = published.status.clone();
         status.fps = self.fps;
+        if let Some(h) = self.horn.as_mut() {
+            h.set(status.sample.control.safety.horn);
+        }
         #[cfg(feature = "gamepad")]
         {
             status.gamepad = self
