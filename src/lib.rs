@@ -14,6 +14,7 @@ pub mod hydraulics;
 pub mod integrator;
 pub mod kinematics;
 pub mod model;
+pub mod param_ranges;
 pub mod params;
 pub(crate) mod plot;
 #[cfg(feature = "gui")]

@@ -89,6 +89,12 @@ impl Params {
     /// Parses and validates parameter TOML; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ParamsError> {
         let params: Params = parse_toml(text, file)?;
+        // every number against its physical range, then the tables' own rules
+        let doc: toml::Table = parse_toml(text, file)?;
+        crate::param_ranges::check(&doc).map_err(|source| ParamsError::Invalid {
+            file: file.to_string(),
+            source,
+        })?;
         params.validate(file)?;
         Ok(params)
     }

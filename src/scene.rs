@@ -21,6 +21,29 @@ pub enum SceneError {
     Rao(#[from] RaoError),
     #[error("vessel motion: {0}")]
     Vessel(#[from] crate::validate::Invalid),
+    /// A parameter that contradicts the model (URDF) it is used with.
+    #[error("{file}: key {source}")]
+    Mismatch {
+        file: String,
+        #[source]
+        source: crate::validate::Invalid,
+    },
+}
+
+/// The stiffest oil-column mode of a scene and the longest step that resolves it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OilColumnLimit {
+    /// `luff` or `telescope`.
+    pub actuator: &'static str,
+    /// Oil-column stiffness with both chambers at their smallest (an upper bound), N/m.
+    pub stiffness_n_m: f64,
+    /// The moving mass the cylinder sees (the joint's inertia through the
+    /// transmission at q = 0), kg.
+    pub mass_kg: f64,
+    /// ω = √(k/m), rad/s.
+    pub omega_rad_s: f64,
+    /// The longest stable step: ω·dt < 2 for the staggered oil-column step (sim module), s.
+    pub dt_max_s: f64,
 }
 
 /// Model, parameters and physics of one scene.
@@ -73,6 +96,7 @@ impl Scene {
             Some(p) => load_urdf_file(p)?,
             None => load_urdf_str(crate::DEFAULT_URDF, "assets/gangway.urdf")?,
         };
+        let params_file = params.map(|p| p.display().to_string());
         let params = match params {
             Some(p) => Params::from_file(p)?,
             None => Params::builtin(),
@@ -82,14 +106,80 @@ impl Scene {
         let actuators = ActuatorMap::new(&model, &params.actuators)?;
         let contact = BumperContact::new(&params.contact);
         let vessel = vessel.build()?;
-        Ok(Self {
+        let scene = Self {
             model,
             params,
             dynamics,
             actuators,
             contact,
             vessel,
-        })
+        };
+        let file = params_file.unwrap_or_else(|| "assets/params.toml".into());
+        scene
+            .check_against_model()
+            .map_err(|source| SceneError::Mismatch { file, source })?;
+        Ok(scene)
+    }
+
+    /// The parameters that only make sense with the model: the end-stop
+    /// margin against the strokes, and the step against the oil columns.
+    fn check_against_model(&self) -> Result<(), crate::validate::Invalid> {
+        use crate::model::{LUFF, TELESCOPE};
+        let mut c = crate::validate::Checker::new("");
+        let lim = &self.model.limits;
+        let stroke = (lim.upper[LUFF] - lim.lower[LUFF]).min(lim.upper[TELESCOPE] - lim.lower[TELESCOPE]);
+        let margin = self.params.control.alarms.end_stop_margin;
+        c.check(
+            "control.alarms.end_stop_margin",
+            margin,
+            margin < 0.25 * stroke,
+            format!("must be below a quarter of the model's shortest joint range ({stroke:.4} rad or m)"),
+        );
+        let col = self.oil_column_limit();
+        let dt = self.params.simulation.dt_s;
+        c.check(
+            "simulation.dt_s",
+            dt,
+            dt < col.dt_max_s,
+            format!(
+                "must resolve the stiffest oil column: the {} cylinder, k = {:.3e} N/m on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
+                col.actuator, col.stiffness_n_m, col.mass_kg, col.omega_rad_s, col.dt_max_s
+            ),
+        );
+        c.finish()
+    }
+
+    /// The stiffest oil-column mode of the luffing and telescopic cylinders:
+    /// k = β (A_p²/V_A + A_r²/V_B) with each chamber at its dead and hose
+    /// volume (its smallest, so k is an upper bound) on the joint's inertia
+    /// through the cylinder's transmission at q = 0.
+    pub fn oil_column_limit(&self) -> OilColumnLimit {
+        use crate::model::{LUFF, TELESCOPE};
+        let h = &self.params.hydraulics;
+        let beta = h.fluid.bulk_modulus_pa;
+        let q = JointVector::zeros();
+        let d = self.dynamics.mass_matrix(&q);
+        let t = self.actuators.transmission(&q);
+        let mut worst: Option<OilColumnLimit> = None;
+        for (name, k, c) in [("luff", LUFF, &h.luff), ("telescope", TELESCOPE, &h.telescope)] {
+            let (ap, ar) = crate::hydraulics::Cylinder::areas_from_diameters(c.piston_diameter_m, c.rod_diameter_m);
+            let v = (c.dead_volume_l + c.hose_volume_l) * crate::units::LITRE;
+            let stiffness = beta * (ap * ap + ar * ar) / v;
+            let ratio = t[(k, k)];
+            let mass = d[(k, k)] / (ratio * ratio);
+            let omega = (stiffness / mass).sqrt();
+            let this = OilColumnLimit {
+                actuator: name,
+                stiffness_n_m: stiffness,
+                mass_kg: mass,
+                omega_rad_s: omega,
+                dt_max_s: 2.0 / omega,
+            };
+            if worst.is_none_or(|w| this.omega_rad_s > w.omega_rad_s) {
+                worst = Some(this);
+            }
+        }
+        worst.expect("two cylinders")
     }
 
     /// The platform face pose in the world, if the scene has one.

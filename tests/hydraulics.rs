@@ -298,12 +298,22 @@ fn the_pcv_holds_the_dcv_drop_near_its_set_point() {
 
 #[test]
 fn divergence_is_an_error_with_time_and_state_not_a_hang() {
-    // An absurd end stop (10¹⁴ N/m) at a 10 ms step cannot be integrated: the run
-    // must stop with a message, not produce NaN or loop.
+    // The stiffest end stop the ranges allow (10¹⁰ N/m) at a 10 ms step cannot
+    // be integrated: the run must stop with a message, not produce NaN or loop.
+    // (10¹⁴ N/m is refused by the parameter file's ranges before any run.)
     use gangway_sim::scene::Scene;
     use gangway_sim::sim::{SimOptions, Simulation};
-    let text = gangway_sim::params::DEFAULT_PARAMS_TOML
+    let absurd = gangway_sim::params::DEFAULT_PARAMS_TOML
         .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e14");
+    let e = gangway_sim::params::Params::from_toml(&absurd, "p.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("end_stop_stiffness_n_m") && e.contains("(100000, 10000000000]"),
+        "{e}"
+    );
+    let text = gangway_sim::params::DEFAULT_PARAMS_TOML
+        .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e10");
     let path = std::env::temp_dir().join(format!("gangway-params-{}.toml", std::process::id()));
     std::fs::write(&path, text).unwrap();
     let scene = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still).unwrap();
@@ -324,10 +334,13 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
         }
     }
     let msg = error.expect("the run diverges and says so");
+    // one line saying what went wrong and the likely parameter, then the dump
+    let (first, dump) = msg.split_once('\n').expect("two parts");
     assert!(
-        msg.contains("diverged at t =") && msg.contains("pressures (bar)"),
-        "{msg}"
+        first.contains("diverged at t =") && first.contains("likely parameter") && first.contains("simulation.dt_s"),
+        "{first}"
     );
+    assert!(dump.contains("pressures (bar)"), "{dump}");
 }
 
 #[test]

@@ -16,8 +16,8 @@ pub use accumulator::Accumulator;
 pub use cylinder::Cylinder;
 pub use motor::Motor;
 pub use network::{
-    ActuatorMotion, CylinderCircuit, HydraulicError, HydraulicFaults, Network, PowerUnit, SlewCircuit, SolverSettings,
-    State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
+    node_circuit, node_name, ActuatorMotion, CylinderCircuit, HydraulicError, HydraulicFaults, Network, PowerUnit,
+    SlewCircuit, SolverSettings, State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
 };
 pub use params::{
     AccumulatorParams, CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams,

@@ -206,6 +206,29 @@ impl HydraulicParams {
             c.pos(&k("hose_volume_l"), cc.hose_volume_l);
             c.pos(&k("dead_volume_l"), cc.dead_volume_l);
         }
+        // a relief set above the pump's compensator never opens: the pump
+        // limits the pressure first, and the relief protects nothing
+        for (name, crack) in [
+            ("slew", self.slew.relief_crack_bar),
+            ("luff", self.luff.relief_crack_bar),
+            ("telescope", self.telescope.relief_crack_bar),
+        ] {
+            c.check(
+                &format!("hydraulics.{name}.relief_crack_bar"),
+                crack,
+                crack < p.p_set_bar,
+                format!(
+                    "a relief must crack below the pump setting (pump.p_set_bar = {} bar)",
+                    p.p_set_bar
+                ),
+            );
+        }
+        c.check(
+            "hydraulics.fluid.orifice_laminar_dp_bar",
+            f.orifice_laminar_dp_bar,
+            f.orifice_laminar_dp_bar < f.valve_dp_nom_bar,
+            "the laminar transition must lie below the valves' rated drop (fluid.valve_dp_nom_bar)",
+        );
         let a = &self.accumulator;
         let k = |n: &str| format!("hydraulics.accumulator.{n}");
         c.pos(&k("volume_l"), a.volume_l);

@@ -27,6 +27,15 @@ pub enum SessionError {
         #[source]
         source: crate::validate::Invalid,
     },
+    #[error(
+        "a step of {dt_s} s does not resolve the stiffest oil column (the {actuator} cylinder, ω = {omega_rad_s:.0} rad/s): use dt < 2/ω = {dt_max_s:.5} s"
+    )]
+    Step {
+        dt_s: f64,
+        actuator: &'static str,
+        omega_rad_s: f64,
+        dt_max_s: f64,
+    },
     #[error("scenario '{scenario}': control.preset: {source}")]
     Preset {
         scenario: String,
@@ -238,6 +247,17 @@ impl Session {
 /// scenario's control settings and the preset.
 fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<Rig, SessionError> {
     check_initial(scenario, &scene.model)?;
+    if let Some(dt_s) = opts.dt_s {
+        let col = scene.oil_column_limit();
+        if !(dt_s > 0.0 && dt_s < col.dt_max_s) {
+            return Err(SessionError::Step {
+                dt_s,
+                actuator: col.actuator,
+                omega_rad_s: col.omega_rad_s,
+                dt_max_s: col.dt_max_s,
+            });
+        }
+    }
     let i = &scenario.initial;
     let q0 = JointVector::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
     let options = SimOptions {

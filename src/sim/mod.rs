@@ -36,7 +36,10 @@ use thiserror::Error;
 pub enum SimError {
     #[error("initial joints {0:?} are outside the joint limits")]
     InitialOutsideLimits([f64; 3]),
-    #[error("the simulation diverged at t = {t_s:.4} s: {cause}; state: q = {q:?}, q̇ = {qd:?}, pressures (bar) = {pressures_bar:?}")]
+    #[error(
+        "the simulation diverged at t = {t_s:.4} s: {cause} (likely parameter: {})\nstate: q = {q:?}, q̇ = {qd:?}, pressures (bar) = {pressures_bar:?}",
+        cause.likely_parameter()
+    )]
     Diverged {
         t_s: f64,
         #[source]
@@ -56,8 +59,29 @@ pub enum Divergence {
     Dynamics(#[from] SingularMassMatrix),
     #[error("a joint state became non-finite")]
     NonFiniteJoints,
-    #[error("hydraulic node {node} reached {bar:.0} bar")]
+    #[error("hydraulic node {node} ({}) reached {bar:.0} bar", crate::hydraulics::node_name(*node))]
     PressureBound { node: usize, bar: f64 },
+}
+
+impl Divergence {
+    /// The parameters most likely behind a divergence of this kind.
+    pub fn likely_parameter(&self) -> String {
+        match self {
+            Divergence::PressureBound { node, .. } => {
+                let circuit = crate::hydraulics::node_circuit(*node);
+                format!(
+                    "simulation.dt_s against the {circuit} circuit's stiffness (hydraulics.{circuit}.end_stop_stiffness_n_m, hydraulics.fluid.bulk_modulus_pa, its volumes)"
+                )
+            }
+            Divergence::NonFiniteJoints => {
+                "simulation.dt_s against the stiffest mechanical mode (contact.stiffness_n_m, the end stops' stiffness, the gains)".into()
+            }
+            Divergence::Dynamics(_) => "the URDF's inertias (a link with no mass or inertia)".into(),
+            Divergence::Hydraulics(_) => {
+                "hydraulics.fluid.bulk_modulus_pa or a volume or flow far from the others (the hydraulic step's matrix)".into()
+            }
+        }
+    }
 }
 
 /// Options of a run that are not part of the model.

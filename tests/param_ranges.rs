@@ -1,0 +1,136 @@
+//! Every key of `assets/params.toml` has a physical range, and each range is
+//! enforced: a value just outside either end, or `nan`, is refused with the
+//! file, the key and the range. The cross-field rules are refused with their
+//! reason, and the step is checked against the stiffest oil column.
+
+use gangway_sim::param_ranges::{range_of, KeyRange};
+use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
+
+fn numeric_keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(t) => numeric_keys(t, &key, out),
+            toml::Value::Float(_) | toml::Value::Integer(_) => out.push(key),
+            _ => {}
+        }
+    }
+}
+
+fn set(doc: &mut toml::Table, key: &str, v: f64) {
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop().expect("a key");
+    let mut t = doc;
+    for p in parts {
+        t = t
+            .get_mut(p)
+            .and_then(|v| v.as_table_mut())
+            .expect("a table on the path");
+    }
+    t.insert(last.to_string(), toml::Value::Float(v));
+}
+
+/// Just outside each end: the bound itself where it is strict, a hair past it where it is not.
+fn outside(r: &KeyRange) -> [f64; 2] {
+    let hair = |b: f64| (b.abs() * 1e-6).max(1e-12);
+    [
+        if r.open.0 { r.lo } else { r.lo - hair(r.lo) },
+        if r.open.1 { r.hi } else { r.hi + hair(r.hi) },
+    ]
+}
+
+fn doc() -> toml::Table {
+    toml::from_str(DEFAULT_PARAMS_TOML).expect("the built-in file parses")
+}
+
+#[test]
+fn every_key_has_a_range_and_the_built_in_values_lie_inside() {
+    let mut keys = Vec::new();
+    numeric_keys(&doc(), "", &mut keys);
+    assert!(keys.len() > 150, "{} keys", keys.len());
+    for k in &keys {
+        assert!(range_of(k).is_some(), "{k} has no range");
+    }
+    Params::from_toml(DEFAULT_PARAMS_TOML, "params.toml").expect("the built-in file is valid");
+}
+
+#[test]
+fn each_key_just_outside_its_range_or_nan_is_refused_by_name() {
+    let mut keys = Vec::new();
+    numeric_keys(&doc(), "", &mut keys);
+    let mut checked = 0;
+    for key in &keys {
+        let r = range_of(key).expect("a range");
+        for v in outside(r).into_iter().chain([f64::NAN]) {
+            let mut d = doc();
+            set(&mut d, key, v);
+            let text = toml::to_string(&d).expect("serialises");
+            let e = match Params::from_toml(&text, "params.toml") {
+                Ok(_) => panic!("{key} = {v} accepted (range {})", r.interval()),
+                Err(e) => e.to_string(),
+            };
+            assert!(
+                e.contains("params.toml") && e.contains(key.as_str()),
+                "{key} = {v}: {e}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 3 * keys.len());
+}
+
+#[test]
+fn the_cross_field_rules_are_refused_with_their_reason() {
+    let cases = [
+        ("hydraulics.luff.cbv_crack_bar", 170.0, "full-open"),
+        ("hydraulics.telescope.relief_crack_bar", 250.0, "pump setting"),
+        ("hydraulics.luff.rod_diameter_m", 0.1, "thinner than the piston"),
+        ("hydraulics.accumulator.precharge_bar", 210.0, "pump setting"),
+        ("hydraulics.fluid.orifice_laminar_dp_bar", 5.0, "rated drop"),
+        ("safety.envelope.hs_m.alarm", 2.0, "ordered"),
+    ];
+    for (key, v, words) in cases {
+        let mut d = doc();
+        set(&mut d, key, v);
+        let e = Params::from_toml(&toml::to_string(&d).unwrap(), "params.toml")
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_else(|| panic!("{key} = {v} accepted"));
+        assert!(e.contains(key) && e.contains(words), "{key}: {e}");
+    }
+}
+
+fn scene_with(key: &str, v: f64) -> Result<gangway_sim::Scene, String> {
+    let mut d = doc();
+    set(&mut d, key, v);
+    let path = std::env::temp_dir().join(format!("gangway-ranges-{}-{key}.toml", std::process::id()));
+    std::fs::write(&path, toml::to_string(&d).unwrap()).unwrap();
+    let r = gangway_sim::Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
+    let _ = std::fs::remove_file(&path);
+    r.map_err(|e| e.to_string())
+}
+
+#[test]
+fn the_model_dependent_rules_name_the_key_and_state_the_limit() {
+    // the end-stop margin against the model's strokes (1e30 used to panic in the controller)
+    let e = scene_with("control.alarms.end_stop_margin", 1e30)
+        .err()
+        .expect("refused");
+    assert!(e.contains("end_stop_margin"), "{e}");
+    let scene = gangway_sim::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let col = scene.oil_column_limit();
+    // the step limit, computed from the loaded parameters: the stiffest column
+    // is the telescope's, and the built-in 2 ms step resolves it
+    assert!(col.dt_max_s > 0.002 && col.dt_max_s < 0.01, "{col:?}");
+    // a softer oil (a quarter of the bulk modulus) halves ω and doubles the limit
+    let soft = scene_with("hydraulics.fluid.bulk_modulus_pa", 2.5e8).expect("valid");
+    let ratio = soft.oil_column_limit().dt_max_s / col.dt_max_s;
+    assert!((ratio - 2.0).abs() < 1e-9, "{ratio}");
+    // a step past the limit is refused with the limit stated
+    let e = scene_with("simulation.dt_s", 0.009).err().expect("refused");
+    assert!(e.contains("simulation.dt_s") && e.contains("2/ω"), "{e}");
+}
