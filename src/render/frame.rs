@@ -330,8 +330,8 @@ mod lamp_tests {
     #[test]
     fn the_lamp_strobes_only_while_the_horn_sounds() {
         let red = traffic_light_rgba(TrafficLight::Red);
-        assert_eq!(lamp_rgba(TrafficLight::Red, false, 0.75), red);
-        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.25), red);
-        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.75), [1.0; 4]);
+        assert_eq!(lamp_rgba(TrafficLight::Red, false, 0.3), red);
+        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.1), red);
+        assert_eq!(lamp_rgba(TrafficLight::Red, true, 0.3), [1.0; 4]);
     }
 }

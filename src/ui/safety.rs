@@ -305,7 +305,10 @@ mod tests {
                 screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
                 ..Default::default()
             };
-            out = Some(ctx.run_ui(input, |ui| cmds.extend(draw(ui, state, status, &History::default()))));
+            let mut o = ctx.run_ui(input, |ui| cmds.extend(draw(ui, state, status, &History::default())));
+            // (no renderer here: the font atlas is not uploaded anywhere)
+            o.textures_delta.clear();
+            out = Some(o);
         }
         let shapes = out.expect("ran").shapes;
         let mut found = Vec::new();
