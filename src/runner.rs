@@ -162,7 +162,7 @@ pub fn run_with(
     let _lock = OutputLock::acquire(out)?;
     let trace_path = out.join("trace.csv");
     let file = std::fs::File::create(&trace_path).map_err(|e| output_error(&trace_path, e))?;
-    let mut trace = TraceWriter::new(std::io::BufWriter::new(file)).map_err(|e| output_error(&trace_path, e))?;
+    let mut trace = TraceWriter::new(file).map_err(|e| output_error(&trace_path, e))?;
 
     let steps = (duration / dt).round() as u64;
     let every = decimation(dt, opts.sample_hz);

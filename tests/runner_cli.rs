@@ -345,3 +345,18 @@ fn a_user_urdf_with_a_mesh_runs_and_renders() {
     assert!(err.contains("cabin.obj") && !err.contains("panicked"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+#[cfg(target_os = "linux")]
+fn a_full_disk_is_a_clear_error_naming_the_trace() {
+    // trace.csv on /dev/full: every write fails with ENOSPC, as on a full disk
+    let d = std::env::temp_dir().join(format!("gangway-full-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::os::unix::fs::symlink("/dev/full", d.join("trace.csv")).unwrap();
+    let (code, _, err) = run(&["run", "slew-test", "--duration", "5", "--out", d.to_str().unwrap()]);
+    let _ = std::fs::remove_dir_all(&d);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("trace.csv") && err.contains("No space left"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
