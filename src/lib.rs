@@ -17,6 +17,7 @@ pub mod model;
 pub mod param_ranges;
 pub mod params;
 pub(crate) mod plot;
+pub mod record;
 #[cfg(feature = "gui")]
 pub mod render;
 pub mod runner;

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 // the binary's own modules (not part of the library)
 #[path = "cli/headless.rs"]
 mod headless;
-use headless::{compare, run_scenario, source, sweep};
+use headless::{compare, replay, run_scenario, source, sweep};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -38,6 +38,9 @@ enum Command {
     Info,
     /// Run a scenario headless: writes DIR/trace.csv, DIR/summary.json and PNG plots
     Run(RunArgs),
+    /// Replay a recording headless: regenerates DIR/trace.csv and summary.json
+    /// bit for bit as the recorded session wrote (or would have written) them
+    Replay(ReplayArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
     /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
@@ -99,6 +102,9 @@ struct WindowArgs {
     /// Open the instructor station (faults, sea state, alarm log); `I` toggles it
     #[arg(long)]
     instructor: bool,
+    /// Record nothing (by default every session is recorded into recordings/DATE-SCENARIO.jsonl)
+    #[arg(long)]
+    no_record: bool,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -153,6 +159,24 @@ struct RunArgs {
     /// Trace rows per simulated second
     #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
+    /// Write no PNG plots (trace and summary only)
+    #[arg(long)]
+    no_plots: bool,
+    /// Record the session's live actions into FILE (a `gangway-recording`)
+    #[arg(long)]
+    record: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct ReplayArgs {
+    /// A recording (`run --record` or the window's `recordings/`)
+    file: PathBuf,
+    /// Output folder (default: out/SCENARIO-replay)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replay even if the URDF or parameter file differs from the recording's (with a warning)
+    #[arg(long)]
+    force: bool,
     /// Write no PNG plots (trace and summary only)
     #[arg(long)]
     no_plots: bool,
@@ -236,6 +260,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Info) => info(&cli),
         Some(Command::Passive(a)) => passive(&cli, a),
         Some(Command::Run(a)) => run_scenario(&cli, a),
+        Some(Command::Replay(a)) => replay(&cli, a),
         Some(Command::Compare(a)) => compare(&cli, a),
         Some(Command::Sweep(a)) => sweep(&cli, a),
         #[cfg(feature = "gui")]
@@ -408,6 +433,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
 #[cfg(feature = "gui")]
 fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
     gangway_sim::app::run(
         source(cli),
         scenario,
@@ -415,6 +441,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
         a.bench,
         a.msaa,
         a.instructor,
+        record_dir,
     )?;
     Ok(())
 }

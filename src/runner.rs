@@ -136,15 +136,18 @@ fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunErr
 
 /// Runs a scenario and writes its outputs into `opts.out_dir`.
 pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Result<Summary, RunError> {
-    run_with(scenario, opts, interrupt, &mut |_| {})
+    run_with(scenario, opts, interrupt, &mut |_| {}, &mut |_| {})
 }
 
-/// [`run`], handing every trace row's sample to `on_row` as well.
+/// [`run`], handing every trace row's sample to `on_row` as well, and the
+/// session to `drive` before each step (a replay applies its actions there, a
+/// recorder attaches itself).
 pub fn run_with(
     scenario: &Scenario,
     opts: &RunOptions,
     interrupt: &AtomicBool,
     on_row: &mut dyn FnMut(&Sample),
+    drive: &mut dyn FnMut(&mut Session),
 ) -> Result<Summary, RunError> {
     let session_opts = SessionOptions {
         dt_s: opts.dt_s,
@@ -183,6 +186,7 @@ pub fn run_with(
     summary.add(&first);
     record(first, &mut trace, &mut samples)?;
     for k in 1..=steps {
+        drive(&mut session);
         if let Err(e) = session.step() {
             outcome = Err(e.into());
             break;

@@ -48,6 +48,9 @@ pub struct Scenario {
     /// The file it was read from, for messages (not part of the format).
     #[serde(skip)]
     pub file: String,
+    /// The TOML text it was read from (a recording embeds it).
+    #[serde(skip)]
+    pub source_text: String,
     #[serde(default)]
     pub description: String,
     pub duration_s: f64,
@@ -438,6 +441,7 @@ impl Scenario {
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
         let mut s: Scenario = parse_toml(text, file)?;
         s.file = file.to_string();
+        s.source_text = text.to_string();
         s.validate().map_err(|source| ScenarioError::Invalid {
             file: file.into(),
             source,

@@ -23,7 +23,7 @@ fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread
 
 #[test]
 fn commands_drive_the_simulation_thread() {
-    let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None).unwrap();
+    let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None, None).unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
     assert_eq!(h.latest().status.sample.control.mode, Mode::Amc, "demo starts in AMC");
     // pause: the time stops
@@ -81,7 +81,7 @@ fn commands_drive_the_simulation_thread() {
 fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
     let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
     let sc = Scenario::from_toml(text, "bad.toml").unwrap();
-    let err = spawn(Default::default(), sc, None)
+    let err = spawn(Default::default(), sc, None, None)
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
@@ -94,6 +94,7 @@ fn a_scenario_file_can_be_reset_to() {
     let h = spawn(
         Default::default(),
         Scenario::from_toml(text, "mine.toml").unwrap(),
+        None,
         None,
     )
     .unwrap();
@@ -110,4 +111,50 @@ fn a_scenario_file_can_be_reset_to() {
     let p = h.latest();
     assert!(p.status.refusal.is_none(), "{:?}", p.status.refusal);
     assert!((p.status.sample.joints.position[0] - 10f64.to_radians()).abs() < 1e-6);
+}
+
+#[test]
+fn the_window_records_every_live_action_into_its_recordings_folder() {
+    use gangway_sim::record::Recording;
+    use gangway_sim::safety::{Fault, FaultKind};
+    use gangway_sim::Action;
+    let dir = std::env::temp_dir().join(format!("gangway-window-rec-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let h = spawn(
+        Default::default(),
+        Scenario::load("demo").unwrap(),
+        None,
+        Some(dir.clone()),
+    )
+    .unwrap();
+    wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
+    h.commands.send(Command::Joystick([0.0, 0.2, 0.0])).unwrap();
+    h.commands
+        .send(Command::Session(Action::InjectFault(Fault::new(FaultKind::PumpTrip))))
+        .unwrap();
+    h.commands.send(Command::Session(Action::Acknowledge)).unwrap();
+    wait_for(&h, "the fault in effect", |p| {
+        !p.status.sample.control.safety.faults.is_empty()
+    });
+    drop(h); // the window closes: the recording is flushed
+    let files: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let name = files[0].file_name().unwrap().to_string_lossy().to_string();
+    assert!(
+        name.ends_with("-demo.jsonl") && name.len() == "YYYYMMDD-HHMMSS-demo.jsonl".len(),
+        "{name}"
+    );
+    let rec = Recording::read(&files[0]).unwrap();
+    assert_eq!(rec.header.scenario_name, "demo");
+    let actions: Vec<_> = rec.records.iter().map(|r| r.action.clone()).collect();
+    assert_eq!(
+        actions,
+        vec![
+            Action::Joystick([0.0, 0.2, 0.0]),
+            Action::InjectFault(Fault::new(FaultKind::PumpTrip)),
+            Action::Acknowledge
+        ],
+        "the live actions, not the scenario's timeline"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

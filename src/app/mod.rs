@@ -60,6 +60,7 @@ pub fn run(
     bench_s: Option<f64>,
     msaa: Option<u32>,
     instructor: bool,
+    record_dir: Option<std::path::PathBuf>,
 ) -> Result<(), AppError> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()
@@ -76,6 +77,7 @@ pub fn run(
         bench_s,
         msaa,
         instructor,
+        record_dir,
         running: None,
         error: None,
     };
@@ -96,6 +98,8 @@ struct App {
     msaa: Option<u32>,
     /// Open the instructor station at start.
     instructor: bool,
+    /// Where the sessions are recorded (`None`: `--no-record`).
+    record_dir: Option<std::path::PathBuf>,
     running: Option<Running>,
     error: Option<AppError>,
 }
@@ -177,7 +181,12 @@ impl App {
                 crate::render::gpu::MSAA
             });
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
-        let sim = sim_thread::spawn(self.source.clone(), self.scenario.clone(), self.controller.clone())?;
+        let sim = sim_thread::spawn(
+            self.source.clone(),
+            self.scenario.clone(),
+            self.controller.clone(),
+            self.record_dir.clone(),
+        )?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
         let egui_state = egui_winit::State::new(

@@ -111,6 +111,10 @@ pub struct SimThread {
     sim0: f64,
     sample_every: u64,
     samples: Sender<Sample>,
+    /// The session's recording (`recordings/DATE-SCENARIO.jsonl`), while one runs.
+    recorder: Option<Arc<std::sync::Mutex<crate::record::Recorder>>>,
+    /// Where recordings go (`None`: not recorded).
+    record_dir: Option<std::path::PathBuf>,
 }
 
 impl SimThread {
@@ -138,9 +142,63 @@ impl SimThread {
             wall0: Instant::now(),
             sample_every,
             samples,
+            recorder: None,
+            record_dir: None,
         };
         t.note_refusals();
         Ok(t)
+    }
+
+    /// Records where recordings go (`None`: the window does not record).
+    pub fn set_record_dir(&mut self, dir: Option<std::path::PathBuf>) {
+        self.stop_recording();
+        self.record_dir = dir;
+        self.start_recording();
+    }
+
+    /// Starts recording the session into the recording folder. A session on
+    /// another sea than its scenario's is not recorded (its scenario text
+    /// would not be the session's), and says so.
+    fn start_recording(&mut self) {
+        let Some(dir) = self.record_dir.clone() else {
+            return;
+        };
+        if self.choice != VesselChoice::Scenario || self.session.scenario().source_text.is_empty() {
+            self.notice = Some("not recorded: the sea differs from the scenario's own".into());
+            return;
+        }
+        let path = crate::record::default_path(&dir, &self.session.scenario().name, std::time::SystemTime::now());
+        let preset = Some(self.session.rig().controller.preset_name().to_string());
+        let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None);
+        match header
+            .map_err(|e| crate::record::RecordError::Io {
+                path: path.display().to_string(),
+                source: e,
+            })
+            .and_then(|h| crate::record::Recorder::create(&path, &h))
+        {
+            Ok(r) => {
+                let r = Arc::new(std::sync::Mutex::new(r));
+                crate::record::Recorder::attach(r.clone(), &mut self.session);
+                self.recorder = Some(r);
+            }
+            Err(e) => self.notice = Some(format!("not recorded: {e}")),
+        }
+    }
+
+    pub fn stop_recording(&mut self) {
+        if let Some(r) = self.recorder.take() {
+            if let Ok(mut r) = r.lock() {
+                r.flush();
+            }
+        }
+    }
+
+    /// The file the session is being recorded into.
+    pub fn recording(&self) -> Option<std::path::PathBuf> {
+        self.recorder
+            .as_ref()
+            .and_then(|r| r.lock().ok().map(|r| r.path().to_path_buf()))
     }
 
     pub fn session(&self) -> &Session {
@@ -206,8 +264,10 @@ impl SimThread {
         let preset = self.session.rig().controller.preset_name().to_string();
         match loaded.and_then(|sc| start(&self.source, sc, vessel, Some(preset))) {
             Ok(s) => {
+                self.stop_recording();
                 self.session = s;
                 self.choice = vessel;
+                self.start_recording();
                 self.epoch += 1;
                 self.failed = false;
                 self.notice = None;
@@ -299,7 +359,13 @@ fn start(
 
 /// Starts the thread on `scenario` with the scene from `source`; fails (with the
 /// reason) if the session cannot be built.
-pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>) -> Result<SimHandle, SimThreadError> {
+/// `record_dir`: where the sessions are recorded (`None`: not recorded).
+pub fn spawn(
+    source: SceneSource,
+    scenario: Scenario,
+    controller: Option<String>,
+    record_dir: Option<std::path::PathBuf>,
+) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
     let (ready_tx, ready_rx) = channel::<Result<Latest, SimThreadError>>();
@@ -315,6 +381,7 @@ pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>
                     return;
                 }
             };
+            t.set_record_dir(record_dir);
             let latest = Arc::new(Mutex::new(t.publish()));
             let _ = ready_tx.send(Ok(latest.clone()));
             while !stop_flag.load(Ordering::Relaxed) {
@@ -329,6 +396,7 @@ pub fn spawn(source: SceneSource, scenario: Scenario, controller: Option<String>
                 }
                 std::thread::sleep(t.nap());
             }
+            t.stop_recording();
         })
         .map_err(SimThreadError::Spawn)?;
     let latest = ready_rx.recv().map_err(|_| SimThreadError::Ended)??;

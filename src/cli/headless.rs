@@ -1,8 +1,8 @@
 //! The headless commands of the binary: `run`, `compare` and `sweep` (the
 //! printing around the library's runner, comparison and sweep).
 
-use super::{Cli, CompareArgs, RunArgs, SweepArgs};
-use anyhow::Result;
+use super::{Cli, CompareArgs, ReplayArgs, RunArgs, SweepArgs};
+use anyhow::{Context, Result};
 use std::path::PathBuf;
 
 /// The URDF and parameter files the command line names (built-in otherwise).
@@ -49,7 +49,34 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         scene: source(cli),
         plots: !a.no_plots,
     };
-    let summary = gangway_sim::runner::run(&scenario, &opts, &interrupt)?;
+    let recorder = match &a.record {
+        Some(path) => {
+            let mut header = gangway_sim::record::Header::new(&scenario, &opts.scene, a.controller.clone(), a.dt)
+                .with_context(|| format!("{}: reading the model files", path.display()))?;
+            header.duration_s = a.duration;
+            header.sample_hz = Some(a.sample_hz);
+            let r = gangway_sim::record::Recorder::create(path, &header)?;
+            Some(std::sync::Arc::new(std::sync::Mutex::new(r)))
+        }
+        None => None,
+    };
+    let mut attached = false;
+    let mut drive = |s: &mut gangway_sim::Session| {
+        if let (Some(r), false) = (&recorder, attached) {
+            gangway_sim::record::Recorder::attach(r.clone(), s);
+            attached = true;
+        }
+    };
+    let result = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive);
+    // the recording is finished whatever became of the run
+    if let Some(r) = recorder {
+        if let Ok(r) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
+            if let Ok(r) = r {
+                r.finish()?;
+            }
+        }
+    }
+    let summary = result?;
     for r in &summary.refusals {
         eprintln!("warning: {r}");
     }
@@ -188,6 +215,51 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
         } else {
             "merge the shards with `gangway-sim sweep merge DIR...`".to_string()
         }
+    );
+    Ok(())
+}
+
+pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
+    use gangway_sim::record::Recording;
+    let path = a.file.display().to_string();
+    let rec = Recording::read(&a.file)?;
+    if let Some(where_) = &rec.stopped {
+        eprintln!(
+            "warning: {path}: {where_}; replaying the {} records before it",
+            rec.records.len()
+        );
+    }
+    let scene = source(cli);
+    if let Err(e) = rec.check_model(&scene, &path) {
+        if !a.force {
+            return Err(e.into());
+        }
+        eprintln!("warning: {e} (replaying anyway: --force)");
+    }
+    let scenario = rec.scenario(&path)?;
+    let interrupt = interrupt_flag();
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-replay", scenario.name)));
+    let opts = gangway_sim::runner::RunOptions {
+        out_dir: out.clone(),
+        duration_s: rec.header.duration_s,
+        dt_s: rec.header.dt_s,
+        sample_hz: rec.header.sample_hz.unwrap_or(100.0),
+        progress: true,
+        controller: rec.header.preset.clone(),
+        scene,
+        plots: !a.no_plots,
+    };
+    let mut drive = rec.driver();
+    let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive)?;
+    println!(
+        "{path}: replayed {} actions over {:.1} s ({:.0}x real time); outputs in {}",
+        rec.records.len(),
+        summary.simulated_s,
+        summary.real_time_factor,
+        out.display()
     );
     Ok(())
 }

@@ -26,7 +26,8 @@ use nalgebra::{Point3, Vector3};
 use thiserror::Error;
 
 /// One of the gangway's three axes (a joystick axis, a valve, a joint).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Axis {
     Slew = 0,
     Luff = 1,
@@ -48,7 +49,8 @@ impl Axis {
 }
 
 /// Operating mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Mode {
     /// Each joystick axis drives one valve.
     #[default]

@@ -49,7 +49,7 @@ pub struct AlarmParams {
 }
 
 /// Gains of one actuator's position loop (spec §7): u = K_ff Ṡ_d + K_p e + K_d ė (+ K_i ∫e).
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorGains {
     /// Feedforward per unit actuator rate while Ṡ_d ≥ 0 (1/(m/s) or 1/(rad/s) of the motor).
@@ -67,7 +67,7 @@ pub struct ActuatorGains {
 
 /// One controller preset. The fields after the force gains are the enhanced
 /// controller's additions; zero turns each off (the `reference` preset).
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PresetParams {
     pub slew: ActuatorGains,

@@ -5,7 +5,8 @@
 use crate::control::Axis;
 
 /// What fails.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// MRU 1's status flag drops (its values are no longer valid).
     MruLoss,
@@ -88,7 +89,7 @@ impl FaultKind {
 }
 
 /// One fault as injected.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Fault {
     pub kind: FaultKind,
     /// The axis, for the faults that hit one.

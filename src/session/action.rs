@@ -7,8 +7,10 @@ use crate::control::{ControlError, Mode, ModeRefusal, PresetParams};
 use crate::safety::{Fault, FaultKind, SafetyRefusal};
 use thiserror::Error;
 
-/// An input to a [`super::Session`].
-#[derive(Debug, Clone, PartialEq)]
+/// An input to a [`super::Session`]. Its serde form is a recording's
+/// (`{"joystick": [0.0, 0.2, 0.0]}`, `"acknowledge"`, …).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Action {
     /// All three joystick axes in [−1, 1] (joint mode: valves; AMC/bumper: the
     /// tip target's velocity as a fraction of the speed limit).
@@ -96,4 +98,7 @@ pub struct AppliedAction {
     pub t_s: f64,
     pub action: Action,
     pub outcome: Result<(), Refusal>,
+    /// From an operator or instructor (not the scenario's own timeline, which
+    /// a replay rebuilds from the scenario).
+    pub live: bool,
 }

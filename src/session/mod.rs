@@ -110,6 +110,10 @@ impl Session {
     /// Applies an operator's or instructor's action now (at this step). A
     /// refusal says why, changes nothing and is kept in [`Self::refusals`].
     pub fn apply(&mut self, action: Action) -> Result<(), Refusal> {
+        self.apply_from(action, true)
+    }
+
+    fn apply_from(&mut self, action: Action, live: bool) -> Result<(), Refusal> {
         let c = &mut self.rig.controller;
         let outcome = match &action {
             Action::Joystick(axes) => {
@@ -186,6 +190,7 @@ impl Session {
                 t_s: self.rig.t_s(),
                 action,
                 outcome: outcome.clone(),
+                live,
             });
         }
         outcome
@@ -198,7 +203,7 @@ impl Session {
             }
             // a refusal is logged; the timeline goes on
             let a = a.clone();
-            let _ = self.apply(a);
+            let _ = self.apply_from(a, false);
             self.next_event += 1;
         }
     }

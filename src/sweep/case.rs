@@ -39,6 +39,7 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
     Scenario {
         name: format!("{}-{:05}", spec.name, case.index),
         file: String::new(),
+        source_text: String::new(),
         description: String::new(),
         duration_s: spec.duration_s,
         // the AMC pose: mid-stroke, the tip on the platform face

@@ -1,0 +1,414 @@
+//! Recordings: a session is its scenario plus the live actions it received,
+//! each at its step, so a recording of those *is* the session (the model is
+//! deterministic).
+//!
+//! Format `gangway-recording`, version 1: UTF-8 JSON lines, append-only.
+//! - line 1, the header: `{"format": "gangway-recording", "version": 1,
+//!   "build": "0.1.0", "scenario_name": …, "scenario_toml": …, "urdf_fnv64": …,
+//!   "params_fnv64": …, "preset": …, "dt_s": …, "references": …}`: the
+//!   scenario embedded whole (its seeds with it), the FNV-1a 64 fingerprints
+//!   of the URDF and parameter texts, the preset, step, duration and trace
+//!   rate given on the command line (null: the scenario's), and the
+//!   recording this one resumes.
+//! - then one line per live action: `{"step": 1234, "action": …}`, in order;
+//!   the action is applied before the step from `step` to `step + 1`.
+//!
+//! The recorder flushes at least every second of wall time and at the end,
+//! so a crash loses at most the last second. A reader takes every complete
+//! line and stops at the first truncated or corrupt one, saying where.
+
+use crate::session::{Action, Session};
+use serde::{Deserialize, Serialize};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+use thiserror::Error;
+
+pub const FORMAT: &str = "gangway-recording";
+/// The folder the window records into.
+pub const DEFAULT_DIR: &str = "recordings";
+pub const VERSION: u32 = 1;
+
+/// How often the recorder flushes, at most this long after a record.
+pub const FLUSH_EVERY: Duration = Duration::from_secs(1);
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    pub format: String,
+    pub version: u32,
+    /// The build that recorded it (the crate version).
+    pub build: String,
+    pub scenario_name: String,
+    pub scenario_toml: String,
+    pub urdf_fnv64: String,
+    pub params_fnv64: String,
+    pub preset: Option<String>,
+    pub dt_s: Option<f64>,
+    /// A headless run's duration and trace rate (null: the scenario's, 100 Hz).
+    pub duration_s: Option<f64>,
+    pub sample_hz: Option<f64>,
+    /// The recording this one resumes, if any.
+    pub references: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub step: u64,
+    pub action: Action,
+}
+
+#[derive(Debug, Error)]
+pub enum RecordError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: line 1: not a gangway recording header: {reason}")]
+    Header { path: String, reason: String },
+    #[error("{path}: format version {found} is not this build's {VERSION}")]
+    Version { path: String, found: u32 },
+    #[error(
+        "{path}: recorded with a different {what} (fingerprint {recorded}, this one {here}): the replay would not be the session; give the same files, or --force to replay anyway"
+    )]
+    Mismatch {
+        path: String,
+        what: &'static str,
+        recorded: String,
+        here: String,
+    },
+    #[error("{path}: the embedded scenario: {source}")]
+    Scenario {
+        path: String,
+        #[source]
+        source: crate::scenario::ScenarioError,
+    },
+}
+
+/// FNV-1a, 64 bits, of `text`, in hex: a fingerprint of a model file (not a
+/// cryptographic hash: it tells two versions of a file apart).
+pub fn fnv64(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// The texts of the URDF and parameter files a scene source reads.
+pub fn model_texts(source: &crate::scene::SceneSource) -> std::io::Result<(String, String)> {
+    let urdf = match &source.urdf {
+        Some(p) => std::fs::read_to_string(p)?,
+        None => crate::DEFAULT_URDF.to_string(),
+    };
+    let params = match &source.params {
+        Some(p) => std::fs::read_to_string(p)?,
+        None => crate::params::DEFAULT_PARAMS_TOML.to_string(),
+    };
+    Ok((urdf, params))
+}
+
+impl Header {
+    /// The header of a session of `scenario` on `source`'s files.
+    pub fn new(
+        scenario: &crate::Scenario,
+        source: &crate::scene::SceneSource,
+        preset: Option<String>,
+        dt_s: Option<f64>,
+    ) -> std::io::Result<Self> {
+        let (urdf, params) = model_texts(source)?;
+        Ok(Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            build: env!("CARGO_PKG_VERSION").into(),
+            scenario_name: scenario.name.clone(),
+            scenario_toml: scenario.source_text.clone(),
+            urdf_fnv64: fnv64(&urdf),
+            params_fnv64: fnv64(&params),
+            preset,
+            dt_s,
+            duration_s: None,
+            sample_hz: None,
+            references: None,
+        })
+    }
+}
+
+/// Writes a recording as a session runs.
+pub struct Recorder {
+    out: std::io::BufWriter<std::fs::File>,
+    path: PathBuf,
+    last_flush: Instant,
+    /// The first write error, kept for [`Recorder::finish`].
+    error: Option<std::io::Error>,
+}
+
+impl Recorder {
+    pub fn create(path: &Path, header: &Header) -> Result<Self, RecordError> {
+        let io = |source| RecordError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let file = std::fs::File::create(path).map_err(io)?;
+        let mut r = Self {
+            out: std::io::BufWriter::new(file),
+            path: path.to_path_buf(),
+            last_flush: Instant::now(),
+            error: None,
+        };
+        r.line(&serde_json::to_string(header).map_err(|e| io(e.into()))?);
+        r.flush();
+        match r.error.take() {
+            Some(e) => Err(io(e)),
+            None => Ok(r),
+        }
+    }
+
+    fn line(&mut self, text: &str) {
+        if self.error.is_none() {
+            if let Err(e) = writeln!(self.out, "{text}") {
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// Records an action applied at `step`.
+    pub fn record(&mut self, step: u64, action: &Action) {
+        let rec = Record {
+            step,
+            action: action.clone(),
+        };
+        match serde_json::to_string(&rec) {
+            Ok(t) => self.line(&t),
+            Err(e) => self.error = Some(e.into()),
+        }
+        if self.last_flush.elapsed() >= FLUSH_EVERY {
+            self.flush();
+        }
+    }
+
+    pub fn flush(&mut self) {
+        self.last_flush = Instant::now();
+        if let Err(e) = self.out.flush() {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes; the first error of the whole recording, if any.
+    pub fn finish(mut self) -> Result<(), RecordError> {
+        self.flush();
+        match self.error.take() {
+            Some(source) => Err(RecordError::Io {
+                path: self.path.display().to_string(),
+                source,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Records every live action `session` receives from now on; the
+    /// recorder is shared with the caller, who finishes it.
+    pub fn attach(recorder: std::sync::Arc<std::sync::Mutex<Recorder>>, session: &mut Session) {
+        session.observe(Box::new(move |a| {
+            if a.live {
+                if let Ok(mut r) = recorder.lock() {
+                    r.record(a.step, &a.action);
+                }
+            }
+        }));
+    }
+}
+
+/// A recording as read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    pub header: Header,
+    pub records: Vec<Record>,
+    /// Where the reader stopped before the end: `line N: reason`.
+    pub stopped: Option<String>,
+}
+
+impl Recording {
+    /// Reads `path`: the header must be whole; the records are taken up to
+    /// the first one that is truncated, corrupt or out of order.
+    pub fn read(path: &Path) -> Result<Self, RecordError> {
+        let p = path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|source| RecordError::Io {
+            path: p.clone(),
+            source,
+        })?;
+        Self::from_reader(std::io::BufReader::new(file), &p)
+    }
+
+    pub fn from_reader(reader: impl BufRead, path: &str) -> Result<Self, RecordError> {
+        let mut lines = reader.lines();
+        let first = match lines.next() {
+            Some(Ok(l)) => l,
+            Some(Err(e)) => {
+                return Err(RecordError::Header {
+                    path: path.into(),
+                    reason: e.to_string(),
+                })
+            }
+            None => {
+                return Err(RecordError::Header {
+                    path: path.into(),
+                    reason: "the file is empty".into(),
+                })
+            }
+        };
+        let header: Header = serde_json::from_str(&first).map_err(|e| RecordError::Header {
+            path: path.into(),
+            reason: e.to_string(),
+        })?;
+        if header.format != FORMAT {
+            return Err(RecordError::Header {
+                path: path.into(),
+                reason: format!("format '{}', not '{FORMAT}'", header.format),
+            });
+        }
+        if header.version != VERSION {
+            return Err(RecordError::Version {
+                path: path.into(),
+                found: header.version,
+            });
+        }
+        let mut records: Vec<Record> = Vec::new();
+        let mut stopped = None;
+        for (k, line) in lines.enumerate() {
+            let n = k + 2;
+            let parsed = line
+                .map_err(|e| e.to_string())
+                .and_then(|l| serde_json::from_str::<Record>(&l).map_err(|e| e.to_string()));
+            match parsed {
+                Ok(r) if records.last().is_some_and(|l| l.step > r.step) => {
+                    stopped = Some(format!("line {n}: step {} comes before the previous record's", r.step));
+                    break;
+                }
+                Ok(r) => records.push(r),
+                Err(e) => {
+                    stopped = Some(format!("line {n}: truncated or corrupt record ({e})"));
+                    break;
+                }
+            }
+        }
+        Ok(Self {
+            header,
+            records,
+            stopped,
+        })
+    }
+
+    /// Checks the recording against the files a replay would use; `Err`
+    /// names what differs.
+    pub fn check_model(&self, source: &crate::scene::SceneSource, path: &str) -> Result<(), RecordError> {
+        let (urdf, params) = model_texts(source).map_err(|e| RecordError::Io {
+            path: path.into(),
+            source: e,
+        })?;
+        for (what, recorded, here) in [
+            ("URDF", &self.header.urdf_fnv64, fnv64(&urdf)),
+            ("parameter file", &self.header.params_fnv64, fnv64(&params)),
+        ] {
+            if *recorded != here {
+                return Err(RecordError::Mismatch {
+                    path: path.into(),
+                    what,
+                    recorded: recorded.clone(),
+                    here,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The embedded scenario.
+    pub fn scenario(&self, path: &str) -> Result<crate::Scenario, RecordError> {
+        let mut s = crate::Scenario::from_toml(&self.header.scenario_toml, &format!("{path} (embedded scenario)"))
+            .map_err(|source| RecordError::Scenario {
+                path: path.into(),
+                source,
+            })?;
+        s.name = self.header.scenario_name.clone();
+        Ok(s)
+    }
+
+    /// A driver that applies the records due at the session's step (for
+    /// [`crate::runner::run_with`]).
+    pub fn driver(&self) -> impl FnMut(&mut Session) + '_ {
+        let mut next = 0;
+        move |s: &mut Session| {
+            while let Some(r) = self.records.get(next) {
+                if r.step > s.steps() {
+                    break;
+                }
+                // a refusal replays as a refusal: the live session had it too
+                let _ = s.apply(r.action.clone());
+                next += 1;
+            }
+        }
+    }
+}
+
+/// `YYYYMMDD-HHMMSS` (UTC) of `t`, for a recording's file name.
+pub fn utc_stamp(t: std::time::SystemTime) -> String {
+    let secs = t.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // civil date from days since 1970-01-01 (H. Hinnant's algorithm)
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+/// Where the window records a session of `scenario` started at `t`.
+pub fn default_path(dir: &Path, scenario: &str, t: std::time::SystemTime) -> PathBuf {
+    let safe: String = scenario
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    dir.join(format!("{}-{safe}.jsonl", utc_stamp(t)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_are_civil_utc_dates() {
+        let t = |s: u64| std::time::UNIX_EPOCH + Duration::from_secs(s);
+        assert_eq!(utc_stamp(t(0)), "19700101-000000");
+        assert_eq!(utc_stamp(t(951_782_400)), "20000229-000000", "a leap day");
+        assert_eq!(utc_stamp(t(1_797_338_096)), "20261215-123456");
+        assert_eq!(
+            default_path(Path::new("recordings"), "my test/1", t(0)),
+            Path::new("recordings/19700101-000000-my_test_1.jsonl")
+        );
+    }
+}

@@ -1,0 +1,245 @@
+//! Recordings (issue 11): a session recorded with live operator and instructor
+//! actions replays to a byte-identical `trace.csv` and the same `summary.json`
+//! (but for wall time); a truncated or corrupt recording replays up to its last
+//! whole record and says where it stopped; a recording of other model files is
+//! refused; the reader survives mutation fuzzing.
+
+use gangway_sim::control::{Axis, Mode};
+use gangway_sim::record::{Header, Recorder, Recording};
+use gangway_sim::runner::{run_with, RunOptions};
+use gangway_sim::safety::{Fault, FaultKind};
+use gangway_sim::{Action, Scenario, Session};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+
+fn opts(out: &Path, duration_s: f64) -> RunOptions {
+    RunOptions {
+        out_dir: out.to_path_buf(),
+        duration_s: Some(duration_s),
+        dt_s: None,
+        sample_hz: 50.0,
+        progress: false,
+        controller: None,
+        scene: Default::default(),
+        plots: false,
+    }
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gangway-record-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// An operator and an instructor at work: joystick moves, a mode request, a
+/// fault injected and cleared, an acknowledgement, an Hs change.
+fn live_input(step: u64) -> Vec<Action> {
+    match step {
+        1500 => vec![Action::Joystick([0.0, 0.3, 0.0])],
+        2500 => vec![Action::JoystickAxis {
+            axis: Axis::Slew,
+            value: -0.4,
+        }],
+        3000 => vec![Action::RequestMode(Mode::Amc)],
+        3500 => vec![Action::InjectFault(Fault {
+            kind: FaultKind::DcvStuck,
+            axis: Some(Axis::Luff),
+            rate: 0.0,
+        })],
+        4200 => vec![Action::Acknowledge, Action::Joystick([0.0; 3])],
+        5000 => vec![
+            Action::ClearFault {
+                kind: FaultKind::DcvStuck,
+                axis: Some(Axis::Luff),
+            },
+            Action::SetSeaState {
+                hs_m: 3.0,
+                tp_s: None,
+                heading_deg: None,
+                ramp_s: 2.0,
+            },
+        ],
+        _ => vec![],
+    }
+}
+
+/// Runs `scenario` live with [`live_input`], recording into `rec`; the trace
+/// and summary go to `out`.
+fn live(scenario: &Scenario, out: &Path, rec: &Path, duration_s: f64) -> serde_json::Value {
+    let o = opts(out, duration_s);
+    let mut header = Header::new(scenario, &o.scene, None, None).unwrap();
+    header.duration_s = Some(duration_s);
+    header.sample_hz = Some(o.sample_hz);
+    let recorder = Arc::new(Mutex::new(Recorder::create(rec, &header).unwrap()));
+    let mut attached = false;
+    let mut drive = |s: &mut Session| {
+        if !attached {
+            Recorder::attach(recorder.clone(), s);
+            attached = true;
+        }
+        for a in live_input(s.steps()) {
+            let _ = s.apply(a);
+        }
+    };
+    let summary = run_with(scenario, &o, &AtomicBool::new(false), &mut |_| {}, &mut drive).unwrap();
+    drop(drive);
+    Arc::try_unwrap(recorder)
+        .ok()
+        .expect("the run let go of the recorder")
+        .into_inner()
+        .unwrap()
+        .finish()
+        .unwrap();
+    serde_json::to_value(summary).unwrap()
+}
+
+/// Replays `rec` into `out`, as `gangway-sim replay` does.
+fn replay(rec: &Recording, out: &Path) -> serde_json::Value {
+    let sc = rec.scenario("r.jsonl").unwrap();
+    let mut o = opts(out, rec.header.duration_s.unwrap());
+    o.sample_hz = rec.header.sample_hz.unwrap();
+    let mut drive = rec.driver();
+    let summary = run_with(&sc, &o, &AtomicBool::new(false), &mut |_| {}, &mut drive).unwrap();
+    serde_json::to_value(summary).unwrap()
+}
+
+fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("wall_time_s");
+        o.remove("real_time_factor");
+    }
+    v
+}
+
+#[test]
+fn record_then_replay_is_byte_identical_for_every_built_in_scenario() {
+    for (name, _) in gangway_sim::scenario::BUILTIN {
+        let d = tmp(name);
+        let sc = Scenario::load(name).unwrap();
+        let rec_path = d.join("r.jsonl");
+        let live_summary = live(&sc, &d.join("live"), &rec_path, 12.0);
+        let rec = Recording::read(&rec_path).unwrap();
+        assert_eq!(rec.stopped, None);
+        assert!(
+            rec.records.len() >= 8,
+            "{name}: {} live actions recorded",
+            rec.records.len()
+        );
+        rec.check_model(&Default::default(), "r.jsonl")
+            .expect("same model files");
+        let replay_summary = replay(&rec, &d.join("replay"));
+        let a = std::fs::read(d.join("live/trace.csv")).unwrap();
+        let b = std::fs::read(d.join("replay/trace.csv")).unwrap();
+        assert!(a == b, "{name}: the replayed trace differs from the live one");
+        assert_eq!(
+            without_wall_time(live_summary),
+            without_wall_time(replay_summary),
+            "{name}"
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+#[test]
+fn a_truncated_recording_replays_up_to_its_last_whole_record_and_says_where() {
+    let d = tmp("truncated");
+    let sc = Scenario::load("bumper").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live(&sc, &d.join("live"), &rec_path, 12.0);
+    let text = std::fs::read_to_string(&rec_path).unwrap();
+    let whole = text.lines().count() - 1;
+    // cut in the middle of the last record, as a crash would
+    let cut = &text[..text.trim_end().len() - 7];
+    let r = Recording::from_reader(cut.as_bytes(), "cut.jsonl").unwrap();
+    assert_eq!(r.records.len(), whole - 1);
+    let stopped = r.stopped.clone().expect("says where it stopped");
+    assert!(
+        stopped.contains(&format!("line {}", whole + 1)) && stopped.contains("truncated"),
+        "{stopped}"
+    );
+    // and what it has replays
+    replay(&r, &d.join("replay"));
+    // a broken header is an error naming the file
+    let e = Recording::from_reader("{\"format\": \"gangway".as_bytes(), "bad.jsonl")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.jsonl") && e.contains("line 1"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_recording_of_other_model_files_is_refused_with_what_differs() {
+    let d = tmp("mismatch");
+    let sc = Scenario::load("amc").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live(&sc, &d.join("live"), &rec_path, 2.0);
+    let rec = Recording::read(&rec_path).unwrap();
+    let other = d.join("params.toml");
+    std::fs::write(
+        &other,
+        gangway_sim::params::DEFAULT_PARAMS_TOML.replace("force_target_n = 4000.0", "force_target_n = 4500.0"),
+    )
+    .unwrap();
+    let source = gangway_sim::scene::SceneSource {
+        urdf: None,
+        params: Some(other),
+    };
+    let e = rec.check_model(&source, "r.jsonl").unwrap_err().to_string();
+    assert!(
+        e.contains("r.jsonl") && e.contains("parameter file") && e.contains("--force"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn mutated_recordings_are_read_or_refused_never_a_panic() {
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+    let d = tmp("fuzz");
+    let sc = Scenario::load("bumper").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live(&sc, &d.join("live"), &rec_path, 12.0);
+    let base = std::fs::read_to_string(&rec_path).unwrap();
+    let _ = std::fs::remove_dir_all(&d);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+    let cases: usize = std::env::var("GANGWAY_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1500);
+    for case in 0..cases {
+        let mut bytes = base.as_bytes().to_vec();
+        for _ in 0..1 + rng.next_u64() % 4 {
+            if bytes.is_empty() {
+                break;
+            }
+            // half the mutations spare the header, to reach the records
+            let header = base.find('\n').unwrap_or(0) + 1;
+            let k = if rng.next_u64() % 2 == 0 && bytes.len() > header {
+                header + (rng.next_u64() % (bytes.len() - header) as u64) as usize
+            } else {
+                (rng.next_u64() % bytes.len() as u64) as usize
+            };
+            match rng.next_u64() % 3 {
+                0 => {
+                    const SET: &[u8] = b"{}[]\":,0123456789-e.nax \n";
+                    bytes[k] = SET[(rng.next_u64() % SET.len() as u64) as usize];
+                }
+                1 => {
+                    bytes.remove(k);
+                }
+                _ => bytes.truncate(k.max(1)),
+            }
+        }
+        let outcome = std::panic::catch_unwind(|| Recording::from_reader(&bytes[..], "m.jsonl"));
+        match outcome {
+            Ok(Ok(r)) => {
+                // what was read is in step order and replays its actions
+                assert!(r.records.windows(2).all(|w| w[0].step <= w[1].step), "case {case}");
+            }
+            Ok(Err(e)) => assert!(e.to_string().contains("m.jsonl"), "case {case}: {e}"),
+            Err(_) => panic!("case {case}: the reader panicked"),
+        }
+    }
+}
