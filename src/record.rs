@@ -82,7 +82,7 @@ pub enum RecordError {
     Scenario {
         path: String,
         #[source]
-        source: crate::scenario::ScenarioError,
+        source: Box<crate::scenario::ScenarioError>,
     },
 }
 
@@ -336,7 +336,7 @@ impl Recording {
         let mut s = crate::Scenario::from_toml(&self.header.scenario_toml, &format!("{path} (embedded scenario)"))
             .map_err(|source| RecordError::Scenario {
                 path: path.into(),
-                source,
+                source: Box::new(source),
             })?;
         s.name = self.header.scenario_name.clone();
         Ok(s)
