@@ -70,10 +70,8 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
     let result = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive);
     // the recording is finished whatever became of the run
     if let Some(r) = recorder {
-        if let Ok(r) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
-            if let Ok(r) = r {
-                r.finish()?;
-            }
+        if let Ok(Ok(r)) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
+            r.finish()?;
         }
     }
     let summary = result?;
