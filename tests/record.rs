@@ -84,7 +84,6 @@ fn live(scenario: &Scenario, out: &Path, rec: &Path, duration_s: f64) -> serde_j
         }
     };
     let summary = run_with(scenario, &o, &AtomicBool::new(false), &mut |_| {}, &mut drive).unwrap();
-    drop(drive);
     Arc::try_unwrap(recorder)
         .ok()
         .expect("the run let go of the recorder")
