@@ -28,8 +28,9 @@ fn soak(file: &str, preset: &str, duration_s: f64) -> Summary {
         plots: false,
     };
     let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("the soak runs");
-    let rows = std::fs::read_to_string(dir.join("trace.csv"))
-        .map(|t| t.lines().count())
+    // counted as a stream: reading the whole trace in would be the memory growth under test
+    let rows = std::fs::File::open(dir.join("trace.csv"))
+        .map(|f| std::io::BufRead::lines(std::io::BufReader::new(f)).count())
         .unwrap_or(0);
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(
