@@ -11,7 +11,9 @@
 //!   rate given on the command line (null: the scenario's), and the
 //!   recording this one resumes.
 //! - then one line per live action: `{"step": 1234, "action": …}`, in order;
-//!   the action is applied before the step from `step` to `step + 1`.
+//!   the action is applied before the step from `step` to `step + 1`;
+//! - last, when the session ends (a window closed, a reset): `{"end_step": N}`,
+//!   the steps it ran (a replay without a duration of its own runs that long).
 //!
 //! The recorder flushes at least every second of wall time and at the end,
 //! so a crash loses at most the last second. A reader takes every complete
@@ -55,6 +57,13 @@ pub struct Header {
 pub struct Record {
     pub step: u64,
     pub action: Action,
+}
+
+/// The last line of a finished recording.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct End {
+    pub end_step: u64,
 }
 
 #[derive(Debug, Error)]
@@ -192,6 +201,15 @@ impl Recorder {
         }
     }
 
+    /// Notes that the session ended after `steps` steps (its last line).
+    pub fn end(&mut self, steps: u64) {
+        match serde_json::to_string(&End { end_step: steps }) {
+            Ok(t) => self.line(&t),
+            Err(e) => self.error = Some(e.into()),
+        }
+        self.flush();
+    }
+
     pub fn flush(&mut self) {
         self.last_flush = Instant::now();
         if let Err(e) = self.out.flush() {
@@ -233,6 +251,8 @@ impl Recorder {
 pub struct Recording {
     pub header: Header,
     pub records: Vec<Record>,
+    /// The steps the session ran, when it ended cleanly.
+    pub end_step: Option<u64>,
     /// Where the reader stopped before the end: `line N: reason`.
     pub stopped: Option<String>,
 }
@@ -284,8 +304,17 @@ impl Recording {
         }
         let mut records: Vec<Record> = Vec::new();
         let mut stopped = None;
+        let mut end_step = None;
         for (k, line) in lines.enumerate() {
             let n = k + 2;
+            if let Some(end) = line.as_ref().ok().and_then(|l| serde_json::from_str::<End>(l).ok()) {
+                end_step = Some(end.end_step);
+                continue;
+            }
+            if end_step.is_some() {
+                stopped = Some(format!("line {n}: a record after the end"));
+                break;
+            }
             let parsed = line
                 .map_err(|e| e.to_string())
                 .and_then(|l| serde_json::from_str::<Record>(&l).map_err(|e| e.to_string()));
@@ -304,6 +333,7 @@ impl Recording {
         Ok(Self {
             header,
             records,
+            end_step,
             stopped,
         })
     }

@@ -360,3 +360,45 @@ fn a_full_disk_is_a_clear_error_naming_the_trace() {
     assert!(err.contains("trace.csv") && err.contains("No space left"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn run_record_then_replay_from_the_command_line() {
+    let d = std::env::temp_dir().join(format!("gangway-cli-replay-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let (rec, a, b) = (d.join("r.jsonl"), d.join("a"), d.join("b"));
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let (code, _, err) = run(&[
+        "run",
+        "bumper",
+        "--duration",
+        "3",
+        "--sample-hz",
+        "50",
+        "--no-plots",
+        "--record",
+        &s(&rec),
+        "--out",
+        &s(&a),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = run(&["replay", &s(&rec), "--no-plots", "--out", &s(&b)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("replayed 0 actions over 3.0 s"), "{out}");
+    assert_eq!(
+        std::fs::read(a.join("trace.csv")).unwrap(),
+        std::fs::read(b.join("trace.csv")).unwrap(),
+        "the same trace"
+    );
+    // a recording cut mid-line replays what it has and says where it stopped
+    let text = std::fs::read_to_string(&rec).unwrap();
+    std::fs::write(&rec, format!("{text}{{\"step\": 10, \"act")).unwrap();
+    let (code, _, err) = run(&["replay", &s(&rec), "--no-plots", "--out", &s(&b)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("line 2") && err.contains("truncated"), "{err}");
+    // not a recording at all
+    std::fs::write(&rec, "hello").unwrap();
+    let (code, _, err) = run(&["replay", &s(&rec), "--out", &s(&b)]);
+    assert_eq!(code, 1);
+    assert!(err.contains("r.jsonl") && err.contains("line 1"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -146,6 +146,8 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
     );
     let rec = Recording::read(&files[0]).unwrap();
     assert_eq!(rec.header.scenario_name, "demo");
+    assert!(rec.end_step.is_some_and(|n| n > 0), "the end noted: {:?}", rec.end_step);
+    assert_eq!(rec.stopped, None);
     let actions: Vec<_> = rec.records.iter().map(|r| r.action.clone()).collect();
     assert_eq!(
         actions,

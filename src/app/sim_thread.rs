@@ -189,7 +189,7 @@ impl SimThread {
     pub fn stop_recording(&mut self) {
         if let Some(r) = self.recorder.take() {
             if let Ok(mut r) = r.lock() {
-                r.flush();
+                r.end(self.session.steps());
             }
         }
     }

@@ -240,9 +240,16 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-replay", scenario.name)));
+    // a window recording ran as long as its end says
+    let params_dt = match &scene.params {
+        Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
+        None => gangway_sim::params::Params::builtin().simulation.dt_s,
+    };
+    let dt = rec.header.dt_s.unwrap_or(params_dt);
+    let duration_s = rec.header.duration_s.or(rec.end_step.map(|n| n as f64 * dt));
     let opts = gangway_sim::runner::RunOptions {
         out_dir: out.clone(),
-        duration_s: rec.header.duration_s,
+        duration_s,
         dt_s: rec.header.dt_s,
         sample_hz: rec.header.sample_hz.unwrap_or(100.0),
         progress: true,
