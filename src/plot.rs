@@ -69,8 +69,7 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
         if t0 >= t1 {
             t1 = t0 + 1.0;
         }
-        let pad = ((y1 - y0) * 0.08).max(1e-9);
-        let (y0, y1) = if y0 > y1 { (-1.0, 1.0) } else { (y0 - pad, y1 + pad) };
+        let (y0, y1) = y_axis(y0, y1);
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 16))
             .margin(8)
@@ -181,4 +180,34 @@ pub fn plot_polar(
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// The y axis for data spanning [lo, hi]: 8 % of the span either side; a flat
+/// series (an all-zero contact force) gets ±10 % of its value, at least ±1,
+/// so its ticks read apart instead of all "0.0"; no data gives [−1, 1].
+pub(crate) fn y_axis(lo: f64, hi: f64) -> (f64, f64) {
+    if lo > hi || !lo.is_finite() || !hi.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-9 * hi.abs().max(lo.abs()).max(1.0) {
+        let c = 0.5 * (lo + hi);
+        let half = (0.1 * c.abs()).max(1.0);
+        return (c - half, c + half);
+    }
+    (lo - 0.08 * span, hi + 0.08 * span)
+}
+
+#[cfg(test)]
+mod axis_tests {
+    use super::y_axis;
+
+    #[test]
+    fn a_flat_series_gets_an_axis_that_reads() {
+        assert_eq!(y_axis(0.0, 0.0), (-1.0, 1.0));
+        assert_eq!(y_axis(4000.0, 4000.0), (3600.0, 4400.0));
+        assert_eq!(y_axis(f64::MAX, f64::MIN), (-1.0, 1.0), "no data");
+        let (a, b) = y_axis(0.0, 10.0);
+        assert!((a + 0.8).abs() < 1e-12 && (b - 10.8).abs() < 1e-12);
+    }
 }
