@@ -230,26 +230,12 @@ impl HydraulicParams {
             "the laminar transition must lie below the valves' rated drop (fluid.valve_dp_nom_bar)",
         );
         let a = &self.accumulator;
-        let k = |n: &str| format!("hydraulics.accumulator.{n}");
-        c.pos(&k("volume_l"), a.volume_l);
-        c.pos(&k("precharge_bar"), a.precharge_bar);
         c.check(
-            &k("precharge_bar"),
+            "hydraulics.accumulator.precharge_bar",
             a.precharge_bar,
             a.precharge_bar < self.pump.p_set_bar,
             "the precharge must be below the pump setting (pump.p_set_bar), or the accumulator never takes oil",
         );
-        c.check(
-            &k("polytropic_index"),
-            a.polytropic_index,
-            (1.0..=1.67).contains(&a.polytropic_index),
-            "a gas's polytropic index lies in [1 (isothermal), 1.67 (monatomic adiabatic)]",
-        );
-        c.pos(&k("port_volume_l"), a.port_volume_l);
-        c.pos(&k("check_q_nom_l_min"), a.check_q_nom_l_min);
-        c.non_negative(&k("check_crack_bar"), a.check_crack_bar);
-        c.pos(&k("check_full_open_bar"), a.check_full_open_bar);
-        c.pos(&k("charge_q_nom_l_min"), a.charge_q_nom_l_min);
         c.finish()
     }
 }

@@ -168,6 +168,21 @@ pub struct JointLimits {
     pub upper: [f64; NDOF],
 }
 
+impl JointLimits {
+    /// How much of joint `k`'s travel `q` uses, from mid-range: 0 at the
+    /// middle, 1 at an end stop.
+    pub fn usage(&self, k: usize, q: f64) -> f64 {
+        let (lo, hi) = (self.lower[k], self.upper[k]);
+        ((q - 0.5 * (lo + hi)) / (0.5 * (hi - lo))).abs()
+    }
+
+    /// The rate of [`Self::usage`] at `q` moving at `qd`, per s.
+    pub fn usage_rate(&self, k: usize, q: f64, qd: f64) -> f64 {
+        let (lo, hi) = (self.lower[k], self.upper[k]);
+        (q - 0.5 * (lo + hi)).signum() * qd / (0.5 * (hi - lo))
+    }
+}
+
 /// The kinematic tree of the whole scene.
 #[derive(Debug, Clone)]
 pub struct Model {

@@ -75,29 +75,10 @@ pub struct SafetyParams {
 }
 
 impl SafetyParams {
+    /// The rules across keys: each key's own range is in
+    /// [`crate::param_ranges`], checked before this.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("safety");
-        c.within("countdown_s", self.countdown_s, 1.0, 120.0, "s");
-        c.within("countdown_extension_s", self.countdown_extension_s, 0.0, 120.0, "s");
-        c.within("hard_limit_horizon_s", self.hard_limit_horizon_s, 0.0, 5.0, "s");
-        c.within("confirm_s", self.confirm_s, 0.0, 5.0, "s");
-        c.above_up_to("mru_stale_s", self.mru_stale_s, 0.0, 5.0, "s");
-        c.above_up_to("mru_disagreement_m", self.mru_disagreement_m, 0.0, 5.0, "m");
-        c.above_up_to("mru_disagreement_deg", self.mru_disagreement_deg, 0.0, 10.0, "deg");
-        c.above_up_to("load_cell_tolerance_n", self.load_cell_tolerance_n, 0.0, 1e5, "N");
-        c.above_up_to("landed_gap_m", self.landed_gap_m, 0.0, 5.0, "m");
-        c.above_up_to("spool_tolerance", self.spool_tolerance, 0.0, 1.0, "");
-        c.above_up_to("stall_command", self.stall_command, 0.0, 1.0, "");
-        c.above_up_to("stall_speed_m_s", self.stall_speed_m_s, 0.0, 1.0, "m/s");
-        c.above_up_to("lift_off_luff_deg", self.lift_off_luff_deg, 0.0, 30.0, "deg");
-        c.within(
-            "lift_off_telescope_margin_m",
-            self.lift_off_telescope_margin_m,
-            0.0,
-            5.0,
-            "m",
-        );
-        c.above_up_to("lift_off_valve_max", self.lift_off_valve_max, 0.0, 1.0, "");
         let e = &self.envelope;
         for (key, l, rising) in [
             ("telescope_stroke_usage", &e.telescope_stroke_usage, true),
@@ -109,13 +90,6 @@ impl SafetyParams {
             ("hs_m", &e.hs_m, true),
             ("accumulator_bar", &e.accumulator_bar, false),
         ] {
-            let k = format!("envelope.{key}");
-            c.check(
-                &format!("{k}.prealarm"),
-                l.prealarm,
-                l.prealarm >= 0.0,
-                "must not be negative",
-            );
             let ordered = if rising {
                 l.prealarm <= l.alarm && l.alarm <= l.action
             } else {
@@ -127,27 +101,10 @@ impl SafetyParams {
                 "prealarm ≥ alarm ≥ action (a falling quantity)"
             };
             c.check(
-                &format!("{k}.alarm"),
+                &format!("envelope.{key}.alarm"),
                 l.alarm,
                 ordered,
                 format!("the limits must be ordered {order}"),
-            );
-            c.check(
-                &format!("{k}.action"),
-                l.action,
-                l.action >= 0.0,
-                "must not be negative",
-            );
-        }
-        for (key, v) in [
-            ("telescope_stroke_usage", &e.telescope_stroke_usage),
-            ("luff_usage", &e.luff_usage),
-        ] {
-            c.check(
-                &format!("envelope.{key}.action"),
-                v.action,
-                v.action <= 1.0,
-                "a usage of 1 is the end stop: the action limit must lie before it",
             );
         }
         c.finish()

@@ -283,8 +283,9 @@ impl Simulation {
         let v = if self.sea == SeaScale::ONE {
             v
         } else {
+            // k(t) x₀ is the blend from rest towards x₀ with weight k
             let (k, kd, kdd) = self.sea.at(t_s);
-            scaled(&v, k, kd, kdd)
+            blend(&VesselState::at_rest(), &v, k, kd, kdd)
         };
         match &self.fade {
             None => v,
@@ -328,19 +329,6 @@ impl Simulation {
     pub fn fading(&self) -> bool {
         self.fade.is_some()
     }
-}
-
-/// A motion scaled by k(t): x = k x₀, ẋ = k ẋ₀ + k̇ x₀, ẍ = k ẍ₀ + 2 k̇ ẋ₀ + k̈ x₀.
-fn scaled(v: &VesselState, k: f64, kd: f64, kdd: f64) -> VesselState {
-    let mut dof = [0.0; 6];
-    let mut rate = [0.0; 6];
-    let mut acc = [0.0; 6];
-    for i in 0..6 {
-        dof[i] = k * v.dof[i];
-        rate[i] = k * v.dof_rate[i] + kd * v.dof[i];
-        acc[i] = k * v.dof_acc[i] + 2.0 * kd * v.dof_rate[i] + kdd * v.dof[i];
-    }
-    VesselState::from_dofs(dof, rate, acc)
 }
 
 /// (1 − w) a + w b with w(t): the rates gain ẇ (b − a), the accelerations

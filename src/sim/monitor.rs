@@ -82,12 +82,7 @@ impl Monitor {
     ) -> (Readings, [(Cond, Option<Level>); Cond::COUNT]) {
         let t = m.t_s;
         let lim = &plant.scene.model.limits;
-        let usage = |k: usize| {
-            let mid = 0.5 * (lim.lower[k] + lim.upper[k]);
-            let half = 0.5 * (lim.upper[k] - lim.lower[k]);
-            let off = m.q[k] - mid;
-            (off.abs() / half, off.signum() * m.qd[k] / half)
-        };
+        let usage = |k: usize| (lim.usage(k, m.q[k]), lim.usage_rate(k, m.q[k], m.qd[k]));
         let (tele_u, tele_rate) = usage(TELESCOPE);
         let (luff_u, luff_rate) = usage(LUFF);
         let compensating = c.hold() == Hold::None && c.mode() != Mode::Joint;
@@ -198,7 +193,6 @@ impl Monitor {
             };
             (cond, level)
         });
-        let _ = LUFF;
         (readings, raw)
     }
 }

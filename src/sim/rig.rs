@@ -86,14 +86,6 @@ impl Rig {
         self.sea = sea;
     }
 
-    /// The sea now (its Hs as ramped so far).
-    pub fn sea(&self) -> Option<crate::vessel::IrregularConfig> {
-        self.sea.clone().map(|mut c| {
-            c.hs_m = self.hs_m().unwrap_or(c.hs_m);
-            c
-        })
-    }
-
     pub fn t_s(&self) -> f64 {
         self.plant.t_s
     }
@@ -273,8 +265,7 @@ impl Rig {
 
     fn control_cycle(&mut self) {
         let dt = self.control_period_s();
-        let sp = self.safety.params().clone();
-        let reading = self.sensors.read(&self.plant, &self.faults, &sp);
+        let reading = self.sensors.read(&self.plant, &self.faults, self.safety.params());
         let mut m = reading.measurements;
         // a load cell found implausible is replaced by the bumper's deflection
         if self.safety.level(crate::safety::Cond::LoadCell).is_some() {
@@ -284,13 +275,14 @@ impl Rig {
         let u = self.controller.update_with_dt(&m, &scene.model, &scene.actuators, dt);
         self.plant.u = u;
         let acc_pa = self.plant.net.x[crate::hydraulics::ACC];
+        let hs_m = self.hs_m();
         let (readings, raw) = self.monitor.assess(
             &self.plant,
             &self.controller,
             &reading,
             &m,
-            &sp,
-            self.hs_m(),
+            self.safety.params(),
+            hs_m,
             !self.faults.has(FaultKind::PumpTrip),
             acc_pa,
             self.estop_failed,

@@ -128,10 +128,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         }
     };
     let steps = (spec.duration_s / session.dt_s()).round() as u64;
-    let usage = |q: f64, k: usize| {
-        let (lo, hi) = (lim.lower[k], lim.upper[k]);
-        ((q - 0.5 * (lo + hi)) / (0.5 * (hi - lo))).abs()
-    };
+    let usage = |q: f64, k: usize| lim.usage(k, q);
     let mut alarms = BTreeSet::new();
     for k in 1..=steps {
         if let Err(e) = session.step() {

@@ -32,8 +32,6 @@ impl SafetyView {
     pub fn of(session: &Session) -> Self {
         let rig = session.rig();
         let lim = &rig.plant.scene.model.limits;
-        let q = rig.plant.mech.q[2];
-        let (lo, hi) = (lim.lower[2], lim.upper[2]);
         let log = rig.safety.log();
         Self {
             active: rig
@@ -42,7 +40,9 @@ impl SafetyView {
                 .map(|(c, l, ack)| (c.name(), c.text(), l, ack))
                 .collect(),
             log_tail: log[log.len().saturating_sub(LOG_SHOWN)..].to_vec(),
-            stroke_usage: ((q - 0.5 * (lo + hi)).abs() / (0.5 * (hi - lo))).min(1.0),
+            stroke_usage: lim
+                .usage(crate::model::TELESCOPE, rig.plant.mech.q[crate::model::TELESCOPE])
+                .min(1.0),
             force_limit_n: rig.plant.scene.params.control.alarms.force_max_n,
             hs_m: rig.hs_m(),
             lift_off_done: rig.lift_off_done(),
