@@ -1,5 +1,5 @@
 //! Prints the stiffest oil-column mode of the built-in scene and its step limit.
 fn main() {
     let scene = gangway_sim::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).expect("built-in scene");
-    println!("{:?}", scene.oil_column_limit());
+    println!("{:?}", scene.step_limit());
 }

@@ -23,19 +23,29 @@ if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
     $sudo apt-get update -qq || true
     $sudo apt-get install -y -qq --no-install-recommends $pkgs >/dev/null
 fi
-# The sweep's Slurm test runs a real one-node Slurm (tests/slurm.rs); without
-# it the test says so and skips. Installing it is best effort.
-if ! command -v sbatch >/dev/null 2>&1 || ! command -v munged >/dev/null 2>&1; then
-    sudo=""
+# Best-effort installs for tests that skip (and say so) without their tools:
+# best_effort WHAT "COMMANDS" PACKAGES...
+best_effort() {
+    local what="$1" cmds="$2"
+    shift 2
+    local missing=0 c
+    for c in $cmds; do command -v "$c" >/dev/null 2>&1 || missing=1; done
+    [ "$missing" = 1 ] || return 0
+    local sudo=""
     if [ "$(id -u)" != 0 ] && command -v sudo >/dev/null 2>&1; then sudo="sudo"; fi
     if [ "$(id -u)" = 0 ] || [ -n "$sudo" ]; then
-        echo "scripts/test.sh: installing Slurm and munge for the job-array test" >&2
+        echo "scripts/test.sh: installing $* for the $what" >&2
         export DEBIAN_FRONTEND=noninteractive
-        $sudo apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null 2>&1 \
-            || { $sudo apt-get update -qq && $sudo apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null 2>&1; } \
-            || echo "scripts/test.sh: Slurm could not be installed; its test will be skipped" >&2
+        $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null 2>&1 \
+            || { $sudo apt-get update -qq && $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null 2>&1; } \
+            || echo "scripts/test.sh: $* could not be installed; the $what will be skipped" >&2
     fi
-fi
+}
+# The sweep's Slurm test runs a real one-node Slurm (tests/slurm.rs).
+best_effort "job-array test" "sbatch munged" slurm-wlm munge
+# The window test (tests/window_xvfb.rs) runs the real window under Xvfb and
+# resizes, unmaps and maps it with xdotool.
+best_effort "window test" "Xvfb xdotool" xvfb xdotool
 # winit and Mesa warn without a runtime directory; give them a private one
 if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
     XDG_RUNTIME_DIR="$(mktemp -d)"

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod contact;
 pub mod control;
 pub mod dynamics;
+pub mod exercise;
 pub mod hydraulics;
 pub mod integrator;
 pub mod kinematics;

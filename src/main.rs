@@ -10,6 +10,8 @@ use std::path::PathBuf;
 // the binary's own modules (not part of the library)
 #[path = "cli/headless.rs"]
 mod headless;
+#[path = "cli/training.rs"]
+mod training;
 use headless::{compare, replay, run_scenario, source, sweep};
 
 #[derive(Parser, Debug)]
@@ -41,6 +43,9 @@ enum Command {
     /// Replay a recording headless: regenerates DIR/trace.csv and summary.json
     /// bit for bit as the recorded session wrote (or would have written) them
     Replay(ReplayArgs),
+    /// Score a recording of an exercise headless: prints JSON (total, each rule,
+    /// pass or fail); exit status 0 passed, 2 failed, 1 an error
+    Score(training::ScoreArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
     /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
@@ -261,6 +266,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Passive(a)) => passive(&cli, a),
         Some(Command::Run(a)) => run_scenario(&cli, a),
         Some(Command::Replay(a)) => replay(&cli, a),
+        Some(Command::Score(a)) => training::score(&cli, a),
         Some(Command::Compare(a)) => compare(&cli, a),
         Some(Command::Sweep(a)) => sweep(&cli, a),
         #[cfg(feature = "gui")]

@@ -644,6 +644,21 @@ pub fn check(doc: &toml::Table) -> Result<(), Invalid> {
     c.finish()
 }
 
+/// Checks a preset's gains as set live (the panel, a recording, a scenario)
+/// against the same ranges as the parameter file's
+/// `control.presets.NAME.…` keys; a gain that cannot be written as a number
+/// (a non-finite one serialises as `nan`/`inf` and is refused by its range).
+pub fn check_gains(gains: &crate::control::PresetParams) -> Result<(), Invalid> {
+    let table = toml::Table::try_from(gains).map_err(|e| Invalid {
+        key: "control.presets.live".into(),
+        value: String::new(),
+        reason: format!("cannot be read as gains: {e}"),
+    })?;
+    let mut c = Checker::new("");
+    walk(&table, "control.presets.live", &mut c);
+    c.finish()
+}
+
 fn walk(t: &toml::Table, prefix: &str, c: &mut Checker) {
     for (k, v) in t {
         let key = if prefix.is_empty() {

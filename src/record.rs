@@ -51,6 +51,9 @@ pub struct Header {
     pub sample_hz: Option<f64>,
     /// The recording this one resumes, if any.
     pub references: Option<String>,
+    /// The exercise the session was (its name or file), which `score` uses.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exercise: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -141,6 +144,7 @@ impl Header {
             duration_s: None,
             sample_hz: None,
             references: None,
+            exercise: None,
         })
     }
 }

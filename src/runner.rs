@@ -226,6 +226,7 @@ pub fn run_with(
         dt_s: dt,
         wall_time_s: wall,
         newton_iterations: net.newton_iterations,
+        substepped_steps: net.substepped_steps,
         unconverged_steps: net.unconverged_steps,
         controller: session.rig().controller.preset_name().to_string(),
         refusals: session.refusals().iter().map(|r| r.to_string()).collect(),

@@ -156,6 +156,11 @@ pub struct Platform {
     pub contact: bool,
     /// World x of the platform face, m (default: the URDF's, 9.29 m).
     pub face_x_m: Option<f64>,
+    /// Or the face this far ahead of the bumper at t = 0, with the vessel where
+    /// its sea has it then, m (negative: the bumper starts pressed in; −0.004
+    /// at 1e6 N/m is 4 kN). An irregular sea moves the vessel by decimetres at
+    /// t = 0, so a fixed `face_x_m` cannot start a session in gentle contact.
+    pub face_gap_m: Option<f64>,
 }
 
 fn yes() -> bool {
@@ -167,6 +172,7 @@ impl Default for Platform {
         Self {
             contact: true,
             face_x_m: None,
+            face_gap_m: None,
         }
     }
 }
@@ -247,6 +253,14 @@ impl Scenario {
         c.within("load.tip_mass_kg", self.load.tip_mass_kg, 0.0, TIP_LOAD_MAX_KG, "kg");
         if let Some(x) = self.platform.face_x_m {
             c.check("platform.face_x_m", x, x > 0.0, "must be a positive distance");
+        }
+        if let Some(g) = self.platform.face_gap_m {
+            c.check(
+                "platform.face_gap_m",
+                g,
+                g.abs() <= 1.0 && self.platform.face_x_m.is_none(),
+                "must lie in [−1, 1] m, and not with face_x_m (one places the face or the other)",
+            );
         }
         c.nested(self.mru.validate());
         if let Some(t) = self.control.joystick_tau_s {

@@ -30,19 +30,22 @@ pub enum SceneError {
     },
 }
 
-/// The stiffest oil-column mode of a scene and the longest step that resolves it.
+/// The stiffest mechanical mode of a scene and the longest step that resolves it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OilColumnLimit {
-    /// `luff` or `telescope`.
-    pub actuator: &'static str,
-    /// Oil-column stiffness with both chambers at their smallest (an upper bound), N/m.
+pub struct StepLimit {
+    /// What the mode is: `telescope oil column`, `luff end stop`, `bumper contact`, …
+    pub mode: &'static str,
+    /// The parameter that sets its stiffness (the one to look at first).
+    pub key: &'static str,
+    /// The mode's stiffness (an upper bound: oil columns with both chambers at
+    /// their smallest), N/m.
     pub stiffness_n_m: f64,
-    /// The moving mass the cylinder sees (the joint's inertia through the
+    /// The moving mass it acts on (the joint's inertia through the
     /// transmission at q = 0), kg.
     pub mass_kg: f64,
     /// ω = √(k/m), rad/s.
     pub omega_rad_s: f64,
-    /// The longest stable step: ω·dt < 2 for the staggered oil-column step (sim module), s.
+    /// The longest stable step: ω·dt < 2 for the staggered step (sim module), s.
     pub dt_max_s: f64,
 }
 
@@ -122,7 +125,7 @@ impl Scene {
     }
 
     /// The parameters that only make sense with the model: the end-stop
-    /// margin against the strokes, and the step against the oil columns.
+    /// margin against the strokes, and the step against the stiffest mode.
     fn check_against_model(&self) -> Result<(), crate::validate::Invalid> {
         use crate::model::{LUFF, TELESCOPE};
         let mut c = crate::validate::Checker::new("");
@@ -135,51 +138,88 @@ impl Scene {
             margin < 0.25 * stroke,
             format!("must be below a quarter of the model's shortest joint range ({stroke:.4} rad or m)"),
         );
-        let col = self.oil_column_limit();
+        let col = self.step_limit();
         let dt = self.params.simulation.dt_s;
         c.check(
             "simulation.dt_s",
             dt,
             dt < col.dt_max_s,
             format!(
-                "must resolve the stiffest oil column: the {} cylinder, k = {:.3e} N/m on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
-                col.actuator, col.stiffness_n_m, col.mass_kg, col.omega_rad_s, col.dt_max_s
+                "must resolve the stiffest mode: the {}, k = {:.3e} N/m ({}) on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
+                col.mode, col.stiffness_n_m, col.key, col.mass_kg, col.omega_rad_s, col.dt_max_s
             ),
         );
         c.finish()
     }
 
-    /// The stiffest oil-column mode of the luffing and telescopic cylinders:
-    /// k = β (A_p²/V_A + A_r²/V_B) with each chamber at its dead and hose
-    /// volume (its smallest, so k is an upper bound) on the joint's inertia
-    /// through the cylinder's transmission at q = 0.
-    pub fn oil_column_limit(&self) -> OilColumnLimit {
+    /// The stiffest mechanical mode of the scene, each on the joint's inertia
+    /// through its cylinder's transmission at q = 0:
+    /// - the oil columns of the luffing and telescopic cylinders,
+    ///   k = β (A_p²/V_A + A_r²/V_B) with each chamber at its dead and hose
+    ///   volume (its smallest, so k is an upper bound);
+    /// - their end stops (the spring; the damper pushes only, so it cannot
+    ///   overshoot: 1e9 N/m diverges at 2 ms, 3e8 N/m does not);
+    /// - the bumper contact, on the telescope (the contact pushes along the boom).
+    pub fn step_limit(&self) -> StepLimit {
+        let mut modes = self.step_modes().into_iter();
+        let first = modes.next().expect("five modes");
+        modes.fold(
+            first,
+            |worst, m| if m.omega_rad_s > worst.omega_rad_s { m } else { worst },
+        )
+    }
+
+    /// Each of the modes [`Scene::step_limit`] weighs, with its own limit.
+    pub fn step_modes(&self) -> Vec<StepLimit> {
         use crate::model::{LUFF, TELESCOPE};
         let h = &self.params.hydraulics;
         let beta = h.fluid.bulk_modulus_pa;
         let q = JointVector::zeros();
         let d = self.dynamics.mass_matrix(&q);
         let t = self.actuators.transmission(&q);
-        let mut worst: Option<OilColumnLimit> = None;
-        for (name, k, c) in [("luff", LUFF, &h.luff), ("telescope", TELESCOPE, &h.telescope)] {
+        let mass = |k: usize| d[(k, k)] / (t[(k, k)] * t[(k, k)]);
+        let mut modes = Vec::with_capacity(5);
+        for (k, c, column, stop, column_key, stop_key) in [
+            (
+                LUFF,
+                &h.luff,
+                "luff oil column",
+                "luff end stop",
+                "hydraulics.fluid.bulk_modulus_pa (and the luff cylinder's volumes)",
+                "hydraulics.luff.end_stop_stiffness_n_m",
+            ),
+            (
+                TELESCOPE,
+                &h.telescope,
+                "telescope oil column",
+                "telescope end stop",
+                "hydraulics.fluid.bulk_modulus_pa (and the telescope cylinder's volumes)",
+                "hydraulics.telescope.end_stop_stiffness_n_m",
+            ),
+        ] {
             let (ap, ar) = crate::hydraulics::Cylinder::areas_from_diameters(c.piston_diameter_m, c.rod_diameter_m);
             let v = (c.dead_volume_l + c.hose_volume_l) * crate::units::LITRE;
-            let stiffness = beta * (ap * ap + ar * ar) / v;
-            let ratio = t[(k, k)];
-            let mass = d[(k, k)] / (ratio * ratio);
-            let omega = (stiffness / mass).sqrt();
-            let this = OilColumnLimit {
-                actuator: name,
-                stiffness_n_m: stiffness,
-                mass_kg: mass,
-                omega_rad_s: omega,
-                dt_max_s: 2.0 / omega,
-            };
-            if worst.is_none_or(|w| this.omega_rad_s > w.omega_rad_s) {
-                worst = Some(this);
-            }
+            modes.push((column, column_key, beta * (ap * ap + ar * ar) / v, mass(k)));
+            modes.push((stop, stop_key, c.end_stop_stiffness_n_m, mass(k)));
         }
-        worst.expect("two cylinders")
+        modes.push((
+            "bumper contact",
+            "contact.stiffness_n_m",
+            self.params.contact.stiffness_n_m,
+            mass(TELESCOPE),
+        ));
+        let limit = |(mode, key, stiffness_n_m, mass_kg): (&'static str, &'static str, f64, f64)| {
+            let omega_rad_s = (stiffness_n_m / mass_kg).sqrt();
+            StepLimit {
+                mode,
+                key,
+                stiffness_n_m,
+                mass_kg,
+                omega_rad_s,
+                dt_max_s: 2.0 / omega_rad_s,
+            }
+        };
+        modes.into_iter().map(limit).collect()
     }
 
     /// The platform face pose in the world, if the scene has one.

@@ -159,7 +159,7 @@ fn check(scenario: &str) {
         });
         // no step is accepted unconverged, but for the two still open (issue 12)
         let allowed = match (scenario, preset) {
-            ("bumper", "reference") => 4,
+            ("bumper", "reference") => 0,
             _ => 0,
         };
         assert!(

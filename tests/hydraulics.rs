@@ -298,9 +298,11 @@ fn the_pcv_holds_the_dcv_drop_near_its_set_point() {
 
 #[test]
 fn divergence_is_an_error_with_time_and_state_not_a_hang() {
-    // The stiffest end stop the ranges allow (10¹⁰ N/m) at a 10 ms step cannot
-    // be integrated: the run must stop with a message, not produce NaN or loop.
-    // (10¹⁴ N/m is refused by the parameter file's ranges before any run.)
+    // A step too long for the stiffest mode cannot be integrated: the run must
+    // stop with a message, not produce NaN or loop. A parameter file cannot ask
+    // for one any more (10¹⁴ N/m is out of range; 10¹⁰ N/m is refused against
+    // the 2 ms step, naming the end stop), so the step is set past the scene's
+    // limit directly: 10 ms, where the oil column has ω·dt = 5.8.
     use gangway_sim::scene::Scene;
     use gangway_sim::sim::{SimOptions, Simulation};
     let absurd = gangway_sim::params::DEFAULT_PARAMS_TOML
@@ -316,8 +318,12 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
         .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e10");
     let path = std::env::temp_dir().join(format!("gangway-params-{}.toml", std::process::id()));
     std::fs::write(&path, text).unwrap();
-    let scene = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let refused = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
     let _ = std::fs::remove_file(&path);
+    let e = refused.err().expect("refused").to_string();
+    assert!(e.contains("telescope end stop") && e.contains("simulation.dt_s"), "{e}");
+    let scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    assert!(scene.step_limit().dt_max_s < 0.01);
     let opts = SimOptions {
         dt_s: 0.01,
         tip_load_kg: 0.0,

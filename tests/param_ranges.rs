@@ -1,7 +1,8 @@
 //! Every key of `assets/params.toml` has a physical range, and each range is
 //! enforced: a value just outside either end, or `nan`, is refused with the
 //! file, the key and the range. The cross-field rules are refused with their
-//! reason, and the step is checked against the stiffest oil column.
+//! reason, and the step is checked against the stiffest mode (oil columns, end
+//! stops, the bumper contact).
 
 use gangway_sim::param_ranges::{range_of, KeyRange};
 use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
@@ -105,8 +106,15 @@ fn the_cross_field_rules_are_refused_with_their_reason() {
 }
 
 fn scene_with(key: &str, v: f64) -> Result<gangway_sim::Scene, String> {
+    scene_with_all(&[(key, v)])
+}
+
+fn scene_with_all(values: &[(&str, f64)]) -> Result<gangway_sim::Scene, String> {
     let mut d = doc();
-    set(&mut d, key, v);
+    for (key, v) in values {
+        set(&mut d, key, *v);
+    }
+    let key = values.iter().map(|(k, _)| *k).collect::<Vec<_>>().join("+");
     let path = std::env::temp_dir().join(format!("gangway-ranges-{}-{key}.toml", std::process::id()));
     std::fs::write(&path, toml::to_string(&d).unwrap()).unwrap();
     let r = gangway_sim::Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
@@ -122,15 +130,96 @@ fn the_model_dependent_rules_name_the_key_and_state_the_limit() {
         .expect("refused");
     assert!(e.contains("end_stop_margin"), "{e}");
     let scene = gangway_sim::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
-    let col = scene.oil_column_limit();
+    let col = scene.step_limit();
     // the step limit, computed from the loaded parameters: the stiffest column
     // is the telescope's, and the built-in 2 ms step resolves it
     assert!(col.dt_max_s > 0.002 && col.dt_max_s < 0.01, "{col:?}");
-    // a softer oil (a quarter of the bulk modulus) halves ω and doubles the limit
+    // a softer oil (a quarter of the bulk modulus) halves the column's ω and
+    // doubles its limit; the telescope's end stop is then the stiffest mode
     let soft = scene_with("hydraulics.fluid.bulk_modulus_pa", 2.5e8).expect("valid");
-    let ratio = soft.oil_column_limit().dt_max_s / col.dt_max_s;
+    let column = |s: &gangway_sim::Scene| {
+        s.step_modes()
+            .into_iter()
+            .find(|m| m.mode == "telescope oil column")
+            .expect("a telescope column")
+    };
+    let ratio = column(&soft).dt_max_s / col.dt_max_s;
     assert!((ratio - 2.0).abs() < 1e-9, "{ratio}");
+    assert_eq!(soft.step_limit().mode, "telescope end stop");
     // a step past the limit is refused with the limit stated
     let e = scene_with("simulation.dt_s", 0.009).err().expect("refused");
     assert!(e.contains("simulation.dt_s") && e.contains("2/ω"), "{e}");
+    assert_eq!(col.mode, "telescope oil column");
+}
+
+#[test]
+fn the_step_must_resolve_the_end_stops_and_the_contact_too() {
+    // a telescope end stop of 1e9 N/m on its 321 kg (ω = 1765 rad/s, ω·dt = 3.5)
+    // diverged at the 2 ms step (measured: node 17 past 2000 bar at 21.7 s of
+    // telescope-test); it is refused, naming the stop and its key
+    let e = scene_with("hydraulics.telescope.end_stop_stiffness_n_m", 1e9)
+        .err()
+        .expect("refused");
+    assert!(
+        e.contains("simulation.dt_s")
+            && e.contains("telescope end stop")
+            && e.contains("hydraulics.telescope.end_stop_stiffness_n_m"),
+        "{e}"
+    );
+    // 3e8 N/m (ω·dt = 1.9) ran telescope-test to its end: it is accepted, and it
+    // is then the stiffest mode
+    let scene = scene_with("hydraulics.telescope.end_stop_stiffness_n_m", 3e8).expect("valid");
+    let lim = scene.step_limit();
+    assert_eq!(lim.mode, "telescope end stop");
+    assert!((lim.omega_rad_s - (3e8 / lim.mass_kg).sqrt()).abs() < 1e-9);
+    // the bumper at the top of its range (steel on steel, 1e8 N/m) is resolved
+    // at 2 ms; with a soft oil and stiff end stops it sets the limit, and a
+    // step of 3.7 ms is refused naming it
+    let stiff = [
+        ("contact.stiffness_n_m", 1e8),
+        ("hydraulics.fluid.bulk_modulus_pa", 2.5e8),
+        ("hydraulics.luff.end_stop_stiffness_n_m", 1e6),
+        ("hydraulics.telescope.end_stop_stiffness_n_m", 1e6),
+    ];
+    let lim = scene_with_all(&stiff).expect("valid").step_limit();
+    assert_eq!(lim.mode, "bumper contact");
+    assert!(lim.dt_max_s > 0.002 && lim.dt_max_s < 0.004, "{lim:?}");
+    let e = scene_with_all(&[stiff.as_slice(), &[("simulation.dt_s", 0.0037)]].concat())
+        .err()
+        .expect("refused");
+    assert!(
+        e.contains("bumper contact") && e.contains("contact.stiffness_n_m"),
+        "{e}"
+    );
+}
+
+#[test]
+fn live_gains_are_held_to_the_parameter_files_ranges() {
+    use gangway_sim::session::{Action, Refusal, Session, SessionOptions};
+    let sc = gangway_sim::Scenario::load("amc").unwrap();
+    let scene = gangway_sim::Scene::builtin(&sc.vessel).unwrap();
+    let mut s = Session::new(sc, scene, &SessionOptions::default()).unwrap();
+    let before = s.rig().controller.gains.clone();
+    // the preset's own gains pass
+    gangway_sim::param_ranges::check_gains(&before).expect("the built-in preset is in range");
+    for (value, what) in [(f64::NAN, "NaN"), (1e5, "above the range"), (-1.0, "negative")] {
+        let mut g = before.clone();
+        g.luff.k_p = value;
+        let r = s.apply(Action::SetGains(Box::new(g)));
+        match r {
+            Err(Refusal::Gains(e)) => {
+                assert_eq!(e.key, "control.presets.live.luff.k_p", "{what}");
+                assert!(e.reason.contains("[0, 10000]"), "{what}: {}", e.reason);
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+        assert_eq!(s.rig().controller.gains, before, "{what}: a refusal changes nothing");
+    }
+    // the top of the range is taken, and the session steps on
+    let mut g = before.clone();
+    g.luff.k_p = 1e4;
+    s.apply(Action::SetGains(Box::new(g))).expect("in range");
+    for _ in 0..100 {
+        s.step().expect("a step");
+    }
 }

@@ -33,6 +33,11 @@ pub enum AppError {
          `gangway-sim screenshot SCENARIO --time T --out FILE.png`"
     )]
     NoDisplay,
+    #[error(
+        "{0}. The window closed; the session's recording (if any) is complete up to here in \
+         recordings/. Start the window again, or use the headless commands"
+    )]
+    Gpu(String),
     #[error("cannot open the window: {0}")]
     Window(#[source] Box<dyn std::error::Error + Send + Sync>),
     #[error("no drawing surface: {0}")]
@@ -109,6 +114,8 @@ struct Running {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
+    /// A lost device or an uncaptured GPU error, once one happens.
+    health: crate::render::DeviceHealth,
     view: SceneView,
     model: Model,
     motion: Box<dyn VesselMotion>,
@@ -129,6 +136,9 @@ struct Running {
     fps: f32,
     started: Instant,
     total_frames: u64,
+    /// Frames drawn since the surface last changed size (the bench reports it:
+    /// drawing resumed after a resize, a minimise or a lost surface).
+    frames_since_resize: u64,
     /// Panel texture changes of frames that could not be drawn.
     pending_textures: egui::TexturesDelta,
     #[cfg(feature = "gamepad")]
@@ -180,6 +190,7 @@ impl App {
             } else {
                 crate::render::gpu::MSAA
             });
+        let health = crate::render::DeviceHealth::watch(&device);
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
         let sim = sim_thread::spawn(
             self.source.clone(),
@@ -204,6 +215,7 @@ impl App {
             surface,
             config,
             renderer,
+            health,
             view,
             model: scene.model,
             motion,
@@ -228,6 +240,7 @@ impl App {
             fps: 0.0,
             started: Instant::now(),
             total_frames: 0,
+            frames_since_resize: 0,
             pending_textures: Default::default(),
             #[cfg(feature = "gamepad")]
             gamepad: gilrs::Gilrs::new().ok(),
@@ -260,6 +273,7 @@ impl ApplicationHandler for App {
                 r.config.width = size.width;
                 r.config.height = size.height;
                 r.surface.configure(&r.renderer.device, &r.config);
+                r.frames_since_resize = 0;
             }
             WindowEvent::ModifiersChanged(m) => r.modifiers = m.state(),
             WindowEvent::KeyboardInput { event, .. } if !consumed || !r.egui_ctx.egui_wants_keyboard_input() => {
@@ -309,17 +323,24 @@ impl ApplicationHandler for App {
                 }
             }
             WindowEvent::RedrawRequested => {
+                if let Some(problem) = r.health.problem() {
+                    self.error = Some(AppError::Gpu(problem));
+                    el.exit();
+                    return;
+                }
                 r.frame();
                 if let Some(limit) = self.bench_s {
                     let wall = r.started.elapsed().as_secs_f64();
                     if wall >= limit {
                         let p = r.sim.latest();
                         println!(
-                            "window bench: {:.1} FPS over {:.1} s at {}x{}; simulation drift against wall time {:+.2} % (speed {}x)",
+                            "window bench: {:.1} FPS over {:.1} s at {}x{} ({} frames, {} since the last resize); simulation drift against wall time {:+.2} % (speed {}x)",
                             r.total_frames as f64 / wall,
                             wall,
                             r.config.width,
                             r.config.height,
+                            r.total_frames,
+                            r.frames_since_resize,
                             p.status.drift_pct,
                             p.status.speed
                         );
@@ -524,6 +545,7 @@ impl Running {
         self.renderer.queue.present(texture);
         self.frames += 1;
         self.total_frames += 1;
+        self.frames_since_resize += 1;
         let el = self.fps_since.elapsed().as_secs_f32();
         if el >= 1.0 {
             self.fps = self.frames as f32 / el;

@@ -99,13 +99,15 @@ pub struct SimThread {
     session: Session,
     choice: VesselChoice,
     epoch: u64,
-    /// What the panel shows in red: the last refusal, a failed reset, a stop.
+    /// What the panel shows in red: the last refusal, a failed reset.
     notice: Option<String>,
     refusals_seen: usize,
     paused: bool,
     speed: f64,
     single_step: bool,
-    failed: bool,
+    /// Why the simulation stopped (a divergence, or a panic in a step): the
+    /// window shows it with a reset; nothing steps until then.
+    failure: Option<String>,
     /// Pacing anchor: wall time and simulated time when the pace last changed.
     wall0: Instant,
     sim0: f64,
@@ -138,7 +140,7 @@ impl SimThread {
             paused: false,
             speed: 1.0,
             single_step: false,
-            failed: false,
+            failure: None,
             wall0: Instant::now(),
             sample_every,
             samples,
@@ -269,7 +271,7 @@ impl SimThread {
                 self.choice = vessel;
                 self.start_recording();
                 self.epoch += 1;
-                self.failed = false;
+                self.failure = None;
                 self.notice = None;
                 self.refusals_seen = 0;
                 self.note_refusals();
@@ -279,12 +281,29 @@ impl SimThread {
     }
 
     fn step_once(&mut self) {
-        if self.failed {
+        if self.failure.is_some() {
             return;
         }
-        if let Err(e) = self.session.step() {
-            self.notice = Some(format!("the simulation stopped: {e}"));
-            self.failed = true;
+        // a panic inside a step (a bug, not an input: every input is checked)
+        // must not take the window with it; the session is not used again
+        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.session.step()));
+        let failure = match stepped {
+            Ok(Ok(())) => None,
+            Ok(Err(e)) => Some(e.to_string()),
+            Err(panic) => Some(format!(
+                "the simulation step panicked at t = {:.4} s: {}",
+                self.session.t_s(),
+                panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "(no message)".into())
+            )),
+        };
+        if let Some(f) = failure {
+            // the recording so far is kept, ended where the session stopped
+            self.stop_recording();
+            self.failure = Some(f);
             return;
         }
         self.note_refusals();
@@ -308,7 +327,7 @@ impl SimThread {
         let target = self.sim0 + self.wall0.elapsed().as_secs_f64() * self.speed;
         let max_steps = (MAX_CATCH_UP_S / dt) as u32;
         let mut stepped = 0;
-        while self.session.t_s() + 0.5 * dt < target && stepped < max_steps && !self.failed {
+        while self.session.t_s() + 0.5 * dt < target && stepped < max_steps && self.failure.is_none() {
             self.step_once();
             stepped += 1;
         }
@@ -321,6 +340,7 @@ impl SimThread {
             status.scenarios.insert(0, self.original.name.clone());
         }
         status.refusal = self.notice.clone();
+        status.failure = self.failure.clone();
         status.paused = self.paused;
         status.speed = self.speed;
         let wall = self.wall0.elapsed().as_secs_f64();
@@ -338,7 +358,7 @@ impl SimThread {
 
     /// How long the loop sleeps between passes.
     fn nap(&self) -> Duration {
-        Duration::from_millis(if self.paused || self.failed { 10 } else { 2 })
+        Duration::from_millis(if self.paused || self.failure.is_some() { 10 } else { 2 })
     }
 }
 
@@ -407,4 +427,48 @@ pub fn spawn(
         stop,
         join: Some(join),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A step that fails (here a hydraulic state made non-finite, as a
+    /// divergence would) stops the thread's stepping, publishes the reason for
+    /// the window's failure window, ends the recording, and a reset recovers.
+    #[test]
+    fn a_failed_step_is_shown_and_a_reset_recovers() {
+        let (tx, _rx) = channel();
+        let sc = Scenario::load("amc").expect("built-in");
+        let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
+        let dir = std::env::temp_dir().join(format!("gangway-failure-{}", std::process::id()));
+        t.set_record_dir(Some(dir.clone()));
+        for _ in 0..50 {
+            t.step_once();
+        }
+        assert!(t.publish().status.failure.is_none());
+        let recording = t.recording().expect("recording");
+        t.session.rig_mut().plant.net.x[0] = f64::NAN;
+        t.step_once();
+        let failure = t.publish().status.failure.clone().expect("a failure is published");
+        assert!(failure.contains("t = 0.1000"), "{failure}");
+        // nothing steps until the reset, and the recording was ended and kept
+        let steps = t.session.steps();
+        t.step_once();
+        t.advance();
+        assert_eq!(t.session.steps(), steps);
+        assert!(t.recording().is_none());
+        let rec = crate::record::Recording::read(&recording).expect("a readable recording");
+        assert_eq!(rec.end_step, Some(steps));
+        // the reset from the failure window starts over, stepping again
+        t.handle(Command::Reset {
+            scenario: "amc".into(),
+            vessel: VesselChoice::Scenario,
+        });
+        assert!(t.publish().status.failure.is_none());
+        t.step_once();
+        assert_eq!(t.session.steps(), 1);
+        t.stop_recording();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

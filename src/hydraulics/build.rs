@@ -130,6 +130,7 @@ impl Network {
             pilots: [low; 3],
             newton_iterations: 0,
             unconverged_steps: 0,
+            substepped_steps: 0,
             solver: super::SolverSettings::default(),
             faults: Default::default(),
             accumulator_valve_open: false,

@@ -154,6 +154,9 @@ pub struct Network {
     /// Newton iterations taken so far, and steps that hit the iteration cap.
     pub newton_iterations: u64,
     pub unconverged_steps: u64,
+    /// Steps whose Newton iteration did not converge at the full step and
+    /// were cut into substeps (see `SolverSettings::max_substep_depth`).
+    pub substepped_steps: u64,
     pub solver: SolverSettings,
     pub faults: HydraulicFaults,
     /// The accumulator's isolating valve (normally closed, a solenoid the
@@ -176,6 +179,10 @@ pub struct SolverSettings {
     pub tolerance_pa: f64,
     /// Backtracking halvings of a Newton step at most (1/64 of the step).
     pub line_search_halvings: usize,
+    /// Halvings of a step that does not converge, at most: 4 cuts it down to
+    /// 1/16 (125 µs at the 2 ms step), where the valve laws are close to
+    /// linear over the step.
+    pub max_substep_depth: usize,
     /// Pa per m³/s when flows and pressures share one norm (1 Pa ~ 1e-9 m³/s).
     pub flow_scale_pa_per_m3_s: f64,
     /// A node above this pressure means the run diverged, Pa (2000 bar: ten
@@ -189,6 +196,7 @@ impl Default for SolverSettings {
             max_iterations: 24,
             tolerance_pa: 100.0,
             line_search_halvings: 6,
+            max_substep_depth: 4,
             flow_scale_pa_per_m3_s: 1e9,
             divergence_bound_pa: 2.0e8,
         }
@@ -462,12 +470,68 @@ impl Network {
         }
         // Backward Euler (L-stable), x⁺ = x + h f(x⁺), solved by Newton's method:
         // the orifice and check-valve laws are too curved for a single
-        // linearised step (it chatters between two states).
+        // linearised step (it chatters between two states). A step whose
+        // Newton iteration does not converge is never accepted as it is: it
+        // is cut into halves, down to 2^-max_substep_depth of the step, with
+        // the actuator motion and spool commands held (as the whole step holds
+        // them). Only a step still unconverged at the finest cut is counted.
         let x0 = self.x;
+        let (x, converged) = match self.solve_backward_euler(&x0, dt_s, m, u)? {
+            (x, true) => (x, true),
+            (_, false) => {
+                self.substepped_steps += 1;
+                self.substeps(&x0, dt_s, m, u, 1)?
+            }
+        };
+        if !converged {
+            self.unconverged_steps += 1;
+        }
+        self.x = x;
+        if self.x.iter().any(|v| !v.is_finite()) {
+            return Err(HydraulicError::NonFinite);
+        }
+        Ok(())
+    }
+
+    /// Two backward-Euler half steps from `x0`, each cut again where it does
+    /// not converge, `depth` halvings deep; whether every piece converged.
+    fn substeps(
+        &mut self,
+        x0: &State,
+        dt_s: f64,
+        m: &ActuatorMotion,
+        u: &[f64; 3],
+        depth: usize,
+    ) -> Result<(State, bool), HydraulicError> {
+        let h = 0.5 * dt_s;
+        let mut x = *x0;
+        let mut all = true;
+        for _ in 0..2 {
+            let (next, ok) = match self.solve_backward_euler(&x, h, m, u)? {
+                (next, true) => (next, true),
+                (next, false) if depth >= self.solver.max_substep_depth => (next, false),
+                (_, false) => self.substeps(&x, h, m, u, depth + 1)?,
+            };
+            x = next;
+            all &= ok;
+        }
+        Ok((x, all))
+    }
+
+    /// One backward-Euler step of `h` seconds from `x0` by Newton's method
+    /// with a backtracking line search; the end state and whether it
+    /// converged (the last update below `tolerance_pa`).
+    fn solve_backward_euler(
+        &mut self,
+        x0: &State,
+        h: f64,
+        m: &ActuatorMotion,
+        u: &[f64; 3],
+    ) -> Result<(State, bool), HydraulicError> {
+        let x0 = *x0;
         let mut x = x0;
-        let mut converged = false;
         // the residual, and its norm with flows scaled to compare with pascals
-        let residual = |x: &State, f: &State| x - x0 - f * dt_s;
+        let residual = |x: &State, f: &State| x - x0 - f * h;
         let cfg = self.solver;
         let scale = cfg.flow_scale_pa_per_m3_s;
         let scaled_norm = |mut g: State| {
@@ -478,7 +542,7 @@ impl Network {
         let (mut f, mut jac) = self.derivative(&x, m, u);
         for _ in 0..cfg.max_iterations {
             let g = residual(&x, &f);
-            let w = Jac::identity() - jac * dt_s;
+            let w = Jac::identity() - jac * h;
             let mut dx = w.lu().solve(&(-g)).ok_or(HydraulicError::Singular)?;
             // Backtracking line search on the scaled residual: the PCV and check
             // valves are piecewise laws, where a full Newton step can cycle.
@@ -511,19 +575,14 @@ impl Network {
                 });
             }
             if worst < cfg.tolerance_pa {
-                converged = true;
-                break;
+                return Ok((x, true));
+            }
+            if !worst.is_finite() {
+                return Err(HydraulicError::NonFinite);
             }
             (f, jac) = self.derivative(&x, m, u);
         }
-        if !converged {
-            self.unconverged_steps += 1;
-        }
-        self.x = x;
-        if self.x.iter().any(|v| !v.is_finite()) {
-            return Err(HydraulicError::NonFinite);
-        }
-        Ok(())
+        Ok((x, false))
     }
 
     /// Net flow into each node (m³/s) at the current state, before V̇ — for

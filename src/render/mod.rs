@@ -6,6 +6,7 @@ pub mod camera;
 pub(crate) mod convert;
 pub mod frame;
 pub mod gpu;
+pub mod health;
 pub mod mesh;
 pub mod offscreen;
 pub mod view;
@@ -15,6 +16,7 @@ pub use frame::{
     traffic_light_in_world, traffic_light_rgba, DrawItem, SceneGeometry, SeaGrid, TRAFFIC_LIGHT_IN_PEDESTAL_M,
 };
 pub use gpu::{FrameInput, Renderer, UiPaint};
+pub use health::DeviceHealth;
 pub use mesh::{Mesh, MeshError};
 pub use offscreen::{Offscreen, RenderError};
 pub use view::{FrameData, SceneView};

@@ -20,7 +20,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 /// The safety state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SafetyState {
     /// Green: people may cross.

@@ -76,6 +76,8 @@ pub enum Refusal {
     Sea(#[source] crate::validate::Invalid),
     #[error("sea state refused: {0}")]
     SeaModel(String),
+    #[error("gains refused: {0}")]
+    Gains(#[source] crate::validate::Invalid),
 }
 
 /// A refusal and when it happened.

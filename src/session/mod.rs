@@ -28,11 +28,12 @@ pub enum SessionError {
         source: crate::validate::Invalid,
     },
     #[error(
-        "a step of {dt_s} s does not resolve the stiffest oil column (the {actuator} cylinder, ω = {omega_rad_s:.0} rad/s): use dt < 2/ω = {dt_max_s:.5} s"
+        "a step of {dt_s} s does not resolve the stiffest mode (the {mode}, ω = {omega_rad_s:.0} rad/s, set by {key}): use dt < 2/ω = {dt_max_s:.5} s"
     )]
     Step {
         dt_s: f64,
-        actuator: &'static str,
+        mode: &'static str,
+        key: &'static str,
         omega_rad_s: f64,
         dt_max_s: f64,
     },
@@ -66,7 +67,7 @@ pub struct Session {
     next_event: usize,
     refusals: Vec<TimedRefusal>,
     steps: u64,
-    observer: Option<ActionObserver>,
+    observers: Vec<ActionObserver>,
 }
 
 impl Session {
@@ -87,15 +88,16 @@ impl Session {
             next_event: 0,
             refusals: Vec::new(),
             steps: 0,
-            observer: None,
+            observers: Vec::new(),
         };
         s.apply_due_events();
         Ok(s)
     }
 
-    /// Every action from now on is also given to `observer`.
+    /// Every action from now on is also given to `observer` (after those
+    /// already watching: a recorder, a scorer).
     pub fn observe(&mut self, observer: ActionObserver) {
-        self.observer = Some(observer);
+        self.observers.push(observer);
     }
 
     /// Advances one fixed step, then applies the scenario's events that have
@@ -131,10 +133,13 @@ impl Session {
             }
             Action::RequestMode(m) => self.rig.request_mode(*m).map_err(Refusal::from),
             Action::SetPreset(p) => c.set_preset(p).map_err(Refusal::from),
-            Action::SetGains(g) => {
-                c.gains = (**g).clone();
-                Ok(())
-            }
+            Action::SetGains(g) => match crate::param_ranges::check_gains(g) {
+                Ok(()) => {
+                    c.gains = (**g).clone();
+                    Ok(())
+                }
+                Err(e) => Err(Refusal::Gains(e)),
+            },
             Action::SetForceTarget(f) => {
                 let (lo, hi) = FORCE_TARGET_RANGE_N;
                 c.force_target_n = f.clamp(lo, hi);
@@ -184,14 +189,17 @@ impl Session {
                 refusal: r.clone(),
             });
         }
-        if let Some(obs) = self.observer.as_mut() {
-            obs(&AppliedAction {
+        if !self.observers.is_empty() {
+            let applied = AppliedAction {
                 step: self.steps,
                 t_s: self.rig.t_s(),
                 action,
                 outcome: outcome.clone(),
                 live,
-            });
+            };
+            for obs in &mut self.observers {
+                obs(&applied);
+            }
         }
         outcome
     }
@@ -234,6 +242,13 @@ impl Session {
 
     /// The plant, its sensors and its controller (read-only: inputs go through
     /// [`Self::apply`]).
+    /// The rig, writable: for tests that inject what no input can (a
+    /// non-finite state, to test what shows a failure).
+    #[cfg(test)]
+    pub(crate) fn rig_mut(&mut self) -> &mut Rig {
+        &mut self.rig
+    }
+
     pub fn rig(&self) -> &Rig {
         &self.rig
     }
@@ -253,11 +268,12 @@ impl Session {
 fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<Rig, SessionError> {
     check_initial(scenario, &scene.model)?;
     if let Some(dt_s) = opts.dt_s {
-        let col = scene.oil_column_limit();
+        let col = scene.step_limit();
         if !(dt_s > 0.0 && dt_s < col.dt_max_s) {
             return Err(SessionError::Step {
                 dt_s,
-                actuator: col.actuator,
+                mode: col.mode,
+                key: col.key,
                 omega_rad_s: col.omega_rad_s,
                 dt_max_s: col.dt_max_s,
             });
@@ -268,7 +284,10 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
     let options = SimOptions {
         dt_s: opts.dt_s.unwrap_or(scene.params.simulation.dt_s),
         tip_load_kg: scenario.load.tip_mass_kg,
-        platform_face_x_m: scenario.platform.face_x_m,
+        platform_face_x_m: match scenario.platform.face_gap_m {
+            Some(gap_m) => Some(scene.braked_sample(0.0, &q0).tip_in_world.x + gap_m),
+            None => scenario.platform.face_x_m,
+        },
         contact_enabled: scenario.platform.contact,
     };
     let mut scene = scene;

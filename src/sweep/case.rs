@@ -55,6 +55,7 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
         platform: Platform {
             contact: bumper,
             face_x_m: None,
+            face_gap_m: None,
         },
         control: ScenarioControl {
             preset: spec.preset.clone(),

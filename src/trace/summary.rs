@@ -73,6 +73,10 @@ pub struct Summary {
     /// Lowest absolute pressure of any node, Pa (never below zero).
     pub min_pressure_pa: f64,
     pub newton_iterations_per_step: f64,
+    /// Steps whose Newton iteration did not converge at the full step and were
+    /// solved again in substeps (each substep converged unless counted below).
+    pub substepped_steps: u64,
+    /// Steps still unconverged at the finest substep, accepted and reported.
     pub unconverged_steps: u64,
     /// When those steps ended, s (the first [`UNCONVERGED_LISTED`]); each also
     /// raises the `solver_unconverged` alarm.
@@ -128,6 +132,7 @@ pub struct RunInfo {
     pub dt_s: f64,
     pub wall_time_s: f64,
     pub newton_iterations: u64,
+    pub substepped_steps: u64,
     pub unconverged_steps: u64,
     pub controller: String,
     pub refusals: Vec<String>,
@@ -249,6 +254,7 @@ impl SummaryBuilder {
             extremes: self.extremes.iter().map(|(e, _, r)| (e.key.to_string(), *r)).collect(),
             min_pressure_pa: self.min_pressure_pa,
             newton_iterations_per_step: run.newton_iterations as f64 / steps.max(1) as f64,
+            substepped_steps: run.substepped_steps,
             unconverged_steps: run.unconverged_steps,
             unconverged_at_s: self.unconverged_at_s.clone(),
             controller: run.controller,

@@ -64,6 +64,9 @@ pub struct Status {
     pub force_target_n: f64,
     /// The last refused mode request, with its reason.
     pub refusal: Option<String>,
+    /// Why the simulation stopped, if it did (its first line says what went
+    /// wrong, the rest is the state dump); the window offers a reset.
+    pub failure: Option<String>,
     pub paused: bool,
     pub speed: f64,
     pub scenario: String,
@@ -89,6 +92,7 @@ impl Status {
             gains: c.gains.clone(),
             force_target_n: c.force_target_n,
             refusal: session.refusals().last().map(|r| r.to_string()),
+            failure: None,
             paused: false,
             speed: 1.0,
             scenario: session.scenario().name.clone(),
@@ -171,9 +175,44 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
             .show(ui.ctx(), help);
     }
     safety::countdown_banner(ui.ctx(), status);
+    if let Some(failure) = &status.failure {
+        failure_window(ui.ctx(), failure, status, &mut cmds);
+    }
     safety::instructor_window(ui.ctx(), &mut state.instructor, status, &mut cmds);
     state.central = Some(ui.available_rect_before_wrap());
     cmds
+}
+
+/// The simulation stopped: what went wrong, a reset onto the same scenario
+/// and sea (the preset's own gains, so absurd gains typed into the panel are
+/// gone), and the state dump for whoever reports it.
+fn failure_window(ctx: &egui::Context, failure: &str, status: &Status, cmds: &mut Vec<Command>) {
+    let (first, dump) = failure.split_once('\n').unwrap_or((failure, ""));
+    egui::Window::new("The simulation stopped")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.set_max_width(420.0);
+            ui.colored_label(RED, first);
+            ui.label(format!(
+                "Reset starts '{}' again with the preset's own gains.",
+                status.scenario
+            ));
+            if ui.button("Reset the simulation").clicked() {
+                cmds.push(Command::Reset {
+                    scenario: status.scenario.clone(),
+                    vessel: status.vessel,
+                });
+            }
+            if !dump.is_empty() {
+                egui::CollapsingHeader::new("Details").show(ui, |ui| {
+                    egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                        ui.monospace(dump);
+                    });
+                });
+            }
+        });
 }
 
 fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: &mut Vec<Command>) {
@@ -220,7 +259,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
     ui.label(format!("drift against wall time: {:+.2} %", status.drift_pct));
     ui.separator();
     ui.strong("Scenario and sea");
-    egui::ComboBox::from_id_salt("scenario")
+    egui::ComboBox::new("scenario", "scenario")
         .selected_text(state.scenario.clone())
         .show_ui(ui, |ui| {
             for s in &status.scenarios {
@@ -257,7 +296,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
     }
     ui.separator();
     ui.strong("Controller");
-    egui::ComboBox::from_id_salt("preset")
+    egui::ComboBox::new("preset", "preset")
         .selected_text(status.preset.clone())
         .show_ui(ui, |ui| {
             for p in &status.presets {

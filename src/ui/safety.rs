@@ -210,7 +210,7 @@ pub fn instructor_window(
             });
             ui.separator();
             ui.strong("Faults");
-            egui::ComboBox::from_id_salt("fault-kind")
+            egui::ComboBox::new("fault-kind", "fault")
                 .selected_text(st.kind.name())
                 .show_ui(ui, |ui| {
                     for k in FaultKind::ALL {
@@ -218,7 +218,7 @@ pub fn instructor_window(
                     }
                 });
             if st.kind.needs_axis() {
-                egui::ComboBox::from_id_salt("fault-axis")
+                egui::ComboBox::new("fault-axis", "axis")
                     .selected_text(st.axis.name())
                     .show_ui(ui, |ui| {
                         for a in Axis::ALL {

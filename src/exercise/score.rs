@@ -1,0 +1,452 @@
+//! Scoring: a [`Scorer`] follows a session step by step and the actions it
+//! receives, tracks the objectives in order, measures the metrics the rules
+//! score, and gives a [`ScoreReport`]. The same scorer runs live (the window's
+//! objective list) and over a replayed recording (`gangway-sim score`).
+
+use super::{Condition, Exercise, Objective, Rule};
+use crate::control::Mode;
+use crate::record::Recording;
+use crate::safety::SafetyState;
+use crate::scene::SceneSource;
+use crate::session::{Action, AppliedAction, Session, SessionOptions};
+use serde::{Deserialize, Serialize};
+use std::sync::{Arc, Mutex};
+use thiserror::Error;
+
+/// What a rule scores; every metric is better lower.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// When the last objective was met, s (not met: no points).
+    TimeToCompleteS,
+    /// The highest contact force within `LANDING_WINDOW_S` of a touch-down, N.
+    LandingPeakForceN,
+    /// Time in bumper mode (after `BUMPER_SETTLE_S`) with the force outside the band, s.
+    OutsideForceBandS,
+    /// Entries into the pre-alarm state.
+    Prealarms,
+    /// Entries into the alarm state.
+    Alarms,
+    /// The longest time from an alarm or pre-alarm to the trainee's reaction
+    /// (acknowledge, lift off or E-stop), or to its clearing unanswered, s.
+    ReactionTimeS,
+    /// Lift-off while the light is green in bumper mode (people may be
+    /// crossing), or an E-stop during a transfer with no alarm or fault.
+    UnsafeActions,
+}
+
+impl Metric {
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::TimeToCompleteS | Metric::OutsideForceBandS | Metric::ReactionTimeS => "s",
+            Metric::LandingPeakForceN => "N",
+            Metric::Prealarms | Metric::Alarms | Metric::UnsafeActions => "",
+        }
+    }
+}
+
+/// A touch-down's impact is the peak force this long after it, s (the bumper
+/// rebounds or settles within ~1 s at 1e6 N/m on the telescope's mass).
+pub const LANDING_WINDOW_S: f64 = 2.0;
+/// A new touch-down needs the bumper clear of the face this long first, s.
+const CLEAR_BEFORE_LANDING_S: f64 = 1.0;
+/// The force band is judged once bumper mode has run this long, s (its
+/// engagement transient).
+pub const BUMPER_SETTLE_S: f64 = 3.0;
+
+/// The state the scorer last saw, for judging an action when it came.
+#[derive(Debug, Clone, Copy, Default)]
+struct Seen {
+    t_s: f64,
+    mode: Mode,
+    state: SafetyState,
+    faults: bool,
+    alarms: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ObjectiveScore {
+    pub text: String,
+    /// When it was met (its condition held for its hold time), s.
+    pub met_at_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleScore {
+    pub metric: Metric,
+    /// The measured value (`null`: not measurable, as the time of an exercise
+    /// not completed).
+    pub value: Option<f64>,
+    pub unit: &'static str,
+    pub points: f64,
+    pub max_points: f64,
+    /// The value passed the rule's `fail_above`.
+    pub failed: bool,
+    pub reason: String,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct UnsafeAction {
+    pub t_s: f64,
+    pub what: String,
+}
+
+/// The score of one session.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScoreReport {
+    pub exercise: String,
+    pub title: String,
+    pub total: f64,
+    pub max: f64,
+    pub pass_score: f64,
+    pub pass: bool,
+    pub completed: bool,
+    /// Why it failed, one line each (empty when it passed).
+    pub failing: Vec<String>,
+    pub objectives: Vec<ObjectiveScore>,
+    pub rules: Vec<RuleScore>,
+    pub unsafe_actions: Vec<UnsafeAction>,
+    /// Each alarm or pre-alarm episode's reaction time, s.
+    pub reaction_times_s: Vec<f64>,
+    pub duration_s: f64,
+}
+
+/// Follows one session.
+#[derive(Debug, Clone)]
+pub struct Scorer {
+    objectives: Vec<Objective>,
+    band: f64,
+    face_x_m: Option<f64>,
+    next: usize,
+    held_since: Option<f64>,
+    met_at: Vec<Option<f64>>,
+    seen: Seen,
+    clear_since: Option<f64>,
+    landing_at: Option<f64>,
+    landing_peak_n: f64,
+    bumper_since: Option<f64>,
+    outside_band_s: f64,
+    prealarms: u32,
+    alarms: u32,
+    episode_since: Option<f64>,
+    reaction_times_s: Vec<f64>,
+    unsafe_actions: Vec<UnsafeAction>,
+}
+
+impl Scorer {
+    pub fn new(exercise: &Exercise, session: &Session) -> Self {
+        let mut s = Self {
+            objectives: exercise.objectives.clone(),
+            band: exercise.force_band_fraction,
+            face_x_m: session.rig().plant.platform_face_x_m(),
+            next: 0,
+            held_since: None,
+            met_at: vec![None; exercise.objectives.len()],
+            seen: Seen::default(),
+            clear_since: Some(0.0),
+            landing_at: None,
+            landing_peak_n: 0.0,
+            bumper_since: None,
+            outside_band_s: 0.0,
+            prealarms: 0,
+            alarms: 0,
+            episode_since: None,
+            reaction_times_s: Vec::new(),
+            unsafe_actions: Vec::new(),
+        };
+        s.observe(session);
+        s
+    }
+
+    /// The objectives met so far, each with its time.
+    pub fn objectives(&self) -> impl Iterator<Item = (&Objective, Option<f64>)> {
+        self.objectives.iter().zip(self.met_at.iter().copied())
+    }
+
+    /// An action the session received, judged by the state it came in.
+    pub fn observe_action(&mut self, a: &AppliedAction) {
+        if a.outcome.is_err() {
+            return;
+        }
+        let s = self.seen;
+        let react = matches!(a.action, Action::Acknowledge | Action::LiftOff | Action::EStop);
+        if react {
+            if let Some(since) = self.episode_since.take() {
+                self.reaction_times_s.push(a.t_s - since);
+            }
+        }
+        let unsafe_what = match a.action {
+            Action::LiftOff if s.mode == Mode::Bumper && s.state == SafetyState::Normal => {
+                Some("lift-off while the light was green in bumper mode (people may be crossing)")
+            }
+            Action::EStop if s.mode == Mode::Bumper && s.state == SafetyState::Normal && !s.faults && !s.alarms => {
+                Some("E-stop during a transfer with no alarm and no fault")
+            }
+            _ => None,
+        };
+        if let Some(what) = unsafe_what {
+            self.unsafe_actions.push(UnsafeAction {
+                t_s: a.t_s,
+                what: what.into(),
+            });
+        }
+    }
+
+    /// The session after a step.
+    pub fn observe(&mut self, session: &Session) {
+        let smp = session.sample();
+        let t = smp.t_s;
+        let dt = (t - self.seen.t_s).max(0.0);
+        let force = smp.contact_force_n;
+        let contact = force > 0.0;
+        let state = smp.control.safety.state;
+        let mode = smp.control.mode;
+        let f_d = session.rig().controller.force_target_n;
+        let in_band = contact && (force - f_d).abs() <= self.band * f_d;
+        // landings: a touch-down after the bumper was clear for a while
+        if contact {
+            if self.clear_since.is_some_and(|c| t - c >= CLEAR_BEFORE_LANDING_S) {
+                self.landing_at = Some(t);
+            }
+            self.clear_since = None;
+            if self.landing_at.is_some_and(|l| t - l <= LANDING_WINDOW_S) {
+                self.landing_peak_n = self.landing_peak_n.max(force);
+            }
+        } else if self.clear_since.is_none() {
+            self.clear_since = Some(t);
+        }
+        // the force band in bumper mode, after its engagement transient
+        if mode == Mode::Bumper {
+            let since = *self.bumper_since.get_or_insert(t);
+            if t - since >= BUMPER_SETTLE_S && !in_band {
+                self.outside_band_s += dt;
+            }
+        } else {
+            self.bumper_since = None;
+        }
+        // alarm episodes and their reactions
+        let was = self.seen.state;
+        if state != was {
+            match state {
+                SafetyState::Prealarm => self.prealarms += 1,
+                SafetyState::Alarm => self.alarms += 1,
+                _ => {}
+            }
+            let raised = matches!(state, SafetyState::Prealarm | SafetyState::Alarm);
+            if raised && self.episode_since.is_none() && was == SafetyState::Normal {
+                self.episode_since = Some(t);
+            }
+            if state == SafetyState::Normal {
+                if let Some(since) = self.episode_since.take() {
+                    self.reaction_times_s.push(t - since);
+                }
+            }
+        }
+        // the objectives, in order
+        if let Some(o) = self.objectives.get(self.next) {
+            let q = smp.joints.position;
+            let gap = self.face_x_m.map(|x| x - smp.tip_in_world.x);
+            let holds = condition_holds(&o.when, mode, contact, in_band, state, q[2], q[1].to_degrees(), gap);
+            if holds {
+                let since = *self.held_since.get_or_insert(t);
+                if t - since >= o.hold_s - 1e-9 {
+                    self.met_at[self.next] = Some(t);
+                    self.next += 1;
+                    self.held_since = None;
+                }
+            } else {
+                self.held_since = None;
+            }
+        }
+        self.seen = Seen {
+            t_s: t,
+            mode,
+            state,
+            faults: !smp.control.safety.faults.is_empty(),
+            alarms: !smp.control.alarms.is_empty(),
+        };
+    }
+
+    /// The metric's value now (`None`: not measurable yet).
+    pub fn metric(&self, m: Metric) -> Option<f64> {
+        let open = self.episode_since.map(|s| self.seen.t_s - s);
+        Some(match m {
+            Metric::TimeToCompleteS => return self.met_at.last().copied().flatten(),
+            Metric::LandingPeakForceN => self.landing_peak_n,
+            Metric::OutsideForceBandS => self.outside_band_s,
+            Metric::Prealarms => self.prealarms as f64,
+            Metric::Alarms => self.alarms as f64,
+            Metric::ReactionTimeS => self.reaction_times_s.iter().copied().chain(open).fold(0.0, f64::max),
+            Metric::UnsafeActions => self.unsafe_actions.len() as f64,
+        })
+    }
+
+    /// The score as it stands (at the session's end: the final score).
+    pub fn report(&self, exercise: &Exercise) -> ScoreReport {
+        let rules: Vec<RuleScore> = exercise
+            .rules
+            .iter()
+            .map(|r| rule_score(r, self.metric(r.metric)))
+            .collect();
+        let total: f64 = rules.iter().map(|r| r.points).sum();
+        let max = exercise.max_points();
+        let completed = self.next == self.objectives.len();
+        let mut failing = Vec::new();
+        if !completed {
+            failing.push(format!(
+                "objective {} not met: {}",
+                self.next + 1,
+                self.objectives[self.next].text
+            ));
+        }
+        for r in rules.iter().filter(|r| r.failed) {
+            failing.push(format!(
+                "{}: {} {} is above the limit",
+                name(r.metric),
+                r.value.map_or("-".into(), |v| format!("{v:.3}")),
+                r.unit
+            ));
+        }
+        if total < exercise.pass_score {
+            failing.push(format!(
+                "total {total:.1} is below the pass mark {}",
+                exercise.pass_score
+            ));
+        }
+        let mut reaction_times_s = self.reaction_times_s.clone();
+        if let Some(s) = self.episode_since {
+            reaction_times_s.push(self.seen.t_s - s);
+        }
+        ScoreReport {
+            exercise: exercise.name.clone(),
+            title: exercise.title.clone(),
+            total,
+            max,
+            pass_score: exercise.pass_score,
+            pass: failing.is_empty(),
+            completed,
+            failing,
+            objectives: self
+                .objectives()
+                .map(|(o, t)| ObjectiveScore {
+                    text: o.text.clone(),
+                    met_at_s: t,
+                })
+                .collect(),
+            rules,
+            unsafe_actions: self.unsafe_actions.clone(),
+            reaction_times_s,
+            duration_s: self.seen.t_s,
+        }
+    }
+}
+
+/// The metric's name as written in an exercise file.
+pub fn name(m: Metric) -> String {
+    serde_json::to_value(m)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn condition_holds(
+    c: &Condition,
+    mode: Mode,
+    contact: bool,
+    in_band: bool,
+    state: SafetyState,
+    telescope_m: f64,
+    luff_deg: f64,
+    gap_m: Option<f64>,
+) -> bool {
+    c.mode.is_none_or(|m| m == mode)
+        && c.contact.is_none_or(|k| k == contact)
+        && c.force_in_band.is_none_or(|b| b == in_band)
+        && c.safety_state.is_none_or(|s| s == state)
+        && c.telescope_max_m.is_none_or(|x| telescope_m <= x)
+        && c.luff_max_deg.is_none_or(|x| luff_deg <= x)
+        && c.face_gap_max_m.is_none_or(|x| gap_m.is_some_and(|g| g <= x))
+        && c.face_gap_min_m.is_none_or(|x| gap_m.is_some_and(|g| g >= x))
+}
+
+/// A rule's points for a value: full at or below `full_at`, none at or above
+/// `zero_at`, linear between; no value (not measurable) scores nothing.
+pub fn rule_score(r: &Rule, value: Option<f64>) -> RuleScore {
+    let points = value.map_or(0.0, |v| {
+        r.points * ((r.zero_at - v) / (r.zero_at - r.full_at)).clamp(0.0, 1.0)
+    });
+    RuleScore {
+        metric: r.metric,
+        value,
+        unit: r.metric.unit(),
+        points,
+        max_points: r.points,
+        failed: match (r.fail_above, value) {
+            (Some(limit), Some(v)) => v > limit,
+            (Some(_), None) => r.metric == Metric::TimeToCompleteS,
+            _ => false,
+        },
+        reason: r.reason.clone(),
+    }
+}
+
+#[derive(Debug, Error)]
+pub enum ScoreError {
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
+    #[error(transparent)]
+    Session(#[from] crate::session::SessionError),
+    #[error("{path}: the replay stopped: {source}")]
+    Step {
+        path: String,
+        #[source]
+        source: Box<crate::sim::SimError>,
+    },
+}
+
+/// Replays `rec` (read from `path`) headless with a scorer following it.
+pub fn score_recording(
+    rec: &Recording,
+    path: &str,
+    exercise: &Exercise,
+    source: &SceneSource,
+) -> Result<ScoreReport, ScoreError> {
+    let scenario = rec.scenario(path)?;
+    let opts = SessionOptions {
+        dt_s: rec.header.dt_s,
+        controller: rec.header.preset.clone(),
+    };
+    let mut session = Session::load(scenario, source, &opts)?;
+    let applied: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
+    let sink = applied.clone();
+    session.observe(Box::new(move |a| {
+        if let Ok(mut v) = sink.lock() {
+            v.push(a.clone());
+        }
+    }));
+    let mut scorer = Scorer::new(exercise, &session);
+    let steps = rec.end_step.unwrap_or_else(|| {
+        (rec.header.duration_s.unwrap_or(session.scenario().duration_s) / session.dt_s()).round() as u64
+    });
+    let mut drive = rec.driver();
+    while session.steps() < steps {
+        drive(&mut session);
+        if let Ok(mut v) = applied.lock() {
+            for a in v.drain(..) {
+                scorer.observe_action(&a);
+            }
+        }
+        session.step().map_err(|source| ScoreError::Step {
+            path: path.into(),
+            source: Box::new(source),
+        })?;
+        if let Ok(mut v) = applied.lock() {
+            for a in v.drain(..) {
+                scorer.observe_action(&a);
+            }
+        }
+        scorer.observe(&session);
+    }
+    Ok(scorer.report(exercise))
+}

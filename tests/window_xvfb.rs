@@ -1,0 +1,121 @@
+//! The real window under Xvfb survives what a desktop does to it (issue 14
+//! item 5): shrunk to a single pixel, unmapped (what minimising does to an X
+//! window) and mapped again, then resized. It must keep running, reconfigure
+//! its surface (Vulkan reports the old swapchain outdated) and draw again at the
+//! new size. Needs Xvfb and xdotool (`scripts/test.sh` installs them); without
+//! them the test says so and skips.
+#![cfg(feature = "gui")]
+
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+fn xdotool(display: &str, args: &[&str]) -> Option<String> {
+    let out = Command::new("xdotool")
+        .env("DISPLAY", display)
+        .args(args)
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+struct Kill(std::process::Child);
+impl Drop for Kill {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
+    if !have("Xvfb") || !have("xdotool") {
+        eprintln!("window test skipped: Xvfb or xdotool missing; scripts/test.sh installs xvfb and xdotool");
+        return;
+    }
+    let display = format!(":{}", 90 + std::process::id() % 100);
+    let _xvfb = Kill(
+        Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts"),
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
+    std::fs::create_dir_all(&rt).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&rt, std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+        .args(["window", "amc", "--bench", "14", "--no-record"])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", &rt)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the window starts");
+    let mut child = Kill(child);
+    // the window appears
+    let start = Instant::now();
+    let wid = loop {
+        if let Some(w) = xdotool(&display, &["search", "--name", "gangway-sim"]) {
+            if let Some(first) = w.lines().next() {
+                break first.to_string();
+            }
+        }
+        if start.elapsed() > Duration::from_secs(20) || child.0.try_wait().ok().flatten().is_some() {
+            panic!("the window did not appear");
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    std::thread::sleep(Duration::from_secs(2));
+    let step = |args: &[&str]| {
+        let mut a = args.to_vec();
+        a.insert(1, wid.as_str());
+        xdotool(&display, &a).unwrap_or_else(|| panic!("xdotool {a:?}"));
+        std::thread::sleep(Duration::from_millis(800));
+    };
+    // X has no zero-sized window: one pixel is the smallest a desktop makes
+    step(&["windowsize", "1", "1"]);
+    step(&["windowunmap"]);
+    step(&["windowmap"]);
+    step(&["windowsize", "640", "360"]);
+    let out = std::mem::replace(&mut child.0, Command::new("true").spawn().unwrap())
+        .wait_with_output()
+        .expect("the window ends");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "exit {:?}\n{stdout}\n{stderr}", out.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // it drew on at the new size, after every change
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("window bench:"))
+        .unwrap_or_else(|| panic!("no bench line: {stdout}\n{stderr}"));
+    eprintln!("{line}");
+    assert!(line.contains("at 640x360"), "{line}");
+    let since: u64 = line
+        .split(", ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{line}"));
+    assert!(since >= 3, "frames after the last resize: {line}");
+    let _ = std::fs::remove_dir_all(&rt);
+}
