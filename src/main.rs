@@ -57,6 +57,30 @@ enum Command {
     /// Open the interactive 3-D window (the default command)
     #[cfg(feature = "gui")]
     Window(WindowArgs),
+    /// Open the window on a training exercise: its briefing, then the session
+    /// with its objectives, scored at the end (recorded for `score`)
+    #[cfg(feature = "gui")]
+    Exercise(ExerciseArgs),
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+struct ExerciseArgs {
+    /// A built-in exercise (approach-and-connect, hold-for-transfer,
+    /// disconnect-and-stow, emergency) or a path to a TOML file
+    name: String,
+    /// Controller preset, overriding the exercise's
+    #[arg(long)]
+    controller: Option<String>,
+    /// Open the instructor station as well
+    #[arg(long)]
+    instructor: bool,
+    /// Record nothing (by default the session is recorded into recordings/)
+    #[arg(long)]
+    no_record: bool,
+    /// Quit after this many seconds of wall time (the `--bench` report)
+    #[arg(long)]
+    bench: Option<f64>,
 }
 
 #[cfg(feature = "gui")]
@@ -274,6 +298,8 @@ fn run(cli: Cli) -> Result<()> {
         #[cfg(feature = "gui")]
         Some(Command::Window(a)) => window(&cli, a),
         #[cfg(feature = "gui")]
+        Some(Command::Exercise(a)) => exercise(&cli, a),
+        #[cfg(feature = "gui")]
         None => window(
             &cli,
             &WindowArgs {
@@ -443,11 +469,33 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
     gangway_sim::app::run(
         source(cli),
         scenario,
-        a.controller.clone(),
-        a.bench,
-        a.msaa,
-        a.instructor,
-        record_dir,
+        gangway_sim::app::WindowOptions {
+            controller: a.controller.clone(),
+            bench_s: a.bench,
+            msaa: a.msaa,
+            instructor: a.instructor,
+            record_dir,
+            exercise: None,
+        },
+    )?;
+    Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
+    let exercise = gangway_sim::exercise::Exercise::load(&a.name)?;
+    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
+    gangway_sim::app::run(
+        source(cli),
+        exercise.scenario.clone(),
+        gangway_sim::app::WindowOptions {
+            controller: a.controller.clone(),
+            bench_s: a.bench,
+            instructor: a.instructor,
+            record_dir,
+            exercise: Some(exercise),
+            ..Default::default()
+        },
     )?;
     Ok(())
 }

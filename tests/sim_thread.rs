@@ -23,7 +23,7 @@ fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread
 
 #[test]
 fn commands_drive_the_simulation_thread() {
-    let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None, None).unwrap();
+    let h = spawn(Default::default(), Scenario::load("demo").unwrap(), None, None, None).unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
     assert_eq!(h.latest().status.sample.control.mode, Mode::Amc, "demo starts in AMC");
     // pause: the time stops
@@ -81,7 +81,7 @@ fn commands_drive_the_simulation_thread() {
 fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
     let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
     let sc = Scenario::from_toml(text, "bad.toml").unwrap();
-    let err = spawn(Default::default(), sc, None, None)
+    let err = spawn(Default::default(), sc, None, None, None)
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
@@ -94,6 +94,7 @@ fn a_scenario_file_can_be_reset_to() {
     let h = spawn(
         Default::default(),
         Scenario::from_toml(text, "mine.toml").unwrap(),
+        None,
         None,
         None,
     )
@@ -125,6 +126,7 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
         Scenario::load("demo").unwrap(),
         None,
         Some(dir.clone()),
+        None,
     )
     .unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
@@ -157,6 +159,68 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
             Action::Acknowledge
         ],
         "the live actions, not the scenario's timeline"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_same() {
+    use gangway_sim::exercise::{score::score_recording, Exercise};
+    use gangway_sim::record::Recording;
+    let dir = std::env::temp_dir().join(format!("gangway-window-ex-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // a short exercise: engage AMC, then hold it for a second, in 3 s
+    let file = dir.join("short.toml");
+    let text = include_str!("../assets/exercises/approach-and-connect.toml")
+        .replace("duration_s = 120.0", "duration_s = 3.0")
+        .replace("hold_s = 10.0", "hold_s = 1.0");
+    std::fs::write(&file, text).unwrap();
+    let ex = Exercise::load(file.to_str().unwrap()).unwrap();
+    let h = spawn(
+        Default::default(),
+        ex.scenario.clone(),
+        None,
+        Some(dir.join("rec")),
+        Some(ex.clone()),
+    )
+    .unwrap();
+    // paused at the start, with the briefing's exercise published
+    let p = h.latest();
+    assert!(p.status.paused);
+    let view = p.status.exercise.clone().expect("the exercise view");
+    assert_eq!(view.title, "Approach and connect");
+    assert!(view.finished.is_none());
+    // begin, engage AMC, and run at 4x to the end
+    h.commands.send(Command::Pause(false)).unwrap();
+    h.commands.send(Command::Speed(4.0)).unwrap();
+    h.commands.send(Command::SetMode(Mode::Amc)).unwrap();
+    wait_for(&h, "the objective met", |p| {
+        p.status.exercise.as_ref().is_some_and(|e| e.objectives[0].1.is_some())
+    });
+    wait_for(&h, "the time up", |p| {
+        p.status.exercise.as_ref().is_some_and(|e| e.finished.is_some())
+    });
+    let p = h.latest();
+    assert!(p.status.paused, "the session holds once the time is up");
+    let live = p.status.exercise.clone().unwrap().finished.unwrap();
+    assert!(!live.pass && !live.completed, "no landing in 3 s");
+    drop(h);
+    // the recording names the exercise file and scores the same headless
+    let recs: Vec<_> = std::fs::read_dir(dir.join("rec"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert_eq!(recs.len(), 1);
+    let rec = Recording::read(&recs[0]).unwrap();
+    assert_eq!(rec.header.exercise.as_deref(), file.to_str());
+    let again = score_recording(&rec, "r", &ex, &Default::default()).unwrap();
+    assert_eq!(again.total, live.total);
+    assert_eq!(again.failing, live.failing);
+    assert_eq!(
+        again.objectives.iter().map(|o| o.met_at_s).collect::<Vec<_>>(),
+        live.objectives.iter().map(|o| o.met_at_s).collect::<Vec<_>>()
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

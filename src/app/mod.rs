@@ -54,19 +54,27 @@ pub enum AppError {
     Sea(#[from] crate::vessel::RaoError),
 }
 
+/// What the window opens on and how.
+#[derive(Default)]
+pub struct WindowOptions {
+    pub controller: Option<String>,
+    /// Quit after this many seconds, printing the frame rate and drift.
+    pub bench_s: Option<f64>,
+    /// Samples per pixel of the 3-D view; `None` picks 4 on a GPU and 1 on a
+    /// CPU (software) adapter, where 4× costs about 2.5× the frame time (measured).
+    pub msaa: Option<u32>,
+    /// Open the instructor station at start.
+    pub instructor: bool,
+    /// Where the sessions are recorded (`None`: `--no-record`).
+    pub record_dir: Option<std::path::PathBuf>,
+    /// The session is this exercise (its scenario is `scenario`): the briefing
+    /// shows first, the objectives and the score follow it.
+    pub exercise: Option<crate::exercise::Exercise>,
+}
+
 /// Opens the window on `scenario` and runs until it is closed (or, with
 /// `bench_s`, for that many seconds, then prints the frame rate and drift).
-/// `msaa`: samples per pixel of the 3-D view; `None` picks 4 on a GPU and 1 on a
-/// CPU (software) adapter, where 4× costs about 2.5× the frame time (measured).
-pub fn run(
-    source: SceneSource,
-    scenario: Scenario,
-    controller: Option<String>,
-    bench_s: Option<f64>,
-    msaa: Option<u32>,
-    instructor: bool,
-    record_dir: Option<std::path::PathBuf>,
-) -> Result<(), AppError> {
+pub fn run(source: SceneSource, scenario: Scenario, opts: WindowOptions) -> Result<(), AppError> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()
         && std::env::var_os("WAYLAND_DISPLAY").is_none()
@@ -78,11 +86,7 @@ pub fn run(
     let mut app = App {
         source,
         scenario,
-        controller,
-        bench_s,
-        msaa,
-        instructor,
-        record_dir,
+        opts,
         running: None,
         error: None,
     };
@@ -98,13 +102,7 @@ pub fn run(
 struct App {
     source: SceneSource,
     scenario: Scenario,
-    controller: Option<String>,
-    bench_s: Option<f64>,
-    msaa: Option<u32>,
-    /// Open the instructor station at start.
-    instructor: bool,
-    /// Where the sessions are recorded (`None`: `--no-record`).
-    record_dir: Option<std::path::PathBuf>,
+    opts: WindowOptions,
     running: Option<Running>,
     error: Option<AppError>,
 }
@@ -184,6 +182,7 @@ impl App {
         let scene = self.source.load(&self.scenario.vessel)?;
         let view = SceneView::new(&scene.model)?;
         let msaa = self
+            .opts
             .msaa
             .unwrap_or(if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
                 1
@@ -195,8 +194,9 @@ impl App {
         let sim = sim_thread::spawn(
             self.source.clone(),
             self.scenario.clone(),
-            self.controller.clone(),
-            self.record_dir.clone(),
+            self.opts.controller.clone(),
+            self.opts.record_dir.clone(),
+            self.opts.exercise.clone(),
         )?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
@@ -224,7 +224,7 @@ impl App {
             egui_state,
             ui_state: {
                 let mut u = UiState::new(&self.scenario.name);
-                u.instructor.open = self.instructor;
+                u.instructor.open = self.opts.instructor;
                 u
             },
             history: History::default(),
@@ -329,7 +329,7 @@ impl ApplicationHandler for App {
                     return;
                 }
                 r.frame();
-                if let Some(limit) = self.bench_s {
+                if let Some(limit) = self.opts.bench_s {
                     let wall = r.started.elapsed().as_secs_f64();
                     if wall >= limit {
                         let p = r.sim.latest();

@@ -117,6 +117,8 @@ pub struct SimThread {
     recorder: Option<Arc<std::sync::Mutex<crate::record::Recorder>>>,
     /// Where recordings go (`None`: not recorded).
     record_dir: Option<std::path::PathBuf>,
+    /// The exercise the session is, scored as it runs.
+    exercise: Option<crate::exercise::live::LiveExercise>,
 }
 
 impl SimThread {
@@ -146,9 +148,16 @@ impl SimThread {
             samples,
             recorder: None,
             record_dir: None,
+            exercise: None,
         };
         t.note_refusals();
         Ok(t)
+    }
+
+    /// Makes the session an exercise (call it before recording starts: the
+    /// recording names the exercise). The session pauses when its time is up.
+    pub fn set_exercise(&mut self, exercise: Option<crate::exercise::Exercise>) {
+        self.exercise = exercise.map(|e| crate::exercise::live::LiveExercise::attach(e, &mut self.session));
     }
 
     /// Records where recordings go (`None`: the window does not record).
@@ -171,7 +180,10 @@ impl SimThread {
         }
         let path = crate::record::default_path(&dir, &self.session.scenario().name, std::time::SystemTime::now());
         let preset = Some(self.session.rig().controller.preset_name().to_string());
-        let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None);
+        let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
+            h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
+            h
+        });
         match header
             .map_err(|e| crate::record::RecordError::Io {
                 path: path.display().to_string(),
@@ -269,6 +281,13 @@ impl SimThread {
                 self.stop_recording();
                 self.session = s;
                 self.choice = vessel;
+                let exercise = self.exercise.take().map(|e| e.exercise().clone());
+                if exercise.is_some() {
+                    // "try again": the briefing has been read, the time runs at once
+                    self.paused = false;
+                    self.reanchor();
+                }
+                self.set_exercise(exercise);
                 self.start_recording();
                 self.epoch += 1;
                 self.failure = None;
@@ -286,6 +305,9 @@ impl SimThread {
         }
         // a panic inside a step (a bug, not an input: every input is checked)
         // must not take the window with it; the session is not used again
+        if let Some(e) = self.exercise.as_mut() {
+            e.before_step();
+        }
         let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.session.step()));
         let failure = match stepped {
             Ok(Ok(())) => None,
@@ -305,6 +327,15 @@ impl SimThread {
             self.stop_recording();
             self.failure = Some(f);
             return;
+        }
+        if let Some(e) = self.exercise.as_mut() {
+            let was = e.is_finished();
+            e.after_step(&self.session);
+            if e.is_finished() && !was {
+                // the time is up: the score is shown, the session holds
+                self.paused = true;
+                self.reanchor();
+            }
         }
         self.note_refusals();
         if self.session.steps().is_multiple_of(self.sample_every) {
@@ -341,6 +372,7 @@ impl SimThread {
         }
         status.refusal = self.notice.clone();
         status.failure = self.failure.clone();
+        status.exercise = self.exercise.as_ref().map(|e| e.view());
         status.paused = self.paused;
         status.speed = self.speed;
         let wall = self.wall0.elapsed().as_secs_f64();
@@ -385,6 +417,7 @@ pub fn spawn(
     scenario: Scenario,
     controller: Option<String>,
     record_dir: Option<std::path::PathBuf>,
+    exercise: Option<crate::exercise::Exercise>,
 ) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
@@ -401,6 +434,11 @@ pub fn spawn(
                     return;
                 }
             };
+            if exercise.is_some() {
+                // the session waits, paused, until the trainee has read the briefing
+                t.paused = true;
+            }
+            t.set_exercise(exercise);
             t.set_record_dir(record_dir);
             let latest = Arc::new(Mutex::new(t.publish()));
             let _ = ready_tx.send(Ok(latest.clone()));

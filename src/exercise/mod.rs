@@ -4,6 +4,7 @@
 //! [`score::Scorer`] follows a session step by step (live in the window, or a
 //! recording replayed headless) and gives the score.
 
+pub mod live;
 pub mod score;
 
 use crate::control::Mode;
@@ -129,6 +130,9 @@ fn default_band() -> f64 {
 #[derive(Debug, Clone)]
 pub struct Exercise {
     pub name: String,
+    /// How it was loaded: a built-in name or a file path (what a recording
+    /// stores, so that `score` finds it again).
+    pub source: String,
     pub title: String,
     pub briefing: String,
     /// Of the rules' points in all.
@@ -148,6 +152,12 @@ impl Exercise {
         if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
             return Self::from_toml(text, name, &format!("assets/exercises/{name}.toml"));
         }
+        let mut ex = Self::load_file(name_or_path)?;
+        ex.source = name_or_path.into();
+        Ok(ex)
+    }
+
+    fn load_file(name_or_path: &str) -> Result<Self, ExerciseError> {
         let path = Path::new(name_or_path);
         if !path.exists() {
             let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
@@ -179,6 +189,7 @@ impl Exercise {
         scenario.name = format!("exercise-{name}");
         let ex = Self {
             name: name.into(),
+            source: name.into(),
             title: raw.title,
             briefing: raw.briefing,
             pass_score: raw.pass_score,

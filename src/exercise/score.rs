@@ -158,6 +158,11 @@ impl Scorer {
         s
     }
 
+    /// The simulated time last seen, s.
+    pub fn t_s(&self) -> f64 {
+        self.seen.t_s
+    }
+
     /// The objectives met so far, each with its time.
     pub fn objectives(&self) -> impl Iterator<Item = (&Objective, Option<f64>)> {
         self.objectives.iter().zip(self.met_at.iter().copied())

@@ -3,6 +3,7 @@
 //! plots. `draw` only reads a [`Status`] and returns [`Command`]s: the window and
 //! the offscreen screenshot share it.
 
+pub mod exercise;
 pub mod headless;
 mod plots;
 pub mod safety;
@@ -67,6 +68,8 @@ pub struct Status {
     /// Why the simulation stopped, if it did (its first line says what went
     /// wrong, the rest is the state dump); the window offers a reset.
     pub failure: Option<String>,
+    /// The exercise being run, if the session is one.
+    pub exercise: Option<crate::exercise::live::ExerciseView>,
     pub paused: bool,
     pub speed: f64,
     pub scenario: String,
@@ -93,6 +96,7 @@ impl Status {
             force_target_n: c.force_target_n,
             refusal: session.refusals().last().map(|r| r.to_string()),
             failure: None,
+            exercise: None,
             paused: false,
             speed: 1.0,
             scenario: session.scenario().name.clone(),
@@ -120,6 +124,7 @@ pub struct UiState {
     pub central: Option<egui::Rect>,
     /// The instructor station (hidden from the trainee's view until opened).
     pub instructor: safety::InstructorState,
+    pub exercise: exercise::ExerciseState,
 }
 
 impl UiState {
@@ -134,6 +139,7 @@ impl UiState {
             tp_s: 8.0,
             central: None,
             instructor: safety::InstructorState::default(),
+            exercise: Default::default(),
         }
     }
 }
@@ -156,6 +162,10 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
         .default_size(240.0)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
+                if let Some(view) = &status.exercise {
+                    exercise::objectives_panel(ui, view);
+                    ui.separator();
+                }
                 safety::trainee_panel(ui, status, &mut cmds);
                 ui.separator();
                 status_panel(ui, status)
@@ -177,6 +187,10 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
     safety::countdown_banner(ui.ctx(), status);
     if let Some(failure) = &status.failure {
         failure_window(ui.ctx(), failure, status, &mut cmds);
+    }
+    if let Some(view) = &status.exercise {
+        exercise::briefing_window(ui.ctx(), &mut state.exercise, view, &mut cmds);
+        exercise::score_window(ui.ctx(), view, status, &mut cmds);
     }
     safety::instructor_window(ui.ctx(), &mut state.instructor, status, &mut cmds);
     state.central = Some(ui.available_rect_before_wrap());

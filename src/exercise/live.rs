@@ -1,0 +1,94 @@
+//! An exercise as it runs: the scorer attached to a live session (the
+//! window's), fed with every action the session receives, and the view the
+//! panels show (the briefing, the objectives with their times, the score at
+//! the end).
+
+use super::{Exercise, ScoreReport, Scorer};
+use crate::session::{AppliedAction, Session};
+use std::sync::{Arc, Mutex};
+
+/// What the panels show of a running exercise.
+#[derive(Debug, Clone)]
+pub struct ExerciseView {
+    pub name: String,
+    pub title: String,
+    pub briefing: String,
+    /// Each objective's text and when it was met, s.
+    pub objectives: Vec<(String, Option<f64>)>,
+    /// Time allowed, s, and time so far.
+    pub duration_s: f64,
+    pub t_s: f64,
+    /// The final score, once the time is up.
+    pub finished: Option<ScoreReport>,
+}
+
+/// A scorer following a live session.
+pub struct LiveExercise {
+    exercise: Exercise,
+    scorer: Scorer,
+    actions: Arc<Mutex<Vec<AppliedAction>>>,
+    finished: Option<ScoreReport>,
+}
+
+impl LiveExercise {
+    /// Starts following `session` (at its start) for `exercise`.
+    pub fn attach(exercise: Exercise, session: &mut Session) -> Self {
+        let actions: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
+        let sink = actions.clone();
+        session.observe(Box::new(move |a| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(a.clone());
+            }
+        }));
+        let scorer = Scorer::new(&exercise, session);
+        Self {
+            exercise,
+            scorer,
+            actions,
+            finished: None,
+        }
+    }
+
+    pub fn exercise(&self) -> &Exercise {
+        &self.exercise
+    }
+
+    fn drain(&mut self) {
+        if let Ok(mut v) = self.actions.lock() {
+            for a in v.drain(..) {
+                self.scorer.observe_action(&a);
+            }
+        }
+    }
+
+    /// Before a step: the actions applied since the last step.
+    pub fn before_step(&mut self) {
+        self.drain();
+    }
+
+    /// After a step: the session's new state; the score once the time is up.
+    pub fn after_step(&mut self, session: &Session) {
+        self.drain();
+        self.scorer.observe(session);
+        if self.finished.is_none() && session.t_s() >= self.exercise.scenario.duration_s - 0.5 * session.dt_s() {
+            self.finished = Some(self.scorer.report(&self.exercise));
+        }
+    }
+
+    /// Whether the time allowed is up.
+    pub fn is_finished(&self) -> bool {
+        self.finished.is_some()
+    }
+
+    pub fn view(&self) -> ExerciseView {
+        ExerciseView {
+            name: self.exercise.name.clone(),
+            title: self.exercise.title.clone(),
+            briefing: self.exercise.briefing.clone(),
+            objectives: self.scorer.objectives().map(|(o, t)| (o.text.clone(), t)).collect(),
+            duration_s: self.exercise.scenario.duration_s,
+            t_s: self.scorer.t_s(),
+            finished: self.finished.clone(),
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! The exercise's panels, driven through egui_kittest: the briefing waits for
+//! "Begin", the objectives show which is next and which are met, and the score
+//! window gives the verdict with its reasons and a "Try again".
+#![cfg(feature = "gui")]
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use gangway_sim::control::Mode;
+use gangway_sim::exercise::live::{ExerciseView, LiveExercise};
+use gangway_sim::exercise::Exercise;
+use gangway_sim::scene::SceneSource;
+use gangway_sim::session::{Action, Session, SessionOptions};
+use gangway_sim::ui::{draw, Command, History, Status, UiState, VesselChoice};
+use std::cell::RefCell;
+
+/// The approach exercise after `steps` steps, AMC engaged at the start.
+fn running(steps: u64, finish: bool) -> (Status, ExerciseView) {
+    let mut ex = Exercise::load("approach-and-connect").unwrap();
+    if finish {
+        ex.scenario.duration_s = steps as f64 * 0.002;
+    }
+    let mut s = Session::load(ex.scenario.clone(), &SceneSource::default(), &SessionOptions::default()).unwrap();
+    let mut live = LiveExercise::attach(ex, &mut s);
+    s.apply(Action::RequestMode(Mode::Amc)).unwrap();
+    for _ in 0..steps {
+        live.before_step();
+        s.step().unwrap();
+        live.after_step(&s);
+    }
+    let mut st = Status::from_session(&s, VesselChoice::Scenario);
+    st.exercise = Some(live.view());
+    (st, live.view())
+}
+
+fn harness<'a>(st: &'a Status, ui_state: &'a mut UiState, cmds: &'a RefCell<Vec<Command>>) -> Harness<'a> {
+    let history = Box::leak(Box::new(History::default()));
+    let mut h = Harness::builder().with_size((1280.0, 720.0)).build_ui(move |ui| {
+        let c = draw(ui, ui_state, st, history);
+        cmds.borrow_mut().extend(c);
+    });
+    h.step();
+    h.step();
+    h
+}
+
+#[test]
+fn the_briefing_waits_for_begin() {
+    let (st, _) = running(10, false);
+    let mut ui_state = UiState::new("x");
+    let cmds = RefCell::new(Vec::new());
+    let mut h = harness(&st, &mut ui_state, &cmds);
+    assert_eq!(
+        h.query_all_by_label("Exercise: Approach and connect").count(),
+        2,
+        "window and panel"
+    );
+    assert!(h.query_by_label_contains("Engage motion compensation").is_some());
+    h.get_by_label("Begin the exercise").click();
+    h.step();
+    h.step();
+    assert!(cmds.borrow().contains(&Command::Pause(false)), "{:?}", cmds.borrow());
+    assert!(h.query_by_label("Begin the exercise").is_none(), "the briefing closes");
+}
+
+#[test]
+fn the_objectives_show_what_is_met_and_what_is_next() {
+    let (st, view) = running(20, false);
+    assert!(view.objectives[0].1.is_some(), "AMC engaged: {:?}", view.objectives);
+    let mut ui_state = UiState::new("x");
+    ui_state.exercise.begun = true;
+    let cmds = RefCell::new(Vec::new());
+    let h = harness(&st, &mut ui_state, &cmds);
+    assert!(h.query_by_label_contains("] Engage AMC").is_some());
+    assert!(h.query_by_label("[next] Land the bumper on the platform").is_some());
+    assert!(h.query_by_label("Exercise score").is_none(), "not finished");
+}
+
+#[test]
+fn the_score_window_gives_the_verdict_and_a_retry() {
+    let (st, view) = running(500, true);
+    let report = view.finished.expect("finished");
+    assert!(!report.pass);
+    let mut ui_state = UiState::new("x");
+    ui_state.exercise.begun = true;
+    let cmds = RefCell::new(Vec::new());
+    let mut h = harness(&st, &mut ui_state, &cmds);
+    h.get_by_label("Exercise score");
+    assert!(h.query_by_label_contains("FAIL:").is_some());
+    assert!(h.query_by_label_contains("objective 2 not met").is_some());
+    h.get_by_label("Try again").click();
+    h.step();
+    h.step();
+    assert!(
+        cmds.borrow().iter().any(|c| matches!(c, Command::Reset { .. })),
+        "{:?}",
+        cmds.borrow()
+    );
+}
