@@ -21,6 +21,7 @@ pub(crate) mod plot;
 pub mod record;
 #[cfg(feature = "gui")]
 pub mod render;
+pub mod report;
 pub mod runner;
 pub mod safety;
 pub mod scenario;

@@ -46,6 +46,9 @@ enum Command {
     /// Score a recording of an exercise headless: prints JSON (total, each rule,
     /// pass or fail); exit status 0 passed, 2 failed, 1 an error
     Score(training::ScoreArgs),
+    /// The debrief report of a recording: one self-contained HTML file (score,
+    /// conditions, timeline, notes, plots)
+    Report(training::ReportArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
     /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
@@ -291,6 +294,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Run(a)) => run_scenario(&cli, a),
         Some(Command::Replay(a)) => replay(&cli, a),
         Some(Command::Score(a)) => training::score(&cli, a),
+        Some(Command::Report(a)) => training::report(&cli, a),
         Some(Command::Compare(a)) => compare(&cli, a),
         Some(Command::Sweep(a)) => sweep(&cli, a),
         #[cfg(feature = "gui")]

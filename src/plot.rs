@@ -49,10 +49,42 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
     register_font();
     let height = 40 + 260 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| PlotError {
+    draw_panels(&root, title, x_desc, panels).map_err(|message| PlotError {
+        path: path.to_path_buf(),
+        message,
+    })?;
+    root.present().map_err(|e| PlotError {
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
+    })
+}
+
+/// The panels as an SVG document (for a self-contained HTML report), each
+/// panel `panel_height` pixels high.
+pub fn svg_panels(title: &str, x_desc: &str, panels: &[Panel], panel_height: u32) -> Result<String, PlotError> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let height = 40 + panel_height * panels.len() as u32;
+        let root = SVGBackend::with_string(&mut svg, (1000, height)).into_drawing_area();
+        let err = |message| PlotError {
+            path: PathBuf::from("(svg)"),
+            message,
+        };
+        draw_panels(&root, title, x_desc, panels).map_err(err)?;
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+/// Draws the panels stacked vertically on any plotters backend.
+fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x_desc: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| err(&e))?;
     let areas = root.split_evenly((panels.len(), 1));
@@ -99,7 +131,6 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
             .draw()
             .map_err(|e| err(&e))?;
     }
-    root.present().map_err(|e| err(&e))?;
     Ok(())
 }
 

@@ -393,6 +393,80 @@ impl Recording {
     }
 }
 
+/// What a replay shows its observer, in order.
+pub enum Replayed<'a> {
+    /// The session at t = 0 (the scenario's t = 0 events applied).
+    Start(&'a Session),
+    /// An action the session received: a recorded one, or one of the
+    /// scenario's own timeline.
+    Action(&'a crate::session::AppliedAction),
+    /// The session after a step.
+    Step(&'a Session),
+}
+
+#[derive(Debug, Error)]
+pub enum ReplayError {
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    #[error(transparent)]
+    Session(#[from] crate::session::SessionError),
+    #[error("{path}: the replay stopped: {source}")]
+    Step {
+        path: String,
+        #[source]
+        source: Box<crate::sim::SimError>,
+    },
+}
+
+impl Recording {
+    /// Replays the recording headless (read from `path`, for messages) for
+    /// as long as it ran, showing `on` the start, every action and every step.
+    pub fn replay_observed(
+        &self,
+        path: &str,
+        source: &crate::scene::SceneSource,
+        mut on: impl FnMut(Replayed<'_>),
+    ) -> Result<(), ReplayError> {
+        use crate::session::{AppliedAction, SessionOptions};
+        use std::sync::{Arc, Mutex};
+        let opts = SessionOptions {
+            dt_s: self.header.dt_s,
+            controller: self.header.preset.clone(),
+        };
+        let mut session = Session::load(self.scenario(path)?, source, &opts)?;
+        let applied: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
+        let sink = applied.clone();
+        session.observe(Box::new(move |a| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(a.clone());
+            }
+        }));
+        on(Replayed::Start(&session));
+        let duration_s = self.header.duration_s.unwrap_or(session.scenario().duration_s);
+        let steps = self
+            .end_step
+            .unwrap_or_else(|| (duration_s / session.dt_s()).round() as u64);
+        let mut drive = self.driver();
+        let deliver = |on: &mut dyn FnMut(Replayed<'_>)| {
+            let taken = applied.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
+            for a in &taken {
+                on(Replayed::Action(a));
+            }
+        };
+        while session.steps() < steps {
+            drive(&mut session);
+            deliver(&mut on);
+            session.step().map_err(|source| ReplayError::Step {
+                path: path.into(),
+                source: Box::new(source),
+            })?;
+            deliver(&mut on);
+            on(Replayed::Step(&session));
+        }
+        Ok(())
+    }
+}
+
 /// `YYYYMMDD-HHMMSS` (UTC) of `t`, for a recording's file name.
 pub fn utc_stamp(t: std::time::SystemTime) -> String {
     let secs = t.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()) as i64;

@@ -96,3 +96,26 @@ fn the_score_window_gives_the_verdict_and_a_retry() {
         cmds.borrow()
     );
 }
+
+#[test]
+fn the_instructor_types_a_note_into_the_recording() {
+    let (st, _) = running(5, false);
+    let mut ui_state = UiState::new("x");
+    ui_state.exercise.begun = true;
+    ui_state.instructor.open = true;
+    let cmds = RefCell::new(Vec::new());
+    let mut h = harness(&st, &mut ui_state, &cmds);
+    let field = h.get_by_role(egui::accesskit::Role::MultilineTextInput);
+    field.focus();
+    field.type_text("late acknowledge");
+    h.step();
+    h.get_by_label("Add the note").click();
+    h.step();
+    h.step();
+    assert!(
+        cmds.borrow()
+            .contains(&Command::Session(Action::InstructorNote("late acknowledge".into()))),
+        "{:?}",
+        cmds.borrow()
+    );
+}

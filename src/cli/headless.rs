@@ -218,22 +218,8 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
 }
 
 pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
-    use gangway_sim::record::Recording;
+    let (rec, scene) = open_recording(cli, &a.file, a.force, "replaying")?;
     let path = a.file.display().to_string();
-    let rec = Recording::read(&a.file)?;
-    if let Some(where_) = &rec.stopped {
-        eprintln!(
-            "warning: {path}: {where_}; replaying the {} records before it",
-            rec.records.len()
-        );
-    }
-    let scene = source(cli);
-    if let Err(e) = rec.check_model(&scene, &path) {
-        if !a.force {
-            return Err(e.into());
-        }
-        eprintln!("warning: {e} (replaying anyway: --force)");
-    }
     let scenario = rec.scenario(&path)?;
     let interrupt = interrupt_flag();
     let out = a
@@ -267,4 +253,32 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// Reads a recording for `replay`, `score` or `report` (`doing`: what the
+/// warnings say is done anyway): a cut recording warns and gives what it
+/// has; one of other model files is refused, or with `force` warned about.
+pub(crate) fn open_recording(
+    cli: &Cli,
+    file: &std::path::Path,
+    force: bool,
+    doing: &str,
+) -> Result<(gangway_sim::record::Recording, gangway_sim::scene::SceneSource)> {
+    use gangway_sim::record::Recording;
+    let path = file.display().to_string();
+    let rec = Recording::read(file)?;
+    if let Some(where_) = &rec.stopped {
+        eprintln!(
+            "warning: {path}: {where_}; {doing} the {} records before it",
+            rec.records.len()
+        );
+    }
+    let scene = source(cli);
+    if let Err(e) = rec.check_model(&scene, &path) {
+        if !force {
+            return Err(e.into());
+        }
+        eprintln!("warning: {e} ({doing} anyway: --force)");
+    }
+    Ok((rec, scene))
 }

@@ -1,11 +1,10 @@
-//! The training commands: `score` (a recording scored headless) and, with the
-//! window, `exercise` (the window opened on an exercise with its briefing).
+//! The training commands: `score` (a recording scored headless) and `report`
+//! (the debrief report of a recording).
 
 use super::Cli;
-use crate::headless::source;
+use crate::headless::open_recording;
 use anyhow::{Context, Result};
 use gangway_sim::exercise::{score::score_recording, Exercise};
-use gangway_sim::record::Recording;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug, Clone)]
@@ -24,30 +23,59 @@ pub struct ScoreArgs {
 /// Prints the score as JSON; exit status 0 when it passed, 2 when it failed.
 pub fn score(cli: &Cli, a: &ScoreArgs) -> Result<()> {
     let path = a.file.display().to_string();
-    let rec = Recording::read(&a.file)?;
-    if let Some(where_) = &rec.stopped {
-        eprintln!(
-            "warning: {path}: {where_}; scoring the {} records before it",
-            rec.records.len()
-        );
-    }
+    let (rec, scene) = open_recording(cli, &a.file, a.force, "scoring")?;
     let name = a
         .exercise
         .clone()
         .or_else(|| rec.header.exercise.clone())
         .with_context(|| format!("{path}: the recording is of no exercise; name one with --exercise"))?;
     let exercise = Exercise::load(&name)?;
-    let scene = source(cli);
-    if let Err(e) = rec.check_model(&scene, &path) {
-        if !a.force {
-            return Err(e.into());
-        }
-        eprintln!("warning: {e} (scoring anyway: --force)");
-    }
     let report = score_recording(&rec, &path, &exercise, &scene)?;
     println!("{}", serde_json::to_string_pretty(&report)?);
     if !report.pass {
         std::process::exit(2);
     }
+    Ok(())
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct ReportArgs {
+    /// A recording (the window's `recordings/`, or `run --record`)
+    pub file: PathBuf,
+    /// The HTML file to write
+    #[arg(long, default_value = "report.html")]
+    pub out: PathBuf,
+    /// Score against this exercise (default: the one the recording names, if any)
+    #[arg(long)]
+    pub exercise: Option<String>,
+    /// Report even if the URDF or parameter file differs from the recording's (with a warning)
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Writes the debrief report: one self-contained HTML file.
+pub fn report(cli: &Cli, a: &ReportArgs) -> Result<()> {
+    let path = a.file.display().to_string();
+    let (rec, scene) = open_recording(cli, &a.file, a.force, "reporting")?;
+    let exercise = match a.exercise.clone().or_else(|| rec.header.exercise.clone()) {
+        Some(name) => Some(Exercise::load(&name)?),
+        None => None,
+    };
+    let data = gangway_sim::report::collect(&rec, &path, &scene, exercise.as_ref())?;
+    let html = gangway_sim::report::render_html(&data)?;
+    std::fs::write(&a.out, html).with_context(|| format!("{}: cannot write the report", a.out.display()))?;
+    println!(
+        "{}: debrief of {} ({:.1} s, {} timeline entries{})",
+        a.out.display(),
+        path,
+        data.duration_s,
+        data.timeline.len(),
+        data.score.as_ref().map_or(String::new(), |s| format!(
+            ", score {:.1} of {:.0}, {}",
+            s.total,
+            s.max,
+            if s.pass { "pass" } else { "fail" }
+        ))
+    );
     Ok(())
 }

@@ -5,13 +5,11 @@
 
 use super::{Condition, Exercise, Objective, Rule};
 use crate::control::Mode;
-use crate::record::Recording;
+use crate::record::{Recording, ReplayError, Replayed};
 use crate::safety::SafetyState;
 use crate::scene::SceneSource;
-use crate::session::{Action, AppliedAction, Session, SessionOptions};
+use crate::session::{Action, AppliedAction, Session};
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex};
-use thiserror::Error;
 
 /// What a rule scores; every metric is better lower.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -396,62 +394,27 @@ pub fn rule_score(r: &Rule, value: Option<f64>) -> RuleScore {
     }
 }
 
-#[derive(Debug, Error)]
-pub enum ScoreError {
-    #[error(transparent)]
-    Record(#[from] crate::record::RecordError),
-    #[error(transparent)]
-    Session(#[from] crate::session::SessionError),
-    #[error("{path}: the replay stopped: {source}")]
-    Step {
-        path: String,
-        #[source]
-        source: Box<crate::sim::SimError>,
-    },
-}
-
 /// Replays `rec` (read from `path`) headless with a scorer following it.
 pub fn score_recording(
     rec: &Recording,
     path: &str,
     exercise: &Exercise,
     source: &SceneSource,
-) -> Result<ScoreReport, ScoreError> {
-    let scenario = rec.scenario(path)?;
-    let opts = SessionOptions {
-        dt_s: rec.header.dt_s,
-        controller: rec.header.preset.clone(),
-    };
-    let mut session = Session::load(scenario, source, &opts)?;
-    let applied: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
-    let sink = applied.clone();
-    session.observe(Box::new(move |a| {
-        if let Ok(mut v) = sink.lock() {
-            v.push(a.clone());
-        }
-    }));
-    let mut scorer = Scorer::new(exercise, &session);
-    let steps = rec.end_step.unwrap_or_else(|| {
-        (rec.header.duration_s.unwrap_or(session.scenario().duration_s) / session.dt_s()).round() as u64
-    });
-    let mut drive = rec.driver();
-    while session.steps() < steps {
-        drive(&mut session);
-        if let Ok(mut v) = applied.lock() {
-            for a in v.drain(..) {
-                scorer.observe_action(&a);
+) -> Result<ScoreReport, ReplayError> {
+    let mut scorer: Option<Scorer> = None;
+    rec.replay_observed(path, source, |r| match r {
+        Replayed::Start(s) => scorer = Some(Scorer::new(exercise, s)),
+        Replayed::Action(a) => {
+            if let Some(sc) = scorer.as_mut() {
+                sc.observe_action(a);
             }
         }
-        session.step().map_err(|source| ScoreError::Step {
-            path: path.into(),
-            source: Box::new(source),
-        })?;
-        if let Ok(mut v) = applied.lock() {
-            for a in v.drain(..) {
-                scorer.observe_action(&a);
+        Replayed::Step(s) => {
+            if let Some(sc) = scorer.as_mut() {
+                sc.observe(s);
             }
         }
-        scorer.observe(&session);
-    }
-    Ok(scorer.report(exercise))
+    })?;
+    // the replay shows its start before any step (an invariant, not input)
+    Ok(scorer.expect("a replay starts").report(exercise))
 }

@@ -55,6 +55,9 @@ pub enum Action {
     EStop,
     /// Back to normal after a finished lift-off or an E-stop.
     SafetyReset,
+    /// The instructor's note at this moment, for the debrief (changes nothing
+    /// in the plant; kept in the recording and shown in the report).
+    InstructorNote(String),
 }
 
 /// The force targets an operator can set, N: from a light touch to twice the

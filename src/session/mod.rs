@@ -182,6 +182,7 @@ impl Session {
                 Ok(())
             }
             Action::SafetyReset => self.rig.reset_safety().map_err(Refusal::from),
+            Action::InstructorNote(_) => Ok(()),
         };
         if let Err(r) = &outcome {
             self.refusals.push(TimedRefusal {

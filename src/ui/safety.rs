@@ -65,6 +65,8 @@ pub struct InstructorState {
     pub tp_s: f64,
     pub heading_deg: f64,
     pub ramp_s: f64,
+    /// The note being typed (stored in the recording for the debrief).
+    pub note: String,
 }
 
 impl Default for InstructorState {
@@ -80,6 +82,7 @@ impl Default for InstructorState {
             tp_s: 8.0,
             heading_deg: 180.0,
             ramp_s: 60.0,
+            note: String::new(),
         }
     }
 }
@@ -278,6 +281,20 @@ pub fn instructor_window(
             });
             if status.safety.hs_m.is_none() {
                 ui.small("a prescribed motion: load an irregular sea to change Hs");
+            }
+            ui.separator();
+            ui.strong("Instructor's note");
+            ui.add(
+                egui::TextEdit::multiline(&mut st.note)
+                    .desired_rows(2)
+                    .hint_text("what the trainee did, for the debrief"),
+            );
+            if ui
+                .add_enabled(!st.note.trim().is_empty(), egui::Button::new("Add the note"))
+                .clicked()
+            {
+                let text = std::mem::take(&mut st.note).trim().to_string();
+                cmds.push(Command::Session(Action::InstructorNote(text)));
             }
             ui.separator();
             ui.strong("Alarm log");
