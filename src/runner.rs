@@ -239,7 +239,7 @@ pub fn run_with(
         .and_then(|mut f| f.write_all(json.as_bytes()))
         .map_err(|e| output_error(&summary_path, e))?;
     if opts.plots {
-        write_plots(out, &scenario.name, &samples.samples())?;
+        write_plots(out, &scenario.name, &samples.samples(), &summary)?;
     }
     outcome.map(|_| summary)
 }
@@ -259,10 +259,50 @@ fn progress(bar: &mut Option<indicatif::ProgressBar>, start: &Instant, k: u64, s
     }
 }
 
-/// The schema's PNG plots of the recorded samples.
-fn write_plots(out: &Path, name: &str, samples: &[Sample]) -> Result<(), RunError> {
+/// What a plot file shows, as its title says it: the figures that matter for
+/// it, not its file name.
+fn plot_title(name: &str, file: &str, summary: &Summary) -> String {
+    let pct = |c: Option<f64>| c.map_or("—".to_string(), |c| format!("{:.1} %", 100.0 * c));
+    match file {
+        "tip.png" => format!(
+            "{name}: compensation x {}, z {}; residual tip range x {:.1} mm, z {:.1} mm",
+            pct(summary.compensation_x),
+            pct(summary.compensation_z),
+            1e3 * summary.residual_tip_range_x_m,
+            1e3 * summary.residual_tip_range_z_m
+        ),
+        "pressures.png" => format!(
+            "{name}: pressures (pump peak {:.0} bar)",
+            summary.extremes.get("p_pump_bar").map_or(0.0, |r| r.max)
+        ),
+        _ => format!("{name}: slew, valves, cylinder speeds and joints"),
+    }
+}
+
+/// The tip's residual motion: tip minus the AMC/bumper target, mm, on its own
+/// axis (the tip's absolute position would hide it at the vessel's scale).
+fn excursion_panel(samples: &[Sample]) -> Panel {
+    let axis = |k: usize| {
+        samples
+            .iter()
+            .filter_map(|s| {
+                s.control
+                    .target_in_world
+                    .map(|t| (s.t_s, 1e3 * (s.tip_in_world[k] - t[k])))
+            })
+            .collect::<Vec<_>>()
+    };
+    Panel {
+        title: "tip − AMC target, world (mm): the residual the compensation leaves".into(),
+        series: vec![("x".into(), axis(0)), ("y".into(), axis(1)), ("z".into(), axis(2))],
+    }
+}
+
+/// The schema's PNG plots of the recorded samples; the tip plot starts with
+/// the tip's excursion from its target in mm, when there is a target.
+fn write_plots(out: &Path, name: &str, samples: &[Sample], summary: &Summary) -> Result<(), RunError> {
     for (file, specs) in &PNG_PLOTS {
-        let panels: Vec<Panel> = specs
+        let mut panels: Vec<Panel> = specs
             .iter()
             .map(|p| Panel {
                 title: p.title.into(),
@@ -273,7 +313,10 @@ fn write_plots(out: &Path, name: &str, samples: &[Sample]) -> Result<(), RunErro
                     .collect(),
             })
             .collect();
-        plot_panels(&out.join(file), &format!("{name}: {file}"), &panels)?;
+        if *file == "tip.png" && samples.iter().any(|s| s.control.target_in_world.is_some()) {
+            panels.insert(0, excursion_panel(samples));
+        }
+        plot_panels(&out.join(file), &plot_title(name, file, summary), &panels)?;
     }
     Ok(())
 }
