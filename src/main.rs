@@ -137,6 +137,13 @@ struct WindowArgs {
     /// Record nothing (by default every session is recorded into recordings/DATE-SCENARIO.jsonl)
     #[arg(long)]
     no_record: bool,
+    /// Take over from a recording: its session, rebuilt exactly as it was at
+    /// `--at`, goes on live (recorded into a new file that references it)
+    #[arg(long, value_name = "RECORDING")]
+    take_over: Option<PathBuf>,
+    /// The time to take over at, s (default: where the recording ends)
+    #[arg(long, requires = "take_over")]
+    at: Option<f64>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -468,8 +475,32 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
     let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
+    let (scenario, take_over) = match &a.take_over {
+        Some(file) => {
+            let (rec, scene) = headless::open_recording(cli, file, false, "taking over from")?;
+            let path = file.display().to_string();
+            let scenario = rec.scenario(&path)?;
+            let params_dt = match &scene.params {
+                Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
+                None => gangway_sim::params::Params::builtin().simulation.dt_s,
+            };
+            let dt = rec.header.dt_s.unwrap_or(params_dt);
+            let end = rec.end_step.unwrap_or_else(|| rec.records.last().map_or(0, |r| r.step));
+            let step = match a.at {
+                Some(t) if t.is_finite() && t >= 0.0 => ((t / dt).round() as u64).min(end),
+                Some(t) => anyhow::bail!("--at {t}: must be a time in s, 0 or more"),
+                None => end,
+            };
+            let take_over = gangway_sim::app::sim_thread::TakeOver {
+                recording: rec,
+                path,
+                step,
+            };
+            (scenario, Some(take_over))
+        }
+        None => (gangway_sim::scenario::Scenario::load(&a.scenario)?, None),
+    };
     gangway_sim::app::run(
         source(cli),
         scenario,
@@ -480,6 +511,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             instructor: a.instructor,
             record_dir,
             exercise: None,
+            take_over,
         },
     )?;
     Ok(())

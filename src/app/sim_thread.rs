@@ -26,6 +26,8 @@ pub enum SimThreadError {
     Scenario(#[from] ScenarioError),
     #[error("cannot start the simulation thread: {0}")]
     Spawn(#[source] std::io::Error),
+    #[error("cannot take over: {0}")]
+    TakeOver(String),
     #[error("the simulation thread ended before it started")]
     Ended,
 }
@@ -119,6 +121,8 @@ pub struct SimThread {
     record_dir: Option<std::path::PathBuf>,
     /// The exercise the session is, scored as it runs.
     exercise: Option<crate::exercise::live::LiveExercise>,
+    /// The recording this session took over from (its new recording names it).
+    references: Option<String>,
 }
 
 impl SimThread {
@@ -149,6 +153,7 @@ impl SimThread {
             recorder: None,
             record_dir: None,
             exercise: None,
+            references: None,
         };
         t.note_refusals();
         Ok(t)
@@ -182,6 +187,7 @@ impl SimThread {
         let preset = Some(self.session.rig().controller.preset_name().to_string());
         let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
             h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
+            h.references = self.references.clone();
             h
         });
         match header
@@ -198,6 +204,57 @@ impl SimThread {
             }
             Err(e) => self.notice = Some(format!("not recorded: {e}")),
         }
+    }
+
+    /// Takes over from a recording at `step` ("take over"): its session is
+    /// rebuilt and run through its records before `step` as fast as the
+    /// machine goes (deterministic: the exact state the recorded session had
+    /// there), then goes on live from there. The new recording carries those
+    /// records and names the original in `references`, so it replays alone.
+    pub fn take_over(
+        &mut self,
+        rec: &crate::record::Recording,
+        rec_path: &str,
+        step: u64,
+    ) -> Result<(), SimThreadError> {
+        let opts = SessionOptions {
+            dt_s: rec.header.dt_s,
+            controller: rec.header.preset.clone(),
+        };
+        let scenario = rec
+            .scenario(rec_path)
+            .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
+        let mut session = Session::load(scenario.clone(), &self.source, &opts)?;
+        let before: Vec<_> = rec.records.iter().filter(|r| r.step < step).cloned().collect();
+        let mut next = 0;
+        while session.steps() < step {
+            while let Some(r) = before.get(next).filter(|r| r.step <= session.steps()) {
+                let _ = session.apply(r.action.clone());
+                next += 1;
+            }
+            session
+                .step()
+                .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
+        }
+        self.stop_recording();
+        self.original = scenario;
+        self.session = session;
+        self.choice = VesselChoice::Scenario;
+        self.exercise = None;
+        self.references = Some(rec_path.to_string());
+        self.failure = None;
+        self.epoch += 1;
+        self.start_recording();
+        if let Some(r) = &self.recorder {
+            if let Ok(mut r) = r.lock() {
+                for b in &before {
+                    r.record(b.step, &b.action);
+                }
+            }
+        }
+        self.refusals_seen = self.session.refusals().len();
+        self.reanchor();
+        Ok(())
     }
 
     pub fn stop_recording(&mut self) {
@@ -409,6 +466,15 @@ fn start(
     )?)
 }
 
+/// Where a window session takes over from a recording.
+pub struct TakeOver {
+    pub recording: crate::record::Recording,
+    /// The recording's path (the new recording references it).
+    pub path: String,
+    /// The step it takes over at.
+    pub step: u64,
+}
+
 /// Starts the thread on `scenario` with the scene from `source`; fails (with the
 /// reason) if the session cannot be built.
 /// `record_dir`: where the sessions are recorded (`None`: not recorded).
@@ -418,6 +484,7 @@ pub fn spawn(
     controller: Option<String>,
     record_dir: Option<std::path::PathBuf>,
     exercise: Option<crate::exercise::Exercise>,
+    take_over: Option<TakeOver>,
 ) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
@@ -439,7 +506,16 @@ pub fn spawn(
                 t.paused = true;
             }
             t.set_exercise(exercise);
-            t.set_record_dir(record_dir);
+            match take_over {
+                Some(to) => {
+                    t.record_dir = record_dir;
+                    if let Err(e) = t.take_over(&to.recording, &to.path, to.step) {
+                        let _ = ready_tx.send(Err(e));
+                        return;
+                    }
+                }
+                None => t.set_record_dir(record_dir),
+            }
             let latest = Arc::new(Mutex::new(t.publish()));
             let _ = ready_tx.send(Ok(latest.clone()));
             while !stop_flag.load(Ordering::Relaxed) {
@@ -507,6 +583,70 @@ mod tests {
         t.step_once();
         assert_eq!(t.session.steps(), 1);
         t.stop_recording();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Take over at step 2000 of a recording whose live actions all come
+    /// before it: the state there is the recorded one bit for bit, and with no
+    /// new input the session goes on exactly as the recorded one did. The new
+    /// recording references the original, carries its records, and replays
+    /// alone to the same end.
+    #[test]
+    fn a_take_over_goes_on_from_the_exact_recorded_state() {
+        use crate::record::{Header, Recorder, Recording};
+        let dir = std::env::temp_dir().join(format!("gangway-takeover-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        // the original: demo (AMC, regular swell) with live joystick input
+        let sc = Scenario::load("demo").unwrap();
+        let source = SceneSource::default();
+        let mut s = Session::load(sc.clone(), &source, &SessionOptions::default()).unwrap();
+        let path = dir.join("original.jsonl");
+        let rec = Arc::new(Mutex::new(
+            Recorder::create(&path, &Header::new(&sc, &source, None, None).unwrap()).unwrap(),
+        ));
+        Recorder::attach(rec.clone(), &mut s);
+        let mut original = Vec::new();
+        while s.steps() < 4000 {
+            match s.steps() {
+                500 => s.apply(Action::Joystick([0.2, 0.0, -0.3])).unwrap(),
+                1500 => s.apply(Action::Joystick([0.0; 3])).unwrap(),
+                _ => {}
+            }
+            s.step().unwrap();
+            original.push(s.sample());
+        }
+        rec.lock().unwrap().end(s.steps());
+        let recording = Recording::read(&path).unwrap();
+        // take over at 2000 (4 s)
+        let (tx, _rx) = channel();
+        let mut t = SimThread::new(source, sc, None, tx).unwrap();
+        t.record_dir = Some(dir.join("new"));
+        t.take_over(&recording, &path.display().to_string(), 2000).unwrap();
+        assert_eq!(t.session.steps(), 2000);
+        assert_eq!(t.session.sample(), original[1999], "the recorded state, bit for bit");
+        for k in 2000..4000 {
+            t.step_once();
+            assert_eq!(t.session.sample(), original[k], "step {}", k + 1);
+        }
+        let new_path = t.recording().expect("recording again");
+        t.stop_recording();
+        let new = Recording::read(&new_path).unwrap();
+        assert_eq!(
+            new.header.references.as_deref(),
+            Some(path.display().to_string().as_str())
+        );
+        assert_eq!(new.records, recording.records, "the original's records before 2000");
+        assert_eq!(new.end_step, Some(4000));
+        // the new recording replays alone to the same end
+        let mut last = None;
+        new.replay_observed("new", &SceneSource::default(), |r| {
+            if let crate::record::Replayed::Step(s) = r {
+                last = Some(s.sample());
+            }
+        })
+        .unwrap();
+        assert_eq!(last, Some(original[3999]));
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
