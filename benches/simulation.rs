@@ -101,6 +101,15 @@ fn bench(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
+    // a recorded exercise replayed headless with its scorer (issue 11: at
+    // least 100x real time): 90 s of the emergency exercise with its live
+    // actions (acknowledge, lift-off) and the scenario's pump trip
+    group.bench_function("replay and score emergency-good (90 simulated s)", |b| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exercises/emergency-good.jsonl");
+        let rec = gangway_sim::record::Recording::read(&path).unwrap();
+        let ex = gangway_sim::exercise::Exercise::load("emergency").unwrap();
+        b.iter(|| gangway_sim::exercise::score::score_recording(&rec, "bench", &ex, &Default::default()).unwrap())
+    });
     group.finish();
 }
 
