@@ -114,4 +114,53 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+/// Resident memory of this process, kB (Linux; 0 elsewhere).
+fn rss_kb() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmRSS:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(0)
+}
+
+/// Seeking in a 1-hour recording (issue 11: under 1 s to any point): the
+/// playback's first pass (checkpoints every 10 s) is set up once, then a seek
+/// to 35 min 59.998 s, the farthest past a checkpoint, is timed.
+fn seek(c: &mut Criterion) {
+    use gangway_sim::record::{Header, Recorder, Recording};
+    let sc = gangway_sim::Scenario::load("amc-irregular").unwrap();
+    let source = Default::default();
+    let path = std::env::temp_dir().join(format!("gangway-bench-seek-{}.jsonl", std::process::id()));
+    let mut header = Header::new(&sc, &source, None, None).unwrap();
+    header.duration_s = Some(3600.0);
+    let mut rec = Recorder::create(&path, &header).unwrap();
+    rec.record(1000, &gangway_sim::Action::Joystick([0.2, 0.0, 0.0]));
+    rec.record(3000, &gangway_sim::Action::Joystick([0.0; 3]));
+    rec.end(1_800_000);
+    drop(rec);
+    let recording = Recording::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let start = gangway_sim::Session::load(recording.scenario("bench").unwrap(), &source, &Default::default()).unwrap();
+    let before = rss_kb();
+    let t0 = std::time::Instant::now();
+    let mut playback = gangway_sim::playback::Playback::prepare(&recording, "bench", &start).unwrap();
+    eprintln!(
+        "playback of 1 h: first pass {:.1} s, {} checkpoints, +{} MB resident",
+        t0.elapsed().as_secs_f64(),
+        playback.checkpoints(),
+        rss_kb().saturating_sub(before) / 1024
+    );
+    let mut group = c.benchmark_group("playback");
+    group.sample_size(10);
+    group.bench_function("seek in a 1-hour recording (9.998 s past a checkpoint)", |b| {
+        b.iter(|| playback.seek(1_079_999).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(seeks, seek);
+criterion_main!(benches, seeks);

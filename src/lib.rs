@@ -17,6 +17,7 @@ pub mod kinematics;
 pub mod model;
 pub mod param_ranges;
 pub mod params;
+pub mod playback;
 pub(crate) mod plot;
 pub mod record;
 #[cfg(feature = "gui")]

@@ -144,6 +144,10 @@ struct WindowArgs {
     /// The time to take over at, s (default: where the recording ends)
     #[arg(long, requires = "take_over")]
     at: Option<f64>,
+    /// Play a recording back with a timeline: play, pause, speed, seek (the
+    /// alarms marked on it), and "Take over" to go on live from any moment
+    #[arg(long, value_name = "RECORDING", conflicts_with = "take_over")]
+    replay: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -492,14 +496,23 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 Some(t) => anyhow::bail!("--at {t}: must be a time in s, 0 or more"),
                 None => end,
             };
-            let take_over = gangway_sim::app::sim_thread::TakeOver {
+            let take_over = gangway_sim::app::sim_thread::FromRecording::TakeOver {
                 recording: rec,
                 path,
                 step,
             };
             (scenario, Some(take_over))
         }
-        None => (gangway_sim::scenario::Scenario::load(&a.scenario)?, None),
+        None => match &a.replay {
+            Some(file) => {
+                let (rec, _) = headless::open_recording(cli, file, false, "playing back")?;
+                let path = file.display().to_string();
+                let scenario = rec.scenario(&path)?;
+                let replay = gangway_sim::app::sim_thread::FromRecording::Replay { recording: rec, path };
+                (scenario, Some(replay))
+            }
+            None => (gangway_sim::scenario::Scenario::load(&a.scenario)?, None),
+        },
     };
     gangway_sim::app::run(
         source(cli),
@@ -511,7 +524,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             instructor: a.instructor,
             record_dir,
             exercise: None,
-            take_over,
+            from_recording: take_over,
         },
     )?;
     Ok(())

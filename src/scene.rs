@@ -50,13 +50,14 @@ pub struct StepLimit {
 }
 
 /// Model, parameters and physics of one scene.
+#[derive(Clone)]
 pub struct Scene {
     pub model: Model,
     pub params: Params,
     pub dynamics: Dynamics,
     pub actuators: ActuatorMap,
     pub contact: BumperContact,
-    pub vessel: Box<dyn VesselMotion>,
+    pub vessel: std::sync::Arc<dyn VesselMotion>,
 }
 
 /// What the braked gangway feels at one instant.
@@ -108,7 +109,7 @@ impl Scene {
         let dynamics = Dynamics::new(&model, params.environment.gravity_m_s2);
         let actuators = ActuatorMap::new(&model, &params.actuators)?;
         let contact = BumperContact::new(&params.contact);
-        let vessel = vessel.build()?;
+        let vessel = std::sync::Arc::from(vessel.build()?);
         let scene = Self {
             model,
             params,

@@ -119,3 +119,40 @@ fn the_instructor_types_a_note_into_the_recording() {
         cmds.borrow()
     );
 }
+
+#[test]
+fn the_replay_timeline_plays_marks_its_alarms_and_takes_over() {
+    use gangway_sim::playback::{Mark, ReplayView};
+    let (mut st, _) = running(5, false);
+    st.exercise = None;
+    st.paused = true;
+    st.replay = Some(ReplayView {
+        file: "recordings/x.jsonl".into(),
+        duration_s: 60.0,
+        marks: vec![
+            Mark {
+                t_s: 12.0,
+                severity: "prealarm".into(),
+                text: "raise sea_state".into(),
+            },
+            Mark {
+                t_s: 30.0,
+                severity: "alarm".into(),
+                text: "escalate tip_excursion".into(),
+            },
+        ],
+    });
+    let mut ui_state = UiState::new("x");
+    let cmds = RefCell::new(Vec::new());
+    let mut h = harness(&st, &mut ui_state, &cmds);
+    assert!(h.query_by_label_contains("2 marks").is_some());
+    assert!(h.query_by_label_contains("of 60.0 s").is_some());
+    h.get_by_label("Play").click();
+    h.step();
+    h.get_by_label("Take over").click();
+    h.step();
+    h.step();
+    let sent = cmds.borrow();
+    assert!(sent.contains(&Command::Pause(false)), "{sent:?}");
+    assert!(sent.contains(&Command::TakeOver), "{sent:?}");
+}

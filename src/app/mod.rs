@@ -70,9 +70,9 @@ pub struct WindowOptions {
     /// The session is this exercise (its scenario is `scenario`): the briefing
     /// shows first, the objectives and the score follow it.
     pub exercise: Option<crate::exercise::Exercise>,
-    /// Take over from a recording at a step: the session goes on live from
-    /// the exact state the recorded one had there.
-    pub take_over: Option<sim_thread::TakeOver>,
+    /// Start from a recording: take over at a step (the session goes on live
+    /// from the exact recorded state), or play it back with a timeline.
+    pub from_recording: Option<sim_thread::FromRecording>,
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -200,7 +200,7 @@ impl App {
             self.opts.controller.clone(),
             self.opts.record_dir.clone(),
             self.opts.exercise.clone(),
-            self.opts.take_over.take(),
+            self.opts.from_recording.take(),
         )?;
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);

@@ -123,6 +123,8 @@ pub struct SimThread {
     exercise: Option<crate::exercise::live::LiveExercise>,
     /// The recording this session took over from (its new recording names it).
     references: Option<String>,
+    /// A recording being played back (`window --replay`).
+    playback: Option<crate::playback::Playback>,
 }
 
 impl SimThread {
@@ -154,6 +156,7 @@ impl SimThread {
             record_dir: None,
             exercise: None,
             references: None,
+            playback: None,
         };
         t.note_refusals();
         Ok(t)
@@ -217,14 +220,7 @@ impl SimThread {
         rec_path: &str,
         step: u64,
     ) -> Result<(), SimThreadError> {
-        let opts = SessionOptions {
-            dt_s: rec.header.dt_s,
-            controller: rec.header.preset.clone(),
-        };
-        let scenario = rec
-            .scenario(rec_path)
-            .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
-        let mut session = Session::load(scenario.clone(), &self.source, &opts)?;
+        let (scenario, mut session) = self.session_of(rec, rec_path)?;
         let before: Vec<_> = rec.records.iter().filter(|r| r.step < step).cloned().collect();
         let mut next = 0;
         while session.steps() < step {
@@ -237,24 +233,102 @@ impl SimThread {
                 .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         }
         self.stop_recording();
+        self.playback = None;
         self.original = scenario;
         self.session = session;
         self.choice = VesselChoice::Scenario;
         self.exercise = None;
-        self.references = Some(rec_path.to_string());
         self.failure = None;
         self.epoch += 1;
+        self.go_live(rec_path, &before);
+        Ok(())
+    }
+
+    /// Goes on live from the session as it is, recording (if recording) into
+    /// a new file that carries `carried` and names `original`.
+    fn go_live(&mut self, original: &str, carried: &[crate::record::Record]) {
+        self.references = Some(original.to_string());
         self.start_recording();
         if let Some(r) = &self.recorder {
             if let Ok(mut r) = r.lock() {
-                for b in &before {
+                for b in carried {
                     r.record(b.step, &b.action);
                 }
             }
         }
         self.refusals_seen = self.session.refusals().len();
         self.reanchor();
+    }
+
+    /// A recording's session at t = 0, with its scenario.
+    fn session_of(
+        &self,
+        rec: &crate::record::Recording,
+        rec_path: &str,
+    ) -> Result<(Scenario, Session), SimThreadError> {
+        let opts = SessionOptions {
+            dt_s: rec.header.dt_s,
+            controller: rec.header.preset.clone(),
+        };
+        let scenario = rec
+            .scenario(rec_path)
+            .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
+        let session = Session::load(scenario.clone(), &self.source, &opts)?;
+        Ok((scenario, session))
+    }
+
+    /// Opens a recording for playback (`window --replay`): its session at
+    /// t = 0, paused, with the checkpoints and alarm marks of a first pass.
+    /// Nothing is recorded while it plays; a take-over goes on live.
+    pub fn open_replay(&mut self, rec: &crate::record::Recording, rec_path: &str) -> Result<(), SimThreadError> {
+        let (scenario, session) = self.session_of(rec, rec_path)?;
+        let playback = crate::playback::Playback::prepare(rec, rec_path, &session)
+            .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
+        self.stop_recording();
+        self.original = scenario;
+        self.session = session;
+        self.choice = VesselChoice::Scenario;
+        self.exercise = None;
+        self.failure = None;
+        self.playback = Some(playback);
+        self.epoch += 1;
+        self.paused = true;
+        self.refusals_seen = self.session.refusals().len();
+        self.reanchor();
         Ok(())
+    }
+
+    /// Playback commands: seek, take over; `false` for any other command.
+    fn handle_playback(&mut self, cmd: &Command) -> bool {
+        let Some(p) = self.playback.as_mut() else {
+            return false;
+        };
+        match cmd {
+            Command::Seek(t_s) => {
+                let step = (t_s.max(0.0) / self.session.dt_s()).round() as u64;
+                match p.seek(step) {
+                    Ok(s) => {
+                        self.session = s;
+                        self.epoch += 1;
+                        self.reanchor();
+                    }
+                    Err(e) => self.failure = Some(e.to_string()),
+                }
+                true
+            }
+            Command::TakeOver => {
+                let carried = p.records_before(self.session.steps());
+                let file = p.file.clone();
+                self.playback = None;
+                self.go_live(&file, &carried);
+                true
+            }
+            Command::Pause(_) | Command::SingleStep | Command::Speed(_) | Command::Reset { .. } => false,
+            _ => {
+                self.notice = Some(format!("replaying {}: take over to act", p.file));
+                true
+            }
+        }
     }
 
     pub fn stop_recording(&mut self) {
@@ -290,6 +364,9 @@ impl SimThread {
 
     /// Carries out one command from the UI.
     pub fn handle(&mut self, cmd: Command) {
+        if self.handle_playback(&cmd) {
+            return;
+        }
         let action = match cmd {
             Command::SetMode(m) => Some(Action::RequestMode(m)),
             Command::Joystick(axes) => Some(Action::Joystick(axes)),
@@ -297,6 +374,10 @@ impl SimThread {
             Command::SetGains(g) => Some(Action::SetGains(g)),
             Command::SetForceTarget(f) => Some(Action::SetForceTarget(f)),
             Command::Session(a) => Some(a),
+            Command::Seek(_) | Command::TakeOver => {
+                self.notice = Some("no recording is playing".into());
+                None
+            }
             Command::Pause(p) => {
                 self.paused = p;
                 self.reanchor();
@@ -365,7 +446,16 @@ impl SimThread {
         if let Some(e) = self.exercise.as_mut() {
             e.before_step();
         }
-        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.session.step()));
+        if self.playback.as_ref().is_some_and(|p| p.at_end(&self.session)) {
+            // the end of the recording: it holds there (seek back, or take over)
+            self.paused = true;
+            self.reanchor();
+            return;
+        }
+        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match self.playback.as_mut() {
+            Some(p) => p.step(&mut self.session),
+            None => self.session.step(),
+        }));
         let failure = match stepped {
             Ok(Ok(())) => None,
             Ok(Err(e)) => Some(e.to_string()),
@@ -430,6 +520,7 @@ impl SimThread {
         status.refusal = self.notice.clone();
         status.failure = self.failure.clone();
         status.exercise = self.exercise.as_ref().map(|e| e.view());
+        status.replay = self.playback.as_ref().map(|p| p.view(self.session.dt_s()));
         status.paused = self.paused;
         status.speed = self.speed;
         let wall = self.wall0.elapsed().as_secs_f64();
@@ -466,13 +557,20 @@ fn start(
     )?)
 }
 
-/// Where a window session takes over from a recording.
-pub struct TakeOver {
-    pub recording: crate::record::Recording,
-    /// The recording's path (the new recording references it).
-    pub path: String,
-    /// The step it takes over at.
-    pub step: u64,
+/// A window session that starts from a recording.
+pub enum FromRecording {
+    /// Goes on live from the recorded state at `step`.
+    TakeOver {
+        recording: crate::record::Recording,
+        /// The recording's path (the new recording references it).
+        path: String,
+        step: u64,
+    },
+    /// Plays the recording back, with a timeline (a take-over on request).
+    Replay {
+        recording: crate::record::Recording,
+        path: String,
+    },
 }
 
 /// Starts the thread on `scenario` with the scene from `source`; fails (with the
@@ -484,7 +582,7 @@ pub fn spawn(
     controller: Option<String>,
     record_dir: Option<std::path::PathBuf>,
     exercise: Option<crate::exercise::Exercise>,
-    take_over: Option<TakeOver>,
+    from_recording: Option<FromRecording>,
 ) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
     let (sample_tx, sample_rx) = channel::<Sample>();
@@ -506,15 +604,18 @@ pub fn spawn(
                 t.paused = true;
             }
             t.set_exercise(exercise);
-            match take_over {
-                Some(to) => {
-                    t.record_dir = record_dir;
-                    if let Err(e) = t.take_over(&to.recording, &to.path, to.step) {
-                        let _ = ready_tx.send(Err(e));
-                        return;
-                    }
+            t.record_dir = record_dir;
+            let started = match &from_recording {
+                Some(FromRecording::TakeOver { recording, path, step }) => t.take_over(recording, path, *step),
+                Some(FromRecording::Replay { recording, path }) => t.open_replay(recording, path),
+                None => {
+                    t.start_recording();
+                    Ok(())
                 }
-                None => t.set_record_dir(record_dir),
+            };
+            if let Err(e) = started {
+                let _ = ready_tx.send(Err(e));
+                return;
             }
             let latest = Arc::new(Mutex::new(t.publish()));
             let _ = ready_tx.send(Ok(latest.clone()));
@@ -544,109 +645,5 @@ pub fn spawn(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A step that fails (here a hydraulic state made non-finite, as a
-    /// divergence would) stops the thread's stepping, publishes the reason for
-    /// the window's failure window, ends the recording, and a reset recovers.
-    #[test]
-    fn a_failed_step_is_shown_and_a_reset_recovers() {
-        let (tx, _rx) = channel();
-        let sc = Scenario::load("amc").expect("built-in");
-        let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
-        let dir = std::env::temp_dir().join(format!("gangway-failure-{}", std::process::id()));
-        t.set_record_dir(Some(dir.clone()));
-        for _ in 0..50 {
-            t.step_once();
-        }
-        assert!(t.publish().status.failure.is_none());
-        let recording = t.recording().expect("recording");
-        t.session.rig_mut().plant.net.x[0] = f64::NAN;
-        t.step_once();
-        let failure = t.publish().status.failure.clone().expect("a failure is published");
-        assert!(failure.contains("t = 0.1000"), "{failure}");
-        // nothing steps until the reset, and the recording was ended and kept
-        let steps = t.session.steps();
-        t.step_once();
-        t.advance();
-        assert_eq!(t.session.steps(), steps);
-        assert!(t.recording().is_none());
-        let rec = crate::record::Recording::read(&recording).expect("a readable recording");
-        assert_eq!(rec.end_step, Some(steps));
-        // the reset from the failure window starts over, stepping again
-        t.handle(Command::Reset {
-            scenario: "amc".into(),
-            vessel: VesselChoice::Scenario,
-        });
-        assert!(t.publish().status.failure.is_none());
-        t.step_once();
-        assert_eq!(t.session.steps(), 1);
-        t.stop_recording();
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    /// Take over at step 2000 of a recording whose live actions all come
-    /// before it: the state there is the recorded one bit for bit, and with no
-    /// new input the session goes on exactly as the recorded one did. The new
-    /// recording references the original, carries its records, and replays
-    /// alone to the same end.
-    #[test]
-    fn a_take_over_goes_on_from_the_exact_recorded_state() {
-        use crate::record::{Header, Recorder, Recording};
-        let dir = std::env::temp_dir().join(format!("gangway-takeover-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        // the original: demo (AMC, regular swell) with live joystick input
-        let sc = Scenario::load("demo").unwrap();
-        let source = SceneSource::default();
-        let mut s = Session::load(sc.clone(), &source, &SessionOptions::default()).unwrap();
-        let path = dir.join("original.jsonl");
-        let rec = Arc::new(Mutex::new(
-            Recorder::create(&path, &Header::new(&sc, &source, None, None).unwrap()).unwrap(),
-        ));
-        Recorder::attach(rec.clone(), &mut s);
-        let mut original = Vec::new();
-        while s.steps() < 4000 {
-            match s.steps() {
-                500 => s.apply(Action::Joystick([0.2, 0.0, -0.3])).unwrap(),
-                1500 => s.apply(Action::Joystick([0.0; 3])).unwrap(),
-                _ => {}
-            }
-            s.step().unwrap();
-            original.push(s.sample());
-        }
-        rec.lock().unwrap().end(s.steps());
-        let recording = Recording::read(&path).unwrap();
-        // take over at 2000 (4 s)
-        let (tx, _rx) = channel();
-        let mut t = SimThread::new(source, sc, None, tx).unwrap();
-        t.record_dir = Some(dir.join("new"));
-        t.take_over(&recording, &path.display().to_string(), 2000).unwrap();
-        assert_eq!(t.session.steps(), 2000);
-        assert_eq!(t.session.sample(), original[1999], "the recorded state, bit for bit");
-        for k in 2000..4000 {
-            t.step_once();
-            assert_eq!(t.session.sample(), original[k], "step {}", k + 1);
-        }
-        let new_path = t.recording().expect("recording again");
-        t.stop_recording();
-        let new = Recording::read(&new_path).unwrap();
-        assert_eq!(
-            new.header.references.as_deref(),
-            Some(path.display().to_string().as_str())
-        );
-        assert_eq!(new.records, recording.records, "the original's records before 2000");
-        assert_eq!(new.end_step, Some(4000));
-        // the new recording replays alone to the same end
-        let mut last = None;
-        new.replay_observed("new", &SceneSource::default(), |r| {
-            if let crate::record::Replayed::Step(s) = r {
-                last = Some(s.sample());
-            }
-        })
-        .unwrap();
-        assert_eq!(last, Some(original[3999]));
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-}
+#[path = "sim_thread_tests.rs"]
+mod tests;

@@ -191,20 +191,14 @@ pub fn collect(
                 smp.force_n = std::mem::take(&mut force_peak_n);
                 data.samples.push(smp);
             }
-            let log = s.rig().safety.log();
-            let total = s.rig().safety.log_dropped() + log.len() as u64;
-            if total > log_seen {
-                let new = ((total - log_seen) as usize).min(log.len());
-                log_seen = total;
-                for e in &log[log.len() - new..] {
-                    let kind = if e.event == "state" { "state" } else { "alarm" };
-                    let text = if e.event == "state" {
-                        format!("safety state {} ({})", e.name, e.severity)
-                    } else {
-                        format!("{} {} ({}): {}", e.event, e.name, e.severity, e.text)
-                    };
-                    data.timeline.push(TimelineEntry { t_s: e.t_s, kind, text });
-                }
+            for e in s.rig().safety.log_since(&mut log_seen) {
+                let kind = if e.event == "state" { "state" } else { "alarm" };
+                let text = if e.event == "state" {
+                    format!("safety state {} ({})", e.name, e.severity)
+                } else {
+                    format!("{} {} ({}): {}", e.event, e.name, e.severity, e.text)
+                };
+                data.timeline.push(TimelineEntry { t_s: e.t_s, kind, text });
             }
             data.duration_s = s.t_s();
             data.log_dropped = s.rig().safety.log_dropped();

@@ -234,6 +234,15 @@ impl SafetySystem {
         self.log_dropped
     }
 
+    /// The entries logged since `seen` of them had been (counting those the
+    /// cap dropped); `seen` moves on to all of them.
+    pub fn log_since(&self, seen: &mut u64) -> &[LogEntry] {
+        let total = self.log_dropped + self.log.len() as u64;
+        let new = (total.saturating_sub(*seen) as usize).min(self.log.len());
+        *seen = total;
+        &self.log[self.log.len() - new..]
+    }
+
     fn push(&mut self, e: LogEntry) {
         if self.log.len() < LOG_CAPACITY {
             self.log.push(e);

@@ -94,6 +94,21 @@ impl Session {
         Ok(s)
     }
 
+    /// A copy of the session as it is now, a checkpoint: stepping the copy
+    /// gives what stepping this one would, bit for bit. It has no observers
+    /// (a recorder of this one does not record the copy).
+    pub fn checkpoint(&self) -> Self {
+        Self {
+            scenario: self.scenario.clone(),
+            rig: self.rig.clone(),
+            timeline: self.timeline.clone(),
+            next_event: self.next_event,
+            refusals: self.refusals.clone(),
+            steps: self.steps,
+            observers: Vec::new(),
+        }
+    }
+
     /// Every action from now on is also given to `observer` (after those
     /// already watching: a recorder, a scorer).
     pub fn observe(&mut self, observer: ActionObserver) {

@@ -150,8 +150,9 @@ impl SeaScale {
 /// fly): motion = (1 − w) old + w new, w from 0 to 1 over the ramp. Both are
 /// linear responses, so the blend is a valid motion; its Hs dips mid-ramp to
 /// √((1 − w)² + w²) of the two (0.71 at the middle), which a 1-minute fade hides.
+#[derive(Clone)]
 pub struct SeaFade {
-    pub next: Box<dyn crate::vessel::VesselMotion>,
+    pub next: std::sync::Arc<dyn crate::vessel::VesselMotion>,
     pub t0_s: f64,
     pub t1_s: f64,
 }
@@ -169,6 +170,7 @@ impl SeaFade {
     }
 }
 
+#[derive(Clone)]
 pub struct Simulation {
     pub scene: Scene,
     pub net: Network,
@@ -308,7 +310,7 @@ impl Simulation {
             t1_s: self.t_s,
         };
         self.fade = Some(SeaFade {
-            next,
+            next: std::sync::Arc::from(next),
             t0_s: self.t_s,
             t1_s: self.t_s + ramp_s.max(self.options.dt_s),
         });

@@ -23,6 +23,7 @@ pub enum RigError {
     Control(#[from] ControlError),
 }
 
+#[derive(Clone)]
 pub struct Rig {
     pub plant: Simulation,
     pub controller: Controller,

@@ -6,6 +6,7 @@
 pub mod exercise;
 pub mod headless;
 mod plots;
+pub mod replay;
 pub mod safety;
 
 pub use plots::History;
@@ -39,6 +40,10 @@ pub enum Command {
     },
     /// An action for the session as it is (safety buttons, instructor faults, sea state).
     Session(crate::session::Action),
+    /// Playback: go to this time of the recording, s.
+    Seek(f64),
+    /// Playback: go on live from here (a take-over).
+    TakeOver,
 }
 
 /// The vessel motions the panel offers.
@@ -70,6 +75,8 @@ pub struct Status {
     pub failure: Option<String>,
     /// The exercise being run, if the session is one.
     pub exercise: Option<crate::exercise::live::ExerciseView>,
+    /// The recording being played back, if one is.
+    pub replay: Option<crate::playback::ReplayView>,
     pub paused: bool,
     pub speed: f64,
     pub scenario: String,
@@ -97,6 +104,7 @@ impl Status {
             refusal: session.refusals().last().map(|r| r.to_string()),
             failure: None,
             exercise: None,
+            replay: None,
             paused: false,
             speed: 1.0,
             scenario: session.scenario().name.clone(),
@@ -125,6 +133,7 @@ pub struct UiState {
     /// The instructor station (hidden from the trainee's view until opened).
     pub instructor: safety::InstructorState,
     pub exercise: exercise::ExerciseState,
+    pub replay: replay::ReplayState,
 }
 
 impl UiState {
@@ -140,6 +149,7 @@ impl UiState {
             central: None,
             instructor: safety::InstructorState::default(),
             exercise: Default::default(),
+            replay: Default::default(),
         }
     }
 }
@@ -171,6 +181,11 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
                 status_panel(ui, status)
             });
         });
+    if let Some(view) = &status.replay {
+        egui::Panel::bottom("replay").show(ui, |ui| {
+            replay::timeline(ui, &mut state.replay, view, status, &mut cmds)
+        });
+    }
     if state.show_plots {
         egui::Panel::bottom("plots")
             .resizable(false)

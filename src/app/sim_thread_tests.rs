@@ -1,0 +1,195 @@
+//! The simulation thread's own tests (private access: a failure injected, a take-over).
+
+use super::*;
+
+/// A step that fails (here a hydraulic state made non-finite, as a
+/// divergence would) stops the thread's stepping, publishes the reason for
+/// the window's failure window, ends the recording, and a reset recovers.
+#[test]
+fn a_failed_step_is_shown_and_a_reset_recovers() {
+    let (tx, _rx) = channel();
+    let sc = Scenario::load("amc").expect("built-in");
+    let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
+    let dir = std::env::temp_dir().join(format!("gangway-failure-{}", std::process::id()));
+    t.set_record_dir(Some(dir.clone()));
+    for _ in 0..50 {
+        t.step_once();
+    }
+    assert!(t.publish().status.failure.is_none());
+    let recording = t.recording().expect("recording");
+    t.session.rig_mut().plant.net.x[0] = f64::NAN;
+    t.step_once();
+    let failure = t.publish().status.failure.clone().expect("a failure is published");
+    assert!(failure.contains("t = 0.1000"), "{failure}");
+    // nothing steps until the reset, and the recording was ended and kept
+    let steps = t.session.steps();
+    t.step_once();
+    t.advance();
+    assert_eq!(t.session.steps(), steps);
+    assert!(t.recording().is_none());
+    let rec = crate::record::Recording::read(&recording).expect("a readable recording");
+    assert_eq!(rec.end_step, Some(steps));
+    // the reset from the failure window starts over, stepping again
+    t.handle(Command::Reset {
+        scenario: "amc".into(),
+        vessel: VesselChoice::Scenario,
+    });
+    assert!(t.publish().status.failure.is_none());
+    t.step_once();
+    assert_eq!(t.session.steps(), 1);
+    t.stop_recording();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Records `demo` for `steps` steps with `live` actions at their steps into
+/// DIR/original.jsonl; the recording, its path, and every sample from t = 0.
+fn record_demo(
+    dir: &std::path::Path,
+    steps: u64,
+    live: &[(u64, Action)],
+) -> (crate::record::Recording, std::path::PathBuf, Vec<Sample>) {
+    use crate::record::{Header, Recorder, Recording};
+    let sc = Scenario::load("demo").unwrap();
+    let source = SceneSource::default();
+    let mut s = Session::load(sc.clone(), &source, &SessionOptions::default()).unwrap();
+    let path = dir.join("original.jsonl");
+    let rec = Arc::new(Mutex::new(
+        Recorder::create(&path, &Header::new(&sc, &source, None, None).unwrap()).unwrap(),
+    ));
+    Recorder::attach(rec.clone(), &mut s);
+    let mut samples = vec![s.sample()];
+    while s.steps() < steps {
+        let now = s.steps();
+        for (_, a) in live.iter().filter(|(k, _)| *k == now) {
+            s.apply(a.clone()).unwrap();
+        }
+        s.step().unwrap();
+        samples.push(s.sample());
+    }
+    rec.lock().unwrap().end(s.steps());
+    (Recording::read(&path).unwrap(), path, samples)
+}
+
+/// A fresh scratch folder.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("gangway-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Take over at step 2000 of a recording whose live actions all come
+/// before it: the state there is the recorded one bit for bit, and with no
+/// new input the session goes on exactly as the recorded one did. The new
+/// recording references the original, carries its records, and replays
+/// alone to the same end.
+#[test]
+fn a_take_over_goes_on_from_the_exact_recorded_state() {
+    use crate::record::Recording;
+    let dir = scratch("takeover");
+    // the original: demo (AMC, regular swell) with live joystick input
+    let live = [
+        (500, Action::Joystick([0.2, 0.0, -0.3])),
+        (1500, Action::Joystick([0.0; 3])),
+    ];
+    let (recording, path, samples) = record_demo(&dir, 4000, &live);
+    // samples[k] is the state after k steps
+    let original = &samples[1..];
+    let (sc, source) = (recording.scenario("r").unwrap(), SceneSource::default());
+    // take over at 2000 (4 s)
+    let (tx, _rx) = channel();
+    let mut t = SimThread::new(source, sc, None, tx).unwrap();
+    t.record_dir = Some(dir.join("new"));
+    t.take_over(&recording, &path.display().to_string(), 2000).unwrap();
+    assert_eq!(t.session.steps(), 2000);
+    assert_eq!(t.session.sample(), original[1999], "the recorded state, bit for bit");
+    for k in 2000..4000 {
+        t.step_once();
+        assert_eq!(t.session.sample(), original[k], "step {}", k + 1);
+    }
+    let new_path = t.recording().expect("recording again");
+    t.stop_recording();
+    let new = Recording::read(&new_path).unwrap();
+    assert_eq!(
+        new.header.references.as_deref(),
+        Some(path.display().to_string().as_str())
+    );
+    assert_eq!(new.records, recording.records, "the original's records before 2000");
+    assert_eq!(new.end_step, Some(4000));
+    // the new recording replays alone to the same end
+    let mut last = None;
+    new.replay_observed("new", &SceneSource::default(), |r| {
+        if let crate::record::Replayed::Step(s) = r {
+            last = Some(s.sample());
+        }
+    })
+    .unwrap();
+    assert_eq!(last, Some(original[3999]));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Playback: a first pass keeps checkpoints every 10 s and the alarm marks; a
+/// seek anywhere (forward or back) gives the recorded state bit for bit, play
+/// goes on as recorded, it holds at the end, and "Take over" goes on live
+/// into a new recording that carries the records before it.
+#[test]
+fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
+    use crate::record::Recording;
+    let dir = scratch("playback");
+    let live = [
+        (2000, Action::Joystick([0.3, 0.0, 0.0])),
+        (6000, Action::Joystick([0.0; 3])),
+        (9000, Action::Acknowledge),
+    ];
+    let (recording, path, original) = record_demo(&dir, 15_000, &live);
+    let (sc, source) = (recording.scenario("r").unwrap(), SceneSource::default());
+    let (tx, _rx) = channel();
+    let mut t = SimThread::new(source, sc, None, tx).unwrap();
+    t.record_dir = Some(dir.join("new"));
+    t.open_replay(&recording, &path.display().to_string()).unwrap();
+    assert!(t.paused && t.recording().is_none(), "paused at 0, nothing recorded");
+    assert_eq!(t.playback.as_ref().unwrap().checkpoints(), 4, "0, 10, 20 and 30 s");
+    let view = t.publish().status.replay.clone().expect("the timeline");
+    assert!((view.duration_s - 30.0).abs() < 1e-9);
+    // seek forward, then back: the recorded state each time
+    for (t_s, step) in [(15.0, 7500), (3.0, 1500), (29.99, 14_995)] {
+        t.handle(Command::Seek(t_s));
+        assert_eq!(t.session.steps(), step);
+        assert_eq!(t.session.sample(), original[step as usize], "seek to {t_s} s");
+    }
+    // play from 3 s on: as recorded, across the joystick records
+    t.handle(Command::Seek(3.0));
+    for k in 1501..=2600 {
+        t.step_once();
+        assert_eq!(t.session.sample(), original[k], "step {k}");
+    }
+    // live input is refused while it plays
+    t.handle(Command::Joystick([1.0, 0.0, 0.0]));
+    assert!(t.publish().status.refusal.clone().unwrap().contains("take over"));
+    // the end holds
+    t.handle(Command::Seek(30.0));
+    t.paused = false;
+    t.step_once();
+    assert_eq!(t.session.steps(), 15_000);
+    assert!(t.paused);
+    // take over at 12.5 s: live, recorded, with the records before it (a
+    // record at the very step taken over at is the future: not carried)
+    t.handle(Command::Seek(12.5));
+    t.handle(Command::TakeOver);
+    assert!(t.publish().status.replay.is_none());
+    t.step_once();
+    assert_eq!(t.session.sample(), original[6251]);
+    let new_path = t.recording().expect("recording");
+    t.stop_recording();
+    let new = Recording::read(&new_path).unwrap();
+    assert_eq!(
+        new.header.references.as_deref(),
+        Some(path.display().to_string().as_str())
+    );
+    assert_eq!(
+        new.records,
+        recording.records[..2].to_vec(),
+        "the two joystick records before 12.5 s"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
