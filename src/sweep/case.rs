@@ -52,10 +52,14 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
         load: Load {
             tip_mass_kg: spec.tip_mass_kg,
         },
+        // the bumper starts just pressed in (4 mm: 4 kN at the built-in
+        // 1e6 N/m) wherever the sea has the vessel at t = 0: a face fixed at
+        // the URDF's 9.29 m pressed it in by up to decimetres (135 kN at Hs
+        // 1.5 m), a start transient no operator would make
         platform: Platform {
             contact: bumper,
             face_x_m: None,
-            face_gap_m: None,
+            face_gap_m: bumper.then_some(-0.004),
         },
         control: ScenarioControl {
             preset: spec.preset.clone(),
