@@ -217,3 +217,15 @@ fn loaded_mutants_start_a_session_or_are_refused() {
     let _ = std::fs::remove_dir_all(&dir);
     assert!(ran > 0, "some mutants run");
 }
+
+#[test]
+fn mutated_exercises_load_or_are_refused_by_name() {
+    let base = include_str!("../assets/exercises/emergency.toml");
+    let (ok, refused) = fuzz(base, "e.toml", 16, |t| {
+        gangway_sim::exercise::Exercise::from_toml(t, "e", "e.toml")
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    });
+    eprintln!("exercise: {ok} loaded, {refused} refused");
+    assert!(ok > 0 && refused > 0);
+}
