@@ -177,6 +177,14 @@ pub struct SolverSettings {
     /// Convergence: the last update below this, Pa (flows scaled by
     /// `flow_scale_pa_per_m3_s`); 100 Pa is 1e-4 of the working pressures.
     pub tolerance_pa: f64,
+    /// Or convergence on the residual: the scaled residual at the new point
+    /// below this, Pa. It saves the second LU of most steps (the update test
+    /// needs one more iteration to see the update small). 10 Pa, not 100: a
+    /// 100 Pa residual moved the luff rod-side peak of 600 s of
+    /// `amc-irregular`/enhanced by 0.33 %; at 10 Pa it is within 0.01 % of a
+    /// 1 Pa-update solve (46.825 vs 46.830 bar), where the 100 Pa update test
+    /// alone gave 46.578 bar (0.54 % off).
+    pub residual_tolerance_pa: f64,
     /// Backtracking halvings of a Newton step at most (1/64 of the step).
     pub line_search_halvings: usize,
     /// Halvings of a step that does not converge, at most: 4 cuts it down to
@@ -195,6 +203,7 @@ impl Default for SolverSettings {
         Self {
             max_iterations: 24,
             tolerance_pa: 100.0,
+            residual_tolerance_pa: 10.0,
             line_search_halvings: 6,
             max_substep_depth: 4,
             flow_scale_pa_per_m3_s: 1e9,
@@ -520,7 +529,8 @@ impl Network {
 
     /// One backward-Euler step of `h` seconds from `x0` by Newton's method
     /// with a backtracking line search; the end state and whether it
-    /// converged (the last update below `tolerance_pa`).
+    /// converged (the last update below `tolerance_pa`, or the residual at
+    /// the new point below `residual_tolerance_pa`).
     fn solve_backward_euler(
         &mut self,
         x0: &State,
@@ -549,6 +559,7 @@ impl Network {
             let g_norm = scaled_norm(g);
             let mut trial = x;
             let mut alpha = 1.0;
+            let mut trial_norm = f64::INFINITY;
             for _ in 0..cfg.line_search_halvings {
                 trial = x + dx * alpha;
                 for i in 0..N {
@@ -558,7 +569,8 @@ impl Network {
                     }
                 }
                 f = self.evaluate(&trial, m, u, false).0;
-                if scaled_norm(residual(&trial, &f)) < g_norm || g_norm < cfg.tolerance_pa {
+                trial_norm = scaled_norm(residual(&trial, &f));
+                if trial_norm < g_norm || g_norm < cfg.tolerance_pa {
                     break;
                 }
                 alpha *= 0.5;
@@ -574,7 +586,7 @@ impl Network {
                     dx[i].abs()
                 });
             }
-            if worst < cfg.tolerance_pa {
+            if worst < cfg.tolerance_pa || trial_norm < cfg.residual_tolerance_pa {
                 return Ok((x, true));
             }
             if !worst.is_finite() {
