@@ -4,7 +4,7 @@
 //! restores the checkpoint before the target and runs on to it, which takes
 //! at most that much simulated time (about 50 ms at 200x real time).
 
-use crate::record::{Record, Recording};
+use crate::record::{apply_due, Record, Recording};
 use crate::session::Session;
 
 /// Simulated time between checkpoints, s.
@@ -30,7 +30,7 @@ pub struct ReplayView {
 /// A recording being played back.
 pub struct Playback {
     pub file: String,
-    pub records: Vec<Record>,
+    pub recording: Recording,
     pub end_step: u64,
     /// The next record to apply.
     pub next: usize,
@@ -47,7 +47,7 @@ impl Playback {
         let every = (CHECKPOINT_EVERY_S / start.dt_s()).round().max(1.0) as u64;
         let mut p = Self {
             file: file.into(),
-            records: rec.records.clone(),
+            recording: rec.clone(),
             end_step,
             next: 0,
             checkpoints: vec![(0, start.checkpoint(), 0)],
@@ -76,11 +76,7 @@ impl Playback {
 
     /// One step of the recorded session: the records due, then the step.
     pub fn step(&mut self, s: &mut Session) -> Result<(), crate::sim::SimError> {
-        while let Some(r) = self.records.get(self.next).filter(|r| r.step <= s.steps()) {
-            // a refusal replays as a refusal: the recorded session had it too
-            let _ = s.apply(r.action.clone());
-            self.next += 1;
-        }
+        apply_due(&self.recording.records, &mut self.next, s);
         s.step()
     }
 
@@ -105,7 +101,7 @@ impl Playback {
 
     /// The records before `step` (what a take-over's recording carries).
     pub fn records_before(&self, step: u64) -> Vec<Record> {
-        self.records.iter().filter(|r| r.step < step).cloned().collect()
+        self.recording.records_before(step)
     }
 
     pub fn view(&self, dt_s: f64) -> ReplayView {

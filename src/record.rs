@@ -380,16 +380,33 @@ impl Recording {
     /// [`crate::runner::run_with`]).
     pub fn driver(&self) -> impl FnMut(&mut Session) + '_ {
         let mut next = 0;
-        move |s: &mut Session| {
-            while let Some(r) = self.records.get(next) {
-                if r.step > s.steps() {
-                    break;
-                }
-                // a refusal replays as a refusal: the live session had it too
-                let _ = s.apply(r.action.clone());
-                next += 1;
-            }
-        }
+        move |s: &mut Session| apply_due(&self.records, &mut next, s)
+    }
+
+    /// The records before `step`: what a session taken over at `step` had
+    /// received (a record at `step` itself is still to come).
+    pub fn records_before(&self, step: u64) -> Vec<Record> {
+        self.records.iter().take_while(|r| r.step < step).cloned().collect()
+    }
+
+    /// The recorded session at t = 0: the embedded scenario with the
+    /// recorded step and preset, on the scene from `source`.
+    pub fn session(&self, path: &str, source: &crate::scene::SceneSource) -> Result<Session, ReplayError> {
+        let opts = crate::session::SessionOptions {
+            dt_s: self.header.dt_s,
+            controller: self.header.preset.clone(),
+        };
+        Ok(Session::load(self.scenario(path)?, source, &opts)?)
+    }
+}
+
+/// Applies `records[*next..]` that are due at the session's step (each before
+/// the step from `step` to `step + 1`), moving `next` past them. A refusal
+/// replays as a refusal: the recorded session had it too.
+pub fn apply_due(records: &[Record], next: &mut usize, s: &mut Session) {
+    while let Some(r) = records.get(*next).filter(|r| r.step <= s.steps()) {
+        let _ = s.apply(r.action.clone());
+        *next += 1;
     }
 }
 
@@ -427,13 +444,9 @@ impl Recording {
         source: &crate::scene::SceneSource,
         mut on: impl FnMut(Replayed<'_>),
     ) -> Result<(), ReplayError> {
-        use crate::session::{AppliedAction, SessionOptions};
+        use crate::session::AppliedAction;
         use std::sync::{Arc, Mutex};
-        let opts = SessionOptions {
-            dt_s: self.header.dt_s,
-            controller: self.header.preset.clone(),
-        };
-        let mut session = Session::load(self.scenario(path)?, source, &opts)?;
+        let mut session = self.session(path, source)?;
         let applied: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
         let sink = applied.clone();
         session.observe(Box::new(move |a| {

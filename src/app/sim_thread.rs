@@ -221,27 +221,37 @@ impl SimThread {
         step: u64,
     ) -> Result<(), SimThreadError> {
         let (scenario, mut session) = self.session_of(rec, rec_path)?;
-        let before: Vec<_> = rec.records.iter().filter(|r| r.step < step).cloned().collect();
-        let mut next = 0;
+        let mut drive = rec.driver();
         while session.steps() < step {
-            while let Some(r) = before.get(next).filter(|r| r.step <= session.steps()) {
-                let _ = session.apply(r.action.clone());
-                next += 1;
-            }
+            drive(&mut session);
             session
                 .step()
                 .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         }
-        self.stop_recording();
-        self.playback = None;
-        self.original = scenario;
-        self.session = session;
-        self.choice = VesselChoice::Scenario;
+        let before = rec.records_before(step);
         self.exercise = None;
-        self.failure = None;
-        self.epoch += 1;
+        self.replace_session(session, VesselChoice::Scenario, Some(scenario));
         self.go_live(rec_path, &before);
         Ok(())
+    }
+
+    /// Puts `session` in place of the running one (`scenario`: a new one to
+    /// reset to), as a reset, a take-over or a playback does: the recording
+    /// of the old one is ended, a playback or a failure is over, a new
+    /// recording references nothing until told, and the renderer rebuilds its
+    /// sea (the epoch).
+    fn replace_session(&mut self, session: Session, choice: VesselChoice, scenario: Option<Scenario>) {
+        self.stop_recording();
+        self.session = session;
+        self.choice = choice;
+        if let Some(sc) = scenario {
+            self.original = sc;
+        }
+        self.playback = None;
+        self.references = None;
+        self.failure = None;
+        self.epoch += 1;
+        self.refusals_seen = self.session.refusals().len();
     }
 
     /// Goes on live from the session as it is, recording (if recording) into
@@ -266,15 +276,10 @@ impl SimThread {
         rec: &crate::record::Recording,
         rec_path: &str,
     ) -> Result<(Scenario, Session), SimThreadError> {
-        let opts = SessionOptions {
-            dt_s: rec.header.dt_s,
-            controller: rec.header.preset.clone(),
-        };
-        let scenario = rec
-            .scenario(rec_path)
+        let session = rec
+            .session(rec_path, &self.source)
             .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
-        let session = Session::load(scenario.clone(), &self.source, &opts)?;
-        Ok((scenario, session))
+        Ok((session.scenario().clone(), session))
     }
 
     /// Opens a recording for playback (`window --replay`): its session at
@@ -284,16 +289,10 @@ impl SimThread {
         let (scenario, session) = self.session_of(rec, rec_path)?;
         let playback = crate::playback::Playback::prepare(rec, rec_path, &session)
             .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
-        self.stop_recording();
-        self.original = scenario;
-        self.session = session;
-        self.choice = VesselChoice::Scenario;
         self.exercise = None;
-        self.failure = None;
+        self.replace_session(session, VesselChoice::Scenario, Some(scenario));
         self.playback = Some(playback);
-        self.epoch += 1;
         self.paused = true;
-        self.refusals_seen = self.session.refusals().len();
         self.reanchor();
         Ok(())
     }
@@ -416,9 +415,7 @@ impl SimThread {
         let preset = self.session.rig().controller.preset_name().to_string();
         match loaded.and_then(|sc| start(&self.source, sc, vessel, Some(preset))) {
             Ok(s) => {
-                self.stop_recording();
-                self.session = s;
-                self.choice = vessel;
+                self.replace_session(s, vessel, None);
                 let exercise = self.exercise.take().map(|e| e.exercise().clone());
                 if exercise.is_some() {
                     // "try again": the briefing has been read, the time runs at once
@@ -427,9 +424,8 @@ impl SimThread {
                 }
                 self.set_exercise(exercise);
                 self.start_recording();
-                self.epoch += 1;
-                self.failure = None;
                 self.notice = None;
+                // the new session's own start (a refused t = 0 event) is shown
                 self.refusals_seen = 0;
                 self.note_refusals();
             }

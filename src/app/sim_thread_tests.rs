@@ -193,3 +193,35 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A reset during a playback or after a take-over starts the scenario afresh
+/// and live: the playback is over, and the new recording references nothing.
+#[test]
+fn a_reset_ends_a_playback_and_forgets_the_original() {
+    use crate::record::Recording;
+    let dir = scratch("reset-playback");
+    let (recording, path, _) = record_demo(&dir, 3000, &[(500, Action::Joystick([0.2, 0.0, 0.0]))]);
+    let (tx, _rx) = channel();
+    let sc = recording.scenario("r").unwrap();
+    let mut t = SimThread::new(SceneSource::default(), sc, None, tx).unwrap();
+    t.record_dir = Some(dir.join("new"));
+    t.open_replay(&recording, &path.display().to_string()).unwrap();
+    t.handle(Command::Seek(4.0));
+    t.handle(Command::Reset {
+        scenario: "demo".into(),
+        vessel: VesselChoice::Scenario,
+    });
+    assert!(t.publish().status.replay.is_none(), "the playback is over");
+    assert_eq!(t.session.steps(), 0);
+    t.take_over(&recording, &path.display().to_string(), 1000).unwrap();
+    t.handle(Command::Reset {
+        scenario: "demo".into(),
+        vessel: VesselChoice::Scenario,
+    });
+    let fresh = t.recording().expect("recording the reset session");
+    t.stop_recording();
+    let rec = Recording::read(&fresh).unwrap();
+    assert_eq!(rec.header.references, None, "a reset is no take-over");
+    assert!(rec.records.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
