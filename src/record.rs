@@ -502,7 +502,9 @@ pub fn utc_stamp(t: std::time::SystemTime) -> String {
     )
 }
 
-/// Where the window records a session of `scenario` started at `t`.
+/// Where the window records a session of `scenario` started at `t`: a file
+/// not there yet (a second session in the same second, a reset or a
+/// take-over, gets `-2`, `-3`, …, instead of truncating the first).
 pub fn default_path(dir: &Path, scenario: &str, t: std::time::SystemTime) -> PathBuf {
     let safe: String = scenario
         .chars()
@@ -514,7 +516,14 @@ pub fn default_path(dir: &Path, scenario: &str, t: std::time::SystemTime) -> Pat
             }
         })
         .collect();
-    dir.join(format!("{}-{safe}.jsonl", utc_stamp(t)))
+    let stem = format!("{}-{safe}", utc_stamp(t));
+    let mut path = dir.join(format!("{stem}.jsonl"));
+    let mut k = 2;
+    while path.exists() {
+        path = dir.join(format!("{stem}-{k}.jsonl"));
+        k += 1;
+    }
+    path
 }
 
 #[cfg(test)]
@@ -531,5 +540,20 @@ mod tests {
             default_path(Path::new("recordings"), "my test/1", t(0)),
             Path::new("recordings/19700101-000000-my_test_1.jsonl")
         );
+    }
+
+    #[test]
+    fn a_second_session_in_the_same_second_gets_its_own_file() {
+        let dir = std::env::temp_dir().join(format!("gangway-paths-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let t = std::time::UNIX_EPOCH;
+        let first = default_path(&dir, "demo", t);
+        std::fs::write(&first, "").unwrap();
+        let second = default_path(&dir, "demo", t);
+        assert_eq!(second, dir.join("19700101-000000-demo-2.jsonl"));
+        std::fs::write(&second, "").unwrap();
+        assert_eq!(default_path(&dir, "demo", t), dir.join("19700101-000000-demo-3.jsonl"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
