@@ -485,12 +485,8 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             let (rec, scene) = headless::open_recording(cli, file, false, "taking over from")?;
             let path = file.display().to_string();
             let scenario = rec.scenario(&path)?;
-            let params_dt = match &scene.params {
-                Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
-                None => gangway_sim::params::Params::builtin().simulation.dt_s,
-            };
-            let dt = rec.header.dt_s.unwrap_or(params_dt);
-            let end = rec.end_step.unwrap_or_else(|| rec.records.last().map_or(0, |r| r.step));
+            let dt = headless::recorded_dt_s(&rec, &scene)?;
+            let end = rec.last_step();
             let step = match a.at {
                 Some(t) if t.is_finite() && t >= 0.0 => ((t / dt).round() as u64).min(end),
                 Some(t) => anyhow::bail!("--at {t}: must be a time in s, 0 or more"),
@@ -511,7 +507,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 // the first pass (checkpoints, alarm marks) runs before the window opens
                 eprintln!(
                     "{path}: preparing the playback (a first pass through its {} steps at the simulator's speed)",
-                    rec.end_step.unwrap_or(0)
+                    rec.last_step()
                 );
                 let replay = gangway_sim::app::sim_thread::FromRecording::Replay { recording: rec, path };
                 (scenario, Some(replay))

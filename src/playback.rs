@@ -43,7 +43,7 @@ impl Playback {
     /// Runs the recording through from `start` (its session at t = 0),
     /// keeping checkpoints and marks; `start` is left at t = 0.
     pub fn prepare(rec: &Recording, file: &str, start: &Session) -> Result<Self, crate::sim::SimError> {
-        let end_step = rec.end_step.unwrap_or_else(|| rec.records.last().map_or(0, |r| r.step));
+        let end_step = rec.last_step();
         let every = (CHECKPOINT_EVERY_S / start.dt_s()).round().max(1.0) as u64;
         let mut p = Self {
             file: file.into(),

@@ -383,6 +383,13 @@ impl Recording {
         move |s: &mut Session| apply_due(&self.records, &mut next, s)
     }
 
+    /// The last step the recorded session ran: its end, or (a recording cut
+    /// short) its last record's step.
+    pub fn last_step(&self) -> u64 {
+        self.end_step
+            .unwrap_or_else(|| self.records.last().map_or(0, |r| r.step))
+    }
+
     /// The records before `step`: what a session taken over at `step` had
     /// received (a record at `step` itself is still to come).
     pub fn records_before(&self, step: u64) -> Vec<Record> {
@@ -444,16 +451,8 @@ impl Recording {
         source: &crate::scene::SceneSource,
         mut on: impl FnMut(Replayed<'_>),
     ) -> Result<(), ReplayError> {
-        use crate::session::AppliedAction;
-        use std::sync::{Arc, Mutex};
         let mut session = self.session(path, source)?;
-        let applied: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
-        let sink = applied.clone();
-        session.observe(Box::new(move |a| {
-            if let Ok(mut v) = sink.lock() {
-                v.push(a.clone());
-            }
-        }));
+        let applied = session.queue_actions();
         on(Replayed::Start(&session));
         let duration_s = self.header.duration_s.unwrap_or(session.scenario().duration_s);
         let steps = self
@@ -461,8 +460,7 @@ impl Recording {
             .unwrap_or_else(|| (duration_s / session.dt_s()).round() as u64);
         let mut drive = self.driver();
         let deliver = |on: &mut dyn FnMut(Replayed<'_>)| {
-            let taken = applied.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
-            for a in &taken {
+            for a in &applied.take() {
                 on(Replayed::Action(a));
             }
         };

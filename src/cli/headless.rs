@@ -227,11 +227,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-replay", scenario.name)));
     // a window recording ran as long as its end says
-    let params_dt = match &scene.params {
-        Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
-        None => gangway_sim::params::Params::builtin().simulation.dt_s,
-    };
-    let dt = rec.header.dt_s.unwrap_or(params_dt);
+    let dt = recorded_dt_s(&rec, &scene)?;
     let duration_s = rec.header.duration_s.or(rec.end_step.map(|n| n as f64 * dt));
     let opts = gangway_sim::runner::RunOptions {
         out_dir: out.clone(),
@@ -281,4 +277,16 @@ pub(crate) fn open_recording(
         eprintln!("warning: {e} ({doing} anyway: --force)");
     }
     Ok((rec, scene))
+}
+
+/// The step a recording ran at: its own, or the parameter file's.
+pub(crate) fn recorded_dt_s(
+    rec: &gangway_sim::record::Recording,
+    scene: &gangway_sim::scene::SceneSource,
+) -> Result<f64> {
+    let params_dt = match &scene.params {
+        Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
+        None => gangway_sim::params::Params::builtin().simulation.dt_s,
+    };
+    Ok(rec.header.dt_s.unwrap_or(params_dt))
 }

@@ -4,8 +4,7 @@
 //! the end).
 
 use super::{Exercise, ScoreReport, Scorer};
-use crate::session::{AppliedAction, Session};
-use std::sync::{Arc, Mutex};
+use crate::session::{ActionQueue, Session};
 
 /// What the panels show of a running exercise.
 #[derive(Debug, Clone)]
@@ -26,20 +25,14 @@ pub struct ExerciseView {
 pub struct LiveExercise {
     exercise: Exercise,
     scorer: Scorer,
-    actions: Arc<Mutex<Vec<AppliedAction>>>,
+    actions: ActionQueue,
     finished: Option<ScoreReport>,
 }
 
 impl LiveExercise {
     /// Starts following `session` (at its start) for `exercise`.
     pub fn attach(exercise: Exercise, session: &mut Session) -> Self {
-        let actions: Arc<Mutex<Vec<AppliedAction>>> = Arc::default();
-        let sink = actions.clone();
-        session.observe(Box::new(move |a| {
-            if let Ok(mut v) = sink.lock() {
-                v.push(a.clone());
-            }
-        }));
+        let actions = session.queue_actions();
         let scorer = Scorer::new(&exercise, session);
         Self {
             exercise,
@@ -54,10 +47,8 @@ impl LiveExercise {
     }
 
     fn drain(&mut self) {
-        if let Ok(mut v) = self.actions.lock() {
-            for a in v.drain(..) {
-                self.scorer.observe_action(&a);
-            }
+        for a in self.actions.take() {
+            self.scorer.observe_action(&a);
         }
     }
 

@@ -108,8 +108,7 @@ fn sea_of(s: &Session) -> String {
     }
 }
 
-fn sample_of(s: &Session) -> ReportSample {
-    let smp = s.sample();
+fn sample_of(s: &Session, smp: &crate::sim::Sample) -> ReportSample {
     let lim = &s.scene().model.limits;
     let q = smp.joints.position;
     ReportSample {
@@ -162,7 +161,7 @@ pub fn collect(
             data.preset = s.rig().controller.preset_name().to_string();
             data.sea = sea_of(s);
             every = ((1.0 / REPORT_SAMPLE_HZ) / s.dt_s()).round().max(1.0) as u64;
-            data.samples.push(sample_of(s));
+            data.samples.push(sample_of(s, &s.sample()));
             scorer = exercise.map(|e| Scorer::new(e, s));
         }
         Replayed::Action(a) => {
@@ -185,11 +184,12 @@ pub fn collect(
             if let Some(sc) = scorer.as_mut() {
                 sc.observe(s);
             }
-            force_peak_n = force_peak_n.max(s.sample().contact_force_n);
+            let smp = s.sample();
+            force_peak_n = force_peak_n.max(smp.contact_force_n);
             if s.steps().is_multiple_of(every) {
-                let mut smp = sample_of(s);
-                smp.force_n = std::mem::take(&mut force_peak_n);
-                data.samples.push(smp);
+                let mut row = sample_of(s, &smp);
+                row.force_n = std::mem::take(&mut force_peak_n);
+                data.samples.push(row);
             }
             for e in s.rig().safety.log_since(&mut log_seen) {
                 let kind = if e.event == "state" { "state" } else { "alarm" };

@@ -58,6 +58,21 @@ pub struct SessionOptions {
 /// Something that wants to see every action a session receives (a recorder).
 pub type ActionObserver = Box<dyn FnMut(&AppliedAction) + Send>;
 
+/// The actions a session received since they were last taken (for a reader
+/// that steps the session itself: a scorer, a replay's observer).
+#[derive(Clone, Default)]
+pub struct ActionQueue(std::sync::Arc<std::sync::Mutex<Vec<AppliedAction>>>);
+
+impl ActionQueue {
+    /// The actions queued so far, in order; the queue is left empty.
+    pub fn take(&self) -> Vec<AppliedAction> {
+        match self.0.lock() {
+            Ok(mut v) => std::mem::take(&mut *v),
+            Err(poisoned) => std::mem::take(&mut *poisoned.into_inner()),
+        }
+    }
+}
+
 pub struct Session {
     scenario: Scenario,
     rig: Rig,
@@ -107,6 +122,18 @@ impl Session {
             steps: self.steps,
             observers: Vec::new(),
         }
+    }
+
+    /// Every action from now on is also queued, for the caller to take.
+    pub fn queue_actions(&mut self) -> ActionQueue {
+        let queue = ActionQueue::default();
+        let sink = queue.0.clone();
+        self.observe(Box::new(move |a| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(a.clone());
+            }
+        }));
+        queue
     }
 
     /// Every action from now on is also given to `observer` (after those
