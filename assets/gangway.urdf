@@ -38,37 +38,38 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="vessel">
-    <visual name="hull">
-      <origin xyz="-39.2 0 -4.5" rpy="0 0 0"/>
-      <geometry><box size="71.6 18.0 9.0"/></geometry>
-      <material name="hull_red"/>
-    </visual>
-    <visual name="bow">
-      <origin xyz="-3.4 0 -4.5" rpy="0 0 0.7853981633974483"/>
-      <geometry><box size="9.0 9.0 9.0"/></geometry>
-      <material name="hull_red"/>
-    </visual>
-    <visual name="boot_top">
-      <origin xyz="-39.2 0 -3.7" rpy="0 0 0"/>
-      <geometry><box size="71.7 18.1 0.6"/></geometry>
-      <material name="hull_dark"/>
-    </visual>
-    <!-- the deck plate lies on the hull (its top 0.1 m above the hull's): coplanar
-         top faces z-fight, and the colour seen would depend on float rounding -->
-    <visual name="deck">
-      <origin xyz="-39.2 0 0.05" rpy="0 0 0"/>
-      <geometry><box size="71.6 17.8 0.1"/></geometry>
-      <material name="deck_grey"/>
-    </visual>
-    <visual name="accommodation">
+    <!-- envelopes (<collision>): the generated meshes are sized from them (render::meshgen); stern to stem, keel to deck -->
+    <collision name="hull">
+      <origin xyz="-36.0 0 -4.5" rpy="0 0 0"/>
+      <geometry><box size="78.0 18.0 9.0"/></geometry>
+    </collision>
+    <collision name="accommodation">
       <origin xyz="-22.0 0 5.0" rpy="0 0 0"/>
       <geometry><box size="22.0 16.0 10.0"/></geometry>
-      <material name="superstructure_white"/>
-    </visual>
-    <visual name="bridge">
+    </collision>
+    <collision name="bridge">
       <origin xyz="-16.0 0 11.5" rpy="0 0 0"/>
       <geometry><box size="8.0 17.0 3.0"/></geometry>
+    </collision>
+    <visual name="hull">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/vessel_hull.obj"/></geometry>
+      <material name="hull_red"/>
+    </visual>
+    <visual name="deck">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/vessel_deck.obj"/></geometry>
+      <material name="deck_grey"/>
+    </visual>
+    <visual name="superstructure">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/vessel_superstructure.obj"/></geometry>
       <material name="superstructure_white"/>
+    </visual>
+    <visual name="windows">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/vessel_windows.obj"/></geometry>
+      <material name="hull_dark"/>
     </visual>
     <visual name="funnel">
       <origin xyz="-40.0 0 4.0" rpy="0 0 0"/>
@@ -83,10 +84,19 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="pedestal">
-    <visual name="base_ring">
+    <collision name="pedestal">
       <origin xyz="0 0 0.3" rpy="0 0 0"/>
       <geometry><cylinder radius="1.0" length="0.6"/></geometry>
+    </collision>
+    <visual name="pedestal">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/pedestal.obj"/></geometry>
       <material name="gangway_yellow"/>
+    </visual>
+    <visual name="stair">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/pedestal_stair.obj"/></geometry>
+      <material name="steel"/>
     </visual>
   </link>
 
@@ -105,15 +115,20 @@
       <mass value="864.5"/>
       <inertia ixx="421" ixy="0" ixz="0" iyy="331" iyz="0" izz="524"/>
     </inertial>
-    <visual name="column">
-      <origin xyz="0 0 0.95" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.7" length="0.9"/></geometry>
+    <visual name="slew_ring">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/slew_ring.obj"/></geometry>
+      <material name="steel"/>
+    </visual>
+    <visual name="king">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/king.obj"/></geometry>
       <material name="gangway_yellow"/>
     </visual>
-    <visual name="head">
-      <origin xyz="0.1 0 1.65" rpy="0 0 0"/>
-      <geometry><box size="1.4 1.5 0.5"/></geometry>
-      <material name="gangway_yellow"/>
+    <visual name="console">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/console.obj"/></geometry>
+      <material name="hull_dark"/>
     </visual>
   </link>
   <joint name="luff_cyl_base" type="fixed">
@@ -145,20 +160,25 @@
       <mass value="532.2"/>
       <inertia ixx="212" ixy="0" ixz="0" iyy="1973" iyz="0" izz="2170"/>
     </inertial>
-    <visual name="box_section">
-      <origin xyz="3.55 0 0" rpy="0 0 0"/>
-      <geometry><box size="7.9 1.1 0.9"/></geometry>
+    <!-- the walkway trough: bottom chords to handrail top -->
+    <collision name="boom">
+      <origin xyz="3.55 0 0.525" rpy="0 0 0"/>
+      <geometry><box size="7.9 1.1 1.95"/></geometry>
+    </collision>
+    <visual name="girder">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/luff_boom.obj"/></geometry>
       <material name="gangway_white"/>
     </visual>
-    <visual name="handrail_port">
-      <origin xyz="3.55 0.52 0.95" rpy="0 0 0"/>
-      <geometry><box size="7.9 0.06 0.06"/></geometry>
+    <visual name="handrails">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/luff_handrails.obj"/></geometry>
       <material name="gangway_yellow"/>
     </visual>
-    <visual name="handrail_starboard">
-      <origin xyz="3.55 -0.52 0.95" rpy="0 0 0"/>
-      <geometry><box size="7.9 0.06 0.06"/></geometry>
-      <material name="gangway_yellow"/>
+    <visual name="floor">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/luff_floor.obj"/></geometry>
+      <material name="grating"/>
     </visual>
   </link>
   <joint name="luff_cyl_rod" type="fixed">
@@ -196,15 +216,24 @@
       <mass value="321.2"/>
       <inertia ixx="75" ixy="0" ixz="0" iyy="888" iyz="0" izz="958"/>
     </inertial>
-    <visual name="box_section">
+    <collision name="boom">
       <origin xyz="2.625 0 0.05" rpy="0 0 0"/>
       <geometry><box size="5.25 0.9 0.7"/></geometry>
+    </collision>
+    <visual name="box_section">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/tele_boom.obj"/></geometry>
       <material name="gangway_yellow"/>
     </visual>
     <visual name="walkway">
-      <origin xyz="2.625 0 0.41" rpy="0 0 0"/>
-      <geometry><box size="5.25 0.8 0.02"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/tele_grating.obj"/></geometry>
       <material name="grating"/>
+    </visual>
+    <visual name="handrails">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/tele_handrails.obj"/></geometry>
+      <material name="gangway_yellow"/>
     </visual>
   </link>
   <joint name="tele_cyl_rod" type="fixed">
@@ -235,6 +264,20 @@
     <origin xyz="16.29 0 0" rpy="0 0 0"/>
   </joint>
   <link name="tower">
+    <collision name="monopile">
+      <origin xyz="0 0 -20.0" rpy="0 0 0"/>
+      <geometry><cylinder radius="3.0" length="40.0"/></geometry>
+    </collision>
+    <visual name="boat_landing">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/boat_landing.obj"/></geometry>
+      <material name="tp_yellow"/>
+    </visual>
+    <visual name="ladder">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/ladder.obj"/></geometry>
+      <material name="steel"/>
+    </visual>
     <visual name="monopile">
       <origin xyz="0 0 -20.0" rpy="0 0 0"/>
       <geometry><cylinder radius="3.0" length="40.0"/></geometry>
@@ -252,54 +295,33 @@
     <origin xyz="-5.0 0 1.7" rpy="0 0 0"/>
   </joint>
   <link name="platform">
-    <visual name="deck">
+    <collision name="deck">
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="4.0 8.0 0.4"/></geometry>
+    </collision>
+    <visual name="grating">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/platform_grating.obj"/></geometry>
       <material name="grating"/>
+    </visual>
+    <visual name="frame">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/platform_frame.obj"/></geometry>
+      <material name="tp_yellow"/>
+    </visual>
+    <visual name="landing_zone">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/landing_zone_yellow.obj"/></geometry>
+      <material name="tp_yellow"/>
+    </visual>
+    <visual name="landing_zone_stripes">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/landing_zone_black.obj"/></geometry>
+      <material name="rubber"/>
     </visual>
     <visual name="bumper_bar">
       <origin xyz="-2.0 0 0.1" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.1" length="8.0"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="rail_port">
-      <origin xyz="0 3.95 1.3" rpy="0 0 0"/>
-      <geometry><box size="4.0 0.06 0.06"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="rail_starboard">
-      <origin xyz="0 -3.95 1.3" rpy="0 0 0"/>
-      <geometry><box size="4.0 0.06 0.06"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="post_port_outer">
-      <origin xyz="-1.95 3.95 0.75" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.06 1.1"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="post_port_inner">
-      <origin xyz="1.95 3.95 0.75" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.06 1.1"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="post_starboard_outer">
-      <origin xyz="-1.95 -3.95 0.75" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.06 1.1"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="post_starboard_inner">
-      <origin xyz="1.95 -3.95 0.75" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.06 1.1"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="gate_rail_port">
-      <origin xyz="-1.95 2.4 1.3" rpy="0 0 0"/>
-      <geometry><box size="0.06 3.1 0.06"/></geometry>
-      <material name="tp_yellow"/>
-    </visual>
-    <visual name="gate_rail_starboard">
-      <origin xyz="-1.95 -2.4 1.3" rpy="0 0 0"/>
-      <geometry><box size="0.06 3.1 0.06"/></geometry>
       <material name="tp_yellow"/>
     </visual>
   </link>

@@ -44,6 +44,45 @@ fn shadow_factor(world: vec3<f32>, n_dot_l: f32) -> f32 {
     return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z - bias);
 }
 
+// The floodlights on a surface: E = I cos(incidence) / d^2 inside a beam with a
+// smooth edge (the law of render::lighting::illuminance_lux), times exposure.
+fn floodlit(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    var sum = vec3<f32>(0.0);
+    let count = u32(g.light_count.x);
+    for (var i = 0u; i < count; i = i + 1u) {
+        let lamp = g.lights[i];
+        let to_lamp = lamp.position.xyz - world;
+        let d2 = max(dot(to_lamp, to_lamp), 1e-4);
+        let l = to_lamp * inverseSqrt(d2);
+        let cos_beam = dot(lamp.direction.xyz, -l);
+        let t = clamp((cos_beam - lamp.direction.w) / max(lamp.color.w - lamp.direction.w, 1e-6), 0.0, 1.0);
+        let beam = t * t * (3.0 - 2.0 * t);
+        sum += lamp.color.rgb * (beam * max(dot(n, l), 0.0) / d2);
+    }
+    return sum;
+}
+
+// Wind ripples riding on the model's waves, their crests across the swell
+// direction and moving with it (normals only: the elevation stays the model's).
+fn ripple_normal(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    if (g.swell.w < 0.5) {
+        return n;
+    }
+    let d = g.swell.xy;
+    let across = vec2<f32>(-d.y, d.x);
+    let s = dot(world.xy, d);
+    let u = dot(world.xy, across);
+    let t = g.swell.z;
+    // two wavelengths, 4.2 m and 1.7 m, deep-water speeds (c = sqrt(g L / 2 pi))
+    let a = 6.2831853 / 4.2;
+    let b = 6.2831853 / 1.7;
+    // faded with distance, before the ripples alias into moire
+    let fade = exp(-length(g.eye.xyz - world) / 70.0);
+    let slope = fade * 0.09 * cos(a * (s - 2.56 * t) + 0.35 * sin(0.21 * u))
+        + fade * 0.05 * cos(b * (s - 1.63 * t) + 0.9 * sin(0.37 * u));
+    return normalize(n - vec3<f32>(d * slope, 0.0));
+}
+
 @fragment
 fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     var n = normalize(in.normal);
@@ -57,26 +96,28 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
     if (obj.params.y < 0.5) {
         lit = shadow_factor(in.world, n_dot_l);
     }
-    let sun = vec3<f32>(1.0, 0.96, 0.88) * 1.7;
+    let sun = g.sun_color.rgb;
     // hemisphere ambient: sky from above, sea bounce from below
-    let ambient = mix(vec3<f32>(0.10, 0.13, 0.16), vec3<f32>(0.32, 0.40, 0.50), n.z * 0.5 + 0.5);
+    let ambient = mix(g.ambient_ground.rgb, g.ambient_sky.rgb, n.z * 0.5 + 0.5);
     var base = obj.color.rgb;
     var color: vec3<f32>;
     if (obj.params.x > 0.5) {
+        n = ripple_normal(in.world, n);
         // water: diffuse body colour, Fresnel sky reflection, sun glint
         let fresnel = 0.02 + 0.98 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
         let r = reflect(-v, n);
         let sky = mix(g.fog.rgb, g.sky_top.rgb, clamp(r.z * 2.0, 0.0, 1.0));
         let h = normalize(l + v);
-        let glint = pow(max(dot(n, h), 0.0), 180.0) * 3.0 * lit;
-        color = base * (ambient + sun * n_dot_l * 0.35 * lit) * (1.0 - fresnel) + sky * fresnel + vec3<f32>(glint);
+        let glint = pow(max(dot(n, h), 0.0), 180.0) * 3.0 * lit * sun / 1.7;
+        let lamps = floodlit(in.world, n);
+        color = base * (ambient + sun * n_dot_l * 0.35 * lit + lamps) * (1.0 - fresnel) + sky * fresnel + glint;
     } else if (obj.params.z > 0.5) {
         // a lamp lit from inside, brightest where it faces the eye
         color = base * (0.8 + 0.4 * max(dot(n, v), 0.0));
     } else {
         let h = normalize(l + v);
-        let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25 * lit * n_dot_l;
-        color = base * (ambient + sun * n_dot_l * lit) + vec3<f32>(spec);
+        let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25 * lit * n_dot_l * sun / 1.7;
+        color = base * (ambient + sun * n_dot_l * lit + floodlit(in.world, n)) + spec;
     }
     // aerial perspective: exponential fog towards the horizon colour
     let dist = length(g.eye.xyz - in.world);

@@ -29,8 +29,10 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
         // below the horizon (beyond the sea's far edge): deep water fading to the haze
         color = mix(g.fog.rgb, vec3<f32>(0.02, 0.07, 0.12), clamp(-up * 6.0, 0.0, 1.0));
     }
-    let sun = pow(max(dot(dir, g.sun_dir.xyz), 0.0), 800.0) * 4.0;
-    color += vec3<f32>(sun, sun * 0.95, sun * 0.85);
+    // in rain or fog the whole sky goes to the haze's colour (clear air: 0.0022/m)
+    color = mix(color, g.fog.rgb, clamp((g.fog.w - 0.0022) / 0.02, 0.0, 1.0));
+    let disc = pow(max(dot(dir, g.sun_dir.xyz), 0.0), 800.0) * g.sun_color.w;
+    color += normalize(g.sun_color.rgb + vec3<f32>(1e-6)) * 1.7 * disc;
     color = color / (1.0 + 0.15 * color);
     return vec4<f32>(color, 1.0);
 }

@@ -60,6 +60,10 @@ enum Command {
     /// Open the interactive 3-D window (the default command)
     #[cfg(feature = "gui")]
     Window(WindowArgs),
+    /// Write the scene's meshes, generated from the URDF's collision envelopes
+    /// and joints, as DIR/meshes/*.obj (DIR: the URDF's directory)
+    #[cfg(feature = "gui")]
+    Meshes(MeshesArgs),
     /// Open the window on a training exercise: its briefing, then the session
     /// with its objectives, scored at the end (recorded for `score`)
     #[cfg(feature = "gui")]
@@ -84,6 +88,55 @@ struct ExerciseArgs {
     /// Quit after this many seconds of wall time (the `--bench` report)
     #[arg(long)]
     bench: Option<f64>,
+    #[command(flatten)]
+    view: ViewArgs,
+}
+
+/// How the 3-D view is lit (the panels change it in the window).
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone, Default)]
+struct ViewArgs {
+    /// Time of day: day, dusk or night (floodlights on from dusk)
+    #[arg(long, default_value = "day")]
+    time_of_day: String,
+    /// Floodlights: auto (on from dusk, 220 lx on the walkway), emergency (50 lx), off
+    #[arg(long, default_value = "auto")]
+    floodlights: String,
+    /// Meteorological visibility, m: rain or fog shorten it (default: clear, 1800 m)
+    #[arg(long)]
+    visibility_m: Option<f64>,
+}
+
+#[cfg(feature = "gui")]
+impl ViewArgs {
+    fn conditions(&self) -> Result<gangway_sim::render::lighting::Conditions> {
+        use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
+        let time_of_day = TimeOfDay::parse(&self.time_of_day)
+            .with_context(|| format!("--time-of-day {}: it is one of day, dusk, night", self.time_of_day))?;
+        let floodlights = Floodlights::parse(&self.floodlights)
+            .with_context(|| format!("--floodlights {}: it is one of auto, emergency, off", self.floodlights))?;
+        let (lo, hi) = Conditions::VISIBILITY_RANGE_M;
+        let visibility_m = self
+            .visibility_m
+            .unwrap_or(gangway_sim::render::lighting::CLEAR_VISIBILITY_M);
+        if !(lo..=hi).contains(&visibility_m) {
+            anyhow::bail!("--visibility-m {visibility_m}: must be {lo} to {hi} m");
+        }
+        Ok(Conditions {
+            time_of_day,
+            floodlights,
+            visibility_m,
+        })
+    }
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+struct MeshesArgs {
+    /// Directory the URDF's `meshes/…` names are relative to (default: the
+    /// URDF's own directory; `assets` for the built-in one)
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[cfg(feature = "gui")]
@@ -95,7 +148,7 @@ struct ScreenshotArgs {
     /// Simulated time of the picture, s
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     time: f64,
-    /// Camera preset: overview, operator, side, tip, platform
+    /// Camera preset: overview, operator, side, tip, platform, console, cctv
     #[arg(long, default_value = "overview")]
     camera: String,
     /// Image size, WIDTHxHEIGHT pixels
@@ -113,6 +166,11 @@ struct ScreenshotArgs {
     /// Samples per pixel of the 3-D view: 4 (MSAA) or 1
     #[arg(long, default_value_t = 4)]
     msaa: u32,
+    /// Leave the CCTV inset (the tip camera, shown with the panels) out
+    #[arg(long)]
+    no_cctv: bool,
+    #[command(flatten)]
+    view: ViewArgs,
 }
 
 #[cfg(feature = "gui")]
@@ -148,6 +206,8 @@ struct WindowArgs {
     /// alarms marked on it), and "Take over" to go on live from any moment
     #[arg(long, value_name = "RECORDING", conflicts_with = "take_over")]
     replay: Option<PathBuf>,
+    #[command(flatten)]
+    view: ViewArgs,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -313,6 +373,8 @@ fn run(cli: Cli) -> Result<()> {
         #[cfg(feature = "gui")]
         Some(Command::Window(a)) => window(&cli, a),
         #[cfg(feature = "gui")]
+        Some(Command::Meshes(a)) => meshes(&cli, a),
+        #[cfg(feature = "gui")]
         Some(Command::Exercise(a)) => exercise(&cli, a),
         #[cfg(feature = "gui")]
         None => window(
@@ -448,6 +510,37 @@ fn camera_preset(name: &str) -> Result<gangway_sim::render::CameraPreset> {
 }
 
 #[cfg(feature = "gui")]
+fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
+    use gangway_sim::render::meshgen;
+    let model = load(cli, &VesselConfig::Still)?.model;
+    let dir = match (&a.out, &cli.urdf) {
+        (Some(d), _) => d.clone(),
+        (None, Some(u)) => u.parent().map(PathBuf::from).unwrap_or_default(),
+        (None, None) => PathBuf::from("assets"),
+    };
+    let urdf = cli
+        .urdf
+        .as_ref()
+        .map_or("the built-in URDF".to_string(), |u| u.display().to_string());
+    let meshes = meshgen::generate(&model).with_context(|| format!("{urdf}: cannot size the meshes"))?;
+    let mut triangles = 0;
+    for m in &meshes {
+        let path = dir.join(&m.file);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).with_context(|| format!("{}: cannot create it", parent.display()))?;
+        }
+        std::fs::write(&path, meshgen::obj_text(m)).with_context(|| format!("{}: cannot write it", path.display()))?;
+        triangles += m.mesh.indices.len() / 3;
+    }
+    println!(
+        "{} meshes, {triangles} triangles, from {urdf} into {}",
+        meshes.len(),
+        dir.join("meshes").display()
+    );
+    Ok(())
+}
+
+#[cfg(feature = "gui")]
 fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
     let opts = gangway_sim::screenshot::ShotOptions {
@@ -458,6 +551,8 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         controller: a.controller.clone(),
         msaa: a.msaa,
         scene: source(cli),
+        conditions: a.view.conditions()?,
+        cctv_inset: !a.no_cctv,
     };
     let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
     shot.image
@@ -526,6 +621,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             record_dir,
             exercise: None,
             from_recording: take_over,
+            conditions: a.view.conditions()?,
         },
     )?;
     Ok(())
@@ -544,6 +640,7 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
             instructor: a.instructor,
             record_dir,
             exercise: Some(exercise),
+            conditions: a.view.conditions()?,
             ..Default::default()
         },
     )?;

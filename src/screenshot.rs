@@ -43,6 +43,26 @@ pub struct ShotOptions {
     pub msaa: u32,
     /// The URDF and parameter files (built-in by default).
     pub scene: crate::scene::SceneSource,
+    /// Time of day, floodlights, visibility.
+    pub conditions: crate::render::lighting::Conditions,
+    /// With the panels: the tip's CCTV inset.
+    pub cctv_inset: bool,
+}
+
+impl Default for ShotOptions {
+    fn default() -> Self {
+        Self {
+            time_s: 0.0,
+            camera: CameraPreset::Overview,
+            size: (1280, 720),
+            ui: true,
+            controller: None,
+            msaa: 4,
+            scene: Default::default(),
+            conditions: Default::default(),
+            cctv_inset: true,
+        }
+    }
 }
 
 /// The picture and what it shows.
@@ -94,16 +114,20 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     let start = Instant::now();
     let view = SceneView::new(&scene.model)?;
     let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size, opts.msaa)?;
-    let mut frame = view.frame(&scene.model, scene.vessel.as_ref(), &sample, |pose, tip| {
-        opts.camera.camera(pose, tip)
+    let mut frame = view.frame(&scene.model, scene.vessel.as_ref(), &sample, &opts.conditions, |rig| {
+        opts.camera.camera(rig)
     });
     let image = if opts.ui {
         let mut status = Status::from_session(&session, VesselChoice::Scenario);
         status.paused = true;
         let mut state = UiState::new(&scenario.name);
         state.camera = Some(opts.camera);
+        state.conditions = opts.conditions;
+        state.show_cctv = opts.cctv_inset;
+        state.view_camera = Some(frame.camera);
         let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
         frame.viewport = Some(painted.viewport);
+        frame.inset = crate::ui::view::inset_pixels(&state, 1.0).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
         off.render(
             &frame.input(),
             Some(crate::render::UiPaint {

@@ -5,7 +5,7 @@
 use gangway_sim::kinematics::{link_poses_in_world, tip_in_base, JointVector};
 use gangway_sim::render::camera::OrbitCamera;
 use gangway_sim::render::frame::{SceneGeometry, SeaGrid, MESH_CYLINDER, STILL_WATER_Z_M};
-use gangway_sim::render::{CameraPreset, Mesh};
+use gangway_sim::render::{CameraPreset, CameraRig, Mesh};
 use gangway_sim::scene::Scene;
 use gangway_sim::vessel::{RegularConfig, VesselConfig};
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -95,7 +95,8 @@ fn a_urdf_mesh_visual_is_loaded_and_a_missing_one_is_named() {
     std::fs::create_dir_all(&dir).unwrap();
     let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
     std::fs::write(dir.join("fairing.obj"), obj).unwrap();
-    let urdf = gangway_sim::DEFAULT_URDF.replacen(
+    // the built-in scene as it was before its generated meshes: primitives only
+    let urdf = include_str!("data/primitives.urdf").replacen(
         "<visual name=\"base_ring\">",
         "<visual name=\"fairing\"><geometry><mesh filename=\"fairing.obj\" scale=\"2 2 2\"/></geometry></visual>\n    <visual name=\"base_ring\">",
         1,
@@ -151,9 +152,11 @@ fn the_cylinders_span_their_mounts_at_any_pose() {
 #[test]
 fn presets_look_at_their_subject_and_the_orbit_camera_round_trips() {
     let pose = Isometry3::translation(0.2, 0.0, 0.5);
-    let tip = Point3::new(9.3, 0.0, 1.82);
+    let scene = Scene::builtin(&VesselConfig::Still).unwrap();
+    let rig = CameraRig::new(&scene.model, &pose, &JointVector::new(0.3, 0.1, 1.5));
+    let tip = rig.tip;
     for p in CameraPreset::ALL {
-        let c = p.camera(&pose, &tip);
+        let c = p.camera(&rig);
         let (x, y) = c
             .project(
                 &Point3::new(c.target.x as f64, c.target.y as f64, c.target.z as f64),
@@ -171,7 +174,7 @@ fn presets_look_at_their_subject_and_the_orbit_camera_round_trips() {
         assert!((o.eye - c.eye).length() < 1e-3, "{}", p.name());
     }
     // the tip close-up sees the tip in the middle
-    let c = CameraPreset::TipCloseUp.camera(&pose, &tip);
+    let c = CameraPreset::TipCloseUp.camera(&rig);
     let (x, y) = c.project(&tip, 100, 100).unwrap();
     assert!((x - 50.0).abs() < 1e-3 && (y - 50.0).abs() < 1e-3);
     // points behind the eye do not project
@@ -190,13 +193,30 @@ fn the_sea_surface_is_the_wave_model_and_the_vessel_rides_it() {
     let scene = Scene::builtin(&VesselConfig::Regular(RegularConfig::reference())).unwrap();
     let sea = SeaGrid::new(33, 320.0);
     for t in [0.0, 3.0, 7.5] {
-        let (p, n) = sea.surface(scene.vessel.as_ref(), t, 0.0, 0.0);
+        let surface = sea.surface(scene.vessel.as_ref(), t, 0.0, 0.0);
+        let (p, n) = (&surface.positions, &surface.normals);
         assert_eq!(p.len(), 33 * 33);
-        for (v, nv) in p.iter().zip(&n).step_by(37) {
+        let mut near = 0;
+        for (v, nv) in p.iter().zip(n) {
             let eta = scene.vessel.wave_elevation_m(t, v[0] as f64, v[1] as f64);
-            assert!((v[2] as f64 - (STILL_WATER_Z_M + eta)).abs() < 1e-4);
+            let r = (v[0].abs().max(v[1].abs())) as f64 / 160.0;
+            if r <= 0.7 {
+                // near the vessel and the tower: the model's elevation
+                assert!((v[2] as f64 - (STILL_WATER_Z_M + eta)).abs() < 1e-4);
+                near += 1;
+            } else {
+                // fading to still water at the edge, where the open sea joins
+                assert!((v[2] as f64 - STILL_WATER_Z_M).abs() <= eta.abs() + 1e-4);
+                if r > 0.999 {
+                    assert!((v[2] as f64 - STILL_WATER_Z_M).abs() < 1e-4);
+                }
+            }
             assert!(nv[2] > 0.9);
         }
+        assert!(near > 400, "{near}");
+        // the regular wave runs along +x: the swell direction the ripples follow
+        let [dx, dy] = surface.swell_dir.expect("a wave");
+        assert!(dx > 0.999 && dy.abs() < 0.03, "({dx}, {dy})");
         // the grid's centre vertex is at the vessel: its heave is the wave's height there
         let centre = p[16 * 33 + 16];
         let heave = scene.vessel.state(t).dof[2];
@@ -205,4 +225,107 @@ fn the_sea_surface_is_the_wave_model_and_the_vessel_rides_it() {
     let model = &scene.model;
     let tip = tip_in_base(model, &JointVector::new(0.0, 0.0, 1.5));
     assert!((tip.x - 9.30).abs() < 1e-9);
+}
+
+// ---------------------------------------------------------------------------
+// The generated meshes
+
+fn generated() -> Vec<gangway_sim::render::meshgen::GeneratedMesh> {
+    let scene = Scene::builtin(&VesselConfig::Still).unwrap();
+    gangway_sim::render::meshgen::generate(&scene.model).unwrap()
+}
+
+#[test]
+fn the_shipped_meshes_are_what_the_generator_makes_of_the_shipped_urdf() {
+    use gangway_sim::render::builtin_meshes::BUILTIN_MESHES;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let meshes = generated();
+    let mut triangles = 0;
+    for m in &meshes {
+        let shipped = std::fs::read_to_string(dir.join(&m.file))
+            .unwrap_or_else(|e| panic!("{}: {e} (run `gangway-sim meshes`)", m.file));
+        assert!(
+            shipped == gangway_sim::render::meshgen::obj_text(m),
+            "{} is not what the URDF gives: run `gangway-sim meshes`",
+            m.file
+        );
+        triangles += m.mesh.indices.len() / 3;
+    }
+    // the compiled-in list is the same files
+    let mut files: Vec<String> = std::fs::read_dir(dir.join("meshes"))
+        .unwrap()
+        .map(|e| format!("meshes/{}", e.unwrap().file_name().to_string_lossy()))
+        .collect();
+    files.sort();
+    let mut builtin: Vec<String> = BUILTIN_MESHES.iter().map(|(n, _)| n.to_string()).collect();
+    builtin.sort();
+    let mut made: Vec<String> = meshes.iter().map(|m| m.file.clone()).collect();
+    made.sort();
+    assert_eq!(files, builtin);
+    assert_eq!(files, made);
+    // every file is referenced by a visual of the built-in URDF
+    for f in &files {
+        assert!(
+            gangway_sim::DEFAULT_URDF.contains(&format!("\"{f}\"")),
+            "{f} is not used"
+        );
+    }
+    // small: a few tens of thousands of triangles at most
+    assert!(triangles < 30_000, "{triangles} triangles");
+}
+
+#[test]
+fn the_meshes_follow_a_changed_urdf() {
+    // a luffing boom 2 m longer (its envelope) and a platform 1 m higher (its joint)
+    let urdf = gangway_sim::DEFAULT_URDF
+        .replacen(
+            "<origin xyz=\"3.55 0 0.525\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"7.9 1.1 1.95\"/>",
+            "<origin xyz=\"4.55 0 0.525\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"9.9 1.1 1.95\"/>",
+            1,
+        )
+        .replacen(
+            "<origin xyz=\"-5.0 0 1.7\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"-5.0 0 2.7\" rpy=\"0 0 0\"/>",
+            1,
+        );
+    assert_ne!(urdf, gangway_sim::DEFAULT_URDF, "the test's edits must apply");
+    let model = gangway_sim::model::load_urdf_str(&urdf, "changed.urdf").unwrap();
+    let meshes = gangway_sim::render::meshgen::generate(&model).unwrap();
+    let get = |name: &str| {
+        &meshes
+            .iter()
+            .find(|m| m.file == format!("meshes/{name}.obj"))
+            .unwrap()
+            .mesh
+    };
+    let (lo, hi) = get("luff_boom").bounds();
+    assert!(
+        (lo[0] + 0.4).abs() < 1e-4 && (hi[0] - 9.5).abs() < 1e-4,
+        "{lo:?} {hi:?}"
+    );
+    // the boat landing reaches the platform's underside, wherever that is
+    let (_, hi) = get("boat_landing").bounds();
+    assert!((hi[2] - (2.7 - 0.2)).abs() < 1e-4, "{hi:?}");
+    for (_, (lo, hi)) in meshes.iter().map(|m| (m, m.mesh.bounds())) {
+        assert!(lo.iter().chain(&hi).all(|v| v.is_finite()));
+    }
+}
+
+#[test]
+fn a_missing_envelope_is_named() {
+    let urdf = gangway_sim::DEFAULT_URDF.replacen("<collision name=\"bridge\">", "<collision name=\"wheelhouse\">", 1);
+    let model = gangway_sim::model::load_urdf_str(&urdf, "changed.urdf").unwrap();
+    let e = gangway_sim::render::meshgen::generate(&model).unwrap_err().to_string();
+    assert!(e.contains("`vessel`") && e.contains("name=\"bridge\""), "{e}");
+}
+
+#[test]
+fn the_built_in_scene_is_drawn_from_its_meshes_and_a_primitive_urdf_from_primitives() {
+    let scene = Scene::builtin(&VesselConfig::Still).unwrap();
+    let g = SceneGeometry::new(&scene.model).unwrap();
+    // three unit primitives, then one mesh per generated file (the tip's bumper stays a cylinder)
+    assert_eq!(g.meshes.len(), 3 + generated().len());
+    let model = gangway_sim::model::load_urdf_str(include_str!("data/primitives.urdf"), "p.urdf").unwrap();
+    let g = SceneGeometry::new(&model).unwrap();
+    assert_eq!(g.meshes.len(), 3, "boxes, cylinders and spheres only");
 }

@@ -300,7 +300,8 @@ fn a_user_urdf_with_a_mesh_runs_and_renders() {
                f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
     std::fs::create_dir_all(d.join("meshes")).unwrap();
     std::fs::write(d.join("meshes/cabin.obj"), obj).unwrap();
-    let urdf = gangway_sim::DEFAULT_URDF.replacen(
+    // the built-in scene as it was before its generated meshes: primitives only
+    let urdf = include_str!("data/primitives.urdf").replacen(
         "<visual name=\"head\">",
         "<visual name=\"cabin\"><origin xyz=\"-1.2 0 1.6\" rpy=\"0 0 0\"/><geometry><mesh filename=\"package://gangway/meshes/cabin.obj\" scale=\"0.5 0.5 0.5\"/></geometry><material name=\"tp_yellow\"/></visual>\n    <visual name=\"head\">",
         1,

@@ -9,6 +9,7 @@
 #![cfg(feature = "gui")]
 
 use gangway_sim::kinematics::link_poses_in_world;
+use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
 use gangway_sim::render::CameraPreset;
 use gangway_sim::scenario::Scenario;
 use gangway_sim::screenshot::{screenshot, Shot, ShotOptions};
@@ -17,6 +18,17 @@ use nalgebra::Point3;
 use std::path::PathBuf;
 
 fn shot(scenario: &Scenario, time_s: f64, camera: CameraPreset, size: (u32, u32), ui: bool) -> Shot {
+    shot_in(scenario, time_s, camera, size, ui, Conditions::default())
+}
+
+fn shot_in(
+    scenario: &Scenario,
+    time_s: f64,
+    camera: CameraPreset,
+    size: (u32, u32),
+    ui: bool,
+    conditions: Conditions,
+) -> Shot {
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         let d = std::env::temp_dir().join("gangway-xdg");
         let _ = std::fs::create_dir_all(&d);
@@ -36,6 +48,8 @@ fn shot(scenario: &Scenario, time_s: f64, camera: CameraPreset, size: (u32, u32)
         controller: None,
         msaa: 4,
         scene: Default::default(),
+        conditions,
+        cctv_inset: true,
     };
     screenshot(scenario, &opts).unwrap_or_else(|e| panic!("rendering failed (is Mesa's lavapipe installed?): {e}"))
 }
@@ -122,6 +136,35 @@ fn golden_bumper_in_contact() {
         s.sample.contact_force_n
     );
     compare_golden("bumper-contact", &s.image);
+}
+
+#[test]
+fn golden_console_view() {
+    let s = shot(&builtin("amc"), 3.0, CameraPreset::Console, (480, 270), false);
+    compare_golden("console", &s.image);
+}
+
+#[test]
+fn golden_cctv_view() {
+    let s = shot(&builtin("bumper"), 6.0, CameraPreset::Cctv, (480, 270), false);
+    compare_golden("cctv", &s.image);
+}
+
+#[test]
+fn golden_night_view() {
+    let night = Conditions {
+        time_of_day: TimeOfDay::Night,
+        ..Default::default()
+    };
+    let s = shot_in(
+        &builtin("bumper"),
+        6.0,
+        CameraPreset::Overview,
+        (480, 270),
+        false,
+        night,
+    );
+    compare_golden("night", &s.image);
 }
 
 #[test]
@@ -260,8 +303,7 @@ fn bad_screenshot_options_are_refused() {
                 size,
                 ui: false,
                 controller: None,
-                msaa: 4,
-                scene: Default::default(),
+                ..Default::default()
             },
         )
         .err()
@@ -297,4 +339,113 @@ fn the_traffic_light_shows_the_safety_state() {
     assert_eq!(state.light(), gangway_sim::safety::TrafficLight::Red, "{state:?}");
     let (r, g, b) = (red[0] as i32, red[1] as i32, red[2] as i32);
     assert!(r > 150 && r > g + 80 && r > b + 80, "red lamp: {red:?}");
+}
+
+#[test]
+fn the_console_and_cctv_views_see_the_boom_and_the_bumper_where_the_kinematics_puts_them() {
+    let size = (480, 270);
+    let s = shot(&builtin("amc"), 3.0, CameraPreset::Console, size, false);
+    let px = |s: &Shot, p: Point3<f64>| s.camera.project(&p, size.0, size.1).expect("in front of the camera");
+    // from the console: the luffing boom's starboard handrail (yellow) beside the operator
+    let rail = pixel(&s.image, px(&s, point_on(&s, "luff_boom", [1.5, -0.52, 1.47])));
+    assert!(is_yellow(rail), "handrail: {rail:?}");
+    // the console camera looks at the tip: it is in the middle of the picture
+    let (x, y) = px(&s, s.sample.tip_in_world);
+    assert!((x - 240.0).abs() < 0.5 && (y - 135.0).abs() < 0.5, "({x}, {y})");
+    // the tip's camera sees the black bumper on the centre line, below the middle
+    let c = shot(&builtin("bumper"), 6.0, CameraPreset::Cctv, size, false);
+    let bumper = pixel(&c.image, px(&c, point_on(&c, "tip", [-0.2, 0.0, 0.5])));
+    assert!(
+        (bumper[0] as u32 + bumper[1] as u32 + bumper[2] as u32) < 3 * 60,
+        "bumper: {bumper:?}"
+    );
+    // and the landing zone's striped band on the platform beside it: yellow and black along it
+    let band: Vec<Rgba<u8>> = (-15..=15)
+        .map(|k| pixel(&c.image, px(&c, Point3::new(9.29 + 0.3, 0.05 * k as f64, 1.7 + 0.22))))
+        .collect();
+    let yellow = band.iter().filter(|p| is_yellow(**p)).count();
+    let black = band
+        .iter()
+        .filter(|p| (p[0] as u32 + p[1] as u32 + p[2] as u32) < 3 * 50)
+        .count();
+    assert!(
+        yellow >= 6 && black >= 6,
+        "landing zone: {yellow} yellow, {black} black of {}",
+        band.len()
+    );
+}
+
+/// Mean brightness of a 5 x 5 patch around a pixel.
+fn brightness(img: &RgbaImage, (x, y): (f32, f32)) -> f64 {
+    let mut sum = 0.0;
+    for dy in -2..=2 {
+        for dx in -2..=2 {
+            let p = pixel(img, (x + dx as f32, y + dy as f32));
+            sum += (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0;
+        }
+    }
+    sum / 25.0
+}
+
+#[test]
+fn at_night_the_floodlights_light_the_walkway_and_the_emergency_lights_less() {
+    let size = (480, 270);
+    let at = |floodlights| {
+        let c = Conditions {
+            time_of_day: TimeOfDay::Night,
+            floodlights,
+            ..Default::default()
+        };
+        let s = shot_in(&builtin("amc"), 3.0, CameraPreset::Side, size, false, c);
+        // the luffing boom's white side, lit from above and the side
+        let p = s
+            .camera
+            .project(&point_on(&s, "luff_boom", [3.0, -0.55, 0.0]), size.0, size.1)
+            .unwrap();
+        brightness(&s.image, p)
+    };
+    let (on, low, off) = (at(Floodlights::Auto), at(Floodlights::Emergency), at(Floodlights::Off));
+    assert!(off < 8.0, "unlit at night: {off}");
+    assert!(
+        on > 60.0 && on > low + 25.0 && low > off + 10.0,
+        "on {on}, emergency {low}, off {off}"
+    );
+}
+
+#[test]
+fn fog_hides_the_transition_piece_and_clear_air_does_not() {
+    let size = (320, 180);
+    let tower = |visibility_m| {
+        let c = Conditions {
+            visibility_m,
+            ..Default::default()
+        };
+        let s = shot_in(&builtin("amc"), 3.0, CameraPreset::Overview, size, false, c);
+        let p = s
+            .camera
+            .project(&Point3::new(16.29, -3.0, -1.5), size.0, size.1)
+            .unwrap();
+        pixel(&s.image, p)
+    };
+    let (clear, fog) = (tower(1800.0), tower(25.0));
+    // the tower is 40 m from the overview's eye: in 25 m visibility it is the fog's colour
+    let d = |a: Rgba<u8>, b: Rgba<u8>| (0..3).map(|c| a[c].abs_diff(b[c]) as u32).sum::<u32>();
+    let s = shot_in(
+        &builtin("amc"),
+        3.0,
+        CameraPreset::Overview,
+        size,
+        false,
+        Conditions {
+            visibility_m: 25.0,
+            ..Default::default()
+        },
+    );
+    let sky = pixel(&s.image, (5.0, 5.0));
+    assert!(
+        d(fog, sky) < 40,
+        "fogged transition piece {fog:?} against the haze {sky:?}"
+    );
+    assert!(is_yellow(clear), "the transition piece in clear air: {clear:?}");
+    assert!(!is_yellow(fog), "the transition piece in fog: {fog:?}");
 }

@@ -8,7 +8,7 @@ pub mod sim_thread;
 use crate::control::Mode;
 use crate::model::Model;
 use crate::render::offscreen::{device, instance, RenderError};
-use crate::render::{CameraPreset, OrbitCamera, Renderer, SceneView, UiPaint};
+use crate::render::{CameraPreset, CameraRig, OrbitCamera, Renderer, SceneView, UiPaint};
 use crate::scenario::Scenario;
 use crate::scene::SceneSource;
 use crate::ui::{self, Command, History, UiState};
@@ -73,6 +73,8 @@ pub struct WindowOptions {
     /// Start from a recording: take over at a step (the session goes on live
     /// from the exact recorded state), or play it back with a timeline.
     pub from_recording: Option<sim_thread::FromRecording>,
+    /// Time of day, floodlights and visibility at start (the panels change them).
+    pub conditions: crate::render::lighting::Conditions,
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -229,6 +231,7 @@ impl App {
             ui_state: {
                 let mut u = UiState::new(&self.scenario.name);
                 u.instructor.open = self.opts.instructor;
+                u.conditions = self.opts.conditions;
                 u
             },
             history: History::default(),
@@ -374,7 +377,8 @@ impl Running {
             let p = self.sim.latest();
             let s = &p.status.sample;
             let preset = self.ui_state.camera.unwrap_or(CameraPreset::Overview);
-            let cam = preset.camera(&SceneView::world_from_vessel(s), &s.tip_in_world);
+            let rig = CameraRig::new(&self.model, &SceneView::world_from_vessel(s), &s.joints.position);
+            let cam = preset.camera(&rig);
             self.orbit = Some(OrbitCamera::from_camera(&cam));
             self.ui_state.camera = None;
         }
@@ -403,11 +407,19 @@ impl Running {
             }),
             KeyCode::KeyH => self.ui_state.show_help = !self.ui_state.show_help,
             KeyCode::KeyI => self.ui_state.instructor.open = !self.ui_state.instructor.open,
-            KeyCode::F1 | KeyCode::F2 | KeyCode::F3 | KeyCode::F4 | KeyCode::F5 => {
-                let i = [KeyCode::F1, KeyCode::F2, KeyCode::F3, KeyCode::F4, KeyCode::F5]
-                    .iter()
-                    .position(|k| *k == code)
-                    .unwrap_or(0);
+            KeyCode::F1 | KeyCode::F2 | KeyCode::F3 | KeyCode::F4 | KeyCode::F5 | KeyCode::F6 | KeyCode::F7 => {
+                let i = [
+                    KeyCode::F1,
+                    KeyCode::F2,
+                    KeyCode::F3,
+                    KeyCode::F4,
+                    KeyCode::F5,
+                    KeyCode::F6,
+                    KeyCode::F7,
+                ]
+                .iter()
+                .position(|k| *k == code)
+                .unwrap_or(0);
                 self.ui_state.camera = Some(CameraPreset::ALL[i]);
                 self.orbit = None;
             }
@@ -486,14 +498,21 @@ impl Running {
         let camera = match (&self.orbit, self.ui_state.camera) {
             (Some(o), _) => {
                 let c = o.camera();
-                Box::new(move |_: &_, _: &_| c) as Box<dyn FnOnce(&_, &_) -> _>
+                Box::new(move |_: &CameraRig| c) as Box<dyn FnOnce(&CameraRig) -> _>
             }
             (None, p) => {
                 let p = p.unwrap_or(CameraPreset::Overview);
-                Box::new(move |pose: &_, tip: &_| p.camera(pose, tip))
+                Box::new(move |rig: &CameraRig| p.camera(rig))
             }
         };
-        let mut frame = self.view.frame(&self.model, self.motion.as_ref(), &sample, camera);
+        let mut frame = self.view.frame(
+            &self.model,
+            self.motion.as_ref(),
+            &sample,
+            &self.ui_state.conditions,
+            camera,
+        );
+        self.ui_state.view_camera = Some(frame.camera);
         // the panels
         let input = self.egui_state.take_egui_input(&self.window);
         let (ui_state, history) = (&mut self.ui_state, &self.history);
@@ -515,6 +534,7 @@ impl Running {
             (self.config.width, self.config.height),
             ppp,
         ));
+        frame.inset = ui::view::inset_pixels(&self.ui_state, ppp).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
         let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
         let textures = std::mem::take(&mut out.textures_delta);
         let texture = match self.surface.get_current_texture() {

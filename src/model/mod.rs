@@ -105,6 +105,16 @@ pub struct Visual {
     pub rgba: [f32; 4],
 }
 
+/// A URDF `<collision>`: the space a part takes in its link frame. The physics
+/// does not use it (contact is the bumper point against the platform face);
+/// the scene's meshes are generated to fit it (`render::meshgen`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    pub name: String,
+    pub link_from_envelope: Isometry3<f64>,
+    pub geometry: Geometry,
+}
+
 /// URDF geometry primitives and meshes (sizes in m).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
@@ -143,6 +153,8 @@ pub struct Link {
     pub dof: Option<usize>,
     pub mass: MassProperties,
     pub visuals: Vec<Visual>,
+    /// The link's `<collision>` elements.
+    pub envelopes: Vec<Envelope>,
 }
 
 /// A moving body of the dynamics: one joint with every link rigidly attached to its

@@ -52,6 +52,46 @@ pub fn orthographic_zo(half_width: f32, half_height: f32, near: f32, far: f32) -
     Mat4::orthographic_rh(-half_width, half_width, -half_height, half_height, near, far)
 }
 
+/// Where the presets' cameras hang: the vessel, the slewing king and the tip,
+/// in the world (m), for one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraRig {
+    pub world_from_vessel: Isometry3<f64>,
+    pub world_from_king: Isometry3<f64>,
+    pub world_from_tip: Isometry3<f64>,
+    /// The bumper point.
+    pub tip: Point3<f64>,
+    /// The operator's eye at the console, in the king's frame.
+    pub console_eye_in_king: Point3<f64>,
+}
+
+impl CameraRig {
+    /// The rig for joint values `q` with the vessel at `world_from_vessel`.
+    pub fn new(
+        model: &crate::model::Model,
+        world_from_vessel: &Isometry3<f64>,
+        q: &crate::kinematics::JointVector,
+    ) -> Self {
+        let poses = crate::kinematics::link_poses_in_world(model, world_from_vessel, q);
+        let king = model.bodies[0].link;
+        // the contract names the bumper's link `tip`; its orientation is the telescope's
+        let tip = poses[model.link_index("tip").unwrap_or(poses.len() - 1)];
+        let tip_point = world_from_vessel * crate::kinematics::tip_in_base(model, q);
+        Self {
+            world_from_vessel: *world_from_vessel,
+            world_from_king: poses[king],
+            world_from_tip: Isometry3::from_parts(tip_point.coords.into(), tip.rotation),
+            tip: tip_point,
+            console_eye_in_king: super::meshgen::console_eye_in_king(model),
+        }
+    }
+}
+
+/// The CCTV camera on the gangway tip, in the tip's frame, m: on the end
+/// portal above the walkway, looking ahead and down at the landing zone.
+pub const CCTV_EYE_IN_TIP_M: [f64; 3] = [-1.3, 0.0, 1.45];
+pub const CCTV_TARGET_IN_TIP_M: [f64; 3] = [1.0, 0.0, -0.3];
+
 /// The camera presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum CameraPreset {
@@ -65,15 +105,22 @@ pub enum CameraPreset {
     TipCloseUp,
     /// From the turbine's platform, looking back at the gangway.
     Platform,
+    /// The operator's eye at the console on the king, looking along the gangway
+    /// to its tip (slews with it).
+    Console,
+    /// The camera on the gangway tip, looking at the landing zone.
+    Cctv,
 }
 
 impl CameraPreset {
-    pub const ALL: [CameraPreset; 5] = [
+    pub const ALL: [CameraPreset; 7] = [
         CameraPreset::Overview,
         CameraPreset::Operator,
         CameraPreset::Side,
         CameraPreset::TipCloseUp,
         CameraPreset::Platform,
+        CameraPreset::Console,
+        CameraPreset::Cctv,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -82,14 +129,18 @@ impl CameraPreset {
             CameraPreset::Side => "side",
             CameraPreset::TipCloseUp => "tip",
             CameraPreset::Platform => "platform",
+            CameraPreset::Console => "console",
+            CameraPreset::Cctv => "cctv",
         }
     }
     pub fn parse(s: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|p| p.name() == s)
     }
 
-    /// The camera for this preset with the vessel at `world_from_vessel` and the tip at `tip`.
-    pub fn camera(self, world_from_vessel: &Isometry3<f64>, tip: &Point3<f64>) -> Camera {
+    /// The camera for this preset on `rig`.
+    pub fn camera(self, rig: &CameraRig) -> Camera {
+        let (world_from_vessel, tip) = (&rig.world_from_vessel, &rig.tip);
+        let in_tip = |p: [f64; 3]| rig.world_from_tip * Point3::from(p);
         let (eye, target, fov) = match self {
             CameraPreset::Overview => (Point3::new(-4.0, -34.0, 14.0), Point3::new(7.0, 0.0, 0.0), 50.0f32),
             CameraPreset::Operator => (
@@ -100,6 +151,8 @@ impl CameraPreset {
             CameraPreset::Side => (Point3::new(6.0, -32.0, 4.0), Point3::new(6.0, 0.0, 1.5), 45.0),
             CameraPreset::TipCloseUp => (tip + Vector3::new(-2.0, -4.5, 1.0), *tip, 50.0),
             CameraPreset::Platform => (Point3::new(12.5, 2.5, 3.8), *tip + Vector3::new(-2.0, 0.0, -0.5), 65.0),
+            CameraPreset::Console => (rig.world_from_king * rig.console_eye_in_king, *tip, 55.0),
+            CameraPreset::Cctv => (in_tip(CCTV_EYE_IN_TIP_M), in_tip(CCTV_TARGET_IN_TIP_M), 60.0),
         };
         Camera {
             eye: vec3(&eye),

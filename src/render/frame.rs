@@ -3,6 +3,7 @@
 //! rod placed between their mounts), the AMC target marker, and the sea surface
 //! from the vessel-motion model's wave elevation (the vessel rides that wave).
 
+use super::builtin_meshes::BUILTIN_MESHES;
 use super::convert::mat4_from_isometry;
 use super::mesh::{resolve_mesh_path, Mesh, MeshError};
 use crate::kinematics::{link_poses_in_world, JointVector};
@@ -132,8 +133,20 @@ impl SceneGeometry {
                         (meshes.len() - 1, [1.0; 3])
                     }
                     Geometry::Mesh { path, scale } => {
-                        let file = resolve_mesh_path(path, &urdf_dir);
-                        meshes.push(Mesh::load(&file, [scale.x as f32, scale.y as f32, scale.z as f32])?);
+                        let scale = [scale.x as f32, scale.y as f32, scale.z as f32];
+                        let builtin = model
+                            .source
+                            .is_empty()
+                            .then(|| {
+                                BUILTIN_MESHES
+                                    .iter()
+                                    .find(|(name, _)| Path::new(name) == path.as_path())
+                            })
+                            .flatten();
+                        meshes.push(match builtin {
+                            Some((name, text)) => Mesh::from_obj_text(&format!("assets/{name}"), text, scale)?,
+                            None => Mesh::load(&resolve_mesh_path(path, &urdf_dir), scale)?,
+                        });
                         (meshes.len() - 1, [1.0; 3])
                     }
                 };
@@ -284,21 +297,28 @@ impl SeaGrid {
         Self { n, extent_m, indices }
     }
 
-    /// Vertex positions and normals at time `t_s`, centred on (cx, cy).
-    pub fn surface(&self, motion: &dyn VesselMotion, t_s: f64, cx: f64, cy: f64) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    /// The surface at time `t_s`, centred on (cx, cy). Within 70 % of the
+    /// half-side of the centre the heights are the wave model's; beyond, they
+    /// fade to still water at the edge, where the open sea's ring takes over.
+    pub fn surface(&self, motion: &dyn VesselMotion, t_s: f64, cx: f64, cy: f64) -> SeaSurface {
         let n = self.n;
         let step = self.extent_m / (n - 1) as f64;
         // snap the centre to the grid so the surface does not swim as the view moves
-        let (ox, oy) = (
-            (cx / step).round() * step - 0.5 * self.extent_m,
-            (cy / step).round() * step - 0.5 * self.extent_m,
-        );
+        let (mx, my) = ((cx / step).round() * step, (cy / step).round() * step);
+        let (ox, oy) = (mx - 0.5 * self.extent_m, my - 0.5 * self.extent_m);
         let xs: Vec<f64> = (0..n).map(|i| ox + i as f64 * step).collect();
         let ys: Vec<f64> = (0..n).map(|j| oy + j as f64 * step).collect();
-        let heights: Vec<f64> = motion
-            .wave_elevation_grid_m(t_s, &xs, &ys)
-            .into_iter()
-            .map(|h| STILL_WATER_Z_M + h)
+        let half = 0.5 * self.extent_m;
+        let fade = |x: f64, y: f64| {
+            let r = ((x - mx).abs().max((y - my).abs()) / half - 0.7) / 0.3;
+            let t = r.clamp(0.0, 1.0);
+            1.0 - t * t * (3.0 - 2.0 * t)
+        };
+        let eta = motion.wave_elevation_grid_m(t_s, &xs, &ys);
+        let heights: Vec<f64> = eta
+            .iter()
+            .enumerate()
+            .map(|(k, h)| STILL_WATER_Z_M + h * fade(xs[k % n], ys[k / n]))
             .collect();
         let mut pos = Vec::with_capacity(n * n);
         let mut nor = Vec::with_capacity(n * n);
@@ -318,8 +338,53 @@ impl SeaGrid {
                 nor.push([nv.x as f32, nv.y as f32, nv.z as f32]);
             }
         }
-        (pos, nor)
+        SeaSurface {
+            positions: pos,
+            normals: nor,
+            centre: [mx as f32, my as f32],
+            swell_dir: swell_direction(motion, t_s, &xs, &ys, &eta),
+        }
     }
+}
+
+/// One frame's sea: the grid's vertices, its centre and the swell's direction.
+#[derive(Debug, Clone)]
+pub struct SeaSurface {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub centre: [f32; 2],
+    /// Unit (x, y) direction the waves travel in; `None` on still water.
+    pub swell_dir: Option<[f32; 2]>,
+}
+
+/// The direction the waves travel in, from the surface itself: for a
+/// travelling wave η = A cos(k·x − ωt), −∇η ∂η/∂t = A²ωk sin²(…), so its mean
+/// over the inner part of the grid points along k. ∂η/∂t by a 0.05 s step on
+/// every fourth point (a sixteenth of the grid's cost).
+fn swell_direction(motion: &dyn VesselMotion, t_s: f64, xs: &[f64], ys: &[f64], eta: &[f64]) -> Option<[f32; 2]> {
+    let n = xs.len();
+    let dt = 0.05;
+    let pick: Vec<usize> = (n / 4..3 * n / 4).step_by(4).collect();
+    let (sx, sy): (Vec<f64>, Vec<f64>) = (
+        pick.iter().map(|&i| xs[i]).collect(),
+        pick.iter().map(|&j| ys[j]).collect(),
+    );
+    let later = motion.wave_elevation_grid_m(t_s + dt, &sx, &sy);
+    let step = xs[1] - xs[0];
+    let (mut kx, mut ky, mut power) = (0.0, 0.0, 0.0);
+    for (b, &j) in pick.iter().enumerate() {
+        for (a, &i) in pick.iter().enumerate() {
+            let at = |ii: usize, jj: usize| eta[jj * n + ii];
+            let dhdt = (later[b * pick.len() + a] - at(i, j)) / dt;
+            let gx = (at(i + 1, j) - at(i - 1, j)) / (2.0 * step);
+            let gy = (at(i, j + 1) - at(i, j - 1)) / (2.0 * step);
+            kx -= gx * dhdt;
+            ky -= gy * dhdt;
+            power += dhdt * dhdt;
+        }
+    }
+    let norm = (kx * kx + ky * ky).sqrt();
+    (power > 1e-12 && norm > 1e-12).then(|| [(kx / norm) as f32, (ky / norm) as f32])
 }
 
 #[cfg(test)]

@@ -151,41 +151,29 @@ impl Mesh {
                 m
             }
             "obj" => {
-                let opts = tobj::LoadOptions {
-                    triangulate: true,
-                    single_index: true,
-                    ..Default::default()
-                };
-                let (models, _) = tobj::load_obj(path, &opts).map_err(|e| read_err(&e))?;
-                let mut m = Mesh::default();
-                for model in models {
-                    let mm = &model.mesh;
-                    let vertex = |i: u32| {
-                        let i = i as usize * 3;
-                        [mm.positions[i], mm.positions[i + 1], mm.positions[i + 2]]
-                    };
-                    if mm.normals.len() == mm.positions.len() {
-                        let base = m.positions.len() as u32;
-                        for i in 0..(mm.positions.len() / 3) as u32 {
-                            let j = i as usize * 3;
-                            m.push(
-                                vertex(i),
-                                normalize([mm.normals[j], mm.normals[j + 1], mm.normals[j + 2]]),
-                            );
-                        }
-                        m.indices.extend(mm.indices.iter().map(|i| base + i));
-                    } else {
-                        for t in mm.indices.chunks_exact(3) {
-                            m.add_flat_triangle([vertex(t[0]), vertex(t[1]), vertex(t[2])]);
-                        }
-                    }
-                }
-                m
+                let (models, _) = tobj::load_obj(path, &OBJ_OPTIONS).map_err(|e| read_err(&e))?;
+                from_obj_models(&models)
             }
             _ => return Err(MeshError::Format { path: name }),
         };
         if mesh.indices.is_empty() {
             return Err(MeshError::Empty { path: name });
+        }
+        mesh.scale(scale);
+        Ok(mesh)
+    }
+
+    /// Parses OBJ text (`name` names it in errors), scaled per axis.
+    pub fn from_obj_text(name: &str, text: &str, scale: [f32; 3]) -> Result<Self, MeshError> {
+        let mut reader = std::io::BufReader::new(text.as_bytes());
+        let (models, _) = tobj::load_obj_buf(&mut reader, &OBJ_OPTIONS, |_| Err(tobj::LoadError::OpenFileFailed))
+            .map_err(|e| MeshError::Read {
+                path: name.to_string(),
+                reason: e.to_string(),
+            })?;
+        let mut mesh = from_obj_models(&models);
+        if mesh.indices.is_empty() {
+            return Err(MeshError::Empty { path: name.into() });
         }
         mesh.scale(scale);
         Ok(mesh)
@@ -233,6 +221,41 @@ impl Mesh {
         }
         (lo, hi)
     }
+}
+
+const OBJ_OPTIONS: tobj::LoadOptions = tobj::LoadOptions {
+    triangulate: true,
+    single_index: true,
+    ignore_points: true,
+    ignore_lines: true,
+};
+
+/// One mesh of every object in an OBJ file; flat normals where it has none.
+fn from_obj_models(models: &[tobj::Model]) -> Mesh {
+    let mut m = Mesh::default();
+    for model in models {
+        let mm = &model.mesh;
+        let vertex = |i: u32| {
+            let i = i as usize * 3;
+            [mm.positions[i], mm.positions[i + 1], mm.positions[i + 2]]
+        };
+        if mm.normals.len() == mm.positions.len() {
+            let base = m.positions.len() as u32;
+            for i in 0..(mm.positions.len() / 3) as u32 {
+                let j = i as usize * 3;
+                m.push(
+                    vertex(i),
+                    normalize([mm.normals[j], mm.normals[j + 1], mm.normals[j + 2]]),
+                );
+            }
+            m.indices.extend(mm.indices.iter().map(|i| base + i));
+        } else {
+            for t in mm.indices.chunks_exact(3) {
+                m.add_flat_triangle([vertex(t[0]), vertex(t[1]), vertex(t[2])]);
+            }
+        }
+    }
+    m
 }
 
 /// Resolves a URDF mesh file name against the URDF's directory: `package://PKG/rest`

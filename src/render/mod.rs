@@ -2,16 +2,19 @@
 //! list, the wgpu renderer and offscreen rendering. It reads the model and
 //! snapshots; nothing in the core depends on it.
 
+pub mod builtin_meshes;
 pub mod camera;
 pub(crate) mod convert;
 pub mod frame;
 pub mod gpu;
 pub mod health;
+pub mod lighting;
 pub mod mesh;
+pub mod meshgen;
 pub mod offscreen;
 pub mod view;
 
-pub use camera::{Camera, CameraPreset, OrbitCamera};
+pub use camera::{Camera, CameraPreset, CameraRig, OrbitCamera};
 pub use frame::{
     traffic_light_in_world, traffic_light_rgba, DrawItem, SceneGeometry, SeaGrid, TRAFFIC_LIGHT_IN_PEDESTAL_M,
 };

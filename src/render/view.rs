@@ -1,19 +1,21 @@
 //! From a snapshot to the renderer's input: the draw list at the snapshot's
 //! joints and vessel pose, the sea at its time, and the camera.
 
-use super::camera::Camera;
+use super::camera::{Camera, CameraRig};
 use super::frame::{DrawItem, SceneGeometry, SeaGrid};
 use super::gpu::FrameInput;
+use super::lighting::{floodlights, Conditions, Floodlight, Lighting};
 use super::mesh::MeshError;
 use crate::model::Model;
 use crate::sim::Sample;
 use crate::vessel::{VesselMotion, VesselState};
-use nalgebra::{Isometry3, Point3};
+use nalgebra::Isometry3;
 
 /// The scene's meshes and the sea grid, made once.
 pub struct SceneView {
     pub geometry: SceneGeometry,
     pub sea: SeaGrid,
+    pub floodlights: Vec<Floodlight>,
 }
 
 /// One frame's data (owned; [`FrameData::input`] borrows it for the renderer).
@@ -25,6 +27,12 @@ pub struct FrameData {
     pub world_from_vessel: Isometry3<f64>,
     /// Where in the image the 3-D view goes (pixels; `None`: everywhere).
     pub viewport: Option<[u32; 4]>,
+    pub lighting: Lighting,
+    pub sea_centre: [f32; 2],
+    /// The cameras' rig at this instant (for an inset's camera).
+    pub rig: CameraRig,
+    /// The CCTV inset: its camera and where it goes (pixels).
+    pub inset: Option<(Camera, [u32; 4])>,
 }
 
 impl FrameData {
@@ -36,6 +44,9 @@ impl FrameData {
             camera: self.camera,
             shadow_centre: glam::Vec3::new(5.0, 0.0, 0.0),
             viewport: self.viewport,
+            lighting: &self.lighting,
+            sea_centre: self.sea_centre,
+            inset: self.inset,
         }
     }
 }
@@ -46,6 +57,7 @@ impl SceneView {
         Ok(Self {
             geometry: SceneGeometry::new(model)?,
             sea: SeaGrid::new(96, 600.0),
+            floodlights: floodlights(model),
         })
     }
 
@@ -54,13 +66,14 @@ impl SceneView {
         VesselState::from_dofs(sample.vessel.dofs(), [0.0; 6], [0.0; 6]).world_from_vessel
     }
 
-    /// The frame for `sample`; `camera` gets the vessel pose and the tip.
+    /// The frame for `sample` in `conditions`; `camera` gets the rig (vessel, king, tip).
     pub fn frame(
         &self,
         model: &Model,
         motion: &dyn VesselMotion,
         sample: &Sample,
-        camera: impl FnOnce(&Isometry3<f64>, &Point3<f64>) -> Camera,
+        conditions: &Conditions,
+        camera: impl FnOnce(&CameraRig) -> Camera,
     ) -> FrameData {
         let pose = Self::world_from_vessel(sample);
         let target = sample.control.target_in_world;
@@ -75,16 +88,21 @@ impl SceneView {
                 sample.t_s,
             )),
         );
-        let (sea_positions, sea_normals) = self
+        let sea = self
             .sea
             .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);
+        let rig = CameraRig::new(model, &pose, &sample.joints.position);
         FrameData {
             items,
-            sea_positions,
-            sea_normals,
-            camera: camera(&pose, &sample.tip_in_world),
+            lighting: Lighting::new(conditions, &self.floodlights, &rig, sea.swell_dir, sample.t_s),
+            sea_positions: sea.positions,
+            sea_normals: sea.normals,
+            sea_centre: sea.centre,
+            camera: camera(&rig),
+            rig,
             world_from_vessel: pose,
             viewport: None,
+            inset: None,
         }
     }
 }

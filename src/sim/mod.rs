@@ -570,6 +570,7 @@ impl Simulation {
             vessel: VesselPose::from_dofs(v.dof),
             tip_in_world: v.world_from_vessel * tip,
             contact_force_n: contact.force_n,
+            gap_to_face_m: self.world_from_face.map(|_| -contact.penetration_m),
             solver_unconverged: self.last_step_unconverged,
             control,
         }

@@ -133,6 +133,10 @@ pub struct Sample {
     pub tip_in_world: Point3<f64>,
     /// Bumper normal force on the platform, N (≥ 0).
     pub contact_force_n: f64,
+    /// The bumper point's distance to the platform face along its normal, m
+    /// (the contact model's: negative while the bumper is pressed in; `None`
+    /// without a platform).
+    pub gap_to_face_m: Option<f64>,
     /// The step that led here ended with its hydraulic Newton iteration
     /// unconverged (it was accepted; see `summary.json`'s `unconverged_at_s`).
     pub solver_unconverged: bool,

@@ -8,6 +8,7 @@ pub mod headless;
 mod plots;
 pub mod replay;
 pub mod safety;
+pub mod view;
 
 pub use plots::History;
 
@@ -134,6 +135,12 @@ pub struct UiState {
     pub instructor: safety::InstructorState,
     pub exercise: exercise::ExerciseState,
     pub replay: replay::ReplayState,
+    /// Time of day, floodlights, visibility.
+    pub conditions: crate::render::lighting::Conditions,
+    /// Show the tip's CCTV camera as an inset.
+    pub show_cctv: bool,
+    /// The camera of the 3-D view this frame (for the cues drawn over it).
+    pub view_camera: Option<crate::render::Camera>,
 }
 
 impl UiState {
@@ -150,6 +157,9 @@ impl UiState {
             instructor: safety::InstructorState::default(),
             exercise: Default::default(),
             replay: Default::default(),
+            conditions: Default::default(),
+            show_cctv: true,
+            view_camera: None,
         }
     }
 }
@@ -208,7 +218,9 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
         exercise::score_window(ui.ctx(), view, status, &mut cmds);
     }
     safety::instructor_window(ui.ctx(), &mut state.instructor, status, &mut cmds);
-    state.central = Some(ui.available_rect_before_wrap());
+    let central = ui.available_rect_before_wrap();
+    view::overlays(ui.ctx(), state, status, central);
+    state.central = Some(central);
     cmds
 }
 
@@ -377,7 +389,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
         cmds.push(Command::SetForceTarget(f));
     }
     ui.separator();
-    ui.strong("Camera (F1–F5, drag to orbit)");
+    ui.strong("Camera (F1–F7, drag to orbit)");
     ui.horizontal_wrapped(|ui| {
         for p in CameraPreset::ALL {
             if ui.selectable_label(state.camera == Some(p), p.name()).clicked() {
@@ -385,6 +397,8 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
             }
         }
     });
+    ui.separator();
+    view::settings(ui, state);
     ui.separator();
     ui.horizontal(|ui| {
         ui.checkbox(&mut state.show_plots, "plots");

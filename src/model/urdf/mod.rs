@@ -11,7 +11,9 @@ mod inertia;
 mod topology;
 
 use super::error::Location;
-use super::{isometry_from_xyz_rpy, Geometry, JointKind, Link, Model, ModelError, Visual, DOF_NAMES, TELESCOPE};
+use super::{
+    isometry_from_xyz_rpy, Envelope, Geometry, JointKind, Link, Model, ModelError, Visual, DOF_NAMES, TELESCOPE,
+};
 use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -173,6 +175,16 @@ impl Builder<'_> {
                         .unwrap_or([0.6, 0.6, 0.6, 1.0]),
                 })
                 .collect();
+            let envelopes = ulink
+                .collision
+                .iter()
+                .enumerate()
+                .map(|(k, c)| Envelope {
+                    name: c.name.clone().unwrap_or_else(|| format!("{name}#{k}")),
+                    link_from_envelope: isometry_from_xyz_rpy(c.origin.xyz.0, c.origin.rpy.0),
+                    geometry: geometry(&c.geometry),
+                })
+                .collect();
             let (parent, joint_name, joint, parent_from_joint, dof) = match parent {
                 None => (
                     None,
@@ -202,6 +214,7 @@ impl Builder<'_> {
                 dof,
                 mass,
                 visuals,
+                envelopes,
             });
         }
         self.assemble(links, &index_of)

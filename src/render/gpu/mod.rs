@@ -12,11 +12,12 @@ mod uniforms;
 
 use super::camera::{orthographic_zo, Camera};
 use super::frame::{DrawItem, SceneGeometry, SeaGrid, STILL_WATER_Z_M};
+use super::lighting::Lighting;
 use super::mesh::Mesh;
 use glam::{Mat4, Vec3, Vec4};
 use passes::{Draw, ScenePipelines, SceneTarget};
 use pipelines::Pipelines;
-use uniforms::{vertices, Globals, Object, ObjectSlots};
+use uniforms::{vertices, Globals, Light, Object, ObjectSlots, MAX_LAMPS};
 use wgpu::util::DeviceExt;
 
 /// Samples per pixel of the 3-D pass by default (1 or 4 are supported).
@@ -28,8 +29,58 @@ const SHADOW_SIZE: u32 = 1024;
 const INITIAL_OBJECT_SLOTS: u64 = 64;
 
 const SEA_BLUE: [f32; 4] = [0.015, 0.09, 0.13, 1.0];
-const FOG: [f32; 4] = [0.62, 0.72, 0.80, 0.0022];
-const SKY_TOP: [f32; 4] = [0.16, 0.34, 0.62, 1.0];
+
+/// A globals buffer and its two bind groups (with and without the shadow map).
+struct GlobalsBinding {
+    buffer: wgpu::Buffer,
+    with_shadow: wgpu::BindGroup,
+    alone: wgpu::BindGroup,
+}
+
+fn globals_binding(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    shadow_view: &wgpu::TextureView,
+    shadow_sampler: &wgpu::Sampler,
+) -> GlobalsBinding {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("globals"),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let with_shadow = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("globals"),
+        layout: &pipelines.globals_layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: buffer.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(shadow_view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(shadow_sampler),
+            },
+        ],
+    });
+    let alone = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("globals only"),
+        layout: &pipelines.globals_only_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: buffer.as_entire_binding(),
+        }],
+    });
+    GlobalsBinding {
+        buffer,
+        with_shadow,
+        alone,
+    }
+}
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
@@ -54,6 +105,11 @@ pub struct FrameInput<'a> {
     /// The part of the target the 3-D view fills: x, y, width, height in pixels
     /// (`None`: all of it). The panels cover the rest, so it is not drawn.
     pub viewport: Option<[u32; 4]>,
+    pub lighting: &'a Lighting,
+    /// Where the sea grid is centred (x, y), m: the open sea beyond it is a ring around it.
+    pub sea_centre: [f32; 2],
+    /// A second view drawn over the first: the CCTV inset (camera, x, y, width, height).
+    pub inset: Option<(Camera, [u32; 4])>,
 }
 
 /// egui's output for this frame.
@@ -74,6 +130,8 @@ pub struct Renderer {
     globals_bg: wgpu::BindGroup,
     /// The globals alone (shadow and sky passes, which sample no shadow map).
     globals_only_bg: wgpu::BindGroup,
+    /// The same for the inset's camera.
+    inset_globals: GlobalsBinding,
     objects: ObjectSlots,
     meshes: Vec<GpuMesh>,
     sea: GpuMesh,
@@ -134,12 +192,27 @@ fn sea_meshes(device: &wgpu::Device, sea: &SeaGrid) -> (GpuMesh, GpuMesh) {
         normals: vec![[0.0, 0.0, 1.0]; n],
         indices: sea.indices.clone(),
     };
-    let z = (STILL_WATER_Z_M - 3.0) as f32;
-    let r = 20_000.0f32;
+    // a square ring at still-water level from just inside the grid's edge (where
+    // the grid's waves have faded out) to far beyond the horizon; the grid's
+    // centre moves it (its object's placement)
+    let z = STILL_WATER_Z_M as f32;
+    let (a, r) = (
+        0.5 * sea.extent_m as f32 * (1.0 - 1.5 / (sea.n as f32 - 1.0)),
+        20_000.0f32,
+    );
     let far = Mesh {
-        positions: vec![[-r, -r, z], [r, -r, z], [r, r, z], [-r, r, z]],
-        normals: vec![[0.0, 0.0, 1.0]; 4],
-        indices: vec![0, 1, 2, 0, 2, 3],
+        positions: vec![
+            [-a, -a, z],
+            [a, -a, z],
+            [a, a, z],
+            [-a, a, z],
+            [-r, -r, z],
+            [r, -r, z],
+            [r, r, z],
+            [-r, r, z],
+        ],
+        normals: vec![[0.0, 0.0, 1.0]; 8],
+        indices: vec![0, 4, 5, 0, 5, 1, 1, 5, 6, 1, 6, 2, 2, 6, 7, 2, 7, 3, 3, 7, 4, 3, 4, 0],
     };
     (
         upload(device, &grid, wgpu::BufferUsages::COPY_DST),
@@ -158,39 +231,10 @@ impl Renderer {
     ) -> Self {
         let msaa = if msaa >= 4 { 4 } else { 1 };
         let pipelines = Pipelines::new(&device, format, msaa);
-        let globals_buf = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let (shadow_view, shadow_sampler) = shadow_map(&device);
-        let globals_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &pipelines.globals_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: globals_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&shadow_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
-                },
-            ],
-        });
-        let globals_only_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals only"),
-            layout: &pipelines.globals_only_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals_buf.as_entire_binding(),
-            }],
-        });
+        let main = globals_binding(&device, &pipelines, &shadow_view, &shadow_sampler);
+        let inset_globals = globals_binding(&device, &pipelines, &shadow_view, &shadow_sampler);
+        let (globals_buf, globals_bg, globals_only_bg) = (main.buffer, main.with_shadow, main.alone);
         let meshes = geometry
             .meshes
             .iter()
@@ -217,6 +261,7 @@ impl Renderer {
             globals_buf,
             globals_bg,
             globals_only_bg,
+            inset_globals,
             objects,
             meshes,
             sea: sea_gpu,
@@ -258,9 +303,11 @@ impl Renderer {
 
     /// The frame's globals: the camera for a view of `aspect`, the sun's shadow
     /// camera over `frame.shadow_centre`.
-    fn globals(frame: &FrameInput, aspect: f32) -> Globals {
-        let vp = frame.camera.view_projection(aspect);
-        let sun = Vec3::new(-0.45, -0.55, 0.70).normalize();
+    fn globals(frame: &FrameInput, camera: &Camera, aspect: f32) -> Globals {
+        let vp = camera.view_projection(aspect);
+        let l = frame.lighting;
+        let sky = &l.sky;
+        let sun = sky.sun_dir;
         let c = frame.shadow_centre;
         let light_view = Mat4::look_at_rh(c + sun * 200.0, c, Vec3::Z);
         let light_vp = orthographic_zo(70.0, 70.0, 1.0, 500.0) * light_view;
@@ -269,14 +316,34 @@ impl Renderer {
         } else {
             Mat4::IDENTITY
         };
+        let e = sky.exposure;
+        let mut lights = [Light::default(); MAX_LAMPS];
+        for (slot, lamp) in lights.iter_mut().zip(&l.lamps) {
+            let p = lamp.position;
+            let d = lamp.direction;
+            let i = lamp.intensity_cd as f32 * e;
+            *slot = Light {
+                position: Vec4::new(p.x as f32, p.y as f32, p.z as f32, 1.0),
+                direction: Vec4::new(d.x as f32, d.y as f32, d.z as f32, lamp.cos_outer as f32),
+                // warm white LED floodlights
+                color: Vec4::new(i, i * 0.93, i * 0.82, lamp.cos_inner as f32),
+            };
+        }
+        let swell = l.swell_dir.map_or(Vec4::ZERO, |[x, y]| Vec4::new(x, y, l.time_s, 1.0));
         Globals {
             view_proj: vp,
             light_view_proj: light_vp,
             inv_view_proj: inv,
-            eye: frame.camera.eye.extend(1.0),
+            eye: camera.eye.extend(1.0),
             sun_dir: sun.extend(1.0 / SHADOW_SIZE as f32),
-            fog: Vec4::from_array(FOG),
-            sky_top: Vec4::from_array(SKY_TOP),
+            fog: sky.horizon_rgb.extend(l.fog_density_per_m),
+            sky_top: sky.zenith_rgb.extend(1.0),
+            sun_color: (sky.sun_rgb * sky.sun_lux * e * 1.0).extend(sky.disc),
+            ambient_sky: (sky.sky_ambient_lux * e).extend(0.0),
+            ambient_ground: (sky.ground_ambient_lux * e).extend(0.0),
+            swell,
+            light_count: Vec4::new(l.lamps.len().min(MAX_LAMPS) as f32, 0.0, 0.0, 0.0),
+            lights,
         }
     }
 
@@ -292,9 +359,19 @@ impl Renderer {
                 [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)]
             })
             .unwrap_or([0, 0, size.0, size.1]);
-        let globals = Self::globals(frame, viewport[2] as f32 / viewport[3] as f32);
+        let globals = Self::globals(frame, &frame.camera, viewport[2] as f32 / viewport[3] as f32);
         self.queue
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&globals));
+        let inset = frame.inset.map(|(camera, [x, y, w, h])| {
+            let x = x.min(size.0 - 1);
+            let y = y.min(size.1 - 1);
+            (camera, [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)])
+        });
+        if let Some((camera, [_, _, w, h])) = &inset {
+            let g = Self::globals(frame, camera, *w as f32 / *h as f32);
+            self.queue
+                .write_buffer(&self.inset_globals.buffer, 0, bytemuck::bytes_of(&g));
+        }
         // objects: the draw items, then the sea grid, then the far sea
         let mut objects: Vec<Object> = frame
             .items
@@ -303,7 +380,12 @@ impl Renderer {
             .collect();
         let sea_slot = objects.len();
         objects.push(Object::new(Mat4::IDENTITY, SEA_BLUE, true));
-        objects.push(Object::new(Mat4::IDENTITY, SEA_BLUE, true));
+        let [cx, cy] = frame.sea_centre;
+        objects.push(Object::new(
+            Mat4::from_translation(Vec3::new(cx, cy, 0.0)),
+            SEA_BLUE,
+            true,
+        ));
         self.objects
             .write(&self.device, &self.queue, &self.pipelines.object_layout, &objects);
         if !frame.sea_positions.is_empty() {
@@ -338,14 +420,18 @@ impl Renderer {
             slot: sea_slot + 1,
             mesh: &self.far_sea,
         });
+        let scene_target = |viewport, first| SceneTarget {
+            output: target,
+            msaa_color: (self.msaa > 1).then_some(&targets.color),
+            depth: &targets.depth,
+            viewport,
+            first,
+            // the inset pass after this one loads what this one drew
+            keep: first && inset.is_some(),
+        };
         passes::scene_pass(
             &mut encoder,
-            &SceneTarget {
-                output: target,
-                msaa_color: (self.msaa > 1).then_some(&targets.color),
-                depth: &targets.depth,
-                viewport,
-            },
+            &scene_target(viewport, true),
             &ScenePipelines {
                 mesh: &self.pipelines.mesh,
                 sky: &self.pipelines.sky,
@@ -355,6 +441,20 @@ impl Renderer {
             &self.objects,
             &scene,
         );
+        if let Some((_, rect)) = inset {
+            passes::scene_pass(
+                &mut encoder,
+                &scene_target(rect, false),
+                &ScenePipelines {
+                    mesh: &self.pipelines.mesh,
+                    sky: &self.pipelines.sky,
+                    globals: &self.inset_globals.with_shadow,
+                    globals_only: &self.inset_globals.alone,
+                },
+                &self.objects,
+                &scene,
+            );
+        }
         drop(scene);
         let extra = match ui {
             Some(ui) => passes::ui_pass(

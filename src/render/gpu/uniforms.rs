@@ -18,6 +18,31 @@ pub(super) struct Globals {
     /// rgb: fog colour; a: density per m.
     pub fog: Vec4,
     pub sky_top: Vec4,
+    /// rgb: the sun's (or moon's) display colour on a surface facing it; a: its disc's brightness.
+    pub sun_color: Vec4,
+    /// Ambient display colours from the sky above and the sea below.
+    pub ambient_sky: Vec4,
+    pub ambient_ground: Vec4,
+    /// xy: unit swell direction (where the waves go); z: time, s; w: 1 to draw ripples.
+    pub swell: Vec4,
+    /// x: how many of `lights` are in use.
+    pub light_count: Vec4,
+    pub lights: [Light; MAX_LAMPS],
+}
+
+/// The floodlights the shader sums (more are dropped).
+pub(super) const MAX_LAMPS: usize = 8;
+
+/// One floodlight (`shaders/globals.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Default)]
+pub(super) struct Light {
+    /// xyz: position, m.
+    pub position: Vec4,
+    /// xyz: unit beam axis; w: cos of the beam's outer half-angle.
+    pub direction: Vec4,
+    /// rgb: intensity × exposure (display value at 1 m, facing); w: cos of the inner half-angle.
+    pub color: Vec4,
 }
 
 /// Per draw: placement, normal matrix, colour; params.x = 1 for water, params.z = 1 for a lamp (unshaded).
