@@ -11,6 +11,11 @@ struct Object {
     params: vec4<f32>,
 };
 
+// Specialised per pipeline (render::gpu::pipelines): the floodlights' sum and
+// the water's ripples are folded away where a frame has none.
+override LAMPS: bool = true;
+override RIPPLES: bool = true;
+
 @group(0) @binding(0) var<uniform> g: Globals;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
@@ -48,6 +53,9 @@ fn shadow_factor(world: vec3<f32>, n_dot_l: f32) -> f32 {
 // smooth edge (the law of render::lighting::illuminance_lux), times exposure.
 fn floodlit(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     var sum = vec3<f32>(0.0);
+    if (!LAMPS) {
+        return sum;
+    }
     let count = u32(g.light_count.x);
     for (var i = 0u; i < count; i = i + 1u) {
         let lamp = g.lights[i];
@@ -65,7 +73,7 @@ fn floodlit(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 // Wind ripples riding on the model's waves, their crests across the swell
 // direction and moving with it (normals only: the elevation stays the model's).
 fn ripple_normal(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    if (g.swell.w < 0.5) {
+    if (!RIPPLES || g.swell.w < 0.5) {
         return n;
     }
     let d = g.swell.xy;
@@ -73,13 +81,11 @@ fn ripple_normal(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let s = dot(world.xy, d);
     let u = dot(world.xy, across);
     let t = g.swell.z;
-    // two wavelengths, 4.2 m and 1.7 m, deep-water speeds (c = sqrt(g L / 2 pi))
-    let a = 6.2831853 / 4.2;
-    let b = 6.2831853 / 1.7;
-    // faded with distance, before the ripples alias into moire
+    // a 4.2 m wind sea at its deep-water speed (c = sqrt(g L / 2 pi) = 2.56 m/s),
+    // its crests bent a little along them; faded with distance before it aliases
+    let k = 6.2831853 / 4.2;
     let fade = exp(-length(g.eye.xyz - world) / 70.0);
-    let slope = fade * 0.09 * cos(a * (s - 2.56 * t) + 0.35 * sin(0.21 * u))
-        + fade * 0.05 * cos(b * (s - 1.63 * t) + 0.9 * sin(0.37 * u));
+    let slope = fade * 0.11 * cos(k * (s - 2.56 * t) + 0.35 * sin(0.21 * u));
     return normalize(n - vec3<f32>(d * slope, 0.0));
 }
 

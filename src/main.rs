@@ -126,6 +126,7 @@ impl ViewArgs {
             time_of_day,
             floodlights,
             visibility_m,
+            ripples: true,
         })
     }
 }

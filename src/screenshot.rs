@@ -125,6 +125,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
         state.conditions = opts.conditions;
         state.show_cctv = opts.cctv_inset;
         state.view_camera = Some(frame.camera);
+        state.inset_texture = Some(off.renderer.inset_texture());
         let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
         frame.viewport = Some(painted.viewport);
         frame.inset = crate::ui::view::inset_pixels(&state, 1.0).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));

@@ -87,6 +87,22 @@ fn stl_binary_and_ascii_and_obj_load_with_scale() {
         .unwrap_err()
         .to_string()
         .contains("unsupported"));
+    // malformed files are refused with their name, never a panic
+    for (name, text) in [
+        ("far_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
+        ("garbage.obj", "v 0 zero 0\nf 1 2 3\n"),
+        ("no_faces.obj", "v 0 0 0\nv 1 0 0\n"),
+        ("short.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n"),
+    ] {
+        let p = tmp(name);
+        std::fs::write(&p, text).unwrap();
+        let e = Mesh::load(&p, [1.0; 3]).unwrap_err().to_string();
+        assert!(e.contains(name), "{name}: {e}");
+        if name.ends_with(".obj") {
+            let e = Mesh::from_obj_text(name, text, [1.0; 3]).unwrap_err().to_string();
+            assert!(e.contains(name), "{name}: {e}");
+        }
+    }
 }
 
 #[test]

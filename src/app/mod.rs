@@ -186,16 +186,14 @@ impl App {
         surface.configure(&device, &config);
         let scene = self.source.load(&self.scenario.vessel)?;
         let view = SceneView::new(&scene.model)?;
+        let software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let msaa = self
             .opts
             .msaa
-            .unwrap_or(if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
-                1
-            } else {
-                crate::render::gpu::MSAA
-            });
+            .unwrap_or(if software { 1 } else { crate::render::gpu::MSAA });
         let health = crate::render::DeviceHealth::watch(&device);
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
+        let inset_texture = renderer.inset_texture();
         let sim = sim_thread::spawn(
             self.source.clone(),
             self.scenario.clone(),
@@ -232,6 +230,11 @@ impl App {
                 let mut u = UiState::new(&self.scenario.name);
                 u.instructor.open = self.opts.instructor;
                 u.conditions = self.opts.conditions;
+                // the ripples and the CCTV inset each cost a software renderer
+                // about a tenth of its frame (measured): there they start off
+                u.conditions.ripples &= !software;
+                u.show_cctv = !software;
+                u.inset_texture = Some(inset_texture);
                 u
             },
             history: History::default(),
@@ -534,7 +537,11 @@ impl Running {
             (self.config.width, self.config.height),
             ppp,
         ));
-        frame.inset = ui::view::inset_pixels(&self.ui_state, ppp).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
+        // the CCTV feed at every second frame (the inset keeps the last image between)
+        if self.total_frames.is_multiple_of(2) {
+            frame.inset =
+                ui::view::inset_pixels(&self.ui_state, ppp).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
+        }
         let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
         let textures = std::mem::take(&mut out.textures_delta);
         let texture = match self.surface.get_current_texture() {

@@ -79,6 +79,9 @@ pub struct Conditions {
     pub floodlights: Floodlights,
     /// Meteorological visibility, m (rain or fog shorten it).
     pub visibility_m: f64,
+    /// Wind ripples on the sea (shading only). The window turns them off on a
+    /// software renderer, where they cost about a tenth of the frame.
+    pub ripples: bool,
 }
 
 impl Default for Conditions {
@@ -87,6 +90,7 @@ impl Default for Conditions {
             time_of_day: TimeOfDay::Day,
             floodlights: Floodlights::Auto,
             visibility_m: CLEAR_VISIBILITY_M,
+            ripples: true,
         }
     }
 }
@@ -175,7 +179,7 @@ pub fn floodlights(model: &crate::model::Model) -> Vec<Floodlight> {
         Floodlight {
             name: "boom port",
             mount: Mount::King,
-            at: Point3::new(-0.3, 0.75, walk_z + 2.6),
+            at: Point3::new(-0.8, 0.75, walk_z + 3.4),
             aim: Point3::new(3.0, 0.0, walk_z),
             half_angle_rad: deg(40.0),
             share: 0.5,
@@ -183,7 +187,7 @@ pub fn floodlights(model: &crate::model::Model) -> Vec<Floodlight> {
         Floodlight {
             name: "boom starboard",
             mount: Mount::King,
-            at: Point3::new(-0.3, -0.75, walk_z + 2.6),
+            at: Point3::new(-0.8, -0.75, walk_z + 3.4),
             aim: Point3::new(3.0, 0.0, walk_z),
             half_angle_rad: deg(40.0),
             share: 0.5,
@@ -363,7 +367,7 @@ impl Lighting {
             sky: Sky::of(c.time_of_day),
             lamps: lamps(lights, rig, c.walkway_lux()),
             fog_density_per_m: c.fog_density_per_m() as f32,
-            swell_dir,
+            swell_dir: swell_dir.filter(|_| c.ripples),
             time_s: time_s as f32,
         }
     }
@@ -405,7 +409,13 @@ mod tests {
 
     #[test]
     fn the_walkway_gets_its_design_illuminance_and_the_emergency_lighting_its_50_lux() {
-        for q in [JointVector::new(0.0, 0.0, 1.0), JointVector::new(0.6, 0.2, 2.5)] {
+        // level, then slewed and luffed up (the boom lights are on the king: they slew
+        // with the boom, but a luffed walkway tilts away from their aim)
+        for q in [
+            JointVector::new(0.0, 0.0, 1.0),
+            JointVector::new(0.6, 0.0, 2.5),
+            JointVector::new(0.6, 0.2, 2.5),
+        ] {
             let (model, rig) = rig(q);
             let lights = floodlights(&model);
             let mid = walkway(&model, &q);
@@ -419,13 +429,21 @@ mod tests {
             };
             let on = lamps(&lights, &rig, night.walkway_lux());
             let low = lamps(&lights, &rig, emergency.walkway_lux());
-            // at the boom lights' aim point (3 m along) the design value, from the shader's law
-            let e = illuminance_lux(&on, &mid[2].0, &mid[2].1);
-            assert!((e - WALKWAY_LUX).abs() / WALKWAY_LUX < 0.1, "{e} lx at the aim point");
-            // and no point of the walkway falls far below it
+            // the two boom lights alone put the design value on their aim point (3 m
+            // along), by the shader's law
+            let boom = lamps(&lights[..2], &rig, night.walkway_lux());
+            let e = illuminance_lux(&boom, &mid[2].0, &mid[2].1);
+            if q[1] == 0.0 {
+                assert!((e - WALKWAY_LUX).abs() / WALKWAY_LUX < 1e-6, "{e} lx at the aim point");
+            }
+            // with the others (the tip's and the deck's spill over) no point from 1 to
+            // 5 m along falls far below it, and the light is even enough (E_min / E_max
+            // at least 0.25, as EN 12464-2 asks of a walkway's uniformity)
+            let all: Vec<f64> = mid.iter().map(|(p, n)| illuminance_lux(&on, p, n)).collect();
+            let (lo, hi) = all.iter().fold((f64::MAX, 0.0f64), |(l, h), e| (l.min(*e), h.max(*e)));
+            assert!(lo > 0.5 * WALKWAY_LUX && lo / hi >= 0.25, "{all:?} lx");
             for (p, n) in &mid {
                 let e = illuminance_lux(&on, p, n);
-                assert!(e > 0.5 * WALKWAY_LUX, "{e} lx at {p}");
                 let e_low = illuminance_lux(&low, p, n);
                 assert!((e_low / e - EMERGENCY_LUX / WALKWAY_LUX).abs() < 1e-9);
             }

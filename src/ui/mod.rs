@@ -141,6 +141,8 @@ pub struct UiState {
     pub show_cctv: bool,
     /// The camera of the 3-D view this frame (for the cues drawn over it).
     pub view_camera: Option<crate::render::Camera>,
+    /// The renderer's texture the CCTV inset is drawn into (`None`: no renderer, no inset).
+    pub inset_texture: Option<egui::TextureId>,
 }
 
 impl UiState {
@@ -160,6 +162,7 @@ impl UiState {
             conditions: Default::default(),
             show_cctv: true,
             view_camera: None,
+            inset_texture: None,
         }
     }
 }

@@ -43,6 +43,7 @@ pub fn settings(ui: &mut egui::Ui, state: &mut UiState) {
             .fixed_decimals(0)
             .text("visibility m"),
     );
+    ui.checkbox(&mut c.ripples, "wind ripples on the sea");
     ui.checkbox(&mut state.show_cctv, "CCTV inset (tip camera)");
 }
 
@@ -59,38 +60,54 @@ pub fn inset_rect(central: egui::Rect) -> egui::Rect {
 
 /// The inset's rectangle in pixels (x, y, width, height), when it is shown.
 pub fn inset_pixels(state: &UiState, pixels_per_point: f32) -> Option<[u32; 4]> {
-    if !state.show_cctv || state.camera == Some(CameraPreset::Cctv) {
+    if !state.show_cctv || state.camera == Some(CameraPreset::Cctv) || state.inset_texture.is_none() {
         return None;
     }
     let r = inset_rect(state.central?);
     let px = |v: f32| (v * pixels_per_point).round().max(0.0) as u32;
-    Some([px(r.min.x), px(r.min.y), px(r.width()).max(1), px(r.height()).max(1)])
+    // a CCTV feed's resolution at most, shown scaled to the inset
+    let (w, h) = (px(r.width()).max(1), px(r.height()).max(1));
+    let scale = (CCTV_PIXELS.0 as f32 / w as f32).min(1.0);
+    let size = |v: u32| ((v as f32 * scale).round() as u32).max(1);
+    Some([px(r.min.x), px(r.min.y), size(w), size(h)])
 }
+
+/// The CCTV image's largest size, pixels (a 320 × 180 feed: the inset is small,
+/// and a software renderer pays for every pixel).
+pub const CCTV_PIXELS: (u32, u32) = (320, 180);
 
 /// Draws the overlays over the 3-D view `central` (points).
 pub fn overlays(ctx: &egui::Context, state: &UiState, status: &Status, central: egui::Rect) {
     let s = &status.sample;
     if state.show_cctv && state.camera != Some(CameraPreset::Cctv) {
         let r = inset_rect(central);
-        ctx.layer_painter(egui::LayerId::new(
-            egui::Order::Background,
-            egui::Id::unique("cctv frame"),
-        ))
-        .rect_stroke(
-            r,
-            0.0,
-            egui::Stroke::new(2.0, egui::Color32::from_gray(20)),
-            egui::StrokeKind::Outside,
-        );
+        // the image as an area of its own, shown before its captions so they lie on top
+        egui::Area::new(egui::Id::unique("cctv image"))
+            .fixed_pos(r.min)
+            .interactable(false)
+            .order(egui::Order::Background)
+            .show(ctx, |ui| {
+                if let Some(texture) = state.inset_texture {
+                    ui.add(egui::Image::new((texture, r.size())).alt_text("CCTV image from the gangway tip"));
+                } else {
+                    ui.allocate_space(r.size());
+                }
+                ui.painter().rect_stroke(
+                    r,
+                    0.0,
+                    egui::Stroke::new(2.0, egui::Color32::from_gray(20)),
+                    egui::StrokeKind::Outside,
+                );
+            });
         label(
             ctx,
             "cctv caption",
-            r.left_top() + egui::vec2(6.0, 6.0),
+            r.left_top() + egui::vec2(4.0, 4.0),
             egui::Align2::LEFT_TOP,
             "CCTV · tip",
         );
         if let Some(g) = s.gap_to_face_m {
-            let at = r.left_bottom() + egui::vec2(6.0, -6.0);
+            let at = r.left_bottom() + egui::vec2(4.0, -4.0);
             label(
                 ctx,
                 "cctv distance",
@@ -134,6 +151,8 @@ pub fn project(camera: &Camera, p: &nalgebra::Point3<f64>, central: egui::Rect) 
 /// A caption on a dark plate, anchored at `at` (an egui label: readable by
 /// screen readers and by the UI tests).
 fn label(ctx: &egui::Context, id: &str, at: egui::Pos2, align: egui::Align2, text: &str) {
+    // the inset's captions are smaller: the inset is a third of the view
+    let size = if id.starts_with("cctv") { 12.0 } else { 15.0 };
     egui::Area::new(egui::Id::unique(id))
         .fixed_pos(at)
         .pivot(align)
@@ -143,9 +162,9 @@ fn label(ctx: &egui::Context, id: &str, at: egui::Pos2, align: egui::Align2, tex
             egui::Frame::new()
                 .fill(egui::Color32::from_black_alpha(170))
                 .corner_radius(3.0)
-                .inner_margin(4.0)
+                .inner_margin(3.0)
                 .show(ui, |ui| {
-                    ui.label(egui::RichText::new(text).color(egui::Color32::WHITE).size(15.0));
+                    ui.label(egui::RichText::new(text).color(egui::Color32::WHITE).size(size));
                 });
         });
 }

@@ -30,6 +30,15 @@ const INITIAL_OBJECT_SLOTS: u64 = 64;
 
 const SEA_BLUE: [f32; 4] = [0.015, 0.09, 0.13, 1.0];
 
+fn scene_pipelines<'a>(p: &'a Pipelines, lamps: bool, ripples: bool, g: &'a GlobalsBinding) -> ScenePipelines<'a> {
+    ScenePipelines {
+        mesh: p.mesh(lamps, ripples),
+        sky: &p.sky,
+        globals: &g.with_shadow,
+        globals_only: &g.alone,
+    }
+}
+
 /// A globals buffer and its two bind groups (with and without the shadow map).
 struct GlobalsBinding {
     buffer: wgpu::Buffer,
@@ -94,6 +103,48 @@ struct Targets {
     depth: wgpu::TextureView,
 }
 
+/// A render target texture of `size` with `samples` per pixel.
+fn target_view(
+    device: &wgpu::Device,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    samples: u32,
+    usage: wgpu::TextureUsages,
+    label: &str,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: samples,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+impl InsetTarget {
+    fn views(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        msaa: u32,
+        size: (u32, u32),
+    ) -> (wgpu::TextureView, wgpu::TextureView, wgpu::TextureView) {
+        (
+            target_view(device, size, format, 1, wgpu::TextureUsages::TEXTURE_BINDING, "inset"),
+            target_view(device, size, format, msaa, wgpu::TextureUsages::empty(), "inset msaa"),
+            target_view(device, size, DEPTH, msaa, wgpu::TextureUsages::empty(), "inset depth"),
+        )
+    }
+}
+
 /// What to draw this frame.
 pub struct FrameInput<'a> {
     pub items: &'a [DrawItem],
@@ -126,11 +177,8 @@ pub struct Renderer {
     pub format: wgpu::TextureFormat,
     msaa: u32,
     pipelines: Pipelines,
-    globals_buf: wgpu::Buffer,
-    globals_bg: wgpu::BindGroup,
-    /// The globals alone (shadow and sky passes, which sample no shadow map).
-    globals_only_bg: wgpu::BindGroup,
-    /// The same for the inset's camera.
+    /// The frame's globals (camera, light) for the main view and for the inset's camera.
+    globals: GlobalsBinding,
     inset_globals: GlobalsBinding,
     objects: ObjectSlots,
     meshes: Vec<GpuMesh>,
@@ -138,7 +186,19 @@ pub struct Renderer {
     far_sea: GpuMesh,
     shadow_view: wgpu::TextureView,
     targets: Option<Targets>,
+    /// The CCTV inset's own image, shown by the panels (an egui texture).
+    inset: InsetTarget,
     pub egui: egui_wgpu::Renderer,
+}
+
+/// The inset's targets: its image (resolved, sampled by egui), the
+/// multisampled colour and the depth, all of the inset's size.
+struct InsetTarget {
+    size: (u32, u32),
+    image: wgpu::TextureView,
+    msaa_color: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    texture_id: egui::TextureId,
 }
 
 fn upload(device: &wgpu::Device, m: &Mesh, usage: wgpu::BufferUsages) -> GpuMesh {
@@ -232,9 +292,8 @@ impl Renderer {
         let msaa = if msaa >= 4 { 4 } else { 1 };
         let pipelines = Pipelines::new(&device, format, msaa);
         let (shadow_view, shadow_sampler) = shadow_map(&device);
-        let main = globals_binding(&device, &pipelines, &shadow_view, &shadow_sampler);
+        let globals = globals_binding(&device, &pipelines, &shadow_view, &shadow_sampler);
         let inset_globals = globals_binding(&device, &pipelines, &shadow_view, &shadow_sampler);
-        let (globals_buf, globals_bg, globals_only_bg) = (main.buffer, main.with_shadow, main.alone);
         let meshes = geometry
             .meshes
             .iter()
@@ -252,15 +311,26 @@ impl Renderer {
                 predictable_texture_filtering: true,
             },
         );
+        let mut egui = egui;
+        let inset = {
+            let size = (16, 9);
+            let (image, msaa_color, depth) = InsetTarget::views(&device, format, msaa, size);
+            let texture_id = egui.register_native_texture(&device, &image, wgpu::FilterMode::Linear);
+            InsetTarget {
+                size,
+                image,
+                msaa_color,
+                depth,
+                texture_id,
+            }
+        };
         Self {
             device,
             queue,
             format,
             msaa,
             pipelines,
-            globals_buf,
-            globals_bg,
-            globals_only_bg,
+            globals,
             inset_globals,
             objects,
             meshes,
@@ -268,6 +338,7 @@ impl Renderer {
             far_sea,
             shadow_view,
             targets: None,
+            inset,
             egui,
         }
     }
@@ -276,29 +347,46 @@ impl Renderer {
         if self.targets.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
-        let make = |format: wgpu::TextureFormat, label: &str| {
-            self.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: size.0,
-                        height: size.1,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: self.msaa,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
+        let make = |format, label| {
+            target_view(
+                &self.device,
+                size,
+                format,
+                self.msaa,
+                wgpu::TextureUsages::empty(),
+                label,
+            )
         };
         self.targets = Some(Targets {
             size,
             color: make(self.format, "msaa colour"),
             depth: make(DEPTH, "depth"),
         });
+    }
+
+    /// The egui texture the CCTV inset is drawn into (show it with `egui::Image`).
+    pub fn inset_texture(&self) -> egui::TextureId {
+        self.inset.texture_id
+    }
+
+    fn ensure_inset(&mut self, size: (u32, u32)) {
+        if self.inset.size == size {
+            return;
+        }
+        let (image, msaa_color, depth) = InsetTarget::views(&self.device, self.format, self.msaa, size);
+        self.egui.update_egui_texture_from_wgpu_texture(
+            &self.device,
+            &image,
+            wgpu::FilterMode::Linear,
+            self.inset.texture_id,
+        );
+        self.inset = InsetTarget {
+            size,
+            image,
+            msaa_color,
+            depth,
+            texture_id: self.inset.texture_id,
+        };
     }
 
     /// The frame's globals: the camera for a view of `aspect`, the sun's shadow
@@ -361,14 +449,13 @@ impl Renderer {
             .unwrap_or([0, 0, size.0, size.1]);
         let globals = Self::globals(frame, &frame.camera, viewport[2] as f32 / viewport[3] as f32);
         self.queue
-            .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&globals));
-        let inset = frame.inset.map(|(camera, [x, y, w, h])| {
-            let x = x.min(size.0 - 1);
-            let y = y.min(size.1 - 1);
-            (camera, [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)])
-        });
-        if let Some((camera, [_, _, w, h])) = &inset {
-            let g = Self::globals(frame, camera, *w as f32 / *h as f32);
+            .write_buffer(&self.globals.buffer, 0, bytemuck::bytes_of(&globals));
+        let inset = frame
+            .inset
+            .map(|(camera, [_, _, w, h])| (camera, (w.clamp(1, 4096), h.clamp(1, 4096))));
+        if let Some((camera, inset_size)) = &inset {
+            self.ensure_inset(*inset_size);
+            let g = Self::globals(frame, camera, inset_size.0 as f32 / inset_size.1 as f32);
             self.queue
                 .write_buffer(&self.inset_globals.buffer, 0, bytemuck::bytes_of(&g));
         }
@@ -406,10 +493,12 @@ impl Renderer {
             &mut encoder,
             &self.shadow_view,
             &self.pipelines.shadow,
-            &self.globals_only_bg,
+            &self.globals.alone,
             &self.objects,
             &items,
         );
+        let (lamps, ripples) = (!frame.lighting.lamps.is_empty(), frame.lighting.swell_dir.is_some());
+        self.pipelines.prepare_mesh(&self.device, lamps, ripples);
         let targets = self.targets.as_ref().expect("targets were just made");
         let mut scene = items;
         scene.push(Draw {
@@ -420,41 +509,34 @@ impl Renderer {
             slot: sea_slot + 1,
             mesh: &self.far_sea,
         });
-        let scene_target = |viewport, first| SceneTarget {
-            output: target,
-            msaa_color: (self.msaa > 1).then_some(&targets.color),
-            depth: &targets.depth,
-            viewport,
-            first,
-            // the inset pass after this one loads what this one drew
-            keep: first && inset.is_some(),
-        };
-        passes::scene_pass(
-            &mut encoder,
-            &scene_target(viewport, true),
-            &ScenePipelines {
-                mesh: &self.pipelines.mesh,
-                sky: &self.pipelines.sky,
-                globals: &self.globals_bg,
-                globals_only: &self.globals_only_bg,
-            },
-            &self.objects,
-            &scene,
-        );
-        if let Some((_, rect)) = inset {
+        // the inset first, into its own image (the panels show it)
+        if let Some((_, (w, h))) = inset {
+            let t = &self.inset;
             passes::scene_pass(
                 &mut encoder,
-                &scene_target(rect, false),
-                &ScenePipelines {
-                    mesh: &self.pipelines.mesh,
-                    sky: &self.pipelines.sky,
-                    globals: &self.inset_globals.with_shadow,
-                    globals_only: &self.inset_globals.alone,
+                &SceneTarget {
+                    output: &t.image,
+                    msaa_color: (self.msaa > 1).then_some(&t.msaa_color),
+                    depth: &t.depth,
+                    viewport: [0, 0, w, h],
                 },
+                &scene_pipelines(&self.pipelines, lamps, ripples, &self.inset_globals),
                 &self.objects,
                 &scene,
             );
         }
+        passes::scene_pass(
+            &mut encoder,
+            &SceneTarget {
+                output: target,
+                msaa_color: (self.msaa > 1).then_some(&targets.color),
+                depth: &targets.depth,
+                viewport,
+            },
+            &scene_pipelines(&self.pipelines, lamps, ripples, &self.globals),
+            &self.objects,
+            &scene,
+        );
         drop(scene);
         let extra = match ui {
             Some(ui) => passes::ui_pass(

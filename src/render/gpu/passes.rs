@@ -56,10 +56,6 @@ pub(super) struct SceneTarget<'a> {
     pub depth: &'a wgpu::TextureView,
     /// x, y, width, height in pixels.
     pub viewport: [u32; 4],
-    /// The frame's first scene pass clears; a later one (the inset) draws over it.
-    pub first: bool,
-    /// Keep the multisampled colour for a later pass.
-    pub keep: bool,
 }
 
 /// What the scene pass binds.
@@ -78,11 +74,7 @@ pub(super) fn scene_pass(
     objects: &ObjectSlots,
     draws: &[Draw<'_>],
 ) {
-    let clear = if target.first {
-        wgpu::LoadOp::Clear(wgpu::Color::BLACK)
-    } else {
-        wgpu::LoadOp::Load
-    };
+    let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
     let color = match target.msaa_color {
         Some(ms) => wgpu::RenderPassColorAttachment {
             view: ms,
@@ -90,11 +82,7 @@ pub(super) fn scene_pass(
             resolve_target: Some(target.output),
             ops: wgpu::Operations {
                 load: clear,
-                store: if target.keep {
-                    wgpu::StoreOp::Store
-                } else {
-                    wgpu::StoreOp::Discard
-                },
+                store: wgpu::StoreOp::Discard,
             },
         },
         None => wgpu::RenderPassColorAttachment {

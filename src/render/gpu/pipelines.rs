@@ -6,7 +6,15 @@ use super::uniforms::Vertex;
 use super::DEPTH;
 
 pub(super) struct Pipelines {
-    pub mesh: wgpu::RenderPipeline,
+    /// The mesh pipeline specialised for (floodlights, ripples): `mesh.wgsl`'s
+    /// override constants `LAMPS` and `RIPPLES` fold the unused code away, which
+    /// a software rasteriser would otherwise run for every pixel (measured on
+    /// lavapipe: 2 FPS of 13). Made when first needed.
+    mesh: [Option<wgpu::RenderPipeline>; 4],
+    mesh_layout: wgpu::PipelineLayout,
+    mesh_shader: wgpu::ShaderModule,
+    format: wgpu::TextureFormat,
+    msaa: u32,
     pub shadow: wgpu::RenderPipeline,
     pub sky: wgpu::RenderPipeline,
     /// Globals, shadow map and its sampler (the mesh pass).
@@ -65,6 +73,8 @@ struct Spec<'a> {
     vertex_entry: &'a str,
     /// `None`: depth only.
     fragment_entry: Option<&'a str>,
+    /// Values of the shader's override constants.
+    constants: &'a [(&'a str, f64)],
     /// `None`: no vertex buffer (the sky's full-screen triangle).
     vertex_layout: Option<wgpu::VertexBufferLayout<'a>>,
     primitive: wgpu::PrimitiveState,
@@ -90,7 +100,10 @@ fn pipeline(device: &wgpu::Device, spec: &Spec<'_>) -> wgpu::RenderPipeline {
         fragment: spec.fragment_entry.map(|entry| wgpu::FragmentState {
             module: spec.module,
             entry_point: Some(entry),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.constants,
+                ..Default::default()
+            },
             targets: spec.targets,
         }),
         multiview_mask: None,
@@ -98,7 +111,79 @@ fn pipeline(device: &wgpu::Device, spec: &Spec<'_>) -> wgpu::RenderPipeline {
     })
 }
 
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &VERTEX_ATTRIBUTES,
+    }
+}
+
+/// Two-sided: the shader turns a back face's normal to the viewer.
+const PRIMITIVE: wgpu::PrimitiveState = wgpu::PrimitiveState {
+    topology: wgpu::PrimitiveTopology::TriangleList,
+    strip_index_format: None,
+    front_face: wgpu::FrontFace::Ccw,
+    cull_mode: None,
+    unclipped_depth: false,
+    polygon_mode: wgpu::PolygonMode::Fill,
+    conservative: false,
+};
+
+fn color_targets(format: wgpu::TextureFormat) -> [Option<wgpu::ColorTargetState>; 1] {
+    [Some(wgpu::ColorTargetState {
+        format,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    })]
+}
+
+fn mesh_variant(lamps: bool, ripples: bool) -> usize {
+    usize::from(lamps) | (usize::from(ripples) << 1)
+}
+
 impl Pipelines {
+    /// The mesh pipeline with the floodlights summed (`lamps`) and the water's
+    /// ripples drawn (`ripples`), made on first use.
+    pub fn prepare_mesh(&mut self, device: &wgpu::Device, lamps: bool, ripples: bool) {
+        let k = mesh_variant(lamps, ripples);
+        let (layout, module, format, msaa) = (&self.mesh_layout, &self.mesh_shader, self.format, self.msaa);
+        self.mesh[k].get_or_insert_with(|| {
+            let constants = [
+                ("LAMPS", f64::from(u8::from(lamps))),
+                ("RIPPLES", f64::from(u8::from(ripples))),
+            ];
+            pipeline(
+                device,
+                &Spec {
+                    label: "mesh",
+                    layout,
+                    module,
+                    vertex_entry: "vs_main",
+                    fragment_entry: Some("fs_main"),
+                    vertex_layout: Some(vertex_layout()),
+                    constants: &constants,
+                    primitive: PRIMITIVE,
+                    depth: depth(true, wgpu::CompareFunction::Less, Default::default()),
+                    multisample: wgpu::MultisampleState {
+                        count: msaa,
+                        ..Default::default()
+                    },
+                    targets: &color_targets(format),
+                },
+            )
+        });
+    }
+
+    /// The mesh pipeline [`Self::prepare_mesh`] made.
+    pub fn mesh(&self, lamps: bool, ripples: bool) -> &wgpu::RenderPipeline {
+        self.mesh[mesh_variant(lamps, ripples)]
+            .as_ref()
+            .expect("prepare_mesh runs before the pass")
+    }
+
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, msaa: u32) -> Self {
         let mesh_shader = shader(device, "mesh.wgsl", include_str!("../../../shaders/mesh.wgsl"));
         let sky_shader = shader(device, "sky.wgsl", include_str!("../../../shaders/sky.wgsl"));
@@ -132,39 +217,14 @@ impl Pipelines {
             label: Some("object"),
             entries: &[uniform(0, true)],
         });
-        let vertex_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Vertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-        };
-        let primitive = wgpu::PrimitiveState {
-            cull_mode: None,
-            ..Default::default()
-        };
-        let color_targets = [Some(wgpu::ColorTargetState {
-            format,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
+        let vertex_layout = vertex_layout();
+        let primitive = PRIMITIVE;
+        let color_targets = color_targets(format);
         let multisample = wgpu::MultisampleState {
             count: msaa,
             ..Default::default()
         };
-        let mesh = pipeline(
-            device,
-            &Spec {
-                label: "mesh",
-                layout: &layout(device, "mesh", &[&globals_layout, &object_layout]),
-                module: &mesh_shader,
-                vertex_entry: "vs_main",
-                fragment_entry: Some("fs_main"),
-                vertex_layout: Some(vertex_layout.clone()),
-                primitive,
-                depth: depth(true, wgpu::CompareFunction::Less, Default::default()),
-                multisample,
-                targets: &color_targets,
-            },
-        );
+        let mesh_layout = layout(device, "mesh", &[&globals_layout, &object_layout]);
         // depth bias against shadow acne on the lit faces
         let shadow_bias = wgpu::DepthBiasState {
             constant: 2,
@@ -180,6 +240,7 @@ impl Pipelines {
                 vertex_entry: "vs_shadow",
                 fragment_entry: None,
                 vertex_layout: Some(vertex_layout),
+                constants: &[],
                 primitive,
                 depth: depth(true, wgpu::CompareFunction::Less, shadow_bias),
                 multisample: Default::default(),
@@ -195,6 +256,7 @@ impl Pipelines {
                 vertex_entry: "vs_main",
                 fragment_entry: Some("fs_main"),
                 vertex_layout: None,
+                constants: &[],
                 primitive: Default::default(),
                 depth: depth(false, wgpu::CompareFunction::LessEqual, Default::default()),
                 multisample,
@@ -202,7 +264,11 @@ impl Pipelines {
             },
         );
         Self {
-            mesh,
+            mesh: Default::default(),
+            mesh_layout,
+            mesh_shader,
+            format,
+            msaa,
             shadow,
             sky,
             globals_layout,

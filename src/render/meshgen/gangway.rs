@@ -39,8 +39,8 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
 
     // pedestal: a flanged column; the stair up to the landing behind the king
     let mut b = MeshBuilder::new();
-    b.cylinder_z(ped.centre.x, ped.centre.y, ped.radius, ped.z0, ped.z0 + 0.12, 40);
-    b.cylinder_z(ped.centre.x, ped.centre.y, 0.9 * ped.radius, ped.z0 + 0.12, ped.z1, 40);
+    b.cylinder_z(ped.centre.x, ped.centre.y, ped.radius, ped.z0, ped.z0 + 0.12, 24);
+    b.cylinder_z(ped.centre.x, ped.centre.y, 0.9 * ped.radius, ped.z0 + 0.12, ped.z1, 24);
     push(out, "pedestal", "pedestal", b);
 
     let mut s = MeshBuilder::new();
@@ -68,8 +68,8 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
         let (top, bottom) = (Vec3::new(land_x, y, land_z), Vec3::new(foot_x, y, ped.z0));
         s.beam(bottom, top, 0.05, 0.25, Vec3::Z);
         let up = Vec3::Z * RAIL_M;
-        s.tube(bottom + up, top + up, 0.025, 8);
-        s.tube(top + up, Vec3::new(back, y, land_z) + up, 0.025, 8);
+        s.tube(bottom + up, top + up, 0.025, 6);
+        s.tube(top + up, Vec3::new(back, y, land_z) + up, 0.025, 6);
         for p in [bottom, top, Vec3::new(back, y, land_z)] {
             s.tube(p, p + up, 0.02, 6);
         }
@@ -78,9 +78,9 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
 
     // king: the slewing ring on the pedestal, the column, the cheeks that carry the luffing pin
     let mut r = MeshBuilder::new();
-    r.cylinder_z(0.0, 0.0, 0.95 * ped.radius, ped.z1, ped.z1 + 0.15, 48);
-    for k in 0..24 {
-        let a = std::f32::consts::TAU * k as f32 / 24.0;
+    r.cylinder_z(0.0, 0.0, 0.95 * ped.radius, ped.z1, ped.z1 + 0.15, 24);
+    for k in 0..12 {
+        let a = std::f32::consts::TAU * k as f32 / 12.0;
         let p = Vec3::new(a.cos(), a.sin(), 0.0) * (0.95 * ped.radius + 0.01);
         r.aabb(
             p - Vec3::new(0.03, 0.03, 0.0) + Vec3::Z * ped.z1,
@@ -91,7 +91,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
 
     let mut k = MeshBuilder::new();
     let half_w = 0.5 * luff.size().y;
-    k.cylinder_z(0.0, 0.0, 0.7 * ped.radius, ped.z1 + 0.15, pin.z - 0.35, 36);
+    k.cylinder_z(0.0, 0.0, 0.7 * ped.radius, ped.z1 + 0.15, pin.z - 0.35, 24);
     k.aabb(
         Vec3::new(-0.6, -half_w - 0.1, pin.z - 0.45),
         Vec3::new(0.6, half_w + 0.1, pin.z - 0.3),
@@ -152,7 +152,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
     let mut h = MeshBuilder::new();
     for y in [luff.lo.y + 0.03, luff.hi.y - 0.03] {
         let at = |x: f32, z: f32| Vec3::new(x, y, z);
-        h.tube(at(x0, luff.hi.z - 0.03), at(x1, luff.hi.z - 0.03), 0.035, 10);
+        h.tube(at(x0, luff.hi.z - 0.03), at(x1, luff.hi.z - 0.03), 0.035, 6);
         h.tube(
             at(x0, 0.5 * (kick + luff.hi.z)),
             at(x1, 0.5 * (kick + luff.hi.z)),
@@ -161,7 +161,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
         );
         for i in 0..=bays {
             let x = x0 + bay * i as f32;
-            h.tube(at(x, kick), at(x, luff.hi.z), 0.025, 8);
+            h.tube(at(x, kick), at(x, luff.hi.z), 0.025, 6);
             if i < bays {
                 let (a, b) = if i % 2 == 0 { (x, x + bay) } else { (x + bay, x) };
                 h.tube(at(a, kick), at(b, luff.hi.z - 0.03), 0.018, 6);
@@ -204,11 +204,11 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
     for y in [-gw, gw] {
         let at = |x: f32, z: f32| Vec3::new(x, y, z);
         let top = walk + RAIL_M - 0.05;
-        tr.tube(at(tele.lo.x, top), at(tele.hi.x - 0.06, top), 0.03, 10);
-        tr.tube(at(tele.lo.x, walk + 0.5), at(tele.hi.x - 0.06, walk + 0.5), 0.018, 8);
+        tr.tube(at(tele.lo.x, top), at(tele.hi.x - 0.06, top), 0.03, 6);
+        tr.tube(at(tele.lo.x, walk + 0.5), at(tele.hi.x - 0.06, walk + 0.5), 0.018, 6);
         for i in 0..=posts {
             let x = tele.lo.x + (tele.size().x - 0.06) * i as f32 / posts as f32;
-            tr.tube(at(x, walk), at(x, top), 0.022, 8);
+            tr.tube(at(x, walk), at(x, top), 0.022, 6);
         }
     }
     push(out, "tele_handrails", "tele_boom", tr);

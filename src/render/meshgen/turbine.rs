@@ -25,7 +25,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
     let x_tube = mp.centre.x - mp.radius - 0.55;
     let (z_low, z_top) = (STILL_WATER_Z_M as f32 - 3.0, platform.z + deck.lo.z);
     for y in [-0.9f32, 0.9] {
-        bl.tube(Vec3::new(x_tube, y, z_low), Vec3::new(x_tube, y, z_top), 0.16, 16);
+        bl.tube(Vec3::new(x_tube, y, z_low), Vec3::new(x_tube, y, z_top), 0.16, 12);
         let mut z = z_low + 0.5;
         while z < z_top {
             bl.beam(
@@ -101,7 +101,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
     let mid = hi.z + 0.5 * RAIL_M;
     let mut rail = |a: Vec3, b: Vec3, posts: usize| {
         for z in [top, mid] {
-            fr.tube(Vec3::new(a.x, a.y, z), Vec3::new(b.x, b.y, z), 0.03, 8);
+            fr.tube(Vec3::new(a.x, a.y, z), Vec3::new(b.x, b.y, z), 0.03, 6);
         }
         fr.beam(
             Vec3::new(a.x, a.y, hi.z + 0.075),
@@ -112,7 +112,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
         );
         for i in 0..=posts {
             let p = a + (b - a) * (i as f32 / posts as f32);
-            fr.tube(Vec3::new(p.x, p.y, hi.z), Vec3::new(p.x, p.y, top), 0.03, 8);
+            fr.tube(Vec3::new(p.x, p.y, hi.z), Vec3::new(p.x, p.y, top), 0.03, 6);
         }
     };
     let (ex, ey) = (lo.x + 0.03, hi.y - 0.03);

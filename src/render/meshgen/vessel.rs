@@ -9,7 +9,7 @@ use glam::Vec3;
 /// Bulwark height above the deck, m (SOLAS asks for at least 1 m).
 const BULWARK_M: f32 = 1.1;
 /// Sections along the bow (the midbody needs only its two ends).
-const BOW_SECTIONS: usize = 24;
+const BOW_SECTIONS: usize = 16;
 
 /// Half-breadths of a hull section at bow fraction `f` (0: midbody, 1: stem):
 /// (deck edge, waterline, bilge) in m. The deck narrows slowest, so the bow flares.
