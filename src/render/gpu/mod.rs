@@ -479,13 +479,21 @@ impl Renderer {
             let v = vertices(frame.sea_positions, frame.sea_normals);
             self.queue.write_buffer(&self.sea.vertices, 0, bytemuck::cast_slice(&v));
         }
-        let items: Vec<Draw> = frame
+        // nearest first, so that the depth test spares the shading of what lies
+        // behind (the scene is opaque: the order changes no pixel's colour)
+        let eye = frame.camera.eye;
+        let mut order: Vec<(f32, usize)> = frame
             .items
             .iter()
             .enumerate()
-            .map(|(slot, item)| Draw {
+            .map(|(slot, item)| (item.world_from_mesh.w_axis.truncate().distance_squared(eye), slot))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let items: Vec<Draw> = order
+            .into_iter()
+            .map(|(_, slot)| Draw {
                 slot,
-                mesh: &self.meshes[item.mesh],
+                mesh: &self.meshes[frame.items[slot].mesh],
             })
             .collect();
         let mut encoder = self.device.create_command_encoder(&Default::default());
