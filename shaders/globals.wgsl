@@ -23,7 +23,7 @@ struct Globals {
     sun_color: vec4<f32>,
     ambient_sky: vec4<f32>,
     ambient_ground: vec4<f32>,
-    // xy: swell direction; z: time, s; w: 1 to draw ripples
+    // xy: swell direction; z: time, s (the RIPPLES pipeline reads it)
     swell: vec4<f32>,
     // x: lights in use
     light_count: vec4<f32>,

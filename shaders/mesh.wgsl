@@ -73,7 +73,7 @@ fn floodlit(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 // Wind ripples riding on the model's waves, their crests across the swell
 // direction and moving with it (normals only: the elevation stays the model's).
 fn ripple_normal(world: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    if (!RIPPLES || g.swell.w < 0.5) {
+    if (!RIPPLES) {
         return n;
     }
     let d = g.swell.xy;
@@ -102,6 +102,7 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
     if (obj.params.y < 0.5) {
         lit = shadow_factor(in.world, n_dot_l);
     }
+    // the sun's display colour; highlights scale with it against the day's 1.7
     let sun = g.sun_color.rgb;
     // hemisphere ambient: sky from above, sea bounce from below
     let ambient = mix(g.ambient_ground.rgb, g.ambient_sky.rgb, n.z * 0.5 + 0.5);

@@ -128,7 +128,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
         state.inset_texture = Some(off.renderer.inset_texture());
         let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
         frame.viewport = Some(painted.viewport);
-        frame.inset = crate::ui::view::inset_pixels(&state, 1.0).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
+        frame.set_inset(crate::ui::view::inset_size_px(&state, 1.0));
         off.render(
             &frame.input(),
             Some(crate::render::UiPaint {

@@ -539,8 +539,7 @@ impl Running {
         ));
         // the CCTV feed at every second frame (the inset keeps the last image between)
         if self.total_frames.is_multiple_of(2) {
-            frame.inset =
-                ui::view::inset_pixels(&self.ui_state, ppp).map(|r| (CameraPreset::Cctv.camera(&frame.rig), r));
+            frame.set_inset(ui::view::inset_size_px(&self.ui_state, ppp));
         }
         let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
         let textures = std::mem::take(&mut out.textures_delta);

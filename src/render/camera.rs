@@ -73,16 +73,30 @@ impl CameraRig {
         q: &crate::kinematics::JointVector,
     ) -> Self {
         let poses = crate::kinematics::link_poses_in_world(model, world_from_vessel, q);
-        let king = model.bodies[0].link;
-        // the contract names the bumper's link `tip`; its orientation is the telescope's
-        let tip = poses[model.link_index("tip").unwrap_or(poses.len() - 1)];
-        let tip_point = world_from_vessel * crate::kinematics::tip_in_base(model, q);
+        Self::from_poses(
+            model,
+            world_from_vessel,
+            &poses,
+            super::meshgen::console_eye_in_king(model),
+        )
+    }
+
+    /// The rig from the link poses in the world (`link_poses_in_world`), with
+    /// the console's eye in the king's frame (see `meshgen::console_eye_in_king`).
+    pub fn from_poses(
+        model: &crate::model::Model,
+        world_from_vessel: &Isometry3<f64>,
+        poses: &[Isometry3<f64>],
+        console_eye_in_king: Point3<f64>,
+    ) -> Self {
+        // the `tip` link's origin is the bumper point; its axes are the telescope's
+        let world_from_tip = poses[model.tip_link];
         Self {
             world_from_vessel: *world_from_vessel,
-            world_from_king: poses[king],
-            world_from_tip: Isometry3::from_parts(tip_point.coords.into(), tip.rotation),
-            tip: tip_point,
-            console_eye_in_king: super::meshgen::console_eye_in_king(model),
+            world_from_king: poses[model.bodies[crate::model::SLEW].link],
+            world_from_tip,
+            tip: Point3::from(world_from_tip.translation.vector),
+            console_eye_in_king,
         }
     }
 }

@@ -201,7 +201,17 @@ impl SceneGeometry {
         target: Option<&Point3<f64>>,
         lamp: Option<[f32; 4]>,
     ) -> Vec<DrawItem> {
-        let poses = link_poses_in_world(model, world_from_vessel, q);
+        self.draw_items_at(model, &link_poses_in_world(model, world_from_vessel, q), target, lamp)
+    }
+
+    /// As [`Self::draw_items`], from the link poses in the world.
+    pub fn draw_items_at(
+        &self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        target: Option<&Point3<f64>>,
+        lamp: Option<[f32; 4]>,
+    ) -> Vec<DrawItem> {
         let mut items: Vec<DrawItem> = self
             .visuals
             .iter()
@@ -253,7 +263,7 @@ impl SceneGeometry {
             });
         }
         if let Some(rgba) = lamp {
-            let p = traffic_light_in_world(model, &poses);
+            let p = traffic_light_in_world(model, poses);
             let rot = poses[model.vessel_link].rotation;
             let at = |dz: f64| Isometry3::from_parts(nalgebra::Translation3::new(p.x, p.y, p.z + dz), rot);
             // a dark housing on a post, the lamp in front of it

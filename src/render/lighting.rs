@@ -161,18 +161,12 @@ pub struct Lamp {
 /// lighting the landing zone, two on the accommodation front lighting the
 /// deck and the stair, one on the turbine's platform.
 pub fn floodlights(model: &crate::model::Model) -> Vec<Floodlight> {
-    let offset = |child: &str| {
-        model
-            .link_index(child)
-            .map(|i| model.links[i].parent_from_joint.translation.vector)
-            .unwrap_or_else(Vector3::zeros)
-    };
-    let pin = offset("luff_boom");
-    let walk_z = pin.z + 0.41;
+    let walk_z = super::meshgen::walkway_in_king_z_m(model);
+    // the face is fixed in the world: any joint values place it
     let poses =
         crate::kinematics::link_poses_in_world(model, &Isometry3::identity(), &crate::kinematics::JointVector::zeros());
     let face = model
-        .link_index("platform_face")
+        .platform_face_link
         .map_or_else(|| Vector3::new(9.3, 0.0, 1.8), |i| poses[i].translation.vector);
     let deg = f64::to_radians;
     vec![

@@ -16,6 +16,8 @@ pub struct SceneView {
     pub geometry: SceneGeometry,
     pub sea: SeaGrid,
     pub floodlights: Vec<Floodlight>,
+    /// The console camera's eye in the king's frame (from the URDF, made once).
+    pub console_eye_in_king: nalgebra::Point3<f64>,
 }
 
 /// One frame's data (owned; [`FrameData::input`] borrows it for the renderer).
@@ -31,11 +33,16 @@ pub struct FrameData {
     pub sea_centre: [f32; 2],
     /// The cameras' rig at this instant (for an inset's camera).
     pub rig: CameraRig,
-    /// The CCTV inset: its camera and where it goes (pixels).
-    pub inset: Option<(Camera, [u32; 4])>,
+    /// The CCTV inset: its camera and its image's size (pixels).
+    pub inset: Option<(Camera, (u32, u32))>,
 }
 
 impl FrameData {
+    /// Draws the CCTV inset this frame into an image of `size` pixels (`None`: not this frame).
+    pub fn set_inset(&mut self, size: Option<(u32, u32)>) {
+        self.inset = size.map(|s| (super::CameraPreset::Cctv.camera(&self.rig), s));
+    }
+
     pub fn input(&self) -> FrameInput<'_> {
         FrameInput {
             items: &self.items,
@@ -58,6 +65,7 @@ impl SceneView {
             geometry: SceneGeometry::new(model)?,
             sea: SeaGrid::new(96, 600.0),
             floodlights: floodlights(model),
+            console_eye_in_king: super::meshgen::console_eye_in_king(model),
         })
     }
 
@@ -77,10 +85,10 @@ impl SceneView {
     ) -> FrameData {
         let pose = Self::world_from_vessel(sample);
         let target = sample.control.target_in_world;
-        let items = self.geometry.draw_items(
+        let poses = crate::kinematics::link_poses_in_world(model, &pose, &sample.joints.position);
+        let items = self.geometry.draw_items_at(
             model,
-            &pose,
-            &sample.joints.position,
+            &poses,
             target.as_ref(),
             Some(super::frame::lamp_rgba(
                 sample.control.safety.state.light(),
@@ -91,7 +99,7 @@ impl SceneView {
         let sea = self
             .sea
             .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);
-        let rig = CameraRig::new(model, &pose, &sample.joints.position);
+        let rig = CameraRig::from_poses(model, &pose, &poses, self.console_eye_in_king);
         FrameData {
             items,
             lighting: Lighting::new(conditions, &self.floodlights, &rig, sea.swell_dir, sample.t_s),

@@ -58,18 +58,18 @@ pub fn inset_rect(central: egui::Rect) -> egui::Rect {
     )
 }
 
-/// The inset's rectangle in pixels (x, y, width, height), when it is shown.
-pub fn inset_pixels(state: &UiState, pixels_per_point: f32) -> Option<[u32; 4]> {
+/// The size of the inset's image, pixels, when it is shown: the inset's
+/// rectangle, or a CCTV feed's resolution at most (shown scaled to the inset).
+pub fn inset_size_px(state: &UiState, pixels_per_point: f32) -> Option<(u32, u32)> {
     if !state.show_cctv || state.camera == Some(CameraPreset::Cctv) || state.inset_texture.is_none() {
         return None;
     }
     let r = inset_rect(state.central?);
     let px = |v: f32| (v * pixels_per_point).round().max(0.0) as u32;
-    // a CCTV feed's resolution at most, shown scaled to the inset
     let (w, h) = (px(r.width()).max(1), px(r.height()).max(1));
     let scale = (CCTV_PIXELS.0 as f32 / w as f32).min(1.0);
     let size = |v: u32| ((v as f32 * scale).round() as u32).max(1);
-    Some([px(r.min.x), px(r.min.y), size(w), size(h)])
+    Some((size(w), size(h)))
 }
 
 /// The CCTV image's largest size, pixels (a 320 × 180 feed: the inset is small,

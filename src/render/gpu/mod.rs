@@ -159,8 +159,9 @@ pub struct FrameInput<'a> {
     pub lighting: &'a Lighting,
     /// Where the sea grid is centred (x, y), m: the open sea beyond it is a ring around it.
     pub sea_centre: [f32; 2],
-    /// A second view drawn over the first: the CCTV inset (camera, x, y, width, height).
-    pub inset: Option<(Camera, [u32; 4])>,
+    /// A second view, drawn into its own image (the panels show it): the CCTV
+    /// inset's camera and the image's width and height, pixels.
+    pub inset: Option<(Camera, (u32, u32))>,
 }
 
 /// egui's output for this frame.
@@ -301,7 +302,7 @@ impl Renderer {
             .collect();
         let (sea_gpu, far_sea) = sea_meshes(&device, sea);
         let objects = ObjectSlots::new(&device, &pipelines.object_layout, INITIAL_OBJECT_SLOTS);
-        let egui = egui_wgpu::Renderer::new(
+        let mut egui = egui_wgpu::Renderer::new(
             &device,
             format,
             egui_wgpu::RendererOptions {
@@ -311,7 +312,6 @@ impl Renderer {
                 predictable_texture_filtering: true,
             },
         );
-        let mut egui = egui;
         let inset = {
             let size = (16, 9);
             let (image, msaa_color, depth) = InsetTarget::views(&device, format, msaa, size);
@@ -417,7 +417,7 @@ impl Renderer {
                 color: Vec4::new(i, i * 0.93, i * 0.82, lamp.cos_inner as f32),
             };
         }
-        let swell = l.swell_dir.map_or(Vec4::ZERO, |[x, y]| Vec4::new(x, y, l.time_s, 1.0));
+        let swell = l.swell_dir.map_or(Vec4::ZERO, |[x, y]| Vec4::new(x, y, l.time_s, 0.0));
         Globals {
             view_proj: vp,
             light_view_proj: light_vp,
@@ -426,7 +426,7 @@ impl Renderer {
             sun_dir: sun.extend(1.0 / SHADOW_SIZE as f32),
             fog: sky.horizon_rgb.extend(l.fog_density_per_m),
             sky_top: sky.zenith_rgb.extend(1.0),
-            sun_color: (sky.sun_rgb * sky.sun_lux * e * 1.0).extend(sky.disc),
+            sun_color: (sky.sun_rgb * sky.sun_lux * e).extend(sky.disc),
             ambient_sky: (sky.sky_ambient_lux * e).extend(0.0),
             ambient_ground: (sky.ground_ambient_lux * e).extend(0.0),
             swell,
@@ -452,7 +452,7 @@ impl Renderer {
             .write_buffer(&self.globals.buffer, 0, bytemuck::bytes_of(&globals));
         let inset = frame
             .inset
-            .map(|(camera, [_, _, w, h])| (camera, (w.clamp(1, 4096), h.clamp(1, 4096))));
+            .map(|(camera, (w, h))| (camera, (w.clamp(1, 4096), h.clamp(1, 4096))));
         if let Some((camera, inset_size)) = &inset {
             self.ensure_inset(*inset_size);
             let g = Self::globals(frame, camera, inset_size.0 as f32 / inset_size.1 as f32);

@@ -23,7 +23,8 @@ pub(super) struct Globals {
     /// Ambient display colours from the sky above and the sea below.
     pub ambient_sky: Vec4,
     pub ambient_ground: Vec4,
-    /// xy: unit swell direction (where the waves go); z: time, s; w: 1 to draw ripples.
+    /// xy: unit swell direction (where the waves go); z: time, s (read by the
+    /// `RIPPLES` pipeline only, which a frame without a swell does not use).
     pub swell: Vec4,
     /// x: how many of `lights` are in use.
     pub light_count: Vec4,

@@ -18,14 +18,15 @@ const GOING_M: f32 = 0.25;
 
 /// The walking surface of the telescopic section in its own frame (z), m: the
 /// top of its envelope.
-fn walk_z(tele_hi_z: f32) -> f32 {
+pub(super) fn walk_z(tele_hi_z: f32) -> f32 {
     tele_hi_z + 0.01
 }
 
 /// Where the operator's eye is at the console, in the king's frame, m: 1.65 m
-/// above the operator's platform (level with the walkway), beside the root.
-pub(super) fn console_eye(pin_z_m: f32, walk_above_pin_m: f32) -> Vec3 {
-    Vec3::new(-0.45, -1.05, pin_z_m + walk_above_pin_m + 1.65)
+/// above the operator's platform (level with the walkway, `walkway_z_m` in the
+/// king's frame), beside the root.
+pub(super) fn console_eye(walkway_z_m: f32) -> Vec3 {
+    Vec3::new(-0.45, -1.05, walkway_z_m + 1.65)
 }
 
 pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), MeshGenError> {
@@ -103,7 +104,7 @@ pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), Mes
         );
     }
     // the operator's platform beside the root, and its console
-    let eye = console_eye(pin.z, walk);
+    let eye = console_eye(land_z);
     k.aabb(
         Vec3::new(-1.0, -1.55, land_z - 0.08),
         Vec3::new(0.2, -half_w - 0.12, land_z),

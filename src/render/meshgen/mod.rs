@@ -148,14 +148,21 @@ impl Dims<'_> {
     }
 }
 
-/// The operator's eye at the console, in the king's frame, m. Without the
-/// telescopic section's envelope (a user URDF of primitives) the walkway is
-/// taken 0.4 m above the luffing pin.
+/// The walking surface's height in the king's frame with the boom level, m:
+/// the luffing pin (the luff joint's origin) plus the telescopic section's
+/// walkway ([`gangway`] builds it on top of that envelope). Without the
+/// envelope (a user URDF of primitives) the walkway is taken 0.4 m above the pin.
+pub fn walkway_in_king_z_m(model: &Model) -> f64 {
+    let pin_z = model.bodies[crate::model::LUFF].parent_from_joint.translation.z;
+    let walk = Dims { model }
+        .boxed("tele_boom", "boom", "telescopic section")
+        .map_or(0.4, |t| gangway::walk_z(t.hi.z) as f64);
+    pin_z + walk
+}
+
+/// The operator's eye at the console, in the king's frame, m.
 pub fn console_eye_in_king(model: &Model) -> nalgebra::Point3<f64> {
-    let d = Dims { model };
-    let pin_z = d.joint_offset("luff_boom").map_or(1.8, |p| p.z);
-    let walk = d.boxed("tele_boom", "boom", "").map_or(0.4, |t| t.hi.z + 0.01);
-    let e = gangway::console_eye(pin_z, walk);
+    let e = gangway::console_eye(walkway_in_king_z_m(model) as f32);
     nalgebra::Point3::new(e.x as f64, e.y as f64, e.z as f64)
 }
 
