@@ -127,33 +127,51 @@ fn rss_kb() -> u64 {
         .unwrap_or(0)
 }
 
-/// Seeking in a 1-hour recording (issue 11: under 1 s to any point): the
-/// playback's first pass (checkpoints every 10 s) is set up once, then a seek
-/// to 35 min 59.998 s, the farthest past a checkpoint, is timed.
+/// Seeking in a 1-hour recording (issue 11: under 1 s to any point). The
+/// recording is made once by a live session with a recorder (checkpoints every
+/// 10 s in the file); opening it from its checkpoints and, for comparison,
+/// with a first pass (its checkpoints dropped) are timed once each, then a
+/// seek to 35 min 59.998 s, the farthest past a checkpoint, is timed.
 fn seek(c: &mut Criterion) {
     use gangway_sim::record::{Header, Recorder, Recording};
+    use std::sync::{Arc, Mutex};
     let sc = gangway_sim::Scenario::load("amc-irregular").unwrap();
     let source = Default::default();
     let path = std::env::temp_dir().join(format!("gangway-bench-seek-{}.jsonl", std::process::id()));
     let mut header = Header::new(&sc, &source, None, None).unwrap();
     header.duration_s = Some(3600.0);
-    let mut rec = Recorder::create(&path, &header).unwrap();
-    rec.record(1000, &gangway_sim::Action::Joystick([0.2, 0.0, 0.0]));
-    rec.record(3000, &gangway_sim::Action::Joystick([0.0; 3]));
-    rec.end(1_800_000);
-    drop(rec);
+    let rec = Arc::new(Mutex::new(Recorder::create(&path, &header).unwrap()));
+    let mut live = gangway_sim::Session::load(sc.clone(), &source, &Default::default()).unwrap();
+    Recorder::attach(rec.clone(), &mut live);
+    while live.steps() < 1_800_000 {
+        match live.steps() {
+            1000 => live.apply(gangway_sim::Action::Joystick([0.2, 0.0, 0.0])).unwrap(),
+            3000 => live.apply(gangway_sim::Action::Joystick([0.0; 3])).unwrap(),
+            _ => {}
+        }
+        live.step().unwrap();
+    }
+    rec.lock().unwrap().end(live.steps());
+    drop(live);
+    let size_mb = std::fs::metadata(&path).map_or(0.0, |m| m.len() as f64 / 1e6);
+    let before = rss_kb();
+    let t0 = std::time::Instant::now();
     let recording = Recording::read(&path).unwrap();
     let _ = std::fs::remove_file(&path);
     let start = gangway_sim::Session::load(recording.scenario("bench").unwrap(), &source, &Default::default()).unwrap();
-    let before = rss_kb();
-    let t0 = std::time::Instant::now();
     let mut playback = gangway_sim::playback::Playback::prepare(&recording, "bench", &start).unwrap();
+    let from_file_s = t0.elapsed().as_secs_f64();
+    let resident_mb = rss_kb().saturating_sub(before) / 1024;
+    let mut stripped = recording.clone();
+    stripped.checkpoints.clear();
+    let t1 = std::time::Instant::now();
+    let first_pass = gangway_sim::playback::Playback::prepare(&stripped, "bench", &start).unwrap();
     eprintln!(
-        "playback of 1 h: first pass {:.1} s, {} checkpoints, +{} MB resident",
-        t0.elapsed().as_secs_f64(),
+        "playback of 1 h ({size_mb:.1} MB file, {} checkpoints): opened from its checkpoints in {from_file_s:.2} s (read included, +{resident_mb} MB resident); with a first pass instead {:.1} s",
         playback.checkpoints(),
-        rss_kb().saturating_sub(before) / 1024
+        t1.elapsed().as_secs_f64()
     );
+    drop(first_pass);
     let mut group = c.benchmark_group("playback");
     group.sample_size(10);
     group.bench_function("seek in a 1-hour recording (9.998 s past a checkpoint)", |b| {

@@ -15,7 +15,7 @@
 use crate::kinematics::JointVector;
 
 /// Joint positions and velocities.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MechState {
     /// [slew rad, luff rad, telescope m]
     pub q: JointVector,

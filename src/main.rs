@@ -600,11 +600,13 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 let (rec, _) = headless::open_recording(cli, file, false, "playing back")?;
                 let path = file.display().to_string();
                 let scenario = rec.scenario(&path)?;
-                // the first pass (checkpoints, alarm marks) runs before the window opens
-                eprintln!(
-                    "{path}: preparing the playback (a first pass through its {} steps at the simulator's speed)",
-                    rec.last_step()
-                );
+                // without checkpoints of its own, a first pass makes them before the window opens
+                if rec.checkpoints.is_empty() {
+                    eprintln!(
+                        "{path}: preparing the playback (no checkpoints in it: a first pass through its {} steps at the simulator's speed)",
+                        rec.last_step()
+                    );
+                }
                 let replay = gangway_sim::app::sim_thread::FromRecording::Replay { recording: rec, path };
                 (scenario, Some(replay))
             }

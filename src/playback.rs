@@ -1,14 +1,25 @@
-//! A recording played back in the window: a first pass runs it through
-//! headless (as fast as the machine goes) and keeps a checkpoint of the whole
-//! session every [`CHECKPOINT_EVERY_S`] and the alarm marks; a seek then
-//! restores the checkpoint before the target and runs on to it, which takes
-//! at most that much simulated time (about 50 ms at 200x real time).
+//! A recording played back in the window. A seek restores the checkpoint
+//! before the target and runs on to it, which takes at most
+//! [`CHECKPOINT_EVERY_S`] of simulated time (about 50 ms at 200x real time).
+//! The checkpoints are the recording's own (version 2): opening it then runs
+//! only from its last checkpoint to its end, for the alarm marks there. A
+//! recording without them (version 1, or one cut before its first) gets a
+//! first pass instead: it is run through headless, as fast as the machine
+//! goes, keeping a checkpoint of the whole session every
+//! [`CHECKPOINT_EVERY_S`] in memory and the alarm marks.
 
-use crate::record::{apply_due, Record, Recording};
+use crate::record::{apply_due, Record, Recording, ReplayError};
 use crate::session::Session;
 
-/// Simulated time between checkpoints, s.
-pub const CHECKPOINT_EVERY_S: f64 = 10.0;
+pub use crate::record::CHECKPOINT_EVERY_S;
+
+/// Where a checkpoint's session comes from.
+enum Source {
+    /// Kept in memory by a first pass (or the start).
+    Memory(Box<Session>),
+    /// The recording's checkpoint of this index, restored onto the start.
+    File(usize),
+}
 
 /// A mark on the timeline: a warning raised or a safety state entered.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,43 +46,70 @@ pub struct Playback {
     /// The next record to apply.
     pub next: usize,
     /// (step, the session then, the next record then), in step order.
-    checkpoints: Vec<(u64, Session, usize)>,
+    checkpoints: Vec<(u64, Source, usize)>,
+    /// The session at t = 0 (what a file checkpoint is restored onto).
+    start: Session,
     marks: Vec<Mark>,
 }
 
 impl Playback {
-    /// Runs the recording through from `start` (its session at t = 0),
-    /// keeping checkpoints and marks; `start` is left at t = 0.
-    pub fn prepare(rec: &Recording, file: &str, start: &Session) -> Result<Self, crate::sim::SimError> {
-        let end_step = rec.last_step();
-        let every = (CHECKPOINT_EVERY_S / start.dt_s()).round().max(1.0) as u64;
+    /// Opens `rec` (read from `file`) for playback from `start`, its
+    /// session at t = 0: its checkpoints and alarm marks (see the module's
+    /// notes).
+    pub fn prepare(rec: &Recording, file: &str, start: &Session) -> Result<Self, ReplayError> {
         let mut p = Self {
             file: file.into(),
             recording: rec.clone(),
-            end_step,
+            end_step: rec.last_step(),
             next: 0,
-            checkpoints: vec![(0, start.checkpoint(), 0)],
+            checkpoints: vec![(0, Source::Memory(Box::new(start.checkpoint())), 0)],
+            start: start.checkpoint(),
             marks: Vec::new(),
         };
-        let mut s = start.checkpoint();
-        let mut seen = 0u64;
-        while s.steps() < end_step {
-            p.step(&mut s)?;
-            for e in s.rig().safety.log_since(&mut seen) {
-                if e.event == "raise" || e.event == "escalate" || e.event == "state" {
-                    p.marks.push(Mark {
-                        t_s: e.t_s,
-                        severity: if e.event == "state" { e.name } else { e.severity }.to_string(),
-                        text: format!("{} {}", e.event, e.name),
-                    });
+        let step_error = |source| ReplayError::Step {
+            path: file.into(),
+            source: Box::new(source),
+        };
+        let (mut s, every) = match rec.checkpoints.last() {
+            Some(last) => {
+                let k = rec.checkpoints.len() - 1;
+                let s = rec.session_at(k, start, file)?;
+                p.next = last.next_record;
+                for (k, c) in rec.checkpoints.iter().enumerate() {
+                    p.checkpoints.push((c.step, Source::File(k), c.next_record));
                 }
+                (s, None)
             }
-            if s.steps().is_multiple_of(every) {
-                p.checkpoints.push((s.steps(), s.checkpoint(), p.next));
+            None => {
+                let every = (CHECKPOINT_EVERY_S / start.dt_s()).round().max(1.0) as u64;
+                (start.checkpoint(), Some(every))
+            }
+        };
+        let mut seen = 0u64;
+        p.mark(&s, &mut seen);
+        while s.steps() < p.end_step {
+            p.step(&mut s).map_err(step_error)?;
+            p.mark(&s, &mut seen);
+            if every.is_some_and(|n| s.steps().is_multiple_of(n)) {
+                p.checkpoints
+                    .push((s.steps(), Source::Memory(Box::new(s.checkpoint())), p.next));
             }
         }
         p.next = 0;
         Ok(p)
+    }
+
+    /// The marks of the log entries `s` made since `seen`.
+    fn mark(&mut self, s: &Session, seen: &mut u64) {
+        for e in s.rig().safety.log_since(seen) {
+            if e.event == "raise" || e.event == "escalate" || e.event == "state" {
+                self.marks.push(Mark {
+                    t_s: e.t_s,
+                    severity: if e.event == "state" { e.name } else { e.severity }.to_string(),
+                    text: format!("{} {}", e.event, e.name),
+                });
+            }
+        }
     }
 
     /// One step of the recorded session: the records due, then the step.
@@ -87,14 +125,20 @@ impl Playback {
 
     /// The session at `step` (clamped to the recording): the checkpoint
     /// before it, run on to it.
-    pub fn seek(&mut self, step: u64) -> Result<Session, crate::sim::SimError> {
+    pub fn seek(&mut self, step: u64) -> Result<Session, ReplayError> {
         let step = step.min(self.end_step);
         let k = self.checkpoints.partition_point(|(at, _, _)| *at <= step).max(1) - 1;
-        let (_, cp, next) = &self.checkpoints[k];
-        let mut s = cp.checkpoint();
+        let (_, source, next) = &self.checkpoints[k];
+        let mut s = match source {
+            Source::Memory(s) => s.checkpoint(),
+            Source::File(k) => self.recording.session_at(*k, &self.start, &self.file)?,
+        };
         self.next = *next;
         while s.steps() < step {
-            self.step(&mut s)?;
+            self.step(&mut s).map_err(|source| ReplayError::Step {
+                path: self.file.clone(),
+                source: Box::new(source),
+            })?;
         }
         Ok(s)
     }
@@ -115,5 +159,10 @@ impl Playback {
     /// Checkpoints kept (the first at t = 0).
     pub fn checkpoints(&self) -> usize {
         self.checkpoints.len()
+    }
+
+    /// Whether the checkpoints are the recording's own (no first pass ran).
+    pub fn from_file(&self) -> bool {
+        self.checkpoints.iter().any(|(_, s, _)| matches!(s, Source::File(_)))
     }
 }

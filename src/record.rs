@@ -2,7 +2,7 @@
 //! each at its step, so a recording of those *is* the session (the model is
 //! deterministic).
 //!
-//! Format `gangway-recording`, version 1: UTF-8 JSON lines, append-only.
+//! Format `gangway-recording`, version 2: UTF-8 JSON lines, append-only.
 //! - line 1, the header: `{"format": "gangway-recording", "version": 1,
 //!   "build": "0.1.0", "scenario_name": …, "scenario_toml": …, "urdf_fnv64": …,
 //!   "params_fnv64": …, "preset": …, "dt_s": …, "references": …}`: the
@@ -12,12 +12,19 @@
 //!   recording this one resumes.
 //! - then one line per live action: `{"step": 1234, "action": …}`, in order;
 //!   the action is applied before the step from `step` to `step + 1`;
+//! - among them, every [`CHECKPOINT_EVERY_S`] of simulated time, a checkpoint
+//!   of the whole session after the step to `step`: `{"checkpoint": {"step":
+//!   5000, "fnv64": …, "state": "…"}}`, the state as hex of its bincode bytes
+//!   ([`crate::session::Session::state_bytes`]) and their FNV-1a 64. A
+//!   playback seeks from them without running the session from the start;
+//!   `replay` checks that its session passes through each of them;
 //! - last, when the session ends (a window closed, a reset): `{"end_step": N}`,
 //!   the steps it ran (a replay without a duration of its own runs that long).
 //!
 //! The recorder flushes at least every second of wall time and at the end,
 //! so a crash loses at most the last second. A reader takes every complete
 //! line and stops at the first truncated or corrupt one, saying where.
+//! Version 1 (no checkpoints) is read as well.
 
 use crate::session::{Action, Session};
 use serde::{Deserialize, Serialize};
@@ -29,7 +36,12 @@ use thiserror::Error;
 pub const FORMAT: &str = "gangway-recording";
 /// The folder the window records into.
 pub const DEFAULT_DIR: &str = "recordings";
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
+/// The oldest version this build reads.
+pub const OLDEST_VERSION: u32 = 1;
+
+/// Simulated time between a recording's checkpoints, s.
+pub const CHECKPOINT_EVERY_S: f64 = 10.0;
 
 /// How often the recorder flushes, at most this long after a record.
 pub const FLUSH_EVERY: Duration = Duration::from_secs(1);
@@ -60,6 +72,76 @@ pub struct Header {
 pub struct Record {
     pub step: u64,
     pub action: Action,
+}
+
+/// A checkpoint line's content.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckpointBody {
+    step: u64,
+    fnv64: String,
+    state: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckpointLine {
+    checkpoint: CheckpointBody,
+}
+
+/// A checkpoint as read: the session's state after the step to `step`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    pub step: u64,
+    /// The records before it (the index of the first one after it).
+    pub next_record: usize,
+    /// [`crate::session::Session::state_bytes`] then.
+    pub state: Vec<u8>,
+}
+
+fn to_hex(bytes: &[u8]) -> String {
+    use std::fmt::Write;
+    let mut s = String::with_capacity(2 * bytes.len());
+    for b in bytes {
+        let _ = write!(s, "{b:02x}");
+    }
+    s
+}
+
+fn from_hex(text: &str) -> Result<Vec<u8>, String> {
+    if !text.len().is_multiple_of(2) {
+        return Err("an odd number of hex digits".into());
+    }
+    (0..text.len())
+        .step_by(2)
+        .map(|i| {
+            text.get(i..i + 2)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("not hex at character {i}"))
+        })
+        .collect()
+}
+
+/// FNV-1a 64 of bytes, in hex.
+fn fnv64_bytes(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+impl CheckpointLine {
+    fn decode(self) -> Result<(u64, Vec<u8>), String> {
+        let c = self.checkpoint;
+        let state = from_hex(&c.state)?;
+        let sum = fnv64_bytes(&state);
+        if sum != c.fnv64 {
+            return Err(format!("its state's fingerprint is {sum}, the line says {}", c.fnv64));
+        }
+        Ok((c.step, state))
+    }
 }
 
 /// The last line of a finished recording.
@@ -101,12 +183,7 @@ pub enum RecordError {
 /// FNV-1a, 64 bits, of `text`, in hex: a fingerprint of a model file (not a
 /// cryptographic hash: it tells two versions of a file apart).
 pub fn fnv64(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    fnv64_bytes(text.as_bytes())
 }
 
 /// The texts of the URDF and parameter files a scene source reads.
@@ -205,6 +282,24 @@ impl Recorder {
         }
     }
 
+    /// Records a checkpoint: the session's `state` after the step to `step`.
+    pub fn checkpoint(&mut self, step: u64, state: &[u8]) {
+        let line = CheckpointLine {
+            checkpoint: CheckpointBody {
+                step,
+                fnv64: fnv64_bytes(state),
+                state: to_hex(state),
+            },
+        };
+        match serde_json::to_string(&line) {
+            Ok(t) => self.line(&t),
+            Err(e) => self.error = Some(e.into()),
+        }
+        if self.last_flush.elapsed() >= FLUSH_EVERY {
+            self.flush();
+        }
+    }
+
     /// Notes that the session ended after `steps` steps (its last line).
     pub fn end(&mut self, steps: u64) {
         match serde_json::to_string(&End { end_step: steps }) {
@@ -237,13 +332,31 @@ impl Recorder {
         }
     }
 
-    /// Records every live action `session` receives from now on; the
-    /// recorder is shared with the caller, who finishes it.
+    /// Records every live action `session` receives from now on, and a
+    /// checkpoint every [`CHECKPOINT_EVERY_S`]; the recorder is shared with
+    /// the caller, who finishes it. A session whose state cannot be
+    /// checkpointed (a vessel motion that cannot name its config) is
+    /// recorded without checkpoints: a playback then runs it from the start.
     pub fn attach(recorder: std::sync::Arc<std::sync::Mutex<Recorder>>, session: &mut Session) {
+        let every = (CHECKPOINT_EVERY_S / session.dt_s()).round().max(1.0) as u64;
+        let for_steps = recorder.clone();
         session.observe(Box::new(move |a| {
             if a.live {
                 if let Ok(mut r) = recorder.lock() {
                     r.record(a.step, &a.action);
+                }
+            }
+        }));
+        let mut can_checkpoint = true;
+        session.observe_steps(Box::new(move |s| {
+            if can_checkpoint && s.steps().is_multiple_of(every) {
+                match s.state_bytes() {
+                    Ok(state) => {
+                        if let Ok(mut r) = for_steps.lock() {
+                            r.checkpoint(s.steps(), &state);
+                        }
+                    }
+                    Err(_) => can_checkpoint = false,
                 }
             }
         }));
@@ -255,6 +368,8 @@ impl Recorder {
 pub struct Recording {
     pub header: Header,
     pub records: Vec<Record>,
+    /// The session's checkpoints, in step order (none in a version 1 file).
+    pub checkpoints: Vec<Checkpoint>,
     /// The steps the session ran, when it ended cleanly.
     pub end_step: Option<u64>,
     /// Where the reader stopped before the end: `line N: reason`.
@@ -300,13 +415,14 @@ impl Recording {
                 reason: format!("format '{}', not '{FORMAT}'", header.format),
             });
         }
-        if header.version != VERSION {
+        if !(OLDEST_VERSION..=VERSION).contains(&header.version) {
             return Err(RecordError::Version {
                 path: path.into(),
                 found: header.version,
             });
         }
         let mut records: Vec<Record> = Vec::new();
+        let mut checkpoints: Vec<Checkpoint> = Vec::new();
         let mut stopped = None;
         let mut end_step = None;
         for (k, line) in lines.enumerate() {
@@ -319,12 +435,49 @@ impl Recording {
                 stopped = Some(format!("line {n}: a record after the end"));
                 break;
             }
-            let parsed = line
-                .map_err(|e| e.to_string())
-                .and_then(|l| serde_json::from_str::<Record>(&l).map_err(|e| e.to_string()));
+            let line = match line {
+                Ok(l) => l,
+                Err(e) => {
+                    stopped = Some(format!("line {n}: truncated or corrupt record ({e})"));
+                    break;
+                }
+            };
+            // the last step seen: a record or a checkpoint (at or after it)
+            let seen = records
+                .last()
+                .map(|r| r.step)
+                .max(checkpoints.last().map(|c| c.step))
+                .unwrap_or(0);
+            if line.starts_with("{\"checkpoint\"") {
+                let parsed = serde_json::from_str::<CheckpointLine>(&line)
+                    .map_err(|e| e.to_string())
+                    .and_then(CheckpointLine::decode);
+                match parsed {
+                    Ok((step, _)) if step < seen => {
+                        stopped = Some(format!(
+                            "line {n}: a checkpoint at step {step} comes before step {seen}"
+                        ));
+                        break;
+                    }
+                    Ok((step, state)) => checkpoints.push(Checkpoint {
+                        step,
+                        next_record: records.len(),
+                        state,
+                    }),
+                    Err(e) => {
+                        stopped = Some(format!("line {n}: truncated or corrupt checkpoint ({e})"));
+                        break;
+                    }
+                }
+                continue;
+            }
+            let parsed = serde_json::from_str::<Record>(&line).map_err(|e| e.to_string());
             match parsed {
-                Ok(r) if records.last().is_some_and(|l| l.step > r.step) => {
-                    stopped = Some(format!("line {n}: step {} comes before the previous record's", r.step));
+                Ok(r) if r.step < seen => {
+                    stopped = Some(format!(
+                        "line {n}: step {} comes before step {seen}, the previous line's",
+                        r.step
+                    ));
                     break;
                 }
                 Ok(r) => records.push(r),
@@ -337,6 +490,7 @@ impl Recording {
         Ok(Self {
             header,
             records,
+            checkpoints,
             end_step,
             stopped,
         })
@@ -383,11 +537,59 @@ impl Recording {
         move |s: &mut Session| apply_due(&self.records, &mut next, s)
     }
 
+    /// [`Self::driver`] that also compares the session, at each checkpoint's
+    /// step, with the recorded state, bit for bit, and notes it in `check`.
+    pub fn checking_driver<'a>(&'a self, check: &'a mut CheckpointCheck) -> impl FnMut(&mut Session) + 'a {
+        let (mut next, mut cp) = (0, 0);
+        move |s: &mut Session| {
+            while let Some(c) = self.checkpoints.get(cp).filter(|c| c.step <= s.steps()) {
+                if c.step == s.steps() {
+                    check.checked += 1;
+                    let same = s.state_bytes().is_ok_and(|b| b == c.state);
+                    if !same && check.first_divergence.is_none() {
+                        check.first_divergence = Some(c.step);
+                    }
+                }
+                cp += 1;
+            }
+            apply_due(&self.records, &mut next, s)
+        }
+    }
+
     /// The last step the recorded session ran: its end, or (a recording cut
-    /// short) its last record's step.
+    /// short) its last record's or checkpoint's step.
     pub fn last_step(&self) -> u64 {
-        self.end_step
-            .unwrap_or_else(|| self.records.last().map_or(0, |r| r.step))
+        self.end_step.unwrap_or_else(|| {
+            let record = self.records.last().map_or(0, |r| r.step);
+            record.max(self.checkpoints.last().map_or(0, |c| c.step))
+        })
+    }
+
+    /// The recorded session at the last checkpoint at or before `step`
+    /// (`start`, its session at t = 0, if none), and the index of the first
+    /// record still to apply.
+    pub fn session_before(&self, step: u64, start: &Session, path: &str) -> Result<(Session, usize), ReplayError> {
+        match self.checkpoints.partition_point(|c| c.step <= step) {
+            0 => Ok((start.checkpoint(), 0)),
+            k => Ok((
+                self.session_at(k - 1, start, path)?,
+                self.checkpoints[k - 1].next_record,
+            )),
+        }
+    }
+
+    /// The recorded session at checkpoint `k`: `start` (its session at t = 0,
+    /// [`Self::session`]) with the checkpoint's state.
+    pub fn session_at(&self, k: usize, start: &Session, path: &str) -> Result<Session, ReplayError> {
+        let mut s = start.checkpoint();
+        if let Some(c) = self.checkpoints.get(k) {
+            s.restore_state(&c.state).map_err(|source| ReplayError::Checkpoint {
+                path: path.into(),
+                step: c.step,
+                source: Box::new(source),
+            })?;
+        }
+        Ok(s)
     }
 
     /// The records before `step`: what a session taken over at `step` had
@@ -405,6 +607,15 @@ impl Recording {
         };
         Ok(Session::load(self.scenario(path)?, source, &opts)?)
     }
+}
+
+/// What a replay found at the recording's checkpoints.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CheckpointCheck {
+    /// Checkpoints the replay passed.
+    pub checked: usize,
+    /// The first one whose state the replay's session did not have.
+    pub first_divergence: Option<u64>,
 }
 
 /// Applies `records[*next..]` that are due at the session's step (each before
@@ -434,6 +645,13 @@ pub enum ReplayError {
     Record(#[from] RecordError),
     #[error(transparent)]
     Session(#[from] crate::session::SessionError),
+    #[error("{path}: the checkpoint at step {step}: {source}")]
+    Checkpoint {
+        path: String,
+        step: u64,
+        #[source]
+        source: Box<crate::session::StateError>,
+    },
     #[error("{path}: the replay stopped: {source}")]
     Step {
         path: String,

@@ -6,7 +6,7 @@ use std::fmt::Display;
 use thiserror::Error;
 
 /// One failed check.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 #[error("`{key}` = {value}: {reason}")]
 pub struct Invalid {
     /// Dotted key, as written in the file (`hydraulics.pump.p_set_bar`, `events[2].mode`).

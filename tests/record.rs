@@ -2,7 +2,10 @@
 //! actions replays to a byte-identical `trace.csv` and the same `summary.json`
 //! (but for wall time); a truncated or corrupt recording replays up to its last
 //! whole record and says where it stopped; a recording of other model files is
-//! refused; the reader survives mutation fuzzing.
+//! refused; the reader survives mutation fuzzing. The checkpoints in a
+//! recording are the recorded session's state, bit for bit: a playback seeks
+//! from them as from a first pass, a replay checks that it passes through
+//! them, and a corrupt one is named.
 
 use gangway_sim::control::{Axis, Mode};
 use gangway_sim::record::{Header, Recorder, Recording};
@@ -68,6 +71,16 @@ fn live_input(step: u64) -> Vec<Action> {
 /// Runs `scenario` live with [`live_input`], recording into `rec`; the trace
 /// and summary go to `out`.
 fn live(scenario: &Scenario, out: &Path, rec: &Path, duration_s: f64) -> serde_json::Value {
+    live_with(scenario, out, rec, duration_s, live_input)
+}
+
+fn live_with(
+    scenario: &Scenario,
+    out: &Path,
+    rec: &Path,
+    duration_s: f64,
+    input: fn(u64) -> Vec<Action>,
+) -> serde_json::Value {
     let o = opts(out, duration_s);
     let mut header = Header::new(scenario, &o.scene, None, None).unwrap();
     header.duration_s = Some(duration_s);
@@ -79,7 +92,7 @@ fn live(scenario: &Scenario, out: &Path, rec: &Path, duration_s: f64) -> serde_j
             Recorder::attach(recorder.clone(), s);
             attached = true;
         }
-        for a in live_input(s.steps()) {
+        for a in input(s.steps()) {
             let _ = s.apply(a);
         }
     };
@@ -149,10 +162,12 @@ fn a_truncated_recording_replays_up_to_its_last_whole_record_and_says_where() {
     live(&sc, &d.join("live"), &rec_path, 12.0);
     let text = std::fs::read_to_string(&rec_path).unwrap();
     let whole = text.lines().count() - 1;
+    let checkpoints = text.lines().filter(|l| l.starts_with("{\"checkpoint\"")).count();
+    assert_eq!(checkpoints, 1, "at 10 s");
     // cut in the middle of the last record, as a crash would
     let cut = &text[..text.trim_end().len() - 7];
     let r = Recording::from_reader(cut.as_bytes(), "cut.jsonl").unwrap();
-    assert_eq!(r.records.len(), whole - 1);
+    assert_eq!(r.records.len(), whole - checkpoints - 1);
     let stopped = r.stopped.clone().expect("says where it stopped");
     assert!(
         stopped.contains(&format!("line {}", whole + 1)) && stopped.contains("truncated"),
@@ -241,4 +256,187 @@ fn mutated_recordings_are_read_or_refused_never_a_panic() {
             Err(_) => panic!("case {case}: the reader panicked"),
         }
     }
+}
+
+/// The instructor changes Tp at 8 s over a 20 s ramp (a fade from one sea to
+/// another, under way at the 10 s checkpoint and done by the 30 s one), and
+/// trips the pump for a while; the operator acknowledges.
+fn sea_change_input(step: u64) -> Vec<Action> {
+    match step {
+        4000 => vec![Action::SetSeaState {
+            hs_m: 2.0,
+            tp_s: Some(10.0),
+            heading_deg: Some(200.0),
+            ramp_s: 20.0,
+        }],
+        6000 => vec![Action::InjectFault(Fault {
+            kind: FaultKind::PumpTrip,
+            axis: None,
+            rate: 0.0,
+        })],
+        7000 => vec![Action::Acknowledge],
+        9000 => vec![Action::ClearFault {
+            kind: FaultKind::PumpTrip,
+            axis: None,
+        }],
+        _ => vec![],
+    }
+}
+
+/// The recorded session at `step`, run from its start (no checkpoint).
+fn run_to(rec: &Recording, step: u64) -> Session {
+    let mut s = rec.session("r.jsonl", &Default::default()).unwrap();
+    let mut drive = rec.driver();
+    while s.steps() < step {
+        drive(&mut s);
+        s.step().unwrap();
+    }
+    s
+}
+
+/// Replays `rec` for its duration, comparing with its checkpoints.
+fn checked_replay(rec: &Recording) -> gangway_sim::record::CheckpointCheck {
+    let mut check = Default::default();
+    let mut drive = rec.checking_driver(&mut check);
+    let mut s = rec.session("r.jsonl", &Default::default()).unwrap();
+    let end = (rec.header.duration_s.unwrap() / s.dt_s()).round() as u64;
+    while s.steps() < end {
+        drive(&mut s);
+        s.step().unwrap();
+    }
+    drop(drive);
+    check
+}
+
+#[test]
+fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
+    use gangway_sim::playback::Playback;
+    use gangway_sim::record::CheckpointCheck;
+    let d = tmp("checkpoints");
+    let sc = Scenario::load("amc-irregular").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live_with(&sc, &d.join("live"), &rec_path, 34.0, sea_change_input);
+    let mut rec = Recording::read(&rec_path).unwrap();
+    assert_eq!(rec.stopped, None);
+    // as a window's recording ends (a headless run's has its duration instead)
+    rec.end_step = Some(17_000);
+    let steps: Vec<u64> = rec.checkpoints.iter().map(|c| c.step).collect();
+    assert_eq!(steps, [5000, 10000, 15000], "a checkpoint every 10 s");
+    assert_eq!(
+        rec.checkpoints.iter().map(|c| c.next_record).collect::<Vec<_>>(),
+        [1, 4, 4],
+        "the records before each"
+    );
+    // each checkpoint is the state of the session run from the start
+    for c in &rec.checkpoints {
+        let s = run_to(&rec, c.step);
+        assert!(s.state_bytes().unwrap() == c.state, "checkpoint at step {}", c.step);
+    }
+    // a replay passes through all of them
+    let check = checked_replay(&rec);
+    assert_eq!(
+        check,
+        CheckpointCheck {
+            checked: 3,
+            first_divergence: None
+        }
+    );
+    // a playback seeks from the file's checkpoints (no first pass) to the
+    // state the session had, mid-fade, after the pump trip and after the end
+    // of the fade, and its marks are the first pass's
+    let start = rec.session("r.jsonl", &Default::default()).unwrap();
+    let mut from_file = Playback::prepare(&rec, "r.jsonl", &start).unwrap();
+    assert!(from_file.from_file());
+    let mut stripped = rec.clone();
+    stripped.checkpoints.clear();
+    let mut first_pass = Playback::prepare(&stripped, "r.jsonl", &start).unwrap();
+    assert!(!first_pass.from_file());
+    assert_eq!(from_file.view(0.002), first_pass.view(0.002));
+    assert!(
+        from_file.view(0.002).marks.iter().any(|m| m.text.contains("pump")),
+        "the pump trip is marked: {:?}",
+        from_file.view(0.002).marks
+    );
+    for step in [3000, 5000, 7321, 12345, 16999] {
+        let a = from_file.seek(step).unwrap();
+        let b = first_pass.seek(step).unwrap();
+        assert_eq!(a.steps(), step);
+        let reference = run_to(&rec, step).state_bytes().unwrap();
+        assert!(a.state_bytes().unwrap() == reference, "seek to {step} from the file");
+        assert!(
+            b.state_bytes().unwrap() == reference,
+            "seek to {step} from a first pass"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_replay_that_leaves_the_recorded_session_is_caught_at_the_next_checkpoint() {
+    use gangway_sim::record::CheckpointCheck;
+    let d = tmp("divergence");
+    let sc = Scenario::load("amc").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live(&sc, &d.join("live"), &rec_path, 21.0);
+    let mut rec = Recording::read(&rec_path).unwrap();
+    assert_eq!(rec.checkpoints.len(), 2);
+    // drop the live action at step 1500 (a joystick move of the AMC target):
+    // the replay is then another session from 3 s on
+    let before = rec.records.len();
+    rec.records.retain(|r| r.step != 1500);
+    assert_eq!(rec.records.len(), before - 1);
+    let check = checked_replay(&rec);
+    assert_eq!(
+        check,
+        CheckpointCheck {
+            checked: 2,
+            first_divergence: Some(5000)
+        }
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_corrupt_checkpoint_stops_the_reader_there_and_is_named() {
+    let d = tmp("corrupt-checkpoint");
+    let sc = Scenario::load("bumper").unwrap();
+    let rec_path = d.join("r.jsonl");
+    live(&sc, &d.join("live"), &rec_path, 21.0);
+    let text = std::fs::read_to_string(&rec_path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let k = lines
+        .iter()
+        .position(|l| l.starts_with("{\"checkpoint\""))
+        .expect("a checkpoint line");
+    // one hex digit of the state changed: the line still parses, its
+    // fingerprint does not match
+    let line = lines[k];
+    let at = line.find("\"state\":\"").unwrap() + 100;
+    let digit = if &line[at..at + 1] == "0" { "1" } else { "0" };
+    let bad = format!("{}{digit}{}", &line[..at], &line[at + 1..]);
+    let mut mutated: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    mutated[k] = bad;
+    let r = Recording::from_reader(mutated.join("\n").as_bytes(), "m.jsonl").unwrap();
+    let stopped = r.stopped.expect("says where it stopped");
+    assert!(
+        stopped.contains(&format!("line {}", k + 1))
+            && stopped.contains("checkpoint")
+            && stopped.contains("fingerprint"),
+        "{stopped}"
+    );
+    assert!(r.checkpoints.is_empty());
+    assert_eq!(r.records.len(), lines[1..k].len(), "the records before it are kept");
+    // a state of the right fingerprint that does not decode is an error
+    // naming the file and the step, not a panic
+    let good = Recording::read(&rec_path).unwrap();
+    let mut broken = good.clone();
+    broken.checkpoints[0].state.truncate(100);
+    let start = good.session("r.jsonl", &Default::default()).unwrap();
+    let e = broken
+        .session_at(0, &start, "r.jsonl")
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("r.jsonl") && e.contains("step 5000"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
 }

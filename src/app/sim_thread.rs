@@ -210,20 +210,24 @@ impl SimThread {
     }
 
     /// Takes over from a recording at `step` ("take over"): its session is
-    /// rebuilt and run through its records before `step` as fast as the
-    /// machine goes (deterministic: the exact state the recorded session had
-    /// there), then goes on live from there. The new recording carries those
-    /// records and names the original in `references`, so it replays alone.
+    /// restored from the recording's last checkpoint before `step` (or
+    /// rebuilt at t = 0) and run through its records up to `step` as fast as
+    /// the machine goes (deterministic: the exact state the recorded session
+    /// had there), then goes on live from there. The new recording carries
+    /// those records and names the original in `references`, so it replays
+    /// alone.
     pub fn take_over(
         &mut self,
         rec: &crate::record::Recording,
         rec_path: &str,
         step: u64,
     ) -> Result<(), SimThreadError> {
-        let (scenario, mut session) = self.session_of(rec, rec_path)?;
-        let mut drive = rec.driver();
+        let (scenario, start) = self.session_of(rec, rec_path)?;
+        let (mut session, mut next) = rec
+            .session_before(step, &start, rec_path)
+            .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
         while session.steps() < step {
-            drive(&mut session);
+            crate::record::apply_due(&rec.records, &mut next, &mut session);
             session
                 .step()
                 .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;

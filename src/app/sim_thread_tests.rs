@@ -78,8 +78,9 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
-/// Take over at step 2000 of a recording whose live actions all come
-/// before it: the state there is the recorded one bit for bit, and with no
+/// Take over at step 6000 of a recording whose live actions all come
+/// before it (from its checkpoint at 5000, the take-over runs the last
+/// 1000 steps): the state there is the recorded one bit for bit, and with no
 /// new input the session goes on exactly as the recorded one did. The new
 /// recording references the original, carries its records, and replays
 /// alone to the same end.
@@ -92,18 +93,19 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         (500, Action::Joystick([0.2, 0.0, -0.3])),
         (1500, Action::Joystick([0.0; 3])),
     ];
-    let (recording, path, samples) = record_demo(&dir, 4000, &live);
+    let (recording, path, samples) = record_demo(&dir, 7000, &live);
+    assert_eq!(recording.checkpoints.len(), 1, "at 10 s");
     // samples[k] is the state after k steps
     let original = &samples[1..];
     let (sc, source) = (recording.scenario("r").unwrap(), SceneSource::default());
-    // take over at 2000 (4 s)
+    // take over at 6000 (12 s)
     let (tx, _rx) = channel();
     let mut t = SimThread::new(source, sc, None, tx).unwrap();
     t.record_dir = Some(dir.join("new"));
-    t.take_over(&recording, &path.display().to_string(), 2000).unwrap();
-    assert_eq!(t.session.steps(), 2000);
-    assert_eq!(t.session.sample(), original[1999], "the recorded state, bit for bit");
-    for k in 2000..4000 {
+    t.take_over(&recording, &path.display().to_string(), 6000).unwrap();
+    assert_eq!(t.session.steps(), 6000);
+    assert_eq!(t.session.sample(), original[5999], "the recorded state, bit for bit");
+    for k in 6000..7000 {
         t.step_once();
         assert_eq!(t.session.sample(), original[k], "step {}", k + 1);
     }
@@ -114,8 +116,8 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         new.header.references.as_deref(),
         Some(path.display().to_string().as_str())
     );
-    assert_eq!(new.records, recording.records, "the original's records before 2000");
-    assert_eq!(new.end_step, Some(4000));
+    assert_eq!(new.records, recording.records, "the original's records before 6000");
+    assert_eq!(new.end_step, Some(7000));
     // the new recording replays alone to the same end
     let mut last = None;
     new.replay_observed("new", &SceneSource::default(), |r| {
@@ -124,11 +126,11 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         }
     })
     .unwrap();
-    assert_eq!(last, Some(original[3999]));
+    assert_eq!(last, Some(original[6999]));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Playback: a first pass keeps checkpoints every 10 s and the alarm marks; a
+/// Playback: the recording's checkpoints every 10 s and the alarm marks; a
 /// seek anywhere (forward or back) gives the recorded state bit for bit, play
 /// goes on as recorded, it holds at the end, and "Take over" goes on live
 /// into a new recording that carries the records before it.
@@ -149,6 +151,7 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
     t.open_replay(&recording, &path.display().to_string()).unwrap();
     assert!(t.paused && t.recording().is_none(), "paused at 0, nothing recorded");
     assert_eq!(t.playback.as_ref().unwrap().checkpoints(), 4, "0, 10, 20 and 30 s");
+    assert!(t.playback.as_ref().unwrap().from_file(), "the recording's own");
     let view = t.publish().status.replay.clone().expect("the timeline");
     assert!((view.duration_s - 30.0).abs() < 1e-9);
     // seek forward, then back: the recorded state each time

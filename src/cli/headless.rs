@@ -239,8 +239,10 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         scene,
         plots: !a.no_plots,
     };
-    let mut drive = rec.driver();
+    let mut check = gangway_sim::record::CheckpointCheck::default();
+    let mut drive = rec.checking_driver(&mut check);
     let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive)?;
+    drop(drive);
     println!(
         "{path}: replayed {} actions over {:.1} s ({:.0}x real time); outputs in {}",
         rec.records.len(),
@@ -248,6 +250,19 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         summary.real_time_factor,
         out.display()
     );
+    match check.first_divergence {
+        None if check.checked > 0 => println!(
+            "{path}: the replay passed through all {} of the recording's checkpoints, bit for bit",
+            check.checked
+        ),
+        None => {}
+        Some(step) => eprintln!(
+            "warning: {path}: at step {step} (t = {:.3} s) the replay's state is not the recorded checkpoint's \
+             ({} checkpoints compared): from there on this is not the recorded session (another build, or other model files)",
+            step as f64 * dt,
+            check.checked
+        ),
+    }
     Ok(())
 }
 

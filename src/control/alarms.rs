@@ -2,7 +2,7 @@
 //! snapshot and written to the trace (column `alarms`, names joined by `+`).
 
 /// One alarm condition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
 pub enum Alarm {
     EndStopSlew,
     EndStopLuff,
@@ -74,7 +74,7 @@ impl Alarm {
 }
 
 /// A set of active alarms.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Alarms(u16);
 
 impl Alarms {

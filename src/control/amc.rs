@@ -33,7 +33,7 @@ pub struct LoopInput<'a> {
 }
 
 /// The desired joint state for a world tip target.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Desired {
     pub q: JointVector,
     pub qd: JointVector,
@@ -41,7 +41,7 @@ pub struct Desired {
     pub saturated: bool,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AmcLoop {
     /// P_target,w: where the tip is held in the world, m.
     pub target_in_world: Point3<f64>,

@@ -9,7 +9,7 @@
 use super::joint::low_pass;
 use super::params::PresetParams;
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ForceLoop {
     /// K_fi ∫ (F_d − F) dt, m.
     integral_m: f64,

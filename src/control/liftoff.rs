@@ -12,7 +12,7 @@ const FULL_SIGNAL_ERROR: [f64; 3] = [0.01, 0.02, 0.2];
 /// Done within these of the targets: rad, rad, m.
 const DONE_TOLERANCE: [f64; 3] = [f64::INFINITY, 0.006, 0.05];
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LiftOff {
     /// Joint targets: the slew where it was, the luff raised, the telescope in.
     pub target: JointVector,

@@ -76,7 +76,7 @@ impl Mode {
 }
 
 /// Why a mode request was refused (a refusal changes nothing).
-#[derive(Debug, Error, Clone, Copy, PartialEq)]
+#[derive(Debug, Error, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ModeRefusal {
     #[error("bumper mode refused: there is no platform in this scene")]
     NoPlatform,
@@ -88,7 +88,7 @@ pub enum ModeRefusal {
     SafetyHold,
 }
 
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ControlError {
     #[error("unknown controller preset '{0}': the presets are {1}")]
     UnknownPreset(String, String),
@@ -113,7 +113,7 @@ pub struct Measurements {
 }
 
 /// The controller's state.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Controller {
     params: ControlParams,
     preset_name: String,
@@ -135,7 +135,7 @@ pub struct Controller {
 }
 
 /// What the safety system makes of the valves.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Hold {
     /// The modes drive the valves.
     #[default]

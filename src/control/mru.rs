@@ -11,7 +11,7 @@ use serde::Deserialize;
 use std::collections::VecDeque;
 
 /// MRU faults (the `[mru]` table of a scenario). All zero = an ideal sensor.
-#[derive(Debug, Clone, Deserialize, PartialEq, Default)]
+#[derive(Debug, Clone, Deserialize, PartialEq, Default, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MruConfig {
     /// White noise (1σ) on surge, sway and heave, m.
@@ -57,7 +57,7 @@ impl MruConfig {
 }
 
 /// The sensor: feed it the true state at each controller cycle, read the measurement.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Mru {
     config: MruConfig,
     rng: ChaCha8Rng,

@@ -14,7 +14,7 @@
 
 use super::valves::{signed_root, Orifice};
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Accumulator {
     /// Gas volume at the precharge, m³ (the bottle's size).
     pub volume_m3: f64,

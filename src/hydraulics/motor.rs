@@ -1,7 +1,7 @@
 //! Hydraulic slew motor: an ideal transformer with friction (spec §6).
 
 /// Motor and its friction law.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Motor {
     /// Displacement per radian V_m/2π, m³/rad.
     pub displacement_m3_rad: f64,

@@ -71,7 +71,7 @@ pub type State = SVector<f64, N>;
 type Jac = SMatrix<f64, N, N>;
 
 /// Where a flow goes: a node of the network or the tank.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 enum Port {
     Node(usize),
     Tank,
@@ -79,7 +79,7 @@ enum Port {
 use Port::{Node, Tank};
 
 /// The slew circuit: PCV, DCV, cross-port reliefs, motor.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SlewCircuit {
     pub pcv: Pcv,
     pub dcv: Dcv,
@@ -91,7 +91,7 @@ pub struct SlewCircuit {
 
 /// A cylinder circuit (luff or telescope): PCV, DCV, hoses, CBV(s), inlet
 /// orifices, piston-side relief, cylinder.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct CylinderCircuit {
     pub pcv: Pcv,
     pub dcv: Dcv,
@@ -105,7 +105,7 @@ pub struct CylinderCircuit {
 }
 
 /// Fluid and power unit.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PowerUnit {
     pub pump: Pump,
     pub pressure_pipe: Pipe,
@@ -119,7 +119,7 @@ pub struct PowerUnit {
 
 /// Failures of hydraulic components an instructor can inject (physical
 /// effects, not outcomes).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct HydraulicFaults {
     /// The pump's motor has stopped: no delivery, and its outlet check valve
     /// keeps the line from draining back through the pump.
@@ -131,7 +131,7 @@ pub struct HydraulicFaults {
 
 /// Actuator motion the hydraulics sees over a step: motor speed (rad/s),
 /// cylinder strokes (m from fully retracted) and their speeds (m/s).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ActuatorMotion {
     pub motor_speed_rad_s: f64,
     pub luff_stroke_m: f64,
@@ -141,7 +141,7 @@ pub struct ActuatorMotion {
 }
 
 /// The whole hydraulic system and its state.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Network {
     pub power: PowerUnit,
     pub slew: SlewCircuit,
@@ -167,7 +167,7 @@ pub struct Network {
 }
 
 /// The settings of the hydraulic step's Newton solver, in one place.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverSettings {
     /// Newton iterations per step at most. The valve laws converge in 2–7
     /// where the state is smooth; near a valve's kink the slowest steps of the

@@ -5,7 +5,7 @@
 use crate::validate::{Checker, Invalid};
 use serde::Deserialize;
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct HydraulicParams {
     pub fluid: FluidParams,
@@ -19,7 +19,7 @@ pub struct HydraulicParams {
 }
 
 /// `[hydraulics.accumulator]`: the emergency accumulator on the pressure line.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AccumulatorParams {
     pub volume_l: f64,
@@ -32,7 +32,7 @@ pub struct AccumulatorParams {
     pub charge_q_nom_l_min: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidParams {
     pub density_kg_m3: f64,
@@ -45,7 +45,7 @@ pub struct FluidParams {
     pub initial_low_bar: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PumpParams {
     pub displacement_cm3_rev: f64,
@@ -55,7 +55,7 @@ pub struct PumpParams {
     pub efficiency: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PipeParams {
     pub length_m: f64,
@@ -63,7 +63,7 @@ pub struct PipeParams {
     pub roughness_m: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SlewParams {
     pub pcv_q_nom_l_min: f64,
@@ -83,7 +83,7 @@ pub struct SlewParams {
     pub hose_volume_l: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderCircuitParams {
     pub pcv_q_nom_l_min: f64,
@@ -113,7 +113,7 @@ pub struct CylinderCircuitParams {
     pub dead_volume_l: f64,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CbvSides {
     Piston,

@@ -2,7 +2,7 @@
 
 use super::valves::Orifice;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pump {
     /// Q_max = V_p ω / 2π, m³/s.
     pub q_max_m3_s: f64,

@@ -5,7 +5,7 @@ pub use crate::units::{BAR, L_MIN};
 
 /// A turbulent orifice Q = K · g(Δp) with g the signed square root, made
 /// linear-to-cubic below `laminar_dp_pa` (odd, C¹ at the join, slope 1.25/√Δp_l at 0).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Orifice {
     /// Flow coefficient K = Q_nom / √Δp_nom, m³/(s·√Pa).
     pub k: f64,
@@ -51,7 +51,7 @@ pub fn series(k1: f64, k2: f64) -> f64 {
 
 /// Pressure-compensator valve: keeps the drop across the DCV near Δp_set,
 /// ξ = clamp((Δp_set − Δp_dcv)/Δp_set, 0, 1).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pcv {
     pub orifice: Orifice,
     pub dp_set_pa: f64,
@@ -66,7 +66,7 @@ impl Pcv {
 
 /// 4/3 closed-centre directional control valve with a dead band; its four
 /// orifices are equal. Valve dynamics neglected (spec §6).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dcv {
     pub orifice: Orifice,
     /// Dead band as a fraction of full spool travel, in [0, 1).
@@ -90,7 +90,7 @@ impl Dcv {
 /// actuator) in parallel with a pilot-to-open valve, whose pilot (from the
 /// opposite line) reaches it through a damping orifice modelled as a first-order
 /// lag.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cbv {
     pub pilot_valve: Orifice,
     pub crack_pa: f64,
@@ -118,7 +118,7 @@ impl Cbv {
 
 /// Relief valve: Q = K_rv √(Δp − P_cr) above its crack pressure, else 0; sized to
 /// pass its nominal flow at Δp_nom above crack.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ReliefValve {
     pub orifice: Orifice,
     pub crack_pa: f64,

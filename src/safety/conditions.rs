@@ -7,7 +7,7 @@ use serde::Serialize;
 /// How serious a condition is. `Action` is past the action limit: the alarm
 /// cannot be extended and its countdown runs to the lift-off even if the
 /// value comes back.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Level {
     Prealarm,
@@ -26,7 +26,7 @@ impl Level {
 }
 
 /// One condition the safety system watches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Cond {
     TelescopeStroke,
     LuffAngle,

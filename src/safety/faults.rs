@@ -117,14 +117,14 @@ impl Fault {
 }
 
 /// A fault in effect since `since_s`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActiveFault {
     pub fault: Fault,
     pub since_s: f64,
 }
 
 /// A compact set of faults (kind and axis), carried in every sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize, serde::Deserialize)]
 pub struct FaultSet(u64);
 
 impl FaultSet {
@@ -151,7 +151,7 @@ impl FaultSet {
 }
 
 /// The faults in effect now, in the order they were injected.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Faults {
     active: Vec<ActiveFault>,
 }

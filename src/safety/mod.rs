@@ -74,7 +74,7 @@ impl TrafficLight {
 }
 
 /// Why a lift-off started.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum LiftOffCause {
     /// The alarm's countdown ran out.
     Countdown,
@@ -108,12 +108,36 @@ pub struct LogEntry {
     pub text: String,
 }
 
+/// A [`LogEntry`] as read back (a checkpoint): its names interned.
+#[derive(serde::Deserialize)]
+struct LogEntryText {
+    t_s: f64,
+    event: String,
+    name: String,
+    severity: String,
+    text: String,
+}
+
+impl<'de> serde::Deserialize<'de> for LogEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use crate::intern::intern;
+        let e = LogEntryText::deserialize(d)?;
+        Ok(Self {
+            t_s: e.t_s,
+            event: intern(&e.event),
+            name: intern(&e.name),
+            severity: intern(&e.severity),
+            text: e.text,
+        })
+    }
+}
+
 /// The log keeps this many entries (a 24-hour soak must not grow memory);
 /// the later ones are counted.
 pub const LOG_CAPACITY: usize = 10_000;
 
 /// Why an operator's safety action was refused.
-#[derive(Debug, Error, Clone, Copy, PartialEq)]
+#[derive(Debug, Error, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SafetyRefusal {
     #[error("no countdown is running: there is nothing to extend")]
     NoCountdown,
@@ -121,8 +145,8 @@ pub enum SafetyRefusal {
     AlreadyExtended,
     #[error("an action limit was passed: the countdown cannot be extended")]
     ActionLimit,
-    #[error("reset refused: the gangway is {0}, not in lift-off or E-stop")]
-    NothingToReset(&'static str),
+    #[error("reset refused: the gangway is {}, not in lift-off or E-stop", .0.name())]
+    NothingToReset(SafetyState),
     #[error("reset refused: the lift-off has not finished")]
     LiftOffRunning,
     #[error("the vessel follows a prescribed motion, not a sea state: there is no Hs to change")]
@@ -138,7 +162,7 @@ pub struct Demands {
     pub estop: bool,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SafetySystem {
     params: SafetyParams,
     state: SafetyState,
@@ -461,7 +485,7 @@ impl SafetySystem {
             SafetyState::Estop => {}
             SafetyState::LiftOff if lift_off_done => {}
             SafetyState::LiftOff => return Err(SafetyRefusal::LiftOffRunning),
-            s => return Err(SafetyRefusal::NothingToReset(s.name())),
+            s => return Err(SafetyRefusal::NothingToReset(s)),
         }
         self.estop = false;
         self.lift_off = None;

@@ -7,7 +7,7 @@ use serde::Deserialize;
 /// Pre-alarm, alarm and action limits of one watched quantity, in its unit.
 /// A rising quantity raises at `value ≥ limit`; the accumulator pressure,
 /// which falls, at `value ≤ limit`.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     pub prealarm: f64,
@@ -16,7 +16,7 @@ pub struct Limits {
 }
 
 /// `[safety.envelope]`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvelopeParams {
     /// Telescope stroke used from mid-stroke, fraction of half the stroke (1 = at an end stop).
@@ -38,7 +38,7 @@ pub struct EnvelopeParams {
 }
 
 /// `[safety]`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SafetyParams {
     /// Time `alarm` runs before the automatic lift-off, s.

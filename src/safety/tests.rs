@@ -118,7 +118,7 @@ fn acknowledging_silences_the_horn_and_estop_and_reset_follow_their_rules() {
         .log()
         .iter()
         .any(|e| e.event == "acknowledge" && e.name == "mru_disagree"));
-    assert_eq!(s.reset(t, true), Err(SafetyRefusal::NothingToReset("alarm")));
+    assert_eq!(s.reset(t, true), Err(SafetyRefusal::NothingToReset(SafetyState::Alarm)));
     s.press_estop(t, true);
     let d = s.update(&quiet(t + DT), &raw(&[(Cond::MruDisagree, Level::Alarm)]), 25_000.0);
     assert!(d.estop && d.start_lift_off.is_none(), "an E-stop holds: no lift-off");

@@ -65,7 +65,7 @@ pub enum Action {
 pub const FORCE_TARGET_RANGE_N: (f64, f64) = (100.0, 50_000.0);
 
 /// Why an action was refused (nothing changed).
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Refusal {
     #[error(transparent)]
     Mode(#[from] ModeRefusal),
@@ -84,7 +84,7 @@ pub enum Refusal {
 }
 
 /// A refusal and when it happened.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TimedRefusal {
     pub t_s: f64,
     pub refusal: Refusal,

@@ -5,8 +5,10 @@
 //! drive a session, so each input is seen, in order, in one place.
 
 mod action;
+mod state;
 
 pub use action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
+pub use state::StateError;
 
 use crate::control::ControlError;
 use crate::kinematics::JointVector;
@@ -58,6 +60,10 @@ pub struct SessionOptions {
 /// Something that wants to see every action a session receives (a recorder).
 pub type ActionObserver = Box<dyn FnMut(&AppliedAction) + Send>;
 
+/// Something that wants to see the session after every step (a recorder's
+/// checkpoints).
+pub type StepObserver = Box<dyn FnMut(&Session) + Send>;
+
 /// The actions a session received since they were last taken (for a reader
 /// that steps the session itself: a scorer, a replay's observer).
 #[derive(Clone, Default)]
@@ -83,6 +89,7 @@ pub struct Session {
     refusals: Vec<TimedRefusal>,
     steps: u64,
     observers: Vec<ActionObserver>,
+    step_observers: Vec<StepObserver>,
 }
 
 impl Session {
@@ -104,6 +111,7 @@ impl Session {
             refusals: Vec::new(),
             steps: 0,
             observers: Vec::new(),
+            step_observers: Vec::new(),
         };
         s.apply_due_events();
         Ok(s)
@@ -121,6 +129,7 @@ impl Session {
             refusals: self.refusals.clone(),
             steps: self.steps,
             observers: Vec::new(),
+            step_observers: Vec::new(),
         }
     }
 
@@ -142,12 +151,24 @@ impl Session {
         self.observers.push(observer);
     }
 
+    /// `observer` sees the session after every step from now on.
+    pub fn observe_steps(&mut self, observer: StepObserver) {
+        self.step_observers.push(observer);
+    }
+
     /// Advances one fixed step, then applies the scenario's events that have
     /// become due.
     pub fn step(&mut self) -> Result<(), SimError> {
         self.rig.step()?;
         self.steps += 1;
         self.apply_due_events();
+        if !self.step_observers.is_empty() {
+            let mut observers = std::mem::take(&mut self.step_observers);
+            for obs in &mut observers {
+                obs(self);
+            }
+            self.step_observers = observers;
+        }
         Ok(())
     }
 

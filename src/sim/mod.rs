@@ -9,11 +9,13 @@
 //! motion from the old) is the semi-implicit Euler pattern for the oil-column
 //! springs: stable for ω·h < 2 and without artificial damping.
 
+mod checkpoint;
 mod monitor;
 mod rig;
 mod sample;
 mod sensors;
 
+pub use checkpoint::{CheckpointError, PlantState, RigState};
 pub use rig::{Rig, RigError, SOLVER_ALARM_HOLD_S};
 pub use sample::{
     Actuators, ControlState, CylinderState, Joints, LinePair, Pressures, Reliefs, SafetySample, Sample, VesselPose,
@@ -85,7 +87,7 @@ impl Divergence {
 }
 
 /// Options of a run that are not part of the model.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimOptions {
     /// Fixed step, s.
     pub dt_s: f64,
@@ -99,7 +101,7 @@ pub struct SimOptions {
 
 /// Mechanical and valve faults of the plant (the hydraulic ones are in
 /// [`crate::hydraulics::HydraulicFaults`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PlantFaults {
     /// A spool frozen at this position, per axis.
     pub spool_stuck: [Option<f64>; 3],
@@ -112,7 +114,7 @@ pub struct PlantFaults {
 /// A smooth ramp (smoothstep: no jump in the motion's rate) of the sea's
 /// scale from `from` at `t0_s` to `to` at `t1_s` (a linear sea: motions scale
 /// with the wave height, so Hs × s is the sea).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SeaScale {
     pub from: f64,
     pub to: f64,

@@ -20,7 +20,7 @@ pub const SATURATED: f64 = 0.98;
 /// still moves with the vessel by design.
 pub const SETTLE_S: f64 = 1.0;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Monitor {
     /// Load-cell forces over the last horizon (t, N): the force's trend.
     force_history: VecDeque<(f64, f64)>,

@@ -29,18 +29,18 @@ pub struct Rig {
     pub controller: Controller,
     pub sensors: Sensors,
     pub safety: SafetySystem,
-    faults: Faults,
-    monitor: Monitor,
+    pub(super) faults: Faults,
+    pub(super) monitor: Monitor,
     /// The controller runs every this many plant steps.
-    control_every: u64,
-    steps: u64,
+    pub(super) control_every: u64,
+    pub(super) steps: u64,
     /// The solver's alarm shows until then, s (held so that an operator sees it).
-    solver_alarm_until_s: f64,
+    pub(super) solver_alarm_until_s: f64,
     /// The E-stop was pressed with its circuit failed (until a reset).
-    estop_failed: bool,
+    pub(super) estop_failed: bool,
     /// The sea as scenario and instructor set it (`None`: a prescribed
     /// motion, not a sea state); its Hs is the base of the plant's scale.
-    sea: Option<crate::vessel::IrregularConfig>,
+    pub(super) sea: Option<crate::vessel::IrregularConfig>,
 }
 
 /// How long the `solver_unconverged` alarm stays up after such a step, s: one
@@ -179,8 +179,7 @@ impl Rig {
         if same_spectrum && base.hs_m > 0.0 {
             self.plant.ramp_sea(hs_m / base.hs_m, ramp_s);
         } else {
-            let sea = crate::vessel::IrregularSea::new(&next, &crate::vessel::RaoTable::builtin())
-                .map_err(|e| Refusal::SeaModel(e.to_string()))?;
+            let sea = crate::vessel::IrregularSea::builtin(&next).map_err(|e| Refusal::SeaModel(e.to_string()))?;
             self.plant.fade_sea(Box::new(sea), ramp_s);
             self.sea = Some(next);
         }

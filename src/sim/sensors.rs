@@ -8,7 +8,7 @@ use crate::control::{Measurements, Mru, MruConfig};
 use crate::safety::{FaultKind, Faults, SafetyParams};
 use crate::vessel::VesselState;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Sensors {
     mru1: Mru,
     mru2: Mru,

@@ -17,7 +17,7 @@ use std::f64::consts::TAU;
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
 
 /// Sea state of an irregular-sea scenario.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IrregularConfig {
     /// Significant wave height, m.
@@ -123,6 +123,9 @@ struct Component {
 pub struct IrregularSea {
     components: Vec<Component>,
     heading_rad: f64,
+    /// What it was built from, where that was the built-in RAO table (so a
+    /// checkpoint can name the sea and rebuild it).
+    config: Option<IrregularConfig>,
 }
 
 impl IrregularSea {
@@ -161,7 +164,15 @@ impl IrregularSea {
         Ok(Self {
             components,
             heading_rad: config.heading_deg.to_radians(),
+            config: None,
         })
+    }
+
+    /// The sea of `config` with the built-in RAO table, which knows its config.
+    pub fn builtin(config: &IrregularConfig) -> Result<Self, RaoError> {
+        let mut sea = Self::new(config, &RaoTable::builtin())?;
+        sea.config = Some(config.clone());
+        Ok(sea)
     }
 
     /// Significant wave height of the discrete spectrum, 4 √m0, m.
@@ -176,6 +187,10 @@ impl IrregularSea {
 }
 
 impl VesselMotion for IrregularSea {
+    fn config(&self) -> Option<super::VesselConfig> {
+        self.config.clone().map(super::VesselConfig::Irregular)
+    }
+
     fn state(&self, t_s: f64) -> VesselState {
         let mut v: Dof6 = [0.0; 6];
         let mut r: Dof6 = [0.0; 6];

@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 pub type Dof6 = [f64; 6];
 
 /// The vessel's motion at one instant, in the world frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VesselState {
     /// DOF values, their rates and their accelerations.
     pub dof: Dof6,
@@ -89,6 +89,12 @@ impl VesselState {
 
 /// A prescribed vessel motion.
 pub trait VesselMotion: Send + Sync {
+    /// The config that builds this motion again, bit for bit (`None`: it
+    /// cannot say, and a session on it cannot be checkpointed to a file).
+    fn config(&self) -> Option<VesselConfig> {
+        None
+    }
+
     /// The vessel's state at time `t_s` (s).
     fn state(&self, t_s: f64) -> VesselState;
     /// Sea-surface elevation (m, above still water) at world (x, y) at time `t_s`,
@@ -107,7 +113,7 @@ pub trait VesselMotion: Send + Sync {
 }
 
 /// Vessel motion as a scenario file or the CLI gives it.
-#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum VesselConfig {
     /// No motion.
@@ -133,7 +139,7 @@ impl VesselConfig {
         Ok(match self {
             VesselConfig::Still => Box::new(RegularMotion::new(RegularConfig::still())),
             VesselConfig::Regular(c) => Box::new(RegularMotion::new(c.clone())),
-            VesselConfig::Irregular(c) => Box::new(IrregularSea::new(c, &RaoTable::builtin())?),
+            VesselConfig::Irregular(c) => Box::new(IrregularSea::builtin(c)?),
         })
     }
 }

@@ -6,7 +6,7 @@ use serde::Deserialize;
 use std::f64::consts::TAU;
 
 /// One harmonic: amplitude (m or rad), period (s), phase (rad).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Harmonic {
     pub amplitude: f64,
@@ -38,7 +38,7 @@ impl Default for Harmonic {
 
 /// Harmonic motion of each DOF. Defaults: spec §8's reference motion, surge
 /// 0.5 m and heave 1 m at 12 s, nothing else.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RegularConfig {
     #[serde(default = "reference_surge")]
@@ -139,6 +139,10 @@ impl RegularMotion {
 }
 
 impl VesselMotion for RegularMotion {
+    fn config(&self) -> Option<super::VesselConfig> {
+        Some(super::VesselConfig::Regular(self.config.clone()))
+    }
+
     fn state(&self, t_s: f64) -> VesselState {
         let mut v: Dof6 = [0.0; 6];
         let mut r: Dof6 = [0.0; 6];
