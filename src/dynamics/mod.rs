@@ -235,8 +235,10 @@ impl Dynamics {
         tau: &JointVector,
         base: &BaseMotion,
     ) -> Result<JointVector, SingularMassMatrix> {
-        let d = self.mass_matrix(q);
-        let rhs = tau - self.bias_forces(q, qd, base);
+        // one set of joint transforms for both (the same values either computes)
+        let x = self.transforms(q);
+        let d = self.mass_matrix_with(&x);
+        let rhs = tau - self.inverse_dynamics_with(&x, qd, &JointVector::zeros(), base);
         d.cholesky()
             .map(|c| c.solve(&rhs))
             .or_else(|| d.lu().solve(&rhs))

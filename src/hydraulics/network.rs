@@ -227,6 +227,9 @@ struct Stamps {
     jac: Jac,
     /// Whether to compute partial derivatives (a residual-only evaluation skips them).
     partials: bool,
+    /// The state being evaluated, one entry at a time perturbed for a
+    /// central difference (and put back), so no element copies the state.
+    probe: State,
 }
 
 impl Stamps {
@@ -243,13 +246,13 @@ impl Stamps {
         if !self.partials {
             return;
         }
-        let mut xp = *x;
+        let xp = &mut self.probe;
         for &j in deps {
             let h = 1.0 + 1e-7 * x[j].abs();
             xp[j] = x[j] + h;
-            let up = q(&xp);
+            let up = q(xp);
             xp[j] = x[j] - h;
-            let down = q(&xp);
+            let down = q(xp);
             xp[j] = x[j];
             let slope = (up - down) / (2.0 * h);
             if let Node(i) = from {
@@ -311,6 +314,7 @@ impl Network {
             net: State::zeros(),
             jac: Jac::zeros(),
             partials,
+            probe: *x,
         };
         let pw = &self.power;
         let t = pw.tank_pa;
@@ -402,11 +406,12 @@ impl Network {
     }
 
     fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], partials: bool) -> (State, Jac) {
-        let s = self.stamps(x, u, partials);
+        // the node rows of the Jacobian are the stamps' rows scaled in place
+        // (the pipe rows, which no element stamps, are set below)
+        let mut s = self.stamps(x, u, partials);
         let vol = self.volumes(m);
         let vd = self.volume_rates(m);
         let mut f = State::zeros();
-        let mut jac = Jac::zeros();
         let (beta, knee) = (self.power.bulk_modulus_pa, self.power.cavitation_knee_pa);
         for i in 0..N {
             if i == QP || i == QR {
@@ -418,11 +423,9 @@ impl Network {
                 let acc = &self.power.accumulator;
                 let g = acc.stiffness_pa_m3(x[i], beta);
                 f[i] = g * inflow;
-                for j in 0..N {
-                    jac[(i, j)] = g * s.jac[(i, j)];
-                }
                 if partials {
-                    jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
+                    s.jac.row_mut(i).scale_mut(g);
+                    s.jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
                 }
                 continue;
             }
@@ -435,13 +438,13 @@ impl Network {
             };
             let g = beta_eff / vol[i];
             f[i] = g * inflow;
-            for j in 0..N {
-                jac[(i, j)] = g * s.jac[(i, j)];
+            if partials {
+                s.jac.row_mut(i).scale_mut(g);
             }
             // below the knee the stiffness itself depends on the pressure:
             // ∂f/∂p = g ∂inflow/∂p + (β / (knee V)) inflow
             if partials && inflow < 0.0 && x[i] > 0.0 && x[i] < knee {
-                jac[(i, i)] += beta / (knee * vol[i]) * inflow;
+                s.jac[(i, i)] += beta / (knee * vol[i]) * inflow;
             }
         }
         let pw = &self.power;
@@ -453,15 +456,18 @@ impl Network {
             let pa = a.map_or(pw.tank_pa, |i| x[i]);
             let pb = b.map_or(pw.tank_pa, |i| x[i]);
             f[qi] = (pa - pb - pipe.friction_loss_pa(x[qi])) / inertance;
+            if !partials {
+                continue;
+            }
             if let Some(a) = a {
-                jac[(qi, a)] = 1.0 / inertance;
+                s.jac[(qi, a)] = 1.0 / inertance;
             }
             if let Some(b) = b {
-                jac[(qi, b)] = -1.0 / inertance;
+                s.jac[(qi, b)] = -1.0 / inertance;
             }
-            jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
+            s.jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
         }
-        (f, jac)
+        (f, s.jac)
     }
 
     /// Advances the network by `dt_s` with the actuator motion and spool commands
