@@ -6,7 +6,10 @@
 //! recording without them (version 1, or one cut before its first) gets a
 //! first pass instead: it is run through headless, as fast as the machine
 //! goes, keeping a checkpoint of the whole session every
-//! [`CHECKPOINT_EVERY_S`] in memory and the alarm marks.
+//! [`CHECKPOINT_EVERY_S`] in memory and the alarm marks. So does a recording
+//! whose first checkpoint this build does not reach by running the recording
+//! from its start (another build's state layout, or other model files): its
+//! checkpoints are not trusted, and [`Playback::notice`] says so.
 
 use crate::record::{apply_due, Record, Recording, ReplayError};
 use crate::session::Session;
@@ -50,6 +53,23 @@ pub struct Playback {
     /// The session at t = 0 (what a file checkpoint is restored onto).
     start: Session,
     marks: Vec<Mark>,
+    /// Why the recording's own checkpoints were not used, if they were not.
+    pub notice: Option<String>,
+}
+
+/// Whether this build, running `rec` from `start` (its t = 0) to its first
+/// checkpoint, arrives at that checkpoint's state, bit for bit (`None`: it
+/// has no checkpoints).
+fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<bool>, crate::sim::SimError> {
+    let Some(first) = rec.checkpoints.first() else {
+        return Ok(None);
+    };
+    let (mut s, mut next) = (start.checkpoint(), 0);
+    while s.steps() < first.step {
+        apply_due(&rec.records, &mut next, &mut s);
+        s.step()?;
+    }
+    Ok(Some(s.state_bytes().is_ok_and(|b| b == first.state)))
 }
 
 impl Playback {
@@ -65,12 +85,25 @@ impl Playback {
             checkpoints: vec![(0, Source::Memory(Box::new(start.checkpoint())), 0)],
             start: start.checkpoint(),
             marks: Vec::new(),
+            notice: None,
         };
         let step_error = |source| ReplayError::Step {
             path: file.into(),
             source: Box::new(source),
         };
-        let (mut s, every) = match rec.checkpoints.last() {
+        let trusted = match first_checkpoint_holds(rec, start).map_err(step_error)? {
+            Some(true) => true,
+            Some(false) => {
+                p.notice = Some(format!(
+                    "{file}: this build does not reach the recording's first checkpoint (step {}): \
+                     its checkpoints are another build's or of other model files, so a first pass made them again",
+                    rec.checkpoints[0].step
+                ));
+                false
+            }
+            None => false,
+        };
+        let (mut s, every) = match rec.checkpoints.last().filter(|_| trusted) {
             Some(last) => {
                 let k = rec.checkpoints.len() - 1;
                 let s = rec.session_at(k, start, file)?;

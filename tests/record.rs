@@ -357,9 +357,27 @@ fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
         "the pump trip is marked: {:?}",
         from_file.view(0.002).marks
     );
+    assert_eq!(from_file.notice, None);
+    // checkpoints this build does not reach (here the first one holds the
+    // second's state: another build's layout would look the same) are not
+    // trusted: a first pass makes them again, and the notice says why
+    let mut forged = rec.clone();
+    forged.checkpoints[0].state = forged.checkpoints[1].state.clone();
+    let mut distrusted = Playback::prepare(&forged, "r.jsonl", &start).unwrap();
+    assert!(!distrusted.from_file());
+    let notice = distrusted.notice.clone().expect("a notice");
+    assert!(
+        notice.contains("first checkpoint") && notice.contains("step 5000"),
+        "{notice}"
+    );
     for step in [3000, 5000, 7321, 12345, 16999] {
         let a = from_file.seek(step).unwrap();
         let b = first_pass.seek(step).unwrap();
+        let c = distrusted.seek(step).unwrap();
+        assert!(
+            c.state_bytes().unwrap() == b.state_bytes().unwrap(),
+            "seek to {step}, distrusted"
+        );
         assert_eq!(a.steps(), step);
         let reference = run_to(&rec, step).state_bytes().unwrap();
         assert!(a.state_bytes().unwrap() == reference, "seek to {step} from the file");

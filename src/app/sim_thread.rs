@@ -295,6 +295,9 @@ impl SimThread {
             .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         self.exercise = None;
         self.replace_session(session, VesselChoice::Scenario, Some(scenario));
+        if let Some(n) = &playback.notice {
+            self.notice = Some(n.clone());
+        }
         self.playback = Some(playback);
         self.paused = true;
         self.reanchor();

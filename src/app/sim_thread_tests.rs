@@ -78,10 +78,10 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
-/// Take over at step 6000 of a recording whose live actions all come
-/// before it (from its checkpoint at 5000, the take-over runs the last
-/// 1000 steps): the state there is the recorded one bit for bit, and with no
-/// new input the session goes on exactly as the recorded one did. The new
+/// Take over at t = 30 s (step 15,000, where the recording has a
+/// checkpoint) of a recording whose live actions all come before it: the
+/// state there is the recorded one bit for bit, and with no new input the
+/// session goes on exactly as the recorded one did. The new
 /// recording references the original, carries its records, and replays
 /// alone to the same end.
 #[test]
@@ -93,19 +93,19 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         (500, Action::Joystick([0.2, 0.0, -0.3])),
         (1500, Action::Joystick([0.0; 3])),
     ];
-    let (recording, path, samples) = record_demo(&dir, 7000, &live);
-    assert_eq!(recording.checkpoints.len(), 1, "at 10 s");
+    let (recording, path, samples) = record_demo(&dir, 17_500, &live);
+    assert_eq!(recording.checkpoints.len(), 3, "at 10, 20 and 30 s");
     // samples[k] is the state after k steps
     let original = &samples[1..];
     let (sc, source) = (recording.scenario("r").unwrap(), SceneSource::default());
-    // take over at 6000 (12 s)
+    // take over at 15,000 (30 s)
     let (tx, _rx) = channel();
     let mut t = SimThread::new(source, sc, None, tx).unwrap();
     t.record_dir = Some(dir.join("new"));
-    t.take_over(&recording, &path.display().to_string(), 6000).unwrap();
-    assert_eq!(t.session.steps(), 6000);
-    assert_eq!(t.session.sample(), original[5999], "the recorded state, bit for bit");
-    for k in 6000..7000 {
+    t.take_over(&recording, &path.display().to_string(), 15_000).unwrap();
+    assert_eq!(t.session.steps(), 15_000);
+    assert_eq!(t.session.sample(), original[14_999], "the recorded state, bit for bit");
+    for k in 15_000..17_500 {
         t.step_once();
         assert_eq!(t.session.sample(), original[k], "step {}", k + 1);
     }
@@ -116,8 +116,8 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         new.header.references.as_deref(),
         Some(path.display().to_string().as_str())
     );
-    assert_eq!(new.records, recording.records, "the original's records before 6000");
-    assert_eq!(new.end_step, Some(7000));
+    assert_eq!(new.records, recording.records, "the original's records before 15,000");
+    assert_eq!(new.end_step, Some(17_500));
     // the new recording replays alone to the same end
     let mut last = None;
     new.replay_observed("new", &SceneSource::default(), |r| {
@@ -126,7 +126,7 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
         }
     })
     .unwrap();
-    assert_eq!(last, Some(original[6999]));
+    assert_eq!(last, Some(original[17_499]));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
