@@ -3,7 +3,7 @@
 //! deterministic).
 //!
 //! Format `gangway-recording`, version 2: UTF-8 JSON lines, append-only.
-//! - line 1, the header: `{"format": "gangway-recording", "version": 1,
+//! - line 1, the header: `{"format": "gangway-recording", "version": 2,
 //!   "build": "0.1.0", "scenario_name": …, "scenario_toml": …, "urdf_fnv64": …,
 //!   "params_fnv64": …, "preset": …, "dt_s": …, "references": …}`: the
 //!   scenario embedded whole (its seeds with it), the FNV-1a 64 fingerprints
