@@ -159,13 +159,13 @@ fn seek(c: &mut Criterion) {
     let recording = Recording::read(&path).unwrap();
     let _ = std::fs::remove_file(&path);
     let start = gangway_sim::Session::load(recording.scenario("bench").unwrap(), &source, &Default::default()).unwrap();
-    let mut playback = gangway_sim::playback::Playback::prepare(&recording, "bench", &start).unwrap();
+    let mut playback = gangway_sim::playback::Playback::prepare(recording, "bench", &start).unwrap();
     let from_file_s = t0.elapsed().as_secs_f64();
     let resident_mb = rss_kb().saturating_sub(before) / 1024;
-    let mut stripped = recording.clone();
+    let mut stripped = playback.recording.clone();
     stripped.checkpoints.clear();
     let t1 = std::time::Instant::now();
-    let first_pass = gangway_sim::playback::Playback::prepare(&stripped, "bench", &start).unwrap();
+    let first_pass = gangway_sim::playback::Playback::prepare(stripped, "bench", &start).unwrap();
     eprintln!(
         "playback of 1 h ({size_mb:.1} MB file, {} checkpoints): opened from its checkpoints in {from_file_s:.2} s (read included, +{resident_mb} MB resident); with a first pass instead {:.1} s",
         playback.checkpoints(),

@@ -75,12 +75,13 @@ fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<boo
 impl Playback {
     /// Opens `rec` (read from `file`) for playback from `start`, its
     /// session at t = 0: its checkpoints and alarm marks (see the module's
-    /// notes).
-    pub fn prepare(rec: &Recording, file: &str, start: &Session) -> Result<Self, ReplayError> {
+    /// notes). The playback keeps the recording (its checkpoints are most of
+    /// it: about 20 MB an hour), so it takes it rather than a copy.
+    pub fn prepare(rec: Recording, file: &str, start: &Session) -> Result<Self, ReplayError> {
         let mut p = Self {
             file: file.into(),
-            recording: rec.clone(),
             end_step: rec.last_step(),
+            recording: rec,
             next: 0,
             checkpoints: vec![(0, Source::Memory(Box::new(start.checkpoint())), 0)],
             start: start.checkpoint(),
@@ -91,6 +92,7 @@ impl Playback {
             path: file.into(),
             source: Box::new(source),
         };
+        let rec = &p.recording;
         let trusted = match first_checkpoint_holds(rec, start).map_err(step_error)? {
             Some(true) => true,
             Some(false) => {
@@ -113,10 +115,10 @@ impl Playback {
                 }
                 (s, None)
             }
-            None => {
-                let every = (CHECKPOINT_EVERY_S / start.dt_s()).round().max(1.0) as u64;
-                (start.checkpoint(), Some(every))
-            }
+            None => (
+                start.checkpoint(),
+                Some(crate::record::checkpoint_every_steps(start.dt_s())),
+            ),
         };
         let mut seen = 0u64;
         p.mark(&s, &mut seen);

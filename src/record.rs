@@ -43,6 +43,11 @@ pub const OLDEST_VERSION: u32 = 1;
 /// Simulated time between a recording's checkpoints, s.
 pub const CHECKPOINT_EVERY_S: f64 = 10.0;
 
+/// [`CHECKPOINT_EVERY_S`] in steps of `dt_s` (at least one).
+pub fn checkpoint_every_steps(dt_s: f64) -> u64 {
+    (CHECKPOINT_EVERY_S / dt_s).round().max(1.0) as u64
+}
+
 /// How often the recorder flushes, at most this long after a record.
 pub const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
@@ -338,7 +343,7 @@ impl Recorder {
     /// checkpointed (a vessel motion that cannot name its config) is
     /// recorded without checkpoints: a playback then runs it from the start.
     pub fn attach(recorder: std::sync::Arc<std::sync::Mutex<Recorder>>, session: &mut Session) {
-        let every = (CHECKPOINT_EVERY_S / session.dt_s()).round().max(1.0) as u64;
+        let every = checkpoint_every_steps(session.dt_s());
         let for_steps = recorder.clone();
         session.observe(Box::new(move |a| {
             if a.live {

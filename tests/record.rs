@@ -345,11 +345,11 @@ fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
     // state the session had, mid-fade, after the pump trip and after the end
     // of the fade, and its marks are the first pass's
     let start = rec.session("r.jsonl", &Default::default()).unwrap();
-    let mut from_file = Playback::prepare(&rec, "r.jsonl", &start).unwrap();
+    let mut from_file = Playback::prepare(rec.clone(), "r.jsonl", &start).unwrap();
     assert!(from_file.from_file());
     let mut stripped = rec.clone();
     stripped.checkpoints.clear();
-    let mut first_pass = Playback::prepare(&stripped, "r.jsonl", &start).unwrap();
+    let mut first_pass = Playback::prepare(stripped, "r.jsonl", &start).unwrap();
     assert!(!first_pass.from_file());
     assert_eq!(from_file.view(0.002), first_pass.view(0.002));
     assert!(
@@ -363,7 +363,7 @@ fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
     // trusted: a first pass makes them again, and the notice says why
     let mut forged = rec.clone();
     forged.checkpoints[0].state = forged.checkpoints[1].state.clone();
-    let mut distrusted = Playback::prepare(&forged, "r.jsonl", &start).unwrap();
+    let mut distrusted = Playback::prepare(forged, "r.jsonl", &start).unwrap();
     assert!(!distrusted.from_file());
     let notice = distrusted.notice.clone().expect("a notice");
     assert!(

@@ -210,7 +210,7 @@ impl SimThread {
     }
 
     /// Takes over from a recording at `step` ("take over"): its session is
-    /// restored from the recording's last checkpoint before `step` (or
+    /// restored from the recording's last checkpoint at or before `step` (or
     /// rebuilt at t = 0) and run through its records up to `step` as fast as
     /// the machine goes (deterministic: the exact state the recorded session
     /// had there), then goes on live from there. The new recording carries
@@ -287,10 +287,11 @@ impl SimThread {
     }
 
     /// Opens a recording for playback (`window --replay`): its session at
-    /// t = 0, paused, with the checkpoints and alarm marks of a first pass.
+    /// t = 0, paused, with its checkpoints (the recording's own, or a first
+    /// pass's) and alarm marks.
     /// Nothing is recorded while it plays; a take-over goes on live.
-    pub fn open_replay(&mut self, rec: &crate::record::Recording, rec_path: &str) -> Result<(), SimThreadError> {
-        let (scenario, session) = self.session_of(rec, rec_path)?;
+    pub fn open_replay(&mut self, rec: crate::record::Recording, rec_path: &str) -> Result<(), SimThreadError> {
+        let (scenario, session) = self.session_of(&rec, rec_path)?;
         let playback = crate::playback::Playback::prepare(rec, rec_path, &session)
             .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         self.exercise = None;
@@ -608,9 +609,9 @@ pub fn spawn(
             }
             t.set_exercise(exercise);
             t.record_dir = record_dir;
-            let started = match &from_recording {
-                Some(FromRecording::TakeOver { recording, path, step }) => t.take_over(recording, path, *step),
-                Some(FromRecording::Replay { recording, path }) => t.open_replay(recording, path),
+            let started = match from_recording {
+                Some(FromRecording::TakeOver { recording, path, step }) => t.take_over(&recording, &path, step),
+                Some(FromRecording::Replay { recording, path }) => t.open_replay(recording, &path),
                 None => {
                     t.start_recording();
                     Ok(())

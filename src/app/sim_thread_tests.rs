@@ -148,7 +148,7 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
     let (tx, _rx) = channel();
     let mut t = SimThread::new(source, sc, None, tx).unwrap();
     t.record_dir = Some(dir.join("new"));
-    t.open_replay(&recording, &path.display().to_string()).unwrap();
+    t.open_replay(recording.clone(), &path.display().to_string()).unwrap();
     assert!(t.paused && t.recording().is_none(), "paused at 0, nothing recorded");
     assert_eq!(t.playback.as_ref().unwrap().checkpoints(), 4, "0, 10, 20 and 30 s");
     assert!(t.playback.as_ref().unwrap().from_file(), "the recording's own");
@@ -208,7 +208,7 @@ fn a_reset_ends_a_playback_and_forgets_the_original() {
     let sc = recording.scenario("r").unwrap();
     let mut t = SimThread::new(SceneSource::default(), sc, None, tx).unwrap();
     t.record_dir = Some(dir.join("new"));
-    t.open_replay(&recording, &path.display().to_string()).unwrap();
+    t.open_replay(recording.clone(), &path.display().to_string()).unwrap();
     t.handle(Command::Seek(4.0));
     t.handle(Command::Reset {
         scenario: "demo".into(),
