@@ -430,3 +430,68 @@ fn an_isolated_accumulator_takes_no_part_in_normal_work() {
         "charge kept"
     );
 }
+
+#[test]
+fn the_analytic_jacobian_matches_central_differences_everywhere() {
+    // Random states over the working range, every valve of every circuit in
+    // play (spools either way, pilots open or shut, the accumulator's valve
+    // open or closed): each analytic partial derivative of f against a central
+    // difference of f itself. A kink within the difference's step would show
+    // as a mismatch; at random states that is a 1e-7 chance per kink.
+    let mut net = network();
+    let mut seed = 987654321u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut checked = 0;
+    for case in 0..200 {
+        for i in 0..N {
+            net.x[i] = if i == QP || i == QR {
+                (rnd() - 0.5) * 4e-3
+            } else {
+                // some below the cavitation knee, most in the working range
+                if rnd() < 0.1 {
+                    rnd() * 0.5 * BAR
+                } else {
+                    rnd() * 230.0 * BAR
+                }
+            };
+        }
+        net.pilots = [rnd() * 200.0 * BAR, rnd() * 30.0 * BAR, rnd() * 30.0 * BAR];
+        net.accumulator_valve_open = case % 2 == 0;
+        net.faults.pump_tripped = case % 7 == 3;
+        let u = [rnd() * 2.0 - 1.0, rnd() * 2.0 - 1.0, rnd() * 2.0 - 1.0];
+        let m = ActuatorMotion {
+            motor_speed_rad_s: (rnd() - 0.5) * 20.0,
+            luff_stroke_m: rnd() * 0.9,
+            luff_speed_m_s: (rnd() - 0.5) * 0.2,
+            tele_stroke_m: rnd() * 2.9,
+            tele_speed_m_s: (rnd() - 0.5) * 0.6,
+        };
+        let (_, jac) = net.derivative(&net.x, &m, &u);
+        for j in 0..N {
+            let h = if j == QP || j == QR {
+                1e-9
+            } else {
+                1e-2 + 1e-8 * net.x[j]
+            };
+            let (mut up, mut down) = (net.x, net.x);
+            up[j] += h;
+            down[j] -= h;
+            let fd = (net.derivative(&up, &m, &u).0 - net.derivative(&down, &m, &u).0) / (2.0 * h);
+            for i in 0..N {
+                let row_scale = jac.row(i).amax().max(1e-30);
+                let err = (jac[(i, j)] - fd[i]).abs() / row_scale;
+                assert!(
+                    err < 1e-5,
+                    "case {case}: ∂f{i}/∂x{j} analytic {:e} vs central difference {:e} (row scale {row_scale:e})",
+                    jac[(i, j)],
+                    fd[i]
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 200 * N * N);
+}

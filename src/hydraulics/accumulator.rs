@@ -12,7 +12,7 @@
 //! 1.0 for a slow, isothermal one). Below the precharge the bladder is empty
 //! and only the oil in the port remains.
 
-use super::valves::{signed_root, Orifice};
+use super::valves::{signed_root, signed_root_and_slope, unit_clamp_and_slope, Orifice};
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Accumulator {
@@ -84,6 +84,28 @@ impl Accumulator {
         let out = self.check.k * ramp(dp - self.check_crack_pa) * signed_root(dp, self.check.laminar_dp_pa);
         let back = self.charge.k * ramp(-dp) * signed_root(-dp, self.charge.laminar_dp_pa);
         out - back
+    }
+
+    /// `flow_to_line_m3_s` and its slope ∂Q/∂p_acc (= −∂Q/∂p_line: it depends
+    /// on the drop only).
+    pub fn flow_to_line_and_slope(&self, acc_pa: f64, line_pa: f64, open: bool) -> (f64, f64) {
+        if !open {
+            return (0.0, 0.0);
+        }
+        let dp = acc_pa - line_pa;
+        let ramp = |over: f64| {
+            let (r, d) = unit_clamp_and_slope(over / self.check_full_open_pa);
+            (r, d / self.check_full_open_pa)
+        };
+        let (r_out, dr_out) = ramp(dp - self.check_crack_pa);
+        let (g_out, dg_out) = signed_root_and_slope(dp, self.check.laminar_dp_pa);
+        let (r_back, dr_back) = ramp(-dp);
+        let (g_back, dg_back) = signed_root_and_slope(-dp, self.charge.laminar_dp_pa);
+        let q = self.check.k * r_out * g_out - self.charge.k * r_back * g_back;
+        // d/d(dp) of the back term: its ramp and root both take −dp
+        let dq =
+            self.check.k * (dr_out * g_out + r_out * dg_out) + self.charge.k * (dr_back * g_back + r_back * dg_back);
+        (q, dq)
     }
 
     /// The oil delivered when the pressure falls from `p_from_pa` to `p_to_pa`,

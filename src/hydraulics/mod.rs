@@ -10,6 +10,7 @@ mod network;
 mod params;
 mod pipe;
 mod pump;
+mod solve;
 mod valves;
 
 pub use accumulator::Accumulator;

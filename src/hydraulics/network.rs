@@ -68,7 +68,7 @@ pub fn node_circuit(i: usize) -> &'static str {
 }
 
 pub type State = SVector<f64, N>;
-type Jac = SMatrix<f64, N, N>;
+pub(super) type Jac = SMatrix<f64, N, N>;
 
 /// Where a flow goes: a node of the network or the tank.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -222,46 +222,40 @@ pub enum HydraulicError {
 }
 
 /// Net flow into each node and its Jacobian, accumulated by the elements.
-struct Stamps {
+struct Stamps<'a> {
     net: State,
-    jac: Jac,
-    /// Whether to compute partial derivatives (a residual-only evaluation skips them).
-    partials: bool,
-    /// The state being evaluated, one entry at a time perturbed for a
-    /// central difference (and put back), so no element copies the state.
-    probe: State,
+    /// The partial derivatives, where wanted (a residual-only evaluation skips them).
+    jac: Option<&'a mut Jac>,
 }
 
-impl Stamps {
-    /// An element carrying `q(x)` from `from` to `to`; `deps` are the states its
-    /// law depends on. Partials by central differences of the law.
-    fn flow(&mut self, x: &State, from: Port, to: Port, deps: &[usize], q: impl Fn(&State) -> f64) {
-        let value = q(x);
+impl Stamps<'_> {
+    /// An element carrying `q` from `from` to `to`, with its analytic partial
+    /// derivatives ∂q/∂x_j as `(j, slope)`.
+    #[inline]
+    fn flow(&mut self, from: Port, to: Port, q: f64, slopes: &[(usize, f64)]) {
         if let Node(i) = from {
-            self.net[i] -= value;
+            self.net[i] -= q;
         }
         if let Node(i) = to {
-            self.net[i] += value;
+            self.net[i] += q;
         }
-        if !self.partials {
-            return;
-        }
-        let xp = &mut self.probe;
-        for &j in deps {
-            let h = 1.0 + 1e-7 * x[j].abs();
-            xp[j] = x[j] + h;
-            let up = q(xp);
-            xp[j] = x[j] - h;
-            let down = q(xp);
-            xp[j] = x[j];
-            let slope = (up - down) / (2.0 * h);
-            if let Node(i) = from {
-                self.jac[(i, j)] -= slope;
-            }
-            if let Node(i) = to {
-                self.jac[(i, j)] += slope;
+        if let Some(jac) = self.jac.as_deref_mut() {
+            for &(j, slope) in slopes {
+                if let Node(i) = from {
+                    jac[(i, j)] -= slope;
+                }
+                if let Node(i) = to {
+                    jac[(i, j)] += slope;
+                }
             }
         }
+    }
+
+    /// An element whose flow depends on the drop x_a − x_b only, with slope
+    /// ∂q/∂(x_a − x_b).
+    #[inline]
+    fn drop_flow(&mut self, from: Port, to: Port, (a, b): (usize, usize), (q, slope): (f64, f64)) {
+        self.flow(from, to, q, &[(a, slope), (b, -slope)]);
     }
 }
 
@@ -307,45 +301,44 @@ impl Network {
         vd
     }
 
-    /// Net flow into every node (the ΣQ_in of each node equation, before V̇) and
-    /// its Jacobian; for flow states, the pipe law.
-    fn stamps(&self, x: &State, u: &[f64; 3], partials: bool) -> Stamps {
+    /// Net flow into every node (the ΣQ_in of each node equation, before V̇),
+    /// and its partial derivatives into `jac` where given (zeroed first); for
+    /// flow states, the pipe law. Every element's slopes are analytic (the
+    /// tests compare them with central differences of the flows).
+    fn stamps<'a>(&self, x: &State, u: &[f64; 3], jac: Option<&'a mut Jac>) -> Stamps<'a> {
+        let mut jac = jac;
+        if let Some(j) = jac.as_deref_mut() {
+            j.fill(0.0);
+        }
         let mut s = Stamps {
             net: State::zeros(),
-            jac: Jac::zeros(),
-            partials,
-            probe: *x,
+            jac,
         };
         let pw = &self.power;
         let t = pw.tank_pa;
         // pump into the pump end of the pressure pipe, leakage back to tank
-        let pump = pw.pump;
         if !self.faults.pump_tripped {
-            s.flow(x, Tank, Node(P1), &[P1], |x| pump.net_flow(x[P1] - t));
+            let (q, d) = pw.pump.net_flow_and_slope(x[P1] - t);
+            s.flow(Tank, Node(P1), q, &[(P1, d)]);
         }
         // the accumulator on the valve end of the pressure line
-        let acc = pw.accumulator;
-        let open = self.accumulator_valve_open;
-        s.flow(x, Node(ACC), Node(P2), &[ACC, P2], |x| {
-            acc.flow_to_line_m3_s(x[ACC], x[P2], open)
-        });
+        let acc = pw
+            .accumulator
+            .flow_to_line_and_slope(x[ACC], x[P2], self.accumulator_valve_open);
+        s.drop_flow(Node(ACC), Node(P2), (ACC, P2), acc);
         // pipe flows as flows between their end volumes
-        s.net[P1] -= x[QP];
-        s.jac[(P1, QP)] -= 1.0;
-        s.net[P2] += x[QP];
-        s.jac[(P2, QP)] += 1.0;
-        s.net[R] -= x[QR];
-        s.jac[(R, QR)] -= 1.0;
+        s.flow(Node(P1), Node(P2), x[QP], &[(QP, 1.0)]);
+        s.flow(Node(R), Tank, x[QR], &[(QR, 1.0)]);
         // slew circuit
         let [sn, sa, sb] = SLEW_NODES;
         self.stamp_supply(&mut s, x, &self.slew.pcv, &self.slew.dcv, u[0], sn, sa, sb);
         let relief = self.slew.relief;
         let stuck = self.faults.relief_stuck_open;
         let slew_ab = stuck_open(relief, stuck[0]);
-        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| slew_ab.flow(x[sa] - x[sb]));
-        s.flow(x, Node(sb), Node(sa), &[sa, sb], |x| relief.flow(x[sb] - x[sa]));
+        s.drop_flow(Node(sa), Node(sb), (sa, sb), slew_ab.flow_and_slope(x[sa] - x[sb]));
+        s.drop_flow(Node(sb), Node(sa), (sb, sa), relief.flow_and_slope(x[sb] - x[sa]));
         let leak = self.slew.motor.leakage_m3_s_pa;
-        s.flow(x, Node(sa), Node(sb), &[sa, sb], |x| leak * (x[sa] - x[sb]));
+        s.drop_flow(Node(sa), Node(sb), (sa, sb), (leak * (x[sa] - x[sb]), leak));
         // cylinder circuits
         for (k, (c, idx, u)) in [(&self.luff, LUFF_NODES, u[1]), (&self.tele, TELE_NODES, u[2])]
             .into_iter()
@@ -360,22 +353,22 @@ impl Network {
             };
             for (line, chamber, cbv, pilot) in [(la, ca, c.cbv_a, pilot_a), (lb, cb, c.cbv_b, pilot_b)] {
                 let inlet = c.inlet;
-                match cbv {
+                let dp = x[line] - x[chamber];
+                let flow = match cbv {
                     Some(cbv) => {
+                        // the CBV in series with the inlet orifice: K(Δp) √Δp
                         let opening = cbv.pilot_opening(pilot - t);
-                        s.flow(x, Node(line), Node(chamber), &[line, chamber], |x| {
-                            let dp = x[line] - x[chamber];
-                            let k = super::valves::series(cbv.coefficient(opening, dp), inlet.k);
-                            k * super::valves::signed_root(dp, inlet.laminar_dp_pa)
-                        });
+                        let (kc, dkc) = cbv.coefficient_and_slope(opening, dp);
+                        let (k, dk) = super::valves::series_and_slope(kc, inlet.k);
+                        let (g, dg) = super::valves::signed_root_and_slope(dp, inlet.laminar_dp_pa);
+                        (k * g, dk * dkc * g + k * dg)
                     }
-                    None => s.flow(x, Node(line), Node(chamber), &[line, chamber], |x| {
-                        inlet.flow(1.0, x[line] - x[chamber])
-                    }),
-                }
+                    None => inlet.flow_and_slope(1.0, dp),
+                };
+                s.drop_flow(Node(line), Node(chamber), (line, chamber), flow);
             }
             let relief = stuck_open(c.relief, stuck[k + 1]);
-            s.flow(x, Node(ca), Node(R), &[ca, R], |x| relief.flow(x[ca] - x[R]));
+            s.drop_flow(Node(ca), Node(R), (ca, R), relief.flow_and_slope(x[ca] - x[R]));
         }
         s
     }
@@ -383,32 +376,40 @@ impl Network {
     /// PCV from the pressure line to the node, and the DCV's four orifices.
     #[allow(clippy::too_many_arguments)]
     fn stamp_supply(&self, s: &mut Stamps, x: &State, pcv: &Pcv, dcv: &Dcv, u: f64, n: usize, a: usize, b: usize) {
-        let pcv = *pcv;
-        s.flow(x, Node(P2), Node(n), &[P2, n, a, b], |x| {
-            let load = x[a].max(x[b]);
-            pcv.orifice.flow(pcv.opening(x[n] - load), x[P2] - x[n])
-        });
+        // the PCV senses the higher load port: ξ(x_n − max(x_a, x_b))
+        let load = if x[a] >= x[b] { a } else { b };
+        let (xi, dxi) = pcv.opening_and_slope(x[n] - x[load]);
+        let (q, dq) = pcv.orifice.flow_and_slope(1.0, x[P2] - x[n]);
+        s.flow(
+            Node(P2),
+            Node(n),
+            xi * q,
+            &[(P2, xi * dq), (n, q * dxi - xi * dq), (load, -q * dxi)],
+        );
         let (plus, minus) = dcv.openings(u);
         let o = dcv.orifice;
         if plus > 0.0 {
-            s.flow(x, Node(n), Node(a), &[n, a], |x| o.flow(plus, x[n] - x[a]));
-            s.flow(x, Node(b), Node(R), &[b, R], |x| o.flow(plus, x[b] - x[R]));
+            s.drop_flow(Node(n), Node(a), (n, a), o.flow_and_slope(plus, x[n] - x[a]));
+            s.drop_flow(Node(b), Node(R), (b, R), o.flow_and_slope(plus, x[b] - x[R]));
         }
         if minus > 0.0 {
-            s.flow(x, Node(n), Node(b), &[n, b], |x| o.flow(minus, x[n] - x[b]));
-            s.flow(x, Node(a), Node(R), &[a, R], |x| o.flow(minus, x[a] - x[R]));
+            s.drop_flow(Node(n), Node(b), (n, b), o.flow_and_slope(minus, x[n] - x[b]));
+            s.drop_flow(Node(a), Node(R), (a, R), o.flow_and_slope(minus, x[a] - x[R]));
         }
     }
 
     /// The state derivative f(x) and its Jacobian.
     pub fn derivative(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3]) -> (State, SMatrix<f64, N, N>) {
-        self.evaluate(x, m, u, true)
+        let mut jac = Jac::zeros();
+        let f = self.evaluate(x, m, u, Some(&mut jac));
+        (f, jac)
     }
 
-    fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], partials: bool) -> (State, Jac) {
+    /// The state derivative f(x), and its Jacobian into `jac` where given.
+    fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], jac: Option<&mut Jac>) -> State {
         // the node rows of the Jacobian are the stamps' rows scaled in place
         // (the pipe rows, which no element stamps, are set below)
-        let mut s = self.stamps(x, u, partials);
+        let mut s = self.stamps(x, u, jac);
         let vol = self.volumes(m);
         let vd = self.volume_rates(m);
         let mut f = State::zeros();
@@ -423,9 +424,9 @@ impl Network {
                 let acc = &self.power.accumulator;
                 let g = acc.stiffness_pa_m3(x[i], beta);
                 f[i] = g * inflow;
-                if partials {
-                    s.jac.row_mut(i).scale_mut(g);
-                    s.jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
+                if let Some(jac) = s.jac.as_deref_mut() {
+                    jac.row_mut(i).scale_mut(g);
+                    jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
                 }
                 continue;
             }
@@ -438,13 +439,13 @@ impl Network {
             };
             let g = beta_eff / vol[i];
             f[i] = g * inflow;
-            if partials {
-                s.jac.row_mut(i).scale_mut(g);
-            }
-            // below the knee the stiffness itself depends on the pressure:
-            // ∂f/∂p = g ∂inflow/∂p + (β / (knee V)) inflow
-            if partials && inflow < 0.0 && x[i] > 0.0 && x[i] < knee {
-                s.jac[(i, i)] += beta / (knee * vol[i]) * inflow;
+            if let Some(jac) = s.jac.as_deref_mut() {
+                jac.row_mut(i).scale_mut(g);
+                // below the knee the stiffness itself depends on the pressure:
+                // ∂f/∂p = g ∂inflow/∂p + (β / (knee V)) inflow
+                if inflow < 0.0 && x[i] > 0.0 && x[i] < knee {
+                    jac[(i, i)] += beta / (knee * vol[i]) * inflow;
+                }
             }
         }
         let pw = &self.power;
@@ -456,18 +457,18 @@ impl Network {
             let pa = a.map_or(pw.tank_pa, |i| x[i]);
             let pb = b.map_or(pw.tank_pa, |i| x[i]);
             f[qi] = (pa - pb - pipe.friction_loss_pa(x[qi])) / inertance;
-            if !partials {
+            let Some(jac) = s.jac.as_deref_mut() else {
                 continue;
-            }
+            };
             if let Some(a) = a {
-                s.jac[(qi, a)] = 1.0 / inertance;
+                jac[(qi, a)] = 1.0 / inertance;
             }
             if let Some(b) = b {
-                s.jac[(qi, b)] = -1.0 / inertance;
+                jac[(qi, b)] = -1.0 / inertance;
             }
-            s.jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
+            jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
         }
-        (f, s.jac)
+        f
     }
 
     /// Advances the network by `dt_s` with the actuator motion and spool commands
@@ -555,11 +556,16 @@ impl Network {
             g[QR] *= scale;
             g.amax()
         };
-        let (mut f, mut jac) = self.derivative(&x, m, u);
+        let mut jac = Jac::zeros();
+        let mut f = self.evaluate(&x, m, u, Some(&mut jac));
         for _ in 0..cfg.max_iterations {
             let g = residual(&x, &f);
-            let w = Jac::identity() - jac * h;
-            let mut dx = w.lu().solve(&(-g)).ok_or(HydraulicError::Singular)?;
+            // W = 1 − h J, in place
+            jac *= -h;
+            for i in 0..N {
+                jac[(i, i)] += 1.0;
+            }
+            let mut dx = super::solve::solve_step(&jac, &(-g)).ok_or(HydraulicError::Singular)?;
             // Backtracking line search on the scaled residual: the PCV and check
             // valves are piecewise laws, where a full Newton step can cycle.
             let g_norm = scaled_norm(g);
@@ -574,7 +580,7 @@ impl Network {
                         trial[i] = trial[i].max(0.0);
                     }
                 }
-                f = self.evaluate(&trial, m, u, false).0;
+                f = self.evaluate(&trial, m, u, None);
                 trial_norm = scaled_norm(residual(&trial, &f));
                 if trial_norm < g_norm || g_norm < cfg.tolerance_pa {
                     break;
@@ -598,7 +604,7 @@ impl Network {
             if !worst.is_finite() {
                 return Err(HydraulicError::NonFinite);
             }
-            (f, jac) = self.derivative(&x, m, u);
+            f = self.evaluate(&x, m, u, Some(&mut jac));
         }
         Ok((x, false))
     }
@@ -606,7 +612,7 @@ impl Network {
     /// Net flow into each node (m³/s) at the current state, before V̇ — for
     /// volume-balance checks.
     pub fn node_inflows(&self, u: &[f64; 3]) -> State {
-        self.stamps(&self.x, u, false).net
+        self.stamps(&self.x, u, None).net
     }
 
     /// Pump delivery into the pressure line at the current state, m³/s.

@@ -27,4 +27,13 @@ impl Pump {
     pub fn net_flow(&self, p_gauge_pa: f64) -> f64 {
         self.displacement_flow(p_gauge_pa) - self.leakage_flow(p_gauge_pa)
     }
+    /// Net flow and its slope ∂Q/∂p (m³/(s·Pa)).
+    pub fn net_flow_and_slope(&self, p_gauge_pa: f64) -> (f64, f64) {
+        let (share, d) = super::valves::unit_clamp_and_slope((self.p_set_pa - p_gauge_pa) / self.dp_dev_pa);
+        let (leak, dleak) = self.leakage.flow_and_slope(1.0, p_gauge_pa);
+        (
+            share * self.q_max_m3_s - leak,
+            -d * self.q_max_m3_s / self.dp_dev_pa - dleak,
+        )
+    }
 }

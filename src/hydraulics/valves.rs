@@ -25,6 +25,12 @@ impl Orifice {
     pub fn flow(&self, opening: f64, dp_pa: f64) -> f64 {
         opening * self.k * signed_root(dp_pa, self.laminar_dp_pa)
     }
+
+    /// Flow and its slope ∂Q/∂Δp (m³/(s·Pa)) at opening ξ.
+    pub fn flow_and_slope(&self, opening: f64, dp_pa: f64) -> (f64, f64) {
+        let (g, dg) = signed_root_and_slope(dp_pa, self.laminar_dp_pa);
+        (opening * self.k * g, opening * self.k * dg)
+    }
 }
 
 /// g(x) = sign(x) √|x| for |x| ≥ x_l; a x + b x³ below (a = 5/(4√x_l),
@@ -39,6 +45,30 @@ pub fn signed_root(x: f64, x_l: f64) -> f64 {
     }
 }
 
+/// g(x) and its slope g'(x): 1/(2√|x|) above x_l, a + 3 b x² below (1.25/√x_l at 0).
+pub fn signed_root_and_slope(x: f64, x_l: f64) -> (f64, f64) {
+    let ax = x.abs();
+    if ax >= x_l {
+        let r = ax.sqrt();
+        (r.copysign(x), 0.5 / r)
+    } else {
+        let s = x_l.sqrt();
+        let b = ax * ax / (4.0 * s * x_l * x_l);
+        (x * (1.25 / s - b), 1.25 / s - 3.0 * b)
+    }
+}
+
+/// The slope of `x.clamp(0, 1)`: 1 strictly inside, 0 where the clamp holds.
+pub fn unit_clamp_and_slope(x: f64) -> (f64, f64) {
+    if x <= 0.0 {
+        (0.0, 0.0)
+    } else if x >= 1.0 {
+        (1.0, 0.0)
+    } else {
+        (x, 1.0)
+    }
+}
+
 /// Two orifices in series with no volume between them act as one with
 /// K = K₁K₂ / √(K₁² + K₂²).
 pub fn series(k1: f64, k2: f64) -> f64 {
@@ -46,6 +76,17 @@ pub fn series(k1: f64, k2: f64) -> f64 {
         0.0
     } else {
         k1 * k2 / (k1 * k1 + k2 * k2).sqrt()
+    }
+}
+
+/// `series(k1, k2)` and its slope ∂K/∂k₁ = k₂³ / (k₁² + k₂²)^(3/2).
+pub fn series_and_slope(k1: f64, k2: f64) -> (f64, f64) {
+    if k1 <= 0.0 || k2 <= 0.0 {
+        (0.0, 0.0)
+    } else {
+        let n2 = k1 * k1 + k2 * k2;
+        let n = n2.sqrt();
+        (k1 * k2 / n, k2 * k2 * k2 / (n2 * n))
     }
 }
 
@@ -61,6 +102,12 @@ impl Pcv {
     /// Opening for a DCV drop `dp_dcv_pa` (PCV outlet minus the higher load port).
     pub fn opening(&self, dp_dcv_pa: f64) -> f64 {
         ((self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa).clamp(0.0, 1.0)
+    }
+
+    /// Opening and its slope ∂ξ/∂Δp_dcv (1/Pa).
+    pub fn opening_and_slope(&self, dp_dcv_pa: f64) -> (f64, f64) {
+        let (xi, d) = unit_clamp_and_slope((self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa);
+        (xi, -d / self.dp_set_pa)
     }
 }
 
@@ -114,6 +161,15 @@ impl Cbv {
         let check = (dp_pa / self.check_full_open_pa).clamp(0.0, 1.0);
         self.check.k * check + self.pilot_valve.k * pilot_opening
     }
+
+    /// The coefficient and its slope ∂K/∂Δp (the check valve's ramp).
+    pub fn coefficient_and_slope(&self, pilot_opening: f64, dp_pa: f64) -> (f64, f64) {
+        let (check, d) = unit_clamp_and_slope(dp_pa / self.check_full_open_pa);
+        (
+            self.check.k * check + self.pilot_valve.k * pilot_opening,
+            self.check.k * d / self.check_full_open_pa,
+        )
+    }
 }
 
 /// Relief valve: Q = K_rv √(Δp − P_cr) above its crack pressure, else 0; sized to
@@ -131,6 +187,16 @@ impl ReliefValve {
             0.0
         } else {
             self.orifice.flow(1.0, over)
+        }
+    }
+
+    /// Flow and its slope ∂Q/∂Δp.
+    pub fn flow_and_slope(&self, dp_pa: f64) -> (f64, f64) {
+        let over = dp_pa - self.crack_pa;
+        if over <= 0.0 {
+            (0.0, 0.0)
+        } else {
+            self.orifice.flow_and_slope(1.0, over)
         }
     }
 }
