@@ -9,7 +9,7 @@
 //! the hydraulics' lag), an integral term, and dead-band compensation.
 
 use super::params::PresetParams;
-use crate::kinematics::{inverse_kinematics_near, tip_jacobian_in_base, ActuatorMap, JointVector};
+use crate::kinematics::{inverse_kinematics_and_jacobian_near, tip_jacobian_in_base, ActuatorMap, JointVector};
 use crate::model::{Model, NDOF};
 use crate::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
@@ -128,11 +128,10 @@ impl AmcLoop {
         };
         let tip_d = self.hold_in_base + (comp - self.hold_in_base) * w;
         let v_d = comp_rate * w + (comp - self.hold_in_base) * w_rate;
-        let (mut q_d, mut saturated) = match inverse_kinematics_near(inp.model, &tip_d, inp.q[0]) {
-            Ok(q) => (q, false),
-            Err(_) => (self.desired.q, true),
+        let (mut q_d, jac, mut saturated) = match inverse_kinematics_and_jacobian_near(inp.model, &tip_d, inp.q[0]) {
+            Ok((q, jac)) => (q, jac, false),
+            Err(_) => (self.desired.q, tip_jacobian_in_base(inp.model, &self.desired.q).1, true),
         };
-        let (_, jac) = tip_jacobian_in_base(inp.model, &q_d);
         let mut qd_d = jac.lu().solve(&v_d).unwrap_or_else(JointVector::zeros);
         let lim = &inp.model.limits;
         for k in 0..NDOF {

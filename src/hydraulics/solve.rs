@@ -17,8 +17,11 @@ const NB: usize = BORDER.len();
 
 /// Solves `w x = rhs`; `None` if `w` is singular.
 pub fn solve_step(w: &Jac, rhs: &State) -> Option<State> {
+    // (a non-finite matrix, from non-finite parameters scaling whole rows,
+    // has no structure to check: its solution is non-finite and the step's
+    // guard reports it)
     debug_assert!(
-        circuits_uncoupled(w),
+        circuits_uncoupled(w) || w.iter().any(|v| !v.is_finite()),
         "an element couples two circuits directly: the block solve would be wrong"
     );
     solve_bordered(w, rhs).or_else(|| w.lu().solve(rhs))

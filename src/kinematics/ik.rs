@@ -6,9 +6,9 @@
 //! polished by Newton steps on the generic forward kinematics, so that an edited
 //! URDF (a pivot offset, say) still round-trips to machine precision.
 
-use super::{tip_in_base, tip_jacobian_in_base, JointVector};
+use super::{tip_jacobian_in_base, JointVector};
 use crate::model::Model;
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 use std::f64::consts::PI;
 use thiserror::Error;
 
@@ -32,13 +32,22 @@ pub fn inverse_kinematics(model: &Model, tip_in_base: &Point3<f64>) -> Result<Jo
 /// As [`inverse_kinematics`], with the slew angle on the branch (2π multiple)
 /// nearest to `slew_ref_rad`, so that a continuous slew does not jump.
 pub fn inverse_kinematics_near(model: &Model, target: &Point3<f64>, slew_ref_rad: f64) -> Result<JointVector, IkError> {
+    inverse_kinematics_and_jacobian_near(model, target, slew_ref_rad).map(|(q, _)| q)
+}
+
+/// As [`inverse_kinematics_near`], with the tip Jacobian at the solution
+/// (the polish's last one, where it stopped there).
+pub fn inverse_kinematics_and_jacobian_near(
+    model: &Model,
+    target: &Point3<f64>,
+    slew_ref_rad: f64,
+) -> Result<(JointVector, Matrix3<f64>), IkError> {
     let (x, y, z) = (target.x, target.y, target.z);
     if !(x.is_finite() && y.is_finite() && z.is_finite()) {
         return Err(IkError::NotFinite(x, y, z));
     }
-    let q0 = JointVector::zeros();
-    let pivot = super::luff_pivot_in_base(model, &q0);
-    let tip0 = tip_in_base(model, &q0);
+    let pivot = model.zero_pose.luff_pivot_in_base;
+    let tip0 = model.zero_pose.tip_in_base;
     let arm0 = tip0 - pivot;
     let r_target = (x * x + y * y).sqrt();
     if r_target < 1e-9 {
@@ -60,7 +69,7 @@ pub fn inverse_kinematics_near(model: &Model, target: &Point3<f64>, slew_ref_rad
         let err = target - tip;
         residual = err.norm();
         if residual < 1e-12 * (1.0 + target.coords.norm()) {
-            return Ok(q);
+            return Ok((q, jac));
         }
         match jac.lu().solve(&err) {
             Some(dq) => q += dq,
@@ -69,7 +78,7 @@ pub fn inverse_kinematics_near(model: &Model, target: &Point3<f64>, slew_ref_rad
     }
     let tol = 1e-9 * (1.0 + target.coords.norm());
     if residual < tol {
-        Ok(q)
+        Ok((q, tip_jacobian_in_base(model, &q).1))
     } else {
         Err(IkError::NoConvergence(x, y, z, residual))
     }

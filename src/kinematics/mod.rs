@@ -8,7 +8,7 @@ mod actuators;
 mod ik;
 
 pub use actuators::ActuatorMap;
-pub use ik::{inverse_kinematics, inverse_kinematics_near, IkError};
+pub use ik::{inverse_kinematics, inverse_kinematics_and_jacobian_near, inverse_kinematics_near, IkError};
 
 use crate::model::{joint_from_child, JointKind, Model, LUFF, NDOF, TELESCOPE};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};

@@ -213,6 +213,27 @@ pub struct Model {
     pub platform_face_link: Option<usize>,
     /// The directory the URDF was read from (for mesh paths).
     pub source: String,
+    /// The luffing pin and the tip at q = 0 (computed on load).
+    pub zero_pose: ZeroPose,
+}
+
+/// Points of the model at q = 0, in the base frame {0}, m: where the inverse
+/// kinematics' closed form starts (500 times a second in the AMC loop).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ZeroPose {
+    pub luff_pivot_in_base: Point3<f64>,
+    pub tip_in_base: Point3<f64>,
+}
+
+impl ZeroPose {
+    /// The zero pose of `model` as its bodies are now.
+    pub fn of(model: &Model) -> Self {
+        let q0 = crate::kinematics::JointVector::zeros();
+        Self {
+            luff_pivot_in_base: crate::kinematics::luff_pivot_in_base(model, &q0),
+            tip_in_base: crate::kinematics::tip_in_base(model, &q0),
+        }
+    }
 }
 
 impl Model {

@@ -118,10 +118,98 @@ struct Component {
     response: [(f64, f64); 6],
 }
 
+/// Wave components side by side, [`LANES`] at a time, for the vessel state:
+/// the sum over components then runs on several lanes at once (the padding
+/// components have zero amplitude).
+const LANES: usize = 4;
+
+#[derive(Debug, Clone)]
+struct Lanes {
+    omega: [f64; LANES],
+    phase_rad: [f64; LANES],
+    amplitude_m: [f64; LANES],
+    /// a ω and a ω², m/s and m/s²
+    aw: [f64; LANES],
+    aww: [f64; LANES],
+    /// response × (cos, sin) of its phase, per DOF
+    hr: [[f64; LANES]; 6],
+    hi: [[f64; LANES]; 6],
+}
+
+impl Lanes {
+    fn pack(components: &[Component]) -> Vec<Lanes> {
+        components
+            .chunks(LANES)
+            .map(|chunk| {
+                let get = |f: &dyn Fn(&Component) -> f64| -> [f64; LANES] {
+                    std::array::from_fn(|l| chunk.get(l).map_or(0.0, f))
+                };
+                Lanes {
+                    omega: get(&|c| c.omega),
+                    phase_rad: get(&|c| c.phase_rad),
+                    amplitude_m: get(&|c| c.amplitude_m),
+                    aw: get(&|c| c.amplitude_m * c.omega),
+                    aww: get(&|c| c.amplitude_m * c.omega * c.omega),
+                    hr: std::array::from_fn(|j| get(&|c| c.response[j].0)),
+                    hi: std::array::from_fn(|j| get(&|c| c.response[j].1)),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The vessel's 6-DOF position, rate and acceleration at `t_s`: the sum of
+/// every component's response. On a CPU with AVX the same operations run on
+/// four lanes instead of two; without FMA, so the bits are those of any other
+/// x86-64 (and the sum's order is fixed by the lanes, not by the machine).
+fn sum_components(lanes: &[Lanes], t_s: f64) -> (Dof6, Dof6, Dof6) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has just been seen to support AVX.
+        return unsafe { sum_components_avx(lanes, t_s) };
+    }
+    sum_components_lanes(lanes, t_s)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn sum_components_avx(lanes: &[Lanes], t_s: f64) -> (Dof6, Dof6, Dof6) {
+    sum_components_lanes(lanes, t_s)
+}
+
+#[inline(always)]
+fn sum_components_lanes(lanes: &[Lanes], t_s: f64) -> (Dof6, Dof6, Dof6) {
+    // per DOF and lane: position, rate, acceleration
+    let mut v = [[0.0; LANES]; 6];
+    let mut r = [[0.0; LANES]; 6];
+    let mut a = [[0.0; LANES]; 6];
+    for c in lanes {
+        // Re{H a e^{i(ωt+ε)}} = a (Hr cos θ − Hi sin θ), θ = ωt + ε
+        let mut s = [0.0; LANES];
+        let mut co = [0.0; LANES];
+        for l in 0..LANES {
+            (s[l], co[l]) = super::trig::sin_cos(c.omega[l] * t_s + c.phase_rad[l]);
+        }
+        for j in 0..6 {
+            for l in 0..LANES {
+                let (hr, hi) = (c.hr[j][l], c.hi[j][l]);
+                let x = hr * co[l] - hi * s[l];
+                let xd = -hr * s[l] - hi * co[l];
+                v[j][l] += c.amplitude_m[l] * x;
+                r[j][l] += c.aw[l] * xd;
+                a[j][l] -= c.aww[l] * x;
+            }
+        }
+    }
+    let sum = |d: &[[f64; LANES]; 6]| -> Dof6 { std::array::from_fn(|j| d[j].iter().sum()) };
+    (sum(&v), sum(&r), sum(&a))
+}
+
 /// Irregular sea state and the vessel's response to it.
 #[derive(Debug, Clone)]
 pub struct IrregularSea {
     components: Vec<Component>,
+    lanes: Vec<Lanes>,
     heading_rad: f64,
     /// What it was built from, where that was the built-in RAO table (so a
     /// checkpoint can name the sea and rebuild it).
@@ -162,6 +250,7 @@ impl IrregularSea {
             components.iter_mut().for_each(|c| c.amplitude_m *= scale);
         }
         Ok(Self {
+            lanes: Lanes::pack(&components),
             components,
             heading_rad: config.heading_deg.to_radians(),
             config: None,
@@ -192,22 +281,7 @@ impl VesselMotion for IrregularSea {
     }
 
     fn state(&self, t_s: f64) -> VesselState {
-        let mut v: Dof6 = [0.0; 6];
-        let mut r: Dof6 = [0.0; 6];
-        let mut a: Dof6 = [0.0; 6];
-        for c in &self.components {
-            // Re{H a e^{i(ωt+ε)}} = a (Hr cos θ − Hi sin θ), θ = ωt + ε
-            let (s, co) = (c.omega * t_s + c.phase_rad).sin_cos();
-            let (aw, aww) = (c.amplitude_m * c.omega, c.amplitude_m * c.omega * c.omega);
-            for j in 0..6 {
-                let (hr, hi) = c.response[j];
-                let x = hr * co - hi * s;
-                let xd = -hr * s - hi * co;
-                v[j] += c.amplitude_m * x;
-                r[j] += aw * xd;
-                a[j] -= aww * x;
-            }
-        }
+        let (v, r, a) = sum_components(&self.lanes, t_s);
         VesselState::from_dofs(v, r, a)
     }
 
@@ -251,5 +325,61 @@ impl VesselMotion for IrregularSea {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sea() -> IrregularSea {
+        IrregularSea::new(&IrregularConfig::new(2.5, 8.0), &RaoTable::builtin()).expect("builds")
+    }
+
+    #[test]
+    fn every_lane_width_gives_the_same_bits() {
+        // the dispatcher's path (AVX where the CPU has it) against the plain one
+        let sea = sea();
+        for i in 0..500 {
+            let t = i as f64 * 0.731 + 1e-3;
+            assert_eq!(
+                sum_components(&sea.lanes, t),
+                sum_components_lanes(&sea.lanes, t),
+                "at t = {t} s"
+            );
+        }
+    }
+
+    #[test]
+    fn the_lanes_sum_what_the_components_say() {
+        // component by component with libm's sin and cos, in plain order
+        let sea = sea();
+        assert_eq!(sea.lanes.len(), sea.components.len().div_ceil(LANES));
+        for i in 0..200 {
+            let t = i as f64 * 7.3;
+            let (v, r, a) = sum_components(&sea.lanes, t);
+            let mut want = ([0.0; 6], [0.0; 6], [0.0; 6]);
+            for c in &sea.components {
+                let (s, co) = (c.omega * t + c.phase_rad).sin_cos();
+                for j in 0..6 {
+                    let (hr, hi) = c.response[j];
+                    want.0[j] += c.amplitude_m * (hr * co - hi * s);
+                    want.1[j] += c.amplitude_m * c.omega * (-hr * s - hi * co);
+                    want.2[j] -= c.amplitude_m * c.omega * c.omega * (hr * co - hi * s);
+                }
+            }
+            for j in 0..6 {
+                for (got, want, what) in [
+                    (v[j], want.0[j], "position"),
+                    (r[j], want.1[j], "rate"),
+                    (a[j], want.2[j], "acceleration"),
+                ] {
+                    assert!(
+                        (got - want).abs() < 1e-12,
+                        "{what} of DOF {j} at t = {t}: {got} vs {want}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -227,7 +227,7 @@ impl Builder<'_> {
         let limits = self.limits()?;
         let bodies = self.bodies(&links, &chain)?;
         let tip_in_tele_body = topology::ancestor_from_link(&links, chain.dof_links[TELESCOPE], chain.tip_link);
-        let model = Model {
+        let mut model = Model {
             links,
             bodies,
             limits,
@@ -236,7 +236,9 @@ impl Builder<'_> {
             tip_in_tele_body,
             platform_face_link: index_of.get("platform_face").copied(),
             source: String::new(),
+            zero_pose: Default::default(),
         };
+        model.zero_pose = super::ZeroPose::of(&model);
         self.check_signs(&model)?;
         Ok(model)
     }
