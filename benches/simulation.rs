@@ -113,7 +113,46 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// Issue 12's figure per built-in closed-loop scenario and preset: one
+/// simulated second through a `Session` (the scenario's events, the monitor,
+/// the safety system), 5 s into the run.
+fn scenarios(c: &mut Criterion) {
+    let mut group = c.benchmark_group("scenario");
+    group.sample_size(30);
+    for scenario in ["amc", "amc-loaded", "amc-contact", "amc-irregular", "bumper"] {
+        for preset in ["reference", "enhanced"] {
+            let name = format!("{scenario} {preset}, one simulated second");
+            group.bench_function(&name, |b| {
+                b.iter_batched(
+                    || {
+                        let sc = gangway_sim::Scenario::load(scenario).unwrap();
+                        let opts = gangway_sim::session::SessionOptions {
+                            controller: Some(preset.into()),
+                            ..Default::default()
+                        };
+                        let mut s = gangway_sim::Session::load(sc, &Default::default(), &opts).unwrap();
+                        for _ in 0..2500 {
+                            s.step().unwrap();
+                        }
+                        s
+                    },
+                    |mut s| {
+                        let steps = (1.0 / s.dt_s()).round() as usize;
+                        for _ in 0..steps {
+                            s.step().unwrap();
+                        }
+                        s
+                    },
+                    BatchSize::LargeInput,
+                )
+            });
+        }
+    }
+    group.finish();
+}
+
 criterion_group!(benches, bench);
+criterion_group!(scenario_benches, scenarios);
 
 /// Resident memory of this process, kB (Linux; 0 elsewhere).
 fn rss_kb() -> u64 {
@@ -181,4 +220,4 @@ fn seek(c: &mut Criterion) {
 }
 
 criterion_group!(seeks, seek);
-criterion_main!(benches, seeks);
+criterion_main!(benches, scenario_benches, seeks);

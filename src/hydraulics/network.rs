@@ -1,12 +1,13 @@
 //! The three circuits on one power unit (spec §6), as a network of pressure nodes
-//! joined by flow elements, advanced by a linearly-implicit Euler step.
+//! joined by flow elements, advanced by a backward-Euler step.
 //!
 //! Each pressure node obeys ṗ = β_eff/V · (Σ Q_in − V̇); each pipe adds a flow
 //! state I Q̇ = Δp − loss(Q). Every element "stamps" its flow and the flow's
-//! partial derivatives (scalar central differences of its own law) into the
-//! network Jacobian, as circuit simulators do; each step solves its implicit
-//! equations by damped Newton iterations on (1 − γ h J) Δx = −G(x) — L-stable, so the stiff nodes (small volumes behind big
-//! orifices, eigenvalues to −10⁶ s⁻¹) never limit the step. Valve openings that
+//! analytic partial derivatives into the network Jacobian, as circuit
+//! simulators do; each step solves its implicit equations by damped Newton
+//! iterations on (1 − h J) Δx = −G(x), block by block (`solve.rs`) —
+//! L-stable, so the stiff nodes (small volumes behind big orifices,
+//! eigenvalues to −10⁶ s⁻¹) never limit the step. Valve openings that
 //! depend on slow states (spool commands, the CBV pilots' first-order lag) are
 //! held over the step.
 
