@@ -82,24 +82,7 @@ fn bench(c: &mut Criterion) {
     }
     // the same through a Session (scenario events, refusals, the action path)
     group.bench_function("session amc scenario, one simulated second", |b| {
-        b.iter_batched(
-            || {
-                let sc = gangway_sim::Scenario::load("amc").unwrap();
-                let mut s = gangway_sim::Session::load(sc, &Default::default(), &Default::default()).unwrap();
-                for _ in 0..2500 {
-                    s.step().unwrap();
-                }
-                s
-            },
-            |mut s| {
-                let steps = (1.0 / s.dt_s()).round() as usize;
-                for _ in 0..steps {
-                    s.step().unwrap();
-                }
-                s
-            },
-            BatchSize::LargeInput,
-        )
+        b.iter_batched(|| settled_session("amc", None), one_second, BatchSize::LargeInput)
     });
     // a recorded exercise replayed headless with its scorer (issue 11: at
     // least 100x real time): 90 s of the emergency exercise with its live
@@ -113,6 +96,29 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// A session of a built-in scenario, 5 s into its run.
+fn settled_session(scenario: &str, preset: Option<&str>) -> gangway_sim::Session {
+    let sc = gangway_sim::Scenario::load(scenario).unwrap();
+    let opts = gangway_sim::session::SessionOptions {
+        controller: preset.map(Into::into),
+        ..Default::default()
+    };
+    let mut s = gangway_sim::Session::load(sc, &Default::default(), &opts).unwrap();
+    for _ in 0..2500 {
+        s.step().unwrap();
+    }
+    s
+}
+
+/// One simulated second of a session.
+fn one_second(mut s: gangway_sim::Session) -> gangway_sim::Session {
+    let steps = (1.0 / s.dt_s()).round() as usize;
+    for _ in 0..steps {
+        s.step().unwrap();
+    }
+    s
+}
+
 /// Issue 12's figure per built-in closed-loop scenario and preset: one
 /// simulated second through a `Session` (the scenario's events, the monitor,
 /// the safety system), 5 s into the run.
@@ -124,25 +130,8 @@ fn scenarios(c: &mut Criterion) {
             let name = format!("{scenario} {preset}, one simulated second");
             group.bench_function(&name, |b| {
                 b.iter_batched(
-                    || {
-                        let sc = gangway_sim::Scenario::load(scenario).unwrap();
-                        let opts = gangway_sim::session::SessionOptions {
-                            controller: Some(preset.into()),
-                            ..Default::default()
-                        };
-                        let mut s = gangway_sim::Session::load(sc, &Default::default(), &opts).unwrap();
-                        for _ in 0..2500 {
-                            s.step().unwrap();
-                        }
-                        s
-                    },
-                    |mut s| {
-                        let steps = (1.0 / s.dt_s()).round() as usize;
-                        for _ in 0..steps {
-                            s.step().unwrap();
-                        }
-                        s
-                    },
+                    || settled_session(scenario, Some(preset)),
+                    one_second,
                     BatchSize::LargeInput,
                 )
             });
