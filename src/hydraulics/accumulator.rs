@@ -12,7 +12,7 @@
 //! 1.0 for a slow, isothermal one). Below the precharge the bladder is empty
 //! and only the oil in the port remains.
 
-use super::valves::{signed_root, signed_root_and_slope, unit_clamp_and_slope, Orifice};
+use super::valves::{signed_root_and_slope, unit_clamp_and_slope, Orifice};
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Accumulator {
@@ -76,14 +76,7 @@ impl Accumulator {
     /// the check valve above its crack pressure, less charging through the
     /// restrictor while the line is the higher.
     pub fn flow_to_line_m3_s(&self, acc_pa: f64, line_pa: f64, open: bool) -> f64 {
-        if !open {
-            return 0.0;
-        }
-        let dp = acc_pa - line_pa;
-        let ramp = |over: f64| (over / self.check_full_open_pa).clamp(0.0, 1.0);
-        let out = self.check.k * ramp(dp - self.check_crack_pa) * signed_root(dp, self.check.laminar_dp_pa);
-        let back = self.charge.k * ramp(-dp) * signed_root(-dp, self.charge.laminar_dp_pa);
-        out - back
+        self.flow_to_line_and_slope(acc_pa, line_pa, open).0
     }
 
     /// `flow_to_line_m3_s` and its slope ∂Q/∂p_acc (= −∂Q/∂p_line: it depends

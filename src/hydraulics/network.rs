@@ -306,8 +306,7 @@ impl Network {
     /// and its partial derivatives into `jac` where given (zeroed first); for
     /// flow states, the pipe law. Every element's slopes are analytic (the
     /// tests compare them with central differences of the flows).
-    fn stamps<'a>(&self, x: &State, u: &[f64; 3], jac: Option<&'a mut Jac>) -> Stamps<'a> {
-        let mut jac = jac;
+    fn stamps<'a>(&self, x: &State, u: &[f64; 3], mut jac: Option<&'a mut Jac>) -> Stamps<'a> {
         if let Some(j) = jac.as_deref_mut() {
             j.fill(0.0);
         }

@@ -17,7 +17,12 @@ pub struct Pump {
 impl Pump {
     /// Delivered flow (m³/s) at outlet gauge pressure `p_gauge_pa`, before leakage.
     pub fn displacement_flow(&self, p_gauge_pa: f64) -> f64 {
-        ((self.p_set_pa - p_gauge_pa) / self.dp_dev_pa).clamp(0.0, 1.0) * self.q_max_m3_s
+        self.displacement_and_slope(p_gauge_pa).0
+    }
+    /// Delivered flow and its slope ∂Q/∂p: the compensator's linear band.
+    fn displacement_and_slope(&self, p_gauge_pa: f64) -> (f64, f64) {
+        let (share, d) = super::valves::unit_clamp_and_slope((self.p_set_pa - p_gauge_pa) / self.dp_dev_pa);
+        (share * self.q_max_m3_s, -d * self.q_max_m3_s / self.dp_dev_pa)
     }
     /// Leakage to tank, m³/s.
     pub fn leakage_flow(&self, p_gauge_pa: f64) -> f64 {
@@ -25,15 +30,12 @@ impl Pump {
     }
     /// Net flow into the pressure line, m³/s.
     pub fn net_flow(&self, p_gauge_pa: f64) -> f64 {
-        self.displacement_flow(p_gauge_pa) - self.leakage_flow(p_gauge_pa)
+        self.net_flow_and_slope(p_gauge_pa).0
     }
     /// Net flow and its slope ∂Q/∂p (m³/(s·Pa)).
     pub fn net_flow_and_slope(&self, p_gauge_pa: f64) -> (f64, f64) {
-        let (share, d) = super::valves::unit_clamp_and_slope((self.p_set_pa - p_gauge_pa) / self.dp_dev_pa);
+        let (q, dq) = self.displacement_and_slope(p_gauge_pa);
         let (leak, dleak) = self.leakage.flow_and_slope(1.0, p_gauge_pa);
-        (
-            share * self.q_max_m3_s - leak,
-            -d * self.q_max_m3_s / self.dp_dev_pa - dleak,
-        )
+        (q - leak, dq - dleak)
     }
 }

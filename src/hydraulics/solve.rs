@@ -14,6 +14,8 @@ use super::network::{Jac, State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NOD
 /// The power-unit states, which every circuit may couple to.
 pub const BORDER: [usize; 6] = [P1, P2, QP, R, QR, ACC];
 const NB: usize = BORDER.len();
+// the border and the three circuits are every state, once
+const _: () = assert!(NB + SLEW_NODES.len() + LUFF_NODES.len() + TELE_NODES.len() == N);
 
 /// Solves `w x = rhs`; `None` if `w` is singular.
 pub fn solve_step(w: &Jac, rhs: &State) -> Option<State> {
@@ -147,7 +149,6 @@ fn solve_bordered(w: &Jac, rhs: &State) -> Option<State> {
     slew.write(&xb, &mut x);
     luff.write(&xb, &mut x);
     tele.write(&xb, &mut x);
-    debug_assert_eq!(BORDER.len() + SLEW_NODES.len() + LUFF_NODES.len() + TELE_NODES.len(), N);
     Some(x)
 }
 

@@ -23,7 +23,7 @@ impl Orifice {
 
     /// Flow (m³/s) at pressure drop `dp_pa` with opening ξ ∈ [0, 1].
     pub fn flow(&self, opening: f64, dp_pa: f64) -> f64 {
-        opening * self.k * signed_root(dp_pa, self.laminar_dp_pa)
+        self.flow_and_slope(opening, dp_pa).0
     }
 
     /// Flow and its slope ∂Q/∂Δp (m³/(s·Pa)) at opening ξ.
@@ -36,13 +36,7 @@ impl Orifice {
 /// g(x) = sign(x) √|x| for |x| ≥ x_l; a x + b x³ below (a = 5/(4√x_l),
 /// b = −1/(4 √x_l x_l²)), matching value and slope at x_l.
 pub fn signed_root(x: f64, x_l: f64) -> f64 {
-    let ax = x.abs();
-    if ax >= x_l {
-        ax.sqrt().copysign(x)
-    } else {
-        let s = x_l.sqrt();
-        x * (1.25 / s - ax * ax / (4.0 * s * x_l * x_l))
-    }
+    signed_root_and_slope(x, x_l).0
 }
 
 /// g(x) and its slope g'(x): 1/(2√|x|) above x_l, a + 3 b x² below (1.25/√x_l at 0).
@@ -72,11 +66,7 @@ pub fn unit_clamp_and_slope(x: f64) -> (f64, f64) {
 /// Two orifices in series with no volume between them act as one with
 /// K = K₁K₂ / √(K₁² + K₂²).
 pub fn series(k1: f64, k2: f64) -> f64 {
-    if k1 <= 0.0 || k2 <= 0.0 {
-        0.0
-    } else {
-        k1 * k2 / (k1 * k1 + k2 * k2).sqrt()
-    }
+    series_and_slope(k1, k2).0
 }
 
 /// `series(k1, k2)` and its slope ∂K/∂k₁ = k₂³ / (k₁² + k₂²)^(3/2).
@@ -101,7 +91,7 @@ pub struct Pcv {
 impl Pcv {
     /// Opening for a DCV drop `dp_dcv_pa` (PCV outlet minus the higher load port).
     pub fn opening(&self, dp_dcv_pa: f64) -> f64 {
-        ((self.dp_set_pa - dp_dcv_pa) / self.dp_set_pa).clamp(0.0, 1.0)
+        self.opening_and_slope(dp_dcv_pa).0
     }
 
     /// Opening and its slope ∂ξ/∂Δp_dcv (1/Pa).
@@ -158,8 +148,7 @@ impl Cbv {
     /// Flow coefficient between the line and the chamber for a drop `dp_pa`
     /// (line minus chamber): the check passes only positive drops.
     pub fn coefficient(&self, pilot_opening: f64, dp_pa: f64) -> f64 {
-        let check = (dp_pa / self.check_full_open_pa).clamp(0.0, 1.0);
-        self.check.k * check + self.pilot_valve.k * pilot_opening
+        self.coefficient_and_slope(pilot_opening, dp_pa).0
     }
 
     /// The coefficient and its slope ∂K/∂Δp (the check valve's ramp).
@@ -182,12 +171,7 @@ pub struct ReliefValve {
 
 impl ReliefValve {
     pub fn flow(&self, dp_pa: f64) -> f64 {
-        let over = dp_pa - self.crack_pa;
-        if over <= 0.0 {
-            0.0
-        } else {
-            self.orifice.flow(1.0, over)
-        }
+        self.flow_and_slope(dp_pa).0
     }
 
     /// Flow and its slope ∂Q/∂Δp.
