@@ -34,6 +34,7 @@ pub mod session;
 pub mod sim;
 pub mod sweep;
 pub mod trace;
+pub mod trig;
 #[cfg(feature = "gui")]
 pub mod ui;
 pub mod units;

@@ -320,3 +320,52 @@ fn write_plots(out: &Path, name: &str, samples: &[Sample], summary: &Summary) ->
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `p_luff_b_bar.max` of 120 s of `amc-irregular`/enhanced (the reference
+    /// run) with the hydraulic solver's settings `solver`.
+    fn luff_rod_side_peak_bar(solver: crate::hydraulics::SolverSettings) -> f64 {
+        let sc = Scenario::load("amc-irregular").expect("built-in");
+        let dir = std::env::temp_dir().join(format!("gangway-peak-{}-{}", std::process::id(), solver.tolerance_pa));
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            duration_s: Some(120.0),
+            dt_s: None,
+            sample_hz: 1.0,
+            progress: false,
+            controller: Some("enhanced".into()),
+            scene: Default::default(),
+            plots: false,
+        };
+        let mut drive = |s: &mut Session| s.rig_mut().plant.net.solver = solver;
+        let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut drive).expect("runs");
+        let _ = std::fs::remove_dir_all(&dir);
+        let v = serde_json::to_value(&summary).expect("serialises");
+        v["p_luff_b_bar"]["max"].as_f64().expect("a peak")
+    }
+
+    /// The luff rod side's peak in `amc-irregular`/enhanced is a sharp event
+    /// (a counterbalance valve opening): the default tolerances give the
+    /// answer of a solve 100 times tighter, within 0.01 %. The baseline's
+    /// 46.578 bar, from a solver that took a step the line search had cut
+    /// short for convergence, is 0.79 % off it (`tests/baseline.rs` holds the
+    /// corrected figure).
+    #[test]
+    fn the_default_solver_gives_the_converged_peak() {
+        let default = crate::hydraulics::SolverSettings::default();
+        let tight = crate::hydraulics::SolverSettings {
+            tolerance_pa: default.tolerance_pa / 100.0,
+            residual_tolerance_pa: default.residual_tolerance_pa / 100.0,
+            ..default
+        };
+        let (p, p_tight) = (luff_rod_side_peak_bar(default), luff_rod_side_peak_bar(tight));
+        assert!((p - p_tight).abs() < 1e-4 * p_tight, "{p} vs {p_tight} bar");
+        assert!(
+            (46.578 - p_tight).abs() > 5e-3 * p_tight,
+            "the baseline's figure was right after all: {p_tight}"
+        );
+    }
+}

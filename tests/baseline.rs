@@ -6,7 +6,8 @@
 //!   stored before the `Session` redesign (commit `deeefde`). The two differ by
 //!   two numerical changes since: the hydraulic Jacobian's stiffness term below the
 //!   cavitation knee and a Newton cap of 24, which made thousands of
-//!   unconverged steps converge.
+//!   unconverged steps converge. One baseline figure was found wrong and is
+//!   replaced by the converged answer ([`CORRECTED`]).
 //!
 //! Wall time and real-time factor are not results and are not stored.
 
@@ -23,6 +24,23 @@ const KEY_REL_TOL: f64 = 2e-3;
 /// Below this the difference of two figures is numerical noise in every unit
 /// used (m, m/s, rpm, bar, N, ratio): slew speeds of 1e-16 in a luff test.
 const KEY_ABS_TOL: f64 = 1e-6;
+
+/// Baseline figures found numerically wrong, with the converged answer the
+/// key figure is held to instead: (scenario, preset, figure, baseline,
+/// converged). `amc-irregular`/enhanced's luff rod-side peak: the baseline's
+/// solver accepted a step that its line search had cut short as converged
+/// (a small update because it was cut, at a counterbalance valve's opening).
+/// A solve with both tolerances 100 times tighter gives 46.2133 bar; the
+/// default settings give it within 0.01 % since Newton's small-update test
+/// counts only full steps (unit test
+/// `runner::tests::the_default_solver_gives_the_converged_peak`).
+const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[(
+    "amc-irregular",
+    "enhanced",
+    "p_luff_b_bar.max",
+    46.57847189646495,
+    46.2133,
+)];
 
 /// The key figures of a summary (issue 12): compensation, residuals, force
 /// extremes, peak speeds and pressures.
@@ -137,6 +155,18 @@ fn check(scenario: &str) {
         let new = key_figures(&got);
         assert_eq!(old.len(), new.len());
         for ((k, a), (_, b)) in old.iter().zip(&new) {
+            let corrected = CORRECTED
+                .iter()
+                .find(|c| c.0 == scenario && c.1 == preset && c.2 == k)
+                .map(|c| {
+                    assert_eq!(
+                        *a,
+                        Some(c.3),
+                        "{scenario} / {preset}: {k}'s baseline is not the corrected one"
+                    );
+                    Some(c.4)
+                });
+            let a = &corrected.unwrap_or(*a);
             let ok = match (a, b) {
                 (Some(a), Some(b)) => {
                     (a - b).abs() <= KEY_REL_TOL * a.abs().max(b.abs()) || (a - b).abs() <= KEY_ABS_TOL

@@ -7,7 +7,7 @@
 
 pub mod spatial;
 
-use crate::kinematics::{body_poses_in_base, JointVector};
+use crate::kinematics::{body_poses_in_base, Chain, Frames, JointVector};
 use crate::model::{JointKind, Model, NDOF};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3, Vector6};
 use spatial::{spatial, Force, Motion, RigidInertia, Transform};
@@ -68,11 +68,8 @@ pub struct SingularMassMatrix {
 #[derive(Debug, Clone)]
 pub struct Dynamics {
     inertia: [RigidInertia; NDOF],
-    parent: [Option<usize>; NDOF],
-    /// Joint frame in the parent body: rotation matrix and origin.
-    joint_rotation: [Matrix3<f64>; NDOF],
-    joint_origin: [Vector3<f64>; NDOF],
-    joint: [JointKind; NDOF],
+    /// The joints' frames, for the transforms at each q.
+    chain: Chain,
     /// Motion subspace S of each joint in its body frame.
     subspace: [Motion; NDOF],
     mass_kg: [f64; NDOF],
@@ -89,10 +86,7 @@ impl Dynamics {
         let b = &model.bodies;
         Self {
             inertia: std::array::from_fn(|k| RigidInertia::from_mass_properties(&b[k].mass)),
-            parent: std::array::from_fn(|k| b[k].parent_body),
-            joint_rotation: std::array::from_fn(|k| *b[k].parent_from_joint.rotation.to_rotation_matrix().matrix()),
-            joint_origin: std::array::from_fn(|k| b[k].parent_from_joint.translation.vector),
-            joint: std::array::from_fn(|k| b[k].joint),
+            chain: model.chain.clone(),
             subspace: std::array::from_fn(|k| match b[k].joint {
                 JointKind::Revolute { axis } => Motion {
                     ang: axis,
@@ -111,28 +105,22 @@ impl Dynamics {
         }
     }
 
-    /// Body-from-parent transforms at q.
-    fn transforms(&self, q: &JointVector) -> [Transform; NDOF] {
-        std::array::from_fn(|k| match self.joint[k] {
-            JointKind::Revolute { axis } => {
-                // Rodrigues: R(q) = 1 + sin q [a]× + (1 − cos q) [a]×²
-                let (s, c) = q[k].sin_cos();
-                let ax = spatial::skew(&axis);
-                let rot = Matrix3::identity() + ax * s + ax * ax * (1.0 - c);
-                Transform {
-                    e: (self.joint_rotation[k] * rot).transpose(),
-                    r: self.joint_origin[k],
-                }
-            }
-            JointKind::Prismatic { axis } => Transform {
-                e: self.joint_rotation[k].transpose(),
-                r: self.joint_origin[k] + self.joint_rotation[k] * axis * q[k],
-            },
-            JointKind::Fixed | JointKind::Floating => Transform {
-                e: self.joint_rotation[k].transpose(),
-                r: self.joint_origin[k],
-            },
+    /// The chain whose frames the `*_in` functions take.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// The parent-to-body transforms of a pose.
+    fn transforms_in(frames: &Frames) -> [Transform; NDOF] {
+        std::array::from_fn(|k| Transform {
+            rot: frames.parent_from_body[k],
+            r: frames.origin_in_parent[k],
         })
+    }
+
+    /// The parent-to-body transforms at q.
+    fn transforms(&self, q: &JointVector) -> [Transform; NDOF] {
+        Self::transforms_in(&self.chain.frames(q))
     }
 
     /// Joint-space mass matrix D(q) (composite rigid body algorithm). Units: kg·m²
@@ -144,7 +132,7 @@ impl Dynamics {
     fn mass_matrix_with(&self, x: &[Transform; NDOF]) -> Matrix3<f64> {
         let mut ic = self.inertia;
         for k in (0..NDOF).rev() {
-            if let Some(p) = self.parent[k] {
+            if let Some(p) = self.chain.parent[k] {
                 ic[p] = ic[p].add(&x[k].inertia_to_parent(&ic[k]));
             }
         }
@@ -153,7 +141,7 @@ impl Dynamics {
             let mut f = ic[i].apply(&self.subspace[i]);
             d[(i, i)] = self.subspace[i].dot(&f) + self.armature[i];
             let mut j = i;
-            while let Some(p) = self.parent[j] {
+            while let Some(p) = self.chain.parent[j] {
                 f = x[j].force_to_parent(&f);
                 j = p;
                 d[(i, j)] = self.subspace[j].dot(&f);
@@ -190,7 +178,7 @@ impl Dynamics {
         let mut a = [Motion::default(); NDOF];
         let mut f = [Force::default(); NDOF];
         for k in 0..NDOF {
-            let (vp, ap) = match self.parent[k] {
+            let (vp, ap) = match self.chain.parent[k] {
                 Some(p) => (v[p], a[p]),
                 None => (v_base, a_base),
             };
@@ -207,7 +195,7 @@ impl Dynamics {
         let mut tau = JointVector::zeros();
         for k in (0..NDOF).rev() {
             tau[k] = self.subspace[k].dot(&f[k]);
-            if let Some(p) = self.parent[k] {
+            if let Some(p) = self.chain.parent[k] {
                 f[p] = f[p].add(&x[k].force_to_parent(&f[k]));
             }
         }
@@ -235,8 +223,21 @@ impl Dynamics {
         tau: &JointVector,
         base: &BaseMotion,
     ) -> Result<JointVector, SingularMassMatrix> {
+        self.forward_dynamics_in(&self.chain.frames(q), q, qd, tau, base)
+    }
+
+    /// [`Self::forward_dynamics`] at a pose whose frames are already computed
+    /// (`frames` = `self.chain().frames(q)`).
+    pub fn forward_dynamics_in(
+        &self,
+        frames: &Frames,
+        q: &JointVector,
+        qd: &JointVector,
+        tau: &JointVector,
+        base: &BaseMotion,
+    ) -> Result<JointVector, SingularMassMatrix> {
         // one set of joint transforms for both (the same values either computes)
-        let x = self.transforms(q);
+        let x = Self::transforms_in(frames);
         let d = self.mass_matrix_with(&x);
         let rhs = tau - self.inverse_dynamics_with(&x, qd, &JointVector::zeros(), base);
         d.cholesky()

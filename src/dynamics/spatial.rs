@@ -5,12 +5,6 @@
 use crate::model::{point_mass_inertia as parallel_axis, MassProperties};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-/// Skew-symmetric cross-product matrix: `skew(a) * b == a × b`.
-#[inline]
-pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
-}
-
 /// A spatial motion vector: angular velocity (rad/s) and the linear velocity of
 /// the frame origin (m/s), or their accelerations.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -81,12 +75,13 @@ impl Force {
     }
 }
 
-/// The coordinate transform of spatial vectors from a parent frame to a child
-/// frame: `e` = child-from-parent rotation (Eᵀ of the child's orientation in the
-/// parent), `r` = the child origin in parent coordinates.
+/// The coordinate transform of spatial vectors between a parent frame and a
+/// child frame: `rot` = the child's orientation in the parent
+/// (`parent_from_child`; its transpose takes parent coordinates to the
+/// child's), `r` = the child origin in parent coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
-    pub e: Matrix3<f64>,
+    pub rot: Matrix3<f64>,
     pub r: Vector3<f64>,
 }
 
@@ -95,32 +90,39 @@ impl Transform {
     #[inline]
     pub fn motion(&self, m: &Motion) -> Motion {
         Motion {
-            ang: self.e * m.ang,
-            lin: self.e * (m.lin - self.r.cross(&m.ang)),
+            ang: self.rot.tr_mul(&m.ang),
+            lin: self.rot.tr_mul(&(m.lin - self.r.cross(&m.ang))),
         }
     }
     /// A force vector in child coordinates → parent coordinates.
     #[inline]
     pub fn force_to_parent(&self, f: &Force) -> Force {
-        let lin = self.e.tr_mul(&f.lin);
+        let lin = self.rot * f.lin;
         Force {
-            ang: self.e.tr_mul(&f.ang) + self.r.cross(&lin),
+            ang: self.rot * f.ang + self.r.cross(&lin),
             lin,
         }
     }
     /// A rigid-body inertia in child coordinates → parent coordinates.
+    ///
+    /// With h_R = R h and I_c the inertia about the centre of mass,
+    /// I_o' = R I_c Rᵀ − m[(Rc + r)×]² = R I_o Rᵀ − [h_R×][r×] − [r×][h_R×] − m[r×]²,
+    /// and [a×][b×] = b aᵀ − (a·b)·1: no division by the mass, so a massless
+    /// body's rotational inertia carries over too.
     #[inline]
     pub fn inertia_to_parent(&self, i: &RigidInertia) -> RigidInertia {
-        if i.mass <= 0.0 {
-            return RigidInertia::zero();
+        let h_r = self.rot * i.h;
+        let r = self.r;
+        let cross_terms = r * h_r.transpose() + h_r * r.transpose() + r * r.transpose() * i.mass;
+        let diagonal = 2.0 * h_r.dot(&r) + i.mass * r.norm_squared();
+        let mut about_origin = self.rot * i.about_origin * self.rot.transpose() - cross_terms;
+        for k in 0..3 {
+            about_origin[(k, k)] += diagonal;
         }
-        let c = i.h / i.mass;
-        let about_com = i.about_origin - parallel_axis(i.mass, &c);
-        let c_p = self.e.tr_mul(&c) + self.r;
         RigidInertia {
             mass: i.mass,
-            h: c_p * i.mass,
-            about_origin: self.e.transpose() * about_com * self.e + parallel_axis(i.mass, &c_p),
+            h: h_r + r * i.mass,
+            about_origin,
         }
     }
 }

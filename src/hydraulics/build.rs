@@ -134,6 +134,7 @@ impl Network {
             solver: super::SolverSettings::default(),
             faults: Default::default(),
             accumulator_valve_open: false,
+            last_increment: State::zeros(),
         };
         net.x[super::QP] = 0.0;
         net.x[super::QR] = 0.0;

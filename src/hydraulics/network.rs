@@ -165,6 +165,19 @@ pub struct Network {
     /// pump has recharged it): closed, the accumulator is cut off from the
     /// line, so normal work is not changed by it.
     pub accumulator_valve_open: bool,
+    /// The last step's change of state, the next step's predictor (Newton
+    /// starts from x + Δx of the last step: the states move smoothly from
+    /// step to step, so it starts closer to the answer than x itself).
+    #[serde(default = "zero_state")]
+    pub last_increment: State,
+}
+
+/// The predictor is used after a step that converged in at most this many
+/// Newton iterations.
+const PREDICT_AFTER_ITERATIONS: u64 = 2;
+
+fn zero_state() -> State {
+    State::zeros()
 }
 
 /// The settings of the hydraulic step's Newton solver, in one place.
@@ -177,6 +190,11 @@ pub struct SolverSettings {
     pub max_iterations: usize,
     /// Convergence: the last update below this, Pa (flows scaled by
     /// `flow_scale_pa_per_m3_s`); 100 Pa is 1e-4 of the working pressures.
+    /// Only a full Newton step counts: one the line search cut short is
+    /// small because it was cut. (Counting those accepted a cut step at a
+    /// counterbalance valve's opening in `amc-irregular`/enhanced, whose
+    /// 120 s luff rod-side peak came out 46.58 bar where the converged
+    /// answer is 46.21.)
     pub tolerance_pa: f64,
     /// Or convergence on the residual: the scaled residual at the new point
     /// below this, Pa. It saves the second LU of most steps (the update test
@@ -492,7 +510,10 @@ impl Network {
         // the actuator motion and spool commands held (as the whole step holds
         // them). Only a step still unconverged at the finest cut is counted.
         let x0 = self.x;
-        let (x, converged) = match self.solve_backward_euler(&x0, dt_s, m, u)? {
+        let iterations_before = self.newton_iterations;
+        let mut start = x0 + self.last_increment;
+        floor_pressures(&mut start);
+        let (x, converged) = match self.solve_backward_euler(&x0, &start, dt_s, m, u)? {
             (x, true) => (x, true),
             (_, false) => {
                 self.substepped_steps += 1;
@@ -502,6 +523,10 @@ impl Network {
         if !converged {
             self.unconverged_steps += 1;
         }
+        // a step that took more than two iterations is a valve's kink or a
+        // limit cycle, where the last change is no guide to the next one
+        let smooth = converged && self.newton_iterations - iterations_before <= PREDICT_AFTER_ITERATIONS;
+        self.last_increment = if smooth { x - x0 } else { State::zeros() };
         self.x = x;
         if self.x.iter().any(|v| !v.is_finite()) {
             return Err(HydraulicError::NonFinite);
@@ -523,7 +548,7 @@ impl Network {
         let mut x = *x0;
         let mut all = true;
         for _ in 0..2 {
-            let (next, ok) = match self.solve_backward_euler(&x, h, m, u)? {
+            let (next, ok) = match self.solve_backward_euler(&x, &x, h, m, u)? {
                 (next, true) => (next, true),
                 (next, false) if depth >= self.solver.max_substep_depth => (next, false),
                 (_, false) => self.substeps(&x, h, m, u, depth + 1)?,
@@ -541,12 +566,13 @@ impl Network {
     fn solve_backward_euler(
         &mut self,
         x0: &State,
+        start: &State,
         h: f64,
         m: &ActuatorMotion,
         u: &[f64; 3],
     ) -> Result<(State, bool), HydraulicError> {
         let x0 = *x0;
-        let mut x = x0;
+        let mut x = *start;
         // the residual, and its norm with flows scaled to compare with pascals
         let residual = |x: &State, f: &State| x - x0 - f * h;
         let cfg = self.solver;
@@ -574,12 +600,7 @@ impl Network {
             let mut trial_norm = f64::INFINITY;
             for _ in 0..cfg.line_search_halvings {
                 trial = x + dx * alpha;
-                for i in 0..N {
-                    if i != QP && i != QR {
-                        // absolute pressure floor: below it the oil cavitates
-                        trial[i] = trial[i].max(0.0);
-                    }
-                }
+                floor_pressures(&mut trial);
                 f = self.evaluate(&trial, m, u, None);
                 trial_norm = scaled_norm(residual(&trial, &f));
                 if trial_norm < g_norm || g_norm < cfg.tolerance_pa {
@@ -598,7 +619,11 @@ impl Network {
                     dx[i].abs()
                 });
             }
-            if worst < cfg.tolerance_pa || trial_norm < cfg.residual_tolerance_pa {
+            // a small update is convergence only when it was Newton's full
+            // step: one the line search cut short is small because it was cut
+            // (near a valve's kink), not because the answer is near
+            let full_step = alpha == 1.0;
+            if (full_step && worst < cfg.tolerance_pa) || trial_norm < cfg.residual_tolerance_pa {
                 return Ok((x, true));
             }
             if !worst.is_finite() {
@@ -645,6 +670,16 @@ impl Network {
     /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
     pub fn relief_open(&self) -> [bool; 3] {
         self.relief_flows().map(|q| q > 0.0)
+    }
+}
+
+/// The absolute pressure floor on every node (not the pipe flows): below it
+/// the oil cavitates.
+fn floor_pressures(x: &mut State) {
+    for i in 0..N {
+        if i != QP && i != QR {
+            x[i] = x[i].max(0.0);
+        }
     }
 }
 

@@ -5,7 +5,7 @@
 //! king) and `luff_cyl_rod_mount` (on the luffing boom), so the geometry has one
 //! source; the spec's a1, b1, a2, b2 closed form is the test oracle.
 
-use super::JointVector;
+use super::{Frames, JointVector};
 use crate::model::{joint_from_child, Model, ModelError, LUFF, SLEW, TELESCOPE};
 use crate::params::ActuatorParams;
 use nalgebra::{Matrix3, Point3, Vector3};
@@ -76,10 +76,36 @@ impl ActuatorMap {
         (s, d.dot(&rod_velocity_per_rad) / s)
     }
 
+    /// [`Self::luff_cylinder`] from the chain's frames at the pose (the
+    /// luffing boom's frame in the king's): no trigonometry of its own.
+    pub fn luff_cylinder_in(&self, frames: &Frames) -> (f64, f64) {
+        let (rot, pivot) = (frames.parent_from_body[LUFF], frames.origin_in_parent[LUFF]);
+        let rod = pivot + rot * self.luff_rod_in_boom.coords;
+        let axis = match self.luff_joint.joint {
+            crate::model::JointKind::Revolute { axis } => rot * axis,
+            _ => Vector3::zeros(),
+        };
+        let d = rod - self.luff_base_in_king.coords;
+        let s = d.norm();
+        (s, d.dot(&axis.cross(&(rod - pivot))) / s)
+    }
+
     /// Actuator positions S and the diagonal of T(q) = ∂S/∂q, from one
     /// evaluation of the luffing geometry.
     pub fn positions_and_transmission(&self, q: &JointVector) -> (ActuatorVector, Vector3<f64>) {
-        let (luff_len, luff_slope) = self.luff_cylinder(q[LUFF]);
+        self.positions_and_transmission_with(q, self.luff_cylinder(q[LUFF]))
+    }
+
+    /// [`Self::positions_and_transmission`] at a pose whose frames are computed.
+    pub fn positions_and_transmission_in(&self, frames: &Frames, q: &JointVector) -> (ActuatorVector, Vector3<f64>) {
+        self.positions_and_transmission_with(q, self.luff_cylinder_in(frames))
+    }
+
+    fn positions_and_transmission_with(
+        &self,
+        q: &JointVector,
+        (luff_len, luff_slope): (f64, f64),
+    ) -> (ActuatorVector, Vector3<f64>) {
         (
             Vector3::new(self.gear_ratio * q[SLEW], luff_len, self.tele_shortest_m + q[TELESCOPE]),
             Vector3::new(self.gear_ratio, luff_slope, 1.0),

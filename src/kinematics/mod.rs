@@ -5,12 +5,14 @@
 //! bottom centre). Joint vectors are `[slew_rad, luff_rad, telescope_m]`.
 
 mod actuators;
+mod frames;
 mod ik;
 
 pub use actuators::ActuatorMap;
+pub use frames::{Chain, Frames};
 pub use ik::{inverse_kinematics, inverse_kinematics_and_jacobian_near, inverse_kinematics_near, IkError};
 
-use crate::model::{joint_from_child, JointKind, Model, LUFF, NDOF, TELESCOPE};
+use crate::model::{joint_from_child, JointKind, Model, LUFF, NDOF};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 /// Joint vector: slew (rad), luff (rad), telescope (m).
@@ -50,8 +52,7 @@ pub fn body_poses_in_base(model: &Model, q: &JointVector) -> [Isometry3<f64>; ND
 
 /// The tip point in the base frame {0}, m.
 pub fn tip_in_base(model: &Model, q: &JointVector) -> Point3<f64> {
-    let poses = body_poses_in_base(model, q);
-    poses[TELESCOPE] * model.tip_in_tele_body * Point3::origin()
+    model.chain.tip(&model.chain.frames(q))
 }
 
 /// Unit joint axes in the base frame.
@@ -71,18 +72,7 @@ pub fn luff_pivot_in_base(model: &Model, q: &JointVector) -> Point3<f64> {
 /// Tip position and linear tip Jacobian ∂p_tip/∂q in the base frame (columns:
 /// slew m/rad, luff m/rad, telescope m/m).
 pub fn tip_jacobian_in_base(model: &Model, q: &JointVector) -> (Point3<f64>, Matrix3<f64>) {
-    let poses = body_poses_in_base(model, q);
-    let tip = poses[TELESCOPE] * model.tip_in_tele_body * Point3::origin();
-    let mut jac = Matrix3::zeros();
-    for k in 0..NDOF {
-        let col = match model.bodies[k].joint {
-            JointKind::Revolute { axis } => (poses[k] * axis).cross(&(tip - poses[k] * Point3::origin())),
-            JointKind::Prismatic { axis } => poses[k] * axis,
-            JointKind::Fixed | JointKind::Floating => Vector3::zeros(),
-        };
-        jac.set_column(k, &col);
-    }
-    (tip, jac)
+    model.chain.tip_jacobian(&model.chain.frames(q))
 }
 
 /// Whether each joint value lies within the URDF limits.

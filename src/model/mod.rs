@@ -25,9 +25,10 @@ pub const TELESCOPE: usize = 2;
 pub const DOF_NAMES: [&str; NDOF] = ["slew", "luff", "telescope"];
 
 /// How a link hangs off its parent.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum JointKind {
     /// Rigid.
+    #[default]
     Fixed,
     /// Rotation about `axis` (unit, in the joint frame), value in rad.
     Revolute { axis: Vector3<f64> },
@@ -215,6 +216,9 @@ pub struct Model {
     pub source: String,
     /// The luffing pin and the tip at q = 0 (computed on load).
     pub zero_pose: ZeroPose,
+    /// The bodies' joints as matrices, for the frames at each q (computed on
+    /// load, after the bodies).
+    pub chain: crate::kinematics::Chain,
 }
 
 /// Points of the model at q = 0, in the base frame {0}, m: where the inverse

@@ -26,12 +26,12 @@ use crate::contact::ContactForce;
 use crate::dynamics::SingularMassMatrix;
 use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
 use crate::integrator::{rk4_step, MechState};
-use crate::kinematics::{tip_jacobian_in_base, within_limits, JointVector};
+use crate::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointVector};
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::scene::Scene;
 use crate::units::pa_to_bar;
 use crate::vessel::VesselState;
-use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Vector3};
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -266,14 +266,18 @@ impl Simulation {
     /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
     fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
         let (s, t) = self.scene.actuators.positions_and_transmission(q);
-        let motion = ActuatorMotion {
+        (self.actuator_motion_from(&s, &t, qd), t)
+    }
+
+    /// Actuator motion from the actuator positions `s` and the diagonal of T.
+    fn actuator_motion_from(&self, s: &Vector3<f64>, t: &Vector3<f64>, qd: &JointVector) -> ActuatorMotion {
+        ActuatorMotion {
             motor_speed_rad_s: t[SLEW] * qd[SLEW],
             luff_stroke_m: s[LUFF] - self.luff_len_min_m,
             luff_speed_m_s: t[LUFF] * qd[LUFF],
             tele_stroke_m: s[TELESCOPE] - self.tele_len_min_m,
             tele_speed_m_s: t[TELESCOPE] * qd[TELESCOPE],
-        };
-        (motion, t)
+        }
     }
 
     /// The vessel's true state now.
@@ -414,16 +418,27 @@ impl Simulation {
 
     /// Joint forces of the contact and the tip load: Jᵀ F (base frame).
     fn external_joint_forces(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> JointVector {
-        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, q);
+        self.external_joint_forces_with(v, tip_jacobian_in_base(&self.scene.model, q), qd)
+    }
+
+    /// [`Self::external_joint_forces`] with the tip and its Jacobian at the pose.
+    fn external_joint_forces_with(
+        &self,
+        v: &VesselState,
+        (tip, jac): (Point3<f64>, Matrix3<f64>),
+        qd: &JointVector,
+    ) -> JointVector {
         let contact = self.contact_with(v, &tip, &(jac * qd));
         let load = Vector3::new(0.0, 0.0, -self.options.tip_load_kg * self.gravity());
         let f_base = v.world_from_vessel.rotation.inverse() * (contact.force_on_tip_in_world + load);
         jac.transpose() * f_base
     }
 
-    /// Actuator forces on the joints at (q, q̇) with the current pressures.
-    fn actuator_joint_forces(&self, q: &JointVector, qd: &JointVector) -> JointVector {
-        let (m, t) = self.actuator_motion_and_transmission(q, qd);
+    /// Actuator forces on the joints at (q, q̇) with the current pressures,
+    /// the luffing geometry from the pose's `frames`.
+    fn actuator_joint_forces(&self, frames: &Frames, q: &JointVector, qd: &JointVector) -> JointVector {
+        let (s, t) = self.scene.actuators.positions_and_transmission_in(frames, q);
+        let m = self.actuator_motion_from(&s, &t, qd);
         let x = &self.net.x;
         let motor = if self.faults.slew_torque_lost {
             0.0
@@ -472,10 +487,15 @@ impl Simulation {
                     Some((_, v)) => *v,
                     None => this.vessel_at(t),
                 };
-                let tau = this.actuator_joint_forces(q, qd) + this.external_joint_forces(&v, q, qd);
+                // one set of frames (one sin/cos per joint) for the luffing
+                // geometry, the tip Jacobian and the dynamics
+                let dynamics = &this.scene.dynamics;
+                let frames = dynamics.chain().frames(q);
+                let tip = dynamics.chain().tip_jacobian(&frames);
+                let tau = this.actuator_joint_forces(&frames, q, qd) + this.external_joint_forces_with(&v, tip, qd);
                 let base = v.base_motion(g);
                 let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
-                    this.scene.dynamics.forward_dynamics(q, qd, tau, &base)
+                    dynamics.forward_dynamics_in(&frames, q, qd, tau, &base)
                 };
                 let free = fd(&tau)?;
                 if !this.faults.telescope_locked {

@@ -188,7 +188,7 @@ fn sum_components_lanes(lanes: &[Lanes], t_s: f64) -> (Dof6, Dof6, Dof6) {
         let mut s = [0.0; LANES];
         let mut co = [0.0; LANES];
         for l in 0..LANES {
-            (s[l], co[l]) = super::trig::sin_cos(c.omega[l] * t_s + c.phase_rad[l]);
+            (s[l], co[l]) = crate::trig::sin_cos(c.omega[l] * t_s + c.phase_rad[l]);
         }
         for j in 0..6 {
             for l in 0..LANES {

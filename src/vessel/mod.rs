@@ -7,7 +7,6 @@
 mod irregular;
 mod rao;
 mod regular;
-pub mod trig;
 
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
 pub use rao::{RaoError, RaoTable, DEFAULT_RAO_TOML};

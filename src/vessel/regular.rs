@@ -22,10 +22,14 @@ impl Harmonic {
         phase_rad: 0.0,
     };
 
-    /// Value, rate, acceleration at `t_s`.
+    /// Value, rate, acceleration at `t_s` (a DOF without motion costs no
+    /// sin/cos: the reference motion moves two of six).
     fn eval(&self, t_s: f64) -> (f64, f64, f64) {
+        if self.amplitude == 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
         let w = TAU / self.period_s;
-        let (s, c) = (w * t_s + self.phase_rad).sin_cos();
+        let (s, c) = crate::trig::sin_cos(w * t_s + self.phase_rad);
         (self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s)
     }
 }

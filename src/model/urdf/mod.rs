@@ -237,7 +237,9 @@ impl Builder<'_> {
             platform_face_link: index_of.get("platform_face").copied(),
             source: String::new(),
             zero_pose: Default::default(),
+            chain: Default::default(),
         };
+        model.chain = crate::kinematics::Chain::new(&model);
         model.zero_pose = super::ZeroPose::of(&model);
         self.check_signs(&model)?;
         Ok(model)

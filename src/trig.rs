@@ -1,7 +1,9 @@
 //! sin and cos together, in straight-line arithmetic that the compiler can
 //! run on several lanes at once: the irregular sea takes one per wave
 //! component and time (120 components, twice a step), where libm's call per
-//! angle was a quarter of an `amc-irregular` run.
+//! angle was a quarter of an `amc-irregular` run; the joint frames and the
+//! regular motion take theirs here too (glibc's `sincos` saves and restores
+//! the rounding mode on every call).
 //!
 //! Cody–Waite reduction by π/2 in three parts (exact products for
 //! |x| < 2^20 π/2, about 1.6e6 rad: 20 days of the fastest component), then
