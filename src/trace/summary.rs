@@ -217,11 +217,20 @@ impl SummaryBuilder {
         *self.safety_s.entry(state).or_insert(0.0) += dt;
         self.last_safety = state;
         for a in s.control.alarms.iter() {
-            let stat = self.alarms.entry(a.name().to_string()).or_insert(AlarmStat {
-                first_t_s: s.t_s,
-                active_s: 0.0,
-            });
-            stat.active_s += dt;
+            // looked up by name first: an alarm active for hours allocates its
+            // key once, not on every step
+            match self.alarms.get_mut(a.name()) {
+                Some(stat) => stat.active_s += dt,
+                None => {
+                    self.alarms.insert(
+                        a.name().to_string(),
+                        AlarmStat {
+                            first_t_s: s.t_s,
+                            active_s: dt,
+                        },
+                    );
+                }
+            }
         }
         for (e, k, r) in &mut self.extremes {
             if let Some(v) = COLUMNS[*k].number(s) {
