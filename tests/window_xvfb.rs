@@ -51,7 +51,16 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
             .spawn()
             .expect("Xvfb starts"),
     );
-    std::thread::sleep(Duration::from_millis(500));
+    // Xvfb takes a while to accept clients on a loaded machine: a window
+    // started before it does finds no display and exits at once
+    let start = Instant::now();
+    while xdotool(&display, &["getdisplaygeometry"]).is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "Xvfb did not start on {display}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
     let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
     std::fs::create_dir_all(&rt).unwrap();
     #[cfg(unix)]
@@ -78,7 +87,13 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
             }
         }
         if start.elapsed() > Duration::from_secs(20) || child.0.try_wait().ok().flatten().is_some() {
-            panic!("the window did not appear");
+            let _ = child.0.kill();
+            let mut err = String::new();
+            if let Some(mut e) = child.0.stderr.take() {
+                use std::io::Read;
+                let _ = e.read_to_string(&mut err);
+            }
+            panic!("the window did not appear; its stderr:\n{err}");
         }
         std::thread::sleep(Duration::from_millis(200));
     };
