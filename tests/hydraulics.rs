@@ -1,6 +1,8 @@
 //! Hydraulic components against first principles (spec §6), with every expected
 //! number computed from the parameter file.
 
+mod common;
+
 use gangway_sim::hydraulics::*;
 use gangway_sim::params::Params;
 
@@ -174,11 +176,8 @@ fn volume_is_conserved_by_every_internal_element() {
     // Σ over all pressure nodes of the net inflow = pump delivery − return flow to
     // tank: every valve takes from one node what it gives to another.
     let mut net = network();
-    let mut seed = 12345u64;
-    let mut rnd = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::Rng::new(12345);
+    let mut rnd = || rng.uniform(0.0, 1.0);
     for _ in 0..300 {
         for i in 0..N {
             net.x[i] = if i == QP || i == QR {
@@ -439,11 +438,8 @@ fn the_analytic_jacobian_matches_central_differences_everywhere() {
     // difference of f itself. A kink within the difference's step would show
     // as a mismatch; at random states that is a 1e-7 chance per kink.
     let mut net = network();
-    let mut seed = 987654321u64;
-    let mut rnd = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::Rng::new(987654321);
+    let mut rnd = || rng.uniform(0.0, 1.0);
     let mut checked = 0;
     for case in 0..200 {
         for i in 0..N {

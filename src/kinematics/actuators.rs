@@ -64,30 +64,38 @@ impl ActuatorMap {
     /// Luffing cylinder length (m) and its derivative ∂s/∂luff (m/rad).
     pub fn luff_cylinder(&self, luff_rad: f64) -> (f64, f64) {
         let joint = self.luff_joint.parent_from_joint * joint_from_child(&self.luff_joint.joint, luff_rad);
-        let rod = joint * self.luff_rod_in_boom;
-        let pivot = joint * Point3::origin();
-        let axis = match self.luff_joint.joint {
-            crate::model::JointKind::Revolute { axis } => joint * axis,
-            _ => Vector3::zeros(),
-        };
-        let d = rod - self.luff_base_in_king;
-        let s = d.norm();
-        let rod_velocity_per_rad = axis.cross(&(rod - pivot));
-        (s, d.dot(&rod_velocity_per_rad) / s)
+        self.luff_cylinder_at(&(joint * self.luff_rod_in_boom), &(joint * Point3::origin()), |axis| {
+            joint * axis
+        })
     }
 
     /// [`Self::luff_cylinder`] from the chain's frames at the pose (the
     /// luffing boom's frame in the king's): no trigonometry of its own.
     pub fn luff_cylinder_in(&self, frames: &Frames) -> (f64, f64) {
         let (rot, pivot) = (frames.parent_from_body[LUFF], frames.origin_in_parent[LUFF]);
-        let rod = pivot + rot * self.luff_rod_in_boom.coords;
+        self.luff_cylinder_at(
+            &Point3::from(pivot + rot * self.luff_rod_in_boom.coords),
+            &Point3::from(pivot),
+            |axis| rot * axis,
+        )
+    }
+
+    /// Length and ∂s/∂luff from the rod mount and the luffing pin in the king's
+    /// frame, with `in_king` turning the joint's axis into that frame.
+    fn luff_cylinder_at(
+        &self,
+        rod: &Point3<f64>,
+        pivot: &Point3<f64>,
+        in_king: impl Fn(Vector3<f64>) -> Vector3<f64>,
+    ) -> (f64, f64) {
         let axis = match self.luff_joint.joint {
-            crate::model::JointKind::Revolute { axis } => rot * axis,
+            crate::model::JointKind::Revolute { axis } => in_king(axis),
             _ => Vector3::zeros(),
         };
-        let d = rod - self.luff_base_in_king.coords;
+        let d = rod - self.luff_base_in_king;
         let s = d.norm();
-        (s, d.dot(&axis.cross(&(rod - pivot))) / s)
+        let rod_velocity_per_rad = axis.cross(&(rod - pivot));
+        (s, d.dot(&rod_velocity_per_rad) / s)
     }
 
     /// Actuator positions S and the diagonal of T(q) = ∂S/∂q, from one
