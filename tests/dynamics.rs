@@ -216,3 +216,35 @@ fn energy_is_conserved_over_600_s_at_the_default_step() {
     assert!(drift / ke_max <= 1e-6, "drift {drift:e} J of {ke_max:e} J kinetic");
     assert!(drift / e0.abs() <= 1e-6, "drift {drift:e} J of {e0:e} J total");
 }
+
+#[test]
+fn the_one_pass_dynamics_equals_crba_and_rnea() {
+    // the fused pass the simulation steps with against the two separate
+    // algorithms, and its 3 × 3 Cholesky against the inverse dynamics:
+    // q̈ = D⁻¹(τ − h) must give back τ
+    let dyn_ = dynamics();
+    let mut rng = Rng::new(31);
+    for _ in 0..2000 {
+        let q = rng.joints();
+        let qd = JointVector::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0.5));
+        let base = BaseMotion {
+            velocity: Vector6::from_fn(|_, _| rng.uniform(-0.5, 0.5)),
+            acceleration: Vector6::from_fn(|_, _| rng.uniform(-2.0, 2.0)),
+            gravity_in_base: Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -G),
+        };
+        let frames = dyn_.chain().frames(&q);
+        let (d, h) = dyn_.mass_matrix_and_bias_in(&frames, &qd, &base);
+        assert_eq!(d, dyn_.mass_matrix(&q), "D at {q:?}");
+        assert!(
+            (h - dyn_.bias_forces(&q, &qd, &base)).abs().max() <= 1e-9 * h.abs().max(),
+            "h at {q:?}"
+        );
+        let tau = JointVector::new(rng.uniform(-1e5, 1e5), rng.uniform(-1e6, 1e6), rng.uniform(-1e5, 1e5));
+        let qdd = dyn_.forward_dynamics(&q, &qd, &tau, &base).expect("positive definite");
+        let back = dyn_.inverse_dynamics(&q, &qd, &qdd, &base);
+        assert!(
+            (back - tau).abs().max() <= 1e-9 * tau.abs().max(),
+            "τ {tau:?} came back {back:?}"
+        );
+    }
+}

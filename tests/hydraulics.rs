@@ -150,6 +150,35 @@ fn pipe_friction_follows_the_flow_laws() {
 }
 
 #[test]
+fn pipe_friction_slope_is_the_derivative_of_the_loss() {
+    // the analytic slope against a central difference of the loss, both
+    // ways, laminar, through the blend (Re 2100-4000) and turbulent
+    let net = network();
+    let mut regimes = [0; 3];
+    for pipe in [net.power.pressure_pipe, net.power.return_pipe] {
+        for q in [1e-5_f64, 1e-4, 9e-4, 1.2e-3, 1.6e-3, 2.2e-3, 3e-3, 5e-3, 2e-2] {
+            for q in [q, -q] {
+                let h = 1e-6 * q.abs();
+                let fd = (pipe.friction_loss_pa(q + h) - pipe.friction_loss_pa(q - h)) / (2.0 * h);
+                let (loss, slope) = pipe.friction_loss_and_slope(q);
+                assert_eq!(loss, pipe.friction_loss_pa(q));
+                assert!(
+                    (slope - fd).abs() <= 1e-6 * fd.abs(),
+                    "Q = {q} m³/s (Re {:.0}): slope {slope} vs difference {fd}",
+                    pipe.reynolds(q)
+                );
+                regimes[match pipe.reynolds(q) {
+                    re if re <= 2100.0 => 0,
+                    re if re < 4000.0 => 1,
+                    _ => 2,
+                }] += 1;
+            }
+        }
+    }
+    assert!(regimes.iter().all(|&n| n >= 4), "every regime checked: {regimes:?}");
+}
+
+#[test]
 fn a_blocked_cylinder_chamber_stiffens_as_beta_over_v() {
     // Both CBVs shut (no pilot), line pressure below the chamber: the piston-side
     // chamber is sealed, and pushing the piston in at v raises it at β A v / V.

@@ -136,19 +136,62 @@ impl Dynamics {
                 ic[p] = ic[p].add(&x[k].inertia_to_parent(&ic[k]));
             }
         }
+        self.joint_space_inertia(|k| x[k], &ic)
+    }
+
+    /// D from the composite inertias `ic`: D_ii = Sᵢ·(Icᵢ Sᵢ) (+ armature),
+    /// D_ij = S_j · (Icᵢ Sᵢ carried to body j).
+    #[inline]
+    fn joint_space_inertia(&self, x: impl Fn(usize) -> Transform, ic: &[RigidInertia; NDOF]) -> Matrix3<f64> {
         let mut d = Matrix3::zeros();
         for i in 0..NDOF {
             let mut f = ic[i].apply(&self.subspace[i]);
             d[(i, i)] = self.subspace[i].dot(&f) + self.armature[i];
             let mut j = i;
             while let Some(p) = self.chain.parent[j] {
-                f = x[j].force_to_parent(&f);
+                f = x(j).force_to_parent(&f);
                 j = p;
                 d[(i, j)] = self.subspace[j].dot(&f);
                 d[(j, i)] = d[(i, j)];
             }
         }
         d
+    }
+
+    /// RNEA's forward pass: each body's net force I a + v ×* I v for joint
+    /// accelerations `qdd` (none: zero, the bias), in body coordinates.
+    #[inline]
+    fn body_forces(
+        &self,
+        x: impl Fn(usize) -> Transform,
+        qd: &JointVector,
+        qdd: Option<&JointVector>,
+        base: &BaseMotion,
+    ) -> [Force; NDOF] {
+        let v_base = Motion::from_vector6(&base.velocity);
+        let mut a_base = Motion::from_vector6(&base.acceleration);
+        a_base.lin -= base.gravity_in_base;
+        let mut v = [Motion::default(); NDOF];
+        let mut a = [Motion::default(); NDOF];
+        let mut f = [Force::default(); NDOF];
+        for k in 0..NDOF {
+            let (vp, ap) = match self.chain.parent[k] {
+                Some(p) => (v[p], a[p]),
+                None => (v_base, a_base),
+            };
+            let xk = x(k);
+            let vj = self.subspace[k].scaled(qd[k]);
+            v[k] = xk.motion(&vp).add(&vj);
+            let carried = match qdd {
+                Some(qdd) => xk.motion(&ap).add(&self.subspace[k].scaled(qdd[k])),
+                None => xk.motion(&ap),
+            };
+            a[k] = carried.add(&v[k].cross_motion(&vj));
+            f[k] = self.inertia[k]
+                .apply(&a[k])
+                .add(&v[k].cross_force(&self.inertia[k].apply(&v[k])));
+        }
+        f
     }
 
     /// Inverse dynamics (recursive Newton–Euler): the joint forces τ that give
@@ -171,27 +214,7 @@ impl Dynamics {
         qdd: &JointVector,
         base: &BaseMotion,
     ) -> JointVector {
-        let v_base = Motion::from_vector6(&base.velocity);
-        let mut a_base = Motion::from_vector6(&base.acceleration);
-        a_base.lin -= base.gravity_in_base;
-        let mut v = [Motion::default(); NDOF];
-        let mut a = [Motion::default(); NDOF];
-        let mut f = [Force::default(); NDOF];
-        for k in 0..NDOF {
-            let (vp, ap) = match self.chain.parent[k] {
-                Some(p) => (v[p], a[p]),
-                None => (v_base, a_base),
-            };
-            let vj = self.subspace[k].scaled(qd[k]);
-            v[k] = x[k].motion(&vp).add(&vj);
-            a[k] = x[k]
-                .motion(&ap)
-                .add(&self.subspace[k].scaled(qdd[k]))
-                .add(&v[k].cross_motion(&vj));
-            f[k] = self.inertia[k]
-                .apply(&a[k])
-                .add(&v[k].cross_force(&self.inertia[k].apply(&v[k])));
-        }
+        let mut f = self.body_forces(|k| x[k], qd, Some(qdd), base);
         let mut tau = JointVector::zeros();
         for k in (0..NDOF).rev() {
             tau[k] = self.subspace[k].dot(&f[k]);
@@ -236,14 +259,40 @@ impl Dynamics {
         tau: &JointVector,
         base: &BaseMotion,
     ) -> Result<JointVector, SingularMassMatrix> {
-        // one set of joint transforms for both (the same values either computes)
-        let x = Self::transforms_in(frames);
-        let d = self.mass_matrix_with(&x);
-        let rhs = tau - self.inverse_dynamics_with(&x, qd, &JointVector::zeros(), base);
-        d.cholesky()
-            .map(|c| c.solve(&rhs))
+        let (d, bias) = self.mass_matrix_and_bias_in(frames, qd, base);
+        let rhs = tau - bias;
+        solve_spd3(&d, &rhs)
             .or_else(|| d.lu().solve(&rhs))
             .ok_or(SingularMassMatrix { q: [q[0], q[1], q[2]] })
+    }
+
+    /// D(q) and h(q, q̇, base) in one pass over the chain: the same
+    /// operations as [`Self::mass_matrix`] and [`Self::bias_forces`] (so the
+    /// same bits), with the composite inertias gathered in the bias's
+    /// backward pass and the joint transforms read from `frames` in place.
+    pub fn mass_matrix_and_bias_in(
+        &self,
+        frames: &Frames,
+        qd: &JointVector,
+        base: &BaseMotion,
+    ) -> (Matrix3<f64>, JointVector) {
+        let x = |k: usize| Transform {
+            rot: frames.parent_from_body[k],
+            r: frames.origin_in_parent[k],
+        };
+        let mut f = self.body_forces(x, qd, None, base);
+        // backward: joint bias forces and composite inertias together
+        let mut bias = JointVector::zeros();
+        let mut ic = self.inertia;
+        for k in (0..NDOF).rev() {
+            bias[k] = self.subspace[k].dot(&f[k]);
+            if let Some(p) = self.chain.parent[k] {
+                let xk = x(k);
+                f[p] = f[p].add(&xk.force_to_parent(&f[k]));
+                ic[p] = ic[p].add(&xk.inertia_to_parent(&ic[k]));
+            }
+        }
+        (self.joint_space_inertia(x, &ic), bias)
     }
 
     /// Kinetic energy of the three bodies relative to the base (J): ½ q̇ᵀ D q̇.
@@ -259,4 +308,29 @@ impl Dynamics {
             .map(|k| self.mass_kg[k] * self.gravity_m_s2 * (poses[k] * self.com_in_body[k]).z)
             .sum()
     }
+}
+
+/// Solves D x = b for a symmetric positive definite 3 × 3 D by Cholesky
+/// (D = L Lᵀ, written out); `None` where D is not positive definite.
+#[inline]
+fn solve_spd3(d: &Matrix3<f64>, b: &JointVector) -> Option<JointVector> {
+    let l00 = d[(0, 0)].sqrt();
+    let l10 = d[(1, 0)] / l00;
+    let l20 = d[(2, 0)] / l00;
+    let s11 = d[(1, 1)] - l10 * l10;
+    let l11 = s11.sqrt();
+    let l21 = (d[(2, 1)] - l20 * l10) / l11;
+    let s22 = d[(2, 2)] - l20 * l20 - l21 * l21;
+    let l22 = s22.sqrt();
+    // NaN fails every comparison: a non-finite D is rejected too
+    if !(d[(0, 0)] > 0.0 && s11 > 0.0 && s22 > 0.0) {
+        return None;
+    }
+    let y0 = b[0] / l00;
+    let y1 = (b[1] - l10 * y0) / l11;
+    let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
+    let x2 = y2 / l22;
+    let x1 = (y1 - l21 * x2) / l11;
+    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+    Some(JointVector::new(x0, x1, x2))
 }

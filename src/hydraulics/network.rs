@@ -326,7 +326,10 @@ impl Network {
     /// tests compare them with central differences of the flows).
     fn stamps<'a>(&self, x: &State, u: &[f64; 3], mut jac: Option<&'a mut Jac>) -> Stamps<'a> {
         if let Some(j) = jac.as_deref_mut() {
-            j.fill(0.0);
+            // (a plain slice fill: nalgebra's `fill` walks the matrix
+            // element by element with stride checks, which was most of
+            // the stamps' time)
+            j.as_mut_slice().fill(0.0);
         }
         let mut s = Stamps {
             net: State::zeros(),
@@ -443,7 +446,7 @@ impl Network {
                 let g = acc.stiffness_pa_m3(x[i], beta);
                 f[i] = g * inflow;
                 if let Some(jac) = s.jac.as_deref_mut() {
-                    jac.row_mut(i).scale_mut(g);
+                    scale_row(jac, i, g);
                     jac[(i, i)] += acc.stiffness_slope_per_m3(x[i], beta) * inflow;
                 }
                 continue;
@@ -458,7 +461,7 @@ impl Network {
             let g = beta_eff / vol[i];
             f[i] = g * inflow;
             if let Some(jac) = s.jac.as_deref_mut() {
-                jac.row_mut(i).scale_mut(g);
+                scale_row(jac, i, g);
                 // below the knee the stiffness itself depends on the pressure:
                 // ∂f/∂p = g ∂inflow/∂p + (β / (knee V)) inflow
                 if inflow < 0.0 && x[i] > 0.0 && x[i] < knee {
@@ -587,7 +590,7 @@ impl Network {
         for _ in 0..cfg.max_iterations {
             let g = residual(&x, &f);
             // W = 1 − h J, in place
-            jac *= -h;
+            jac.as_mut_slice().iter_mut().for_each(|v| *v *= -h);
             for i in 0..N {
                 jac[(i, i)] += 1.0;
             }
@@ -671,6 +674,13 @@ impl Network {
     pub fn relief_open(&self) -> [bool; 3] {
         self.relief_flows().map(|q| q > 0.0)
     }
+}
+
+/// Scales row `i` of `jac` by `g` (column-major storage: one entry per
+/// column, N apart).
+#[inline]
+fn scale_row(jac: &mut Jac, i: usize, g: f64) {
+    jac.as_mut_slice().iter_mut().skip(i).step_by(N).for_each(|v| *v *= g);
 }
 
 /// The absolute pressure floor on every node (not the pipe flows): below it

@@ -32,22 +32,50 @@ impl Pipe {
     /// Friction pressure loss (Pa, signed with the flow): laminar 64/Re below
     /// Re 2100, Swamee–Jain above 4000, blended by a smoothstep in between.
     pub fn friction_loss_pa(&self, q_m3_s: f64) -> f64 {
-        let v = q_m3_s / self.area_m2();
+        self.friction_loss_and_slope(q_m3_s).0
+    }
+
+    /// d(loss)/dQ, Pa·s/m³ (see [`Self::friction_loss_and_slope`]).
+    pub fn friction_slope(&self, q_m3_s: f64) -> f64 {
+        self.friction_loss_and_slope(q_m3_s).1
+    }
+
+    /// The friction loss (Pa) and its analytic slope d(loss)/dQ (Pa·s/m³),
+    /// through the Swamee–Jain factor's dependence on Re and the blend's.
+    /// (The slope was a central difference: four more laws of logarithms
+    /// and powers per Jacobian, which the tests now check it against.)
+    pub fn friction_loss_and_slope(&self, q_m3_s: f64) -> (f64, f64) {
+        let area = self.area_m2();
+        let v = q_m3_s / area;
         let d = self.diameter_m;
-        let laminar = 32.0 * self.viscosity_m2_s * self.density_kg_m3 * self.length_m * v / (d * d);
+        let laminar_per_v = 32.0 * self.viscosity_m2_s * self.density_kg_m3 * self.length_m / (d * d);
+        let laminar = laminar_per_v * v;
+        let laminar_slope = laminar_per_v / area;
         let re = self.reynolds(q_m3_s);
         if re <= 2100.0 {
-            return laminar;
+            return (laminar, laminar_slope);
         }
-        let f_turb = 0.25 / (self.roughness_m / (3.7 * d) + 5.74 / re.powf(0.9)).log10().powi(2);
+        // X = ε/(3.7 d) + 5.74 Re^-0.9, f = 0.25 / log10(X)²
+        let rough = self.roughness_m / (3.7 * d);
+        let re_term = 5.74 / re.powf(0.9);
+        let big_x = rough + re_term;
+        let lg = big_x.log10();
+        let f_turb = 0.25 / lg.powi(2);
+        let df_dx = -0.5 / (lg * lg * lg) / (big_x * std::f64::consts::LN_10);
+        let df_dre = df_dx * (-0.9 * re_term / re);
+        let k = 0.5 * self.density_kg_m3 * self.length_m / d;
         let turbulent = 0.5 * f_turb * self.density_kg_m3 * self.length_m / d * v * v.abs();
+        // dRe/dQ = sign(Q) d/(ν A), and sign(Q) · v|v| = v²
+        let dre_dq_abs = d / (self.viscosity_m2_s * area);
+        let turbulent_slope = k * (df_dre * dre_dq_abs * v * v + f_turb * 2.0 * v.abs() / area);
         let x = ((re - 2100.0) / 1900.0).min(1.0);
         let w = x * x * (3.0 - 2.0 * x);
-        (1.0 - w) * laminar + w * turbulent
-    }
-    /// d(loss)/dQ by a central difference (the blend has no simple closed form).
-    pub fn friction_slope(&self, q_m3_s: f64) -> f64 {
-        let h = 1e-7 + 1e-6 * q_m3_s.abs();
-        (self.friction_loss_pa(q_m3_s + h) - self.friction_loss_pa(q_m3_s - h)) / (2.0 * h)
+        let dw_dre = if x < 1.0 { 6.0 * x * (1.0 - x) / 1900.0 } else { 0.0 };
+        // (T − L) dw/dRe dRe/dQ: T − L is odd in Q, dRe/dQ too, their product even
+        let blend_slope = (turbulent - laminar) * dw_dre * dre_dq_abs * q_m3_s.signum();
+        (
+            (1.0 - w) * laminar + w * turbulent,
+            (1.0 - w) * laminar_slope + w * turbulent_slope + blend_slope,
+        )
     }
 }

@@ -211,6 +211,8 @@ pub struct IrregularSea {
     components: Vec<Component>,
     lanes: Vec<Lanes>,
     heading_rad: f64,
+    /// The vessel motion is interpolated between exact knots (`knots.rs`).
+    knots: super::knots::Knots,
     /// What it was built from, where that was the built-in RAO table (so a
     /// checkpoint can name the sea and rebuild it).
     config: Option<IrregularConfig>,
@@ -249,7 +251,9 @@ impl IrregularSea {
             let scale = config.hs_m / (4.0 * m0.sqrt());
             components.iter_mut().for_each(|c| c.amplitude_m *= scale);
         }
+        let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
         Ok(Self {
+            knots: super::knots::Knots::for_max_frequency(omega_max),
             lanes: Lanes::pack(&components),
             components,
             heading_rad: config.heading_deg.to_radians(),
@@ -280,8 +284,10 @@ impl VesselMotion for IrregularSea {
         self.config.clone().map(super::VesselConfig::Irregular)
     }
 
+    /// Interpolated between exact knots (see `knots.rs`: within 1e-7 of
+    /// the exact sum's acceleration, tested).
     fn state(&self, t_s: f64) -> VesselState {
-        let (v, r, a) = sum_components(&self.lanes, t_s);
+        let (v, r, a) = self.knots.motion(t_s, |t| sum_components(&self.lanes, t));
         VesselState::from_dofs(v, r, a)
     }
 
@@ -334,6 +340,42 @@ mod tests {
 
     fn sea() -> IrregularSea {
         IrregularSea::new(&IrregularConfig::new(2.5, 8.0), &RaoTable::builtin()).expect("builds")
+    }
+
+    #[test]
+    fn the_interpolated_motion_is_within_its_bound_of_the_exact_sum() {
+        // an hour of three seas, the shortest with the fastest components:
+        // every DOF's position within 1e-12 of its amplitude scale (Σ a ω^n |H|
+        // over the components), its rate within 1e-9 and its acceleration
+        // within 1e-7 (measured: 3e-13, 5e-11 and 9e-9 at worst)
+        for (hs, tp) in [(2.5, 8.0), (1.0, 4.0), (4.0, 14.0)] {
+            let sea = IrregularSea::new(&IrregularConfig::new(hs, tp), &RaoTable::builtin()).expect("builds");
+            let scale = |n: i32| -> Dof6 {
+                std::array::from_fn(|j| {
+                    sea.components
+                        .iter()
+                        .map(|c| c.amplitude_m * c.omega.powi(n) * c.response[j].0.hypot(c.response[j].1))
+                        .sum::<f64>()
+                })
+            };
+            let (sp, sr, sa) = (scale(0), scale(1), scale(2));
+            let mut worst = [0.0f64; 3];
+            for i in 0..20_000 {
+                let t = i as f64 * 0.1801 + 1e-3 * (i % 7) as f64;
+                let got = sea.knots.motion(t, |t| sum_components(&sea.lanes, t));
+                let want = sum_components(&sea.lanes, t);
+                for j in 0..6 {
+                    worst[0] = worst[0].max((got.0[j] - want.0[j]).abs() / sp[j]);
+                    worst[1] = worst[1].max((got.1[j] - want.1[j]).abs() / sr[j]);
+                    worst[2] = worst[2].max((got.2[j] - want.2[j]).abs() / sa[j]);
+                }
+            }
+            eprintln!("Hs {hs} Tp {tp}: worst relative errors {worst:?}");
+            assert!(
+                worst[0] < 1e-12 && worst[1] < 1e-9 && worst[2] < 1e-7,
+                "Hs {hs} Tp {tp}: relative errors {worst:?}"
+            );
+        }
     }
 
     #[test]

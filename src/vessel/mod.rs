@@ -5,6 +5,7 @@
 //! rotation `R = Rz(yaw) · Ry(pitch) · Rx(roll)`.
 
 mod irregular;
+mod knots;
 mod rao;
 mod regular;
 
