@@ -110,12 +110,18 @@ impl Dynamics {
         &self.chain
     }
 
-    /// The parent-to-body transforms of a pose.
-    fn transforms_in(frames: &Frames) -> [Transform; NDOF] {
-        std::array::from_fn(|k| Transform {
+    /// Body `k`'s parent-to-body transform in a pose's frames.
+    #[inline]
+    fn transform_in(frames: &Frames, k: usize) -> Transform {
+        Transform {
             rot: frames.parent_from_body[k],
             r: frames.origin_in_parent[k],
-        })
+        }
+    }
+
+    /// The parent-to-body transforms of a pose.
+    fn transforms_in(frames: &Frames) -> [Transform; NDOF] {
+        std::array::from_fn(|k| Self::transform_in(frames, k))
     }
 
     /// The parent-to-body transforms at q.
@@ -276,10 +282,7 @@ impl Dynamics {
         qd: &JointVector,
         base: &BaseMotion,
     ) -> (Matrix3<f64>, JointVector) {
-        let x = |k: usize| Transform {
-            rot: frames.parent_from_body[k],
-            r: frames.origin_in_parent[k],
-        };
+        let x = |k: usize| Self::transform_in(frames, k);
         let mut f = self.body_forces(x, qd, None, base);
         // backward: joint bias forces and composite inertias together
         let mut bias = JointVector::zeros();
