@@ -135,6 +135,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
                 primitives: &painted.primitives,
                 textures: painted.textures,
                 pixels_per_point: painted.pixels_per_point,
+                backdrop: painted.backdrop,
             }),
         )?
     } else {

@@ -449,3 +449,32 @@ fn fog_hides_the_transition_piece_and_clear_air_does_not() {
     assert!(is_yellow(clear), "the transition piece in clear air: {clear:?}");
     assert!(!is_yellow(fog), "the transition piece in fog: {fog:?}");
 }
+
+/// The panels are drawn without a fill of their own: the renderer clears the
+/// target to the panels' ground (`ui::backdrop`). Their most common colour is
+/// that ground, not the black of a plain clear, and the 3-D view between them
+/// is not. (The plots' strip is mostly the plots' own darker ground.)
+#[test]
+fn the_panels_ground_is_the_renderers_clear() {
+    let s = shot(&builtin("demo"), 2.0, CameraPreset::Overview, (1280, 720), true);
+    let ctx = egui::Context::default();
+    gangway_sim::ui::headless::setup(&ctx);
+    let ground = gangway_sim::ui::backdrop(&ctx);
+    let mode = |x0: u32, x1: u32, y0: u32, y1: u32| {
+        let mut counts = std::collections::HashMap::new();
+        for y in y0..y1 {
+            for x in x0..x1 {
+                *counts.entry(s.image.get_pixel(x, y).0).or_insert(0u32) += 1;
+            }
+        }
+        counts
+            .into_iter()
+            .max_by_key(|(_, n)| *n)
+            .map(|(c, _)| c)
+            .expect("pixels")
+    };
+    let expect = [ground.r(), ground.g(), ground.b(), 255];
+    assert_eq!(mode(0, 230, 0, 720), expect, "left (control) panel");
+    assert_eq!(mode(1060, 1280, 0, 720), expect, "right (status) panel");
+    assert_ne!(mode(300, 1000, 100, 400), expect, "the 3-D view");
+}

@@ -569,6 +569,7 @@ impl Running {
                 primitives: &primitives,
                 textures: all,
                 pixels_per_point: ppp,
+                backdrop: ui::backdrop(&self.egui_ctx),
             }),
         );
         self.window.pre_present_notify();

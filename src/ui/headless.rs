@@ -10,6 +10,8 @@ pub struct Painted {
     pub pixels_per_point: f32,
     /// The area the panels leave for the 3-D view, pixels (x, y, width, height).
     pub viewport: [u32; 4],
+    /// The panels' ground, for the renderer to clear to ([`super::backdrop`]).
+    pub backdrop: egui::Color32,
 }
 
 /// Lays the panels out for a `size` (pixels) image and tessellates them.
@@ -46,6 +48,7 @@ pub fn paint(
         textures,
         pixels_per_point,
         viewport: central_viewport(state, size, pixels_per_point),
+        backdrop: super::backdrop(&ctx),
     }
 }
 

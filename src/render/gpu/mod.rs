@@ -170,6 +170,9 @@ pub struct UiPaint<'a> {
     /// Texture changes, applied and then cleared by the renderer.
     pub textures: egui::TexturesDelta,
     pub pixels_per_point: f32,
+    /// The panels' ground (`ui::backdrop`): the target is cleared to it, and
+    /// the panels are drawn without a fill of their own.
+    pub backdrop: egui::Color32,
 }
 
 pub struct Renderer {
@@ -527,6 +530,7 @@ impl Renderer {
                     msaa_color: (self.msaa > 1).then_some(&t.msaa_color),
                     depth: &t.depth,
                     viewport: [0, 0, w, h],
+                    clear: wgpu::Color::BLACK,
                 },
                 &scene_pipelines(&self.pipelines, lamps, ripples, &self.inset_globals),
                 &self.objects,
@@ -540,6 +544,9 @@ impl Renderer {
                 msaa_color: (self.msaa > 1).then_some(&targets.color),
                 depth: &targets.depth,
                 viewport,
+                clear: ui
+                    .as_ref()
+                    .map_or(wgpu::Color::BLACK, |u| clear_colour(u.backdrop, self.format)),
             },
             &scene_pipelines(&self.pipelines, lamps, ripples, &self.globals),
             &self.objects,
@@ -559,5 +566,22 @@ impl Renderer {
             None => Vec::new(),
         };
         self.queue.submit(extra.into_iter().chain([encoder.finish()]));
+    }
+}
+
+/// `colour` (egui's sRGB-encoded bytes) as the clear value of a target of
+/// `format`: linear for an sRGB format (the hardware encodes it on write), the
+/// encoded values as they are for a plain one.
+fn clear_colour(colour: egui::Color32, format: wgpu::TextureFormat) -> wgpu::Color {
+    let [r, g, b, a] = if format.is_srgb() {
+        egui::Rgba::from(colour).to_array()
+    } else {
+        colour.to_normalized_gamma_f32()
+    };
+    wgpu::Color {
+        r: r as f64,
+        g: g as f64,
+        b: b as f64,
+        a: a as f64,
     }
 }

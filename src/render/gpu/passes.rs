@@ -56,6 +56,9 @@ pub(super) struct SceneTarget<'a> {
     pub depth: &'a wgpu::TextureView,
     /// x, y, width, height in pixels.
     pub viewport: [u32; 4],
+    /// What the whole target is cleared to first (the panels' ground where
+    /// the UI is drawn over it).
+    pub clear: wgpu::Color,
 }
 
 /// What the scene pass binds.
@@ -74,7 +77,7 @@ pub(super) fn scene_pass(
     objects: &ObjectSlots,
     draws: &[Draw<'_>],
 ) {
-    let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
+    let clear = wgpu::LoadOp::Clear(target.clear);
     let color = match target.msaa_color {
         Some(ms) => wgpu::RenderPassColorAttachment {
             view: ms,
