@@ -477,7 +477,9 @@ impl Network {
             let inertance = pipe.inertance();
             let pa = a.map_or(pw.tank_pa, |i| x[i]);
             let pb = b.map_or(pw.tank_pa, |i| x[i]);
-            f[qi] = (pa - pb - pipe.friction_loss_pa(x[qi])) / inertance;
+            // the loss and its slope share the friction factor's powers and logarithm
+            let (loss, slope) = pipe.friction_loss_and_slope(x[qi]);
+            f[qi] = (pa - pb - loss) / inertance;
             let Some(jac) = s.jac.as_deref_mut() else {
                 continue;
             };
@@ -487,7 +489,7 @@ impl Network {
             if let Some(b) = b {
                 jac[(qi, b)] = -1.0 / inertance;
             }
-            jac[(qi, qi)] = -pipe.friction_slope(x[qi]) / inertance;
+            jac[(qi, qi)] = -slope / inertance;
         }
         f
     }

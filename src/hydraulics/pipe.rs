@@ -35,11 +35,6 @@ impl Pipe {
         self.friction_loss_and_slope(q_m3_s).0
     }
 
-    /// d(loss)/dQ, Pa·s/m³ (see [`Self::friction_loss_and_slope`]).
-    pub fn friction_slope(&self, q_m3_s: f64) -> f64 {
-        self.friction_loss_and_slope(q_m3_s).1
-    }
-
     /// The friction loss (Pa) and its analytic slope d(loss)/dQ (Pa·s/m³),
     /// through the Swamee–Jain factor's dependence on Re and the blend's.
     /// (The slope was a central difference: four more laws of logarithms

@@ -125,20 +125,23 @@ fn quintic(d: f64, (p0, v0, a0): (f64, f64, f64), (p1, v1, a1): (f64, f64, f64))
 mod tests {
     use super::*;
 
+    /// Σ c_i sⁱ and its first two derivatives.
+    fn polynomial(c: &[f64; 6], s: f64) -> (f64, f64, f64) {
+        (
+            c.iter().enumerate().map(|(i, ci)| ci * s.powi(i as i32)).sum::<f64>(),
+            (1..6).map(|i| i as f64 * c[i] * s.powi(i as i32 - 1)).sum::<f64>(),
+            (2..6)
+                .map(|i| (i * (i - 1)) as f64 * c[i] * s.powi(i as i32 - 2))
+                .sum::<f64>(),
+        )
+    }
+
     #[test]
     fn the_quintic_meets_both_knots() {
         let d = 0.02;
         let (l, r) = ((0.3, -1.2, 4.0), (0.27, -1.9, 3.1));
         let c = quintic(d, l, r);
-        let at = |s: f64| {
-            (
-                c.iter().enumerate().map(|(i, ci)| ci * s.powi(i as i32)).sum::<f64>(),
-                (1..6).map(|i| i as f64 * c[i] * s.powi(i as i32 - 1)).sum::<f64>(),
-                (2..6)
-                    .map(|i| (i * (i - 1)) as f64 * c[i] * s.powi(i as i32 - 2))
-                    .sum::<f64>(),
-            )
-        };
+        let at = |s: f64| polynomial(&c, s);
         let (p, v, a) = at(d);
         assert!((p - r.0).abs() < 1e-12 && (v - r.1).abs() < 1e-9 && (a - r.2).abs() < 1e-6);
         assert_eq!(at(0.0), l);
@@ -149,11 +152,7 @@ mod tests {
         // a motion that is itself a quintic has no interpolation error
         let poly = [0.1, -0.4, 0.8, 1.5, -2.0, 0.7];
         let exact = |t: f64| -> Motion6 {
-            let p = poly.iter().enumerate().map(|(i, c)| c * t.powi(i as i32)).sum::<f64>();
-            let v = (1..6).map(|i| i as f64 * poly[i] * t.powi(i as i32 - 1)).sum::<f64>();
-            let a = (2..6)
-                .map(|i| (i * (i - 1)) as f64 * poly[i] * t.powi(i as i32 - 2))
-                .sum::<f64>();
+            let (p, v, a) = polynomial(&poly, t);
             ([p; 6], [v; 6], [a; 6])
         };
         let knots = Knots::new(0.25);
