@@ -45,7 +45,7 @@ best_effort() {
 best_effort "job-array test" "sbatch munged" slurm-wlm munge
 # The window test (tests/window_xvfb.rs) runs the real window under Xvfb and
 # resizes, unmaps and maps it with xdotool.
-best_effort "window test" "Xvfb xdotool" xvfb xdotool
+best_effort "window tests" "Xvfb xdotool import" xvfb xdotool imagemagick
 # The debrief report is opened in a real headless browser (tests/report.rs).
 best_effort "report browser test" "chromium" chromium
 # winit and Mesa warn without a runtime directory; give them a private one

@@ -7,6 +7,23 @@ use gangway_sim::scene::Scene;
 use gangway_sim::vessel::{IrregularConfig, RegularConfig, VesselConfig};
 use std::path::PathBuf;
 
+/// `println!` for the command's output that ends the process quietly when
+/// stdout is a closed pipe (`gangway-sim score REC | head`): every command
+/// prints after its files are written, so nothing is lost. (`println!` panics
+/// there.)
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            eprintln!("gangway-sim: cannot write the output: {e}");
+            std::process::exit(1);
+        }
+    }};
+}
+
 // the binary's own modules (not part of the library)
 #[path = "cli/headless.rs"]
 mod headless;
@@ -94,7 +111,7 @@ struct ExerciseArgs {
 
 /// How the 3-D view is lit (the panels change it in the window).
 #[cfg(feature = "gui")]
-#[derive(clap::Args, Debug, Clone, Default)]
+#[derive(clap::Args, Debug, Clone)]
 struct ViewArgs {
     /// Time of day: day, dusk or night (floodlights on from dusk)
     #[arg(long, default_value = "day")]
@@ -175,7 +192,7 @@ struct ScreenshotArgs {
 }
 
 #[cfg(feature = "gui")]
-#[derive(clap::Args, Debug, Clone, Default)]
+#[derive(clap::Args, Debug, Clone)]
 struct WindowArgs {
     /// A built-in scenario or a path to a TOML file (default: demo)
     #[arg(default_value = "demo")]
@@ -314,21 +331,6 @@ struct PassiveArgs {
     joints: Vec<f64>,
 }
 
-impl Default for PassiveArgs {
-    fn default() -> Self {
-        PassiveArgs {
-            duration: 24.0,
-            every: 1.0,
-            sea: Sea::Regular,
-            hs: 2.5,
-            tp: 8.0,
-            heading: 180.0,
-            seed: 1,
-            joints: vec![0.0, 0.0, 1.5],
-        }
-    }
-}
-
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq)]
 enum Sea {
     Regular,
@@ -359,34 +361,39 @@ fn report(e: &anyhow::Error) -> String {
     text
 }
 
-fn run(cli: Cli) -> Result<()> {
-    match &cli.command {
-        Some(Command::Info) => info(&cli),
-        Some(Command::Passive(a)) => passive(&cli, a),
-        Some(Command::Run(a)) => run_scenario(&cli, a),
-        Some(Command::Replay(a)) => replay(&cli, a),
-        Some(Command::Score(a)) => training::score(&cli, a),
-        Some(Command::Report(a)) => training::report(&cli, a),
-        Some(Command::Compare(a)) => compare(&cli, a),
-        Some(Command::Sweep(a)) => sweep(&cli, a),
+/// The command that no subcommand stands for (`window` with the gui, `passive`
+/// without), its arguments parsed by clap from an empty list: the defaults are
+/// the ones its `--help` shows, from one source.
+fn default_command() -> Command {
+    #[cfg(feature = "gui")]
+    let name = "window";
+    #[cfg(not(feature = "gui"))]
+    let name = "passive";
+    Cli::try_parse_from(["gangway-sim", name])
+        .ok()
+        .and_then(|c| c.command)
+        .expect("the default command parses with no arguments (tested)")
+}
+
+fn run(mut cli: Cli) -> Result<()> {
+    let command = cli.command.take().unwrap_or_else(default_command);
+    match &command {
+        Command::Info => info(&cli),
+        Command::Passive(a) => passive(&cli, a),
+        Command::Run(a) => run_scenario(&cli, a),
+        Command::Replay(a) => replay(&cli, a),
+        Command::Score(a) => training::score(&cli, a),
+        Command::Report(a) => training::report(&cli, a),
+        Command::Compare(a) => compare(&cli, a),
+        Command::Sweep(a) => sweep(&cli, a),
         #[cfg(feature = "gui")]
-        Some(Command::Screenshot(a)) => screenshot(&cli, a),
+        Command::Screenshot(a) => screenshot(&cli, a),
         #[cfg(feature = "gui")]
-        Some(Command::Window(a)) => window(&cli, a),
+        Command::Window(a) => window(&cli, a),
         #[cfg(feature = "gui")]
-        Some(Command::Meshes(a)) => meshes(&cli, a),
+        Command::Meshes(a) => meshes(&cli, a),
         #[cfg(feature = "gui")]
-        Some(Command::Exercise(a)) => exercise(&cli, a),
-        #[cfg(feature = "gui")]
-        None => window(
-            &cli,
-            &WindowArgs {
-                scenario: "demo".into(),
-                ..Default::default()
-            },
-        ),
-        #[cfg(not(feature = "gui"))]
-        None => passive(&cli, &PassiveArgs::default()),
+        Command::Exercise(a) => exercise(&cli, a),
     }
 }
 
@@ -397,9 +404,9 @@ fn load(cli: &Cli, vessel: &VesselConfig) -> Result<Scene> {
 fn info(cli: &Cli) -> Result<()> {
     let scene = load(cli, &VesselConfig::Still)?;
     let m = &scene.model;
-    println!("{} links; moving bodies:", m.links.len());
+    outln!("{} links; moving bodies:", m.links.len());
     for (k, b) in m.bodies.iter().enumerate() {
-        println!(
+        outln!(
             "  {:<10} link {:<10} mass {:8.1} kg  limits [{}, {}]",
             gangway_sim::model::DOF_NAMES[k],
             m.links[b.link].name,
@@ -409,11 +416,11 @@ fn info(cli: &Cli) -> Result<()> {
         );
     }
     let q = JointVector::new(0.0, 0.0, 1.5);
-    println!(
+    outln!(
         "D(q) at slew 0, luff 0, telescope 1.5 m:\n{}",
         scene.dynamics.mass_matrix(&q)
     );
-    println!("g(q) = {:?}", scene.dynamics.gravity_forces(&q).as_slice());
+    outln!("g(q) = {:?}", scene.dynamics.gravity_forces(&q).as_slice());
     Ok(())
 }
 
@@ -445,11 +452,14 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
         "--joints {:?} are outside the joint limits",
         a.joints
     );
-    println!(
+    outln!(
         "gangway on its brakes at slew {:.1} deg, luff {:.1} deg, telescope {:.2} m; vessel: {:?}",
-        a.joints[0], a.joints[1], a.joints[2], a.sea
+        a.joints[0],
+        a.joints[1],
+        a.joints[2],
+        a.sea
     );
-    println!(
+    outln!(
         "{:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>11} {:>11} {:>11}",
         "t_s",
         "ship_x",
@@ -467,7 +477,7 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
     for i in 0..=steps {
         let t = i as f64 * a.every;
         let s = scene.braked_sample(t, &q);
-        println!(
+        outln!(
             "{:6.2} {:8.3} {:8.3} {:8.3} {:8.3} {:8.3} {:8.1} {:10.0} {:11.1} {:11.0} {:11.0}",
             t,
             s.vessel.dof[0],
@@ -533,7 +543,7 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
         std::fs::write(&path, meshgen::obj_text(m)).with_context(|| format!("{}: cannot write it", path.display()))?;
         triangles += m.mesh.indices.len() / 3;
     }
-    println!(
+    outln!(
         "{} meshes, {triangles} triangles, from {urdf} into {}",
         meshes.len(),
         dir.join("meshes").display()
@@ -559,7 +569,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
     shot.image
         .save(&a.out)
         .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
-    println!(
+    outln!(
         "{}: {} at t = {:.2} s, camera {}, {}x{} in {:.0} ms on {}",
         a.out.display(),
         scenario.name,
@@ -648,4 +658,99 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
         },
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// The values a subcommand's required arguments get in these tests
+    /// (parsing only: nothing is loaded).
+    fn required(sub: &clap::Command) -> Vec<String> {
+        let mut args = Vec::new();
+        for a in sub.get_arguments().filter(|a| a.is_required_set()) {
+            if let Some(long) = a.get_long() {
+                args.push(format!("--{long}"));
+            }
+            args.push("x".to_string());
+        }
+        args
+    }
+
+    /// Every subcommand's every defaulted option: giving the default its
+    /// `--help` shows, spelled out, parses to exactly what leaving the option
+    /// out does. So the help never promises a default the code does not use.
+    #[test]
+    fn every_help_default_is_what_leaving_the_flag_out_gives() {
+        let cli = Cli::command();
+        let mut checked = 0;
+        for sub in cli.get_subcommands() {
+            let mut base = vec!["gangway-sim".to_string(), sub.get_name().to_string()];
+            base.extend(required(sub));
+            let left_out = format!(
+                "{:?}",
+                Cli::try_parse_from(&base)
+                    .unwrap_or_else(|e| panic!("{base:?}: {e}"))
+                    .command
+            );
+            for arg in sub.get_arguments().filter(|a| !a.is_positional()) {
+                let defaults: Vec<String> = arg
+                    .get_default_values()
+                    .iter()
+                    .map(|v| v.to_string_lossy().into_owned())
+                    .collect();
+                if defaults.is_empty() {
+                    continue;
+                }
+                let help = sub.clone().render_long_help().to_string();
+                let shown = format!("[default: {}]", defaults.join(" "));
+                assert!(
+                    help.contains(&shown),
+                    "{} --help shows {shown}:\n{help}",
+                    sub.get_name()
+                );
+                let long = arg.get_long().expect("options have a long name");
+                let mut given = base.clone();
+                given.push(format!("--{long}"));
+                given.extend(defaults.iter().cloned());
+                let spelled = format!(
+                    "{:?}",
+                    Cli::try_parse_from(&given)
+                        .unwrap_or_else(|e| panic!("{given:?}: {e}"))
+                        .command
+                );
+                assert_eq!(spelled, left_out, "{given:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 10, "only {checked} defaulted options found");
+    }
+
+    /// No subcommand is the default one with clap's defaults, the same as
+    /// naming it with no arguments.
+    #[test]
+    fn the_bare_command_is_the_default_subcommand_with_its_help_defaults() {
+        #[cfg(feature = "gui")]
+        let name = "window";
+        #[cfg(not(feature = "gui"))]
+        let name = "passive";
+        let named = Cli::try_parse_from(["gangway-sim", name]).expect("parses").command;
+        let bare = Cli::try_parse_from(["gangway-sim"]).expect("parses");
+        assert!(bare.command.is_none());
+        assert_eq!(format!("{:?}", Some(default_command())), format!("{named:?}"));
+    }
+
+    /// The bare command's view settings are valid, and the library's own
+    /// defaults agree with the command line's.
+    #[cfg(feature = "gui")]
+    #[test]
+    fn the_bare_commands_view_is_the_librarys_default_view() {
+        let Command::Window(w) = default_command() else {
+            panic!("the default command is the window")
+        };
+        assert_eq!(w.scenario, "demo");
+        let c = w.view.conditions().expect("the default view is valid");
+        assert_eq!(c, gangway_sim::render::lighting::Conditions::default());
+    }
 }

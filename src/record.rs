@@ -71,6 +71,10 @@ pub struct Header {
     /// The exercise the session was (its name or file), which `score` uses.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exercise: Option<String>,
+    /// The recording of the session that a reset in the same window ended
+    /// (the window's sessions in order: each file names the one before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follows: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -227,6 +231,7 @@ impl Header {
             sample_hz: None,
             references: None,
             exercise: None,
+            follows: None,
         })
     }
 }
@@ -662,6 +667,17 @@ pub enum ReplayError {
         path: String,
         #[source]
         source: Box<crate::sim::SimError>,
+    },
+    #[error(
+        "{path}: a recording of scenario '{recorded}', not of exercise '{exercise}' (whose scenario \
+         differs); score it against the exercise it was made of{named}"
+    )]
+    NotTheExercise {
+        path: String,
+        recorded: String,
+        exercise: String,
+        /// ", which it names: X" where the recording names one.
+        named: String,
     },
 }
 

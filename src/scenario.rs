@@ -38,6 +38,8 @@ pub enum ScenarioError {
         #[source]
         source: Invalid,
     },
+    #[error("{file}: cannot write it with another sea: {message}")]
+    Rewrite { file: String, message: String },
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
@@ -449,6 +451,44 @@ impl Scenario {
                 .unwrap_or_else(|| "scenario".into());
         }
         Ok(s)
+    }
+
+    /// Whether `other` starts the same session: every field alike but the
+    /// name, the file and the text it was read from.
+    pub fn same_session_as(&self, other: &Scenario) -> bool {
+        let bare = |s: &Scenario| Scenario {
+            name: String::new(),
+            file: String::new(),
+            source_text: String::new(),
+            description: String::new(),
+            ..s.clone()
+        };
+        bare(self) == bare(other)
+    }
+
+    /// The same scenario on another sea, with a source text of its own (its
+    /// `[vessel]` table replaced, its name kept), so that a recording of a
+    /// session whose sea was chosen in the window replays from its header.
+    pub fn with_vessel(&self, vessel: VesselConfig) -> Result<Self, ScenarioError> {
+        if vessel == self.vessel {
+            return Ok(self.clone());
+        }
+        let rewrite = |message: String| ScenarioError::Rewrite {
+            file: self.file.clone(),
+            message,
+        };
+        let mut table: toml::Table = toml::from_str(&self.source_text).map_err(|e| rewrite(e.to_string()))?;
+        table.insert("name".into(), toml::Value::String(self.name.clone()));
+        table.insert(
+            "vessel".into(),
+            toml::Value::try_from(&vessel).map_err(|e| rewrite(e.to_string()))?,
+        );
+        let text = format!(
+            "# '{}' on the sea chosen in the window\n{}",
+            self.name,
+            toml::to_string(&table).map_err(|e| rewrite(e.to_string()))?
+        );
+        Self::from_toml(&text, &self.file)
     }
 
     /// Parses and validates scenario TOML; `file` names it in errors.

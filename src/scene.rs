@@ -150,7 +150,39 @@ impl Scene {
                 col.mode, col.stiffness_n_m, col.key, col.mass_kg, col.omega_rad_s, col.dt_max_s
             ),
         );
+        // the cylinders' friction bands at a stop under the pump's full
+        // pressure: the mechanics substeps for them, within its cap
+        let sub_max = crate::sim::MECH_SUBSTEPS_MAX as f64;
+        for (name, rate) in self.friction_rates_per_s() {
+            let dt_max = sub_max * crate::sim::MECH_RATE_STEP_MAX / rate;
+            c.check(
+                "simulation.dt_s",
+                dt,
+                dt <= dt_max,
+                format!(
+                    "must resolve the {name} cylinder's friction band at a stop under the pump's pressure \
+                     (a damping rate of {rate:.0} 1/s) within {sub_max} substeps: dt <= {dt_max:.5} s"
+                ),
+            );
+        }
         c.finish()
+    }
+
+    /// The damping rate, 1/s, of each cylinder's friction band (and its end
+    /// stop's damper) pressed into a stop under the pump's full pressure on
+    /// the piston side, on the smallest mass it drives: the stiffest real
+    /// mode of the mechanics ([`crate::hydraulics::Cylinder::damping_n_s_m`]).
+    pub fn friction_rates_per_s(&self) -> [(&'static str, f64); 2] {
+        let h = &self.params.hydraulics;
+        let net = crate::hydraulics::Network::new(h, 1.0, 1.0);
+        let bar = crate::units::BAR;
+        let p_full = (h.pump.p_set_bar + h.fluid.tank_pressure_bar) * bar;
+        let tank = h.fluid.tank_pressure_bar * bar;
+        let m = self.cylinder_masses_min_kg();
+        [
+            ("luffing", net.luff.cylinder.damping_n_s_m(p_full, tank, -1.0) / m[0]),
+            ("telescopic", net.tele.cylinder.damping_n_s_m(p_full, tank, -1.0) / m[1]),
+        ]
     }
 
     /// The stiffest mechanical mode of the scene, each on the joint's inertia
@@ -221,6 +253,34 @@ impl Scene {
             }
         };
         modes.into_iter().map(limit).collect()
+    }
+
+    /// The smallest mass the luffing and the telescopic cylinder each drive,
+    /// kg: 1/(t² (D⁻¹)_kk) at the cylinder (t its transmission, D the mass
+    /// matrix), the least over a 5 × 5 grid of luff angles and telescope
+    /// extensions across their ranges. A damping rate c/m on it is an upper
+    /// bound of the rate in any pose of the grid.
+    pub fn cylinder_masses_min_kg(&self) -> [f64; 2] {
+        use crate::model::{LUFF, TELESCOPE};
+        let lim = &self.model.limits;
+        let at = |k: usize, i: usize| lim.lower[k] + (lim.upper[k] - lim.lower[k]) * i as f64 / 4.0;
+        let mut min = [f64::INFINITY; 2];
+        for i in 0..5 {
+            for j in 0..5 {
+                let q = JointVector::new(0.0, at(LUFF, i), at(TELESCOPE, j));
+                let Some(inv) = self.dynamics.mass_matrix(&q).try_inverse() else {
+                    continue;
+                };
+                let t = self.actuators.transmission(&q);
+                for (slot, k) in [(0, LUFF), (1, TELESCOPE)] {
+                    let m = 1.0 / (t[(k, k)] * t[(k, k)] * inv[(k, k)]);
+                    if m.is_finite() && m > 0.0 {
+                        min[slot] = min[slot].min(m);
+                    }
+                }
+            }
+        }
+        min
     }
 
     /// The platform face pose in the world, if the scene has one.

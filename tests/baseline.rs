@@ -34,13 +34,76 @@ const KEY_ABS_TOL: f64 = 1e-6;
 /// default settings give it within 0.01 % since Newton's small-update test
 /// counts only full steps (unit test
 /// `runner::tests::the_default_solver_gives_the_converged_peak`).
-const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[(
-    "amc-irregular",
-    "enhanced",
-    "p_luff_b_bar.max",
-    46.57847189646495,
-    46.2133,
-)];
+///
+/// The open-loop tests' telescope speed minima: a cylinder pressed into its
+/// stop under full pressure has a friction band too stiff for one RK4 step
+/// (see `tests/end_stops.rs`), which left a spurious velocity in the
+/// baseline. The mechanics substeps there now. `slew-test`: the telescope at
+/// rest against its inner stop, −1.04e-5 m/s in the baseline, −1.57e-6 m/s at
+/// 0.25 ms (held to that). `telescope-test`: the retraction's peak, whose
+/// start leaves the outer stop, −0.81794 in the baseline and −0.80535 m/s at
+/// 0.25 ms; the default step now gives −0.81577, nearer the converged answer,
+/// and is held to that (the 1.3 % left is the step's own, measured at 1, 0.5
+/// and 0.25 ms: −0.8089, −0.8062, −0.8054). And its rod side's peak: the
+/// baseline's 449.7 bar was that spurious velocity pumping the trapped
+/// chamber up during the 11 s hold at the inner stop (held longer it reached
+/// 2000 bar and the run diverged); the trapped peak is 211.45 bar at 0.25 ms
+/// and 210.64 bar at the default step, held to that. `slew-test`'s telescope
+/// rod side, at rest against the stop: 3.181 bar in the baseline, 3.1019 at
+/// 0.25 ms, 3.1079 at the default step (held to the converged answer).
+const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[
+    (
+        "amc-irregular",
+        "enhanced",
+        "p_luff_b_bar.max",
+        46.57847189646495,
+        46.2133,
+    ),
+    (
+        "slew-test",
+        "reference",
+        "tele_cyl_vel_m_s.min",
+        -1.040843509208054e-5,
+        -1.5729e-6,
+    ),
+    (
+        "slew-test",
+        "enhanced",
+        "tele_cyl_vel_m_s.min",
+        -1.040843509208054e-5,
+        -1.5729e-6,
+    ),
+    (
+        "telescope-test",
+        "reference",
+        "tele_cyl_vel_m_s.min",
+        -0.8179427069425058,
+        -0.81577,
+    ),
+    (
+        "telescope-test",
+        "enhanced",
+        "tele_cyl_vel_m_s.min",
+        -0.8179427069425058,
+        -0.81577,
+    ),
+    ("slew-test", "reference", "p_tele_b_bar.max", 3.180922674857383, 3.1019),
+    ("slew-test", "enhanced", "p_tele_b_bar.max", 3.180922674857383, 3.1019),
+    (
+        "telescope-test",
+        "reference",
+        "p_tele_b_bar.max",
+        449.7223168067503,
+        210.639,
+    ),
+    (
+        "telescope-test",
+        "enhanced",
+        "p_tele_b_bar.max",
+        449.7223168067503,
+        210.639,
+    ),
+];
 
 /// The key figures of a summary (issue 12): compensation, residuals, force
 /// extremes, peak speeds and pressures.

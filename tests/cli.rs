@@ -56,3 +56,63 @@ fn the_irregular_sea_runs() {
     assert_eq!(code, 0, "{err}");
     assert!(out.lines().count() >= 4);
 }
+
+/// Output piped to a reader that stops early (`| head`) ends the command
+/// quietly: exit 0, nothing on stderr, no panic.
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    let bin = env!("CARGO_BIN_EXE_gangway-sim");
+    for args in [
+        "passive --duration 20000 --every 0.01",
+        "info",
+        "run telescope-test --duration 0.1 --no-plots --out OUT",
+    ] {
+        let out = std::env::temp_dir().join(format!("gangway-pipe-{}", std::process::id()));
+        let args = args.replace("OUT", &out.display().to_string());
+        // the command's own status, after `head` has read one line and gone
+        let script = format!("set -o pipefail; {bin} {args} | head -n 1 >/dev/null");
+        let o = Command::new("bash").args(["-c", &script]).output().expect("bash runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{args}: {:?}\n{err}", o.status);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args}: {err}"
+        );
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
+/// An exercise's score is refused for a recording of another scenario, with
+/// the exercise the recording names.
+#[test]
+fn score_refuses_a_recording_of_another_exercise() {
+    let (code, out, err) = run(&[
+        "score",
+        "tests/data/exercises/hold-for-transfer-good.jsonl",
+        "--exercise",
+        "emergency",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.is_empty(), "no score printed: {out}");
+    assert!(
+        err.contains("not of exercise 'emergency'") && err.contains("which it names: hold-for-transfer"),
+        "{err}"
+    );
+}
+
+/// A display that is set but not there is named, with what to do, in place
+/// of the windowing library's internals.
+#[cfg(feature = "gui")]
+#[test]
+fn a_display_that_is_not_there_is_named_with_what_to_do() {
+    let out = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+        .args(["window", "--no-record"])
+        .env("DISPLAY", ":249")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("binary runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("cannot open the display DISPLAY=:249"), "{err}");
+    assert!(err.contains("xvfb-run") && !err.contains(".rs:"), "{err}");
+}

@@ -99,8 +99,13 @@ fn the_emergency_needs_a_reaction_before_the_countdown() {
     assert!(reaction.unwrap() <= 3.0 && pts == 40.0, "{reaction:?}");
     // the pump trip comes at 30 s; the lift-off follows the reaction
     assert!(good.objectives[0].met_at_s.unwrap() > 30.0);
+    // a trainee who does nothing sees what the briefing says: the accumulator
+    // falls to its alarm (red, the countdown) and the automatic lift-off
+    // follows the countdown, long after the trip; and fails on reaction time
     let bad = score("emergency-bad.jsonl");
-    assert!(!bad.pass && !bad.completed);
+    assert!(!bad.pass);
+    let auto = bad.objectives[0].met_at_s.expect("the automatic lift-off");
+    assert!(auto > 90.0 && auto < 120.0, "lift-off at {auto} s");
     assert!(
         bad.failing.iter().any(|f| f.starts_with("reaction_time_s")),
         "{:?}",
@@ -171,4 +176,49 @@ fn score_prints_json_and_its_exit_status_says_pass_or_fail() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
+}
+
+/// The emergency does what its briefing says within its time: the pump trip
+/// turns the light yellow, the accumulator's fall to its alarm level turns it
+/// red with the countdown, and the automatic lift-off follows.
+#[test]
+fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
+    use gangway_sim::safety::{Cond, SafetyState};
+    let ex = Exercise::load("emergency").unwrap();
+    let mut s =
+        gangway_sim::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default()).unwrap();
+    let (mut yellow, mut red, mut countdown, mut lift_off) = (None, None, None, None);
+    while s.t_s() < ex.scenario.duration_s - 1e-9 {
+        s.step().unwrap();
+        let t = s.t_s();
+        let safety = s.sample().control.safety;
+        match safety.state {
+            SafetyState::Prealarm if yellow.is_none() => yellow = Some(t),
+            SafetyState::Alarm if red.is_none() => {
+                red = Some(t);
+                assert!(
+                    s.rig().safety.active().any(|(c, _, _)| c == Cond::AccumulatorLow),
+                    "red on the accumulator"
+                );
+            }
+            SafetyState::LiftOff if lift_off.is_none() => lift_off = Some(t),
+            _ => {}
+        }
+        if safety.warning_remaining_s.is_some() && countdown.is_none() {
+            countdown = Some(t);
+        }
+    }
+    let (yellow, red, countdown, lift_off) = (
+        yellow.expect("yellow"),
+        red.expect("red before the end"),
+        countdown.expect("a countdown"),
+        lift_off.expect("the automatic lift-off"),
+    );
+    eprintln!("yellow {yellow:.1} s, red {red:.1} s, countdown {countdown:.1} s, lift-off {lift_off:.1} s");
+    assert!(yellow > 30.0 && yellow < 31.0, "the trip at 30 s");
+    assert!(red > yellow + 30.0, "the accumulator holds for over half a minute");
+    assert!(
+        lift_off > red && lift_off < ex.scenario.duration_s - 10.0,
+        "time left to see it done"
+    );
 }

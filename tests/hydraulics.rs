@@ -350,10 +350,13 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
     let _ = std::fs::remove_file(&path);
     let e = refused.err().expect("refused").to_string();
     assert!(e.contains("telescope end stop") && e.contains("simulation.dt_s"), "{e}");
-    let scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
-    assert!(scene.step_limit().dt_max_s < 0.01);
+    // past the check, as a parameter file the check refuses would be: the
+    // mechanics' substeps resolve the dampers, not a spring this stiff
+    let mut scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    scene.params.hydraulics.telescope.end_stop_stiffness_n_m = 1.0e11;
+    assert!(scene.step_limit().dt_max_s < 0.002);
     let opts = SimOptions {
-        dt_s: 0.01,
+        dt_s: 0.002,
         tip_load_kg: 0.0,
         platform_face_x_m: None,
         contact_enabled: false,

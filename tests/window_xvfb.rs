@@ -134,3 +134,129 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     assert!(since >= 3, "frames after the last resize: {line}");
     let _ = std::fs::remove_dir_all(&rt);
 }
+
+/// The README's first command as a user runs it: the bare binary, no
+/// arguments, on a display. It opens the default scene, draws it (a screen
+/// grab is not one colour), and a SIGTERM closes it cleanly with its
+/// recording ended whole. Needs Xvfb, xdotool and ImageMagick's `import`.
+#[test]
+fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
+    if !have("Xvfb") || !have("xdotool") || !have("import") {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must have Xvfb, xdotool and ImageMagick: scripts/test.sh installs xvfb, xdotool and imagemagick"
+        );
+        eprintln!("SKIPPED: the bare-command test needs Xvfb, xdotool and ImageMagick (scripts/test.sh installs them)");
+        return;
+    }
+    let display = format!(":{}", 200 + std::process::id() % 100);
+    let _xvfb = Kill(
+        Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts"),
+    );
+    let start = Instant::now();
+    while xdotool(&display, &["getdisplaygeometry"]).is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "Xvfb did not start on {display}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("rt")).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(dir.join("rt"), std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+    // exactly as the README gives it: the binary and nothing else
+    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+        .current_dir(&dir)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", dir.join("rt"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut child = Kill(child);
+    let start = Instant::now();
+    loop {
+        if xdotool(&display, &["search", "--name", "gangway-sim"]).is_some_and(|w| !w.is_empty()) {
+            break;
+        }
+        if start.elapsed() > Duration::from_secs(30) || child.0.try_wait().ok().flatten().is_some() {
+            let _ = child.0.kill();
+            let mut err = String::new();
+            if let Some(mut e) = child.0.stderr.take() {
+                use std::io::Read;
+                let _ = e.read_to_string(&mut err);
+            }
+            panic!("the bare command opened no window; its stderr:\n{err}");
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    // a few seconds of frames, then a grab of the screen
+    std::thread::sleep(Duration::from_secs(4));
+    let shot = dir.join("screen.png");
+    let grabbed = Command::new("import")
+        .args(["-display", &display, "-window", "root"])
+        .arg(&shot)
+        .status()
+        .expect("import runs");
+    assert!(grabbed.success(), "import grabbed the screen");
+    let img = image::open(&shot).expect("a PNG").to_rgb8();
+    let mut counts = std::collections::HashMap::new();
+    for p in img.pixels() {
+        *counts.entry(p.0).or_insert(0u64) += 1;
+    }
+    let total = (img.width() * img.height()) as u64;
+    let most = counts.values().copied().max().unwrap_or(0);
+    assert!(
+        counts.len() > 200 && most < total * 6 / 10,
+        "the screen is nearly one colour: {} colours, the commonest {most} of {total} pixels",
+        counts.len()
+    );
+    // SIGTERM, as a desktop's logout or `kill` sends it
+    let pid = child.0.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.0.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(15),
+            "SIGTERM did not close the window"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let mut err = String::new();
+    if let Some(mut e) = child.0.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut err);
+    }
+    assert!(status.success(), "exit {status:?} on SIGTERM; stderr:\n{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // its recording of the default scene is closed whole
+    let recs: Vec<_> = std::fs::read_dir(dir.join("recordings"))
+        .expect("the session was recorded")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert_eq!(recs.len(), 1, "{recs:?}");
+    let text = std::fs::read_to_string(&recs[0]).unwrap();
+    assert!(
+        text.contains("\"scenario_name\":\"demo\""),
+        "the default scene: {}",
+        &text[..200.min(text.len())]
+    );
+    let last = text.lines().last().unwrap_or("");
+    assert!(last.starts_with("{\"end_step\":"), "ended whole: {last}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

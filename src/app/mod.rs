@@ -15,6 +15,8 @@ use crate::ui::{self, Command, History, UiState};
 use crate::vessel::VesselMotion;
 use sim_thread::SimHandle;
 use std::collections::HashSet;
+use std::io::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 use thiserror::Error;
@@ -33,6 +35,13 @@ pub enum AppError {
          `gangway-sim screenshot SCENARIO --time T --out FILE.png`"
     )]
     NoDisplay,
+    #[error(
+        "cannot open the display {0}: no X11 or Wayland server answers there. Check that the \
+         server runs and that this user may connect to it, or start a virtual one \
+         (`xvfb-run -a -s \"-screen 0 1280x720x24\" gangway-sim`). Without a display, use the \
+         headless commands: `gangway-sim run SCENARIO` or `gangway-sim screenshot SCENARIO`"
+    )]
+    DisplayUnavailable(String),
     #[error(
         "{0}. The window closed; the session's recording (if any) is complete up to here in \
          recordings/. Start the window again, or use the headless commands"
@@ -86,14 +95,20 @@ pub fn run(source: SceneSource, scenario: Scenario, opts: WindowOptions) -> Resu
     {
         return Err(AppError::NoDisplay);
     }
-    let event_loop = EventLoop::new().map_err(|e| AppError::Window(Box::new(e)))?;
+    let event_loop = EventLoop::new().map_err(|_| AppError::DisplayUnavailable(display_names()))?;
     event_loop.set_control_flow(ControlFlow::Poll);
+    // Ctrl-C or SIGTERM closes the window as its close button does: the
+    // simulation thread stops and the recording is closed whole
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
     let mut app = App {
         source,
         scenario,
         opts,
         running: None,
         error: None,
+        interrupted,
     };
     event_loop
         .run_app(&mut app)
@@ -104,12 +119,23 @@ pub fn run(source: SceneSource, scenario: Scenario, opts: WindowOptions) -> Resu
     }
 }
 
+/// The display variables that are set, as `NAME=value` (what the window tried to open).
+fn display_names() -> String {
+    let set: Vec<String> = ["WAYLAND_DISPLAY", "DISPLAY"]
+        .iter()
+        .filter_map(|v| std::env::var(v).ok().map(|x| format!("{v}={x}")))
+        .collect();
+    set.join(" or ")
+}
+
 struct App {
     source: SceneSource,
     scenario: Scenario,
     opts: WindowOptions,
     running: Option<Running>,
     error: Option<AppError>,
+    /// Set by Ctrl-C or SIGTERM: the window closes at the next pass.
+    interrupted: Arc<AtomicBool>,
 }
 
 struct Running {
@@ -343,7 +369,9 @@ impl ApplicationHandler for App {
                     let wall = r.started.elapsed().as_secs_f64();
                     if wall >= limit {
                         let p = r.sim.latest();
-                        println!(
+                        // (a closed stdout loses only this line)
+                        let _ = writeln!(
+                            std::io::stdout().lock(),
                             "window bench: {:.1} FPS over {:.1} s at {}x{} ({} frames, {} since the last resize); simulation drift against wall time {:+.2} % (speed {}x)",
                             r.total_frames as f64 / wall,
                             wall,
@@ -362,7 +390,11 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, el: &ActiveEventLoop) {
+        if self.interrupted.load(Ordering::Relaxed) {
+            el.exit();
+            return;
+        }
         if let Some(r) = &self.running {
             r.window.request_redraw();
         }
@@ -387,46 +419,31 @@ impl Running {
         }
     }
 
-    /// One-shot keys; returns true to quit.
+    /// One-shot keys (the key map, [`ui::keys`]); returns true to quit.
     fn key_pressed(&mut self, code: KeyCode) -> bool {
+        use ui::keys::KeyAction;
+        let Some(action) = key_name(code).and_then(ui::keys::action) else {
+            return false;
+        };
         let latest = self.sim.latest();
         let status = &latest.status;
-        match code {
-            KeyCode::Escape => return true,
-            KeyCode::Digit1 => self.send(Command::SetMode(Mode::Joint)),
-            KeyCode::Digit2 => self.send(Command::SetMode(Mode::Amc)),
-            KeyCode::Digit3 => self.send(Command::SetMode(Mode::Bumper)),
-            KeyCode::KeyP | KeyCode::Space => self.send(Command::Pause(!status.paused)),
-            KeyCode::KeyN => self.send(Command::SingleStep),
-            KeyCode::Equal | KeyCode::NumpadAdd => {
-                self.send(Command::Speed((status.speed * 2.0).min(ui::SPEED_RANGE.1)))
-            }
-            KeyCode::Minus | KeyCode::NumpadSubtract => {
-                self.send(Command::Speed((status.speed / 2.0).max(ui::SPEED_RANGE.0)))
-            }
-            KeyCode::KeyR => self.send(Command::Reset {
+        match action {
+            KeyAction::Quit => return true,
+            KeyAction::Reset => self.send(Command::Reset {
                 scenario: self.ui_state.scenario.clone(),
                 vessel: self.ui_state.vessel,
             }),
-            KeyCode::KeyH => self.ui_state.show_help = !self.ui_state.show_help,
-            KeyCode::KeyI => self.ui_state.instructor.open = !self.ui_state.instructor.open,
-            KeyCode::F1 | KeyCode::F2 | KeyCode::F3 | KeyCode::F4 | KeyCode::F5 | KeyCode::F6 | KeyCode::F7 => {
-                let i = [
-                    KeyCode::F1,
-                    KeyCode::F2,
-                    KeyCode::F3,
-                    KeyCode::F4,
-                    KeyCode::F5,
-                    KeyCode::F6,
-                    KeyCode::F7,
-                ]
-                .iter()
-                .position(|k| *k == code)
-                .unwrap_or(0);
-                self.ui_state.camera = Some(CameraPreset::ALL[i]);
+            KeyAction::Help => self.ui_state.show_help = !self.ui_state.show_help,
+            KeyAction::Instructor => self.ui_state.instructor.open = !self.ui_state.instructor.open,
+            KeyAction::Camera(i) => {
+                self.ui_state.camera = Some(ui::keys::camera(i));
                 self.orbit = None;
             }
-            _ => {}
+            other => {
+                if let Some(c) = ui::keys::command(other, status.paused, status.speed) {
+                    self.send(c);
+                }
+            }
         }
         false
     }
@@ -586,9 +603,59 @@ impl Running {
     }
 }
 
+/// A key's name in the key map ([`ui::keys::BINDINGS`]).
+fn key_name(code: KeyCode) -> Option<&'static str> {
+    use KeyCode::*;
+    Some(match code {
+        Digit1 | Numpad1 => "1",
+        Digit2 | Numpad2 => "2",
+        Digit3 | Numpad3 => "3",
+        KeyH => "H",
+        KeyI => "I",
+        KeyJ => "J",
+        KeyK => "K",
+        KeyL => "L",
+        KeyN => "N",
+        KeyP => "P",
+        KeyR => "R",
+        Space => "Space",
+        Escape => "Esc",
+        Backspace => "Backspace",
+        Equal | NumpadAdd => "+",
+        Minus | NumpadSubtract => "−",
+        F1 => "F1",
+        F2 => "F2",
+        F3 => "F3",
+        F4 => "F4",
+        F5 => "F5",
+        F6 => "F6",
+        F7 => "F7",
+        _ => return None,
+    })
+}
+
 impl Drop for Running {
     fn drop(&mut self) {
         // texture changes of undrawn frames are of no use once the window is gone
         self.pending_textures.clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every key of the key map is a key the window reads.
+    #[test]
+    fn every_bound_key_has_a_key_code() {
+        use winit::keyboard::KeyCode::*;
+        let codes = [
+            Digit1, Digit2, Digit3, KeyH, KeyI, KeyJ, KeyK, KeyL, KeyN, KeyP, KeyR, Space, Escape, Backspace, Equal,
+            Minus, F1, F2, F3, F4, F5, F6, F7,
+        ];
+        let names: Vec<&str> = codes.iter().filter_map(|c| super::key_name(*c)).collect();
+        for b in crate::ui::keys::BINDINGS {
+            for k in b.keys {
+                assert!(names.contains(k), "no key code reads {k}");
+            }
+        }
     }
 }

@@ -117,6 +117,11 @@ pub struct SimThread {
     samples: Sender<Sample>,
     /// The session's recording (`recordings/DATE-SCENARIO.jsonl`), while one runs.
     recorder: Option<Arc<std::sync::Mutex<crate::record::Recorder>>>,
+    /// What the panel says of the recording: the file it goes into, or why
+    /// there is none.
+    recording_note: Option<String>,
+    /// The file of the session before the last reset (the next recording names it).
+    follows: Option<String>,
     /// Where recordings go (`None`: not recorded).
     record_dir: Option<std::path::PathBuf>,
     /// The exercise the session is, scored as it runs.
@@ -153,6 +158,8 @@ impl SimThread {
             sample_every,
             samples,
             recorder: None,
+            recording_note: None,
+            follows: None,
             record_dir: None,
             exercise: None,
             references: None,
@@ -182,8 +189,8 @@ impl SimThread {
         let Some(dir) = self.record_dir.clone() else {
             return;
         };
-        if self.choice != VesselChoice::Scenario || self.session.scenario().source_text.is_empty() {
-            self.notice = Some("not recorded: the sea differs from the scenario's own".into());
+        if self.session.scenario().source_text.is_empty() {
+            self.recording_note = Some("not recorded: the scenario has no text to embed".into());
             return;
         }
         let path = crate::record::default_path(&dir, &self.session.scenario().name, std::time::SystemTime::now());
@@ -191,6 +198,7 @@ impl SimThread {
         let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
             h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
             h.references = self.references.clone();
+            h.follows = self.follows.clone();
             h
         });
         match header
@@ -201,11 +209,15 @@ impl SimThread {
             .and_then(|h| crate::record::Recorder::create(&path, &h))
         {
             Ok(r) => {
+                self.recording_note = Some(match &self.follows {
+                    Some(before) => format!("recording into {} (after {before})", path.display()),
+                    None => format!("recording into {}", path.display()),
+                });
                 let r = Arc::new(std::sync::Mutex::new(r));
                 crate::record::Recorder::attach(r.clone(), &mut self.session);
                 self.recorder = Some(r);
             }
-            Err(e) => self.notice = Some(format!("not recorded: {e}")),
+            Err(e) => self.recording_note = Some(format!("not recorded: {e}")),
         }
     }
 
@@ -223,18 +235,48 @@ impl SimThread {
         step: u64,
     ) -> Result<(), SimThreadError> {
         let (scenario, start) = self.session_of(rec, rec_path)?;
-        let (mut session, mut next) = rec
-            .session_before(step, &start, rec_path)
-            .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
+        let exercise = match &rec.header.exercise {
+            Some(name) => Some(
+                crate::exercise::Exercise::load(name)
+                    .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the exercise it records: {e}")))?,
+            ),
+            None => None,
+        };
+        // an exercise's scorer follows the session from its start, so the
+        // exercise goes on scored as if it had never stopped; without one the
+        // session starts from the last checkpoint before `step`
+        let (mut session, mut next, mut live) = match exercise {
+            Some(ex) => {
+                let mut session = start;
+                let live = crate::exercise::live::LiveExercise::attach(ex, &mut session);
+                (session, 0, Some(live))
+            }
+            None => {
+                let (session, next) = rec
+                    .session_before(step, &start, rec_path)
+                    .map_err(|e| SimThreadError::TakeOver(e.to_string()))?;
+                (session, next, None)
+            }
+        };
         while session.steps() < step {
             crate::record::apply_due(&rec.records, &mut next, &mut session);
+            if let Some(e) = live.as_mut() {
+                e.before_step();
+            }
             session
                 .step()
                 .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
+            if let Some(e) = live.as_mut() {
+                e.after_step(&session);
+            }
         }
         let before = rec.records_before(step);
-        self.exercise = None;
         self.replace_session(session, VesselChoice::Scenario, Some(scenario));
+        if live.is_some() {
+            // the briefing shows again; the session waits for "Begin"
+            self.paused = true;
+        }
+        self.exercise = live;
         self.go_live(rec_path, &before);
         Ok(())
     }
@@ -245,7 +287,7 @@ impl SimThread {
     /// recording references nothing until told, and the renderer rebuilds its
     /// sea (the epoch).
     fn replace_session(&mut self, session: Session, choice: VesselChoice, scenario: Option<Scenario>) {
-        self.stop_recording();
+        self.follows = self.stop_recording().map(|p| p.display().to_string());
         self.session = session;
         self.choice = choice;
         if let Some(sc) = scenario {
@@ -338,12 +380,13 @@ impl SimThread {
         }
     }
 
-    pub fn stop_recording(&mut self) {
-        if let Some(r) = self.recorder.take() {
-            if let Ok(mut r) = r.lock() {
-                r.end(self.session.steps());
-            }
-        }
+    /// Ends the recording (if one runs) at the session's step; returns its file.
+    pub fn stop_recording(&mut self) -> Option<std::path::PathBuf> {
+        let r = self.recorder.take()?;
+        let mut r = r.lock().ok()?;
+        r.end(self.session.steps());
+        self.recording_note = None;
+        Some(r.path().to_path_buf())
     }
 
     /// The file the session is being recorded into.
@@ -522,6 +565,7 @@ impl SimThread {
             status.scenarios.insert(0, self.original.name.clone());
         }
         status.refusal = self.notice.clone();
+        status.recording = self.recording_note.clone();
         status.failure = self.failure.clone();
         status.exercise = self.exercise.as_ref().map(|e| e.view());
         status.replay = self.playback.as_ref().map(|p| p.view(self.session.dt_s()));
@@ -552,8 +596,8 @@ fn start(
     choice: VesselChoice,
     controller: Option<String>,
 ) -> Result<Session, SimThreadError> {
-    let mut scenario = scenario;
-    scenario.vessel = vessel_config(choice, &scenario.vessel);
+    let vessel = vessel_config(choice, &scenario.vessel);
+    let scenario = scenario.with_vessel(vessel)?;
     Ok(Session::load(
         scenario,
         source,

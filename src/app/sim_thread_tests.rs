@@ -228,3 +228,87 @@ fn a_reset_ends_a_playback_and_forgets_the_original() {
     assert!(rec.records.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A reset onto another sea during a recorded session goes on recording: the
+/// first file is ended at the reset, a second one follows it (its header
+/// names the first), says where in the panel, and replays the new sea.
+#[test]
+fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
+    use crate::record::Recording;
+    let dir = scratch("reset-record");
+    let (tx, _rx) = channel();
+    let sc = Scenario::load("demo").expect("built-in");
+    let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
+    t.set_record_dir(Some(dir.clone()));
+    let first = t.recording().expect("recording");
+    for _ in 0..100 {
+        t.step_once();
+    }
+    let sea = VesselChoice::Irregular { hs_m: 2.0, tp_s: 9.0 };
+    t.handle(Command::Reset {
+        scenario: "demo".into(),
+        vessel: sea,
+    });
+    let second = t.recording().expect("still recording after the reset");
+    assert_ne!(first, second);
+    let note = t.publish().status.recording.clone().expect("the panel says where");
+    assert!(note.contains(&second.display().to_string()), "{note}");
+    t.handle(Command::Session(Action::InstructorNote("after the reset".into())));
+    for _ in 0..50 {
+        t.step_once();
+    }
+    t.stop_recording();
+    let a = Recording::read(&first).expect("the first file");
+    assert_eq!(a.end_step, Some(100), "ended at the reset");
+    let b = Recording::read(&second).expect("the second file");
+    assert_eq!(b.header.follows.as_deref(), Some(first.display().to_string().as_str()));
+    assert_eq!(b.end_step, Some(50));
+    assert!(b
+        .records
+        .iter()
+        .any(|r| r.action == Action::InstructorNote("after the reset".into())));
+    // its scenario is the new sea, so it replays what was lived
+    let scenario = b.scenario(&second.display().to_string()).expect("its scenario");
+    assert_eq!(scenario.name, "demo");
+    assert_eq!(scenario.vessel, vessel_config(sea, &VesselConfig::Still));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A take-over from a recording of an exercise goes on as that exercise:
+/// scored from the recording's start, paused at the briefing, and recorded
+/// under the exercise's name, so that `score` takes the new file.
+#[test]
+fn a_take_over_from_an_exercise_recording_keeps_the_exercise() {
+    use crate::record::Recording;
+    let dir = scratch("takeover-exercise");
+    let (tx, _rx) = channel();
+    let ex = crate::exercise::Exercise::load("emergency").expect("built-in");
+    let mut t = SimThread::new(SceneSource::default(), ex.scenario.clone(), None, tx).expect("starts");
+    t.set_exercise(Some(ex.clone()));
+    t.set_record_dir(Some(dir.join("original")));
+    let original = t.recording().expect("recording");
+    for _ in 0..1000 {
+        t.step_once();
+    }
+    t.stop_recording();
+    let rec = Recording::read(&original).expect("readable");
+    assert_eq!(rec.header.exercise.as_deref(), Some("emergency"));
+    let (tx, _rx) = channel();
+    let mut t = SimThread::new(SceneSource::default(), Scenario::load("demo").unwrap(), None, tx).expect("starts");
+    t.record_dir = Some(dir.join("new"));
+    t.take_over(&rec, &original.display().to_string(), 600)
+        .expect("takes over");
+    let view = t.publish().status.exercise.clone().expect("the exercise goes on");
+    assert_eq!(view.name, "emergency");
+    assert!((view.t_s - 1.2).abs() < 1e-9, "scored from the start: {}", view.t_s);
+    assert!(t.paused, "the briefing waits for Begin");
+    let new = t.recording().expect("recording the take-over");
+    t.stop_recording();
+    let b = Recording::read(&new).expect("readable");
+    assert_eq!(b.header.exercise.as_deref(), Some("emergency"));
+    assert_eq!(
+        b.header.references.as_deref(),
+        Some(original.display().to_string().as_str())
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -78,7 +78,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
     for r in &summary.refusals {
         eprintln!("warning: {r}");
     }
-    println!(
+    outln!(
         "{}: {:.1} s simulated in {:.2} s ({:.0}x real time), controller {}; outputs in {}",
         summary.scenario,
         summary.simulated_s,
@@ -89,7 +89,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
     );
     let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
     if summary.compensation_x.is_some() || summary.compensation_z.is_some() {
-        println!(
+        outln!(
             "compensation after {:.0} s: x {}, z {}; residual tip range x {:.1} mm, z {:.1} mm",
             summary.settle_s,
             pct(summary.compensation_x),
@@ -100,9 +100,12 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
     }
     let f = &summary.contact_force_after_settle_n;
     if f.max > 0.0 {
-        println!(
+        outln!(
             "contact force after {:.0} s: min {:.0} N, mean {:.0} N, max {:.0} N",
-            summary.settle_s, f.min, f.mean, f.max
+            summary.settle_s,
+            f.min,
+            f.mean,
+            f.max
         );
     }
     if !summary.alarms.is_empty() {
@@ -111,7 +114,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
             .iter()
             .map(|(k, v)| format!("{k} (first at {:.2} s, {:.2} s in all)", v.first_t_s, v.active_s))
             .collect();
-        println!("alarms: {}", names.join(", "));
+        outln!("alarms: {}", names.join(", "));
     }
     Ok(())
 }
@@ -133,10 +136,10 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         plots: true,
     };
     let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
-    println!(
+    outln!(
         "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | alarms |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|---|");
     for s in &summaries {
         let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
         let f = &s.contact_force_after_settle_n;
@@ -146,7 +149,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
             "-".into()
         };
         let alarms: Vec<&str> = s.alarms.keys().map(String::as_str).collect();
-        println!(
+        outln!(
             "| {} | {} | {} | {:.1} | {:.1} | {} | {} |",
             s.controller,
             pct(s.compensation_x),
@@ -161,7 +164,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
             }
         );
     }
-    println!("plot: {}", out.join("compare.png").display());
+    outln!("plot: {}", out.join("compare.png").display());
     Ok(())
 }
 
@@ -170,7 +173,7 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
     if a.inputs[0] == "merge" {
         let dirs: Vec<PathBuf> = a.inputs[1..].iter().map(PathBuf::from).collect();
         let done = sweep::merge(&dirs, &a.out)?;
-        println!(
+        outln!(
             "merged {} cases from {} shards into {}",
             done.cases,
             dirs.len(),
@@ -199,7 +202,7 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
     };
     let start = std::time::Instant::now();
     let done = sweep::run(&spec, &text, &opts, &interrupt)?;
-    println!(
+    outln!(
         "{}: shard {}/{}, {} cases ({} run now, {} on disk already) in {:.1} s; {}",
         spec.name,
         shard.index,
@@ -243,7 +246,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
     let mut drive = rec.checking_driver(&mut check);
     let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive)?;
     drop(drive);
-    println!(
+    outln!(
         "{path}: replayed {} actions over {:.1} s ({:.0}x real time); outputs in {}",
         rec.records.len(),
         summary.simulated_s,
@@ -251,7 +254,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         out.display()
     );
     match check.first_divergence {
-        None if check.checked > 0 => println!(
+        None if check.checked > 0 => outln!(
             "{path}: the replay passed through all {} of the recording's checkpoints, bit for bit",
             check.checked
         ),

@@ -31,7 +31,7 @@ pub fn score(cli: &Cli, a: &ScoreArgs) -> Result<()> {
         .with_context(|| format!("{path}: the recording is of no exercise; name one with --exercise"))?;
     let exercise = Exercise::load(&name)?;
     let report = score_recording(&rec, &path, &exercise, &scene)?;
-    println!("{}", serde_json::to_string_pretty(&report)?);
+    outln!("{}", serde_json::to_string_pretty(&report)?);
     if !report.pass {
         std::process::exit(2);
     }
@@ -64,7 +64,7 @@ pub fn report(cli: &Cli, a: &ReportArgs) -> Result<()> {
     let data = gangway_sim::report::collect(&rec, &path, &scene, exercise.as_ref())?;
     let html = gangway_sim::report::render_html(&data)?;
     std::fs::write(&a.out, html).with_context(|| format!("{}: cannot write the report", a.out.display()))?;
-    println!(
+    outln!(
         "{}: debrief of {} ({:.1} s, {} timeline entries{})",
         a.out.display(),
         path,

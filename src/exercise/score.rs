@@ -394,13 +394,35 @@ pub fn rule_score(r: &Rule, value: Option<f64>) -> RuleScore {
     }
 }
 
-/// Replays `rec` (read from `path`) headless with a scorer following it.
+/// Refuses to score `rec` (read from `path`) against an exercise whose
+/// scenario is not the one recorded: its objectives and rules would judge
+/// another session.
+pub fn check_is_of(rec: &Recording, path: &str, exercise: &Exercise) -> Result<(), ReplayError> {
+    let recorded = rec.scenario(path)?;
+    if recorded.same_session_as(&exercise.scenario) {
+        return Ok(());
+    }
+    Err(ReplayError::NotTheExercise {
+        path: path.into(),
+        recorded: rec.header.scenario_name.clone(),
+        exercise: exercise.name.clone(),
+        named: rec
+            .header
+            .exercise
+            .as_ref()
+            .map_or(String::new(), |e| format!(", which it names: {e}")),
+    })
+}
+
+/// Replays `rec` (read from `path`) headless with a scorer following it
+/// (refused where the recording is not of the exercise: [`check_is_of`]).
 pub fn score_recording(
     rec: &Recording,
     path: &str,
     exercise: &Exercise,
     source: &SceneSource,
 ) -> Result<ScoreReport, ReplayError> {
+    check_is_of(rec, path, exercise)?;
     let mut scorer: Option<Scorer> = None;
     rec.replay_observed(path, source, |r| match r {
         Replayed::Start(s) => scorer = Some(Scorer::new(exercise, s)),

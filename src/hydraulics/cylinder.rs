@@ -57,6 +57,19 @@ impl Cylinder {
             0.0
         }
     }
+    /// The largest damping coefficient the rod's force has at these
+    /// pressures, N·s/m: the friction's slope in its smoothed band,
+    /// (F_s + C_p |F_h|)/v₀, plus the end stop's damper when the piston is
+    /// beyond a stop. On the piston's mass m it is a real mode of rate c/m,
+    /// 1/s, which an explicit step resolves only while rate × dt stays inside
+    /// its stability region; the pressure term makes it stiffest at a stop
+    /// under full pressure (the telescope: ~3000 1/s at 200 bar).
+    pub fn damping_n_s_m(&self, p_a_pa: f64, p_b_pa: f64, x_m: f64) -> f64 {
+        let fh = self.hydraulic_force(p_a_pa, p_b_pa);
+        let friction = (self.static_friction_n + self.pressure_friction * fh.abs()) / self.smoothing_speed_m_s;
+        let beyond = x_m < 0.0 || x_m > self.stroke_m;
+        friction + if beyond { self.end_stop_damping_n_s_m } else { 0.0 }
+    }
     /// Net force on the piston rod: hydraulic less friction plus end stop, N.
     pub fn force(&self, p_a_pa: f64, p_b_pa: f64, x_m: f64, v_m_s: f64) -> f64 {
         let fh = self.hydraulic_force(p_a_pa, p_b_pa);

@@ -150,6 +150,9 @@ pub fn collect(
         exercise_title: exercise.map(|e| e.title.clone()),
         log_dropped: 0,
     };
+    if let Some(e) = exercise {
+        crate::exercise::score::check_is_of(rec, path, e)?;
+    }
     let mut scorer: Option<Scorer> = None;
     let mut every = 1u64;
     let mut force_peak_n = 0.0f64;

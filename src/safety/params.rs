@@ -7,7 +7,7 @@ use serde::Deserialize;
 /// Pre-alarm, alarm and action limits of one watched quantity, in its unit.
 /// A rising quantity raises at `value ≥ limit`; the accumulator pressure,
 /// which falls, at `value ≤ limit`.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     pub prealarm: f64,

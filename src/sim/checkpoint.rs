@@ -112,6 +112,8 @@ impl Simulation {
             faults,
             sea,
             fade,
+            // a constant of the scene, made again with it
+            cylinder_mass_min_kg: _,
         } = self;
         let fade = match fade {
             Some(f) => Some((config_of(f.next.as_ref())?, f.t0_s, f.t1_s)),

@@ -193,7 +193,17 @@ pub struct Simulation {
     pub faults: PlantFaults,
     sea: SeaScale,
     fade: Option<SeaFade>,
+    /// The smallest mass each cylinder (luff, telescope) drives over the
+    /// joint range, kg ([`Scene::cylinder_masses_min_kg`]): a constant of the scene.
+    cylinder_mass_min_kg: [f64; 2],
 }
+
+/// The largest damping rate × substep the mechanics takes (RK4 is stable to
+/// 2.785 on the real axis; the margin covers the end stop's spring beside it).
+pub const MECH_RATE_STEP_MAX: f64 = 2.0;
+
+/// The most substeps a step's mechanics takes.
+pub const MECH_SUBSTEPS_MAX: u32 = 64;
 
 impl Simulation {
     /// A simulation at rest in joint pose `q0`, pressures preloaded so the
@@ -222,6 +232,7 @@ impl Simulation {
             None
         };
         let vessel_now = scene.vessel.state(0.0);
+        let cylinder_mass_min_kg = scene.cylinder_masses_min_kg();
         let mut sim = Self {
             scene,
             net,
@@ -240,6 +251,7 @@ impl Simulation {
             faults: PlantFaults::default(),
             sea: SeaScale::ONE,
             fade: None,
+            cylinder_mass_min_kg,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -471,7 +483,6 @@ impl Simulation {
             return Err(self.diverged(e.into()));
         }
         self.last_step_unconverged = self.net.unconverged_steps > unconverged_before;
-        let g = self.gravity();
         let t0 = self.t_s;
         // the RK4 stages' times, written as `rk4_step` computes them
         let (t_half, t_end) = (t0 + dt / 2.0, t0 + dt);
@@ -480,9 +491,76 @@ impl Simulation {
             (t_half, self.vessel_at(t_half)),
             (t_end, self.vessel_at(t_end)),
         ];
+        // the cylinders' friction and end-stop dampers are real modes whose
+        // rate grows with the held pressures: the mechanics takes as many
+        // equal substeps as keep them inside RK4's stability region (one in
+        // normal work; more only with a cylinder pressed hard at a stop)
+        let substeps = self.mech_substeps(dt);
+        let h = dt / substeps as f64;
+        let mut mech = self.mech;
+        for i in 0..substeps {
+            let t = if i == 0 { t0 } else { t0 + i as f64 * h };
+            mech = self.mech_step(&mech, t, h, &stages)?;
+        }
+        self.mech = mech;
+        self.t_s = t_end;
+        self.vessel_now = stages[2].1;
+        self.finish_fade();
+        if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
+            return Err(self.diverged(Divergence::NonFiniteJoints));
+        }
+        let bound = self.net.solver.divergence_bound_pa;
+        if let Some((node, p)) = self
+            .net
+            .x
+            .iter()
+            .enumerate()
+            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > bound)
+        {
+            return Err(self.diverged(Divergence::PressureBound {
+                node,
+                bar: pa_to_bar(*p),
+            }));
+        }
+        Ok(())
+    }
+
+    /// How many equal RK4 substeps the mechanics takes over a step of `dt`
+    /// at the pressures just solved: the stiffest damping rate c/m of the two
+    /// cylinders ([`crate::hydraulics::Cylinder::damping_n_s_m`] on the
+    /// smallest mass each drives), times the substep, within
+    /// [`MECH_RATE_STEP_MAX`] (RK4's real-axis limit is 2.785).
+    pub fn mech_substeps(&self, dt: f64) -> u32 {
+        let x = &self.net.x;
+        let m = self.actuator_motion(&self.mech.q, &self.mech.qd);
+        let luff = self
+            .net
+            .luff
+            .cylinder
+            .damping_n_s_m(x[LUFF_NODES[2]], x[LUFF_NODES[4]], m.luff_stroke_m);
+        let tele = self
+            .net
+            .tele
+            .cylinder
+            .damping_n_s_m(x[TELE_NODES[2]], x[TELE_NODES[4]], m.tele_stroke_m);
+        let rate = (luff / self.cylinder_mass_min_kg[0]).max(tele / self.cylinder_mass_min_kg[1]);
+        ((rate * dt / MECH_RATE_STEP_MAX).ceil() as u32).clamp(1, MECH_SUBSTEPS_MAX)
+    }
+
+    /// One RK4 step of the mechanics from `mech` at `t0` over `h`, the
+    /// pressures held (`stages`: the vessel's state at the step's own stage
+    /// times, computed once).
+    fn mech_step(
+        &self,
+        mech: &MechState,
+        t0: f64,
+        h: f64,
+        stages: &[(f64, VesselState); 3],
+    ) -> Result<MechState, SimError> {
+        let g = self.gravity();
         let next = {
-            let this = &*self;
-            rk4_step(&this.mech, t0, dt, |t, q, qd| {
+            let this = self;
+            rk4_step(mech, t0, h, |t, q, qd| {
                 let v = match stages.iter().find(|(ts, _)| *ts == t) {
                     Some((_, v)) => *v,
                     None => this.vessel_at(t),
@@ -510,27 +588,7 @@ impl Simulation {
                 Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
             })
         };
-        self.mech = next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))?;
-        self.t_s = t_end;
-        self.vessel_now = stages[2].1;
-        self.finish_fade();
-        if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
-            return Err(self.diverged(Divergence::NonFiniteJoints));
-        }
-        let bound = self.net.solver.divergence_bound_pa;
-        if let Some((node, p)) = self
-            .net
-            .x
-            .iter()
-            .enumerate()
-            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > bound)
-        {
-            return Err(self.diverged(Divergence::PressureBound {
-                node,
-                bar: pa_to_bar(*p),
-            }));
-        }
-        Ok(())
+        next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
     }
 
     fn diverged(&self, cause: Divergence) -> SimError {

@@ -5,6 +5,7 @@
 
 pub mod exercise;
 pub mod headless;
+pub mod keys;
 mod plots;
 pub mod replay;
 pub mod safety;
@@ -12,7 +13,7 @@ pub mod view;
 
 pub use plots::History;
 
-use crate::control::{Alarms, Mode, PresetParams};
+use crate::control::{Mode, PresetParams};
 use crate::render::CameraPreset;
 use crate::sim::Sample;
 use crate::units::{pa_to_bar, rad_s_to_rpm};
@@ -89,6 +90,8 @@ pub struct Status {
     /// Whether a gamepad is connected (feature `gamepad`).
     pub gamepad: Option<String>,
     pub safety: safety::SafetyView,
+    /// The file the session is recorded into, or why it is not.
+    pub recording: Option<String>,
 }
 
 impl Status {
@@ -115,6 +118,7 @@ impl Status {
             fps: 0.0,
             gamepad: None,
             safety: safety::SafetyView::of(session),
+            recording: None,
         }
     }
 }
@@ -318,6 +322,9 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
         cmds.push(Command::Speed(speed));
     }
     ui.label(format!("drift against wall time: {:+.2} %", status.drift_pct));
+    if let Some(r) = &status.recording {
+        ui.small(r);
+    }
     ui.separator();
     ui.strong("Scenario and sea");
     egui::ComboBox::new("scenario", "scenario")
@@ -434,9 +441,6 @@ fn status_panel(ui: &mut egui::Ui, status: &Status) {
     ui.heading("Status");
     ui.label(format!("mode: {}", s.control.mode.name()));
     ui.separator();
-    ui.strong("Alarms");
-    alarm_list(ui, &s.control.alarms);
-    ui.separator();
     ui.strong("Joints");
     egui::Grid::new("joints").num_columns(2).show(ui, |ui| {
         let rows = [
@@ -497,40 +501,16 @@ fn status_panel(ui: &mut egui::Ui, status: &Status) {
     ui.colored_label(color, format!("contact force {f:.0} N"));
 }
 
-fn alarm_list(ui: &mut egui::Ui, alarms: &Alarms) {
-    if alarms.is_empty() {
-        ui.colored_label(GREEN, "none");
-    }
-    for a in alarms.iter() {
-        ui.colored_label(RED, format!("⚠ {}", a.text()));
-    }
-}
-
-/// The help panel: every key.
+/// The help panel: every key (from the one key map, [`keys`]).
 fn help(ui: &mut egui::Ui) {
     egui::Grid::new("keys").num_columns(2).striped(true).show(ui, |ui| {
-        for (k, v) in HELP_KEYS {
-            ui.monospace(*k);
-            ui.label(*v);
+        for (k, v) in keys::help_rows() {
+            ui.monospace(k);
+            ui.label(v);
             ui.end_row();
         }
     });
 }
 
-/// Keys and what they do (also printed by `--help-keys`).
-const HELP_KEYS: &[(&str, &str)] = &[
-    ("1 / 2 / 3", "joint mode / AMC / bumper mode"),
-    ("A / D", "joint: slew −/+ · AMC: target −y/+y"),
-    ("W / S", "joint: luff up/down · AMC: target +z/−z"),
-    ("E / Q", "joint: telescope out/in · AMC: target +x/−x"),
-    ("Shift", "half speed (fine control)"),
-    ("P / Space", "pause / resume"),
-    ("N", "one step while paused"),
-    ("+ / −", "simulation speed ×2 / ÷2 (0.25–4×)"),
-    ("R", "reset the scenario"),
-    ("F1 … F5", "camera: overview, operator, side, tip, platform"),
-    ("mouse", "left drag: orbit · right drag: pan · wheel: zoom"),
-    ("I", "instructor station (faults, sea state, alarm log)"),
-    ("H", "this help"),
-    ("Esc", "quit"),
-];
+#[cfg(test)]
+mod text_tests;

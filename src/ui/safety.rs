@@ -23,6 +23,13 @@ pub struct SafetyView {
     pub hs_m: Option<f64>,
     /// Whether the lift-off has finished (a reset is possible).
     pub lift_off_done: bool,
+    /// The emergency accumulator's pressure, bar absolute, and its falling
+    /// limits (prealarm, alarm, action).
+    pub accumulator_bar: f64,
+    pub accumulator_limits_bar: crate::safety::Limits,
+    /// The gauge's scale, bar: from the gas precharge (empty) to the pump's
+    /// setting (charged).
+    pub accumulator_scale_bar: (f64, f64),
 }
 
 /// Log entries the panels show.
@@ -32,6 +39,7 @@ impl SafetyView {
     pub fn of(session: &Session) -> Self {
         let rig = session.rig();
         let lim = &rig.plant.scene.model.limits;
+        let params = &rig.plant.scene.params;
         let log = rig.safety.log();
         Self {
             active: rig
@@ -46,6 +54,12 @@ impl SafetyView {
             force_limit_n: rig.plant.scene.params.control.alarms.force_max_n,
             hs_m: rig.hs_m(),
             lift_off_done: rig.lift_off_done(),
+            accumulator_bar: rig.plant.net.x[crate::hydraulics::ACC] / crate::hydraulics::BAR,
+            accumulator_limits_bar: params.safety.envelope.accumulator_bar,
+            accumulator_scale_bar: (
+                params.hydraulics.accumulator.precharge_bar,
+                params.hydraulics.pump.p_set_bar + params.hydraulics.fluid.tank_pressure_bar,
+            ),
         }
     }
 }
@@ -119,14 +133,25 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
         f / 1e3,
         status.force_target_n / 1e3
     )));
+    accumulator_gauge(ui, v);
+    // one list of what is active: the safety system's conditions, then the
+    // machine's own alarms (end stops, reliefs, …) that none of them names
+    ui.strong("Active");
+    let machine = status.sample.control.alarms;
+    if v.active.is_empty() && machine.is_empty() {
+        ui.colored_label(light_color(TrafficLight::Green), "nothing");
+    }
     for (_, text, level, ack) in &v.active {
         let color = if *level >= Level::Alarm {
             light_color(TrafficLight::Red)
         } else {
             light_color(TrafficLight::Yellow)
         };
-        let mark = if *ack { "" } else { " ●" };
+        let mark = if *ack { "" } else { UNACKNOWLEDGED };
         ui.colored_label(color, format!("{}: {text}{mark}", level.name()));
+    }
+    for a in machine.iter() {
+        ui.colored_label(light_color(TrafficLight::Yellow), format!("machine: {}", a.text()));
     }
     ui.horizontal_wrapped(|ui| {
         let unacked = v.active.iter().any(|a| !a.3);
@@ -154,6 +179,34 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
             cmds.push(Command::Session(Action::SafetyReset));
         }
     });
+}
+
+/// The mark after a condition not yet acknowledged (a glyph the panels'
+/// fonts have: the text tests check).
+pub const UNACKNOWLEDGED: &str = " •";
+
+/// The emergency accumulator's pressure against its limits: the bar runs
+/// from the gas precharge (empty) to the pump's setting (charged).
+fn accumulator_gauge(ui: &mut egui::Ui, v: &SafetyView) {
+    let (empty, full) = v.accumulator_scale_bar;
+    let frac = ((v.accumulator_bar - empty) / (full - empty).max(1.0)).clamp(0.0, 1.0) as f32;
+    let l = v.accumulator_limits_bar;
+    let color = if v.accumulator_bar <= l.alarm {
+        light_color(TrafficLight::Red)
+    } else if v.accumulator_bar <= l.prealarm {
+        light_color(TrafficLight::Yellow)
+    } else {
+        ui.visuals().selection.bg_fill
+    };
+    ui.add(
+        egui::ProgressBar::new(frac)
+            .fill(color)
+            .text(format!("accumulator {:.0} bar", v.accumulator_bar)),
+    );
+    ui.small(format!(
+        "low at {:.0} bar, alarm at {:.0}, lift-off reserve {:.0}",
+        l.prealarm, l.alarm, l.action
+    ));
 }
 
 /// The red banner while `alarm` counts down; it flashes while the horn sounds
