@@ -36,6 +36,28 @@ impl Drop for Kill {
     }
 }
 
+/// Xvfb on `display`, once it accepts clients (a window started before it
+/// does finds no display and exits at once).
+fn xvfb(display: &str) -> Kill {
+    let server = Kill(
+        Command::new("Xvfb")
+            .args([display, "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts"),
+    );
+    let start = Instant::now();
+    while xdotool(display, &["getdisplaygeometry"]).is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "Xvfb did not start on {display}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    server
+}
+
 #[test]
 fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     if !have("Xvfb") || !have("xdotool") {
@@ -43,24 +65,7 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
         return;
     }
     let display = format!(":{}", 90 + std::process::id() % 100);
-    let _xvfb = Kill(
-        Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("Xvfb starts"),
-    );
-    // Xvfb takes a while to accept clients on a loaded machine: a window
-    // started before it does finds no display and exits at once
-    let start = Instant::now();
-    while xdotool(&display, &["getdisplaygeometry"]).is_none() {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "Xvfb did not start on {display}"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    }
+    let _xvfb = xvfb(&display);
     let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
     std::fs::create_dir_all(&rt).unwrap();
     #[cfg(unix)]
@@ -150,22 +155,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
         return;
     }
     let display = format!(":{}", 200 + std::process::id() % 100);
-    let _xvfb = Kill(
-        Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("Xvfb starts"),
-    );
-    let start = Instant::now();
-    while xdotool(&display, &["getdisplaygeometry"]).is_none() {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "Xvfb did not start on {display}"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    }
+    let _xvfb = xvfb(&display);
     let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("rt")).unwrap();

@@ -361,7 +361,7 @@ pub fn instructor_window(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::ui::{draw, History, Status, UiState, VesselChoice};
 
@@ -390,7 +390,9 @@ mod tests {
         (found, cmds)
     }
 
-    fn alarmed_session() -> Session {
+    /// A bumper session in alarm (a failed load cell), so that the safety
+    /// block, the countdown and the alarm lists all show.
+    pub(in crate::ui) fn alarmed_session() -> Session {
         let sc = crate::Scenario::load("bumper").expect("built-in");
         let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
         s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))

@@ -3,8 +3,6 @@
 
 use super::{draw, keys, History, Status, UiState, VesselChoice};
 use crate::exercise::live::ExerciseView;
-use crate::safety::{Fault, FaultKind, SafetyState};
-use crate::session::{Action, Session};
 
 /// The texts of the panels' last pass for `status`, each with the font
 /// family of each of its sections; and the context that laid them out.
@@ -36,19 +34,6 @@ fn laid_out(state: &mut UiState, status: &Status) -> (egui::Context, Vec<(String
     (ctx, texts)
 }
 
-/// A bumper session in alarm (a failed load cell), so that the safety block,
-/// the countdown and the alarm lists all show.
-fn alarmed() -> Session {
-    let sc = crate::Scenario::load("bumper").expect("built-in");
-    let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
-    s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))
-        .expect("fails");
-    while s.rig().safety_state() != SafetyState::Alarm {
-        s.step().expect("steps");
-    }
-    s
-}
-
 /// Each built-in exercise as the trainee's panels show it before the start.
 fn exercise_views() -> Vec<ExerciseView> {
     crate::exercise::BUILTIN
@@ -71,7 +56,7 @@ fn exercise_views() -> Vec<ExerciseView> {
 /// Every pass the tests look at: the alarmed session with the help and the
 /// instructor station open, and each exercise's briefing.
 fn every_pass() -> Vec<(egui::Context, Vec<(String, egui::FontFamily)>)> {
-    let session = alarmed();
+    let session = super::safety::tests::alarmed_session();
     let status = Status::from_session(&session, VesselChoice::Scenario);
     let mut state = UiState::new("bumper");
     state.show_help = true;
@@ -174,7 +159,7 @@ fn every_key_a_briefing_or_a_panel_names_is_in_the_key_map() {
 
 #[test]
 fn the_help_lists_every_bound_key() {
-    let session = alarmed();
+    let session = super::safety::tests::alarmed_session();
     let status = Status::from_session(&session, VesselChoice::Scenario);
     let mut state = UiState::new("bumper");
     state.show_help = true;
