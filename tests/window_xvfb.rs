@@ -58,6 +58,45 @@ fn xvfb(display: &str) -> Kill {
     server
 }
 
+/// What `child` wrote to its stderr (once it has ended or been killed).
+fn stderr_of(child: &mut std::process::Child) -> String {
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut err);
+    }
+    err
+}
+
+/// The id of the first window named gangway-sim on `display`, once it shows
+/// (within `limit`); `what` names the window in the failure, with the
+/// program's stderr, when it does not.
+fn wait_for_window(display: &str, child: &mut Kill, limit: Duration, what: &str) -> String {
+    let start = Instant::now();
+    loop {
+        if let Some(w) = xdotool(display, &["search", "--name", "gangway-sim"]) {
+            if let Some(first) = w.lines().next() {
+                return first.to_string();
+            }
+        }
+        if start.elapsed() > limit || child.0.try_wait().ok().flatten().is_some() {
+            let _ = child.0.kill();
+            panic!("{what}; its stderr:\n{}", stderr_of(&mut child.0));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+/// A folder only this user may enter (what XDG_RUNTIME_DIR must be).
+fn private_dir(dir: &std::path::Path) {
+    std::fs::create_dir_all(dir).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+}
+
 #[test]
 fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     if !have("Xvfb") || !have("xdotool") {
@@ -67,12 +106,7 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     let display = format!(":{}", 90 + std::process::id() % 100);
     let _xvfb = xvfb(&display);
     let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
-    std::fs::create_dir_all(&rt).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&rt, std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
+    private_dir(&rt);
     let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
         .args(["window", "amc", "--bench", "14", "--no-record"])
         .env("DISPLAY", &display)
@@ -83,25 +117,12 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
         .spawn()
         .expect("the window starts");
     let mut child = Kill(child);
-    // the window appears
-    let start = Instant::now();
-    let wid = loop {
-        if let Some(w) = xdotool(&display, &["search", "--name", "gangway-sim"]) {
-            if let Some(first) = w.lines().next() {
-                break first.to_string();
-            }
-        }
-        if start.elapsed() > Duration::from_secs(20) || child.0.try_wait().ok().flatten().is_some() {
-            let _ = child.0.kill();
-            let mut err = String::new();
-            if let Some(mut e) = child.0.stderr.take() {
-                use std::io::Read;
-                let _ = e.read_to_string(&mut err);
-            }
-            panic!("the window did not appear; its stderr:\n{err}");
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    };
+    let wid = wait_for_window(
+        &display,
+        &mut child,
+        Duration::from_secs(20),
+        "the window did not appear",
+    );
     std::thread::sleep(Duration::from_secs(2));
     let step = |args: &[&str]| {
         let mut a = args.to_vec();
@@ -158,12 +179,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     let _xvfb = xvfb(&display);
     let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("rt")).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(dir.join("rt"), std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
+    private_dir(&dir.join("rt"));
     // exactly as the README gives it: the binary and nothing else
     let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
         .current_dir(&dir)
@@ -175,22 +191,12 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
         .spawn()
         .expect("the binary starts");
     let mut child = Kill(child);
-    let start = Instant::now();
-    loop {
-        if xdotool(&display, &["search", "--name", "gangway-sim"]).is_some_and(|w| !w.is_empty()) {
-            break;
-        }
-        if start.elapsed() > Duration::from_secs(30) || child.0.try_wait().ok().flatten().is_some() {
-            let _ = child.0.kill();
-            let mut err = String::new();
-            if let Some(mut e) = child.0.stderr.take() {
-                use std::io::Read;
-                let _ = e.read_to_string(&mut err);
-            }
-            panic!("the bare command opened no window; its stderr:\n{err}");
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    }
+    wait_for_window(
+        &display,
+        &mut child,
+        Duration::from_secs(30),
+        "the bare command opened no window",
+    );
     // a few seconds of frames, then a grab of the screen
     std::thread::sleep(Duration::from_secs(4));
     let shot = dir.join("screen.png");
@@ -226,11 +232,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
         );
         std::thread::sleep(Duration::from_millis(100));
     };
-    let mut err = String::new();
-    if let Some(mut e) = child.0.stderr.take() {
-        use std::io::Read;
-        let _ = e.read_to_string(&mut err);
-    }
+    let err = stderr_of(&mut child.0);
     assert!(status.success(), "exit {status:?} on SIGTERM; stderr:\n{err}");
     assert!(!err.contains("panicked"), "{err}");
     // its recording of the default scene is closed whole

@@ -495,12 +495,11 @@ impl Simulation {
         // rate grows with the held pressures: the mechanics takes as many
         // equal substeps as keep them inside RK4's stability region (one in
         // normal work; more only with a cylinder pressed hard at a stop)
-        let substeps = self.mech_substeps(dt);
+        let substeps = self.substeps_at(dt, &motion);
         let h = dt / substeps as f64;
         let mut mech = self.mech;
         for i in 0..substeps {
-            let t = if i == 0 { t0 } else { t0 + i as f64 * h };
-            mech = self.mech_step(&mech, t, h, &stages)?;
+            mech = self.mech_step(&mech, t0 + i as f64 * h, h, &stages)?;
         }
         self.mech = mech;
         self.t_s = t_end;
@@ -531,8 +530,13 @@ impl Simulation {
     /// smallest mass each drives), times the substep, within
     /// [`MECH_RATE_STEP_MAX`] (RK4's real-axis limit is 2.785).
     pub fn mech_substeps(&self, dt: f64) -> u32 {
+        self.substeps_at(dt, &self.actuator_motion(&self.mech.q, &self.mech.qd))
+    }
+
+    /// [`Self::mech_substeps`] with the cylinders' strokes `m` already known
+    /// (the step has them from its hydraulic solve).
+    fn substeps_at(&self, dt: f64, m: &ActuatorMotion) -> u32 {
         let x = &self.net.x;
-        let m = self.actuator_motion(&self.mech.q, &self.mech.qd);
         let luff = self
             .net
             .luff
@@ -558,36 +562,33 @@ impl Simulation {
         stages: &[(f64, VesselState); 3],
     ) -> Result<MechState, SimError> {
         let g = self.gravity();
-        let next = {
-            let this = self;
-            rk4_step(mech, t0, h, |t, q, qd| {
-                let v = match stages.iter().find(|(ts, _)| *ts == t) {
-                    Some((_, v)) => *v,
-                    None => this.vessel_at(t),
-                };
-                // one set of frames (one sin/cos per joint) for the luffing
-                // geometry, the tip Jacobian and the dynamics
-                let dynamics = &this.scene.dynamics;
-                let frames = dynamics.chain().frames(q);
-                let tip = dynamics.chain().tip_jacobian(&frames);
-                let tau = this.actuator_joint_forces(&frames, q, qd) + this.external_joint_forces_with(&v, tip, qd);
-                let base = v.base_motion(g);
-                let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
-                    dynamics.forward_dynamics_in(&frames, q, qd, tau, &base)
-                };
-                let free = fd(&tau)?;
-                if !this.faults.telescope_locked {
-                    return Ok(free);
-                }
-                // a locked joint: the constraint force λ along it that makes its
-                // acceleration zero, from the response to a unit force there
-                // (q̈ is affine in τ: q̈(τ + e) − q̈(τ) = D⁻¹ e)
-                let mut unit = tau;
-                unit[TELESCOPE] += 1.0;
-                let col = fd(&unit)? - free;
-                Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
-            })
-        };
+        let next = rk4_step(mech, t0, h, |t, q, qd| {
+            let v = match stages.iter().find(|(ts, _)| *ts == t) {
+                Some((_, v)) => *v,
+                None => self.vessel_at(t),
+            };
+            // one set of frames (one sin/cos per joint) for the luffing
+            // geometry, the tip Jacobian and the dynamics
+            let dynamics = &self.scene.dynamics;
+            let frames = dynamics.chain().frames(q);
+            let tip = dynamics.chain().tip_jacobian(&frames);
+            let tau = self.actuator_joint_forces(&frames, q, qd) + self.external_joint_forces_with(&v, tip, qd);
+            let base = v.base_motion(g);
+            let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
+                dynamics.forward_dynamics_in(&frames, q, qd, tau, &base)
+            };
+            let free = fd(&tau)?;
+            if !self.faults.telescope_locked {
+                return Ok(free);
+            }
+            // a locked joint: the constraint force λ along it that makes its
+            // acceleration zero, from the response to a unit force there
+            // (q̈ is affine in τ: q̈(τ + e) − q̈(τ) = D⁻¹ e)
+            let mut unit = tau;
+            unit[TELESCOPE] += 1.0;
+            let col = fd(&unit)? - free;
+            Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
+        });
         next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
     }
 
