@@ -27,6 +27,8 @@ macro_rules! outln {
 // the binary's own modules (not part of the library)
 #[path = "cli/headless.rs"]
 mod headless;
+#[path = "cli/modes.rs"]
+mod modes;
 #[path = "cli/training.rs"]
 mod training;
 use headless::{compare, replay, run_scenario, source, sweep};
@@ -68,6 +70,10 @@ enum Command {
     Report(training::ReportArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
+    /// The closed loop's linear modes at an instant of a scenario: continuous,
+    /// sampled at each controller rate with the plant exact, and as the fixed
+    /// step integrates it (frequency and damping ratio of each mode)
+    Modes(modes::ModesArgs),
     /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
     /// or `sweep merge SHARD_DIR... --out DIR`
     Sweep(SweepArgs),
@@ -386,6 +392,7 @@ fn run(mut cli: Cli) -> Result<()> {
         Command::Report(a) => training::report(&cli, a),
         Command::Compare(a) => compare(&cli, a),
         Command::Sweep(a) => sweep(&cli, a),
+        Command::Modes(a) => modes::run(&cli, a),
         #[cfg(feature = "gui")]
         Command::Screenshot(a) => screenshot(&cli, a),
         #[cfg(feature = "gui")]

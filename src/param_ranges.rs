@@ -438,6 +438,13 @@ pub static RANGES: &[KeyRange] = &[
     closed("control.presets.*.*.k_d", 0.0, 1e4, "", GAIN),
     closed("control.presets.*.*.k_i", 0.0, 1e4, "", GAIN),
     closed(
+        "control.presets.*.*.k_pf",
+        0.0,
+        1.0,
+        "1/bar",
+        "the dynamic pressure feedback's gain: 1/bar closes the valve fully on 1 bar",
+    ),
+    closed(
         "control.presets.*.force_k_f",
         0.0,
         1e-3,
@@ -465,6 +472,13 @@ pub static RANGES: &[KeyRange] = &[
         5.0,
         "s",
         "the load cell's filter",
+    ),
+    closed(
+        "control.presets.*.pressure_feedback_tau_s",
+        0.0,
+        10.0,
+        "s",
+        "the dynamic pressure feedback's high-pass",
     ),
     closed(
         "control.presets.*.integral_limit",

@@ -137,13 +137,38 @@ fn draw_panels<DB: DrawingBackend>(
 /// A polar chart of limits against direction: each series is (label, points of
 /// (direction in degrees, radius)). The direction `top_deg` is drawn at the top
 /// and angles grow clockwise; rings mark the radius every `ring_step`.
+/// One point of a polar line: the angle (degrees), the radius, and a mark
+/// drawn beside it ("" for none; "≥" for a value at the top of its grid).
+pub type PolarPoint = (f64, f64, &'static str);
+
+/// The direction (degrees) for the rings' labels: between two spokes, as far
+/// as can be from every point's angle, so that no line runs through them.
+fn label_direction(series: &[(String, Vec<PolarPoint>)]) -> f64 {
+    let gap = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(360.0);
+        d.min(360.0 - d)
+    };
+    (0..24)
+        .map(|i| 7.5 + 15.0 * i as f64)
+        .max_by(|&a, &b| {
+            let far = |x: f64| {
+                series
+                    .iter()
+                    .flat_map(|(_, p)| p.iter().map(move |q| gap(x, q.0)))
+                    .fold(360.0, f64::min)
+            };
+            far(a).total_cmp(&far(b)).then(b.total_cmp(&a))
+        })
+        .unwrap_or(7.5)
+}
+
 pub fn plot_polar(
     path: &Path,
     title: &str,
     radius_label: &str,
     top_deg: f64,
     ring_step: f64,
-    series: &[(String, Vec<(f64, f64)>)],
+    series: &[(String, Vec<PolarPoint>)],
 ) -> Result<(), PlotError> {
     register_font();
     let err = |e: &dyn std::fmt::Display| PlotError {
@@ -157,7 +182,7 @@ pub fn plot_polar(
     let (cx, cy, r_px) = (w as f64 / 2.0 - 60.0, h as f64 / 2.0 - 10.0, 280.0);
     let r_max = series
         .iter()
-        .flat_map(|(_, p)| p.iter().map(|(_, r)| *r))
+        .flat_map(|(_, p)| p.iter().map(|(_, r, _)| *r))
         .fold(ring_step, f64::max);
     let rings = (r_max / ring_step).ceil().max(1.0);
     let scale = r_px / (rings * ring_step);
@@ -166,12 +191,13 @@ pub fn plot_polar(
         ((cx + r * scale * a.sin()) as i32, (cy - r * scale * a.cos()) as i32)
     };
     let grey = RGBColor(200, 200, 200);
+    let labels_deg = label_direction(series);
     for k in 1..=rings as usize {
         let r = k as f64 * ring_step;
         let ring: Vec<(i32, i32)> = (0..=72).map(|i| at(i as f64 * 5.0, r)).collect();
         root.draw(&PathElement::new(ring, grey.stroke_width(1)))
             .map_err(|e| err(&e))?;
-        let (x, y) = at(top_deg, r);
+        let (x, y) = at(labels_deg, r);
         root.draw(&Text::new(
             format!("{r} {radius_label}"),
             (x + 4, y + 2),
@@ -194,11 +220,19 @@ pub fn plot_polar(
         let c = COLOURS[k % COLOURS.len()];
         let mut sorted = pts.clone();
         sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let line: Vec<(i32, i32)> = sorted.iter().map(|(d, r)| at(*d, *r)).collect();
+        let line: Vec<(i32, i32)> = sorted.iter().map(|(d, r, _)| at(*d, *r)).collect();
         root.draw(&PathElement::new(line.clone(), c.stroke_width(3)))
             .map_err(|e| err(&e))?;
-        for p in line {
+        for (p, (_, _, mark)) in line.into_iter().zip(&sorted) {
             root.draw(&Circle::new(p, 4, c.filled())).map_err(|e| err(&e))?;
+            if !mark.is_empty() {
+                root.draw(&Text::new(
+                    mark.to_string(),
+                    (p.0 + 6, p.1 - 16),
+                    ("sans-serif", 16).into_font().color(&c),
+                ))
+                .map_err(|e| err(&e))?;
+            }
         }
         let ly = 40 + 22 * k as i32;
         root.draw(&PathElement::new(
@@ -231,7 +265,21 @@ pub(crate) fn y_axis(lo: f64, hi: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod axis_tests {
-    use super::y_axis;
+    use super::{label_direction, y_axis};
+
+    #[test]
+    fn the_rings_labels_keep_clear_of_every_line() {
+        // the standard sweep's headings, about head seas at the top
+        let pts = |d: &[f64]| d.iter().map(|&h| (h, 2.0, "")).collect::<Vec<_>>();
+        let series = vec![("Tp 8 s".to_string(), pts(&[150.0, 180.0, 210.0]))];
+        let at = label_direction(&series);
+        for h in [150.0, 180.0, 210.0] {
+            let d = (at - h).rem_euclid(360.0);
+            assert!(d.min(360.0 - d) >= 90.0, "labels at {at}° run into the line at {h}°");
+        }
+        // and between two spokes (every 30°), never on one
+        assert_ne!(at % 30.0, 0.0, "{at}");
+    }
 
     #[test]
     fn a_flat_series_gets_an_axis_that_reads() {

@@ -7,7 +7,12 @@
 //!   two numerical changes since: the hydraulic Jacobian's stiffness term below the
 //!   cavitation knee and a Newton cap of 24, which made thousands of
 //!   unconverged steps converge. One baseline figure was found wrong and is
-//!   replaced by the converged answer ([`CORRECTED`]).
+//!   replaced by the converged answer ([`CORRECTED`]). This holds for the
+//!   runs without the AMC loop (the open-loop tests): both presets have
+//!   since gained dynamic pressure feedback, a change of the machine, so the
+//!   closed-loop runs ([`CONTROLLER_CHANGED`]) are held to their converged
+//!   answers by `tests/step_convergence.rs` instead, and to the reference
+//!   summaries here.
 //!
 //! Wall time and real-time factor are not results and are not stored.
 
@@ -24,6 +29,11 @@ const KEY_REL_TOL: f64 = 2e-3;
 /// Below this the difference of two figures is numerical noise in every unit
 /// used (m, m/s, rpm, bar, N, ratio): slew speeds of 1e-16 in a luff test.
 const KEY_ABS_TOL: f64 = 1e-6;
+
+/// The scenarios whose runs close the AMC loop, whose controllers changed
+/// after the baseline was stored (dynamic pressure feedback on the luff and
+/// the telescope): the baseline describes another machine there.
+const CONTROLLER_CHANGED: &[&str] = &["demo", "amc", "amc-loaded", "amc-contact", "bumper", "amc-irregular"];
 
 /// Baseline figures found numerically wrong, with the converged answer the
 /// key figure is held to instead: (scenario, preset, figure, baseline,
@@ -210,6 +220,9 @@ fn check(scenario: &str) {
         diff("summary", &r["summary"], &got, &mut diffs);
         assert!(diffs.is_empty(), "{scenario} / {preset} changed:\n{}", diffs.join("\n"));
         // and within 0.2 % of the figures from before the redesign
+        if CONTROLLER_CHANGED.contains(&scenario) {
+            continue;
+        }
         let old = runs(&baseline, scenario)
             .into_iter()
             .find(|b| b["preset"] == preset)

@@ -116,3 +116,37 @@ fn a_display_that_is_not_there_is_named_with_what_to_do() {
     assert!(err.contains("cannot open the display DISPLAY=:249"), "{err}");
     assert!(err.contains("xvfb-run") && !err.contains(".rs:"), "{err}");
 }
+
+#[test]
+fn modes_prints_the_loops_eigenvalues_as_json() {
+    let (code, out, err) = run(&["modes", "amc-loaded", "--at", "10", "--rates", "500", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert!((r["t_s"].as_f64().unwrap() - 10.0).abs() < 1e-9, "{}", r["t_s"]);
+    assert_eq!(r["sampled"][0][0], 500.0);
+    // the telescope's oil column at 500 Hz: a damped pair between 30 and 50 Hz
+    let pair = r["sampled"][0][1]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| (30.0..50.0).contains(&m["frequency_hz"].as_f64().unwrap()))
+        .unwrap_or_else(|| panic!("no oil-column pair in {out}"));
+    assert_eq!(pair["part"], "telescope");
+    assert!(pair["damping_ratio"].as_f64().unwrap() >= 0.1, "{pair}");
+    // the scheme's set names its step and rate
+    assert_eq!(r["scheme"][0], 0.002);
+    assert_eq!(r["scheme"][1], 500.0);
+}
+
+#[test]
+fn modes_refuses_bad_input_by_name() {
+    for (args, says) in [
+        (vec!["modes", "amc", "--part", "mast"], "--part mast"),
+        (vec!["modes", "amc", "--rates", "0"], "0 Hz"),
+        (vec!["modes", "amc", "--at", "-1"], "--at -1"),
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains(says) && !err.contains("panicked"), "{args:?}: {err}");
+    }
+}

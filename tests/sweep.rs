@@ -92,6 +92,23 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
             3.0.into()
         };
         assert_eq!(l["limiting_hs_m"], want, "{l}");
+        // a limit at an edge of the grid says so
+        let (bound, text) = if want.is_null() {
+            ("below", "< 1.0 m")
+        } else if want == 3.0 {
+            ("at_least", "≥ 3.0 m")
+        } else {
+            ("within", "1.0 m")
+        };
+        assert_eq!(l["bound"], bound, "{l}");
+        assert_eq!(l["limit"], text, "{l}");
+        // above a limit inside the grid, every seed's verdict is shown
+        let seeds = l["seeds_above"].as_array().unwrap();
+        if bound == "at_least" {
+            assert!(seeds.is_empty(), "{l}");
+        } else {
+            assert!(!seeds.is_empty() && seeds.iter().any(|v| v["workable"] == false), "{l}");
+        }
     }
     for d in [one, two, merged].iter().chain(&shards) {
         let _ = std::fs::remove_dir_all(d);

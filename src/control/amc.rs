@@ -26,6 +26,8 @@ pub struct LoopInput<'a> {
     pub vessel: &'a VesselState,
     pub q: &'a JointVector,
     pub qd: &'a JointVector,
+    /// Each actuator's measured load pressure, Pa.
+    pub load_pressure_pa: [f64; 3],
     /// Margin kept from each joint limit when the target is out of reach (rad or m).
     pub limit_margin: f64,
     pub t_s: f64,
@@ -48,6 +50,10 @@ pub struct AmcLoop {
     /// The last desired joint state (held when the IK has no solution).
     pub desired: Desired,
     integral: [f64; 3],
+    /// Each actuator's load pressure low-passed (the dynamic pressure
+    /// feedback acts on what is left: the load pressure high-passed), Pa.
+    #[serde(default)]
+    pressure_low_pa: [f64; 3],
     prev_sd_d: Option<Vector3<f64>>,
     sdd_d: Vector3<f64>,
     /// Soft start: the tip in the base frame at engagement, and the blend's
@@ -66,27 +72,40 @@ impl AmcLoop {
 
     /// Engages at `t_s` with the tip held where it is now (no jump); the
     /// compensation fades in over `soft_start_s`.
+    /// The pressure feedback starts from the load pressures measured now (no kick).
     pub fn engage(
         tip_in_world: Point3<f64>,
         tip_in_base: Point3<f64>,
-        q: &JointVector,
-        t_s: f64,
+        m: &super::Measurements,
         soft_start_s: f64,
     ) -> Self {
         Self {
             hold_in_base: tip_in_base,
-            engaged_t_s: t_s,
+            engaged_t_s: m.t_s,
             soft_start_s,
             target_in_world: tip_in_world,
             desired: Desired {
-                q: *q,
+                q: m.q,
                 qd: JointVector::zeros(),
                 saturated: false,
             },
             integral: [0.0; 3],
+            pressure_low_pa: m.load_pressure_pa,
             prev_sd_d: None,
             sdd_d: Vector3::zeros(),
         }
+    }
+
+    /// The loop's dynamic states that feed back on the plant (the integral
+    /// terms, valve fraction), for a linearisation of the closed loop.
+    pub(crate) fn loop_states(&self) -> Vec<f64> {
+        self.integral.iter().chain(&self.pressure_low_pa).copied().collect()
+    }
+
+    /// Sets what [`Self::loop_states`] gives, in its order.
+    pub(crate) fn set_loop_states(&mut self, s: &[f64]) {
+        self.integral.copy_from_slice(&s[..3]);
+        self.pressure_low_pa.copy_from_slice(&s[3..6]);
     }
 
     /// The desired joint state that puts the tip at `target_in_world` moving at
@@ -206,10 +225,15 @@ impl AmcLoop {
             let e = s_d[k] - s[k];
             let lim = g.integral_limit;
             self.integral[k] = (self.integral[k] + a.k_i * e * inp.dt_s).clamp(-lim, lim);
+            let p_l = inp.load_pressure_pa[k];
+            self.pressure_low_pa[k] =
+                super::joint::low_pass(self.pressure_low_pa[k], p_l, g.pressure_feedback_tau_s, inp.dt_s);
+            let p_high_bar = (p_l - self.pressure_low_pa[k]) / crate::units::BAR;
             let u = k_ff * (sd_d[k] + g.feedforward_lead_s * self.sdd_d[k])
                 + a.k_p * e
                 + a.k_d * (sd_d[k] - sd[k])
-                + self.integral[k];
+                + self.integral[k]
+                - a.k_pf * p_high_bar;
             dead_band_compensated(u, db).clamp(-1.0, 1.0)
         })
     }

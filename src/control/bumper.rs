@@ -50,6 +50,18 @@ impl ForceLoop {
         self.offset_rate_m_s = -gains.force_k_f * f_rate + gains.force_k_fi * e;
     }
 
+    /// The loop's dynamic states (K_fi ∫ (F_d − F) dt in m, the filtered
+    /// force in N), for a linearisation of the closed loop.
+    pub(crate) fn loop_states(&self) -> Vec<f64> {
+        vec![self.integral_m, self.force_filtered_n]
+    }
+
+    /// Sets what [`Self::loop_states`] gives, in its order.
+    pub(crate) fn set_loop_states(&mut self, s: &[f64]) {
+        self.integral_m = s[0];
+        self.force_filtered_n = s[1];
+    }
+
     /// The filtered force the loop acts on, N.
     pub fn force_n(&self) -> f64 {
         self.force_filtered_n

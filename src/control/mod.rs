@@ -110,6 +110,10 @@ pub struct Measurements {
     pub landed: bool,
     /// World x of the platform face, m (`None`: no platform to touch).
     pub face_x_m: Option<f64>,
+    /// Each actuator's load pressure from its two port transmitters, Pa:
+    /// p_A − p_B at the slew motor, p_A − (A_r/A_p) p_B at each cylinder
+    /// (the force over the piston area, positive pushing out).
+    pub load_pressure_pa: [f64; 3],
 }
 
 /// The controller's state.
@@ -217,6 +221,30 @@ impl Controller {
         self.amc.as_ref().map(|a| a.desired)
     }
 
+    /// The dynamic states of the running loops, in a fixed order (AMC's,
+    /// then the force loop's), for a linearisation of the closed loop: with
+    /// the measurements, they decide the next valve signals.
+    pub fn loop_states(&self) -> Vec<f64> {
+        let mut s = self.amc.as_ref().map_or_else(Vec::new, |a| a.loop_states());
+        if let Some(f) = &self.force {
+            s.extend(f.loop_states());
+        }
+        s
+    }
+
+    /// Sets what [`Self::loop_states`] gives (the same loops running).
+    pub fn set_loop_states(&mut self, s: &[f64]) {
+        let mut rest = s;
+        if let Some(a) = self.amc.as_mut() {
+            let n = a.loop_states().len();
+            a.set_loop_states(&rest[..n]);
+            rest = &rest[n..];
+        }
+        if let Some(f) = self.force.as_mut() {
+            f.set_loop_states(rest);
+        }
+    }
+
     /// The safety system's hold on the valves.
     pub fn hold(&self) -> Hold {
         self.hold
@@ -264,7 +292,7 @@ impl Controller {
             Mode::Amc => {
                 // from bumper mode the offset is folded into the target: no jump
                 let target = self.target_in_world().unwrap_or(tip);
-                let mut amc = AmcLoop::engage(target, tip_base, &m.q, m.t_s, soft);
+                let mut amc = AmcLoop::engage(target, tip_base, m, soft);
                 if let Some(prev) = &self.amc {
                     amc.desired = prev.desired;
                 }
@@ -284,7 +312,7 @@ impl Controller {
                     });
                 }
                 if self.amc.is_none() {
-                    self.amc = Some(AmcLoop::engage(tip, tip_base, &m.q, m.t_s, soft));
+                    self.amc = Some(AmcLoop::engage(tip, tip_base, m, soft));
                 }
                 self.force = Some(ForceLoop::engage(
                     m.t_s,
@@ -329,6 +357,7 @@ impl Controller {
                     vessel: &m.vessel,
                     q: &m.q,
                     qd: &m.qd,
+                    load_pressure_pa: m.load_pressure_pa,
                     limit_margin: 2.0 * p.alarms.end_stop_margin,
                     t_s: m.t_s,
                     dt_s,

@@ -63,6 +63,10 @@ pub struct ActuatorGains {
     /// Integral gain (1/(m·s)); 0 in the source.
     #[serde(default)]
     pub k_i: f64,
+    /// Dynamic pressure feedback: valve fraction per bar of the high-passed
+    /// load pressure (damping for the oil column; 0 = none).
+    #[serde(default)]
+    pub k_pf: f64,
 }
 
 /// One controller preset. The fields after the force gains are the enhanced
@@ -89,6 +93,10 @@ pub struct PresetParams {
     /// Largest magnitude of each position-loop integral term (valve fraction).
     #[serde(default)]
     pub integral_limit: f64,
+    /// The dynamic pressure feedback's high-pass time constant, s: the load
+    /// pressure's slow part (the load held, the wave's period) is left alone.
+    #[serde(default)]
+    pub pressure_feedback_tau_s: f64,
 }
 
 impl PresetParams {
@@ -113,6 +121,7 @@ impl PresetParams {
                 ("k_p", g.k_p),
                 ("k_d", g.k_d),
                 ("k_i", g.k_i),
+                ("k_pf", g.k_pf),
             ] {
                 c.non_negative(&format!("{prefix}.{name}.{key}"), x);
             }
@@ -129,6 +138,7 @@ impl PresetParams {
             ("feedforward_lead_s", self.feedforward_lead_s),
             ("force_filter_tau_s", self.force_filter_tau_s),
             ("integral_limit", self.integral_limit),
+            ("pressure_feedback_tau_s", self.pressure_feedback_tau_s),
         ] {
             c.within(&format!("{prefix}.{key}"), v, 0.0, 1.0, "");
         }

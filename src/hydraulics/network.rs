@@ -494,16 +494,28 @@ impl Network {
         f
     }
 
+    /// The pressures the three pilot lines lag behind (Pa): each CBV's pilot
+    /// is the opposite line (luff CBV A, telescope CBV A, telescope CBV B).
+    pub fn pilot_sources(x: &State) -> [f64; 3] {
+        [x[LUFF_NODES[3]], x[TELE_NODES[3]], x[TELE_NODES[1]]]
+    }
+
+    /// The pilot lines' time constants, s (1 s where there is no such CBV:
+    /// its pilot then drives nothing).
+    pub fn pilot_taus_s(&self) -> [f64; 3] {
+        [
+            self.luff.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
+            self.tele.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
+            self.tele.cbv_b.map_or(1.0, |c| c.pilot_tau_s),
+        ]
+    }
+
     /// Advances the network by `dt_s` with the actuator motion and spool commands
     /// held.
     pub fn step(&mut self, dt_s: f64, m: &ActuatorMotion, u: &[f64; 3]) -> Result<(), HydraulicError> {
         // pilot lines: exact first-order lag towards the opposite line's pressure
-        let sources = [self.x[LUFF_NODES[3]], self.x[TELE_NODES[3]], self.x[TELE_NODES[1]]];
-        let taus = [
-            self.luff.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
-            self.tele.cbv_a.map_or(1.0, |c| c.pilot_tau_s),
-            self.tele.cbv_b.map_or(1.0, |c| c.pilot_tau_s),
-        ];
+        let sources = Self::pilot_sources(&self.x);
+        let taus = self.pilot_taus_s();
         for k in 0..3 {
             self.pilots[k] += (sources[k] - self.pilots[k]) * (1.0 - (-dt_s / taus[k]).exp());
         }

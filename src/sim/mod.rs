@@ -10,6 +10,7 @@
 //! springs: stable for ω·h < 2 and without artificial damping.
 
 mod checkpoint;
+pub mod modes;
 mod monitor;
 mod rig;
 mod sample;
@@ -271,7 +272,7 @@ impl Simulation {
     }
 
     /// Actuator motion (for the hydraulics) at joint state (q, q̇).
-    pub(crate) fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
+    pub fn actuator_motion(&self, q: &JointVector, qd: &JointVector) -> ActuatorMotion {
         self.actuator_motion_and_transmission(q, qd).0
     }
 
@@ -290,6 +291,20 @@ impl Simulation {
             tele_stroke_m: s[TELESCOPE] - self.tele_len_min_m,
             tele_speed_m_s: t[TELESCOPE] * qd[TELESCOPE],
         }
+    }
+
+    /// Each actuator's load pressure, Pa: p_A − p_B at the slew motor,
+    /// p_A − (A_r/A_p) p_B at each cylinder (what its two port transmitters
+    /// give the controller).
+    pub fn load_pressures_pa(&self) -> [f64; 3] {
+        let x = &self.net.x;
+        let cyl =
+            |c: &crate::hydraulics::Cylinder, a: usize, b: usize| x[a] - c.annulus_area_m2 / c.piston_area_m2 * x[b];
+        [
+            x[SLEW_NODES[1]] - x[SLEW_NODES[2]],
+            cyl(&self.net.luff.cylinder, LUFF_NODES[2], LUFF_NODES[4]),
+            cyl(&self.net.tele.cylinder, TELE_NODES[2], TELE_NODES[4]),
+        ]
     }
 
     /// The vessel's true state now.
@@ -561,35 +576,46 @@ impl Simulation {
         h: f64,
         stages: &[(f64, VesselState); 3],
     ) -> Result<MechState, SimError> {
-        let g = self.gravity();
         let next = rk4_step(mech, t0, h, |t, q, qd| {
             let v = match stages.iter().find(|(ts, _)| *ts == t) {
                 Some((_, v)) => *v,
                 None => self.vessel_at(t),
             };
-            // one set of frames (one sin/cos per joint) for the luffing
-            // geometry, the tip Jacobian and the dynamics
-            let dynamics = &self.scene.dynamics;
-            let frames = dynamics.chain().frames(q);
-            let tip = dynamics.chain().tip_jacobian(&frames);
-            let tau = self.actuator_joint_forces(&frames, q, qd) + self.external_joint_forces_with(&v, tip, qd);
-            let base = v.base_motion(g);
-            let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
-                dynamics.forward_dynamics_in(&frames, q, qd, tau, &base)
-            };
-            let free = fd(&tau)?;
-            if !self.faults.telescope_locked {
-                return Ok(free);
-            }
-            // a locked joint: the constraint force λ along it that makes its
-            // acceleration zero, from the response to a unit force there
-            // (q̈ is affine in τ: q̈(τ + e) − q̈(τ) = D⁻¹ e)
-            let mut unit = tau;
-            unit[TELESCOPE] += 1.0;
-            let col = fd(&unit)? - free;
-            Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
+            self.joint_accel(&v, q, qd)
         });
         next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
+    }
+
+    /// The joints' accelerations at (q, q̇) with the vessel at `v` and the
+    /// pressures now held (rad/s², m/s²): the mechanics' right-hand side.
+    pub(crate) fn joint_accel(
+        &self,
+        v: &VesselState,
+        q: &JointVector,
+        qd: &JointVector,
+    ) -> Result<JointVector, SingularMassMatrix> {
+        let g = self.gravity();
+        // one set of frames (one sin/cos per joint) for the luffing
+        // geometry, the tip Jacobian and the dynamics
+        let dynamics = &self.scene.dynamics;
+        let frames = dynamics.chain().frames(q);
+        let tip = dynamics.chain().tip_jacobian(&frames);
+        let tau = self.actuator_joint_forces(&frames, q, qd) + self.external_joint_forces_with(v, tip, qd);
+        let base = v.base_motion(g);
+        let fd = |tau: &JointVector| -> Result<JointVector, SingularMassMatrix> {
+            dynamics.forward_dynamics_in(&frames, q, qd, tau, &base)
+        };
+        let free = fd(&tau)?;
+        if !self.faults.telescope_locked {
+            return Ok(free);
+        }
+        // a locked joint: the constraint force λ along it that makes its
+        // acceleration zero, from the response to a unit force there
+        // (q̈ is affine in τ: q̈(τ + e) − q̈(τ) = D⁻¹ e)
+        let mut unit = tau;
+        unit[TELESCOPE] += 1.0;
+        let col = fd(&unit)? - free;
+        Ok(free - col * (free[TELESCOPE] / col[TELESCOPE]))
     }
 
     fn diverged(&self, cause: Divergence) -> SimError {

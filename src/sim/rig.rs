@@ -92,7 +92,7 @@ impl Rig {
     }
 
     /// The controller's cycle, s.
-    pub(crate) fn control_period_s(&self) -> f64 {
+    pub fn control_period_s(&self) -> f64 {
         self.control_every as f64 * self.plant.options.dt_s
     }
 

@@ -105,6 +105,7 @@ impl Sensors {
                 contact_force_n: load_cell.max(0.0),
                 landed: true_force > 0.0 || faults.has(FaultKind::FalseLanded),
                 face_x_m: face_x,
+                load_pressure_pa: p.load_pressures_pa(),
             },
             mru1_ok,
             mru_disagree,

@@ -16,8 +16,41 @@ pub struct Limit {
     /// The largest Hs of the grid at which this and every lower Hs is workable
     /// with every seed (`null`: not even the lowest).
     pub limiting_hs_m: Option<f64>,
+    /// Where the limit sits on the grid: `within` it, `at_least` (every Hs of
+    /// the grid workable: the limit is the top or above), or `below` (not
+    /// even the lowest Hs workable).
+    pub bound: Bound,
+    /// The limit as it reads: "2.0 m", "≥ 3.0 m" or "< 1.0 m".
+    pub limit: String,
     /// What failed first above the limit (empty when every Hs is workable).
     pub limited_by: String,
+    /// Every seed's verdict at the first Hs that fails, so that one seed's
+    /// failure (a contact loss in one realisation of the sea) is seen beside
+    /// the seeds that passed (empty when every Hs is workable).
+    pub seeds_above: Vec<SeedVerdict>,
+}
+
+/// Where a limit sits on the sweep's grid of Hs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    Within,
+    AtLeast,
+    Below,
+}
+
+/// One seed's case at one Hs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeedVerdict {
+    pub hs_m: f64,
+    pub seed: u64,
+    pub workable: bool,
+    pub failing: String,
+    pub force_band_fraction: f64,
+    pub tip_excursion_m: f64,
+    /// Alarms after the settling time (`contact_lost` among them when the
+    /// bumper left the platform).
+    pub alarms: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -44,18 +77,39 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult]) -> Vec<Limit> {
             };
             let mut limit = None;
             let mut limited_by = String::new();
+            let mut seeds_above = Vec::new();
             for &h in &hs {
                 if let Some(bad) = at(h).find(|r| !r.workable) {
                     limited_by = format!("Hs {h} m, seed {}: {}", bad.case.seed, bad.failing);
+                    seeds_above = at(h)
+                        .map(|r| SeedVerdict {
+                            hs_m: h,
+                            seed: r.case.seed,
+                            workable: r.workable,
+                            failing: r.failing.clone(),
+                            force_band_fraction: r.force_band_fraction,
+                            tip_excursion_m: r.tip_excursion_m,
+                            alarms: r.alarms.clone(),
+                        })
+                        .collect();
                     break;
                 }
                 limit = Some(h);
             }
+            let (bound, text) = match (limit, hs.first(), hs.last()) {
+                (None, Some(lo), _) => (Bound::Below, format!("< {lo:.1} m")),
+                (Some(l), _, Some(hi)) if l == *hi => (Bound::AtLeast, format!("≥ {l:.1} m")),
+                (Some(l), _, _) => (Bound::Within, format!("{l:.1} m")),
+                (None, None, _) => (Bound::Below, "no Hs in the grid".into()),
+            };
             out.push(Limit {
                 heading_deg,
                 tp_s,
                 limiting_hs_m: limit,
+                bound,
+                limit: text,
                 limited_by,
+                seeds_above,
             });
         }
     }
@@ -114,15 +168,23 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
     };
     let json = dir.join("operability.json");
     std::fs::write(&json, serde_json::to_string_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
-    // one line per Tp (radius 0 where not even the lowest Hs works)
-    let series: Vec<(String, Vec<(f64, f64)>)> = spec
+    // one line per Tp (radius 0 where not even the lowest Hs works), a
+    // limit at the top of the grid marked "≥" and one below it "<"
+    let series: Vec<(String, Vec<crate::plot::PolarPoint>)> = spec
         .tp_s
         .iter()
         .map(|tp| {
             let pts = limits
                 .iter()
                 .filter(|l| l.tp_s == *tp)
-                .map(|l| (l.heading_deg, l.limiting_hs_m.unwrap_or(0.0)))
+                .map(|l| {
+                    let mark = match l.bound {
+                        Bound::Within => "",
+                        Bound::AtLeast => "≥",
+                        Bound::Below => "<",
+                    };
+                    (l.heading_deg, l.limiting_hs_m.unwrap_or(0.0), mark)
+                })
                 .collect();
             (format!("Tp {tp} s"), pts)
         })
@@ -136,7 +198,7 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
     plot_polar(
         &dir.join("operability.png"),
         &format!(
-            "{}: limiting Hs by wave heading ({:?}; 180° = head seas)",
+            "{}: limiting Hs by wave heading ({:?}; 180° = head seas; ≥ top of grid, < below it)",
             spec.name, spec.mode
         ),
         "m",
