@@ -141,15 +141,16 @@ fn draw_panels<DB: DrawingBackend>(
 /// drawn beside it ("" for none; "≥" for a value at the top of its grid).
 pub type PolarPoint = (f64, f64, &'static str);
 
-/// The direction (degrees) for the rings' labels: between two spokes, as far
-/// as can be from every point's angle, so that no line runs through them.
+/// The direction (degrees) for the rings' labels: midway between two spokes
+/// (drawn every 30°), as far as can be from every point's angle, so that no
+/// line runs through them.
 fn label_direction(series: &[(String, Vec<PolarPoint>)]) -> f64 {
     let gap = |a: f64, b: f64| {
         let d = (a - b).rem_euclid(360.0);
         d.min(360.0 - d)
     };
-    (0..24)
-        .map(|i| 7.5 + 15.0 * i as f64)
+    (0..12)
+        .map(|i| 15.0 + 30.0 * i as f64)
         .max_by(|&a, &b| {
             let far = |x: f64| {
                 series
@@ -243,6 +244,20 @@ pub fn plot_polar(
         root.draw(&Text::new(label.clone(), (w as i32 - 110, ly - 7), ("sans-serif", 14)))
             .map_err(|e| err(&e))?;
     }
+    if series.iter().any(|(_, p)| p.iter().any(|q| !q.2.is_empty())) {
+        let ly = 40 + 22 * series.len() as i32;
+        for (k, note) in ["≥: at least (the top", "of the grid), <: below", "the lowest"]
+            .iter()
+            .enumerate()
+        {
+            root.draw(&Text::new(
+                note.to_string(),
+                (w as i32 - 140, ly + 16 * k as i32),
+                ("sans-serif", 12),
+            ))
+            .map_err(|e| err(&e))?;
+        }
+    }
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
@@ -277,8 +292,8 @@ mod axis_tests {
             let d = (at - h).rem_euclid(360.0);
             assert!(d.min(360.0 - d) >= 90.0, "labels at {at}° run into the line at {h}°");
         }
-        // and between two spokes (every 30°), never on one
-        assert_ne!(at % 30.0, 0.0, "{at}");
+        // and midway between two spokes (every 30°)
+        assert_eq!(at % 30.0, 15.0, "{at}");
     }
 
     #[test]

@@ -18,7 +18,12 @@ pub(crate) struct ModesArgs {
     #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
     /// Controller rates to sample the loop at, Hz (comma-separated)
-    #[arg(long, value_delimiter = ',', default_value = "500,4000", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "500,4000",
+        allow_negative_numbers = true
+    )]
     rates: Vec<f64>,
     /// Show modes up to this frequency, Hz
     #[arg(long, default_value_t = 250.0)]

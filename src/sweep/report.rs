@@ -198,7 +198,7 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
     plot_polar(
         &dir.join("operability.png"),
         &format!(
-            "{}: limiting Hs by wave heading ({:?}; 180° = head seas; ≥ top of grid, < below it)",
+            "{}: limiting Hs by wave heading ({:?}; 180° = head seas)",
             spec.name, spec.mode
         ),
         "m",
