@@ -3,10 +3,13 @@
 //!
 //!   P_tip,d = R_shipᵀ (P_target,w − p_ship),   V_tip,d = R_shipᵀ (v_op − v_ship − ω × (P_target,w − p_ship))
 //!   q_d = IK(P_tip,d),  q̇_d = J⁻¹ V_tip,d,  S_d, Ṡ_d from the actuator maps
-//!   u = K_ff Ṡ_d + K_p (S_d − S) + K_d (Ṡ_d − Ṡ)   per actuator
+//!   u = K_ff Ṡ_d + K_p (S_d − S) + K_d (Ṡ_d − Ṡ) − K_pf HP(p_L)   per actuator
 //!
-//! The enhanced preset adds a lead on the feedforward (K_ff · lead · S̈_d, for
-//! the hydraulics' lag), an integral term, and dead-band compensation.
+//! The last term is dynamic pressure feedback: the actuator's load pressure
+//! p_L, high-passed (τs / (1 + τs)), damps its oil column; the source's gains
+//! alone leave the telescope's unstable when sampled at 500 Hz. The enhanced
+//! preset adds a lead on the feedforward (K_ff · lead · S̈_d, for the
+//! hydraulics' lag), an integral term, and dead-band compensation.
 
 use super::params::PresetParams;
 use crate::kinematics::{inverse_kinematics_and_jacobian_near, tip_jacobian_in_base, ActuatorMap, JointVector};

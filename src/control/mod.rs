@@ -3,7 +3,8 @@
 //! motion reference unit between the vessel and the controller.
 //!
 //! The controller sees only what the machine's sensors give: joint encoders,
-//! the bumper's load cell and the MRU. It returns the three valve signals.
+//! each actuator's port pressure transmitters, the bumper's load cell and the
+//! MRU. It returns the three valve signals.
 
 pub mod alarms;
 pub mod amc;
