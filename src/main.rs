@@ -188,7 +188,7 @@ struct ScreenshotArgs {
     #[arg(long)]
     controller: Option<String>,
     /// Samples per pixel of the 3-D view: 4 (MSAA) or 1
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
     msaa: u32,
     /// Leave the CCTV inset (the tip camera, shown with the panels) out
     #[arg(long)]
@@ -211,7 +211,7 @@ struct WindowArgs {
     #[arg(long, allow_negative_numbers = true)]
     bench: Option<f64>,
     /// Samples per pixel of the 3-D view, 4 (MSAA) or 1 (default: 4 on a GPU, 1 on a software renderer)
-    #[arg(long)]
+    #[arg(long, value_parser = parse_msaa)]
     msaa: Option<u32>,
     /// Open the instructor station (faults, sea state, alarm log); `I` toggles it
     #[arg(long)]
@@ -667,10 +667,40 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--msaa`: the renderer draws 1 or 4 samples per pixel, nothing between
+/// (another count would be changed to one of these without a word).
+#[cfg(feature = "gui")]
+fn parse_msaa(s: &str) -> Result<u32, String> {
+    match s.trim() {
+        "1" => Ok(1),
+        "4" => Ok(4),
+        _ => Err("the 3-D view draws 1 or 4 samples per pixel".into()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use clap::CommandFactory;
+
+    #[cfg(feature = "gui")]
+    #[test]
+    fn an_msaa_count_the_renderer_cannot_draw_is_refused_by_name() {
+        for cmd in ["window", "screenshot"] {
+            for good in ["1", "4"] {
+                assert!(
+                    Cli::try_parse_from(["gangway-sim", cmd, "--msaa", good]).is_ok(),
+                    "{cmd} {good}"
+                );
+            }
+            for bad in ["0", "2", "3", "8", "four"] {
+                let e = Cli::try_parse_from(["gangway-sim", cmd, "--msaa", bad])
+                    .unwrap_err()
+                    .to_string();
+                assert!(e.contains("--msaa") && e.contains("1 or 4"), "{cmd} --msaa {bad}: {e}");
+            }
+        }
+    }
 
     /// The values a subcommand's required arguments get in these tests
     /// (parsing only: nothing is loaded).
