@@ -243,7 +243,8 @@ fn the_open_loop_tests_are_step_converged() {
 
 #[test]
 fn bumper_reference_is_step_converged() {
-    // once a limit cycle (the telescope's oil column, unstable at 500 Hz):
-    // with the pressure feedback it settles, and is judged as the others
+    // without the pressure feedback a limit cycle (the telescope's oil
+    // column, unstable at 500 Hz); with it the loop settles, and is judged
+    // as the others
     converged("bumper", Some("reference"), None, true);
 }
