@@ -4,8 +4,8 @@
 
 use super::super::{Rig, SimError, Simulation};
 use crate::control::Measurements;
-use crate::hydraulics::{Network, LUFF_NODES, N, QP, QR, SLEW_NODES, TELE_NODES};
-use crate::model::{LUFF, SLEW};
+use crate::hydraulics::{node_circuit, Network, N, QP, QR};
+use crate::model::DOF_NAMES;
 use nalgebra::{DMatrix, DVector};
 
 /// Plant states: q (3), q̇ (3), the network's states, the 3 pilot lines.
@@ -22,35 +22,17 @@ pub(super) fn plant_scale(i: usize) -> f64 {
     }
 }
 
-/// Which part of the machine plant state `i` belongs to.
+/// Which part of the machine plant state `i` belongs to: an axis (its
+/// joint, its circuit's nodes, its CBV pilots) or the power unit.
 pub(super) fn plant_part(i: usize) -> &'static str {
-    let axis = |k: usize| match k {
-        SLEW => "slew",
-        LUFF => "luff",
-        _ => "telescope",
-    };
     match i {
-        0..=2 => axis(i),
-        3..=5 => axis(i - 3),
-        _ if i >= PILOTS => {
-            if i == PILOTS {
-                "luff"
-            } else {
-                "telescope"
-            }
-        }
-        _ => {
-            let n = i - 6;
-            if SLEW_NODES.contains(&n) {
-                "slew"
-            } else if LUFF_NODES.contains(&n) {
-                "luff"
-            } else if TELE_NODES.contains(&n) {
-                "telescope"
-            } else {
-                "power unit"
-            }
-        }
+        0..=5 => DOF_NAMES[i % 3],
+        _ if i == PILOTS => "luff",
+        _ if i > PILOTS => "telescope",
+        _ => match node_circuit(i - 6) {
+            "pump" | "accumulator" => "power unit",
+            circuit => circuit,
+        },
     }
 }
 
@@ -144,10 +126,10 @@ pub struct ControllerJacobians {
 }
 
 /// What the sensors give the controller at plant state `z` (the encoders,
-/// the port transmitters, the load cell reading the bumper's force there).
-fn measurements_at(rig: &Rig, base: &Measurements, z: &DVector<f64>) -> Measurements {
-    let mut scratch = rig.plant.clone();
-    set_plant_vector(&mut scratch, z);
+/// the port transmitters, the load cell reading the bumper's force there),
+/// `scratch` a copy of the plant that takes the state.
+fn measurements_at(scratch: &mut Simulation, base: &Measurements, z: &DVector<f64>) -> Measurements {
+    set_plant_vector(scratch, z);
     let mut m = *base;
     m.q = scratch.mech.q;
     m.qd = scratch.mech.qd;
@@ -162,6 +144,7 @@ fn measurements_at(rig: &Rig, base: &Measurements, z: &DVector<f64>) -> Measurem
 /// state `y`: the valve signals and the next loop states.
 fn controller_map(
     rig: &Rig,
+    scratch: &mut Simulation,
     base: &Measurements,
     y: &DVector<f64>,
     c: &[f64],
@@ -169,7 +152,7 @@ fn controller_map(
 ) -> (DVector<f64>, DVector<f64>) {
     let mut ctl = rig.controller.clone();
     ctl.set_loop_states(c);
-    let m = measurements_at(rig, base, y);
+    let m = measurements_at(scratch, base, y);
     let scene = &rig.plant.scene;
     let u = ctl.update_with_dt(&m, &scene.model, &scene.actuators, dt);
     (DVector::from_column_slice(&u), DVector::from_vec(ctl.loop_states()))
@@ -182,6 +165,7 @@ pub fn controller_jacobians(rig: &Rig, dt: f64) -> ControllerJacobians {
         .clone()
         .read(&rig.plant, &rig.faults, rig.safety.params())
         .measurements;
+    let mut scratch = rig.plant.clone();
     let y0 = plant_vector(&rig.plant);
     let ny = y0.len();
     let c0 = rig.controller.loop_states();
@@ -205,8 +189,8 @@ pub fn controller_jacobians(rig: &Rig, dt: f64) -> ControllerJacobians {
             cm[j - ny] -= h;
             h
         };
-        let (up, np) = controller_map(rig, &base, &yp, &cp, dt);
-        let (um, nm) = controller_map(rig, &base, &ym, &cm, dt);
+        let (up, np) = controller_map(rig, &mut scratch, &base, &yp, &cp, dt);
+        let (um, nm) = controller_map(rig, &mut scratch, &base, &ym, &cm, dt);
         let du = (up - um) / (2.0 * h);
         let dn = (np - nm) / (2.0 * h);
         if j < ny {
@@ -245,10 +229,9 @@ pub fn linearise(rig: &Rig) -> Result<Linearisation, SimError> {
 
 /// The plant states' names, in [`plant_vector`]'s order.
 pub fn plant_state_name(i: usize) -> String {
-    const AXES: [&str; 3] = ["slew", "luff", "telescope"];
     match i {
-        0..=2 => format!("{} position", AXES[i]),
-        3..=5 => format!("{} rate", AXES[i - 3]),
+        0..=2 => format!("{} position", DOF_NAMES[i]),
+        3..=5 => format!("{} rate", DOF_NAMES[i - 3]),
         _ if i >= PILOTS => ["luff CBV A pilot", "telescope CBV A pilot", "telescope CBV B pilot"][i - PILOTS].into(),
         _ => crate::hydraulics::node_name(i - 6).into(),
     }

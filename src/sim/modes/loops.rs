@@ -2,8 +2,7 @@
 //! continuous time, sampled with the plant exact, and as the fixed-step
 //! scheme advances the linearised plant.
 
-use super::linear::{ControllerJacobians, Linearisation, CONTINUOUS_DT, PILOTS, PLANT_STATES};
-use crate::hydraulics::{LUFF_NODES, SLEW_NODES, TELE_NODES};
+use super::linear::{plant_part, ControllerJacobians, Linearisation, CONTINUOUS_DT, PILOTS, PLANT_STATES};
 use nalgebra::DMatrix;
 
 /// Which part of the loop to analyse: one axis with the power unit's
@@ -16,27 +15,11 @@ pub enum Part {
 }
 
 impl Part {
-    /// The plant states kept, in [`plant_vector`]'s order.
+    /// The plant states kept, in [`plant_vector`](super::plant_vector)'s order.
     pub fn plant_states(self) -> Vec<usize> {
-        use crate::control::Axis;
         match self {
             Part::Whole => (0..PLANT_STATES).collect(),
-            Part::Axis(axis) => {
-                let k = axis as usize;
-                let mut v = vec![k, 3 + k];
-                match axis {
-                    Axis::Slew => v.extend(SLEW_NODES.iter().map(|i| 6 + i)),
-                    Axis::Luff => {
-                        v.extend(LUFF_NODES.iter().map(|i| 6 + i));
-                        v.push(PILOTS);
-                    }
-                    Axis::Telescope => {
-                        v.extend(TELE_NODES.iter().map(|i| 6 + i));
-                        v.extend([PILOTS + 1, PILOTS + 2]);
-                    }
-                }
-                v
-            }
+            Part::Axis(axis) => (0..PLANT_STATES).filter(|&i| plant_part(i) == axis.name()).collect(),
         }
     }
 
@@ -68,7 +51,7 @@ fn part_loop(lin: &Linearisation, c: &ControllerJacobians, part: Part) -> PartLo
     // constant, recomputed before it is used) is left out: its own
     // eigenvalue is real, and in continuous time it is −1/dt
     let nc = c.g_c.nrows();
-    let all_c: Vec<usize> = (0..nc)
+    let live: Vec<usize> = (0..nc)
         .filter(|&j| (0..3).any(|i| c.d_c[(i, j)] != 0.0) || (0..nc).any(|i| i != j && c.g_c[(i, j)] != 0.0))
         .collect();
     PartLoop {
@@ -76,9 +59,9 @@ fn part_loop(lin: &Linearisation, c: &ControllerJacobians, part: Part) -> PartLo
         b: select(&lin.b, &keep, &valves),
         c: ControllerJacobians {
             d_y: select(&c.d_y, &valves, &keep),
-            d_c: select(&c.d_c, &valves, &all_c),
-            g_y: select(&c.g_y, &all_c, &keep),
-            g_c: select(&c.g_c, &all_c, &all_c),
+            d_c: select(&c.d_c, &valves, &live),
+            g_y: select(&c.g_y, &live, &keep),
+            g_c: select(&c.g_c, &live, &live),
         },
     }
 }
@@ -105,7 +88,7 @@ pub fn continuous_matrix(lin: &Linearisation, part: Part) -> DMatrix<f64> {
 }
 
 /// The part's sampled closed loop over one period `dt`: the controller at
-/// `dt` (`c`, from [`controller_jacobians`]) behind a zero-order hold, the
+/// `dt` (`c`, from [`controller_jacobians`](super::controller_jacobians)) behind a zero-order hold, the
 /// plant integrated exactly.
 pub fn sampled_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, dt: f64) -> DMatrix<f64> {
     let l = part_loop(lin, c, part);
@@ -137,7 +120,6 @@ pub fn scheme_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, h
     // one step as a linear map of (z, u): z⁺ = S_z z + S_u u
     let id = |k: usize| DMatrix::<f64>::identity(k, k);
     let (nm, nh, np) = (mech.len(), hyd.len(), pil.len());
-    let sel = |rows: &[usize], cols: &[usize], m: &DMatrix<f64>| select(m, rows, cols);
     // pilots: p⁺ = p + (src(x) − p)(1 − e^{−h/τ}), τ from the pilot row (−1/τ on its diagonal)
     let mut pilot_z = DMatrix::zeros(np, n);
     for (r, &i) in pil.iter().enumerate() {
@@ -151,7 +133,7 @@ pub fn scheme_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, h
         pilot_z[(r, i)] += 1.0 - k;
     }
     // network: (1 − h A_hh) x⁺ = x + h (A_hm y + A_hp p⁺ + B_h u)
-    let a_hh = sel(&hyd, &hyd, &l.a);
+    let a_hh = select(&l.a, &hyd, &hyd);
     let w = id(nh) - &a_hh * h;
     let w_inv = w
         .try_inverse()
@@ -163,19 +145,19 @@ pub fn scheme_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, h
             rhs_z[(r, j)] += h * l.a[(i, j)];
         }
     }
-    let a_hp = sel(&hyd, &pil, &l.a);
+    let a_hp = select(&l.a, &hyd, &pil);
     rhs_z += &a_hp * &pilot_z * h;
     let x_z = &w_inv * rhs_z;
     let b_h = DMatrix::from_fn(nh, nu, |r, c| l.b[(hyd[r], c)]);
     let x_u = &w_inv * b_h * h;
     // joints: RK4 of ẏ = A_mm y + g, g = A_mh x⁺ + A_mp p⁺ held:
     // y⁺ = y + h P (A_mm y + g), P = 1 + hA/2 + h²A²/6 + h³A³/24
-    let a_mm = sel(&mech, &mech, &l.a);
+    let a_mm = select(&l.a, &mech, &mech);
     let ha = &a_mm * h;
     let p = id(nm) + &ha / 2.0 + &ha * &ha / 6.0 + &ha * &ha * &ha / 24.0;
     let hp = &p * h;
-    let a_mh = sel(&mech, &hyd, &l.a);
-    let a_mp = sel(&mech, &pil, &l.a);
+    let a_mh = select(&l.a, &mech, &hyd);
+    let a_mp = select(&l.a, &mech, &pil);
     let g_z = &a_mh * &x_z + &a_mp * &pilot_z;
     let g_u = &a_mh * &x_u;
     let mut s_z = DMatrix::zeros(n, n);
