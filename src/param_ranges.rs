@@ -476,7 +476,7 @@ pub static RANGES: &[KeyRange] = &[
     closed(
         "control.presets.*.pressure_feedback_tau_s",
         0.0,
-        10.0,
+        1.0,
         "s",
         "the dynamic pressure feedback's high-pass",
     ),

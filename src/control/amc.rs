@@ -100,7 +100,8 @@ impl AmcLoop {
     }
 
     /// The loop's dynamic states that feed back on the plant (the integral
-    /// terms, valve fraction), for a linearisation of the closed loop.
+    /// terms, valve fraction; the low-passed load pressures, Pa), for a
+    /// linearisation of the closed loop.
     pub(crate) fn loop_states(&self) -> Vec<f64> {
         self.integral.iter().chain(&self.pressure_low_pa).copied().collect()
     }
