@@ -138,7 +138,8 @@ fn draw_panels<DB: DrawingBackend>(
 /// (direction in degrees, radius)). The direction `top_deg` is drawn at the top
 /// and angles grow clockwise; rings mark the radius every `ring_step`.
 /// One point of a polar line: the angle (degrees), the radius, and a mark
-/// drawn beside it ("" for none; "≥" for a value at the top of its grid).
+/// drawn beside it ("" for none; "≥" for a value at the top of its grid,
+/// "<" for one below its bottom).
 pub type PolarPoint = (f64, f64, &'static str);
 
 /// The direction (degrees) for the rings' labels: midway between two spokes
@@ -160,7 +161,7 @@ fn label_direction(series: &[(String, Vec<PolarPoint>)]) -> f64 {
             };
             far(a).total_cmp(&far(b)).then(b.total_cmp(&a))
         })
-        .unwrap_or(7.5)
+        .unwrap_or(15.0)
 }
 
 pub fn plot_polar(

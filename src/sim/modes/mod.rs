@@ -201,15 +201,23 @@ pub fn report(rig: &Rig, part: Part, rates_hz: &[f64]) -> Result<ModeReport, Mod
     }
     let lin = linearise(rig)?;
     let continuous = continuous_modes(&continuous_matrix(&lin, part), part);
-    let mut sampled = Vec::new();
-    for &r in rates_hz {
-        let dt = 1.0 / r;
-        let c = controller_jacobians(rig, dt);
-        sampled.push((r, discrete_modes(&sampled_matrix(&lin, &c, part, dt), part, dt)));
-    }
+    // the controller at the rig's own period serves the scheme and, when it
+    // is one of the rates asked for (500 Hz by default), that rate too
     let period = rig.control_period_s();
     let h = rig.plant.options.dt_s;
     let c = controller_jacobians(rig, period);
+    let mut sampled = Vec::new();
+    for &r in rates_hz {
+        let dt = 1.0 / r;
+        let own;
+        let c_dt = if dt == period {
+            &c
+        } else {
+            own = controller_jacobians(rig, dt);
+            &own
+        };
+        sampled.push((r, discrete_modes(&sampled_matrix(&lin, c_dt, part, dt), part, dt)));
+    }
     let scheme = discrete_modes(&scheme_matrix(&lin, &c, part, h, rig.control_every), part, period);
     Ok(ModeReport {
         // the instant as steps × step (the plant's own clock sums its steps)
