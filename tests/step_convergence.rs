@@ -10,49 +10,18 @@
 //! step-convergence chapter), so there the peaks are taken after the settling
 //! time.
 
-use gangway_sim::runner::{run_with, RunOptions, Summary};
+use gangway_sim::runner::{run_with, RunOptions};
 use gangway_sim::scenario::Scenario;
+use gangway_sim::trace::{RunInfo, Summary, SummaryBuilder, SETTLE_S};
 use gangway_sim::Sample;
-use std::collections::BTreeMap;
 use std::sync::atomic::AtomicBool;
 
 const FINE_DT_S: f64 = 0.25e-3;
 
-/// The peaks a summary gives, over the whole run or from the rows after `from_s`.
-#[derive(Default)]
-struct Peaks(BTreeMap<String, (f64, f64)>);
-
-impl Peaks {
-    fn add(&mut self, key: &str, v: f64) {
-        let e = self
-            .0
-            .entry(key.to_string())
-            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
-        e.0 = e.0.min(v);
-        e.1 = e.1.max(v);
-    }
-    fn sample(&mut self, s: &Sample) {
-        let p = &s.pressures;
-        for (k, v) in [
-            ("p_luff_a_bar", p.luff.a_pa),
-            ("p_luff_b_bar", p.luff.b_pa),
-            ("p_tele_a_bar", p.tele.a_pa),
-            ("p_tele_b_bar", p.tele.b_pa),
-            ("p_slew_a_bar", p.slew.a_pa),
-            ("p_slew_b_bar", p.slew.b_pa),
-        ] {
-            self.add(k, v / 1e5);
-        }
-        let a = &s.actuators;
-        self.add("luff_cyl_vel_m_s", a.luff_cylinder.velocity_m_s);
-        self.add("tele_cyl_vel_m_s", a.tele_cylinder.velocity_m_s);
-        self.add("motor_speed_rad_s", a.motor_speed_rad_s);
-    }
-}
-
 struct Run {
     summary: Summary,
-    settled: Peaks,
+    /// The summary's extremes over the rows after the settling time.
+    settled: Summary,
 }
 
 fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: Option<f64>, rows_hz: f64) -> Run {
@@ -73,20 +42,33 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
         scene: Default::default(),
         plots: false,
     };
-    let mut settled = Peaks::default();
-    let settle = 3.0;
+    let mut settled = SummaryBuilder::new();
     let summary = run_with(
         &sc,
         &opts,
         &AtomicBool::new(false),
         &mut |s: &Sample| {
-            if s.t_s >= settle - 1e-9 {
-                settled.sample(s)
+            if s.t_s >= SETTLE_S - 1e-9 {
+                settled.add(s)
             }
         },
         &mut |_| {},
     )
     .expect("the scenario runs");
+    let settled = settled.finish(RunInfo {
+        scenario: summary.scenario.clone(),
+        status: summary.status.clone(),
+        simulated_s: summary.simulated_s,
+        dt_s: summary.dt_s,
+        wall_time_s: 0.0,
+        newton_iterations: 0,
+        substepped_steps: summary.substepped_steps,
+        unconverged_steps: summary.unconverged_steps,
+        controller: summary.controller.clone(),
+        refusals: Vec::new(),
+        alarm_log: Vec::new(),
+        alarm_log_dropped: 0,
+    });
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(summary.unconverged_steps, 0, "{scenario}: unconverged steps");
     Run { summary, settled }
@@ -126,20 +108,17 @@ fn figures(r: &Run, peaks_after_settling: bool) -> Vec<(String, f64, Tol)> {
         "tele_cyl_vel_m_s",
         "motor_speed_rad_s",
     ];
+    let (peaks, after) = if peaks_after_settling {
+        (&r.settled, " after settling")
+    } else {
+        (s, "")
+    };
     for k in keys {
-        let (lo, hi) = if peaks_after_settling {
-            r.settled.0[k]
-        } else {
-            let e = s.extreme(k).unwrap_or_else(|| panic!("{k} in the summary"));
-            (e.min, e.max)
-        };
-        let after = if peaks_after_settling { " after settling" } else { "" };
-        // a speed's both extremes; a pressure's peak
-        if k.ends_with("_bar") {
-            v.push((format!("{k} max{after}"), hi, Tol::Rel));
-        } else {
-            v.push((format!("{k} max{after}"), hi, Tol::Rel));
-            v.push((format!("{k} min{after}"), lo, Tol::Rel));
+        let e = peaks.extreme(k).unwrap_or_else(|| panic!("{k} in the summary"));
+        // a pressure's peak; a speed's both extremes
+        v.push((format!("{k} max{after}"), e.max, Tol::Rel));
+        if !k.ends_with("_bar") {
+            v.push((format!("{k} min{after}"), e.min, Tol::Rel));
         }
     }
     v
