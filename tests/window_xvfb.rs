@@ -36,26 +36,61 @@ impl Drop for Kill {
     }
 }
 
-/// Xvfb on `display`, once it accepts clients (a window started before it
-/// does finds no display and exits at once).
-fn xvfb(display: &str) -> Kill {
-    let server = Kill(
-        Command::new("Xvfb")
-            .args([display, "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("Xvfb starts"),
+/// An X server of our own, ended with SIGTERM so that it removes its lock
+/// file and socket (a killed one leaves them, and its display number then
+/// looks taken to the next server).
+struct Xvfb {
+    server: std::process::Child,
+    display: String,
+}
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let pid = self.server.id().to_string();
+        let _ = Command::new("kill").args(["-TERM", &pid]).status();
+        let start = Instant::now();
+        while self.server.try_wait().ok().flatten().is_none() {
+            if start.elapsed() > Duration::from_secs(5) {
+                let _ = self.server.kill();
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let _ = self.server.wait();
+    }
+}
+
+/// Xvfb on a display it picks itself among the free ones (`-displayfd`: it
+/// writes the number once it accepts clients), with no server reset when its
+/// last client leaves (`-noreset`: a reset between the readiness check and
+/// the window's connection refuses the window).
+fn xvfb() -> Xvfb {
+    use std::io::BufRead;
+    let mut server = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-noreset", "-nolisten", "tcp"])
+        .args(["-screen", "0", "1280x720x24"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("Xvfb starts");
+    let mut line = String::new();
+    let read = std::io::BufReader::new(server.stdout.take().expect("Xvfb's stdout")).read_line(&mut line);
+    let number = line.trim().to_string();
+    let display = format!(":{number}");
+    let xvfb = Xvfb { server, display };
+    assert!(
+        read.is_ok() && !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit()),
+        "Xvfb gave no display number: {line:?}"
     );
     let start = Instant::now();
-    while xdotool(display, &["getdisplaygeometry"]).is_none() {
+    while xdotool(&xvfb.display, &["getdisplaygeometry"]).is_none() {
         assert!(
             start.elapsed() < Duration::from_secs(20),
-            "Xvfb did not start on {display}"
+            "Xvfb on {} answers no client",
+            xvfb.display
         );
         std::thread::sleep(Duration::from_millis(100));
     }
-    server
+    xvfb
 }
 
 /// What `child` wrote to its stderr (once it has ended or been killed).
@@ -103,8 +138,8 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
         eprintln!("window test skipped: Xvfb or xdotool missing; scripts/test.sh installs xvfb and xdotool");
         return;
     }
-    let display = format!(":{}", 90 + std::process::id() % 100);
-    let _xvfb = xvfb(&display);
+    let xvfb = xvfb();
+    let display = xvfb.display.clone();
     let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
     private_dir(&rt);
     let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
@@ -175,8 +210,8 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
         eprintln!("SKIPPED: the bare-command test needs Xvfb, xdotool and ImageMagick (scripts/test.sh installs them)");
         return;
     }
-    let display = format!(":{}", 200 + std::process::id() % 100);
-    let _xvfb = xvfb(&display);
+    let xvfb = xvfb();
+    let display = xvfb.display.clone();
     let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     private_dir(&dir.join("rt"));

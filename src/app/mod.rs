@@ -36,12 +36,12 @@ pub enum AppError {
     )]
     NoDisplay,
     #[error(
-        "cannot open the display {0}: no X11 or Wayland server answers there. Check that the \
+        "cannot open the display {0} ({1}): no X11 or Wayland server answers there. Check that the \
          server runs and that this user may connect to it, or start a virtual one \
          (`xvfb-run -a -s \"-screen 0 1280x720x24\" gangway-sim`). Without a display, use the \
          headless commands: `gangway-sim run SCENARIO` or `gangway-sim screenshot SCENARIO`"
     )]
-    DisplayUnavailable(String),
+    DisplayUnavailable(String, String),
     #[error(
         "{0}. The window closed; the session's recording (if any) is complete up to here in \
          recordings/. Start the window again, or use the headless commands"
@@ -95,7 +95,7 @@ pub fn run(source: SceneSource, scenario: Scenario, opts: WindowOptions) -> Resu
     {
         return Err(AppError::NoDisplay);
     }
-    let event_loop = EventLoop::new().map_err(|_| AppError::DisplayUnavailable(display_names()))?;
+    let event_loop = EventLoop::new().map_err(|e| AppError::DisplayUnavailable(display_names(), winit_reason(&e)))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     // Ctrl-C or SIGTERM closes the window as its close button does: the
     // simulation thread stops and the recording is closed whole
@@ -120,6 +120,19 @@ pub fn run(source: SceneSource, scenario: Scenario, opts: WindowOptions) -> Resu
 }
 
 /// The display variables that are set, as `NAME=value` (what the window tried to open).
+/// winit's reason, without the source location it prefixes to OS errors
+/// (`os error at FILE:LINE: …`), which means nothing to a user.
+fn winit_reason(e: &winit::error::EventLoopError) -> String {
+    let text = e.to_string();
+    match (text.strip_prefix("os error at "), text.find(".rs:")) {
+        (Some(_), Some(at)) => {
+            let rest = &text[at + 4..];
+            rest.split_once(": ").map_or(rest, |(_, why)| why).to_string()
+        }
+        _ => text,
+    }
+}
+
 fn display_names() -> String {
     let set: Vec<String> = ["WAYLAND_DISPLAY", "DISPLAY"]
         .iter()
