@@ -25,7 +25,7 @@ pub fn compare(
         o.out_dir = opts.out_dir.join(p);
         o.controller = Some(p.clone());
         let mut rows = Thinned::new(PLOT_POINTS);
-        summaries.push(run_with(scenario, &o, interrupt, &mut |s| rows.push(*s), &mut |_| {})?);
+        summaries.push(run_with(scenario, &o, interrupt, &mut |s| rows.push(*s), &mut [])?);
         runs.push((p.clone(), rows.samples()));
     }
     let any_contact = summaries

@@ -11,8 +11,8 @@
 //! from its start (another build's state layout, or other model files): its
 //! checkpoints are not trusted, and [`Playback::notice`] says so.
 
-use crate::record::{apply_due, Record, Recording, ReplayError};
-use crate::session::Session;
+use crate::record::{Record, Recording, RecordsDue, ReplayError};
+use crate::session::{Chain, Ended, Flow, Session, Sink};
 
 pub use crate::record::CHECKPOINT_EVERY_S;
 
@@ -64,12 +64,48 @@ fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<boo
     let Some(first) = rec.checkpoints.first() else {
         return Ok(None);
     };
-    let (mut s, mut next) = (start.checkpoint(), 0);
-    while s.steps() < first.step {
-        apply_due(&rec.records, &mut next, &mut s);
-        s.step()?;
-    }
+    let mut s = start.checkpoint();
+    s.run(first.step, &mut [&mut rec.records_due()])?;
     Ok(Some(s.state_bytes().is_ok_and(|b| b == first.state)))
+}
+
+/// The marks of the log entries `s` made since `seen`.
+fn mark(marks: &mut Vec<Mark>, s: &Session, seen: &mut u64) {
+    for e in s.rig().safety.log_since(seen) {
+        if e.event == "raise" || e.event == "escalate" || e.event == "state" {
+            marks.push(Mark {
+                t_s: e.t_s,
+                severity: if e.event == "state" { e.name } else { e.severity }.to_string(),
+                text: format!("{} {}", e.event, e.name),
+            });
+        }
+    }
+}
+
+/// The pass that opens a recording: its records applied, the alarm marks
+/// taken, and (without trusted checkpoints of its own) a checkpoint of the
+/// whole session kept every `every` steps.
+struct FirstPass<'a> {
+    marks: &'a mut Vec<Mark>,
+    checkpoints: &'a mut Vec<(u64, Source, usize)>,
+    every: Option<u64>,
+    seen: u64,
+    due: RecordsDue<'a>,
+}
+
+impl Sink for FirstPass<'_> {
+    fn before_step(&mut self, s: &mut Session) {
+        self.due.before_step(s);
+    }
+
+    fn after_step(&mut self, s: &Session) -> Flow {
+        mark(self.marks, s, &mut self.seen);
+        if self.every.is_some_and(|n| s.steps().is_multiple_of(n)) {
+            self.checkpoints
+                .push((s.steps(), Source::Memory(Box::new(s.checkpoint())), self.due.next));
+        }
+        Flow::Continue
+    }
 }
 
 impl Playback {
@@ -120,37 +156,31 @@ impl Playback {
                 Some(crate::record::checkpoint_every_steps(start.dt_s())),
             ),
         };
-        let mut seen = 0u64;
-        p.mark(&s, &mut seen);
-        while s.steps() < p.end_step {
-            p.step(&mut s).map_err(step_error)?;
-            p.mark(&s, &mut seen);
-            if every.is_some_and(|n| s.steps().is_multiple_of(n)) {
-                p.checkpoints
-                    .push((s.steps(), Source::Memory(Box::new(s.checkpoint())), p.next));
-            }
-        }
+        let mut pass = FirstPass {
+            marks: &mut p.marks,
+            checkpoints: &mut p.checkpoints,
+            every,
+            seen: 0,
+            due: RecordsDue::from(&p.recording.records, p.next),
+        };
+        mark(pass.marks, &s, &mut pass.seen);
+        s.run(p.end_step, &mut [&mut pass]).map_err(step_error)?;
         p.next = 0;
         Ok(p)
     }
 
-    /// The marks of the log entries `s` made since `seen`.
-    fn mark(&mut self, s: &Session, seen: &mut u64) {
-        for e in s.rig().safety.log_since(seen) {
-            if e.event == "raise" || e.event == "escalate" || e.event == "state" {
-                self.marks.push(Mark {
-                    t_s: e.t_s,
-                    severity: if e.event == "state" { e.name } else { e.severity }.to_string(),
-                    text: format!("{} {}", e.event, e.name),
-                });
-            }
-        }
-    }
-
-    /// One step of the recorded session: the records due, then the step.
-    pub fn step(&mut self, s: &mut Session) -> Result<(), crate::sim::SimError> {
-        apply_due(&self.recording.records, &mut self.next, s);
-        s.step()
+    /// The recorded session run on to `step` (at most the recording's end),
+    /// its records applied on the way, with `sinks` after them.
+    pub fn run_to(
+        &mut self,
+        s: &mut Session,
+        step: u64,
+        sinks: &mut [&mut dyn Sink],
+    ) -> Result<Ended, crate::sim::SimError> {
+        let mut due = RecordsDue::from(&self.recording.records, self.next);
+        let ended = s.run(step.min(self.end_step), &mut [&mut due, &mut Chain(sinks)]);
+        self.next = due.next;
+        ended
     }
 
     /// Whether the recording has been played to its end.
@@ -169,12 +199,10 @@ impl Playback {
             Source::File(k) => self.recording.session_at(*k, &self.start, &self.file)?,
         };
         self.next = *next;
-        while s.steps() < step {
-            self.step(&mut s).map_err(|source| ReplayError::Step {
-                path: self.file.clone(),
-                source: Box::new(source),
-            })?;
-        }
+        self.run_to(&mut s, step, &mut []).map_err(|source| ReplayError::Step {
+            path: self.file.clone(),
+            source: Box::new(source),
+        })?;
         Ok(s)
     }
 

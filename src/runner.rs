@@ -5,7 +5,7 @@
 use crate::params::DT_MAX_S;
 use crate::plot::{plot_panels, Panel, PlotError};
 use crate::scenario::Scenario;
-use crate::session::{Session, SessionError, SessionOptions};
+use crate::session::{Chain, Ended, Flow, Session, SessionError, SessionOptions, Sink};
 use crate::sim::{Sample, SimError};
 use crate::trace::plots::PNG_PLOTS;
 use crate::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
@@ -136,18 +136,18 @@ fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunErr
 
 /// Runs a scenario and writes its outputs into `opts.out_dir`.
 pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Result<Summary, RunError> {
-    run_with(scenario, opts, interrupt, &mut |_| {}, &mut |_| {})
+    run_with(scenario, opts, interrupt, &mut |_| {}, &mut [])
 }
 
-/// [`run`], handing every trace row's sample to `on_row` as well, and the
-/// session to `drive` before each step (a replay applies its actions there, a
-/// recorder attaches itself).
+/// [`run`], handing every trace row's sample to `on_row` as well, with
+/// `sinks` on the session's driver before the run's own (a replay's records,
+/// a checkpoint check, a test's change of solver).
 pub fn run_with(
     scenario: &Scenario,
     opts: &RunOptions,
     interrupt: &AtomicBool,
     on_row: &mut dyn FnMut(&Sample),
-    drive: &mut dyn FnMut(&mut Session),
+    sinks: &mut [&mut dyn Sink],
 ) -> Result<Summary, RunError> {
     let session_opts = SessionOptions {
         dt_s: opts.dt_s,
@@ -165,54 +165,37 @@ pub fn run_with(
     let _lock = OutputLock::acquire(out)?;
     let trace_path = out.join("trace.csv");
     let file = std::fs::File::create(&trace_path).map_err(|e| output_error(&trace_path, e))?;
-    let mut trace = TraceWriter::new(file).map_err(|e| output_error(&trace_path, e))?;
-
+    let trace = TraceWriter::new(file).map_err(|e| output_error(&trace_path, e))?;
     let steps = (duration / dt).round() as u64;
-    let every = decimation(dt, opts.sample_hz);
-    // the plots' samples, thinned: memory stays flat however long the run
-    let mut samples = Thinned::new(PLOT_POINTS);
-    let start = Instant::now();
-    let mut bar: Option<indicatif::ProgressBar> = None;
-    let mut outcome: Result<(), RunError> = Ok(());
-    let mut record = |s: Sample, trace: &mut TraceWriter<_>, samples: &mut Thinned| -> Result<(), RunError> {
-        trace.write(&s).map_err(|e| output_error(&trace_path, e))?;
-        on_row(&s);
-        samples.push(s);
-        Ok(())
+    let mut rows = RunRows {
+        trace,
+        trace_path: &trace_path,
+        on_row,
+        // the plots' samples, thinned: memory stays flat however long the run
+        samples: Thinned::new(PLOT_POINTS),
+        summary: SummaryBuilder::new(),
+        every: decimation(dt, opts.sample_hz),
+        last: steps,
+        interrupt,
+        progress: opts.progress.then(|| Progress::new(steps)),
+        error: None,
     };
     // one sample per step serves the summary and, every `every` steps, the trace
-    let mut summary = SummaryBuilder::new();
     let first = session.sample();
-    summary.add(&first);
-    record(first, &mut trace, &mut samples)?;
-    for k in 1..=steps {
-        drive(&mut session);
-        if let Err(e) = session.step() {
-            outcome = Err(e.into());
-            break;
-        }
-        let sample = session.sample();
-        summary.add(&sample);
-        if k % every == 0 || k == steps {
-            if let Err(e) = record(sample, &mut trace, &mut samples) {
-                outcome = Err(e);
-                break;
-            }
-        }
-        if interrupt.load(Ordering::Relaxed) {
-            outcome = Err(RunError::Interrupted(session.t_s()));
-            break;
-        }
-        if opts.progress && k % 500 == 0 {
-            progress(&mut bar, &start, k, steps);
-        }
-    }
-    if let Some(b) = bar {
-        b.finish_and_clear();
+    rows.summary.add(&first);
+    rows.record(first)?;
+    let start = Instant::now();
+    let outcome = match session.run(steps, &mut [&mut Chain(sinks), &mut rows]) {
+        Ok(Ended::Reached) => Ok(()),
+        Ok(Ended::Stopped) => Err(rows.error.take().unwrap_or(RunError::Interrupted(session.t_s()))),
+        Err(e) => Err(e.into()),
+    };
+    if let Some(p) = rows.progress.take() {
+        p.finish();
     }
     let wall = start.elapsed().as_secs_f64();
-    trace.flush().map_err(|e| output_error(&trace_path, e))?;
-    drop(trace);
+    rows.trace.flush().map_err(|e| output_error(&trace_path, e))?;
+    let RunRows { summary, samples, .. } = rows;
     let status = match &outcome {
         Ok(()) => "completed".to_string(),
         Err(RunError::Interrupted(_)) => "interrupted".to_string(),
@@ -244,18 +227,90 @@ pub fn run_with(
     outcome.map(|_| summary)
 }
 
-/// Shows (after a second, on a terminal) and advances the progress bar.
-fn progress(bar: &mut Option<indicatif::ProgressBar>, start: &Instant, k: u64, steps: u64) {
-    if bar.is_none() && start.elapsed().as_secs_f64() > 1.0 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        let b = indicatif::ProgressBar::new(steps);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {percent}% simulated, eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        *bar = Some(b);
+/// A headless run's own sink: every step's sample to the summary, every
+/// `every` steps (and the last) a trace row, the plots' history and `on_row`;
+/// it stops the run on an interruption or a trace that cannot be written.
+struct RunRows<'a> {
+    trace: TraceWriter<std::fs::File>,
+    trace_path: &'a Path,
+    on_row: &'a mut dyn FnMut(&Sample),
+    samples: Thinned,
+    summary: SummaryBuilder,
+    every: u64,
+    last: u64,
+    interrupt: &'a AtomicBool,
+    progress: Option<Progress>,
+    error: Option<RunError>,
+}
+
+impl RunRows<'_> {
+    fn record(&mut self, s: Sample) -> Result<(), RunError> {
+        self.trace.write(&s).map_err(|e| output_error(self.trace_path, e))?;
+        (self.on_row)(&s);
+        self.samples.push(s);
+        Ok(())
     }
-    if let Some(b) = bar {
-        b.set_position(k);
+}
+
+impl Sink for RunRows<'_> {
+    fn after_step(&mut self, session: &Session) -> Flow {
+        let k = session.steps();
+        let sample = session.sample();
+        self.summary.add(&sample);
+        if k.is_multiple_of(self.every) || k == self.last {
+            if let Err(e) = self.record(sample) {
+                self.error = Some(e);
+                return Flow::Stop;
+            }
+        }
+        if self.interrupt.load(Ordering::Relaxed) {
+            self.error = Some(RunError::Interrupted(session.t_s()));
+            return Flow::Stop;
+        }
+        if let Some(p) = self.progress.as_mut().filter(|_| k.is_multiple_of(500)) {
+            p.at(k);
+        }
+        Flow::Continue
+    }
+}
+
+/// The progress bar: shown after a second, on a terminal only.
+struct Progress {
+    start: Instant,
+    steps: u64,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn new(steps: u64) -> Self {
+        Self {
+            start: Instant::now(),
+            steps,
+            bar: None,
+        }
+    }
+
+    fn at(&mut self, k: u64) {
+        if self.bar.is_none()
+            && self.start.elapsed().as_secs_f64() > 1.0
+            && std::io::IsTerminal::is_terminal(&std::io::stderr())
+        {
+            let b = indicatif::ProgressBar::new(self.steps);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {percent}% simulated, eta {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            self.bar = Some(b);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position(k);
+        }
+    }
+
+    fn finish(self) {
+        if let Some(b) = self.bar {
+            b.finish_and_clear();
+        }
     }
 }
 
@@ -340,8 +395,8 @@ mod tests {
             scene: Default::default(),
             plots: false,
         };
-        let mut drive = |s: &mut Session| s.rig_mut().plant.net.solver = solver;
-        let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut drive).expect("runs");
+        let mut solve = crate::session::Before(|s: &mut Session| s.rig_mut().plant.net.solver = solver);
+        let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut [&mut solve]).expect("runs");
         let _ = std::fs::remove_dir_all(&dir);
         let v = serde_json::to_value(&summary).expect("serialises");
         v["p_luff_b_bar"]["max"].as_f64().expect("a peak")

@@ -3,7 +3,7 @@
 
 use crate::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
 use crate::scenario::Scenario;
-use crate::session::{Session, SessionError, SessionOptions};
+use crate::session::{Each, Flow, Session, SessionError, SessionOptions};
 use crate::sim::{Sample, SimError};
 use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
 use crate::ui::{headless, History, Status, UiState, VesselChoice};
@@ -101,14 +101,14 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     let dt = session.dt_s();
     let mut history = History::default();
     history.push(session.sample());
-    let steps = (opts.time_s / dt).round() as u64;
     let every = decimation(dt, 1.0 / PLOT_SAMPLE_PERIOD_S);
-    for k in 1..=steps {
-        session.step()?;
-        if k % every == 0 {
-            history.push(session.sample());
+    let mut plot = Each(|s: &Session| {
+        if s.steps().is_multiple_of(every) {
+            history.push(s.sample());
         }
-    }
+        Flow::Continue
+    });
+    session.run(session.step_at(opts.time_s), &mut [&mut plot])?;
     let sample = session.sample();
     let scene = session.scene();
     let start = Instant::now();

@@ -1,5 +1,7 @@
 //! Results unchanged. Every built-in scenario, with both presets:
-//! - gives the `summary.json` of `tests/data/reference_summaries.json` exactly
+//! - writes the trace of `tests/data/reference_summaries.json` byte for byte
+//!   (its `trace_fnv64`, at 10 rows a second);
+//! - gives the `summary.json` stored there exactly
 //!   (within 1e-9 relative; strings and counts equal): a refactor that moves a
 //!   result by a bit is caught;
 //! - keeps its key figures within 0.2 % of `tests/data/baseline_summaries.json`,
@@ -24,7 +26,7 @@ use std::sync::atomic::AtomicBool;
 const BASELINE: &str = include_str!("data/baseline_summaries.json");
 const REFERENCE: &str = include_str!("data/reference_summaries.json");
 const REL_TOL: f64 = 1e-9;
-/// Issue 12's bound on the key figures after a numerical change.
+/// The bound on the key figures after a numerical change.
 const KEY_REL_TOL: f64 = 2e-3;
 /// Below this the difference of two figures is numerical noise in every unit
 /// used (m, m/s, rpm, bar, N, ratio): slew speeds of 1e-16 in a luff test.
@@ -214,7 +216,14 @@ fn check(scenario: &str) {
         };
         let sc = Scenario::load(scenario).expect("built-in loads");
         let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("runs");
+        let trace = std::fs::read_to_string(dir.join("trace.csv")).expect("a trace");
         let _ = std::fs::remove_dir_all(&dir);
+        // the trace itself, byte for byte (its FNV-1a 64 at 10 rows a second)
+        assert_eq!(
+            gangway_sim::record::fnv64(&trace),
+            r["trace_fnv64"].as_str().expect("a stored trace hash"),
+            "{scenario} / {preset}: the trace changed"
+        );
         let got = serde_json::to_value(&summary).expect("serialises");
         let mut diffs = Vec::new();
         diff("summary", &r["summary"], &got, &mut diffs);
@@ -263,13 +272,9 @@ fn check(scenario: &str) {
                 .expect("baseline")["summary"]["alarms"];
             a.as_object().expect("alarms").keys().collect::<Vec<_>>()
         });
-        // no step is accepted unconverged, but for the two still open (issue 12)
-        let allowed = match (scenario, preset) {
-            ("bumper", "reference") => 0,
-            _ => 0,
-        };
-        assert!(
-            summary.unconverged_steps <= allowed,
+        // no step is accepted unconverged
+        assert_eq!(
+            summary.unconverged_steps, 0,
             "{scenario} / {preset}: {} unconverged steps",
             summary.unconverged_steps
         );

@@ -22,11 +22,7 @@ fn running(steps: u64, finish: bool) -> (Status, ExerciseView) {
     let mut s = Session::load(ex.scenario.clone(), &SceneSource::default(), &SessionOptions::default()).unwrap();
     let mut live = LiveExercise::attach(ex, &mut s);
     s.apply(Action::RequestMode(Mode::Amc)).unwrap();
-    for _ in 0..steps {
-        live.before_step();
-        s.step().unwrap();
-        live.after_step(&s);
-    }
+    s.run(steps, &mut [&mut live]).unwrap();
     let mut st = Status::from_session(&s, VesselChoice::Scenario);
     st.exercise = Some(live.view());
     (st, live.view())

@@ -15,10 +15,7 @@ fn session_at(scenario: &str, controller: &str, t_s: f64) -> Session {
         controller: Some(controller.into()),
     };
     let mut s = Session::load(Scenario::load(scenario).unwrap(), &Default::default(), &opts).unwrap();
-    let steps = (t_s / s.dt_s()).round() as u64;
-    while s.steps() < steps {
-        s.step().unwrap();
-    }
+    s.run(s.step_at(t_s), &mut []).unwrap();
     s
 }
 

@@ -11,6 +11,7 @@ use gangway_sim::control::{Axis, Mode};
 use gangway_sim::record::{Header, Recorder, Recording};
 use gangway_sim::runner::{run_with, RunOptions};
 use gangway_sim::safety::{Fault, FaultKind};
+use gangway_sim::session::Before;
 use gangway_sim::{Action, Scenario, Session};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -87,7 +88,7 @@ fn live_with(
     header.sample_hz = Some(o.sample_hz);
     let recorder = Arc::new(Mutex::new(Recorder::create(rec, &header).unwrap()));
     let mut attached = false;
-    let mut drive = |s: &mut Session| {
+    let mut drive = Before(|s: &mut Session| {
         if !attached {
             Recorder::attach(recorder.clone(), s);
             attached = true;
@@ -95,8 +96,8 @@ fn live_with(
         for a in input(s.steps()) {
             let _ = s.apply(a);
         }
-    };
-    let summary = run_with(scenario, &o, &AtomicBool::new(false), &mut |_| {}, &mut drive).unwrap();
+    });
+    let summary = run_with(scenario, &o, &AtomicBool::new(false), &mut |_| {}, &mut [&mut drive]).unwrap();
     Arc::try_unwrap(recorder)
         .ok()
         .expect("the run let go of the recorder")
@@ -112,8 +113,14 @@ fn replay(rec: &Recording, out: &Path) -> serde_json::Value {
     let sc = rec.scenario("r.jsonl").unwrap();
     let mut o = opts(out, rec.header.duration_s.unwrap());
     o.sample_hz = rec.header.sample_hz.unwrap();
-    let mut drive = rec.driver();
-    let summary = run_with(&sc, &o, &AtomicBool::new(false), &mut |_| {}, &mut drive).unwrap();
+    let summary = run_with(
+        &sc,
+        &o,
+        &AtomicBool::new(false),
+        &mut |_| {},
+        &mut [&mut rec.records_due()],
+    )
+    .unwrap();
     serde_json::to_value(summary).unwrap()
 }
 
@@ -286,26 +293,17 @@ fn sea_change_input(step: u64) -> Vec<Action> {
 /// The recorded session at `step`, run from its start (no checkpoint).
 fn run_to(rec: &Recording, step: u64) -> Session {
     let mut s = rec.session("r.jsonl", &Default::default()).unwrap();
-    let mut drive = rec.driver();
-    while s.steps() < step {
-        drive(&mut s);
-        s.step().unwrap();
-    }
+    s.run(step, &mut [&mut rec.records_due()]).unwrap();
     s
 }
 
 /// Replays `rec` for its duration, comparing with its checkpoints.
 fn checked_replay(rec: &Recording) -> gangway_sim::record::CheckpointCheck {
-    let mut check = Default::default();
-    let mut drive = rec.checking_driver(&mut check);
+    let mut records = rec.checked_records();
     let mut s = rec.session("r.jsonl", &Default::default()).unwrap();
-    let end = (rec.header.duration_s.unwrap() / s.dt_s()).round() as u64;
-    while s.steps() < end {
-        drive(&mut s);
-        s.step().unwrap();
-    }
-    drop(drive);
-    check
+    let end = s.step_at(rec.header.duration_s.unwrap());
+    s.run(end, &mut [&mut records]).unwrap();
+    records.check
 }
 
 #[test]

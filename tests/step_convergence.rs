@@ -52,7 +52,7 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
                 settled.add(s)
             }
         },
-        &mut |_| {},
+        &mut [],
     )
     .expect("the scenario runs");
     let settled = settled.finish(RunInfo {

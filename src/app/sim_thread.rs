@@ -6,7 +6,7 @@
 
 use crate::scenario::{Scenario, ScenarioError};
 use crate::scene::SceneSource;
-use crate::session::{Action, Session, SessionError, SessionOptions};
+use crate::session::{Action, Flow, Session, SessionError, SessionOptions, Sink};
 use crate::sim::Sample;
 use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
 use crate::ui::{Command, Status, VesselChoice, SPEED_RANGE};
@@ -245,7 +245,7 @@ impl SimThread {
         // an exercise's scorer follows the session from its start, so the
         // exercise goes on scored as if it had never stopped; without one the
         // session starts from the last checkpoint before `step`
-        let (mut session, mut next, mut live) = match exercise {
+        let (mut session, next, mut live) = match exercise {
             Some(ex) => {
                 let mut session = start;
                 let live = crate::exercise::live::LiveExercise::attach(ex, &mut session);
@@ -258,18 +258,12 @@ impl SimThread {
                 (session, next, None)
             }
         };
-        while session.steps() < step {
-            crate::record::apply_due(&rec.records, &mut next, &mut session);
-            if let Some(e) = live.as_mut() {
-                e.before_step();
-            }
-            session
-                .step()
-                .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
-            if let Some(e) = live.as_mut() {
-                e.after_step(&session);
-            }
-        }
+        let mut due = crate::record::RecordsDue::from(&rec.records, next);
+        let ran = match live.as_mut() {
+            Some(e) => session.run(step, &mut [&mut due, e]),
+            None => session.run(step, &mut [&mut due]),
+        };
+        ran.map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         let before = rec.records_before(step);
         self.replace_session(session, VesselChoice::Scenario, Some(scenario));
         if live.is_some() {
@@ -484,14 +478,17 @@ impl SimThread {
         }
     }
 
-    fn step_once(&mut self) {
-        if self.failure.is_some() {
+    /// One step (as a paused window's single step takes).
+    #[cfg(test)]
+    pub(crate) fn step_once(&mut self) {
+        self.run_until(self.session.steps() + 1);
+    }
+
+    /// Runs the session on to `until` (a playback to at most its end), with
+    /// the exercise's scorer and the sample feed on the driver.
+    fn run_until(&mut self, until: u64) {
+        if self.failure.is_some() || until <= self.session.steps() {
             return;
-        }
-        // a panic inside a step (a bug, not an input: every input is checked)
-        // must not take the window with it; the session is not used again
-        if let Some(e) = self.exercise.as_mut() {
-            e.before_step();
         }
         if self.playback.as_ref().is_some_and(|p| p.at_end(&self.session)) {
             // the end of the recording: it holds there (seek back, or take over)
@@ -499,12 +496,27 @@ impl SimThread {
             self.reanchor();
             return;
         }
-        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match self.playback.as_mut() {
-            Some(p) => p.step(&mut self.session),
-            None => self.session.step(),
+        let was_finished = self.exercise.as_ref().is_some_and(|e| e.is_finished());
+        let mut feed = SampleFeed {
+            samples: &self.samples,
+            every: self.sample_every,
+        };
+        // a panic inside a step (a bug, not an input: every input is checked)
+        // must not take the window with it; the session is not used again
+        let session = &mut self.session;
+        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(2);
+            if let Some(e) = self.exercise.as_mut() {
+                sinks.push(e);
+            }
+            sinks.push(&mut feed);
+            match self.playback.as_mut() {
+                Some(p) => p.run_to(session, until, &mut sinks),
+                None => session.run(until, &mut sinks),
+            }
         }));
         let failure = match stepped {
-            Ok(Ok(())) => None,
+            Ok(Ok(_)) => None,
             Ok(Err(e)) => Some(e.to_string()),
             Err(panic) => Some(format!(
                 "the simulation step panicked at t = {:.4} s: {}",
@@ -516,24 +528,17 @@ impl SimThread {
                     .unwrap_or_else(|| "(no message)".into())
             )),
         };
+        self.note_refusals();
         if let Some(f) = failure {
             // the recording so far is kept, ended where the session stopped
             self.stop_recording();
             self.failure = Some(f);
             return;
         }
-        if let Some(e) = self.exercise.as_mut() {
-            let was = e.is_finished();
-            e.after_step(&self.session);
-            if e.is_finished() && !was {
-                // the time is up: the score is shown, the session holds
-                self.paused = true;
-                self.reanchor();
-            }
-        }
-        self.note_refusals();
-        if self.session.steps().is_multiple_of(self.sample_every) {
-            let _ = self.samples.send(self.session.sample());
+        if !was_finished && self.exercise.as_ref().is_some_and(|e| e.is_finished()) {
+            // the time is up: the score is shown, the session holds
+            self.paused = true;
+            self.reanchor();
         }
     }
 
@@ -542,20 +547,17 @@ impl SimThread {
     pub fn advance(&mut self) {
         if self.paused {
             if std::mem::take(&mut self.single_step) {
-                self.step_once();
+                self.run_until(self.session.steps() + 1);
             }
             self.reanchor();
             return;
         }
         self.single_step = false;
-        let dt = self.session.dt_s();
         let target = self.sim0 + self.wall0.elapsed().as_secs_f64() * self.speed;
-        let max_steps = (MAX_CATCH_UP_S / dt) as u32;
-        let mut stepped = 0;
-        while self.session.t_s() + 0.5 * dt < target && stepped < max_steps && self.failure.is_none() {
-            self.step_once();
-            stepped += 1;
-        }
+        let max_steps = (MAX_CATCH_UP_S / self.session.dt_s()) as u64;
+        // the steps that end before the wall clock's time, at most a catch-up's worth
+        let until = self.session.step_at(target).min(self.session.steps() + max_steps);
+        self.run_until(until);
     }
 
     /// The status to publish now.
@@ -695,3 +697,18 @@ pub fn spawn(
 #[cfg(test)]
 #[path = "sim_thread_tests.rs"]
 mod tests;
+
+/// The window's plot history on the driver: a sample every `every` steps.
+struct SampleFeed<'a> {
+    samples: &'a Sender<Sample>,
+    every: u64,
+}
+
+impl Sink for SampleFeed<'_> {
+    fn after_step(&mut self, session: &Session) -> Flow {
+        if session.steps().is_multiple_of(self.every) {
+            let _ = self.samples.send(session.sample());
+        }
+        Flow::Continue
+    }
+}

@@ -58,14 +58,17 @@ fn record_demo(
     ));
     Recorder::attach(rec.clone(), &mut s);
     let mut samples = vec![s.sample()];
-    while s.steps() < steps {
+    let mut operator = crate::session::Before(|s: &mut Session| {
         let now = s.steps();
         for (_, a) in live.iter().filter(|(k, _)| *k == now) {
             s.apply(a.clone()).unwrap();
         }
-        s.step().unwrap();
+    });
+    let mut sampled = crate::session::Each(|s: &Session| {
         samples.push(s.sample());
-    }
+        crate::session::Flow::Continue
+    });
+    s.run(steps, &mut [&mut operator, &mut sampled]).unwrap();
     rec.lock().unwrap().end(s.steps());
     (Recording::read(&path).unwrap(), path, samples)
 }

@@ -61,13 +61,13 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         None => None,
     };
     let mut attached = false;
-    let mut drive = |s: &mut gangway_sim::Session| {
+    let mut attach = gangway_sim::session::Before(|s: &mut gangway_sim::Session| {
         if let (Some(r), false) = (&recorder, attached) {
             gangway_sim::record::Recorder::attach(r.clone(), s);
             attached = true;
         }
-    };
-    let result = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive);
+    });
+    let result = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut attach]);
     // the recording is finished whatever became of the run
     if let Some(r) = recorder {
         if let Ok(Ok(r)) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
@@ -242,10 +242,9 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         scene,
         plots: !a.no_plots,
     };
-    let mut check = gangway_sim::record::CheckpointCheck::default();
-    let mut drive = rec.checking_driver(&mut check);
-    let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut drive)?;
-    drop(drive);
+    let mut records = rec.checked_records();
+    let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut records])?;
+    let check = records.check;
     outln!(
         "{path}: replayed {} actions over {:.1} s ({:.0}x real time); outputs in {}",
         rec.records.len(),

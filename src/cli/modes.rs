@@ -49,10 +49,12 @@ pub(crate) fn run(cli: &Cli, a: &ModesArgs) -> Result<()> {
     let mut session = gangway_sim::Session::load(scenario, &super::headless::source(cli), &opts)?;
     let dt = session.dt_s();
     let period_steps = (session.rig().control_period_s() / dt).round() as u64;
-    let target = (a.at / dt).round() as u64;
-    while session.steps() < target || !session.steps().is_multiple_of(period_steps.max(1)) {
-        session.step().with_context(|| format!("running to t = {} s", a.at))?;
-    }
+    // to the first control update at or after the time asked for
+    let period_steps = period_steps.max(1);
+    let until = session.step_at(a.at).div_ceil(period_steps) * period_steps;
+    session
+        .run(until, &mut [])
+        .with_context(|| format!("running to t = {} s", a.at))?;
     let part = match a.part.as_str() {
         "whole" => modes::Part::Whole,
         name => modes::Part::Axis(

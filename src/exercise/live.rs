@@ -4,7 +4,7 @@
 //! the end).
 
 use super::{Exercise, ScoreReport, Scorer};
-use crate::session::{ActionQueue, Session};
+use crate::session::{ActionQueue, Flow, Session, Sink};
 
 /// What the panels show of a running exercise.
 #[derive(Debug, Clone)]
@@ -52,20 +52,6 @@ impl LiveExercise {
         }
     }
 
-    /// Before a step: the actions applied since the last step.
-    pub fn before_step(&mut self) {
-        self.drain();
-    }
-
-    /// After a step: the session's new state; the score once the time is up.
-    pub fn after_step(&mut self, session: &Session) {
-        self.drain();
-        self.scorer.observe(session);
-        if self.finished.is_none() && session.t_s() >= self.exercise.scenario.duration_s - 0.5 * session.dt_s() {
-            self.finished = Some(self.scorer.report(&self.exercise));
-        }
-    }
-
     /// Whether the time allowed is up.
     pub fn is_finished(&self) -> bool {
         self.finished.is_some()
@@ -81,5 +67,24 @@ impl LiveExercise {
             t_s: self.scorer.t_s(),
             finished: self.finished.clone(),
         }
+    }
+}
+
+/// On the driver: the actions applied since the last step before each step,
+/// the session's new state after it, and the score once the time is up (the
+/// run stops there, at the step that ends the exercise).
+impl Sink for LiveExercise {
+    fn before_step(&mut self, _session: &mut Session) {
+        self.drain();
+    }
+
+    fn after_step(&mut self, session: &Session) -> Flow {
+        self.drain();
+        self.scorer.observe(session);
+        if self.finished.is_none() && session.t_s() >= self.exercise.scenario.duration_s - 0.5 * session.dt_s() {
+            self.finished = Some(self.scorer.report(&self.exercise));
+            return Flow::Stop;
+        }
+        Flow::Continue
     }
 }

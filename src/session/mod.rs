@@ -5,9 +5,11 @@
 //! drive a session, so each input is seen, in order, in one place.
 
 mod action;
+mod drive;
 mod state;
 
 pub use action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
+pub use drive::{Before, Chain, Each, Ended, Flow, Sink};
 pub use state::StateError;
 
 use crate::control::ControlError;
@@ -466,9 +468,7 @@ mode = "bumper"
         let mut s = session(scenario());
         assert_eq!(s.rig().controller.mode(), Mode::Amc, "the t = 0 event applied at start");
         let log = log_of(&mut s);
-        while s.t_s() < 1.2 {
-            s.step().expect("steps");
-        }
+        s.run(s.step_at(1.2), &mut []).expect("steps");
         let log = log.lock().expect("log");
         let dt = s.dt_s();
         assert_eq!(log.len(), 2, "{log:?}");
@@ -501,27 +501,36 @@ mode = "bumper"
         let mut live = session(scenario());
         let log = log_of(&mut live);
         let mut samples = Vec::new();
-        for k in 0..800 {
-            if k == 300 {
-                live.apply(Action::Joystick([0.0, 0.2, 0.0])).expect("joystick");
+        let mut operator = Before(|s: &mut Session| {
+            if s.steps() == 300 {
+                s.apply(Action::Joystick([0.0, 0.2, 0.0])).expect("joystick");
             }
-            live.step().expect("steps");
-            samples.push(live.sample());
-        }
+        });
+        let mut sampled = Each(|s: &Session| {
+            samples.push(s.sample());
+            Flow::Continue
+        });
+        live.run(800, &mut [&mut operator, &mut sampled]).expect("steps");
         // replay: the same scenario without its timeline, fed the logged actions
         let mut sc = scenario();
         sc.events.retain(|e| e.t_s == 0.0);
         let mut replay = session(sc);
         let log = log.lock().expect("log").clone();
         let mut next = 0;
-        for want in &samples {
-            while next < log.len() && log[next].step == replay.steps() {
-                let _ = replay.apply(log[next].action.clone());
+        let mut logged = Before(|s: &mut Session| {
+            while next < log.len() && log[next].step == s.steps() {
+                let _ = s.apply(log[next].action.clone());
                 next += 1;
             }
-            replay.step().expect("steps");
-            assert_eq!(&replay.sample(), want, "t = {}", want.t_s);
-        }
+        });
+        let mut compared = Each(|s: &Session| {
+            let want = &samples[s.steps() as usize - 1];
+            assert_eq!(&s.sample(), want, "t = {}", want.t_s);
+            Flow::Continue
+        });
+        replay
+            .run(samples.len() as u64, &mut [&mut logged, &mut compared])
+            .expect("steps");
         assert_eq!(next, log.len());
     }
 

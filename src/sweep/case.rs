@@ -6,7 +6,7 @@ use crate::control::MruConfig;
 use crate::model::{LUFF, TELESCOPE};
 use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
 use crate::scene::Scene;
-use crate::session::{Session, SessionOptions};
+use crate::session::{Flow, Session, SessionOptions, Sink};
 use crate::trace::SETTLE_S;
 use crate::vessel::VesselConfig;
 use serde::{Deserialize, Serialize};
@@ -132,38 +132,65 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
             return Some(finish(result, spec));
         }
     };
-    let steps = (spec.duration_s / session.dt_s()).round() as u64;
-    let usage = |q: f64, k: usize| lim.usage(k, q);
-    let mut alarms = BTreeSet::new();
-    for k in 1..=steps {
-        if let Err(e) = session.step() {
-            result.status = format!("error: {e}");
-            break;
-        }
-        if k % 500 == 0 && interrupt.load(Ordering::Relaxed) {
-            return None;
-        }
-        let s = session.sample();
-        let q = s.joints.position;
-        result.stroke_usage = result
-            .stroke_usage
-            .max(usage(q[LUFF], LUFF).max(usage(q[TELESCOPE], TELESCOPE)));
-        if s.t_s < SETTLE_S - 1e-9 {
-            continue;
-        }
-        if let Some(t) = s.control.target_in_world {
-            result.tip_excursion_m = result.tip_excursion_m.max((s.tip_in_world - t).norm());
-        }
-        if spec.mode == SweepMode::Bumper {
-            result.force_band_fraction = result.force_band_fraction.max((s.contact_force_n - f_d).abs() / f_d);
-        }
-        for a in s.control.alarms.iter() {
-            alarms.insert(a.name().to_string());
-        }
+    let mut figures = CaseFigures {
+        result: &mut result,
+        alarms: BTreeSet::new(),
+        limits: lim,
+        bumper: spec.mode == SweepMode::Bumper,
+        force_target_n: f_d,
+        interrupt,
+        interrupted: false,
+    };
+    if let Err(e) = session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
+        figures.result.status = format!("error: {e}");
     }
+    if figures.interrupted {
+        return None;
+    }
+    let alarms = std::mem::take(&mut figures.alarms);
     result.alarms = alarms.into_iter().collect();
     result.unconverged_steps = session.rig().plant.net.unconverged_steps;
     Some(finish(result, spec))
+}
+
+/// A case's figures on the driver: the stroke usage over the whole run, the
+/// tip's excursion, the force band and the alarms after the settling time.
+struct CaseFigures<'a> {
+    result: &'a mut CaseResult,
+    alarms: BTreeSet<String>,
+    limits: crate::model::JointLimits,
+    bumper: bool,
+    force_target_n: f64,
+    interrupt: &'a AtomicBool,
+    interrupted: bool,
+}
+
+impl Sink for CaseFigures<'_> {
+    fn after_step(&mut self, session: &Session) -> Flow {
+        if session.steps().is_multiple_of(500) && self.interrupt.load(Ordering::Relaxed) {
+            self.interrupted = true;
+            return Flow::Stop;
+        }
+        let s = session.sample();
+        let q = s.joints.position;
+        let usage = |k: usize| self.limits.usage(k, q[k]);
+        let r = &mut *self.result;
+        r.stroke_usage = r.stroke_usage.max(usage(LUFF).max(usage(TELESCOPE)));
+        if s.t_s < SETTLE_S - 1e-9 {
+            return Flow::Continue;
+        }
+        if let Some(t) = s.control.target_in_world {
+            r.tip_excursion_m = r.tip_excursion_m.max((s.tip_in_world - t).norm());
+        }
+        if self.bumper {
+            let f_d = self.force_target_n;
+            r.force_band_fraction = r.force_band_fraction.max((s.contact_force_n - f_d).abs() / f_d);
+        }
+        for a in s.control.alarms.iter() {
+            self.alarms.insert(a.name().to_string());
+        }
+        Flow::Continue
+    }
 }
 
 fn finish(mut r: CaseResult, spec: &SweepSpec) -> CaseResult {

@@ -397,9 +397,12 @@ pub(super) mod tests {
         let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
         s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))
             .expect("fails");
-        while s.rig().safety_state() != SafetyState::Alarm {
-            s.step().expect("steps");
-        }
+        let mut alarmed = crate::session::Each(|s: &Session| match s.rig().safety_state() {
+            SafetyState::Alarm => crate::session::Flow::Stop,
+            _ => crate::session::Flow::Continue,
+        });
+        s.run(u64::MAX, &mut [&mut alarmed]).expect("steps");
+        assert_eq!(s.rig().safety_state(), SafetyState::Alarm);
         s
     }
 
