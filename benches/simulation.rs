@@ -84,7 +84,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("session amc scenario, one simulated second", |b| {
         b.iter_batched(|| settled_session("amc", None), one_second, BatchSize::LargeInput)
     });
-    // a recorded exercise replayed headless with its scorer (issue 11: at
+    // a recorded exercise replayed headless with its scorer (at
     // least 100x real time): 90 s of the emergency exercise with its live
     // actions (acknowledge, lift-off) and the scenario's pump trip
     group.bench_function("replay and score emergency-good (90 simulated s)", |b| {
@@ -155,7 +155,7 @@ fn rss_kb() -> u64 {
         .unwrap_or(0)
 }
 
-/// Seeking in a 1-hour recording (issue 11: under 1 s to any point). The
+/// Seeking in a 1-hour recording (under 1 s to any point). The
 /// recording is made once by a live session with a recorder (checkpoints every
 /// 10 s in the file); opening it from its checkpoints and, for comparison,
 /// with a first pass (its checkpoints dropped) are timed once each, then a

@@ -55,3 +55,33 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
     export XDG_RUNTIME_DIR
 fi
 cargo test --locked "$@"
+# The tests that need a tool are #[ignore]d in a plain `cargo test` (it says
+# so, with the reason); here they run where the tool is. In CI (CI set) a
+# missing tool fails the run; elsewhere it is reported as skipped.
+# tool_tests WHAT "COMMANDS" CARGO-TEST-ARGS...
+tool_tests() {
+    local what="$1" cmds="$2" missing="" c
+    shift 2
+    for c in $cmds; do
+        if [ "$c" = root ]; then
+            [ "$(id -u)" = 0 ] || missing="$missing root"
+        else
+            command -v "$c" >/dev/null 2>&1 || missing="$missing $c"
+        fi
+    done
+    if [ -n "$missing" ]; then
+        if [ -n "${CI:-}" ]; then
+            echo "scripts/test.sh: the $what needs$missing, which CI must have" >&2
+            return 1
+        fi
+        echo "scripts/test.sh: SKIPPED the $what (missing:$missing)" >&2
+        return 0
+    fi
+    cargo test --locked "$@" -- --ignored
+}
+# with arguments (a filter, one test file) only what was asked for runs
+if [ "$#" = 0 ]; then
+    tool_tests "job-array test" "sbatch slurmctld slurmd munged sinfo root" --test slurm
+    tool_tests "window tests" "Xvfb xdotool import" --test window_xvfb
+    tool_tests "report browser test" "chromium" --test report
+fi

@@ -5,7 +5,7 @@
 //!   (within 1e-9 relative; strings and counts equal): a refactor that moves a
 //!   result by a bit is caught;
 //! - keeps its key figures within 0.2 % of `tests/data/baseline_summaries.json`,
-//!   stored before the `Session` redesign (commit `deeefde`). The two differ by
+//!   stored from an earlier build of the same model. The two differ by
 //!   two numerical changes since: the hydraulic Jacobian's stiffness term below the
 //!   cavitation knee and a Newton cap of 24, which made thousands of
 //!   unconverged steps converge. One baseline figure was found wrong and is
@@ -117,7 +117,7 @@ const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[
     ),
 ];
 
-/// The key figures of a summary (issue 12): compensation, residuals, force
+/// The key figures of a summary: compensation, residuals, force
 /// extremes, peak speeds and pressures.
 fn key_figures(s: &Value) -> Vec<(String, Option<f64>)> {
     let mut out = Vec::new();
@@ -228,7 +228,7 @@ fn check(scenario: &str) {
         let mut diffs = Vec::new();
         diff("summary", &r["summary"], &got, &mut diffs);
         assert!(diffs.is_empty(), "{scenario} / {preset} changed:\n{}", diffs.join("\n"));
-        // and within 0.2 % of the figures from before the redesign
+        // and within 0.2 % of the earlier build's figures
         if CONTROLLER_CHANGED.contains(&scenario) {
             continue;
         }

@@ -1,4 +1,4 @@
-//! Exercises and their scoring (issue 11 item 4): each built-in exercise
+//! Exercises and their scoring: each built-in exercise
 //! loads; a good scripted run of each (a recording in `tests/data/exercises/`,
 //! made by `examples/exercise_runs.rs`) passes and a bad one fails with the
 //! failing rules named; the rules score linearly between their marks; a bad

@@ -1,4 +1,4 @@
-//! Recordings (issue 11): a session recorded with live operator and instructor
+//! Recordings: a session recorded with live operator and instructor
 //! actions replays to a byte-identical `trace.csv` and the same `summary.json`
 //! (but for wall time); a truncated or corrupt recording replays up to its last
 //! whole record and says where it stopped; a recording of other model files is

@@ -1,4 +1,4 @@
-//! The debrief report (issue 11 item 5): one self-contained HTML file per
+//! The debrief report: one self-contained HTML file per
 //! recording, with the score, the conditions, the timeline, the instructor's
 //! notes and SVG plots; opened in a real headless Chromium (from the system
 //! packages; `scripts/test.sh` installs it), which must draw a page that is
@@ -119,11 +119,9 @@ fn chromium() -> Option<&'static str> {
 }
 
 #[test]
+#[ignore = "needs Chromium: scripts/test.sh runs it where it is, and fails in CI where it is not"]
 fn the_report_opens_in_a_headless_browser_with_no_console_error() {
-    let Some(browser) = chromium() else {
-        eprintln!("browser test skipped: no Chromium; scripts/test.sh installs the chromium package");
-        return;
-    };
+    let browser = chromium().expect("the browser test needs Chromium (scripts/test.sh installs the chromium package)");
     let d = tmp("browser");
     let html_path = d.join("report.html");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_gangway-sim"))

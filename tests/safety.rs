@@ -1,4 +1,4 @@
-//! The safety system against the behaviour issue 10 asks for: every fault in
+//! The safety system against the behaviour it is specified to have: every fault in
 //! AMC and in bumper mode completes with finite values and the alarm sequence
 //! the README states; the pump trip is ridden out on the accumulator; no
 //! automatic lift-off starts without its full countdown, but for a logged
@@ -173,7 +173,7 @@ fn every_fault_in_amc_and_bumper_mode_is_seen_as_the_readme_states() {
     every_fault(30.0);
 }
 
-/// The 10-minute version (issue 10): `cargo test --release --test safety -- --ignored`.
+/// The 10-minute version: `cargo test --release --test safety -- --ignored`.
 #[test]
 #[ignore]
 fn every_fault_for_ten_minutes() {

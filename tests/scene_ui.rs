@@ -1,4 +1,4 @@
-//! What the panels draw over the 3-D view (issue 13): the distance cue at the
+//! What the panels draw over the 3-D view: the distance cue at the
 //! tip in the console view says the model's gap to the platform face, where the
 //! tip is; the CCTV inset has its caption and the same distance.
 #![cfg(feature = "gui")]

@@ -29,17 +29,6 @@ fn shot_in(
     ui: bool,
     conditions: Conditions,
 ) -> Shot {
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let d = std::env::temp_dir().join("gangway-xdg");
-        let _ = std::fs::create_dir_all(&d);
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o700));
-        }
-        // tests run this before any thread reads the environment
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", d) };
-    }
     let opts = ShotOptions {
         time_s,
         camera,

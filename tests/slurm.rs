@@ -86,22 +86,21 @@ fn config(dir: &Path, host: &str) -> String {
 }
 
 #[test]
+#[ignore = "needs Slurm (slurm-wlm, munge) and root: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn a_slurm_job_array_gives_the_single_machine_report() {
     let missing: Vec<&str> = ["sbatch", "slurmctld", "slurmd", "munged", "sinfo"]
         .into_iter()
         .filter(|c| !found(c))
         .collect();
-    if !missing.is_empty() {
-        eprintln!(
-            "slurm test skipped: not installed ({}); scripts/test.sh installs slurm-wlm and munge as root",
-            missing.join(", ")
-        );
-        return;
-    }
-    if !sh("test \"$(id -u)\" = 0").0 {
-        eprintln!("slurm test skipped: starting slurmctld and slurmd needs root");
-        return;
-    }
+    assert!(
+        missing.is_empty(),
+        "the Slurm test needs {} (scripts/test.sh installs slurm-wlm and munge as root)",
+        missing.join(", ")
+    );
+    assert!(
+        sh("test \"$(id -u)\" = 0").0,
+        "starting slurmctld and slurmd needs root"
+    );
     let dir = std::env::temp_dir().join(format!("gangway-slurm-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     for sub in ["state", "spool", "out"] {

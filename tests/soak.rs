@@ -1,4 +1,4 @@
-//! The soak (issue 14): long runs of irregular sea (Hs 2.5 m, Tp 8 s) through
+//! The soak: long runs of irregular sea (Hs 2.5 m, Tp 8 s) through
 //! the whole runner, streaming the trace to disk. Every run must complete with
 //! no divergence and no unconverged step, with its pressures and speeds (its
 //! energy) bounded, its alarms logged, and its peak memory flat in the run's

@@ -1,4 +1,4 @@
-//! The window survives what goes wrong around it (issue 14 item 5), where it
+//! The window survives what goes wrong around it, where it
 //! can be tested without a display:
 //! - a simulation that stops shows its reason in a window with a reset, and
 //!   the reset button sends the reset (egui_kittest drives the real panels);

@@ -1,9 +1,10 @@
-//! The real window under Xvfb survives what a desktop does to it (issue 14
-//! item 5): shrunk to a single pixel, unmapped (what minimising does to an X
-//! window) and mapped again, then resized. It must keep running, reconfigure
+//! The real window under Xvfb survives what a desktop does to it: shrunk to
+//! a single pixel, unmapped (what minimising does to an X window) and mapped
+//! again, then resized. It must keep running, reconfigure
 //! its surface (Vulkan reports the old swapchain outdated) and draw again at the
-//! new size. Needs Xvfb and xdotool (`scripts/test.sh` installs them); without
-//! them the test says so and skips.
+//! new size. Needs Xvfb and xdotool, so the tests are ignored by a plain
+//! `cargo test`: `scripts/test.sh` runs them with `--ignored` where the tools
+//! are, and fails in CI where they are not.
 #![cfg(feature = "gui")]
 
 use std::process::{Command, Stdio};
@@ -133,11 +134,12 @@ fn private_dir(dir: &std::path::Path) {
 }
 
 #[test]
+#[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
-    if !have("Xvfb") || !have("xdotool") {
-        eprintln!("window test skipped: Xvfb or xdotool missing; scripts/test.sh installs xvfb and xdotool");
-        return;
-    }
+    assert!(
+        have("Xvfb") && have("xdotool"),
+        "the window test needs Xvfb and xdotool (scripts/test.sh installs xvfb and xdotool)"
+    );
     let xvfb = xvfb();
     let display = xvfb.display.clone();
     let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
@@ -201,15 +203,12 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
 /// grab is not one colour), and a SIGTERM closes it cleanly with its
 /// recording ended whole. Needs Xvfb, xdotool and ImageMagick's `import`.
 #[test]
+#[ignore = "needs Xvfb, xdotool and ImageMagick: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
-    if !have("Xvfb") || !have("xdotool") || !have("import") {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must have Xvfb, xdotool and ImageMagick: scripts/test.sh installs xvfb, xdotool and imagemagick"
-        );
-        eprintln!("SKIPPED: the bare-command test needs Xvfb, xdotool and ImageMagick (scripts/test.sh installs them)");
-        return;
-    }
+    assert!(
+        have("Xvfb") && have("xdotool") && have("import"),
+        "the bare-command test needs Xvfb, xdotool and ImageMagick (scripts/test.sh installs xvfb, xdotool and imagemagick)"
+    );
     let xvfb = xvfb();
     let display = xvfb.display.clone();
     let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));

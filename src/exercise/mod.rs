@@ -1,4 +1,4 @@
-//! Training exercises (issue 11): a briefing, the scenario the trainee starts
+//! Training exercises: a briefing, the scenario the trainee starts
 //! from (with the instructor's timed events and faults), objectives in order,
 //! and scoring rules, all as data in `assets/exercises/NAME.toml`. The
 //! [`score::Scorer`] follows a session step by step (live in the window, or a

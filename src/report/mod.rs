@@ -1,4 +1,4 @@
-//! The debrief report (issue 11 item 5): one self-contained HTML file of a
+//! The debrief report: one self-contained HTML file of a
 //! recorded session, for the trainee and the instructor to look back at
 //! together. A recording is replayed headless; the report gathers the
 //! conditions, the timeline of actions, alarms, safety states and notes, the

@@ -1,7 +1,7 @@
 //! The trace schema: one table of every column, with its unit, its meaning,
 //! how to read it from a [`Sample`] and, where the summary reports its
 //! extremes, under which key and in which unit. The CSV header and rows, the
-//! summary's extremes, the README's column table, the PNG plots and the live
+//! summary's extremes, the book's column table, the PNG plots and the live
 //! plots all come from [`COLUMNS`].
 
 use crate::sim::Sample;
@@ -28,7 +28,7 @@ pub struct Column {
     /// CSV header (the unit is its suffix).
     pub name: &'static str,
     pub unit: &'static str,
-    /// One line for the README.
+    /// One line for the book's column table.
     pub meaning: &'static str,
     pub read: Read,
     pub extreme: Option<Extreme>,
@@ -276,7 +276,7 @@ pub fn row(s: &Sample) -> impl Iterator<Item = String> + '_ {
     COLUMNS.iter().map(move |c| c.cell(s))
 }
 
-/// The README's column table (Markdown), one row per column.
+/// The book's column table (Markdown, `docs/src/formats/trace.md`), one row per column.
 pub fn markdown_table() -> String {
     let mut t = String::from("| column | unit | meaning |\n|---|---|---|\n");
     for c in &COLUMNS {

@@ -55,7 +55,7 @@ pub struct AlarmStat {
     pub active_s: f64,
 }
 
-/// `summary.json` (documented in the README).
+/// `summary.json` (documented in `docs/src/formats/summary.md`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub scenario: String,

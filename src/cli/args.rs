@@ -1,0 +1,318 @@
+//! The command line as clap reads it: the global options, the commands and
+//! each command's options (their help is what `--help` prints).
+
+use crate::{modes, parse_msaa, training};
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "gangway-sim",
+    version,
+    about = "Simulator of an offshore motion-compensated gangway"
+)]
+pub(crate) struct Cli {
+    /// URDF of the scene (default: the built-in assets/gangway.urdf)
+    #[arg(long, global = true)]
+    pub(crate) urdf: Option<PathBuf>,
+    /// Parameter file (default: the built-in assets/params.toml)
+    #[arg(long, global = true)]
+    pub(crate) params: Option<PathBuf>,
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Run the default scene with the gangway on its brakes: print the tip's world
+    /// pose, the bumper force and the holding forces as the vessel moves
+    Passive(PassiveArgs),
+    /// Load the model and print what it contains
+    Info,
+    /// Run a scenario headless: writes DIR/trace.csv, DIR/summary.json and PNG plots
+    Run(RunArgs),
+    /// Replay a recording headless: regenerates DIR/trace.csv and summary.json
+    /// bit for bit as the recorded session wrote (or would have written) them
+    Replay(ReplayArgs),
+    /// Score a recording of an exercise headless: prints JSON (total, each rule,
+    /// pass or fail); exit status 0 passed, 2 failed, 1 an error
+    Score(training::ScoreArgs),
+    /// The debrief report of a recording: one self-contained HTML file (score,
+    /// conditions, timeline, notes, plots)
+    Report(training::ReportArgs),
+    /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
+    Compare(CompareArgs),
+    /// The closed loop's linear modes at an instant of a scenario: continuous,
+    /// sampled at each controller rate with the plant exact, and as the fixed
+    /// step integrates it (frequency and damping ratio of each mode)
+    Modes(modes::ModesArgs),
+    /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
+    /// or `sweep merge SHARD_DIR... --out DIR`
+    Sweep(SweepArgs),
+    /// Run a scenario headless to a time and render that instant to a PNG (no window)
+    #[cfg(feature = "gui")]
+    Screenshot(ScreenshotArgs),
+    /// Open the interactive 3-D window (the default command)
+    #[cfg(feature = "gui")]
+    Window(WindowArgs),
+    /// Write the scene's meshes, generated from the URDF's collision envelopes
+    /// and joints, as DIR/meshes/*.obj (DIR: the URDF's directory)
+    #[cfg(feature = "gui")]
+    Meshes(MeshesArgs),
+    /// Open the window on a training exercise: its briefing, then the session
+    /// with its objectives, scored at the end (recorded for `score`)
+    #[cfg(feature = "gui")]
+    Exercise(ExerciseArgs),
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct ExerciseArgs {
+    /// A built-in exercise (approach-and-connect, hold-for-transfer,
+    /// disconnect-and-stow, emergency) or a path to a TOML file
+    pub(crate) name: String,
+    /// Controller preset, overriding the exercise's
+    #[arg(long)]
+    pub(crate) controller: Option<String>,
+    /// Open the instructor station as well
+    #[arg(long)]
+    pub(crate) instructor: bool,
+    /// Record nothing (by default the session is recorded into recordings/)
+    #[arg(long)]
+    pub(crate) no_record: bool,
+    /// Quit after this many seconds of wall time (the `--bench` report)
+    #[arg(long)]
+    pub(crate) bench: Option<f64>,
+    #[command(flatten)]
+    pub(crate) view: ViewArgs,
+}
+
+/// How the 3-D view is lit (the panels change it in the window).
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct ViewArgs {
+    /// Time of day: day, dusk or night (floodlights on from dusk)
+    #[arg(long, default_value = "day")]
+    pub(crate) time_of_day: String,
+    /// Floodlights: auto (on from dusk, 220 lx on the walkway), emergency (50 lx), off
+    #[arg(long, default_value = "auto")]
+    pub(crate) floodlights: String,
+    /// Meteorological visibility, m: rain or fog shorten it (default: clear, 1800 m)
+    #[arg(long)]
+    pub(crate) visibility_m: Option<f64>,
+}
+
+#[cfg(feature = "gui")]
+impl ViewArgs {
+    pub(crate) fn conditions(&self) -> Result<gangway_sim::render::lighting::Conditions> {
+        use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
+        let time_of_day = TimeOfDay::parse(&self.time_of_day)
+            .with_context(|| format!("--time-of-day {}: it is one of day, dusk, night", self.time_of_day))?;
+        let floodlights = Floodlights::parse(&self.floodlights)
+            .with_context(|| format!("--floodlights {}: it is one of auto, emergency, off", self.floodlights))?;
+        let (lo, hi) = Conditions::VISIBILITY_RANGE_M;
+        let visibility_m = self
+            .visibility_m
+            .unwrap_or(gangway_sim::render::lighting::CLEAR_VISIBILITY_M);
+        if !(lo..=hi).contains(&visibility_m) {
+            anyhow::bail!("--visibility-m {visibility_m}: must be {lo} to {hi} m");
+        }
+        Ok(Conditions {
+            time_of_day,
+            floodlights,
+            visibility_m,
+            ripples: true,
+        })
+    }
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct MeshesArgs {
+    /// Directory the URDF's `meshes/…` names are relative to (default: the
+    /// URDF's own directory; `assets` for the built-in one)
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct ScreenshotArgs {
+    /// A built-in scenario or a path to a TOML file (default: demo, the default scene)
+    #[arg(default_value = "demo")]
+    pub(crate) scenario: String,
+    /// Simulated time of the picture, s
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) time: f64,
+    /// Camera preset: overview, operator, side, tip, platform, console, cctv
+    #[arg(long, default_value = "overview")]
+    pub(crate) camera: String,
+    /// Image size, WIDTHxHEIGHT pixels
+    #[arg(long, default_value = "1280x720")]
+    pub(crate) size: String,
+    /// Output PNG
+    #[arg(long, default_value = "screenshot.png")]
+    pub(crate) out: PathBuf,
+    /// Leave the egui panels out
+    #[arg(long)]
+    pub(crate) no_ui: bool,
+    /// Controller preset (reference, enhanced), overriding the scenario's
+    #[arg(long)]
+    pub(crate) controller: Option<String>,
+    /// Samples per pixel of the 3-D view: 4 (MSAA) or 1
+    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
+    pub(crate) msaa: u32,
+    /// Leave the CCTV inset (the tip camera, shown with the panels) out
+    #[arg(long)]
+    pub(crate) no_cctv: bool,
+    #[command(flatten)]
+    pub(crate) view: ViewArgs,
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct WindowArgs {
+    /// A built-in scenario or a path to a TOML file (default: demo)
+    #[arg(default_value = "demo")]
+    pub(crate) scenario: String,
+    /// Controller preset (reference, enhanced)
+    #[arg(long)]
+    pub(crate) controller: Option<String>,
+    /// Quit after this many seconds of wall time and print the frame rate and the
+    /// simulation's drift against wall time (the `--bench` report)
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) bench: Option<f64>,
+    /// Samples per pixel of the 3-D view, 4 (MSAA) or 1 (default: 4 on a GPU, 1 on a software renderer)
+    #[arg(long, value_parser = parse_msaa)]
+    pub(crate) msaa: Option<u32>,
+    /// Open the instructor station (faults, sea state, alarm log); `I` toggles it
+    #[arg(long)]
+    pub(crate) instructor: bool,
+    /// Record nothing (by default every session is recorded into recordings/DATE-SCENARIO.jsonl)
+    #[arg(long)]
+    pub(crate) no_record: bool,
+    /// Take over from a recording: its session, rebuilt exactly as it was at
+    /// `--at`, goes on live (recorded into a new file that references it)
+    #[arg(long, value_name = "RECORDING")]
+    pub(crate) take_over: Option<PathBuf>,
+    /// The time to take over at, s (default: where the recording ends)
+    #[arg(long, requires = "take_over")]
+    pub(crate) at: Option<f64>,
+    /// Play a recording back with a timeline: play, pause, speed, seek (the
+    /// alarms marked on it), and "Take over" to go on live from any moment
+    #[arg(long, value_name = "RECORDING", conflicts_with = "take_over")]
+    pub(crate) replay: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) view: ViewArgs,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct SweepArgs {
+    /// A sweep file (or the built-in `standard`); or `merge` followed by shard folders
+    #[arg(required = true, num_args = 1..)]
+    pub(crate) inputs: Vec<String>,
+    /// Output folder
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    /// Worker threads (default: every core)
+    #[arg(long)]
+    pub(crate) jobs: Option<usize>,
+    /// Run the K-th of N deterministic slices (default: from SLURM_ARRAY_TASK_ID /
+    /// SLURM_ARRAY_TASK_COUNT or JOB_COMPLETION_INDEX / JOB_COMPLETIONS when set)
+    #[arg(long)]
+    pub(crate) shard: Option<String>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct CompareArgs {
+    /// A built-in scenario or a path to a TOML file
+    pub(crate) scenario: String,
+    /// Output folder (default: out/SCENARIO-compare)
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Simulated time, s (default: the scenario's)
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) duration: Option<f64>,
+    /// Presets to compare, comma-separated
+    #[arg(long, value_delimiter = ',', default_value = "reference,enhanced")]
+    pub(crate) presets: Vec<String>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct RunArgs {
+    /// A built-in scenario (slew-test, luff-test, telescope-test, amc, amc-loaded,
+    /// amc-contact, bumper, amc-irregular) or a path to a TOML file
+    pub(crate) scenario: String,
+    /// Controller preset (reference, enhanced), overriding the scenario's
+    #[arg(long)]
+    pub(crate) controller: Option<String>,
+    /// Output folder (default: out/SCENARIO)
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Simulated time, s (default: the scenario's)
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) duration: Option<f64>,
+    /// Fixed step, s (default: the parameter file's)
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) dt: Option<f64>,
+    /// Trace rows per simulated second
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    pub(crate) sample_hz: f64,
+    /// Write no PNG plots (trace and summary only)
+    #[arg(long)]
+    pub(crate) no_plots: bool,
+    /// Record the session's live actions into FILE (a `gangway-recording`)
+    #[arg(long)]
+    pub(crate) record: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct ReplayArgs {
+    /// A recording (`run --record` or the window's `recordings/`)
+    pub(crate) file: PathBuf,
+    /// Output folder (default: out/SCENARIO-replay)
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Replay even if the URDF or parameter file differs from the recording's (with a warning)
+    #[arg(long)]
+    pub(crate) force: bool,
+    /// Write no PNG plots (trace and summary only)
+    #[arg(long)]
+    pub(crate) no_plots: bool,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct PassiveArgs {
+    /// Simulated time, s
+    #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
+    pub(crate) duration: f64,
+    /// Print interval, s
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub(crate) every: f64,
+    /// Vessel motion: the spec's reference regular motion, an irregular sea, or none
+    #[arg(long, value_enum, default_value_t = Sea::Regular)]
+    pub(crate) sea: Sea,
+    /// Significant wave height of the irregular sea, m
+    #[arg(long, default_value_t = 2.5, allow_negative_numbers = true)]
+    pub(crate) hs: f64,
+    /// Peak period of the irregular sea, s
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+    pub(crate) tp: f64,
+    /// Wave heading (towards, from the bow axis), deg; 180 = head seas
+    #[arg(long, default_value_t = 180.0, allow_negative_numbers = true)]
+    pub(crate) heading: f64,
+    /// Random seed of the irregular sea
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Joint values: slew (deg), luff (deg), telescope (m); default: the AMC pose
+    #[arg(long, num_args = 3, value_names = ["SLEW_DEG", "LUFF_DEG", "TELESCOPE_M"], default_values_t = [0.0, 0.0, 1.5], allow_negative_numbers = true)]
+    pub(crate) joints: Vec<f64>,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Sea {
+    Regular,
+    Irregular,
+    Still,
+}

@@ -1,0 +1,269 @@
+//! The README and the book (`docs/`, an mdBook) hold together without mdbook:
+//! `SUMMARY.md` lists every page and every page it lists exists; every
+//! relative link and image of the README and the book resolves to a file of
+//! the repository; every `gangway-sim …` command they give names a real
+//! command with options it has; and the README's headless tour runs as
+//! written.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+const BIN: &str = env!("CARGO_BIN_EXE_gangway-sim");
+
+/// Every Markdown page of the book, relative to `docs/src`.
+fn book_pages() -> Vec<PathBuf> {
+    fn walk(dir: &Path, base: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).expect("docs/src reads").flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, base, out);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                out.push(p.strip_prefix(base).expect("under docs/src").to_path_buf());
+            }
+        }
+    }
+    let base = Path::new(ROOT).join("docs/src");
+    let mut out = Vec::new();
+    walk(&base, &base, &mut out);
+    out.sort();
+    out
+}
+
+/// The README and every book page: (path from the root, text).
+fn documents() -> Vec<(PathBuf, String)> {
+    let mut docs = vec![PathBuf::from("README.md")];
+    docs.extend(book_pages().into_iter().map(|p| Path::new("docs/src").join(p)));
+    docs.into_iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(Path::new(ROOT).join(&p)).expect("reads");
+            (p, text)
+        })
+        .collect()
+}
+
+/// The text with fenced code blocks blanked (a link there is code, not a link).
+fn outside_fences(text: &str) -> String {
+    let mut fenced = false;
+    text.lines()
+        .map(|l| {
+            if l.trim_start().starts_with("```") {
+                fenced = !fenced;
+                return "";
+            }
+            if fenced {
+                ""
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The targets of the Markdown links and images `[text](target)` in `text`.
+fn link_targets(text: &str) -> Vec<String> {
+    let text = outside_fences(text);
+    let mut out = Vec::new();
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("](") {
+        rest = &rest[i + 2..];
+        if let Some(end) = rest.find(')') {
+            out.push(rest[..end].trim().to_string());
+            rest = &rest[end..];
+        }
+    }
+    out
+}
+
+#[test]
+fn the_summary_lists_every_page_and_only_pages_that_exist() {
+    let summary = std::fs::read_to_string(Path::new(ROOT).join("docs/src/SUMMARY.md")).expect("SUMMARY.md");
+    assert!(
+        std::fs::read_to_string(Path::new(ROOT).join("docs/book.toml")).is_ok_and(|t| t.contains("[book]")),
+        "docs/book.toml describes the book"
+    );
+    let listed: BTreeSet<PathBuf> = link_targets(&summary).iter().map(PathBuf::from).collect();
+    for p in &listed {
+        assert!(
+            Path::new(ROOT).join("docs/src").join(p).is_file(),
+            "SUMMARY.md lists {}, which is not there",
+            p.display()
+        );
+    }
+    let pages: BTreeSet<PathBuf> = book_pages()
+        .into_iter()
+        .filter(|p| p != Path::new("SUMMARY.md"))
+        .collect();
+    let unlisted: Vec<_> = pages.difference(&listed).collect();
+    assert!(unlisted.is_empty(), "pages SUMMARY.md does not list: {unlisted:?}");
+}
+
+#[test]
+fn every_relative_link_resolves() {
+    let mut broken = Vec::new();
+    let mut checked = 0;
+    for (doc, text) in documents() {
+        let dir = doc.parent().unwrap_or(Path::new(""));
+        for target in link_targets(&text) {
+            let file = target.split('#').next().unwrap_or("").to_string();
+            if file.is_empty() || file.contains("://") || file.starts_with("mailto:") {
+                continue;
+            }
+            checked += 1;
+            if !Path::new(ROOT).join(dir).join(&file).exists() {
+                broken.push(format!("{}: ({target})", doc.display()));
+            }
+        }
+    }
+    assert!(checked > 30, "only {checked} links found: is the link reader broken?");
+    assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
+}
+
+/// The commands the documents give: `gangway-sim ARGS…` or
+/// `cargo run --release -- ARGS…`, in inline code or a code block, as the
+/// argument words after the program.
+fn documented_commands() -> Vec<(PathBuf, Vec<String>)> {
+    let mut out = Vec::new();
+    for (doc, text) in documents() {
+        let mut spans: Vec<String> = Vec::new();
+        let mut fenced = false;
+        for line in text.lines() {
+            // the lines of fenced and indented code blocks
+            if line.trim_start().starts_with("```") {
+                fenced = !fenced;
+            } else if fenced || line.starts_with("    ") {
+                spans.push(line.trim().to_string());
+            }
+            // inline code spans
+            let mut parts = line.split('`');
+            parts.next();
+            while let (Some(code), _) = (parts.next(), parts.next()) {
+                spans.push(code.to_string());
+            }
+        }
+        for s in spans {
+            for prefix in ["gangway-sim ", "cargo run --release -- "] {
+                if let Some(args) = s.strip_prefix(prefix) {
+                    let words: Vec<String> = args.split_whitespace().map(String::from).collect();
+                    if !words.is_empty() {
+                        out.push((doc.clone(), words));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `gangway-sim [SUB] --help`.
+fn help(sub: &[&str]) -> String {
+    let out = Command::new(BIN)
+        .args(sub)
+        .arg("--help")
+        .output()
+        .expect("the binary runs");
+    assert!(out.status.success(), "{sub:?} --help fails");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn every_documented_command_names_a_real_command_and_real_options() {
+    let top = help(&[]);
+    let commands: BTreeSet<String> = top
+        .split("Commands:")
+        .nth(1)
+        .expect("a command list")
+        .split("Options:")
+        .next()
+        .unwrap_or("")
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .collect();
+    let mut helps: BTreeMap<Vec<String>, String> = BTreeMap::new();
+    let mut wrong = Vec::new();
+    let found = documented_commands();
+    assert!(
+        found.len() >= 15,
+        "only {} commands found in the documents",
+        found.len()
+    );
+    for (doc, words) in found {
+        // the global options come before the command
+        let mut i = 0;
+        while words.get(i).is_some_and(|w| w == "--urdf" || w == "--params") {
+            i += 2;
+        }
+        // a placeholder (`COMMAND`, `[SCENARIO]`) is not a command
+        let Some(sub) = words
+            .get(i)
+            .filter(|w| !w.starts_with('[') && !w.starts_with('-') && w.chars().any(|c| c.is_lowercase()))
+        else {
+            continue;
+        };
+        if !commands.contains(sub) {
+            wrong.push(format!("{}: `{}`: no command {sub}", doc.display(), words.join(" ")));
+            continue;
+        }
+        let mut path = vec![sub.clone()];
+        if sub == "sweep" && words.get(i + 1).is_some_and(|w| w == "merge") {
+            path.push("merge".into());
+        }
+        let text = helps
+            .entry(path.clone())
+            .or_insert_with(|| help(&path.iter().map(String::as_str).collect::<Vec<_>>()));
+        for w in &words[i + 1..] {
+            let flag = w.trim_matches(|c| c == '[' || c == ']' || c == ',' || c == '.' || c == ')');
+            let flag = flag.split('=').next().unwrap_or(flag);
+            if flag.starts_with("--") && flag.len() > 2 && !text.contains(flag) {
+                wrong.push(format!("{}: `{}`: {sub} has no {flag}", doc.display(), words.join(" ")));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "documented commands that do not exist:\n{}",
+        wrong.join("\n")
+    );
+}
+
+/// The README's headless tour, run as written (the window and the
+/// exercise need a display and are run by `tests/window_xvfb.rs`; the sweep
+/// and the scoring of a recording are checked for their options above).
+#[test]
+fn the_readmes_headless_tour_runs_as_written() {
+    let readme = std::fs::read_to_string(Path::new(ROOT).join("README.md")).expect("README");
+    let dir = std::env::temp_dir().join(format!("gangway-docs-tour-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a folder");
+    let mut ran = 0;
+    for line in readme.lines() {
+        let Some(args) = line.strip_prefix("    cargo run --release -- ") else {
+            continue;
+        };
+        let words: Vec<&str> = args.split_whitespace().collect();
+        if !matches!(words.first(), Some(&"run") | Some(&"compare")) {
+            continue;
+        }
+        let out = Command::new(BIN)
+            .args(&words)
+            .current_dir(&dir)
+            .output()
+            .expect("the binary runs");
+        assert!(
+            out.status.success(),
+            "`{args}` failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let folder = words.iter().skip_while(|w| **w != "--out").nth(1).expect("an --out");
+        assert!(dir.join(folder).is_dir(), "`{args}` wrote no {folder}");
+        ran += 1;
+    }
+    assert!(
+        dir.join("out/amc/trace.csv").is_file() && dir.join("out/amc/summary.json").is_file(),
+        "the tour's run writes its trace and summary where the README says"
+    );
+    assert!(ran >= 2, "the README's tour has a run and a compare");
+    let _ = std::fs::remove_dir_all(&dir);
+}
