@@ -119,7 +119,7 @@ fn one_second(mut s: gangway_sim::Session) -> gangway_sim::Session {
     s
 }
 
-/// Issue 12's figure per built-in closed-loop scenario and preset: one
+/// The speed of each built-in closed-loop scenario and preset: one
 /// simulated second through a `Session` (the scenario's events, the monitor,
 /// the safety system), 5 s into the run.
 fn scenarios(c: &mut Criterion) {

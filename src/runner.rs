@@ -166,7 +166,7 @@ pub fn run_with(
     let trace_path = out.join("trace.csv");
     let file = std::fs::File::create(&trace_path).map_err(|e| output_error(&trace_path, e))?;
     let trace = TraceWriter::new(file).map_err(|e| output_error(&trace_path, e))?;
-    let steps = (duration / dt).round() as u64;
+    let steps = session.step_at(duration);
     let mut rows = RunRows {
         trace,
         trace_path: &trace_path,

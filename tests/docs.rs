@@ -43,21 +43,23 @@ fn documents() -> Vec<(PathBuf, String)> {
         .collect()
 }
 
+/// Each line of `text` with whether it is inside a fenced code block (the
+/// fence lines themselves count as inside).
+fn fenced_lines(text: &str) -> impl Iterator<Item = (&str, bool)> {
+    let mut fenced = false;
+    text.lines().map(move |l| {
+        if l.trim_start().starts_with("```") {
+            fenced = !fenced;
+            return (l, true);
+        }
+        (l, fenced)
+    })
+}
+
 /// The text with fenced code blocks blanked (a link there is code, not a link).
 fn outside_fences(text: &str) -> String {
-    let mut fenced = false;
-    text.lines()
-        .map(|l| {
-            if l.trim_start().starts_with("```") {
-                fenced = !fenced;
-                return "";
-            }
-            if fenced {
-                ""
-            } else {
-                l
-            }
-        })
+    fenced_lines(text)
+        .map(|(l, fenced)| if fenced { "" } else { l })
         .collect::<Vec<_>>()
         .join("\n")
 }
@@ -128,12 +130,9 @@ fn documented_commands() -> Vec<(PathBuf, Vec<String>)> {
     let mut out = Vec::new();
     for (doc, text) in documents() {
         let mut spans: Vec<String> = Vec::new();
-        let mut fenced = false;
-        for line in text.lines() {
+        for (line, fenced) in fenced_lines(&text) {
             // the lines of fenced and indented code blocks
-            if line.trim_start().starts_with("```") {
-                fenced = !fenced;
-            } else if fenced || line.starts_with("    ") {
+            if (fenced && !line.trim_start().starts_with("```")) || line.starts_with("    ") {
                 spans.push(line.trim().to_string());
             }
             // inline code spans

@@ -188,7 +188,7 @@ impl SimThread {
         };
         match cmd {
             Command::Seek(t_s) => {
-                let step = (t_s.max(0.0) / self.session.dt_s()).round() as u64;
+                let step = self.session.step_at(*t_s);
                 match p.seek(step) {
                     Ok(s) => {
                         self.session = s;

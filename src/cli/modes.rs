@@ -47,10 +47,8 @@ pub(crate) fn run(cli: &Cli, a: &ModesArgs) -> Result<()> {
         controller: a.controller.clone(),
     };
     let mut session = gangway_sim::Session::load(scenario, &super::headless::source(cli), &opts)?;
-    let dt = session.dt_s();
-    let period_steps = (session.rig().control_period_s() / dt).round() as u64;
     // to the first control update at or after the time asked for
-    let period_steps = period_steps.max(1);
+    let period_steps = session.step_at(session.rig().control_period_s()).max(1);
     let until = session.step_at(a.at).div_ceil(period_steps) * period_steps;
     session
         .run(until, &mut [])

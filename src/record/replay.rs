@@ -2,7 +2,7 @@
 //! check of its checkpoints, and a headless replay with an observer.
 
 use super::{Record, RecordError, Recording};
-use crate::session::{Ended, Flow, Session, Sink};
+use crate::session::{Flow, Session, Sink};
 use thiserror::Error;
 
 impl Recording {
@@ -226,13 +226,12 @@ impl Recording {
         let steps = self.end_step.unwrap_or_else(|| session.step_at(duration_s));
         let mut due = self.records_due();
         let mut observed = Observed { applied, on: &mut on };
-        let ended = session.run(steps, &mut [&mut due, &mut observed]);
-        match ended {
-            Ok(Ended::Reached | Ended::Stopped) => Ok(()),
-            Err(source) => Err(ReplayError::Step {
+        session
+            .run(steps, &mut [&mut due, &mut observed])
+            .map(|_| ())
+            .map_err(|source| ReplayError::Step {
                 path: path.into(),
                 source: Box::new(source),
-            }),
-        }
+            })
     }
 }
