@@ -13,7 +13,6 @@ pub mod dynamics;
 pub mod exercise;
 pub mod hydraulics;
 pub mod integrator;
-pub mod intern;
 pub mod kinematics;
 pub mod model;
 pub mod param_ranges;

@@ -5,6 +5,7 @@ use clap::Parser;
 use gangway_sim::kinematics::JointVector;
 use gangway_sim::scene::Scene;
 use gangway_sim::vessel::{IrregularConfig, RegularConfig, VesselConfig};
+#[cfg(feature = "gui")]
 use std::path::PathBuf;
 
 /// `println!` for the command's output that ends the process quietly when
@@ -34,7 +35,9 @@ mod modes;
 #[path = "cli/training.rs"]
 mod training;
 use args::*;
-use headless::{compare, replay, run_scenario, source, sweep};
+#[cfg(feature = "gui")]
+use headless::source;
+use headless::{compare, replay, run_scenario, sweep};
 
 fn main() {
     if let Err(e) = run(Cli::parse()) {

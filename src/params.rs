@@ -99,42 +99,13 @@ impl Params {
         Ok(params)
     }
 
+    /// The tables' rules between fields (each number's range is checked
+    /// against the range table before).
     fn validate(&self, file: &str) -> Result<(), ParamsError> {
         let mut c = Checker::new("");
         c.nested(self.hydraulics.validate());
         c.nested(self.control.validate());
         c.nested(self.safety.validate());
-        c.above_up_to("simulation.dt_s", self.simulation.dt_s, 0.0, DT_MAX_S, "s");
-        c.check(
-            "environment.gravity_m_s2",
-            self.environment.gravity_m_s2,
-            self.environment.gravity_m_s2 >= 0.0,
-            "gravity must not be negative",
-        );
-        c.check(
-            "actuators.slew_gear_ratio",
-            self.actuators.slew_gear_ratio,
-            self.actuators.slew_gear_ratio > 0.0,
-            "the gear ratio must be positive",
-        );
-        c.check(
-            "actuators.tele_cyl_shortest_m",
-            self.actuators.tele_cyl_shortest_m,
-            self.actuators.tele_cyl_shortest_m > 0.0,
-            "a cylinder length must be positive",
-        );
-        c.check(
-            "contact.stiffness_n_m",
-            self.contact.stiffness_n_m,
-            self.contact.stiffness_n_m > 0.0,
-            "the bumper stiffness must be positive",
-        );
-        c.check(
-            "contact.damping_n_s_m",
-            self.contact.damping_n_s_m,
-            self.contact.damping_n_s_m >= 0.0,
-            "damping must not be negative",
-        );
         c.finish().map_err(|source| ParamsError::Invalid {
             file: file.to_string(),
             source,

@@ -12,6 +12,7 @@
 //! checkpoints are not trusted, and [`Playback::notice`] says so.
 
 use crate::record::{Record, Recording, RecordsDue, ReplayError};
+use crate::safety::{Level, LogEvent, LogSeverity, LogSubject, TrafficLight};
 use crate::session::{Chain, Ended, Flow, Session, Sink};
 
 pub use crate::record::CHECKPOINT_EVERY_S;
@@ -28,8 +29,8 @@ enum Source {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mark {
     pub t_s: f64,
-    /// `prealarm`, `alarm`, `action`, or a state (`lift_off`, `estop`, …).
-    pub severity: String,
+    /// The colour of the mark: the level raised, or the state gone to.
+    pub light: TrafficLight,
     pub text: String,
 }
 
@@ -72,10 +73,14 @@ fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<boo
 /// The marks of the log entries `s` made since `seen`.
 fn mark(marks: &mut Vec<Mark>, s: &Session, seen: &mut u64) {
     for e in s.rig().safety.log_since(seen) {
-        if e.event == "raise" || e.event == "escalate" || e.event == "state" {
+        if e.event.is_new_alarm() || e.event == LogEvent::State {
             marks.push(Mark {
                 t_s: e.t_s,
-                severity: if e.event == "state" { e.name } else { e.severity }.to_string(),
+                light: match (e.name, e.severity) {
+                    (LogSubject::State(state), _) => state.light(),
+                    (_, LogSeverity::Level(Level::Prealarm)) => TrafficLight::Yellow,
+                    _ => TrafficLight::Red,
+                },
                 text: format!("{} {}", e.event, e.name),
             });
         }

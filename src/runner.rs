@@ -5,7 +5,7 @@
 use crate::params::DT_MAX_S;
 use crate::plot::{plot_panels, Panel, PlotError};
 use crate::scenario::Scenario;
-use crate::session::{Chain, Ended, Flow, Session, SessionError, SessionOptions, Sink};
+use crate::session::{Chain, Ended, Flow, RunStatus, Session, SessionError, SessionOptions, Sink};
 use crate::sim::{Sample, SimError};
 use crate::trace::plots::PNG_PLOTS;
 use crate::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
@@ -197,9 +197,9 @@ pub fn run_with(
     rows.trace.flush().map_err(|e| output_error(&trace_path, e))?;
     let RunRows { summary, samples, .. } = rows;
     let status = match &outcome {
-        Ok(()) => "completed".to_string(),
-        Err(RunError::Interrupted(_)) => "interrupted".to_string(),
-        Err(e) => format!("error: {e}"),
+        Ok(()) => RunStatus::Completed,
+        Err(RunError::Interrupted(_)) => RunStatus::Interrupted,
+        Err(e) => RunStatus::Error(e.to_string()),
     };
     let net = &session.rig().plant.net;
     let summary = summary.finish(RunInfo {

@@ -5,7 +5,7 @@ use crate::control::{Mode, MruConfig};
 use crate::safety::{Fault, FaultKind};
 use crate::session::{Action, Axis, FORCE_TARGET_RANGE_N};
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
-use crate::vessel::VesselConfig;
+use crate::vessel::{VesselConfig, SEA_LIMITS};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -240,8 +240,6 @@ pub const TIP_LOAD_MAX_KG: f64 = 1000.0;
 pub const TIP_VEL_MAX_M_S: f64 = 1.0;
 /// The joystick smoothing a scenario may set, s.
 pub const JOYSTICK_TAU_MAX_S: f64 = 5.0;
-/// The largest Hs, m (as `vessel.hs_m` allows).
-pub const HS_MAX_M: f64 = 20.0;
 
 impl Scenario {
     /// Every field's range (the initial joints are checked against the loaded
@@ -311,7 +309,7 @@ impl Scenario {
                     matches!(self.vessel, VesselConfig::Irregular(_)),
                     "an Hs change needs an irregular sea (vessel.kind = \"irregular\")",
                 );
-                c.within(&key("hs_m"), h, 0.0, HS_MAX_M, "m");
+                SEA_LIMITS.check_hs(&mut c, &key("hs_m"), h);
             }
             for (f, v) in [("tp_s", e.tp_s), ("heading_deg", e.heading_deg)] {
                 if let Some(v) = v {
@@ -324,7 +322,7 @@ impl Scenario {
                 }
             }
             if let Some(t) = e.tp_s {
-                c.within(&key("tp_s"), t, 2.0, 30.0, "s");
+                SEA_LIMITS.check_tp(&mut c, &key("tp_s"), t);
             }
             if let Some(r) = e.hs_ramp_s {
                 c.within(&key("hs_ramp_s"), r, 0.0, self.duration_s, "s (at most the run)");

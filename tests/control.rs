@@ -10,6 +10,7 @@ use gangway_sim::hydraulics::Orifice;
 use gangway_sim::runner::{run, RunOptions, Summary};
 use gangway_sim::scenario::Scenario;
 use gangway_sim::scene::Scene;
+use gangway_sim::session::RunStatus;
 use gangway_sim::sim::{Rig, SimOptions};
 use gangway_sim::vessel::{RegularConfig, VesselConfig, VesselState};
 use nalgebra::Vector3;
@@ -37,7 +38,7 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(s.status, "completed");
+    assert_eq!(s.status, RunStatus::Completed);
     assert_eq!(s.controller, preset);
     s
 }
@@ -335,10 +336,11 @@ fn with_the_safety_system_the_same_push_lifts_off_before_the_end_stop() {
         );
     }
     let log = r.safety.log();
-    let lift = log.iter().find(|e| e.name == "lift_off").expect("lifted off");
+    let lift = log.iter().find(|e| e.name.name() == "lift_off").expect("lifted off");
     // stroke usage passed its alarm limit first; the countdown or the hard limit ended it
     assert!(
-        log.iter().any(|e| e.name == "telescope_stroke" && e.t_s <= lift.t_s),
+        log.iter()
+            .any(|e| e.name.name() == "telescope_stroke" && e.t_s <= lift.t_s),
         "{log:?}"
     );
     assert!(
@@ -596,5 +598,5 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(s.refusals.len(), 1, "{:?}", s.refusals);
     assert!(s.refusals[0].contains("t = 0.500 s") && s.refusals[0].contains("bumper mode refused"));
-    assert_eq!(s.status, "completed");
+    assert_eq!(s.status, RunStatus::Completed);
 }

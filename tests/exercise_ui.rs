@@ -8,6 +8,7 @@ use egui_kittest::Harness;
 use gangway_sim::control::Mode;
 use gangway_sim::exercise::live::{ExerciseView, LiveExercise};
 use gangway_sim::exercise::Exercise;
+use gangway_sim::safety::TrafficLight;
 use gangway_sim::scene::SceneSource;
 use gangway_sim::session::{Action, Session, SessionOptions};
 use gangway_sim::ui::{draw, Command, History, Status, UiState, VesselChoice};
@@ -128,12 +129,12 @@ fn the_replay_timeline_plays_marks_its_alarms_and_takes_over() {
         marks: vec![
             Mark {
                 t_s: 12.0,
-                severity: "prealarm".into(),
+                light: TrafficLight::Yellow,
                 text: "raise sea_state".into(),
             },
             Mark {
                 t_s: 30.0,
-                severity: "alarm".into(),
+                light: TrafficLight::Red,
                 text: "escalate tip_excursion".into(),
             },
         ],

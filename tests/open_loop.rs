@@ -5,6 +5,7 @@ use gangway_sim::hydraulics::{Cylinder, BAR, L_MIN};
 use gangway_sim::params::Params;
 use gangway_sim::runner::{run, RunOptions, Summary};
 use gangway_sim::scenario::Scenario;
+use gangway_sim::session::RunStatus;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -98,7 +99,7 @@ fn no_bad_pressures(trace: &Trace) {
 fn telescope_test_speeds_and_relief_pressure() {
     let p = Params::builtin().hydraulics;
     let (summary, trace) = run_scenario("telescope-test", None, "tele");
-    assert_eq!(summary.status, "completed");
+    assert_eq!(summary.status, RunStatus::Completed);
     no_bad_pressures(&trace);
     let (ap, ar) = Cylinder::areas_from_diameters(p.telescope.piston_diameter_m, p.telescope.rod_diameter_m);
     let q = p.telescope.dcv_q_nom_l_min * L_MIN;
@@ -132,7 +133,7 @@ fn telescope_test_speeds_and_relief_pressure() {
 fn luff_test_speeds_and_relief_pressure() {
     let p = Params::builtin().hydraulics;
     let (summary, trace) = run_scenario("luff-test", None, "luff");
-    assert_eq!(summary.status, "completed");
+    assert_eq!(summary.status, RunStatus::Completed);
     no_bad_pressures(&trace);
     let (ap, ar) = Cylinder::areas_from_diameters(p.luff.piston_diameter_m, p.luff.rod_diameter_m);
     let q = p.luff.dcv_q_nom_l_min * L_MIN;
@@ -168,7 +169,7 @@ fn luff_test_speeds_and_relief_pressure() {
 fn slew_test_reaches_about_2_rpm_within_2_s() {
     let p = Params::builtin().hydraulics;
     let (summary, trace) = run_scenario("slew-test", None, "slew");
-    assert_eq!(summary.status, "completed");
+    assert_eq!(summary.status, RunStatus::Completed);
     no_bad_pressures(&trace);
     // nominal: DCV flow through the motor's displacement, through the gear
     let q = p.slew.dcv_q_nom_l_min * L_MIN;

@@ -6,7 +6,7 @@
 //! bad fault entries name their key.
 
 use gangway_sim::control::{Axis, Mode};
-use gangway_sim::safety::{Fault, FaultKind, LogEntry, SafetyState};
+use gangway_sim::safety::{Fault, FaultKind, LogEntry, LogEvent, SafetyState};
 use gangway_sim::scene::SceneSource;
 use gangway_sim::session::{Action, Session, SessionOptions};
 use gangway_sim::Scenario;
@@ -70,7 +70,7 @@ fn run_to(s: &mut Session, until_s: f64, mut on_step: impl FnMut(&mut Session)) 
 /// from 2 ms steps falls a rounding short of its round value).
 fn first(log: &[LogEntry], event: &str, name: &str, after_s: f64) -> Option<f64> {
     log.iter()
-        .find(|e| e.event == event && e.name == name && e.t_s >= after_s - 1e-3)
+        .find(|e| e.event.name() == event && e.name.name() == name && e.t_s >= after_s - 1e-3)
         .map(|e| e.t_s)
 }
 
@@ -143,13 +143,15 @@ fn every_fault(secs: f64) {
             let log = s.rig().safety.log();
             let raised: Vec<&str> = log
                 .iter()
-                .filter(|e| e.event == "raise" && e.t_s >= FAULT_T_S - 1e-3)
-                .map(|e| e.name)
+                .filter(|e| e.event == LogEvent::Raise && e.t_s >= FAULT_T_S - 1e-3)
+                .map(|e| e.name.name())
                 .collect();
             // the stated condition is the first one raised, within its time
-            let first_raise = log.iter().find(|e| e.event == "raise" && e.t_s >= FAULT_T_S - 1e-3);
+            let first_raise = log
+                .iter()
+                .find(|e| e.event == LogEvent::Raise && e.t_s >= FAULT_T_S - 1e-3);
             match (want, first_raise) {
-                (Some((name, within_s)), Some(e)) if e.name == name && e.t_s - FAULT_T_S <= within_s + 1e-3 => {}
+                (Some((name, within_s)), Some(e)) if e.name.name() == name && e.t_s - FAULT_T_S <= within_s + 1e-3 => {}
                 (None, None) => {}
                 _ => failures.push(format!(
                     "{} in {mode}: want {want:?}, got {:?}",
@@ -253,7 +255,7 @@ fn the_countdown_runs_in_full_before_an_automatic_lift_off() {
         lifted - alarm >= countdown - 1e-6,
         "alarm {alarm} s, lift-off {lifted} s"
     );
-    assert!(log.iter().any(|e| e.severity == "lift_off_countdown"));
+    assert!(log.iter().any(|e| e.severity.name() == "lift_off_countdown"));
     lift_off_completes(&mut s, 30.0);
 }
 
@@ -265,8 +267,8 @@ fn a_hard_limit_lifts_off_at_once_and_is_logged() {
     s.apply(Action::SetForceTarget(45_000.0)).expect("set");
     run_to(&mut s, FAULT_T_S + 15.0, |_| {});
     let log = s.rig().safety.log();
-    let entry = log.iter().find(|e| e.name == "lift_off").expect("a lift-off");
-    assert_eq!(entry.severity, "lift_off_hard_limit", "{entry:?}");
+    let entry = log.iter().find(|e| e.name.name() == "lift_off").expect("a lift-off");
+    assert_eq!(entry.severity.name(), "lift_off_hard_limit", "{entry:?}");
     assert!(
         s.sample().contact_force_n < 25_000.0,
         "the force limit was never passed by much"

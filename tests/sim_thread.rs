@@ -7,6 +7,7 @@ use gangway_sim::app::sim_thread::{spawn, SimHandle};
 use gangway_sim::control::Mode;
 use gangway_sim::scenario::Scenario;
 use gangway_sim::ui::{Command, VesselChoice};
+use gangway_sim::Action;
 use std::time::{Duration, Instant};
 
 /// Waits (up to 10 s) until the published status satisfies `ok`.
@@ -48,7 +49,9 @@ fn commands_drive_the_simulation_thread() {
     h.commands.send(Command::Speed(10.0)).unwrap();
     wait_for(&h, "speed", |p| p.status.speed == 4.0);
     // bumper mode half a metre from the platform is refused, with the reason shown
-    h.commands.send(Command::SetMode(Mode::Bumper)).unwrap();
+    h.commands
+        .send(Command::Session(Action::RequestMode(Mode::Bumper)))
+        .unwrap();
     wait_for(&h, "refusal", |p| {
         p.status
             .refusal
@@ -57,7 +60,9 @@ fn commands_drive_the_simulation_thread() {
     });
     assert_eq!(h.latest().status.sample.control.mode, Mode::Amc);
     // preset and joystick
-    h.commands.send(Command::SetPreset("enhanced".into())).unwrap();
+    h.commands
+        .send(Command::Session(Action::SetPreset("enhanced".into())))
+        .unwrap();
     wait_for(&h, "preset", |p| p.status.preset == "enhanced");
     // reset onto another scenario and a still sea: time starts over, the epoch moves on
     let epoch = h.latest().epoch;
@@ -127,7 +132,6 @@ fn a_scenario_file_can_be_reset_to() {
 fn the_window_records_every_live_action_into_its_recordings_folder() {
     use gangway_sim::record::Recording;
     use gangway_sim::safety::{Fault, FaultKind};
-    use gangway_sim::Action;
     let dir = std::env::temp_dir().join(format!("gangway-window-rec-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let h = spawn(
@@ -140,7 +144,9 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
     )
     .unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
-    h.commands.send(Command::Joystick([0.0, 0.2, 0.0])).unwrap();
+    h.commands
+        .send(Command::Session(Action::Joystick([0.0, 0.2, 0.0])))
+        .unwrap();
     h.commands
         .send(Command::Session(Action::InjectFault(Fault::new(FaultKind::PumpTrip))))
         .unwrap();
@@ -205,7 +211,9 @@ fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_s
     // begin, engage AMC, and run at 4x to the end
     h.commands.send(Command::Pause(false)).unwrap();
     h.commands.send(Command::Speed(4.0)).unwrap();
-    h.commands.send(Command::SetMode(Mode::Amc)).unwrap();
+    h.commands
+        .send(Command::Session(Action::RequestMode(Mode::Amc)))
+        .unwrap();
     wait_for(&h, "the objective met", |p| {
         p.status.exercise.as_ref().is_some_and(|e| e.objectives[0].1.is_some())
     });

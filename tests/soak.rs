@@ -7,6 +7,7 @@
 //! one core; the README gives their figures).
 
 use gangway_sim::runner::{run, RunOptions};
+use gangway_sim::session::RunStatus;
 use gangway_sim::trace::Summary;
 use gangway_sim::Scenario;
 use std::sync::atomic::AtomicBool;
@@ -51,7 +52,7 @@ fn peak_rss_kb() -> Option<u64> {
 }
 
 fn check(s: &Summary, duration_s: f64) {
-    assert_eq!(s.status, "completed");
+    assert_eq!(s.status, RunStatus::Completed);
     assert!((s.simulated_s - duration_s).abs() < 1e-6);
     assert_eq!(
         s.unconverged_steps, 0,
@@ -75,7 +76,11 @@ fn check(s: &Summary, duration_s: f64) {
         speed("tele_cyl_vel_m_s")
     );
     // the alarms were logged as they happened (Hs 2.5 m is the in-service limit: a prealarm)
-    assert!(s.alarm_log.iter().any(|e| e.name == "sea_state"), "{:?}", s.alarm_log);
+    assert!(
+        s.alarm_log.iter().any(|e| e.name.name() == "sea_state"),
+        "{:?}",
+        s.alarm_log
+    );
     assert!(s.alarm_log.windows(2).all(|w| w[0].t_s <= w[1].t_s), "in time order");
 }
 

@@ -11,6 +11,7 @@ use crate::render::offscreen::{device, instance, RenderError};
 use crate::render::{CameraPreset, CameraRig, OrbitCamera, Renderer, SceneView, UiPaint};
 use crate::scenario::Scenario;
 use crate::scene::SceneSource;
+use crate::session::Action;
 use crate::ui::{self, Command, History, UiState};
 use crate::vessel::VesselMotion;
 use sim_thread::SimHandle;
@@ -447,7 +448,7 @@ impl Running {
         let axes = self.joystick_axes(published.status.sample.control.mode);
         if axes != self.joystick {
             self.joystick = axes;
-            self.send(Command::Joystick(axes));
+            self.send(Command::Session(Action::Joystick(axes)));
         }
         let mut status = published.status.clone();
         status.fps = self.fps;

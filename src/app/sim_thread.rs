@@ -191,11 +191,6 @@ impl SimThread {
             return;
         }
         let action = match cmd {
-            Command::SetMode(m) => Some(Action::RequestMode(m)),
-            Command::Joystick(axes) => Some(Action::Joystick(axes)),
-            Command::SetPreset(p) => Some(Action::SetPreset(p)),
-            Command::SetGains(g) => Some(Action::SetGains(g)),
-            Command::SetForceTarget(f) => Some(Action::SetForceTarget(f)),
             Command::Session(a) => Some(a),
             Command::Seek(_) | Command::TakeOver => {
                 self.notice = Some("no recording is playing".into());

@@ -170,7 +170,7 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
         assert_eq!(t.session.sample(), original[k], "step {k}");
     }
     // live input is refused while it plays
-    t.handle(Command::Joystick([1.0, 0.0, 0.0]));
+    t.handle(Command::Session(Action::Joystick([1.0, 0.0, 0.0])));
     assert!(t.publish().status.refusal.clone().unwrap().contains("take over"));
     // the end holds
     t.handle(Command::Seek(30.0));

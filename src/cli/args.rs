@@ -1,7 +1,10 @@
 //! The command line as clap reads it: the global options, the commands and
 //! each command's options (their help is what `--help` prints).
 
-use crate::{modes, parse_msaa, training};
+#[cfg(feature = "gui")]
+use crate::parse_msaa;
+use crate::{modes, training};
+#[cfg(feature = "gui")]
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

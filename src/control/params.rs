@@ -107,70 +107,19 @@ impl PresetParams {
             _ => &self.telescope,
         }
     }
-
-    /// Checks every number of the preset; keys are written `prefix.…`.
-    fn check(&self, c: &mut Checker, prefix: &str) {
-        for (name, g) in [
-            ("slew", &self.slew),
-            ("luff", &self.luff),
-            ("telescope", &self.telescope),
-        ] {
-            for (key, x) in [
-                ("k_ff_out", g.k_ff_out),
-                ("k_ff_in", g.k_ff_in),
-                ("k_p", g.k_p),
-                ("k_d", g.k_d),
-                ("k_i", g.k_i),
-                ("k_pf", g.k_pf),
-            ] {
-                c.non_negative(&format!("{prefix}.{name}.{key}"), x);
-            }
-        }
-        c.non_negative(&format!("{prefix}.force_k_f"), self.force_k_f);
-        c.non_negative(&format!("{prefix}.force_k_fi"), self.force_k_fi);
-        c.check(
-            &format!("{prefix}.dead_band_compensation"),
-            self.dead_band_compensation,
-            (0.0..0.5).contains(&self.dead_band_compensation),
-            "must be in [0, 0.5)",
-        );
-        for (key, v) in [
-            ("feedforward_lead_s", self.feedforward_lead_s),
-            ("force_filter_tau_s", self.force_filter_tau_s),
-            ("integral_limit", self.integral_limit),
-            ("pressure_feedback_tau_s", self.pressure_feedback_tau_s),
-        ] {
-            c.within(&format!("{prefix}.{key}"), v, 0.0, 1.0, "");
-        }
-    }
 }
 
 impl ControlParams {
-    /// Checks every value; the first failure names its key.
+    /// The rules the range table cannot state (each number's own range is
+    /// checked against it first); the first failure names its key.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("control");
-        let a = &self.alarms;
-        c.non_negative("alarms.relief_flow_fraction", a.relief_flow_fraction);
-        c.positive("rate_hz", self.rate_hz);
-        c.non_negative("joystick_tau_s", self.joystick_tau_s);
-        c.within("soft_start_s", self.soft_start_s, 0.0, 30.0, "s");
-        c.positive("tip_speed_max_m_s", self.tip_speed_max_m_s);
-        c.non_negative("bumper_engage_distance_m", self.bumper_engage_distance_m);
-        c.positive("force_target_n", self.force_target_n);
-        c.positive("alarms.pressure_high_bar", a.pressure_high_bar);
-        c.non_negative("alarms.end_stop_margin", a.end_stop_margin);
-        c.positive("alarms.force_band_fraction", a.force_band_fraction);
-        c.non_negative("alarms.force_band_settle_s", a.force_band_settle_s);
-        c.positive("alarms.force_max_n", a.force_max_n);
         c.check_shown(
             "default_preset",
             &self.default_preset,
             self.presets.contains_key(&self.default_preset),
             "names no preset in [control.presets]",
         );
-        for (name, p) in &self.presets {
-            p.check(&mut c, &format!("presets.{name}"));
-        }
         c.finish()
     }
 }

@@ -121,90 +121,25 @@ pub enum CbvSides {
 }
 
 impl HydraulicParams {
-    /// Every range check; the first failure names its key.
+    /// The rules between fields (each number's own range is checked against
+    /// the range table first); the first failure names its key.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("");
-        let f = &self.fluid;
-        c.pos("hydraulics.fluid.density_kg_m3", f.density_kg_m3);
-        c.pos("hydraulics.fluid.bulk_modulus_pa", f.bulk_modulus_pa);
-        c.pos("hydraulics.fluid.viscosity_cst", f.viscosity_cst);
-        c.pos("hydraulics.fluid.tank_pressure_bar", f.tank_pressure_bar);
-        c.pos("hydraulics.fluid.valve_dp_nom_bar", f.valve_dp_nom_bar);
-        c.pos("hydraulics.fluid.orifice_laminar_dp_bar", f.orifice_laminar_dp_bar);
-        c.pos("hydraulics.fluid.cavitation_knee_bar", f.cavitation_knee_bar);
-        c.pos("hydraulics.fluid.initial_low_bar", f.initial_low_bar);
-        let p = &self.pump;
-        c.pos("hydraulics.pump.displacement_cm3_rev", p.displacement_cm3_rev);
-        c.pos("hydraulics.pump.speed_rpm", p.speed_rpm);
-        c.pos("hydraulics.pump.p_set_bar", p.p_set_bar);
-        c.pos("hydraulics.pump.dp_dev_bar", p.dp_dev_bar);
-        c.check(
-            "hydraulics.pump.efficiency",
-            p.efficiency,
-            p.efficiency > 0.0 && p.efficiency <= 1.0,
-            "an efficiency must be in (0, 1]",
-        );
-        for (name, pipe) in [
-            ("pressure_pipe", &self.pressure_pipe),
-            ("return_pipe", &self.return_pipe),
-        ] {
-            c.pos(&format!("hydraulics.{name}.length_m"), pipe.length_m);
-            c.pos(&format!("hydraulics.{name}.diameter_m"), pipe.diameter_m);
-            c.non_negative(&format!("hydraulics.{name}.roughness_m"), pipe.roughness_m);
-        }
-        let s = &self.slew;
-        let k = |n: &str| format!("hydraulics.slew.{n}");
-        c.pos(&k("pcv_q_nom_l_min"), s.pcv_q_nom_l_min);
-        c.pos(&k("pcv_dp_set_bar"), s.pcv_dp_set_bar);
-        c.pos(&k("dcv_q_nom_l_min"), s.dcv_q_nom_l_min);
-        c.dead_band(&k("dcv_dead_band"), s.dcv_dead_band);
-        c.pos(&k("relief_q_nom_l_min"), s.relief_q_nom_l_min);
-        c.pos(&k("relief_crack_bar"), s.relief_crack_bar);
-        c.pos(&k("motor_displacement_cm3_rev"), s.motor_displacement_cm3_rev);
-        c.pos(&k("motor_inertia_kg_m2"), s.motor_inertia_kg_m2);
-        c.non_negative(&k("motor_viscous_nm_s_rad"), s.motor_viscous_nm_s_rad);
-        c.non_negative(&k("motor_leakage_l_min_bar"), s.motor_leakage_l_min_bar);
-        c.non_negative(&k("static_friction_bar"), s.static_friction_bar);
-        c.non_negative(&k("pressure_friction"), s.pressure_friction);
-        c.pos(&k("smoothing_speed_rad_s"), s.smoothing_speed_rad_s);
-        c.pos(&k("node_volume_l"), s.node_volume_l);
-        c.pos(&k("hose_volume_l"), s.hose_volume_l);
+        let (f, p) = (&self.fluid, &self.pump);
         for (name, cc) in [("luff", &self.luff), ("telescope", &self.telescope)] {
             let k = |n: &str| format!("hydraulics.{name}.{n}");
-            c.pos(&k("pcv_q_nom_l_min"), cc.pcv_q_nom_l_min);
-            c.pos(&k("pcv_dp_set_bar"), cc.pcv_dp_set_bar);
-            c.pos(&k("dcv_q_nom_l_min"), cc.dcv_q_nom_l_min);
-            c.dead_band(&k("dcv_dead_band"), cc.dcv_dead_band);
-            c.pos(&k("cbv_q_nom_l_min"), cc.cbv_q_nom_l_min);
-            c.non_negative(&k("cbv_crack_bar"), cc.cbv_crack_bar);
             c.check(
                 &k("cbv_crack_bar"),
                 cc.cbv_crack_bar,
                 cc.cbv_crack_bar < cc.cbv_full_bar,
                 "the crack pressure must be below the full-open pressure (cbv_full_bar)",
             );
-            c.pos(&k("cbv_pilot_tau_s"), cc.cbv_pilot_tau_s);
-            c.pos(&k("check_q_nom_l_min"), cc.check_q_nom_l_min);
-            c.pos(&k("check_full_open_bar"), cc.check_full_open_bar);
-            c.pos(&k("relief_q_nom_l_min"), cc.relief_q_nom_l_min);
-            c.pos(&k("relief_crack_bar"), cc.relief_crack_bar);
-            c.pos(&k("piston_diameter_m"), cc.piston_diameter_m);
-            c.pos(&k("rod_diameter_m"), cc.rod_diameter_m);
             c.check(
                 &k("rod_diameter_m"),
                 cc.rod_diameter_m,
                 cc.rod_diameter_m < cc.piston_diameter_m,
                 "the rod must be thinner than the piston (a zero annulus area)",
             );
-            c.pos(&k("inlet_q_factor"), cc.inlet_q_factor);
-            c.non_negative(&k("static_friction_bar"), cc.static_friction_bar);
-            c.non_negative(&k("pressure_friction"), cc.pressure_friction);
-            c.pos(&k("smoothing_speed_m_s"), cc.smoothing_speed_m_s);
-            c.pos(&k("end_stop_stiffness_n_m"), cc.end_stop_stiffness_n_m);
-            c.non_negative(&k("end_stop_damping_n_s_m"), cc.end_stop_damping_n_s_m);
-            c.pos(&k("node_volume_l"), cc.node_volume_l);
-            c.pos(&k("hose_volume_l"), cc.hose_volume_l);
-            c.pos(&k("dead_volume_l"), cc.dead_volume_l);
         }
         // a relief set above the pump's compensator never opens: the pump
         // limits the pressure first, and the relief protects nothing
@@ -237,25 +172,5 @@ impl HydraulicParams {
             "the precharge must be below the pump setting (pump.p_set_bar), or the accumulator never takes oil",
         );
         c.finish()
-    }
-}
-
-/// The hydraulic tables' own rules on top of the shared checker.
-trait HydraulicChecks {
-    fn pos(&mut self, key: &str, v: f64);
-    fn dead_band(&mut self, key: &str, v: f64);
-}
-
-impl HydraulicChecks for Checker {
-    fn pos(&mut self, key: &str, v: f64) {
-        self.check(
-            key,
-            v,
-            v > 0.0,
-            "must be positive (a zero area, volume, flow or pressure setting makes no circuit)",
-        );
-    }
-    fn dead_band(&mut self, key: &str, v: f64) {
-        self.check(key, v, (0.0..1.0).contains(&v), "a dead band must lie in [0, 1)");
     }
 }

@@ -18,6 +18,30 @@ pub struct KeyRange {
     pub reason: &'static str,
 }
 
+/// `lo ≤ v ≤ hi`.
+const fn closed(pattern: &'static str, lo: f64, hi: f64, unit: &'static str, reason: &'static str) -> KeyRange {
+    KeyRange {
+        pattern,
+        lo,
+        hi,
+        open: (false, false),
+        unit,
+        reason,
+    }
+}
+
+/// `lo < v ≤ hi`: a quantity that must be positive.
+const fn pos(pattern: &'static str, lo: f64, hi: f64, unit: &'static str, reason: &'static str) -> KeyRange {
+    KeyRange {
+        pattern,
+        lo,
+        hi,
+        open: (true, false),
+        unit,
+        reason,
+    }
+}
+
 mod table;
 pub use table::RANGES;
 

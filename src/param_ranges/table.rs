@@ -1,30 +1,8 @@
 //! The range table: every key pattern of the parameter file with its range,
 //! its unit and the reason for its bounds.
 
-use super::KeyRange;
-
-const fn closed(pattern: &'static str, lo: f64, hi: f64, unit: &'static str, reason: &'static str) -> KeyRange {
-    KeyRange {
-        pattern,
-        lo,
-        hi,
-        open: (false, false),
-        unit,
-        reason,
-    }
-}
-
-/// `lo < v ≤ hi`: a quantity that must be positive.
-const fn pos(pattern: &'static str, lo: f64, hi: f64, unit: &'static str, reason: &'static str) -> KeyRange {
-    KeyRange {
-        pattern,
-        lo,
-        hi,
-        open: (true, false),
-        unit,
-        reason,
-    }
-}
+use super::{closed, pos, KeyRange};
+use crate::vessel::SEA_LIMITS;
 
 const FLOW: &str = "a valve's nominal flow: positive, below ten times the pump's 320 l/min";
 const VOL: &str = "an oil volume: positive (a zero volume is an infinitely stiff node), below a 200 l tank";
@@ -588,7 +566,13 @@ pub static RANGES: &[KeyRange] = &[
         "m",
         "tip from its target",
     ),
-    closed("safety.envelope.hs_m.*", 0.0, 20.0, "m", "a significant wave height"),
+    closed(
+        "safety.envelope.hs_m.*",
+        SEA_LIMITS.hs_m.0,
+        SEA_LIMITS.hs_m.1,
+        "m",
+        "a significant wave height",
+    ),
     closed(
         "safety.envelope.accumulator_bar.*",
         0.0,

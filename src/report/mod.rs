@@ -10,7 +10,7 @@ mod html;
 
 use crate::exercise::{score::ScoreReport, Exercise, Scorer};
 use crate::record::{Recording, ReplayError, Replayed};
-use crate::safety::SafetyState;
+use crate::safety::{LogEvent, SafetyState};
 use crate::scene::SceneSource;
 use crate::session::{Action, Session};
 
@@ -195,8 +195,8 @@ pub fn collect(
                 data.samples.push(row);
             }
             for e in s.rig().safety.log_since(&mut log_seen) {
-                let kind = if e.event == "state" { "state" } else { "alarm" };
-                let text = if e.event == "state" {
+                let kind = if e.event == LogEvent::State { "state" } else { "alarm" };
+                let text = if e.event == LogEvent::State {
                     format!("safety state {} ({})", e.name, e.severity)
                 } else {
                     format!("{} {} ({}): {}", e.event, e.name, e.severity, e.text)

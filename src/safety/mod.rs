@@ -10,10 +10,12 @@
 
 mod conditions;
 mod faults;
+mod log;
 mod params;
 
 pub use conditions::{hard_limit, Cond, Level, Readings};
 pub use faults::{ActiveFault, Fault, FaultKind, FaultSet, Faults};
+pub use log::{LogEntry, LogEvent, LogSeverity, LogSubject, StateCause, UnknownName};
 pub use params::{EnvelopeParams, Limits, SafetyParams};
 
 use serde::Serialize;
@@ -37,6 +39,13 @@ pub enum SafetyState {
 }
 
 impl SafetyState {
+    pub const ALL: [SafetyState; 5] = [
+        SafetyState::Normal,
+        SafetyState::Prealarm,
+        SafetyState::Alarm,
+        SafetyState::LiftOff,
+        SafetyState::Estop,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             SafetyState::Normal => "normal",
@@ -91,44 +100,6 @@ impl LiftOffCause {
             LiftOffCause::HardLimit => "lift_off_hard_limit",
             LiftOffCause::Operator => "lift_off_operator",
         }
-    }
-}
-
-/// One line of the alarm log.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LogEntry {
-    pub t_s: f64,
-    /// `raise`, `escalate`, `acknowledge`, `clear` (conditions) or `state` (a
-    /// safety-state change).
-    pub event: &'static str,
-    /// The condition's name, or the new safety state's.
-    pub name: &'static str,
-    /// `prealarm`, `alarm` or `action`; for a state change, its cause.
-    pub severity: &'static str,
-    pub text: String,
-}
-
-/// A [`LogEntry`] as read back (a checkpoint): its names interned.
-#[derive(serde::Deserialize)]
-struct LogEntryText {
-    t_s: f64,
-    event: String,
-    name: String,
-    severity: String,
-    text: String,
-}
-
-impl<'de> serde::Deserialize<'de> for LogEntry {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use crate::intern::intern;
-        let e = LogEntryText::deserialize(d)?;
-        Ok(Self {
-            t_s: e.t_s,
-            event: intern(&e.event),
-            name: intern(&e.name),
-            severity: intern(&e.severity),
-            text: e.text,
-        })
     }
 }
 
@@ -216,9 +187,9 @@ impl SafetySystem {
             self.inhibited_logged = true;
             self.push(LogEntry {
                 t_s,
-                event: "inhibited",
-                name: "lift_off",
-                severity: "bypass",
+                event: LogEvent::Inhibited,
+                name: LogSubject::State(SafetyState::LiftOff),
+                severity: LogSeverity::Bypass,
                 text: format!("automatic lift-off inhibited by the scenario's bypass: {why}"),
             });
         }
@@ -275,15 +246,15 @@ impl SafetySystem {
         }
     }
 
-    fn set_state(&mut self, t_s: f64, to: SafetyState, cause: &'static str) {
+    fn set_state(&mut self, t_s: f64, to: SafetyState, cause: StateCause) {
         if to != self.state {
             self.state = to;
             self.push(LogEntry {
                 t_s,
-                event: "state",
-                name: to.name(),
-                severity: cause,
-                text: format!("safety state {} ({cause})", to.name()),
+                event: LogEvent::State,
+                name: LogSubject::State(to),
+                severity: LogSeverity::Cause(cause),
+                text: format!("safety state {} ({})", to.name(), cause.name()),
             });
         }
     }
@@ -319,7 +290,7 @@ impl SafetySystem {
         }
         let mut demands = Demands::default();
         if self.estop {
-            self.set_state(r.t_s, SafetyState::Estop, "estop");
+            self.set_state(r.t_s, SafetyState::Estop, StateCause::Estop);
             demands.estop = true;
             return demands;
         }
@@ -341,7 +312,7 @@ impl SafetySystem {
                 None => {
                     self.countdown_remaining_s = Some(self.params.countdown_s);
                     self.extended = false;
-                    self.set_state(r.t_s, SafetyState::Alarm, "alarm raised");
+                    self.set_state(r.t_s, SafetyState::Alarm, StateCause::AlarmRaised);
                 }
                 Some(left) => {
                     let left = left - dt;
@@ -358,8 +329,8 @@ impl SafetySystem {
             self.countdown_remaining_s = None;
             self.action_latched = false;
             let (to, why) = match worst {
-                Some(_) => (SafetyState::Prealarm, "prealarm raised"),
-                None => (SafetyState::Normal, "all clear"),
+                Some(_) => (SafetyState::Prealarm, StateCause::PrealarmRaised),
+                None => (SafetyState::Normal, StateCause::AllClear),
             };
             self.set_state(r.t_s, to, why);
         }
@@ -389,19 +360,21 @@ impl SafetySystem {
         }
         self.levels[i] = new;
         let event = match (old, new) {
-            (None, Some(_)) => "raise",
-            (Some(o), Some(n)) if n > o => "escalate",
-            (Some(_), Some(_)) => "lower",
-            (_, None) => "clear",
+            (None, Some(_)) => LogEvent::Raise,
+            (Some(o), Some(n)) if n > o => LogEvent::Escalate,
+            (Some(_), Some(_)) => LogEvent::Lower,
+            (_, None) => LogEvent::Clear,
         };
-        if matches!(event, "raise" | "escalate") {
+        // old == new returned above, so one of the two is a level
+        let Some(level) = new.or(old) else { return };
+        if event.is_new_alarm() {
             self.acknowledged[i] = false;
         }
         self.push(LogEntry {
             t_s,
             event,
-            name: c.name(),
-            severity: new.or(old).map_or("", Level::name),
+            name: LogSubject::Cond(c),
+            severity: LogSeverity::Level(level),
             text: c.text().to_string(),
         });
     }
@@ -409,7 +382,7 @@ impl SafetySystem {
     fn start_lift_off(&mut self, t_s: f64, cause: LiftOffCause, why: &'static str) -> Demands {
         self.lift_off = Some(cause);
         self.countdown_remaining_s = None;
-        self.set_state(t_s, SafetyState::LiftOff, cause.name());
+        self.set_state(t_s, SafetyState::LiftOff, StateCause::LiftOff(cause));
         if let Some(e) = self.log.last_mut() {
             e.text = format!("lift-off ({}): {why}", cause.name());
         }
@@ -427,9 +400,9 @@ impl SafetySystem {
                 self.acknowledged[i] = true;
                 self.push(LogEntry {
                     t_s,
-                    event: "acknowledge",
-                    name: c.name(),
-                    severity: l.name(),
+                    event: LogEvent::Acknowledge,
+                    name: LogSubject::Cond(c),
+                    severity: LogSeverity::Level(l),
                     text: c.text().to_string(),
                 });
             }
@@ -452,9 +425,9 @@ impl SafetySystem {
         self.countdown_remaining_s = Some(left + ext);
         self.push(LogEntry {
             t_s,
-            event: "extend",
-            name: "countdown",
-            severity: "alarm",
+            event: LogEvent::Extend,
+            name: LogSubject::Countdown,
+            severity: LogSeverity::Level(Level::Alarm),
             text: format!("countdown extended by {ext:.0} s"),
         });
         Ok(())
@@ -473,7 +446,7 @@ impl SafetySystem {
         if works {
             self.estop = true;
             self.countdown_remaining_s = None;
-            self.set_state(t_s, SafetyState::Estop, "E-stop pressed");
+            self.set_state(t_s, SafetyState::Estop, StateCause::EstopPressed);
         }
         // a failed circuit changes nothing here: the rig sees the button's
         // contact with the valves still live and raises `estop_failed`
@@ -491,7 +464,7 @@ impl SafetySystem {
         self.lift_off = None;
         self.action_latched = false;
         self.countdown_remaining_s = None;
-        self.set_state(t_s, SafetyState::Normal, "reset by the operator");
+        self.set_state(t_s, SafetyState::Normal, StateCause::Reset);
         Ok(())
     }
 }

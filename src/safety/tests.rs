@@ -46,7 +46,7 @@ fn an_alarm_lifts_off_only_after_its_full_countdown() {
     let raised = s
         .log()
         .iter()
-        .find(|e| e.name == "alarm")
+        .find(|e| e.name == LogSubject::State(SafetyState::Alarm))
         .expect("alarm state logged")
         .t_s;
     assert!(
@@ -78,7 +78,7 @@ fn a_cleared_alarm_stops_the_countdown_and_one_extension_is_allowed() {
     assert_eq!(s.warning_remaining_s(), None);
     run(&mut s, t, 1.0, &[]);
     assert_eq!(s.state(), SafetyState::Normal);
-    let events: Vec<_> = s.log().iter().map(|e| (e.event, e.name)).collect();
+    let events: Vec<_> = s.log().iter().map(|e| (e.event.name(), e.name.name())).collect();
     assert!(events.contains(&("clear", "tip_excursion")), "{events:?}");
 }
 
@@ -100,7 +100,7 @@ fn a_hard_limit_lifts_off_at_once_and_is_logged_as_such() {
     r.telescope_usage_rate = 0.3; // 0.9 + 0.3 * 0.5 s ≥ 1: the end stop within the horizon
     let d = s.update(&r, &raw(&[]), 25_000.0);
     assert_eq!(d.start_lift_off, Some(LiftOffCause::HardLimit));
-    assert!(s.log().iter().any(|e| e.severity == "lift_off_hard_limit"));
+    assert!(s.log().iter().any(|e| e.severity.name() == "lift_off_hard_limit"));
     // the same usage standing still is no hard limit
     let mut s = SafetySystem::new(params());
     r.telescope_usage_rate = 0.0;
@@ -117,7 +117,7 @@ fn acknowledging_silences_the_horn_and_estop_and_reset_follow_their_rules() {
     assert!(s
         .log()
         .iter()
-        .any(|e| e.event == "acknowledge" && e.name == "mru_disagree"));
+        .any(|e| e.event == LogEvent::Acknowledge && e.name == LogSubject::Cond(Cond::MruDisagree)));
     assert_eq!(s.reset(t, true), Err(SafetyRefusal::NothingToReset(SafetyState::Alarm)));
     s.press_estop(t, true);
     let d = s.update(&quiet(t + DT), &raw(&[(Cond::MruDisagree, Level::Alarm)]), 25_000.0);

@@ -7,10 +7,12 @@
 mod action;
 mod drive;
 mod state;
+mod status;
 
 pub use action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
 pub use drive::{Before, Chain, Each, Ended, Flow, Sink};
 pub use state::StateError;
+pub use status::RunStatus;
 
 use crate::control::ControlError;
 use crate::kinematics::JointVector;

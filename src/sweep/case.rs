@@ -6,7 +6,7 @@ use crate::control::MruConfig;
 use crate::model::{LUFF, TELESCOPE};
 use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
 use crate::scene::Scene;
-use crate::session::{Flow, Session, SessionOptions, Sink};
+use crate::session::{Flow, RunStatus, Session, SessionOptions, Sink};
 use crate::trace::SETTLE_S;
 use crate::vessel::VesselConfig;
 use serde::{Deserialize, Serialize};
@@ -17,8 +17,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
     pub case: Case,
-    /// "completed", or "error: …" (a diverged case is not workable).
-    pub status: String,
+    /// `completed`, or `error: …` (a diverged case is not workable).
+    pub status: RunStatus,
     /// Largest distance of the tip from its target, m.
     pub tip_excursion_m: f64,
     /// Largest |F − F_d| / F_d (bumper mode; 0 in AMC).
@@ -91,7 +91,7 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str>
     // within a limit, and a number (NaN fails)
     let within = |v: f64, limit: f64| v.partial_cmp(&limit).is_some_and(|o| o.is_le());
     let mut fail = Vec::new();
-    if r.status != "completed" {
+    if !r.status.is_completed() {
         fail.push("diverged");
     }
     if !within(r.tip_excursion_m, c.max_tip_excursion_m) {
@@ -115,7 +115,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     let lim = scene.model.limits;
     let mut result = CaseResult {
         case: *case,
-        status: "completed".into(),
+        status: RunStatus::Completed,
         tip_excursion_m: 0.0,
         force_band_fraction: 0.0,
         stroke_usage: 0.0,
@@ -128,7 +128,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     let mut session = match Session::new(scenario(spec, case), scene, &opts) {
         Ok(s) => s,
         Err(e) => {
-            result.status = format!("error: {e}");
+            result.status = RunStatus::Error(e.to_string());
             return Some(finish(result, spec));
         }
     };
@@ -142,7 +142,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         interrupted: false,
     };
     if let Err(e) = session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
-        figures.result.status = format!("error: {e}");
+        figures.result.status = RunStatus::Error(e.to_string());
     }
     if figures.interrupted {
         return None;
@@ -213,7 +213,7 @@ mod tests {
                 heading_deg: 180.0,
                 seed: 1,
             },
-            status: "completed".into(),
+            status: RunStatus::Completed,
             tip_excursion_m: tip,
             force_band_fraction: force,
             stroke_usage: stroke,
@@ -244,7 +244,7 @@ mod tests {
         assert_eq!(judge(&result(0.05, 0.2, 0.5, &["pressure_high"]), b, &c), ["alarm"]);
         assert_eq!(judge(&result(f64::NAN, 0.2, 0.5, &[]), b, &c), ["tip_excursion"]);
         let mut d = result(0.05, 0.2, 0.5, &[]);
-        d.status = "error: diverged".into();
+        d.status = RunStatus::Error("diverged".into());
         assert_eq!(judge(&d, b, &c), ["diverged"]);
     }
 }

@@ -136,7 +136,7 @@ fn csv_text(results: &[CaseResult]) -> String {
             c.tp_s,
             c.heading_deg,
             c.seed,
-            quote(&r.status),
+            quote(&r.status.to_string()),
             r.tip_excursion_m,
             r.force_band_fraction,
             r.stroke_usage,

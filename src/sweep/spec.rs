@@ -5,7 +5,7 @@ use crate::scenario::{DURATION_MAX_S, TIP_LOAD_MAX_KG};
 use crate::session::FORCE_TARGET_RANGE_N;
 use crate::trace::SETTLE_S;
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
-use crate::vessel::IrregularConfig;
+use crate::vessel::{IrregularConfig, SEA_LIMITS};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -131,21 +131,16 @@ impl SweepSpec {
         }
         // every sea state must be one the spectrum and the RAO table can represent
         for (k, hs) in self.hs_m.iter().enumerate() {
-            c.check(
-                &format!("hs_m[{k}]"),
-                *hs,
-                *hs > 0.0 && *hs <= 20.0,
-                "must be in (0, 20] m",
-            );
+            SEA_LIMITS.check_hs(&mut c, &format!("hs_m[{k}]"), *hs);
         }
         for (k, tp) in self.tp_s.iter().enumerate() {
-            c.within(&format!("tp_s[{k}]"), *tp, 2.0, 30.0, "s");
+            SEA_LIMITS.check_tp(&mut c, &format!("tp_s[{k}]"), *tp);
         }
         for (k, h) in self.heading_deg.iter().enumerate() {
             c.finite(&format!("heading_deg[{k}]"), *h);
         }
         if let Some(g) = self.gamma {
-            c.within("gamma", g, 1.0, 10.0, "");
+            SEA_LIMITS.check_gamma(&mut c, "gamma", g);
         }
         for (key, v) in [
             ("criteria.max_tip_excursion_m", self.criteria.max_tip_excursion_m),

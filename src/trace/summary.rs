@@ -3,6 +3,7 @@
 //! are the schema's ([`super::schema::Extreme`]).
 
 use super::schema::{Extreme, COLUMNS};
+use crate::session::RunStatus;
 use crate::sim::Sample;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -59,8 +60,8 @@ pub struct AlarmStat {
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub scenario: String,
-    /// "completed", "interrupted" or "error: …"
-    pub status: String,
+    /// `completed`, `interrupted` or `error: …`
+    pub status: RunStatus,
     pub simulated_s: f64,
     pub dt_s: f64,
     pub steps: u64,
@@ -127,7 +128,7 @@ pub const UNCONVERGED_LISTED: usize = 100;
 #[derive(Debug, Clone)]
 pub struct RunInfo {
     pub scenario: String,
-    pub status: String,
+    pub status: RunStatus,
     pub simulated_s: f64,
     pub dt_s: f64,
     pub wall_time_s: f64,

@@ -165,7 +165,7 @@ pub fn help_rows() -> Vec<(String, &'static str)> {
 /// window shows (`None`: the action is the window's own, or does nothing now).
 pub fn command(action: KeyAction, paused: bool, speed: f64) -> Option<Command> {
     Some(match action {
-        KeyAction::Mode(m) => Command::SetMode(m),
+        KeyAction::Mode(m) => Command::Session(Action::RequestMode(m)),
         KeyAction::Pause => Command::Pause(!paused),
         KeyAction::SingleStep => Command::SingleStep,
         KeyAction::Faster => Command::Speed((speed * 2.0).min(super::SPEED_RANGE.1)),

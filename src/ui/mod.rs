@@ -15,6 +15,7 @@ pub use plots::History;
 
 use crate::control::{Mode, PresetParams};
 use crate::render::CameraPreset;
+use crate::session::Action;
 use crate::sim::Sample;
 use crate::units::{pa_to_bar, rad_s_to_rpm};
 
@@ -25,12 +26,10 @@ pub const SPEED_RANGE: (f64, f64) = (0.25, 4.0);
 /// What the operator asks for; the simulation thread carries it out.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
-    SetMode(Mode),
-    /// Joystick axes in [−1, 1] (joint mode: valves; AMC/bumper: tip target velocity).
-    Joystick([f64; 3]),
-    SetPreset(String),
-    SetGains(Box<PresetParams>),
-    SetForceTarget(f64),
+    /// An input to the session (the mode, the joystick, gains, the safety
+    /// buttons, the instructor's faults and sea state): what is recorded.
+    Session(crate::session::Action),
+    /// The window's own transport, not recorded: pause or run.
     Pause(bool),
     SingleStep,
     /// Simulation speed relative to wall time (0.25–4).
@@ -40,8 +39,6 @@ pub enum Command {
         scenario: String,
         vessel: VesselChoice,
     },
-    /// An action for the session as it is (safety buttons, instructor faults, sea state).
-    Session(crate::session::Action),
     /// Playback: go to this time of the recording, s.
     Seek(f64),
     /// Playback: go on live from here (a take-over).
@@ -292,7 +289,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
             (Mode::Bumper, "Bumper (3)"),
         ] {
             if ui.selectable_label(status.sample.control.mode == mode, label).clicked() {
-                cmds.push(Command::SetMode(mode));
+                cmds.push(Command::Session(Action::RequestMode(mode)));
             }
         }
     });
@@ -369,7 +366,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
         .show_ui(ui, |ui| {
             for p in &status.presets {
                 if ui.selectable_label(*p == status.preset, p).clicked() {
-                    cmds.push(Command::SetPreset(p.clone()));
+                    cmds.push(Command::Session(Action::SetPreset(p.clone())));
                 }
             }
         });
@@ -406,14 +403,14 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
             .changed();
     });
     if changed {
-        cmds.push(Command::SetGains(Box::new(g)));
+        cmds.push(Command::Session(Action::SetGains(Box::new(g))));
     }
     let mut f = status.force_target_n;
     if ui
         .add(egui::Slider::new(&mut f, 500.0..=10_000.0).text("F_d N"))
         .changed()
     {
-        cmds.push(Command::SetForceTarget(f));
+        cmds.push(Command::Session(Action::SetForceTarget(f)));
     }
     ui.separator();
     ui.strong("Camera (F1–F7, drag to orbit)");

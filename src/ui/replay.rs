@@ -3,6 +3,7 @@
 
 use super::{Command, Status};
 use crate::playback::ReplayView;
+use crate::safety::TrafficLight;
 
 /// The slider's value while it is dragged (a seek is sent on release).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -10,11 +11,11 @@ pub struct ReplayState {
     pub dragging_s: Option<f64>,
 }
 
-fn mark_colour(severity: &str) -> egui::Color32 {
-    match severity {
-        "prealarm" => egui::Color32::from_rgb(240, 200, 40),
-        "normal" => egui::Color32::from_rgb(90, 200, 110),
-        _ => egui::Color32::from_rgb(230, 70, 60),
+fn mark_colour(light: TrafficLight) -> egui::Color32 {
+    match light {
+        TrafficLight::Yellow => egui::Color32::from_rgb(240, 200, 40),
+        TrafficLight::Green => egui::Color32::from_rgb(90, 200, 110),
+        TrafficLight::Red => egui::Color32::from_rgb(230, 70, 60),
     }
 }
 
@@ -57,7 +58,7 @@ pub fn timeline(
         let x = track.left() + track.width() * (m.t_s / view.duration_s.max(0.001)) as f32;
         painter.line_segment(
             [egui::pos2(x, track.top() - 4.0), egui::pos2(x, track.top() + 2.0)],
-            egui::Stroke::new(2.0, mark_colour(&m.severity)),
+            egui::Stroke::new(2.0, mark_colour(m.light)),
         );
     }
     if r.dragged() {

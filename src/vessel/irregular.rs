@@ -6,7 +6,7 @@
 //! frequency inside its bin (so the record does not repeat), and the amplitudes
 //! are scaled so that 4 √m0 of the discrete spectrum equals Hs exactly.
 
-use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState};
+use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState, SEA_LIMITS};
 use crate::validate::{Checker, Invalid};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -66,9 +66,9 @@ impl IrregularConfig {
     /// Checks the sea state; the message names the key.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("vessel");
-        c.within("hs_m", self.hs_m, 0.0, 20.0, "m");
-        c.within("tp_s", self.tp_s, 2.0, 30.0, "s");
-        c.within("gamma", self.gamma, 1.0, 10.0, "");
+        SEA_LIMITS.check_hs(&mut c, "hs_m", self.hs_m);
+        SEA_LIMITS.check_tp(&mut c, "tp_s", self.tp_s);
+        SEA_LIMITS.check_gamma(&mut c, "gamma", self.gamma);
         c.finite("heading_deg", self.heading_deg);
         c.check_shown(
             "components",

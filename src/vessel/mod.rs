@@ -6,10 +6,12 @@
 
 mod irregular;
 mod knots;
+mod limits;
 mod rao;
 mod regular;
 
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
+pub use limits::{SeaLimits, SEA_LIMITS};
 pub use rao::{RaoError, RaoTable, DEFAULT_RAO_TOML};
 pub use regular::{Harmonic, RegularConfig, RegularMotion};
 
