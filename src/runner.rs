@@ -139,6 +139,23 @@ pub fn run(scenario: &Scenario, opts: &RunOptions, interrupt: &AtomicBool) -> Re
     run_with(scenario, opts, interrupt, &mut |_| {}, &mut [])
 }
 
+/// What `session` knows at a run's end, for [`SummaryBuilder::finish`].
+pub(crate) fn run_info(session: &Session, status: RunStatus, wall_time_s: f64) -> RunInfo {
+    let net = &session.rig().plant.net;
+    RunInfo {
+        scenario: session.scenario().name.clone(),
+        status,
+        wall_time_s,
+        newton_iterations: net.newton_iterations,
+        substepped_steps: net.substepped_steps,
+        unconverged_steps: net.unconverged_steps,
+        controller: session.rig().controller.preset_name().to_string(),
+        refusals: session.refusals().iter().map(|r| r.to_string()).collect(),
+        alarm_log: session.rig().safety.log().to_vec(),
+        alarm_log_dropped: session.rig().safety.log_dropped(),
+    }
+}
+
 /// [`run`], handing every trace row's sample to `on_row` as well, with
 /// `sinks` on the session's driver before the run's own (a replay's records,
 /// a checkpoint check, a test's change of solver).
@@ -173,7 +190,7 @@ pub fn run_with(
         on_row,
         // the plots' samples, thinned: memory stays flat however long the run
         samples: Thinned::new(PLOT_POINTS),
-        summary: SummaryBuilder::new(),
+        summary: SummaryBuilder::new(dt, session.rig().plant.scene.model.limits),
         every: decimation(dt, opts.sample_hz),
         last: steps,
         interrupt,
@@ -182,7 +199,7 @@ pub fn run_with(
     };
     // one sample per step serves the summary and, every `every` steps, the trace
     let first = session.sample();
-    rows.summary.add(&first);
+    rows.summary.add(session.steps(), &first);
     rows.record(first)?;
     let start = Instant::now();
     let outcome = match session.run(steps, &mut [&mut Chain(sinks), &mut rows]) {
@@ -201,23 +218,9 @@ pub fn run_with(
         Err(RunError::Interrupted(_)) => RunStatus::Interrupted,
         Err(e) => RunStatus::Error(e.to_string()),
     };
-    let net = &session.rig().plant.net;
-    let summary = summary.finish(RunInfo {
-        scenario: scenario.name.clone(),
-        status,
-        simulated_s: session.t_s(),
-        dt_s: dt,
-        wall_time_s: wall,
-        newton_iterations: net.newton_iterations,
-        substepped_steps: net.substepped_steps,
-        unconverged_steps: net.unconverged_steps,
-        controller: session.rig().controller.preset_name().to_string(),
-        refusals: session.refusals().iter().map(|r| r.to_string()).collect(),
-        alarm_log: session.rig().safety.log().to_vec(),
-        alarm_log_dropped: session.rig().safety.log_dropped(),
-    });
+    let summary = summary.finish(run_info(&session, status, wall));
     let summary_path = out.join("summary.json");
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| output_error(&summary_path, e))?;
+    let json = crate::trace::to_json_pretty(&summary).map_err(|e| output_error(&summary_path, e))?;
     std::fs::File::create(&summary_path)
         .and_then(|mut f| f.write_all(json.as_bytes()))
         .map_err(|e| output_error(&summary_path, e))?;
@@ -256,7 +259,7 @@ impl Sink for RunRows<'_> {
     fn after_step(&mut self, session: &Session) -> Flow {
         let k = session.steps();
         let sample = session.sample();
-        self.summary.add(&sample);
+        self.summary.add(k, &sample);
         if k.is_multiple_of(self.every) || k == self.last {
             if let Err(e) = self.record(sample) {
                 self.error = Some(e);
@@ -384,9 +387,9 @@ mod tests {
     /// run) with the hydraulic solver's settings `solver`.
     fn luff_rod_side_peak_bar(solver: crate::hydraulics::SolverSettings) -> f64 {
         let sc = Scenario::load("amc-irregular").expect("built-in");
-        let dir = std::env::temp_dir().join(format!("gangway-peak-{}-{}", std::process::id(), solver.tolerance_pa));
+        let scratch = tempfile::Builder::new().prefix("gangway-peak-").tempdir().unwrap();
         let opts = RunOptions {
-            out_dir: dir.clone(),
+            out_dir: scratch.path().to_path_buf(),
             duration_s: Some(120.0),
             dt_s: None,
             sample_hz: 1.0,
@@ -397,7 +400,6 @@ mod tests {
         };
         let mut solve = crate::session::Before(|s: &mut Session| s.rig_mut().plant.net.solver = solver);
         let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut [&mut solve]).expect("runs");
-        let _ = std::fs::remove_dir_all(&dir);
         let v = serde_json::to_value(&summary).expect("serialises");
         v["p_luff_b_bar"]["max"].as_f64().expect("a peak")
     }

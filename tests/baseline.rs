@@ -18,8 +18,10 @@
 //!
 //! Wall time and real-time factor are not results and are not stored.
 
+mod scratch;
 use gangway_sim::runner::{run, RunOptions};
 use gangway_sim::Scenario;
+use scratch::scratch;
 use serde_json::Value;
 use std::sync::atomic::AtomicBool;
 
@@ -151,6 +153,8 @@ fn key_figures(s: &Value) -> Vec<(String, Option<f64>)> {
             out.push((format!("{k}.max"), v["max"].as_f64()));
         }
     }
+    // by name: a summary's keys and a stored one's come in their own orders
+    out.sort_by(|a, b| a.0.cmp(&b.0));
     out
 }
 
@@ -203,7 +207,8 @@ fn check(scenario: &str) {
     assert_eq!(want.len(), 2, "{scenario}: one reference per preset");
     for r in want {
         let preset = r["preset"].as_str().expect("preset");
-        let dir = std::env::temp_dir().join(format!("gangway-baseline-{}-{scenario}-{preset}", std::process::id()));
+        let scratch = scratch(&format!("baseline-{scenario}-{preset}"));
+        let dir = scratch.to_path_buf();
         let opts = RunOptions {
             out_dir: dir.clone(),
             duration_s: r["duration_s"].as_f64(),
@@ -239,7 +244,8 @@ fn check(scenario: &str) {
         let old = key_figures(&old["summary"]);
         let new = key_figures(&got);
         assert_eq!(old.len(), new.len());
-        for ((k, a), (_, b)) in old.iter().zip(&new) {
+        for ((k, a), (k_new, b)) in old.iter().zip(&new) {
+            assert_eq!(k, k_new, "{scenario} / {preset}: the key figures differ in their names");
             let corrected = CORRECTED
                 .iter()
                 .find(|c| c.0 == scenario && c.1 == preset && c.2 == k)

@@ -1,6 +1,8 @@
 //! The binary: the default command does something real; bad input gives a clear
 //! message and exit code 1, never a panic.
 
+mod scratch;
+use scratch::scratch;
 use std::process::Command;
 
 fn run(args: &[&str]) -> (i32, String, String) {
@@ -67,7 +69,8 @@ fn a_closed_pipe_ends_the_output_quietly() {
         "info",
         "run telescope-test --duration 0.1 --no-plots --out OUT",
     ] {
-        let out = std::env::temp_dir().join(format!("gangway-pipe-{}", std::process::id()));
+        let scratch = scratch("pipe");
+        let out = scratch.join("out");
         let args = args.replace("OUT", &out.display().to_string());
         // the command's own status, after `head` has read one line and gone
         let script = format!("set -o pipefail; {bin} {args} | head -n 1 >/dev/null");

@@ -2,6 +2,7 @@
 //! interlocks, saturation at the workspace limits, the MRU, and the pieces of
 //! the enhanced controller against their own definitions.
 
+mod scratch;
 use gangway_sim::control::amc::dead_band_compensated;
 use gangway_sim::control::joint::low_pass;
 use gangway_sim::control::{Alarm, Mode, Mru, MruConfig};
@@ -14,20 +15,18 @@ use gangway_sim::session::RunStatus;
 use gangway_sim::sim::{Rig, SimOptions};
 use gangway_sim::vessel::{RegularConfig, VesselConfig, VesselState};
 use nalgebra::Vector3;
-use std::path::PathBuf;
+use scratch::{scratch, Scratch};
 use std::sync::atomic::AtomicBool;
 
-fn out_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-control-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn out_dir(tag: &str) -> Scratch {
+    scratch(&format!("control-{tag}"))
 }
 
 fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
     let scenario = Scenario::load(name).unwrap();
     let dir = out_dir(&format!("{name}-{preset}-{}", duration.unwrap_or(0.0)));
     let opts = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         duration_s: duration,
         dt_s: None,
         sample_hz: 20.0,
@@ -37,7 +36,6 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
         plots: true,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
-    let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(s.status, RunStatus::Completed);
     assert_eq!(s.controller, preset);
     s
@@ -517,7 +515,7 @@ fn closed_loop_runs_are_deterministic_with_a_noisy_mru() {
     let read = |tag: &str| {
         let dir = out_dir(tag);
         let opts = RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             duration_s: None,
             dt_s: None,
             sample_hz: 500.0,
@@ -561,8 +559,9 @@ fn bad_control_input_in_a_scenario_is_named() {
     }
     // an unknown preset is refused before anything runs, listing the presets
     let scenario = Scenario::from_toml(&format!("{base}[control]\npreset = \"turbo\"\n"), "p.toml").unwrap();
+    let dir = out_dir("preset");
     let opts = RunOptions {
-        out_dir: out_dir("preset"),
+        out_dir: dir.to_path_buf(),
         duration_s: None,
         dt_s: None,
         sample_hz: 10.0,
@@ -585,7 +584,7 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
     let scenario = Scenario::from_toml(text, "refuse.toml").unwrap();
     let dir = out_dir("refuse");
     let opts = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         duration_s: None,
         dt_s: None,
         sample_hz: 10.0,
@@ -595,7 +594,6 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
         plots: true,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(s.refusals.len(), 1, "{:?}", s.refusals);
     assert!(s.refusals[0].contains("t = 0.500 s") && s.refusals[0].contains("bumper mode refused"));
     assert_eq!(s.status, RunStatus::Completed);

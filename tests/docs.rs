@@ -5,6 +5,8 @@
 //! command with options it has; and the README's headless tour runs as
 //! written.
 
+mod scratch;
+use scratch::scratch;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -233,9 +235,7 @@ fn every_documented_command_names_a_real_command_and_real_options() {
 #[test]
 fn the_readmes_headless_tour_runs_as_written() {
     let readme = std::fs::read_to_string(Path::new(ROOT).join("README.md")).expect("README");
-    let dir = std::env::temp_dir().join(format!("gangway-docs-tour-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a folder");
+    let dir = scratch("docs-tour");
     let mut ran = 0;
     for line in readme.lines() {
         let Some(args) = line.strip_prefix("    cargo run --release -- ") else {
@@ -264,5 +264,4 @@ fn the_readmes_headless_tour_runs_as_written() {
         "the tour's run writes its trace and summary where the README says"
     );
     assert!(ran >= 2, "the README's tour has a run and a compare");
-    let _ = std::fs::remove_dir_all(&dir);
 }

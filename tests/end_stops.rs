@@ -8,9 +8,11 @@
 //! telescope's 321 kg, a rate of ~3000 1/s that a 2 ms RK4 step cannot
 //! resolve. The mechanics substeps for it.
 
+mod scratch;
 use gangway_sim::model::{DOF_NAMES, LUFF, TELESCOPE};
 use gangway_sim::scenario::Scenario;
 use gangway_sim::session::Session;
+use scratch::scratch;
 
 /// Holds `axis` (`u_luff` or `u_tele`) at `u` from 0.5 s, starting at
 /// `luff_deg` and `telescope_m`, for `duration_s`.
@@ -158,8 +160,7 @@ fn the_step_check_weighs_the_friction_band_at_a_stop() {
     assert!(tele * dt > gangway_sim::sim::MECH_RATE_STEP_MAX, "{tele} 1/s");
     assert!(tele * dt < gangway_sim::sim::MECH_RATE_STEP_MAX * gangway_sim::sim::MECH_SUBSTEPS_MAX as f64);
     // a friction band too narrow for even the cap is refused, naming the mode
-    let dir = std::env::temp_dir().join(format!("gangway-dtcheck-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("dtcheck");
     let params =
         include_str!("../assets/params.toml").replace("smoothing_speed_m_s = 0.005", "smoothing_speed_m_s = 2.0e-5");
     assert!(
@@ -174,5 +175,4 @@ fn the_step_check_weighs_the_friction_band_at_a_stop() {
         .to_string();
     assert!(err.contains("friction band"), "{err}");
     assert!(err.contains("simulation.dt_s"), "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,11 +6,13 @@
 //! are fixed, so a failure is reproducible: the message gives the seed and
 //! the case. `GANGWAY_FUZZ_CASES=N` runs more cases.
 
+mod scratch;
 use gangway_sim::model::load_urdf_str;
 use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
 use gangway_sim::Scenario;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use scratch::scratch;
 
 fn cases() -> usize {
     std::env::var("GANGWAY_FUZZ_CASES")
@@ -180,8 +182,7 @@ fn loaded_mutants_start_a_session_or_are_refused() {
     use gangway_sim::scene::SceneSource;
     use gangway_sim::session::{Session, SessionOptions};
     let mut rng = ChaCha8Rng::seed_from_u64(14);
-    let dir = std::env::temp_dir().join(format!("gangway-fuzz-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("fuzz");
     let mut ran = 0;
     for case in 0..cases() / 10 {
         let text = mutate(DEFAULT_PARAMS_TOML, &mut rng);
@@ -214,7 +215,6 @@ fn loaded_mutants_start_a_session_or_are_refused() {
             Err(_) => panic!("case {case}: a session panicked with\n{text}"),
         }
     }
-    let _ = std::fs::remove_dir_all(&dir);
     assert!(ran > 0, "some mutants run");
 }
 

@@ -3,8 +3,10 @@
 
 mod common;
 
+mod scratch;
 use gangway_sim::hydraulics::*;
 use gangway_sim::params::Params;
+use scratch::scratch;
 
 fn params() -> HydraulicParams {
     Params::builtin().hydraulics
@@ -344,10 +346,10 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
     );
     let text = gangway_sim::params::DEFAULT_PARAMS_TOML
         .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e10");
-    let path = std::env::temp_dir().join(format!("gangway-params-{}.toml", std::process::id()));
+    let dir = scratch("params");
+    let path = dir.join("params.toml");
     std::fs::write(&path, text).unwrap();
     let refused = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
-    let _ = std::fs::remove_file(&path);
     let e = refused.err().expect("refused").to_string();
     assert!(e.contains("telescope end stop") && e.contains("simulation.dt_s"), "{e}");
     // past the check, as a parameter file the check refuses would be: the

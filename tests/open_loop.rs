@@ -1,13 +1,14 @@
 //! The open-loop scenarios of spec §8 against what the physics implies, every
 //! expectation computed from the parameter file (not typed in).
 
+mod scratch;
 use gangway_sim::hydraulics::{Cylinder, BAR, L_MIN};
 use gangway_sim::params::Params;
 use gangway_sim::runner::{run, RunOptions, Summary};
 use gangway_sim::scenario::Scenario;
 use gangway_sim::session::RunStatus;
+use scratch::{scratch, Scratch};
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 struct Trace {
@@ -20,17 +21,15 @@ impl Trace {
     }
 }
 
-fn out_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-test-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn out_dir(tag: &str) -> Scratch {
+    scratch(&format!("test-{tag}"))
 }
 
 fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
     let scenario = Scenario::load(name).unwrap();
     let dir = out_dir(tag);
     let opts = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         duration_s: None,
         dt_s: dt,
         sample_hz: 100.0,
@@ -57,7 +56,6 @@ fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
             "{f} written"
         );
     }
-    let _ = std::fs::remove_dir_all(&dir);
     (summary, Trace { cols })
 }
 
@@ -293,7 +291,7 @@ fn runs_are_deterministic_bit_for_bit() {
     let read = |tag: &str| {
         let dir = out_dir(tag);
         let opts = RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             duration_s: Some(4.0),
             dt_s: None,
             sample_hz: 500.0,

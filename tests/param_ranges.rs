@@ -4,8 +4,10 @@
 //! reason, and the step is checked against the stiffest mode (oil columns, end
 //! stops, the bumper contact).
 
+mod scratch;
 use gangway_sim::param_ranges::{range_of, KeyRange};
 use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
+use scratch::scratch;
 
 fn numeric_keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
     for (k, v) in t {
@@ -115,10 +117,10 @@ fn scene_with_all(values: &[(&str, f64)]) -> Result<gangway_sim::Scene, String> 
         set(&mut d, key, *v);
     }
     let key = values.iter().map(|(k, _)| *k).collect::<Vec<_>>().join("+");
-    let path = std::env::temp_dir().join(format!("gangway-ranges-{}-{key}.toml", std::process::id()));
+    let dir = scratch("ranges");
+    let path = dir.join(format!("{key}.toml"));
     std::fs::write(&path, toml::to_string(&d).unwrap()).unwrap();
     let r = gangway_sim::Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
-    let _ = std::fs::remove_file(&path);
     r.map_err(|e| e.to_string())
 }
 

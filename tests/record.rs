@@ -7,13 +7,15 @@
 //! from them as from a first pass, a replay checks that it passes through
 //! them, and a corrupt one is named.
 
+mod scratch;
 use gangway_sim::control::{Axis, Mode};
 use gangway_sim::record::{Header, Recorder, Recording};
 use gangway_sim::runner::{run_with, RunOptions};
 use gangway_sim::safety::{Fault, FaultKind};
 use gangway_sim::session::Before;
 use gangway_sim::{Action, Scenario, Session};
-use std::path::{Path, PathBuf};
+use scratch::{scratch, Scratch};
+use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
@@ -30,11 +32,8 @@ fn opts(out: &Path, duration_s: f64) -> RunOptions {
     }
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-record-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    scratch(&format!("record-{name}"))
 }
 
 /// An operator and an instructor at work: joystick moves, a mode request, a
@@ -187,7 +186,6 @@ fn a_truncated_recording_replays_up_to_its_last_whole_record_and_says_where() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("bad.jsonl") && e.contains("line 1"), "{e}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -212,7 +210,6 @@ fn a_recording_of_other_model_files_is_refused_with_what_differs() {
         e.contains("r.jsonl") && e.contains("parameter file") && e.contains("--force"),
         "{e}"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -223,7 +220,6 @@ fn mutated_recordings_are_read_or_refused_never_a_panic() {
     let rec_path = d.join("r.jsonl");
     live(&sc, &d.join("live"), &rec_path, 12.0);
     let base = std::fs::read_to_string(&rec_path).unwrap();
-    let _ = std::fs::remove_dir_all(&d);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
     let cases: usize = std::env::var("GANGWAY_FUZZ_CASES")
         .ok()
@@ -384,7 +380,6 @@ fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
             "seek to {step} from a first pass"
         );
     }
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -409,7 +404,6 @@ fn a_replay_that_leaves_the_recorded_session_is_caught_at_the_next_checkpoint() 
             first_divergence: Some(5000)
         }
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -454,5 +448,4 @@ fn a_corrupt_checkpoint_stops_the_reader_there_and_is_named() {
         .expect("refused")
         .to_string();
     assert!(e.contains("r.jsonl") && e.contains("step 5000"), "{e}");
-    let _ = std::fs::remove_dir_all(&d);
 }

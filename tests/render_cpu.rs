@@ -2,6 +2,7 @@
 //! the cylinders placed between their mounts, the cameras, the sea.
 #![cfg(feature = "gui")]
 
+mod scratch;
 use gangway_sim::kinematics::{link_poses_in_world, tip_in_base, JointVector};
 use gangway_sim::render::camera::OrbitCamera;
 use gangway_sim::render::frame::{SceneGeometry, SeaGrid, MESH_CYLINDER, STILL_WATER_Z_M};
@@ -9,11 +10,12 @@ use gangway_sim::render::{CameraPreset, CameraRig, Mesh};
 use gangway_sim::scene::Scene;
 use gangway_sim::vessel::{RegularConfig, VesselConfig};
 use nalgebra::{Isometry3, Point3, Vector3};
+use scratch::{scratch, Scratch};
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-mesh-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+fn tmp(name: &str) -> (Scratch, std::path::PathBuf) {
+    let d = scratch("mesh");
+    let path = d.join(name);
+    (d, path)
 }
 
 fn outward(m: &Mesh) {
@@ -62,26 +64,26 @@ fn stl_binary_and_ascii_and_obj_load_with_scale() {
         }
     }
     bin.extend([0u8, 0]);
-    let p = tmp("tri.stl");
+    let (_dir, p) = tmp("tri.stl");
     std::fs::write(&p, &bin).unwrap();
     let m = Mesh::load(&p, [2.0, 3.0, 1.0]).unwrap();
     assert_eq!(m.indices.len(), 3);
     assert_eq!(m.bounds().1, [2.0, 3.0, 0.0]);
     assert!((m.normals[0][2] - 1.0).abs() < 1e-6);
     let ascii = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-    let p = tmp("tri_ascii.stl");
+    let (_dir, p) = tmp("tri_ascii.stl");
     std::fs::write(&p, ascii).unwrap();
     assert_eq!(Mesh::load(&p, [1.0; 3]).unwrap().indices.len(), 3);
     let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
-    let p = tmp("quad.obj");
+    let (_dir, p) = tmp("quad.obj");
     std::fs::write(&p, obj).unwrap();
     let m = Mesh::load(&p, [1.0; 3]).unwrap();
     assert_eq!(m.indices.len(), 6, "the quad is triangulated");
     assert!(m.normals.iter().all(|n| (n[2] - 1.0).abs() < 1e-6));
     // errors name the file
-    let e = Mesh::load(&tmp("missing.stl"), [1.0; 3]).unwrap_err().to_string();
+    let e = Mesh::load(&tmp("missing.stl").1, [1.0; 3]).unwrap_err().to_string();
     assert!(e.contains("missing.stl"), "{e}");
-    let p = tmp("model.dae");
+    let (_dir, p) = tmp("model.dae");
     std::fs::write(&p, "x").unwrap();
     assert!(Mesh::load(&p, [1.0; 3])
         .unwrap_err()
@@ -94,7 +96,7 @@ fn stl_binary_and_ascii_and_obj_load_with_scale() {
         ("no_faces.obj", "v 0 0 0\nv 1 0 0\n"),
         ("short.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n"),
     ] {
-        let p = tmp(name);
+        let (_dir, p) = tmp(name);
         std::fs::write(&p, text).unwrap();
         let e = Mesh::load(&p, [1.0; 3]).unwrap_err().to_string();
         assert!(e.contains(name), "{name}: {e}");
@@ -107,7 +109,7 @@ fn stl_binary_and_ascii_and_obj_load_with_scale() {
 
 #[test]
 fn a_urdf_mesh_visual_is_loaded_and_a_missing_one_is_named() {
-    let dir = tmp("urdf");
+    let (_dir, dir) = tmp("urdf");
     std::fs::create_dir_all(&dir).unwrap();
     let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
     std::fs::write(dir.join("fairing.obj"), obj).unwrap();

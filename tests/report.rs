@@ -5,18 +5,17 @@
 //! not blank, with no console error. Without Chromium that part says so and
 //! skips.
 
+mod scratch;
 use gangway_sim::exercise::Exercise;
 use gangway_sim::record::{Header, Recorder, Recording};
 use gangway_sim::report::{collect, render_html};
 use gangway_sim::session::{Action, Session, SessionOptions};
+use scratch::{scratch, Scratch};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    scratch(&format!("report-{name}"))
 }
 
 fn report_of(path: &Path) -> (gangway_sim::report::ReportData, String) {
@@ -90,7 +89,6 @@ fn the_report_holds_score_conditions_timeline_notes_and_plots() {
     // the force is the highest of each 0.1 s: the plot keeps the landing peak
     let peak = data.samples.iter().map(|s| s.force_n).fold(0.0, f64::max);
     assert!(peak >= 3000.0, "{peak}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -164,5 +162,4 @@ fn the_report_opens_in_a_headless_browser_with_no_console_error() {
     let share = inked as f64 / (img.width() * img.height()) as f64;
     assert!(colours.len() > 50, "{} colours", colours.len());
     assert!(share > 0.02, "ink on {:.1} % of the page", 100.0 * share);
-    let _ = std::fs::remove_dir_all(&d);
 }

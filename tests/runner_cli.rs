@@ -1,17 +1,16 @@
 //! `gangway-sim run`: outputs, and every kind of bad input as a clear message
 //! with the trace written so far kept.
 
+mod scratch;
+use scratch::{scratch, Scratch};
 use std::process::{Command, Stdio};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
 }
 
-fn tmp(tag: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-cli-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(tag: &str) -> Scratch {
+    scratch(&format!("cli-{tag}"))
 }
 
 fn run(args: &[&str]) -> (i32, String, String) {
@@ -237,7 +236,6 @@ fn compare_runs_each_preset_and_plots_them_together() {
         err.contains("turbo") && err.contains("enhanced") && err.contains("reference"),
         "{err}"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[cfg(feature = "gui")]
@@ -288,7 +286,6 @@ fn screenshot_writes_a_png_and_bad_options_are_named() {
     let (code, _, err) = run(&["screenshot", "--size", "big"]);
     assert_eq!(code, 1);
     assert!(err.contains("WIDTHxHEIGHT"), "{err}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[cfg(feature = "gui")]
@@ -344,19 +341,15 @@ fn a_user_urdf_with_a_mesh_runs_and_renders() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("cabin.obj") && !err.contains("panicked"), "{err}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
 #[cfg(target_os = "linux")]
 fn a_full_disk_is_a_clear_error_naming_the_trace() {
     // trace.csv on /dev/full: every write fails with ENOSPC, as on a full disk
-    let d = std::env::temp_dir().join(format!("gangway-full-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = scratch("full");
     std::os::unix::fs::symlink("/dev/full", d.join("trace.csv")).unwrap();
     let (code, _, err) = run(&["run", "slew-test", "--duration", "5", "--out", d.to_str().unwrap()]);
-    let _ = std::fs::remove_dir_all(&d);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("trace.csv") && err.contains("No space left"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -364,8 +357,7 @@ fn a_full_disk_is_a_clear_error_naming_the_trace() {
 
 #[test]
 fn run_record_then_replay_from_the_command_line() {
-    let d = std::env::temp_dir().join(format!("gangway-cli-replay-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = scratch("cli-replay");
     let (rec, a, b) = (d.join("r.jsonl"), d.join("a"), d.join("b"));
     let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
     let (code, _, err) = run(&[
@@ -401,5 +393,4 @@ fn run_record_then_replay_from_the_command_line() {
     let (code, _, err) = run(&["replay", &s(&rec), "--out", &s(&b)]);
     assert_eq!(code, 1);
     assert!(err.contains("r.jsonl") && err.contains("line 1"), "{err}");
-    let _ = std::fs::remove_dir_all(&d);
 }

@@ -3,11 +3,13 @@
 //! a reset starts over, and a refused mode shows its reason.
 #![cfg(feature = "gui")]
 
+mod scratch;
 use gangway_sim::app::sim_thread::{spawn, SimHandle};
 use gangway_sim::control::Mode;
 use gangway_sim::scenario::Scenario;
 use gangway_sim::ui::{Command, VesselChoice};
 use gangway_sim::Action;
+use scratch::scratch;
 use std::time::{Duration, Instant};
 
 /// Waits (up to 10 s) until the published status satisfies `ok`.
@@ -132,13 +134,12 @@ fn a_scenario_file_can_be_reset_to() {
 fn the_window_records_every_live_action_into_its_recordings_folder() {
     use gangway_sim::record::Recording;
     use gangway_sim::safety::{Fault, FaultKind};
-    let dir = std::env::temp_dir().join(format!("gangway-window-rec-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = scratch("window-rec");
     let h = spawn(
         Default::default(),
         Scenario::load("demo").unwrap(),
         None,
-        Some(dir.clone()),
+        Some(dir.to_path_buf()),
         None,
         None,
     )
@@ -176,16 +177,13 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
         ],
         "the live actions, not the scenario's timeline"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_same() {
     use gangway_sim::exercise::{score::score_recording, Exercise};
     use gangway_sim::record::Recording;
-    let dir = std::env::temp_dir().join(format!("gangway-window-ex-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("window-ex");
     // a short exercise: engage AMC, then hold it for a second, in 3 s
     let file = dir.join("short.toml");
     let text = include_str!("../assets/exercises/approach-and-connect.toml")
@@ -241,5 +239,4 @@ fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_s
         again.objectives.iter().map(|o| o.met_at_s).collect::<Vec<_>>(),
         live.objectives.iter().map(|o| o.met_at_s).collect::<Vec<_>>()
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,6 +5,8 @@
 //! passes without running: it is never faked. `scripts/test.sh` installs Slurm
 //! on a Debian machine as root.
 
+mod scratch;
+use scratch::scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -101,8 +103,7 @@ fn a_slurm_job_array_gives_the_single_machine_report() {
         sh("test \"$(id -u)\" = 0").0,
         "starting slurmctld and slurmd needs root"
     );
-    let dir = std::env::temp_dir().join(format!("gangway-slurm-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = scratch("slurm");
     for sub in ["state", "spool", "out"] {
         std::fs::create_dir_all(dir.join(sub)).unwrap();
     }
@@ -187,5 +188,4 @@ fn a_slurm_job_array_gives_the_single_machine_report() {
         );
     }
     drop(daemons);
-    let _ = std::fs::remove_dir_all(&dir);
 }

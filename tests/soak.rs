@@ -6,18 +6,18 @@
 //! `cargo test --release --test soak -- --ignored` (about 12 minutes each on
 //! one core; the README gives their figures).
 
+mod scratch;
 use gangway_sim::runner::{run, RunOptions};
 use gangway_sim::session::RunStatus;
 use gangway_sim::trace::Summary;
 use gangway_sim::Scenario;
+use scratch::scratch;
 use std::sync::atomic::AtomicBool;
 
 fn soak(file: &str, preset: &str, duration_s: f64) -> Summary {
     let sc = Scenario::load(&format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).expect("soak scenario");
-    let dir = std::env::temp_dir().join(format!(
-        "gangway-soak-{}-{file}-{preset}-{duration_s}",
-        std::process::id()
-    ));
+    let scratch = scratch(&format!("soak-{file}-{preset}-{duration_s}"));
+    let dir = scratch.to_path_buf();
     let opts = RunOptions {
         out_dir: dir.clone(),
         duration_s: Some(duration_s),
@@ -33,7 +33,6 @@ fn soak(file: &str, preset: &str, duration_s: f64) -> Summary {
     let rows = std::fs::File::open(dir.join("trace.csv"))
         .map(|f| std::io::BufRead::lines(std::io::BufReader::new(f)).count())
         .unwrap_or(0);
-    let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(
         rows as f64,
         1.0 + (duration_s * 10.0).round() + 1.0,

@@ -10,10 +10,13 @@
 //! step-convergence chapter), so there the peaks are taken after the settling
 //! time.
 
+mod scratch;
 use gangway_sim::runner::{run_with, RunOptions};
 use gangway_sim::scenario::Scenario;
-use gangway_sim::trace::{RunInfo, Summary, SummaryBuilder, SETTLE_S};
+use gangway_sim::scene::Scene;
+use gangway_sim::trace::{RunInfo, Summary, SummaryBuilder};
 use gangway_sim::Sample;
+use scratch::scratch;
 use std::sync::atomic::AtomicBool;
 
 const FINE_DT_S: f64 = 0.25e-3;
@@ -26,12 +29,12 @@ struct Run {
 
 fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: Option<f64>, rows_hz: f64) -> Run {
     let sc = Scenario::load(scenario).unwrap();
-    let dir = std::env::temp_dir().join(format!(
-        "gangway-conv-{}-{scenario}-{}-{}",
-        std::process::id(),
+    let scratch = scratch(&format!(
+        "conv-{scenario}-{}-{}",
         controller.unwrap_or("default"),
         dt_s.map_or("default".into(), |d| d.to_string())
     ));
+    let dir = scratch.to_path_buf();
     let opts = RunOptions {
         out_dir: dir.clone(),
         duration_s,
@@ -42,14 +45,17 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
         scene: Default::default(),
         plots: false,
     };
-    let mut settled = SummaryBuilder::new();
+    let scene = Scene::builtin(&sc.vessel).unwrap();
+    let dt = dt_s.unwrap_or(scene.params.simulation.dt_s);
+    let mut settled = SummaryBuilder::new(dt, scene.model.limits);
     let summary = run_with(
         &sc,
         &opts,
         &AtomicBool::new(false),
         &mut |s: &Sample| {
-            if s.t_s >= SETTLE_S - 1e-9 {
-                settled.add(s)
+            let step = (s.t_s / dt).round() as u64;
+            if step >= settled.settle_step() {
+                settled.add(step, s)
             }
         },
         &mut [],
@@ -58,8 +64,6 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
     let settled = settled.finish(RunInfo {
         scenario: summary.scenario.clone(),
         status: summary.status.clone(),
-        simulated_s: summary.simulated_s,
-        dt_s: summary.dt_s,
         wall_time_s: 0.0,
         newton_iterations: 0,
         substepped_steps: summary.substepped_steps,
@@ -69,7 +73,6 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
         alarm_log: Vec::new(),
         alarm_log_dropped: 0,
     });
-    let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(summary.unconverged_steps, 0, "{scenario}: unconverged steps");
     Run { summary, settled }
 }

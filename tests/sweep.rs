@@ -1,7 +1,9 @@
 //! Operability sweeps: the same report whatever the threads or the shards,
 //! resuming an interrupted sweep, and every kind of bad input named.
 
+mod scratch;
 use gangway_sim::sweep::{self, Shard, SweepError, SweepOptions, SweepSpec};
+use scratch::{scratch, Scratch};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
@@ -21,10 +23,8 @@ force_band_fraction = 0.25
 max_stroke_usage = 0.9
 "#;
 
-fn tmp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gangway-sweep-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn tmp(tag: &str) -> Scratch {
+    scratch(&format!("sweep-{tag}"))
 }
 
 fn opts(dir: &Path, jobs: usize, shard: Shard) -> SweepOptions {
@@ -56,13 +56,14 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
     assert_eq!((out.cases, out.ran, out.report), (4, 4, true));
     let two = tmp("two");
     sweep::run(&s, SPEC, &opts(&two, 2, Shard::WHOLE), &no).unwrap();
-    let shards: Vec<PathBuf> = (0..3).map(|k| tmp(&format!("shard{k}"))).collect();
+    let shards: Vec<Scratch> = (0..3).map(|k| tmp(&format!("shard{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
         let out = sweep::run(&s, SPEC, &opts(d, 1, Shard::parse(&format!("{k}/3")).unwrap()), &no).unwrap();
         assert!(!out.report, "a shard writes no report");
     }
     let merged = tmp("merged");
-    sweep::merge(&shards, &merged).unwrap();
+    let shard_dirs: Vec<PathBuf> = shards.iter().map(|d| d.to_path_buf()).collect();
+    sweep::merge(&shard_dirs, &merged).unwrap();
     for f in REPORT {
         assert_eq!(read(&one, f), read(&two, f), "{f}: 1 vs 2 threads");
         assert_eq!(read(&one, f), read(&merged, f), "{f}: whole vs 3 shards merged");
@@ -110,9 +111,6 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
             assert!(!seeds.is_empty() && seeds.iter().any(|v| v["workable"] == false), "{l}");
         }
     }
-    for d in [one, two, merged].iter().chain(&shards) {
-        let _ = std::fs::remove_dir_all(d);
-    }
 }
 
 #[test]
@@ -134,7 +132,6 @@ fn an_interrupted_sweep_keeps_its_cases_and_a_rerun_does_only_the_missing_ones()
     let e = sweep::run(&spec(&other), &other, &opts(&d, 1, Shard::WHOLE), &no).unwrap_err();
     let msg = e.to_string();
     assert!(msg.contains("tiny") && msg.contains("other"), "{msg}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -143,24 +140,19 @@ fn merge_refuses_gaps_overlaps_and_other_sweeps() {
     let no = AtomicBool::new(false);
     let a = tmp("m0");
     sweep::run(&s, SPEC, &opts(&a, 1, Shard::parse("0/2").unwrap()), &no).unwrap();
-    let gap = sweep::merge(std::slice::from_ref(&a), &tmp("mout"))
-        .unwrap_err()
-        .to_string();
+    let gap = sweep::merge(&[a.to_path_buf()], &tmp("mout")).unwrap_err().to_string();
     assert!(gap.contains("missing") && gap.contains("cases 1, 3"), "{gap}");
-    let overlap = sweep::merge(&[a.clone(), a.clone()], &tmp("mout"))
+    let overlap = sweep::merge(&[a.to_path_buf(), a.to_path_buf()], &tmp("mout"))
         .unwrap_err()
         .to_string();
     assert!(overlap.contains("overlapping"), "{overlap}");
     let other = SPEC.replace("seeds = [1]", "seeds = [2]");
     let b = tmp("m1");
     sweep::run(&spec(&other), &other, &opts(&b, 1, Shard::parse("1/2").unwrap()), &no).unwrap();
-    let mismatch = sweep::merge(&[a.clone(), b.clone()], &tmp("mout"))
+    let mismatch = sweep::merge(&[a.to_path_buf(), b.to_path_buf()], &tmp("mout"))
         .unwrap_err()
         .to_string();
     assert!(mismatch.contains("different sweep files"), "{mismatch}");
-    for d in [a, b, tmp("mout")] {
-        let _ = std::fs::remove_dir_all(d);
-    }
 }
 
 #[test]

@@ -7,6 +7,8 @@
 //! are, and fails in CI where they are not.
 #![cfg(feature = "gui")]
 
+mod scratch;
+use scratch::scratch;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -142,7 +144,8 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     );
     let xvfb = xvfb();
     let display = xvfb.display.clone();
-    let rt = std::env::temp_dir().join(format!("gangway-xvfb-{}", std::process::id()));
+    let scratch = scratch("xvfb");
+    let rt = scratch.join("rt");
     private_dir(&rt);
     let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
         .args(["window", "amc", "--bench", "14", "--no-record"])
@@ -195,7 +198,6 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("{line}"));
     assert!(since >= 3, "frames after the last resize: {line}");
-    let _ = std::fs::remove_dir_all(&rt);
 }
 
 /// The README's first command as a user runs it: the bare binary, no
@@ -211,8 +213,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     );
     let xvfb = xvfb();
     let display = xvfb.display.clone();
-    let dir = std::env::temp_dir().join(format!("gangway-bare-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = scratch("bare");
     private_dir(&dir.join("rt"));
     // exactly as the README gives it: the binary and nothing else
     let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
@@ -284,5 +285,4 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     );
     let last = text.lines().last().unwrap_or("");
     assert!(last.starts_with("{\"end_step\":"), "ended whole: {last}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,7 +10,8 @@ fn a_failed_step_is_shown_and_a_reset_recovers() {
     let (tx, _rx) = channel();
     let sc = Scenario::load("amc").expect("built-in");
     let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
-    let dir = std::env::temp_dir().join(format!("gangway-failure-{}", std::process::id()));
+    let scratch = scratch("failure");
+    let dir = scratch.path().to_path_buf();
     t.set_record_dir(Some(dir.clone()));
     for _ in 0..50 {
         t.step_once();
@@ -38,7 +39,6 @@ fn a_failed_step_is_shown_and_a_reset_recovers() {
     t.step_once();
     assert_eq!(t.session.steps(), 1);
     t.stop_recording();
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Records `demo` for `steps` steps with `live` actions at their steps into
@@ -73,12 +73,12 @@ fn record_demo(
     (Recording::read(&path).unwrap(), path, samples)
 }
 
-/// A fresh scratch folder.
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("gangway-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh scratch folder, removed when the test ends (passed or failed).
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("gangway-{name}-"))
+        .tempdir()
+        .expect("a scratch folder")
 }
 
 /// Take over at t = 30 s (step 15,000, where the recording has a
@@ -90,7 +90,8 @@ fn scratch(name: &str) -> std::path::PathBuf {
 #[test]
 fn a_take_over_goes_on_from_the_exact_recorded_state() {
     use crate::record::Recording;
-    let dir = scratch("takeover");
+    let scratch = scratch("takeover");
+    let dir = scratch.path().to_path_buf();
     // the original: demo (AMC, regular swell) with live joystick input
     let live = [
         (500, Action::Joystick([0.2, 0.0, -0.3])),
@@ -130,7 +131,6 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
     })
     .unwrap();
     assert_eq!(last, Some(original[17_499]));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Playback: the recording's checkpoints every 10 s and the alarm marks; a
@@ -140,7 +140,8 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
 #[test]
 fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
     use crate::record::Recording;
-    let dir = scratch("playback");
+    let scratch = scratch("playback");
+    let dir = scratch.path().to_path_buf();
     let live = [
         (2000, Action::Joystick([0.3, 0.0, 0.0])),
         (6000, Action::Joystick([0.0; 3])),
@@ -197,7 +198,6 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
         recording.records[..2].to_vec(),
         "the two joystick records before 12.5 s"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A reset during a playback or after a take-over starts the scenario afresh
@@ -205,7 +205,8 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
 #[test]
 fn a_reset_ends_a_playback_and_forgets_the_original() {
     use crate::record::Recording;
-    let dir = scratch("reset-playback");
+    let scratch = scratch("reset-playback");
+    let dir = scratch.path().to_path_buf();
     let (recording, path, _) = record_demo(&dir, 3000, &[(500, Action::Joystick([0.2, 0.0, 0.0]))]);
     let (tx, _rx) = channel();
     let sc = recording.scenario("r").unwrap();
@@ -229,7 +230,6 @@ fn a_reset_ends_a_playback_and_forgets_the_original() {
     let rec = Recording::read(&fresh).unwrap();
     assert_eq!(rec.header.references, None, "a reset is no take-over");
     assert!(rec.records.is_empty());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A reset onto another sea during a recorded session goes on recording: the
@@ -238,7 +238,8 @@ fn a_reset_ends_a_playback_and_forgets_the_original() {
 #[test]
 fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
     use crate::record::Recording;
-    let dir = scratch("reset-record");
+    let scratch = scratch("reset-record");
+    let dir = scratch.path().to_path_buf();
     let (tx, _rx) = channel();
     let sc = Scenario::load("demo").expect("built-in");
     let mut t = SimThread::new(SceneSource::default(), sc, None, tx).expect("starts");
@@ -274,7 +275,6 @@ fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
     let scenario = b.scenario(&second.display().to_string()).expect("its scenario");
     assert_eq!(scenario.name, "demo");
     assert_eq!(scenario.vessel, vessel_config(sea, &VesselConfig::Still));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A take-over from a recording of an exercise goes on as that exercise:
@@ -283,7 +283,8 @@ fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
 #[test]
 fn a_take_over_from_an_exercise_recording_keeps_the_exercise() {
     use crate::record::Recording;
-    let dir = scratch("takeover-exercise");
+    let scratch = scratch("takeover-exercise");
+    let dir = scratch.path().to_path_buf();
     let (tx, _rx) = channel();
     let ex = crate::exercise::Exercise::load("emergency").expect("built-in");
     let mut t = SimThread::new(SceneSource::default(), ex.scenario.clone(), None, tx).expect("starts");
@@ -313,5 +314,4 @@ fn a_take_over_from_an_exercise_recording_keeps_the_exercise() {
         b.header.references.as_deref(),
         Some(original.display().to_string().as_str())
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -62,7 +62,7 @@ pub(crate) fn run(cli: &Cli, a: &ModesArgs) -> Result<()> {
     };
     let r = modes::report(session.rig(), part, &a.rates)?;
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&r)?);
+        outln!("{}", gangway_sim::trace::to_json_pretty(&r)?);
         return Ok(());
     }
     let show = |title: &str, m: &[LoopMode]| {

@@ -31,7 +31,7 @@ pub fn score(cli: &Cli, a: &ScoreArgs) -> Result<()> {
         .with_context(|| format!("{path}: the recording is of no exercise; name one with --exercise"))?;
     let exercise = Exercise::load(&name)?;
     let report = score_recording(&rec, &path, &exercise, &scene)?;
-    outln!("{}", serde_json::to_string_pretty(&report)?);
+    outln!("{}", gangway_sim::trace::to_json_pretty(&report)?);
     if !report.pass {
         std::process::exit(2);
     }

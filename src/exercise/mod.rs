@@ -123,8 +123,13 @@ struct ExerciseFile {
 }
 
 fn default_band() -> f64 {
-    0.25
+    DEFAULT_FORCE_BAND_FRACTION
 }
+
+/// The force band an exercise judges unless it says otherwise, and the one a
+/// debrief of a free session draws: F_d ± 25 % (the reference preset's
+/// limit cycle, −37 %/+41 %, is outside it; the enhanced one's is inside).
+pub const DEFAULT_FORCE_BAND_FRACTION: f64 = 0.25;
 
 /// An exercise, loaded and checked.
 #[derive(Debug, Clone)]

@@ -55,7 +55,7 @@ pub const BUMPER_SETTLE_S: f64 = 3.0;
 /// The state the scorer last saw, for judging an action when it came.
 #[derive(Debug, Clone, Copy, Default)]
 struct Seen {
-    t_s: f64,
+    step: u64,
     mode: Mode,
     state: SafetyState,
     faults: bool,
@@ -116,18 +116,21 @@ pub struct Scorer {
     band: f64,
     face_x_m: Option<f64>,
     next: usize,
-    held_since: Option<f64>,
-    met_at: Vec<Option<f64>>,
+    /// The session's step, s: every time below is a step count, so the
+    /// figures carry no summed rounding.
+    dt_s: f64,
+    held_since: Option<u64>,
+    met_at: Vec<Option<u64>>,
     seen: Seen,
-    clear_since: Option<f64>,
-    landing_at: Option<f64>,
+    clear_since: Option<u64>,
+    landing_at: Option<u64>,
     landing_peak_n: f64,
-    bumper_since: Option<f64>,
-    outside_band_s: f64,
+    bumper_since: Option<u64>,
+    outside_band_steps: u64,
     prealarms: u32,
     alarms: u32,
-    episode_since: Option<f64>,
-    reaction_times_s: Vec<f64>,
+    episode_since: Option<u64>,
+    reaction_steps: Vec<u64>,
     unsafe_actions: Vec<UnsafeAction>,
 }
 
@@ -138,18 +141,19 @@ impl Scorer {
             band: exercise.force_band_fraction,
             face_x_m: session.rig().plant.platform_face_x_m(),
             next: 0,
+            dt_s: session.dt_s(),
             held_since: None,
             met_at: vec![None; exercise.objectives.len()],
             seen: Seen::default(),
-            clear_since: Some(0.0),
+            clear_since: Some(0),
             landing_at: None,
             landing_peak_n: 0.0,
             bumper_since: None,
-            outside_band_s: 0.0,
+            outside_band_steps: 0,
             prealarms: 0,
             alarms: 0,
             episode_since: None,
-            reaction_times_s: Vec::new(),
+            reaction_steps: Vec::new(),
             unsafe_actions: Vec::new(),
         };
         s.observe(session);
@@ -158,12 +162,30 @@ impl Scorer {
 
     /// The simulated time last seen, s.
     pub fn t_s(&self) -> f64 {
-        self.seen.t_s
+        self.time_s(self.seen.step)
+    }
+
+    /// The time of step `step`, s.
+    fn time_s(&self, step: u64) -> f64 {
+        step as f64 * self.dt_s
+    }
+
+    /// The whole steps nearest `t_s` seconds.
+    fn steps_in(&self, t_s: f64) -> u64 {
+        (t_s / self.dt_s).round() as u64
     }
 
     /// The objectives met so far, each with its time.
     pub fn objectives(&self) -> impl Iterator<Item = (&Objective, Option<f64>)> {
-        self.objectives.iter().zip(self.met_at.iter().copied())
+        self.objectives
+            .iter()
+            .zip(self.met_at.iter().map(|m| m.map(|k| self.time_s(k))))
+    }
+
+    /// Each finished episode's reaction, and the open one's so far, s.
+    fn reaction_times_s(&self) -> impl Iterator<Item = f64> + '_ {
+        let open = self.episode_since.map(|k| self.seen.step.saturating_sub(k));
+        self.reaction_steps.iter().copied().chain(open).map(|k| self.time_s(k))
     }
 
     /// An action the session received, judged by the state it came in.
@@ -175,7 +197,7 @@ impl Scorer {
         let react = matches!(a.action, Action::Acknowledge | Action::LiftOff | Action::EStop);
         if react {
             if let Some(since) = self.episode_since.take() {
-                self.reaction_times_s.push(a.t_s - since);
+                self.reaction_steps.push(a.step.saturating_sub(since));
             }
         }
         let unsafe_what = match a.action {
@@ -189,7 +211,7 @@ impl Scorer {
         };
         if let Some(what) = unsafe_what {
             self.unsafe_actions.push(UnsafeAction {
-                t_s: a.t_s,
+                t_s: self.time_s(a.step),
                 what: what.into(),
             });
         }
@@ -198,8 +220,7 @@ impl Scorer {
     /// The session after a step.
     pub fn observe(&mut self, session: &Session) {
         let smp = session.sample();
-        let t = smp.t_s;
-        let dt = (t - self.seen.t_s).max(0.0);
+        let k = session.steps();
         let force = smp.contact_force_n;
         let contact = force > 0.0;
         let state = smp.control.safety.state;
@@ -208,21 +229,27 @@ impl Scorer {
         let in_band = contact && (force - f_d).abs() <= self.band * f_d;
         // landings: a touch-down after the bumper was clear for a while
         if contact {
-            if self.clear_since.is_some_and(|c| t - c >= CLEAR_BEFORE_LANDING_S) {
-                self.landing_at = Some(t);
+            if self
+                .clear_since
+                .is_some_and(|c| k.saturating_sub(c) >= self.steps_in(CLEAR_BEFORE_LANDING_S))
+            {
+                self.landing_at = Some(k);
             }
             self.clear_since = None;
-            if self.landing_at.is_some_and(|l| t - l <= LANDING_WINDOW_S) {
+            if self
+                .landing_at
+                .is_some_and(|l| k.saturating_sub(l) <= self.steps_in(LANDING_WINDOW_S))
+            {
                 self.landing_peak_n = self.landing_peak_n.max(force);
             }
         } else if self.clear_since.is_none() {
-            self.clear_since = Some(t);
+            self.clear_since = Some(k);
         }
         // the force band in bumper mode, after its engagement transient
         if mode == Mode::Bumper {
-            let since = *self.bumper_since.get_or_insert(t);
-            if t - since >= BUMPER_SETTLE_S && !in_band {
-                self.outside_band_s += dt;
+            let since = *self.bumper_since.get_or_insert(k);
+            if k.saturating_sub(since) >= self.steps_in(BUMPER_SETTLE_S) && !in_band {
+                self.outside_band_steps += k.saturating_sub(self.seen.step);
             }
         } else {
             self.bumper_since = None;
@@ -237,11 +264,11 @@ impl Scorer {
             }
             let raised = matches!(state, SafetyState::Prealarm | SafetyState::Alarm);
             if raised && self.episode_since.is_none() && was == SafetyState::Normal {
-                self.episode_since = Some(t);
+                self.episode_since = Some(k);
             }
             if state == SafetyState::Normal {
                 if let Some(since) = self.episode_since.take() {
-                    self.reaction_times_s.push(t - since);
+                    self.reaction_steps.push(k.saturating_sub(since));
                 }
             }
         }
@@ -251,9 +278,9 @@ impl Scorer {
             let gap = self.face_x_m.map(|x| x - smp.tip_in_world.x);
             let holds = condition_holds(&o.when, mode, contact, in_band, state, q[2], q[1].to_degrees(), gap);
             if holds {
-                let since = *self.held_since.get_or_insert(t);
-                if t - since >= o.hold_s - 1e-9 {
-                    self.met_at[self.next] = Some(t);
+                let since = *self.held_since.get_or_insert(k);
+                if k.saturating_sub(since) >= self.steps_in(o.hold_s) {
+                    self.met_at[self.next] = Some(k);
                     self.next += 1;
                     self.held_since = None;
                 }
@@ -262,7 +289,7 @@ impl Scorer {
             }
         }
         self.seen = Seen {
-            t_s: t,
+            step: k,
             mode,
             state,
             faults: !smp.control.safety.faults.is_empty(),
@@ -272,14 +299,13 @@ impl Scorer {
 
     /// The metric's value now (`None`: not measurable yet).
     pub fn metric(&self, m: Metric) -> Option<f64> {
-        let open = self.episode_since.map(|s| self.seen.t_s - s);
         Some(match m {
-            Metric::TimeToCompleteS => return self.met_at.last().copied().flatten(),
+            Metric::TimeToCompleteS => return self.met_at.last().copied().flatten().map(|k| self.time_s(k)),
             Metric::LandingPeakForceN => self.landing_peak_n,
-            Metric::OutsideForceBandS => self.outside_band_s,
+            Metric::OutsideForceBandS => self.time_s(self.outside_band_steps),
             Metric::Prealarms => self.prealarms as f64,
             Metric::Alarms => self.alarms as f64,
-            Metric::ReactionTimeS => self.reaction_times_s.iter().copied().chain(open).fold(0.0, f64::max),
+            Metric::ReactionTimeS => self.reaction_times_s().fold(0.0, f64::max),
             Metric::UnsafeActions => self.unsafe_actions.len() as f64,
         })
     }
@@ -316,10 +342,6 @@ impl Scorer {
                 exercise.pass_score
             ));
         }
-        let mut reaction_times_s = self.reaction_times_s.clone();
-        if let Some(s) = self.episode_since {
-            reaction_times_s.push(self.seen.t_s - s);
-        }
         ScoreReport {
             exercise: exercise.name.clone(),
             title: exercise.title.clone(),
@@ -338,8 +360,8 @@ impl Scorer {
                 .collect(),
             rules,
             unsafe_actions: self.unsafe_actions.clone(),
-            reaction_times_s,
-            duration_s: self.seen.t_s,
+            reaction_times_s: self.reaction_times_s().collect(),
+            duration_s: self.t_s(),
         }
     }
 }

@@ -67,16 +67,14 @@ mod tests {
 
     #[test]
     fn a_second_session_in_the_same_second_gets_its_own_file() {
-        let dir = std::env::temp_dir().join(format!("gangway-paths-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let scratch = tempfile::Builder::new().prefix("gangway-paths-").tempdir().unwrap();
+        let dir = scratch.path();
         let t = std::time::UNIX_EPOCH;
-        let first = default_path(&dir, "demo", t);
+        let first = default_path(dir, "demo", t);
         std::fs::write(&first, "").unwrap();
-        let second = default_path(&dir, "demo", t);
+        let second = default_path(dir, "demo", t);
         assert_eq!(second, dir.join("19700101-000000-demo-2.jsonl"));
         std::fs::write(&second, "").unwrap();
-        assert_eq!(default_path(&dir, "demo", t), dir.join("19700101-000000-demo-3.jsonl"));
-        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(default_path(dir, "demo", t), dir.join("19700101-000000-demo-3.jsonl"));
     }
 }

@@ -54,8 +54,13 @@ fn plots(d: &ReportData) -> Result<Vec<(String, String)>, PlotError> {
     }
     out.push((
         format!(
-            "Contact force (the highest in each 0.1 s) against F_d ± {:.0} % (the band the exercise judges)",
-            band * 100.0
+            "Contact force (the highest in each 0.1 s) against F_d ± {:.0} % (the band {} judges)",
+            band * 100.0,
+            if d.exercise_title.is_some() {
+                "the exercise"
+            } else {
+                "an exercise by default"
+            }
         ),
         svg_panels(
             "Contact force",

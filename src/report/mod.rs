@@ -141,7 +141,7 @@ pub fn collect(
         sea: String::new(),
         build: rec.header.build.clone(),
         duration_s: 0.0,
-        force_band_fraction: exercise.map_or(0.1, |e| e.force_band_fraction),
+        force_band_fraction: exercise.map_or(crate::exercise::DEFAULT_FORCE_BAND_FRACTION, |e| e.force_band_fraction),
         samples: Vec::new(),
         timeline: Vec::new(),
         notes: Vec::new(),

@@ -22,7 +22,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 /// The safety state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default, Hash, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SafetyState {
     /// Green: people may cross.

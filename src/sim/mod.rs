@@ -12,6 +12,7 @@
 mod checkpoint;
 pub mod modes;
 mod monitor;
+pub use monitor::tip_excursion_m;
 mod rig;
 mod sample;
 mod sea;

@@ -10,6 +10,7 @@ use crate::control::{Axis, Controller, Hold, Measurements, Mode};
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::safety::{Cond, Level, Limits, Readings, SafetyParams};
 use crate::units::BAR;
+use nalgebra::Point3;
 use std::collections::VecDeque;
 
 /// A valve at or above this fraction of its travel is saturated.
@@ -18,7 +19,19 @@ pub const SATURATED: f64 = 0.98;
 /// Tip excursion, slew deviation and valve saturation are watched from this
 /// long after the compensation's soft start, s: while it fades in, the tip
 /// still moves with the vessel by design.
-pub const SETTLE_S: f64 = 1.0;
+pub const TRACKING_AFTER_SOFT_START_S: f64 = 1.0;
+
+/// How far the tip is from its target, m: the distance in AMC mode; in
+/// bumper mode the distance across the platform's face only, since along
+/// the face normal the force loop has the say. The safety envelope, the
+/// run's summary and a sweep's verdicts all judge this one figure.
+pub fn tip_excursion_m(tip_in_world: Point3<f64>, target_in_world: Point3<f64>, mode: Mode) -> f64 {
+    let mut d = tip_in_world - target_in_world;
+    if mode == Mode::Bumper {
+        d.x = 0.0;
+    }
+    d.norm()
+}
 
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Monitor {
@@ -87,7 +100,7 @@ impl Monitor {
         let (luff_u, luff_rate) = usage(LUFF);
         let compensating = c.hold() == Hold::None && c.mode() != Mode::Joint;
         // the tracking quantities count once the compensation has faded in
-        let tracking = compensating && c.compensation_settled(t, SETTLE_S);
+        let tracking = compensating && c.compensation_settled(t, TRACKING_AFTER_SOFT_START_S);
         // the force's trend over the horizon: a stiff bumper's instantaneous
         // rate at a landing says nothing of where the force is going (and a
         // switch from the load cell to the deflection starts a new trend)
@@ -117,13 +130,7 @@ impl Monitor {
         };
         let target = c.target_in_world().filter(|_| tracking);
         let tip = crate::control::tip_in_world(&plant.scene.model, m);
-        let tip_excursion_m = target.map(|g| {
-            let mut d = tip - g;
-            if c.mode() == Mode::Bumper {
-                d.x = 0.0; // along the face normal the force loop has the say
-            }
-            d.norm()
-        });
+        let tip_excursion_m = target.map(|g| tip_excursion_m(tip, g, c.mode()));
         let slew_deviation_deg = c
             .desired()
             .filter(|_| tracking)

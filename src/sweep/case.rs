@@ -3,14 +3,12 @@
 
 use super::spec::{Case, Criteria, SweepMode, SweepSpec};
 use crate::control::MruConfig;
-use crate::model::{LUFF, TELESCOPE};
 use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
 use crate::scene::Scene;
 use crate::session::{Flow, RunStatus, Session, SessionOptions, Sink};
-use crate::trace::SETTLE_S;
+use crate::trace::SummaryBuilder;
 use crate::vessel::VesselConfig;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The figures of one case (after the settling time unless said otherwise).
@@ -110,9 +108,9 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str>
 }
 
 /// Runs one case on `scene` (a fresh copy per case: cases share nothing).
+/// Its figures are the run summary's, so a case reads as `run` would.
 pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicBool) -> Option<CaseResult> {
     let f_d = spec.force_target_n.unwrap_or(scene.params.control.force_target_n);
-    let lim = scene.model.limits;
     let mut result = CaseResult {
         case: *case,
         status: RunStatus::Completed,
@@ -133,34 +131,34 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         }
     };
     let mut figures = CaseFigures {
-        result: &mut result,
-        alarms: BTreeSet::new(),
-        limits: lim,
-        bumper: spec.mode == SweepMode::Bumper,
-        force_target_n: f_d,
+        summary: SummaryBuilder::new(session.dt_s(), session.rig().plant.scene.model.limits),
         interrupt,
         interrupted: false,
     };
-    if let Err(e) = session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
-        figures.result.status = RunStatus::Error(e.to_string());
-    }
+    figures.summary.add(session.steps(), &session.sample());
+    let status = match session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
+        Ok(_) => RunStatus::Completed,
+        Err(e) => RunStatus::Error(e.to_string()),
+    };
     if figures.interrupted {
         return None;
     }
-    let alarms = std::mem::take(&mut figures.alarms);
-    result.alarms = alarms.into_iter().collect();
-    result.unconverged_steps = session.rig().plant.net.unconverged_steps;
+    let summary = figures.summary.finish(crate::runner::run_info(&session, status, 0.0));
+    let force = &summary.contact_force_after_settle_n;
+    result.status = summary.status;
+    result.tip_excursion_m = summary.tip_excursion_max_m.unwrap_or(0.0);
+    if spec.mode == SweepMode::Bumper {
+        result.force_band_fraction = ((f_d - force.min).max(force.max - f_d) / f_d).max(0.0);
+    }
+    result.stroke_usage = summary.stroke_usage_max;
+    result.alarms = summary.alarms_after_settle;
+    result.unconverged_steps = summary.unconverged_steps;
     Some(finish(result, spec))
 }
 
-/// A case's figures on the driver: the stroke usage over the whole run, the
-/// tip's excursion, the force band and the alarms after the settling time.
+/// A case on the driver: the run's summary, and Ctrl-C.
 struct CaseFigures<'a> {
-    result: &'a mut CaseResult,
-    alarms: BTreeSet<String>,
-    limits: crate::model::JointLimits,
-    bumper: bool,
-    force_target_n: f64,
+    summary: SummaryBuilder,
     interrupt: &'a AtomicBool,
     interrupted: bool,
 }
@@ -171,24 +169,7 @@ impl Sink for CaseFigures<'_> {
             self.interrupted = true;
             return Flow::Stop;
         }
-        let s = session.sample();
-        let q = s.joints.position;
-        let usage = |k: usize| self.limits.usage(k, q[k]);
-        let r = &mut *self.result;
-        r.stroke_usage = r.stroke_usage.max(usage(LUFF).max(usage(TELESCOPE)));
-        if s.t_s < SETTLE_S - 1e-9 {
-            return Flow::Continue;
-        }
-        if let Some(t) = s.control.target_in_world {
-            r.tip_excursion_m = r.tip_excursion_m.max((s.tip_in_world - t).norm());
-        }
-        if self.bumper {
-            let f_d = self.force_target_n;
-            r.force_band_fraction = r.force_band_fraction.max((s.contact_force_n - f_d).abs() / f_d);
-        }
-        for a in s.control.alarms.iter() {
-            self.alarms.insert(a.name().to_string());
-        }
+        self.summary.add(session.steps(), &session.sample());
         Flow::Continue
     }
 }

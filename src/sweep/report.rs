@@ -167,7 +167,7 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
         limits: limits.clone(),
     };
     let json = dir.join("operability.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
+    std::fs::write(&json, crate::trace::to_json_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
     // one line per Tp (radius 0 where not even the lowest Hs works), a
     // limit at the top of the grid marked "≥" and one below it "<"
     let series: Vec<(String, Vec<crate::plot::PolarPoint>)> = spec

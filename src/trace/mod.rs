@@ -2,11 +2,13 @@
 //! columns; [`summary`] gathers `summary.json`; [`plots`] says what is plotted;
 //! [`TraceWriter`] writes `trace.csv`.
 
+pub mod json;
 pub mod plots;
 pub mod schema;
 pub mod summary;
 mod thinned;
 
+pub use json::to_json_pretty;
 pub use schema::{column, Column, PanelSpec, Scale, Series, COLUMNS};
 pub use summary::{AlarmStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
 pub use thinned::Thinned;

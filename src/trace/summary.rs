@@ -3,10 +3,13 @@
 //! are the schema's ([`super::schema::Extreme`]).
 
 use super::schema::{Extreme, COLUMNS};
+use crate::model::{JointLimits, LUFF, TELESCOPE};
+use crate::safety::SafetyState;
 use crate::session::RunStatus;
+use crate::sim::tip_excursion_m;
 use crate::sim::Sample;
 use serde::Serialize;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The window the compensation figures skip (spec §8: after the first 3 s), s.
 pub const SETTLE_S: f64 = 3.0;
@@ -97,6 +100,15 @@ pub struct Summary {
     pub vessel_range_z_m: f64,
     /// Contact force after `settle_s`, N.
     pub contact_force_after_settle_n: ForceStats,
+    /// The tip's largest distance from its target after `settle_s`, m, as
+    /// the safety envelope measures it (across the face only in bumper
+    /// mode); null when nothing compensated.
+    pub tip_excursion_max_m: Option<f64>,
+    /// The largest use of the luff's and the telescope's travel over the
+    /// run: 0 mid-stroke, 1 at an end stop.
+    pub stroke_usage_max: f64,
+    /// The alarms active at any step after `settle_s`, by name.
+    pub alarms_after_settle: Vec<String>,
     /// First time the bumper left the platform after touching it, s.
     pub first_contact_loss_t_s: Option<f64>,
     /// Every alarm raised: when first, and for how long in all.
@@ -129,8 +141,6 @@ pub const UNCONVERGED_LISTED: usize = 100;
 pub struct RunInfo {
     pub scenario: String,
     pub status: RunStatus,
-    pub simulated_s: f64,
-    pub dt_s: f64,
     pub wall_time_s: f64,
     pub newton_iterations: u64,
     pub substepped_steps: u64,
@@ -141,8 +151,17 @@ pub struct RunInfo {
     pub alarm_log_dropped: u64,
 }
 
-/// Gathers the summary from one sample per step.
+/// Gathers the summary from one sample per step. Its times are step counts
+/// times the step, so they carry no summed rounding.
 pub struct SummaryBuilder {
+    dt_s: f64,
+    limits: JointLimits,
+    tip_excursion_max_m: Option<f64>,
+    stroke_usage_max: f64,
+    alarms_after_settle: BTreeSet<&'static str>,
+    /// The first step of the settled part (`SETTLE_S`, to the nearest step).
+    settle_step: u64,
+    last_step: u64,
     extremes: Vec<(Extreme, usize, Range)>,
     min_pressure_pa: f64,
     tip_x: Range,
@@ -152,29 +171,32 @@ pub struct SummaryBuilder {
     force: Range,
     force_sum: f64,
     settled_steps: u64,
-    last_t_s: f64,
     was_in_contact: bool,
-    first_loss_t_s: Option<f64>,
-    alarms: BTreeMap<String, AlarmStat>,
-    unconverged_at_s: Vec<f64>,
-    safety_s: BTreeMap<&'static str, f64>,
-    last_safety: &'static str,
-}
-
-impl Default for SummaryBuilder {
-    fn default() -> Self {
-        Self::new()
-    }
+    first_loss_step: Option<u64>,
+    /// Each alarm's first step and its steps active.
+    alarms: BTreeMap<String, (u64, u64)>,
+    unconverged_at_step: Vec<u64>,
+    safety_steps: BTreeMap<SafetyState, u64>,
+    last_safety: SafetyState,
 }
 
 impl SummaryBuilder {
-    pub fn new() -> Self {
+    /// A summary of a run with step `dt_s`, s, of a gangway with joint
+    /// limits `limits`.
+    pub fn new(dt_s: f64, limits: JointLimits) -> Self {
         let extremes = COLUMNS
             .iter()
             .enumerate()
             .filter_map(|(k, c)| c.extreme.map(|e| (e, k, Range::empty())))
             .collect();
         Self {
+            dt_s,
+            limits,
+            tip_excursion_max_m: None,
+            stroke_usage_max: 0.0,
+            alarms_after_settle: BTreeSet::new(),
+            settle_step: (SETTLE_S / dt_s).round() as u64,
+            last_step: 0,
             extremes,
             min_pressure_pa: f64::INFINITY,
             tip_x: Range::empty(),
@@ -184,20 +206,37 @@ impl SummaryBuilder {
             force: Range::empty(),
             force_sum: 0.0,
             settled_steps: 0,
-            last_t_s: 0.0,
             was_in_contact: false,
-            first_loss_t_s: None,
+            first_loss_step: None,
             alarms: BTreeMap::new(),
-            unconverged_at_s: Vec::new(),
-            safety_s: BTreeMap::new(),
-            last_safety: "normal",
+            unconverged_at_step: Vec::new(),
+            safety_steps: BTreeMap::new(),
+            last_safety: SafetyState::Normal,
         }
     }
 
-    pub fn add(&mut self, s: &Sample) {
-        let dt = s.t_s - self.last_t_s;
-        self.last_t_s = s.t_s;
-        if s.t_s >= SETTLE_S - 1e-9 {
+    /// The first step of the settled part of the run.
+    pub fn settle_step(&self) -> u64 {
+        self.settle_step
+    }
+
+    /// The sample after step `step` (the run's first sample is step 0's).
+    pub fn add(&mut self, step: u64, s: &Sample) {
+        let steps = step.saturating_sub(self.last_step);
+        self.last_step = step;
+        let q = s.joints.position;
+        let usage = self
+            .limits
+            .usage(LUFF, q[LUFF])
+            .max(self.limits.usage(TELESCOPE, q[TELESCOPE]));
+        self.stroke_usage_max = self.stroke_usage_max.max(usage);
+        if step >= self.settle_step {
+            if let Some(target) = s.control.target_in_world {
+                let e = tip_excursion_m(s.tip_in_world, target, s.control.mode);
+                self.tip_excursion_max_m = Some(self.tip_excursion_max_m.map_or(e, |m| m.max(e)));
+            }
+            self.alarms_after_settle
+                .extend(s.control.alarms.iter().map(|a| a.name()));
             self.tip_x.add(s.tip_in_world.x);
             self.tip_z.add(s.tip_in_world.z);
             self.ship_x.add(s.vessel.surge_m);
@@ -207,29 +246,23 @@ impl SummaryBuilder {
             self.settled_steps += 1;
         }
         let in_contact = s.contact_force_n > 0.0;
-        if self.was_in_contact && !in_contact && self.first_loss_t_s.is_none() {
-            self.first_loss_t_s = Some(s.t_s);
+        if self.was_in_contact && !in_contact && self.first_loss_step.is_none() {
+            self.first_loss_step = Some(step);
         }
         self.was_in_contact = in_contact;
-        if s.solver_unconverged && self.unconverged_at_s.len() < UNCONVERGED_LISTED {
-            self.unconverged_at_s.push(s.t_s);
+        if s.solver_unconverged && self.unconverged_at_step.len() < UNCONVERGED_LISTED {
+            self.unconverged_at_step.push(step);
         }
-        let state = s.control.safety.state.name();
-        *self.safety_s.entry(state).or_insert(0.0) += dt;
+        let state = s.control.safety.state;
+        *self.safety_steps.entry(state).or_insert(0) += steps;
         self.last_safety = state;
         for a in s.control.alarms.iter() {
             // looked up by name first: an alarm active for hours allocates its
             // key once, not on every step
             match self.alarms.get_mut(a.name()) {
-                Some(stat) => stat.active_s += dt,
+                Some((_, active)) => *active += steps,
                 None => {
-                    self.alarms.insert(
-                        a.name().to_string(),
-                        AlarmStat {
-                            first_t_s: s.t_s,
-                            active_s: dt,
-                        },
-                    );
+                    self.alarms.insert(a.name().to_string(), (step, steps));
                 }
             }
         }
@@ -247,26 +280,24 @@ impl SummaryBuilder {
             (s > 1e-9).then(|| 1.0 - tip.span() / s)
         };
         let n = self.settled_steps.max(1) as f64;
-        let steps = (run.simulated_s / run.dt_s).round() as u64;
+        let steps = self.last_step;
+        let time_s = |k: u64| k as f64 * self.dt_s;
+        let simulated_s = time_s(steps);
         let wall = run.wall_time_s;
         Summary {
             scenario: run.scenario,
             status: run.status,
-            simulated_s: run.simulated_s,
-            dt_s: run.dt_s,
+            simulated_s,
+            dt_s: self.dt_s,
             steps,
             wall_time_s: wall,
-            real_time_factor: if wall > 0.0 {
-                run.simulated_s / wall
-            } else {
-                f64::INFINITY
-            },
+            real_time_factor: if wall > 0.0 { simulated_s / wall } else { f64::INFINITY },
             extremes: self.extremes.iter().map(|(e, _, r)| (e.key.to_string(), *r)).collect(),
             min_pressure_pa: self.min_pressure_pa,
             newton_iterations_per_step: run.newton_iterations as f64 / steps.max(1) as f64,
             substepped_steps: run.substepped_steps,
             unconverged_steps: run.unconverged_steps,
-            unconverged_at_s: self.unconverged_at_s.clone(),
+            unconverged_at_s: self.unconverged_at_step.iter().map(|&k| time_s(k)).collect(),
             controller: run.controller,
             settle_s: SETTLE_S,
             compensation_x: ratio(&self.tip_x, &self.ship_x),
@@ -280,11 +311,28 @@ impl SummaryBuilder {
                 mean: self.force_sum / n,
                 max: self.force.max,
             },
-            first_contact_loss_t_s: self.first_loss_t_s,
-            alarms: self.alarms.clone(),
+            tip_excursion_max_m: self.tip_excursion_max_m,
+            stroke_usage_max: self.stroke_usage_max,
+            alarms_after_settle: self.alarms_after_settle.iter().map(|a| a.to_string()).collect(),
+            first_contact_loss_t_s: self.first_loss_step.map(time_s),
+            alarms: self
+                .alarms
+                .iter()
+                .map(|(name, &(first, active))| {
+                    let stat = AlarmStat {
+                        first_t_s: time_s(first),
+                        active_s: time_s(active),
+                    };
+                    (name.clone(), stat)
+                })
+                .collect(),
             refusals: run.refusals,
-            safety_state: self.last_safety.to_string(),
-            safety_state_s: self.safety_s.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+            safety_state: self.last_safety.name().to_string(),
+            safety_state_s: self
+                .safety_steps
+                .iter()
+                .map(|(k, &v)| (k.name().to_string(), time_s(v)))
+                .collect(),
             alarm_log: run.alarm_log,
             alarm_log_dropped: run.alarm_log_dropped,
         }
