@@ -1,7 +1,8 @@
 //! The README and the book (`docs/`, an mdBook) hold together without mdbook:
 //! `SUMMARY.md` lists every page and every page it lists exists; every
 //! relative link and image of the README and the book resolves to a file of
-//! the repository; every `gangway-sim …` command they give names a real
+//! the repository, and so does every source path they quote; every
+//! `gangway-sim …` command they give names a real
 //! command with options it has; and the README's headless tour runs as
 //! written.
 
@@ -123,6 +124,34 @@ fn every_relative_link_resolves() {
     }
     assert!(checked > 30, "only {checked} links found: is the link reader broken?");
     assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
+}
+
+/// Every repository path the documents quote as code (`src/drive/session/`,
+/// `tests/baseline.rs:42`) names a file or folder that exists; a placeholder
+/// in capitals (`assets/scenarios/NAME.toml`) is not a path.
+#[test]
+fn every_quoted_source_path_exists() {
+    const TOP: [&str; 8] = [
+        "src/", "tests/", "benches/", "scripts/", "assets/", "deploy/", "shaders/", ".ci/",
+    ];
+    let mut missing = Vec::new();
+    let mut checked = 0;
+    for (doc, text) in documents() {
+        let prose = outside_fences(&text);
+        for quoted in prose.split('`').skip(1).step_by(2) {
+            let path = quoted.split(':').next().unwrap_or("");
+            let placeholder = path.chars().any(|c| c.is_ascii_uppercase());
+            if !TOP.iter().any(|t| path.starts_with(t)) || path.contains(' ') || placeholder {
+                continue;
+            }
+            checked += 1;
+            if !Path::new(ROOT).join(path).exists() {
+                missing.push(format!("{}: `{quoted}`", doc.display()));
+            }
+        }
+    }
+    assert!(checked > 50, "only {checked} paths found: is the reader broken?");
+    assert!(missing.is_empty(), "paths to nothing:\n{}", missing.join("\n"));
 }
 
 /// The commands the documents give: `gangway-sim ARGS…` or

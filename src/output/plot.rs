@@ -14,7 +14,7 @@ pub struct PlotError {
 }
 
 /// DejaVu Sans (see assets/fonts/DejaVu-LICENSE.txt), so text renders on any machine.
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// One panel: a title with its unit and named series of (t, value).
 pub struct Panel {

@@ -12,18 +12,21 @@ use thiserror::Error;
 
 /// Built-in scenarios, compiled in: (name, TOML).
 pub const BUILTIN: [(&str, &str); 9] = [
-    ("demo", include_str!("../assets/scenarios/demo.toml")),
-    ("slew-test", include_str!("../assets/scenarios/slew-test.toml")),
-    ("luff-test", include_str!("../assets/scenarios/luff-test.toml")),
+    ("demo", include_str!("../../assets/scenarios/demo.toml")),
+    ("slew-test", include_str!("../../assets/scenarios/slew-test.toml")),
+    ("luff-test", include_str!("../../assets/scenarios/luff-test.toml")),
     (
         "telescope-test",
-        include_str!("../assets/scenarios/telescope-test.toml"),
+        include_str!("../../assets/scenarios/telescope-test.toml"),
     ),
-    ("amc", include_str!("../assets/scenarios/amc.toml")),
-    ("amc-loaded", include_str!("../assets/scenarios/amc-loaded.toml")),
-    ("amc-contact", include_str!("../assets/scenarios/amc-contact.toml")),
-    ("bumper", include_str!("../assets/scenarios/bumper.toml")),
-    ("amc-irregular", include_str!("../assets/scenarios/amc-irregular.toml")),
+    ("amc", include_str!("../../assets/scenarios/amc.toml")),
+    ("amc-loaded", include_str!("../../assets/scenarios/amc-loaded.toml")),
+    ("amc-contact", include_str!("../../assets/scenarios/amc-contact.toml")),
+    ("bumper", include_str!("../../assets/scenarios/bumper.toml")),
+    (
+        "amc-irregular",
+        include_str!("../../assets/scenarios/amc-irregular.toml"),
+    ),
 ];
 
 #[derive(Debug, Error)]

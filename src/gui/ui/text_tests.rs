@@ -116,8 +116,8 @@ fn every_glyph_the_panels_print_is_in_their_fonts() {
         include_str!("replay.rs"),
         include_str!("view.rs"),
         include_str!("keys.rs"),
-        include_str!("../safety/conditions.rs"),
-        include_str!("../control/alarms.rs"),
+        include_str!("../../plant/safety/conditions.rs"),
+        include_str!("../../plant/control/alarms.rs"),
     ];
     for source in sources {
         for c in literal_chars(source) {

@@ -85,7 +85,7 @@ pub struct SweepSpec {
 }
 
 /// The built-in sweep files: (name, TOML).
-pub const BUILTIN: [(&str, &str); 1] = [("standard", include_str!("../../assets/sweeps/standard.toml"))];
+pub const BUILTIN: [(&str, &str); 1] = [("standard", include_str!("../../../assets/sweeps/standard.toml"))];
 
 impl SweepSpec {
     /// A built-in name or a path.

@@ -26,7 +26,7 @@ pub(super) struct Pipelines {
 }
 
 fn shader(device: &wgpu::Device, label: &str, body: &str) -> wgpu::ShaderModule {
-    let globals = include_str!("../../../shaders/globals.wgsl");
+    let globals = include_str!("../../../../shaders/globals.wgsl");
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(format!("{globals}{body}").into()),
@@ -185,8 +185,8 @@ impl Pipelines {
     }
 
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, msaa: u32) -> Self {
-        let mesh_shader = shader(device, "mesh.wgsl", include_str!("../../../shaders/mesh.wgsl"));
-        let sky_shader = shader(device, "sky.wgsl", include_str!("../../../shaders/sky.wgsl"));
+        let mesh_shader = shader(device, "mesh.wgsl", include_str!("../../../../shaders/mesh.wgsl"));
+        let sky_shader = shader(device, "sky.wgsl", include_str!("../../../../shaders/sky.wgsl"));
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
             entries: &[

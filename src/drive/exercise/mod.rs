@@ -21,17 +21,17 @@ pub use score::{Metric, RuleScore, ScoreReport, Scorer};
 pub const BUILTIN: [(&str, &str); 4] = [
     (
         "approach-and-connect",
-        include_str!("../../assets/exercises/approach-and-connect.toml"),
+        include_str!("../../../assets/exercises/approach-and-connect.toml"),
     ),
     (
         "hold-for-transfer",
-        include_str!("../../assets/exercises/hold-for-transfer.toml"),
+        include_str!("../../../assets/exercises/hold-for-transfer.toml"),
     ),
     (
         "disconnect-and-stow",
-        include_str!("../../assets/exercises/disconnect-and-stow.toml"),
+        include_str!("../../../assets/exercises/disconnect-and-stow.toml"),
     ),
-    ("emergency", include_str!("../../assets/exercises/emergency.toml")),
+    ("emergency", include_str!("../../../assets/exercises/emergency.toml")),
 ];
 
 #[derive(Debug, Error)]

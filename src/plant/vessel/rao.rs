@@ -7,7 +7,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 /// The built-in RAO table.
-pub const DEFAULT_RAO_TOML: &str = include_str!("../../assets/rao.toml");
+pub const DEFAULT_RAO_TOML: &str = include_str!("../../../assets/rao.toml");
 
 #[derive(Debug, Error)]
 pub enum RaoError {

@@ -70,7 +70,7 @@ pub struct ContactParams {
 pub const DT_MAX_S: f64 = 0.01;
 
 /// The built-in parameter file, compiled in so the binary runs anywhere.
-pub const DEFAULT_PARAMS_TOML: &str = include_str!("../assets/params.toml");
+pub const DEFAULT_PARAMS_TOML: &str = include_str!("../../assets/params.toml");
 
 impl Params {
     /// The built-in parameters (`assets/params.toml`).

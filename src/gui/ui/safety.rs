@@ -392,7 +392,7 @@ pub(super) mod tests {
 
     /// A bumper session in alarm (a failed load cell), so that the safety
     /// block, the countdown and the alarm lists all show.
-    pub(in crate::ui) fn alarmed_session() -> Session {
+    pub(in crate::gui::ui) fn alarmed_session() -> Session {
         let sc = crate::Scenario::load("bumper").expect("built-in");
         let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
         s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))

@@ -1,0 +1,7 @@
+//! What a run leaves behind: the trace and its summary, plots, the debrief
+//! report, and the comparison of two runs.
+
+pub mod compare;
+pub(crate) mod plot;
+pub mod report;
+pub mod trace;
