@@ -12,6 +12,7 @@
 //! | [`drive`] | `session`, `record`, `playback`, `exercise`, `runner`, `sweep` | a session and its one driver |
 //! | [`output`] | `trace`, `report`, `compare` | what a run leaves behind |
 //! | `gui` (feature `gui`) | `app`, `render`, `ui`, `screenshot` | the window, the renderer, the panels |
+//! | `serve` (feature `server`) | `serve` | the instructor console: HTTP + WebSocket |
 //!
 //! Everything above `gui` builds and tests without any graphics crate
 //! (`cargo test --no-default-features --lib`). Data flows one way: URDF +
@@ -31,6 +32,8 @@ pub mod model;
 pub mod output;
 pub mod physics;
 pub mod plant;
+#[cfg(feature = "server")]
+pub mod serve;
 
 pub use config::{param_ranges, params, scenario, scene, validate};
 pub use drive::{exercise, playback, record, runner, session, sweep};

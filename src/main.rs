@@ -32,6 +32,9 @@ mod args;
 mod headless;
 #[path = "cli/modes.rs"]
 mod modes;
+#[path = "cli/serve.rs"]
+#[cfg(feature = "server")]
+mod serve;
 #[path = "cli/training.rs"]
 mod training;
 use args::*;
@@ -96,6 +99,8 @@ fn run(mut cli: Cli) -> Result<()> {
         Command::Meshes(a) => meshes(&cli, a),
         #[cfg(feature = "gui")]
         Command::Exercise(a) => exercise(&cli, a),
+        #[cfg(feature = "server")]
+        Command::Serve(a) => serve::serve(source(&cli), a),
     }
 }
 
@@ -337,6 +342,8 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             exercise: None,
             from_recording: take_over,
             conditions: a.view.conditions()?,
+            #[cfg(feature = "server")]
+            serve: a.serve.config()?,
         },
     )?;
     Ok(())
@@ -356,6 +363,8 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
             record_dir,
             exercise: Some(exercise),
             conditions: a.view.conditions()?,
+            #[cfg(feature = "server")]
+            serve: a.serve.config()?,
             ..Default::default()
         },
     )?;

@@ -3,6 +3,8 @@
 
 #[cfg(feature = "gui")]
 use crate::parse_msaa;
+#[cfg(feature = "server")]
+use crate::serve;
 use crate::{modes, training};
 #[cfg(feature = "gui")]
 use anyhow::{Context, Result};
@@ -67,6 +69,10 @@ pub(crate) enum Command {
     /// with its objectives, scored at the end (recorded for `score`)
     #[cfg(feature = "gui")]
     Exercise(ExerciseArgs),
+    /// Run a scenario or an exercise at 1x with no window and serve the
+    /// instructor console (HTTP + WebSocket) until Ctrl-C
+    #[cfg(feature = "server")]
+    Serve(serve::ServeArgs),
 }
 
 #[cfg(feature = "gui")]
@@ -89,6 +95,9 @@ pub(crate) struct ExerciseArgs {
     pub(crate) bench: Option<f64>,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
+    #[cfg(feature = "server")]
+    #[command(flatten)]
+    pub(crate) serve: serve::ServeFlags,
 }
 
 /// How the 3-D view is lit (the panels change it in the window).
@@ -208,6 +217,9 @@ pub(crate) struct WindowArgs {
     pub(crate) replay: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
+    #[cfg(feature = "server")]
+    #[command(flatten)]
+    pub(crate) serve: serve::ServeFlags,
 }
 
 #[derive(clap::Args, Debug, Clone)]

@@ -17,6 +17,9 @@ pub struct ExerciseView {
     /// Time allowed, s, and time so far.
     pub duration_s: f64,
     pub t_s: f64,
+    /// The score as it stands and the most there is, points.
+    pub points_now: f64,
+    pub points_max: f64,
     /// The final score, once the time is up.
     pub finished: Option<ScoreReport>,
 }
@@ -65,6 +68,8 @@ impl LiveExercise {
             objectives: self.scorer.objectives().map(|(o, t)| (o.text.clone(), t)).collect(),
             duration_s: self.exercise.scenario.duration_s,
             t_s: self.scorer.t_s(),
+            points_now: self.scorer.report(&self.exercise).total,
+            points_max: self.exercise.max_points(),
             finished: self.finished.clone(),
         }
     }

@@ -62,6 +62,9 @@ pub enum AppError {
     Mesh(#[from] crate::render::MeshError),
     #[error(transparent)]
     Sea(#[from] crate::vessel::RaoError),
+    #[cfg(feature = "server")]
+    #[error(transparent)]
+    Serve(#[from] crate::serve::ServeError),
 }
 
 /// What the window opens on and how.
@@ -85,6 +88,10 @@ pub struct WindowOptions {
     pub from_recording: Option<sim_thread::FromRecording>,
     /// Time of day, floodlights and visibility at start (the panels change them).
     pub conditions: crate::render::lighting::Conditions,
+    /// Serve the instructor console beside the window, on this address with
+    /// these tokens.
+    #[cfg(feature = "server")]
+    pub serve: Option<(std::net::SocketAddr, crate::serve::Tokens)>,
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -153,6 +160,9 @@ struct App {
 }
 
 struct Running {
+    /// The instructor console's server, while the window is open.
+    #[cfg(feature = "server")]
+    _server: Option<crate::serve::Server>,
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
@@ -242,6 +252,16 @@ impl App {
             self.opts.exercise.clone(),
             self.opts.from_recording.take(),
         )?;
+        #[cfg(feature = "server")]
+        let server = match self.opts.serve.take() {
+            Some((addr, tokens)) => {
+                let s = crate::serve::Server::start(crate::serve::Link::of(&sim), addr, tokens)?;
+                print!("{}", s.banner());
+                let _ = std::io::stdout().flush();
+                Some(s)
+            }
+            None => None,
+        };
         let egui_ctx = egui::Context::default();
         ui::headless::setup(&egui_ctx);
         let egui_state = egui_winit::State::new(
@@ -295,6 +315,8 @@ impl App {
             #[cfg(feature = "gamepad")]
             gamepad: gilrs::Gilrs::new().ok(),
             horn: horn::Horn::open(),
+            #[cfg(feature = "server")]
+            _server: server,
         })
     }
 }

@@ -21,6 +21,9 @@ pub struct SafetyView {
     /// The force limit, N (the gauge's full scale).
     pub force_limit_n: f64,
     pub hs_m: Option<f64>,
+    /// The irregular sea's peak period, s, and heading, deg.
+    pub tp_s: Option<f64>,
+    pub heading_deg: Option<f64>,
     /// Whether the lift-off has finished (a reset is possible).
     pub lift_off_done: bool,
     /// The emergency accumulator's pressure, bar absolute, and its falling
@@ -53,6 +56,8 @@ impl SafetyView {
                 .min(1.0),
             force_limit_n: rig.plant.scene.params.control.alarms.force_max_n,
             hs_m: rig.hs_m(),
+            tp_s: rig.sea_state().map(|s| s.tp_s),
+            heading_deg: rig.sea_state().map(|s| s.heading_deg),
             lift_off_done: rig.lift_off_done(),
             accumulator_bar: rig.plant.net.x[crate::hydraulics::ACC] / crate::hydraulics::BAR,
             accumulator_limits_bar: params.safety.envelope.accumulator_bar,

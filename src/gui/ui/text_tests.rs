@@ -47,6 +47,8 @@ fn exercise_views() -> Vec<ExerciseView> {
                 objectives: ex.objectives.iter().map(|o| (o.text.clone(), None)).collect(),
                 duration_s: ex.scenario.duration_s,
                 t_s: 0.0,
+                points_now: 0.0,
+                points_max: ex.max_points(),
                 finished: None,
             }
         })

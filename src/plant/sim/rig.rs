@@ -100,6 +100,11 @@ impl Rig {
         &self.faults
     }
 
+    /// The irregular sea in effect (`None` for a prescribed motion).
+    pub fn sea_state(&self) -> Option<&crate::vessel::IrregularConfig> {
+        self.sea.as_ref()
+    }
+
     /// The sea's significant wave height now, m (`None` for a prescribed
     /// motion; during a Tp or heading fade, the new sea's).
     pub fn hs_m(&self) -> Option<f64> {

@@ -1,0 +1,187 @@
+// The instructor console: draws the session's state from the server's
+// WebSocket stream and sends the instructor's (or operator's) actions back.
+"use strict";
+const token = new URLSearchParams(location.search).get("token") || "";
+const $ = (id) => document.getElementById(id);
+const HISTORY_S = 60;
+let ws = null;
+let role = null;
+let history = []; // [t, tip excursion m, force N]
+let forceTarget = 0;
+let lastT = 0;
+const notes = [];
+
+function text(el, s) { if (el.textContent !== s) el.textContent = s; }
+function fmt(v, digits, unit) { return v === null || v === undefined ? "–" : v.toFixed(digits) + (unit ? " " + unit : ""); }
+function say(s) { text($("message"), s); }
+
+function send(msg) {
+  if (!ws || ws.readyState !== WebSocket.OPEN) { say("not connected"); return; }
+  ws.send(JSON.stringify(msg));
+}
+function action(a) { send({ action: a }); }
+
+function connect() {
+  const proto = location.protocol === "https:" ? "wss:" : "ws:";
+  ws = new WebSocket(`${proto}//${location.host}/ws?token=${encodeURIComponent(token)}`);
+  ws.onopen = () => { text($("conn"), "online"); $("conn").className = "conn-up"; };
+  ws.onclose = () => { text($("conn"), "offline: reconnecting"); $("conn").className = "conn-down"; setTimeout(connect, 1000); };
+  ws.onmessage = (ev) => {
+    let m;
+    try { m = JSON.parse(ev.data); } catch (e) { return; }
+    if (m.type === "hello") hello(m);
+    else if (m.type === "state") draw(m.frame);
+    else if (m.type === "refused") say("refused: " + m.reason);
+    else if (m.type === "ok") { say(""); if (m.what === "instructor_note") noteAccepted(); }
+  };
+}
+
+function hello(m) {
+  role = m.role;
+  document.body.className = "role-" + role;
+  text($("role"), role + " #" + m.id);
+  history = m.history || [];
+  const box = $("fault-buttons");
+  box.replaceChildren();
+  for (const f of m.faults) {
+    const b = document.createElement("button");
+    b.textContent = f.kind.replaceAll("_", " ");
+    b.dataset.fault = f.kind;
+    b.onclick = () => {
+      const axis = f.needs_axis ? $("fault-axis").value : null;
+      const rate = f.rate_unit ? Number($("fault-rate").value) : 0;
+      action({ inject_fault: { kind: f.kind, axis: axis, rate: rate } });
+    };
+    box.appendChild(b);
+  }
+}
+
+function draw(f) {
+  lastT = f.t_s;
+  forceTarget = f.force_target_n;
+  const light = $("light");
+  if (light.dataset.light !== f.light) { light.dataset.light = f.light; light.setAttribute("aria-label", "traffic light " + f.light); }
+  text($("state"), f.state.replace("_", "-").toUpperCase());
+  text($("countdown"), f.countdown_s === null ? "–" : f.countdown_s.toFixed(1) + " s");
+  text($("mode"), f.mode.toUpperCase());
+  text($("preset"), "(" + f.preset + ")");
+  text($("scenario"), f.scenario);
+  text($("paused"), f.paused ? "PAUSED" : "");
+  text($("time"), f.t_s.toFixed(1) + " s" + (f.failure ? " — stopped: " + f.failure : ""));
+  text($("sea"), f.hs_m === null ? "prescribed motion" : `Hs ${f.hs_m.toFixed(2)} m, Tp ${fmt(f.tp_s, 1, "s")}, heading ${fmt(f.heading_deg, 0, "°")}`);
+  text($("horn"), f.horn ? "SOUNDING" : "quiet");
+  const last = history.length ? history[history.length - 1] : null;
+  if (last && f.t_s < last[0]) history = [];
+  if (!last || f.t_s > last[0]) history.push([f.t_s, f.tip_excursion_m === null ? 0 : f.tip_excursion_m, f.contact_force_n]);
+  while (history.length && f.t_s - history[0][0] > HISTORY_S) history.shift();
+  plot($("plot-tip"), 1, null);
+  plot($("plot-force"), 2, forceTarget);
+  drawLog(f.log);
+  drawExercise(f.exercise);
+  drawList($("clients"), f.clients.map((c) => `${c.role} #${c.id} from ${c.address}, ${Math.round(c.connected_s)} s`));
+  if (role === "instructor") {
+    drawFaults(f.faults || []);
+    drawList($("events"), (f.events || []).slice().reverse());
+  }
+}
+
+function drawList(el, items) {
+  const key = items.join("\n");
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.replaceChildren(...items.map((s) => { const li = document.createElement("li"); li.textContent = s; return li; }));
+}
+
+function drawLog(lines) {
+  const el = $("log");
+  const key = lines.map((l) => l.t_s + l.text + l.count).join("|");
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.replaceChildren(...lines.slice().reverse().map((l) => {
+    const li = document.createElement("li");
+    li.className = l.kind;
+    li.textContent = `${l.t_s.toFixed(1)} s  ${l.text}`;
+    if (l.count > 1) { const c = document.createElement("span"); c.className = "count"; c.textContent = `×${l.count}`; li.appendChild(c); }
+    return li;
+  }));
+}
+
+function drawFaults(faults) {
+  const el = $("faults");
+  const key = faults.map((f) => f.label).join(",");
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  if (!faults.length) { const li = document.createElement("li"); li.className = "none"; li.textContent = "none"; el.replaceChildren(li); return; }
+  el.replaceChildren(...faults.map((f) => {
+    const li = document.createElement("li");
+    li.textContent = f.label.replaceAll("_", " ") + " ";
+    const b = document.createElement("button");
+    b.textContent = "clear";
+    const [kind, axis] = f.label.split(":");
+    b.onclick = () => action({ clear_fault: { kind: kind, axis: axis || null } });
+    li.appendChild(b);
+    return li;
+  }));
+}
+
+function drawExercise(e) {
+  const el = $("exercise-body");
+  if (!e) { text(el, "no exercise: a free session"); el.className = "none"; return; }
+  el.className = "";
+  const parts = [`${e.title}: ${e.t_s.toFixed(0)} of ${e.duration_s.toFixed(0)} s, ${e.points.toFixed(1)} of ${e.points_max.toFixed(0)} points`];
+  for (const o of e.objectives) parts.push((o.met_at_s === null ? "○ " : "● ") + o.text + (o.met_at_s === null ? "" : ` (met at ${o.met_at_s.toFixed(1)} s)`));
+  if (e.finished) parts.push(`finished: ${e.finished[0].toFixed(1)} points, ${e.finished[1] ? "passed" : "not passed"}`);
+  const key = parts.join("\n");
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.replaceChildren(...parts.map((s, i) => { const d = document.createElement("div"); d.textContent = s; if (i > 0 && s.startsWith("●")) d.className = "met"; return d; }));
+}
+
+function plot(canvas, k, target) {
+  const g = canvas.getContext("2d");
+  const w = canvas.width, h = canvas.height;
+  g.clearRect(0, 0, w, h);
+  if (history.length < 2) return;
+  const t1 = history[history.length - 1][0], t0 = t1 - HISTORY_S;
+  let hi = target ? target * 1.6 : 0.05;
+  for (const p of history) hi = Math.max(hi, p[k] * 1.1);
+  const x = (t) => ((t - t0) / HISTORY_S) * w;
+  const y = (v) => h - 4 - (v / hi) * (h - 8);
+  g.strokeStyle = "#3a444f"; g.lineWidth = 1;
+  g.beginPath(); g.moveTo(0, y(0)); g.lineTo(w, y(0)); g.stroke();
+  if (target) {
+    g.strokeStyle = "#4cc46a"; g.setLineDash([4, 4]);
+    for (const f of [1, 0.75, 1.25]) { g.beginPath(); g.moveTo(0, y(target * f)); g.lineTo(w, y(target * f)); g.stroke(); }
+    g.setLineDash([]);
+  }
+  g.strokeStyle = "#8fc3ff"; g.lineWidth = 2;
+  g.beginPath();
+  history.forEach((p, i) => (i ? g.lineTo(x(p[0]), y(p[k])) : g.moveTo(x(p[0]), y(p[k]))));
+  g.stroke();
+  g.fillStyle = "#9aa3ad"; g.font = "12px system-ui";
+  g.fillText(hi.toPrecision(3), 4, 14);
+}
+
+function noteAccepted() {
+  const n = notes.shift();
+  if (!n) return;
+  const li = document.createElement("li");
+  li.textContent = `t = ${n.t.toFixed(1)} s (added ${n.at}): ${n.text}`;
+  $("notes").prepend(li);
+}
+
+document.querySelectorAll("button[data-action]").forEach((b) => { b.onclick = () => action(b.dataset.action); });
+document.querySelectorAll("button[data-control]").forEach((b) => { b.onclick = () => send({ control: b.dataset.control }); });
+$("sea-form").onsubmit = (ev) => {
+  ev.preventDefault();
+  action({ set_sea_state: { hs_m: Number($("hs").value), tp_s: Number($("tp").value), heading_deg: Number($("heading").value), ramp_s: Number($("ramp").value) } });
+};
+$("note-form").onsubmit = (ev) => {
+  ev.preventDefault();
+  const t = $("note").value.trim();
+  if (!t) return;
+  notes.push({ t: lastT, at: new Date().toLocaleTimeString(), text: t });
+  action({ instructor_note: t });
+  $("note").value = "";
+};
+connect();
