@@ -46,7 +46,8 @@ best_effort "job-array test" "sbatch munged" slurm-wlm munge
 # The window test (tests/window_xvfb.rs) runs the real window under Xvfb and
 # resizes, unmaps and maps it with xdotool.
 best_effort "window tests" "Xvfb xdotool import" xvfb xdotool imagemagick
-# The debrief report is opened in a real headless browser (tests/report.rs).
+# The debrief report and the instructor console are opened in a real headless
+# browser (tests/report.rs, tests/console_browser.rs).
 best_effort "report browser test" "chromium" chromium
 # winit and Mesa warn without a runtime directory; give them a private one
 if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
@@ -84,4 +85,7 @@ if [ "$#" = 0 ]; then
     tool_tests "job-array test" "sbatch slurmctld slurmd munged sinfo root" --test slurm
     tool_tests "window tests" "Xvfb xdotool import" --test window_xvfb
     tool_tests "report browser test" "chromium" --test report
+    tool_tests "console browser test" "chromium" --test console_browser
+    # a timing test: alone on the machine, after the suite
+    tool_tests "console load test" "" --test serve
 fi

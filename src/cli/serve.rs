@@ -81,7 +81,10 @@ fn session_of(name: &str) -> Result<(Scenario, Option<Exercise>)> {
         let e = Exercise::load(name)?;
         return Ok((e.scenario.clone(), Some(e)));
     }
-    Ok((Scenario::load(name).with_context(|| format!("{name}: neither a scenario nor an exercise"))?, None))
+    Ok((
+        Scenario::load(name).with_context(|| format!("{name}: neither a scenario nor an exercise"))?,
+        None,
+    ))
 }
 
 /// `gangway-sim serve`: the session paced at 1× with no window, and the console.

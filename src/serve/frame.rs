@@ -32,7 +32,11 @@ pub fn log_lines(entries: &[LogEntry]) -> Vec<LogLine> {
     for e in entries {
         let (text, kind) = match (e.event, e.name) {
             (LogEvent::State, LogSubject::State(s)) => (
-                format!("Safety state {}: {}", s.name().replace('_', "-").to_uppercase(), e.severity),
+                format!(
+                    "Safety state {}: {}",
+                    s.name().replace('_', "-").to_uppercase(),
+                    e.severity
+                ),
                 "state",
             ),
             (event, LogSubject::Cond(c)) => {

@@ -132,7 +132,10 @@ impl Shared {
 
     /// Whether `ip` may open another connection now (and counts it).
     fn admit(&self, ip: IpAddr) -> bool {
-        let open = lock(&self.clients).iter().filter(|(c, _)| c.address.starts_with(&ip.to_string())).count();
+        let open = lock(&self.clients)
+            .iter()
+            .filter(|(c, _)| c.address.starts_with(&ip.to_string()))
+            .count();
         let mut a = lock(&self.admissions);
         let times = a.entry(ip).or_default();
         while times.front().is_some_and(|t| t.elapsed() > Duration::from_secs(60)) {
@@ -162,6 +165,8 @@ pub async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>, stop: t
             return;
         }
     };
+    // the first frame exists before the first request is read
+    shared.tick();
     let ticker = {
         let shared = shared.clone();
         tokio::spawn(async move {
@@ -175,8 +180,14 @@ pub async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>, stop: t
     };
     let app = Router::new()
         .route("/", get(page))
-        .route("/console.js", get(|| async { asset(CONSOLE_JS, "text/javascript; charset=utf-8") }))
-        .route("/console.css", get(|| async { asset(CONSOLE_CSS, "text/css; charset=utf-8") }))
+        .route(
+            "/console.js",
+            get(|| async { asset(CONSOLE_JS, "text/javascript; charset=utf-8") }),
+        )
+        .route(
+            "/console.css",
+            get(|| async { asset(CONSOLE_CSS, "text/css; charset=utf-8") }),
+        )
         .route("/state", get(state))
         .route("/ws", get(ws))
         .with_state(shared);
@@ -237,7 +248,9 @@ async fn page(State(shared): State<Arc<Shared>>, Query(q): Query<TokenQuery>, he
     let h = r.headers_mut();
     h.insert(
         header::CONTENT_SECURITY_POLICY,
-        HeaderValue::from_static("default-src 'self'; connect-src 'self'; img-src 'self' data:; frame-ancestors 'none'"),
+        HeaderValue::from_static(
+            "default-src 'self'; connect-src 'self'; img-src 'self' data:; frame-ancestors 'none'",
+        ),
     );
     h.insert(header::REFERRER_POLICY, HeaderValue::from_static("no-referrer"));
     h.insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
@@ -249,7 +262,14 @@ async fn state(State(shared): State<Arc<Shared>>, Query(q): Query<TokenQuery>, h
         return unauthorised();
     };
     let body = shared.frames.borrow().of(role).to_string();
-    ([(header::CONTENT_TYPE, "application/json"), (header::CACHE_CONTROL, "no-store")], body).into_response()
+    (
+        [
+            (header::CONTENT_TYPE, "application/json"),
+            (header::CACHE_CONTROL, "no-store"),
+        ],
+        body,
+    )
+        .into_response()
 }
 
 async fn ws(
@@ -265,7 +285,11 @@ async fn ws(
     };
     if !shared.admit(peer.ip()) {
         shared.event(format!("refused a connection from {peer}: too many connections"));
-        return (StatusCode::TOO_MANY_REQUESTS, "429: too many connections from this address\n").into_response();
+        return (
+            StatusCode::TOO_MANY_REQUESTS,
+            "429: too many connections from this address\n",
+        )
+            .into_response();
     }
     upgrade
         .max_message_size(FRAME_MAX_BYTES)
@@ -308,7 +332,8 @@ struct Bucket {
 impl Bucket {
     fn take(&mut self) -> bool {
         let now = Instant::now();
-        self.tokens = (self.tokens + now.duration_since(self.at).as_secs_f64() * MESSAGES_PER_S as f64).min(MESSAGE_BURST);
+        self.tokens =
+            (self.tokens + now.duration_since(self.at).as_secs_f64() * MESSAGES_PER_S as f64).min(MESSAGE_BURST);
         self.at = now;
         if self.tokens >= 1.0 {
             self.tokens -= 1.0;
@@ -337,7 +362,10 @@ async fn connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, peer
         tokens: MESSAGE_BURST,
         at: Instant::now(),
     };
-    let mut open = socket.send(Message::Text(hello(role, id, history).into())).await.is_ok();
+    let mut open = socket
+        .send(Message::Text(hello(role, id, history).into()))
+        .await
+        .is_ok();
     while open {
         tokio::select! {
             changed = frames.changed() => {

@@ -81,7 +81,9 @@ impl Server {
         listener
             .set_nonblocking(true)
             .map_err(|source| ServeError::Bind { addr, source })?;
-        let addr = listener.local_addr().map_err(|source| ServeError::Bind { addr, source })?;
+        let addr = listener
+            .local_addr()
+            .map_err(|source| ServeError::Bind { addr, source })?;
         let runtime = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(2)
             .thread_name("console-server")
@@ -115,7 +117,10 @@ impl Server {
 
     /// The lines a user reads at start: one URL per role.
     pub fn banner(&self) -> String {
-        let mut out = format!("instructor console on http://{}/ (one address per role; keep them private):\n", self.addr);
+        let mut out = format!(
+            "instructor console on http://{}/ (one address per role; keep them private):\n",
+            self.addr
+        );
         for r in Role::ALL {
             out.push_str(&format!("  {:<10} {}\n", r.name(), self.url(r)));
         }

@@ -210,7 +210,10 @@ mod tests {
         }
         assert_eq!(t.role_of(""), None);
         assert_eq!(t.role_of(&t.token(Role::Viewer)[..31]), None);
-        assert_ne!(t.token(Role::Instructor), Tokens::random().unwrap().token(Role::Instructor));
+        assert_ne!(
+            t.token(Role::Instructor),
+            Tokens::random().unwrap().token(Role::Instructor)
+        );
     }
 
     #[test]
@@ -225,7 +228,8 @@ mod tests {
 
     #[test]
     fn a_token_file_names_the_line_that_is_wrong() {
-        let good = "instructor = \"aaaaaaaaaaaaaaaa1\"\noperator = \"bbbbbbbbbbbbbbbb2\"\nviewer = \"cccccccccccccccc3\"\n";
+        let good =
+            "instructor = \"aaaaaaaaaaaaaaaa1\"\noperator = \"bbbbbbbbbbbbbbbb2\"\nviewer = \"cccccccccccccccc3\"\n";
         let t = Tokens::parse(good, "t.toml").unwrap();
         assert_eq!(t.role_of("bbbbbbbbbbbbbbbb2"), Some(Role::Operator));
         let short = good.replace("cccccccccccccccc3", "abc");
