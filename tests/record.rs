@@ -449,3 +449,35 @@ fn a_corrupt_checkpoint_stops_the_reader_there_and_is_named() {
         .to_string();
     assert!(e.contains("r.jsonl") && e.contains("step 5000"), "{e}");
 }
+
+/// The instructor gives a prescribed motion (the `amc` scenario's harmonic
+/// one) a sea state: it fades into an irregular sea over the ramp, with no
+/// reset; the recording's checkpoints, one of them mid-fade, are the session
+/// bit for bit, and the sea is in effect at the end.
+#[test]
+fn a_prescribed_motion_fades_into_an_irregular_sea_and_replays_bit_for_bit() {
+    let d = tmp("prescribed-sea");
+    let sc = Scenario::load("amc").unwrap();
+    let rec_path = d.join("r.jsonl");
+    let input = |step: u64| match step {
+        3000 => vec![Action::SetSeaState {
+            hs_m: 1.5,
+            tp_s: Some(9.0),
+            heading_deg: Some(190.0),
+            ramp_s: 10.0,
+        }],
+        _ => vec![],
+    };
+    live_with(&sc, &d.join("live"), &rec_path, 24.0, input);
+    let rec = Recording::read(&rec_path).unwrap();
+    assert_eq!(rec.checkpoints.len(), 2, "at 10 s (mid-fade) and 20 s");
+    for c in &rec.checkpoints {
+        let s = run_to(&rec, c.step);
+        assert!(s.state_bytes().unwrap() == c.state, "checkpoint at step {}", c.step);
+    }
+    let s = run_to(&rec, 12_000);
+    assert!(s.refusals().is_empty(), "{:?}", s.refusals());
+    let sea = s.rig().sea_state().expect("an irregular sea now");
+    assert_eq!((sea.hs_m, sea.tp_s, sea.heading_deg), (1.5, 9.0, 190.0));
+    assert_eq!(s.rig().hs_m(), Some(1.5));
+}

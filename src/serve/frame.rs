@@ -5,77 +5,13 @@
 
 use super::tokens::Role;
 use crate::app::sim_thread::Published;
-use crate::safety::{LogEntry, LogEvent, LogSubject};
+use crate::safety::{readable_log, LogLine};
 use crate::sim::tip_excursion_m;
 use serde::Serialize;
 use std::collections::VecDeque;
 
 /// How much plot history a console gets, s.
 pub const HISTORY_S: f64 = 60.0;
-
-/// One line of the alarm log in the operator's words, with repeats merged.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LogLine {
-    /// When it last happened, s.
-    pub t_s: f64,
-    pub text: String,
-    /// `prealarm`, `alarm`, `action` or `state`.
-    pub kind: &'static str,
-    /// How many times it happened (a condition raised and cleared again and
-    /// again is one line).
-    pub count: u32,
-}
-
-/// The log's entries as lines a person reads, repeats merged.
-pub fn log_lines(entries: &[LogEntry]) -> Vec<LogLine> {
-    let mut lines: Vec<LogLine> = Vec::new();
-    for e in entries {
-        let (text, kind) = match (e.event, e.name) {
-            (LogEvent::State, LogSubject::State(s)) => (
-                format!(
-                    "Safety state {}: {}",
-                    s.name().replace('_', "-").to_uppercase(),
-                    e.severity
-                ),
-                "state",
-            ),
-            (event, LogSubject::Cond(c)) => {
-                let verb = match event {
-                    LogEvent::Raise => "Raised",
-                    LogEvent::Escalate => "Escalated",
-                    LogEvent::Lower => "Lowered",
-                    LogEvent::Clear => "Cleared",
-                    LogEvent::Acknowledge => "Acknowledged",
-                    _ => "Noted",
-                };
-                (format!("{verb}: {} ({})", c.text(), e.severity), level_kind(e))
-            }
-            _ => (e.text.clone(), "state"),
-        };
-        match lines.iter_mut().find(|l| l.text == text) {
-            Some(l) => {
-                l.count += 1;
-                l.t_s = e.t_s;
-            }
-            None => lines.push(LogLine {
-                t_s: e.t_s,
-                text,
-                kind,
-                count: 1,
-            }),
-        }
-    }
-    lines.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
-    lines
-}
-
-fn level_kind(e: &LogEntry) -> &'static str {
-    match e.severity.name() {
-        "prealarm" => "prealarm",
-        "action" => "action",
-        _ => "alarm",
-    }
-}
 
 /// One point of the plots: time, tip excursion (m), contact force (N).
 pub type PlotPoint = (f64, f64, f64);
@@ -202,7 +138,7 @@ impl Frame {
             contact_force_n: s.contact_force_n,
             force_target_n: st.force_target_n,
             drift_pct: st.drift_pct,
-            log: log_lines(&st.safety.log_tail),
+            log: readable_log(&st.safety.log_tail),
             exercise: st.exercise.as_ref().map(|e| ExerciseShown {
                 name: e.name.clone(),
                 title: e.title.clone(),

@@ -224,7 +224,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
         exercise::briefing_window(ui.ctx(), &mut state.exercise, view, &mut cmds);
         exercise::score_window(ui.ctx(), view, status, &mut cmds);
     }
-    safety::instructor_window(ui.ctx(), &mut state.instructor, status, &mut cmds);
+    safety::instructor_panel(ui, &mut state.instructor, status, &mut cmds);
     let central = ui.available_rect_before_wrap();
     view::overlays(ui.ctx(), state, status, central);
     state.central = Some(central);

@@ -127,9 +127,8 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
     if let Some(left) = safety.warning_remaining_s {
         ui.colored_label(light_color(TrafficLight::Red), format!("lift-off in {left:.1} s"));
     }
-    if !safety.faults.is_empty() {
-        ui.small(format!("faults in effect: {}", safety.faults.names()));
-    }
+    // no word of the injected faults: the trainee finds them from what the
+    // machine senses (the instructor station lists them)
     ui.add(egui::ProgressBar::new(v.stroke_usage as f32).text(format!("stroke {:.0} %", v.stroke_usage * 100.0)));
     let f = status.sample.contact_force_n;
     let frac = (f / v.force_limit_n.max(1.0)).clamp(0.0, 1.0) as f32;
@@ -241,9 +240,10 @@ pub fn countdown_banner(ctx: &egui::Context, status: &super::Status) {
         });
 }
 
-/// The instructor station.
-pub fn instructor_window(
-    ctx: &egui::Context,
+/// The instructor station: a side panel beside the trainee's, so that it
+/// never covers the 3-D view.
+pub fn instructor_panel(
+    root: &mut egui::Ui,
     st: &mut InstructorState,
     status: &super::Status,
     cmds: &mut Vec<Command>,
@@ -257,112 +257,127 @@ pub fn instructor_window(
         return;
     }
     let mut open = st.open;
-    egui::Window::new("Instructor station")
-        .open(&mut open)
-        .default_pos([300.0, 80.0])
-        .show(ctx, |ui| {
-            let safety = &status.sample.control.safety;
+    egui::Panel::right("instructor")
+        .frame(egui::Frame::side_top_panel(root.style()))
+        .resizable(true)
+        .default_size(300.0)
+        .show(root, |ui| {
             ui.horizontal(|ui| {
-                ui.label("trainee:");
-                ui.colored_label(light_color(safety.state.light()), safety.state.name());
-                if let Some(h) = status.safety.hs_m {
-                    ui.label(format!("Hs {h:.2} m"));
+                ui.strong("Instructor station");
+                if ui.small_button("close (I)").clicked() {
+                    open = false;
                 }
             });
-            ui.separator();
-            ui.strong("Faults");
-            egui::ComboBox::new("fault-kind", "fault")
-                .selected_text(st.kind.name())
-                .show_ui(ui, |ui| {
-                    for k in FaultKind::ALL {
-                        ui.selectable_value(&mut st.kind, k, k.name());
-                    }
-                });
-            if st.kind.needs_axis() {
-                egui::ComboBox::new("fault-axis", "axis")
-                    .selected_text(st.axis.name())
-                    .show_ui(ui, |ui| {
-                        for a in Axis::ALL {
-                            ui.selectable_value(&mut st.axis, a, a.name());
-                        }
-                    });
-            }
-            if let Some(unit) = st.kind.rate_unit() {
-                ui.add(
-                    egui::DragValue::new(&mut st.rate)
-                        .speed(0.01)
-                        .suffix(format!(" {unit}")),
-                );
-            }
-            let fault = Fault {
-                kind: st.kind,
-                axis: st.kind.needs_axis().then_some(st.axis),
-                rate: if st.kind.rate_unit().is_some() { st.rate } else { 0.0 },
-            };
-            ui.horizontal(|ui| {
-                if ui.button("Inject now").clicked() {
-                    cmds.push(Command::Session(Action::InjectFault(fault)));
-                }
-                ui.add(egui::DragValue::new(&mut st.delay_s).range(0.0..=600.0).suffix(" s"));
-                if ui.button("Schedule").clicked() {
-                    st.scheduled.push((t + st.delay_s, fault));
-                }
-            });
-            for (at, f) in &st.scheduled {
-                ui.small(format!("{} at t = {at:.1} s", f.label()));
-            }
-            let active = safety.faults.names();
-            if !active.is_empty() {
-                ui.label(format!("in effect: {active}"));
-                if ui.button("Clear the selected fault").clicked() {
-                    cmds.push(Command::Session(Action::ClearFault {
-                        kind: fault.kind,
-                        axis: fault.axis,
-                    }));
-                }
-            }
-            ui.separator();
-            ui.strong("Sea state");
-            ui.add_enabled_ui(status.safety.hs_m.is_some(), |ui| {
-                ui.add(egui::Slider::new(&mut st.hs_m, 0.0..=6.0).text("Hs (m)"));
-                ui.add(egui::Slider::new(&mut st.tp_s, 3.0..=16.0).text("Tp (s)"));
-                ui.add(egui::Slider::new(&mut st.heading_deg, 0.0..=360.0).text("heading (deg)"));
-                ui.add(egui::Slider::new(&mut st.ramp_s, 0.0..=600.0).text("ramp (s)"));
-                if ui.button("Apply").clicked() {
-                    cmds.push(Command::Session(Action::SetSeaState {
-                        hs_m: st.hs_m,
-                        tp_s: Some(st.tp_s),
-                        heading_deg: Some(st.heading_deg),
-                        ramp_s: st.ramp_s,
-                    }));
-                }
-            });
-            if status.safety.hs_m.is_none() {
-                ui.small("a prescribed motion: load an irregular sea to change Hs");
-            }
-            ui.separator();
-            ui.strong("Instructor's note");
-            ui.add(
-                egui::TextEdit::multiline(&mut st.note)
-                    .desired_rows(2)
-                    .hint_text("what the trainee did, for the debrief"),
-            );
-            if ui
-                .add_enabled(!st.note.trim().is_empty(), egui::Button::new("Add the note"))
-                .clicked()
-            {
-                let text = std::mem::take(&mut st.note).trim().to_string();
-                cmds.push(Command::Session(Action::InstructorNote(text)));
-            }
-            ui.separator();
-            ui.strong("Alarm log");
-            egui::ScrollArea::vertical().max_height(180.0).show(ui, |ui| {
-                for e in status.safety.log_tail.iter().rev() {
-                    ui.small(format!("{:8.2} {} {} {}", e.t_s, e.event, e.name, e.severity));
-                }
-            });
+            egui::ScrollArea::vertical().show(ui, |ui| instructor_body(ui, st, status, cmds));
         });
     st.open = open;
+}
+
+fn instructor_body(ui: &mut egui::Ui, st: &mut InstructorState, status: &super::Status, cmds: &mut Vec<Command>) {
+    let t = status.sample.t_s;
+    let safety = &status.sample.control.safety;
+    ui.horizontal(|ui| {
+        ui.label("trainee:");
+        ui.colored_label(light_color(safety.state.light()), safety.state.name());
+        if let Some(h) = status.safety.hs_m {
+            ui.label(format!("Hs {h:.2} m"));
+        }
+    });
+    ui.separator();
+    ui.strong("Faults");
+    egui::ComboBox::new("fault-kind", "fault")
+        .selected_text(st.kind.name())
+        .show_ui(ui, |ui| {
+            for k in FaultKind::ALL {
+                ui.selectable_value(&mut st.kind, k, k.name());
+            }
+        });
+    if st.kind.needs_axis() {
+        egui::ComboBox::new("fault-axis", "axis")
+            .selected_text(st.axis.name())
+            .show_ui(ui, |ui| {
+                for a in Axis::ALL {
+                    ui.selectable_value(&mut st.axis, a, a.name());
+                }
+            });
+    }
+    if let Some(unit) = st.kind.rate_unit() {
+        ui.add(
+            egui::DragValue::new(&mut st.rate)
+                .speed(0.01)
+                .suffix(format!(" {unit}")),
+        );
+    }
+    let fault = Fault {
+        kind: st.kind,
+        axis: st.kind.needs_axis().then_some(st.axis),
+        rate: if st.kind.rate_unit().is_some() { st.rate } else { 0.0 },
+    };
+    ui.horizontal(|ui| {
+        if ui.button("Inject now").clicked() {
+            cmds.push(Command::Session(Action::InjectFault(fault)));
+        }
+        ui.add(egui::DragValue::new(&mut st.delay_s).range(0.0..=600.0).suffix(" s"));
+        if ui.button("Schedule").clicked() {
+            st.scheduled.push((t + st.delay_s, fault));
+        }
+    });
+    for (at, f) in &st.scheduled {
+        ui.small(format!("{} at t = {at:.1} s", f.label()));
+    }
+    let active = safety.faults.names();
+    if !active.is_empty() {
+        ui.label(format!("in effect: {active}"));
+        if ui.button("Clear the selected fault").clicked() {
+            cmds.push(Command::Session(Action::ClearFault {
+                kind: fault.kind,
+                axis: fault.axis,
+            }));
+        }
+    }
+    ui.separator();
+    ui.strong("Sea state");
+    ui.add_enabled_ui(status.safety.hs_m.is_some(), |ui| {
+        ui.add(egui::Slider::new(&mut st.hs_m, 0.0..=6.0).text("Hs (m)"));
+        ui.add(egui::Slider::new(&mut st.tp_s, 3.0..=16.0).text("Tp (s)"));
+        ui.add(egui::Slider::new(&mut st.heading_deg, 0.0..=360.0).text("heading (deg)"));
+        ui.add(egui::Slider::new(&mut st.ramp_s, 0.0..=600.0).text("ramp (s)"));
+        if ui.button("Apply").clicked() {
+            cmds.push(Command::Session(Action::SetSeaState {
+                hs_m: st.hs_m,
+                tp_s: Some(st.tp_s),
+                heading_deg: Some(st.heading_deg),
+                ramp_s: st.ramp_s,
+            }));
+        }
+    });
+    if status.safety.hs_m.is_none() {
+        ui.small("a prescribed motion: it fades into this sea over the ramp");
+    }
+    ui.separator();
+    ui.strong("Instructor's note");
+    ui.add(
+        egui::TextEdit::multiline(&mut st.note)
+            .desired_rows(2)
+            .hint_text("what the trainee did, for the debrief"),
+    );
+    if ui
+        .add_enabled(!st.note.trim().is_empty(), egui::Button::new("Add the note"))
+        .clicked()
+    {
+        let text = std::mem::take(&mut st.note).trim().to_string();
+        cmds.push(Command::Session(Action::InstructorNote(text)));
+    }
+    ui.separator();
+    ui.strong("Alarm log");
+    for l in crate::safety::readable_log(&status.safety.log_tail).iter().rev() {
+        let count = if l.count > 1 {
+            format!("  ×{}", l.count)
+        } else {
+            String::new()
+        };
+        ui.label(format!("{:7.1} s  {}{count}", l.t_s, l.text));
+    }
 }
 
 #[cfg(test)]
@@ -421,7 +436,10 @@ pub(super) mod tests {
         assert!(has("alarm (red)"), "{found:?}");
         assert!(has("CLEAR THE GANGWAY: lift-off in"), "the countdown banner");
         assert!(has("load cell disagrees"), "the alarm list");
-        assert!(has("faults in effect: load_cell_fail"));
+        assert!(
+            !found.iter().any(|f| f.contains("load_cell_fail")),
+            "the trainee's panel never names the injected fault: {found:?}"
+        );
         assert!(!has("Instructor station"), "hidden from the trainee by default");
         state.instructor.open = true;
         let (found, _) = texts(&mut state, &status);

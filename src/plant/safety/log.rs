@@ -207,9 +207,92 @@ pub struct LogEntry {
     pub text: String,
 }
 
+/// One line of the alarm log in the operator's words, with repeats merged.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LogLine {
+    /// When it last happened, s.
+    pub t_s: f64,
+    pub text: String,
+    /// `prealarm`, `alarm`, `action` or `state`.
+    pub kind: &'static str,
+    /// How many times it happened (a condition raised and cleared again and
+    /// again is one line).
+    pub count: u32,
+}
+
+/// The log's entries as lines a person reads, repeats merged.
+pub fn readable_log(entries: &[LogEntry]) -> Vec<LogLine> {
+    let mut lines: Vec<LogLine> = Vec::new();
+    for e in entries {
+        let (text, kind) = match (e.event, e.name) {
+            (LogEvent::State, LogSubject::State(s)) => (
+                format!(
+                    "Safety state {}: {}",
+                    s.name().replace('_', "-").to_uppercase(),
+                    e.severity
+                ),
+                "state",
+            ),
+            (event, LogSubject::Cond(c)) => {
+                let verb = match event {
+                    LogEvent::Raise => "Raised",
+                    LogEvent::Escalate => "Escalated",
+                    LogEvent::Lower => "Lowered",
+                    LogEvent::Clear => "Cleared",
+                    LogEvent::Acknowledge => "Acknowledged",
+                    _ => "Noted",
+                };
+                (format!("{verb}: {} ({})", c.text(), e.severity), level_kind(e))
+            }
+            _ => (e.text.clone(), "state"),
+        };
+        match lines.iter_mut().find(|l| l.text == text) {
+            Some(l) => {
+                l.count += 1;
+                l.t_s = e.t_s;
+            }
+            None => lines.push(LogLine {
+                t_s: e.t_s,
+                text,
+                kind,
+                count: 1,
+            }),
+        }
+    }
+    lines.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    lines
+}
+
+fn level_kind(e: &LogEntry) -> &'static str {
+    match e.severity.name() {
+        "prealarm" => "prealarm",
+        "action" => "action",
+        _ => "alarm",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_readable_log_merges_repeats_and_speaks_the_operators_words() {
+        let entry = |t_s: f64, event: LogEvent| LogEntry {
+            t_s,
+            event,
+            name: LogSubject::Cond(Cond::TipExcursion),
+            severity: LogSeverity::Level(Level::Prealarm),
+            text: String::new(),
+        };
+        let log: Vec<LogEntry> = (0..6)
+            .map(|k| entry(k as f64, if k % 2 == 0 { LogEvent::Raise } else { LogEvent::Clear }))
+            .collect();
+        let lines = readable_log(&log);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert_eq!(lines[0].text, "Raised: tip off its target (prealarm)");
+        assert_eq!((lines[0].count, lines[0].t_s), (3, 4.0));
+        assert_eq!(lines[1].kind, "prealarm");
+    }
 
     #[test]
     fn every_name_reads_back_as_itself() {

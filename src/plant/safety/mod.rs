@@ -15,7 +15,7 @@ mod params;
 
 pub use conditions::{hard_limit, Cond, Level, Readings};
 pub use faults::{ActiveFault, Fault, FaultKind, FaultSet, Faults};
-pub use log::{LogEntry, LogEvent, LogSeverity, LogSubject, StateCause, UnknownName};
+pub use log::{readable_log, LogEntry, LogEvent, LogLine, LogSeverity, LogSubject, StateCause, UnknownName};
 pub use params::{EnvelopeParams, Limits, SafetyParams};
 
 use serde::Serialize;
@@ -120,8 +120,6 @@ pub enum SafetyRefusal {
     NothingToReset(SafetyState),
     #[error("reset refused: the lift-off has not finished")]
     LiftOffRunning,
-    #[error("the vessel follows a prescribed motion, not a sea state: there is no Hs to change")]
-    NoSeaState,
 }
 
 /// What the safety system asks of the machine this cycle.

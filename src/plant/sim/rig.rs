@@ -15,6 +15,10 @@ use crate::scene::Scene;
 use crate::units::{bar_to_pa, m3_s_to_l_min, BAR};
 use thiserror::Error;
 
+/// The peak period a prescribed motion's first sea state takes unless the
+/// instructor gives one, s: a typical North Sea wind sea.
+pub const PRESCRIBED_TO_SEA_TP_S: f64 = 8.0;
+
 #[derive(Debug, Error)]
 pub enum RigError {
     #[error(transparent)]
@@ -165,7 +169,9 @@ impl Rig {
 
     /// Changes the sea over `ramp_s`: Hs alone is a ramp of the same sea's
     /// scale; a new Tp or heading fades a new sea (same seed) in over the old.
-    /// Refused for a prescribed motion or a sea the RAO table cannot make.
+    /// A prescribed motion (still water, a harmonic motion) fades into the
+    /// irregular sea asked for, with Tp [`PRESCRIBED_TO_SEA_TP_S`] and head
+    /// seas unless they are given. Refused for a sea the RAO table cannot make.
     pub fn change_sea(
         &mut self,
         hs_m: f64,
@@ -174,13 +180,17 @@ impl Rig {
         ramp_s: f64,
     ) -> Result<(), crate::session::Refusal> {
         use crate::session::Refusal;
-        let base = self.sea.clone().ok_or(SafetyRefusal::NoSeaState)?;
+        let (base, prescribed) = match self.sea.clone() {
+            Some(b) => (b, false),
+            None => (crate::vessel::IrregularConfig::new(hs_m, PRESCRIBED_TO_SEA_TP_S), true),
+        };
         let mut next = base.clone();
         next.hs_m = hs_m;
         next.tp_s = tp_s.unwrap_or(base.tp_s);
         next.heading_deg = heading_deg.unwrap_or(base.heading_deg);
         next.validate().map_err(Refusal::Sea)?;
-        let same_spectrum = next.tp_s == base.tp_s && next.heading_deg == base.heading_deg && !self.plant.fading();
+        let same_spectrum =
+            !prescribed && next.tp_s == base.tp_s && next.heading_deg == base.heading_deg && !self.plant.fading();
         if same_spectrum && base.hs_m > 0.0 {
             self.plant.ramp_sea(hs_m / base.hs_m, ramp_s);
         } else {
