@@ -102,6 +102,17 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
         f = next(&mut instructor, "state");
     }
     assert_ne!(f["frame"]["light"], "green", "the pump's stop raises an alarm");
+    // a console that joins late gets the current state and the last 60 s of plots at once
+    let mut late = s.ws(token("viewer")).unwrap();
+    let h = next(&mut late, "hello");
+    let points = h["history"].as_array().unwrap();
+    let span = points.last().unwrap()[0].as_f64().unwrap() - points[0][0].as_f64().unwrap();
+    assert!(
+        span > 10.0 && points.len() > 250,
+        "{} points over {span:.1} s",
+        points.len()
+    );
+    assert!(next(&mut late, "state")["frame"]["t_s"].as_f64().unwrap() > 11.0);
     // a note for the debrief
     send(
         &mut instructor,

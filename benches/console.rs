@@ -1,0 +1,81 @@
+//! The instructor console's two figures, on localhost with the session at 1x:
+//! how long an instructor's fault takes from the WebSocket to the state
+//! stream that shows it (through the session), and the stream's frame
+//! interval. Run: `cargo bench --bench console`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gangway_sim::app::sim_thread;
+use gangway_sim::scenario::Scenario;
+use gangway_sim::serve::{Link, Role, Server, Tokens};
+use serde_json::Value;
+use std::net::TcpStream;
+use std::time::{Duration, Instant};
+use tungstenite::{Message, WebSocket};
+
+const INJECT: &str = r#"{"action": {"inject_fault": {"kind": "pump_trip", "axis": null, "rate": 0.0}}}"#;
+const CLEAR: &str = r#"{"action": {"clear_fault": {"kind": "pump_trip", "axis": null}}}"#;
+
+/// The next state frame's "pump_trip in effect".
+fn next_frame(ws: &mut WebSocket<TcpStream>) -> bool {
+    loop {
+        if let Ok(Message::Text(t)) = ws.read() {
+            let v: Value = serde_json::from_str(t.as_str()).unwrap();
+            if v["type"] == "state" {
+                return v["frame"]["faults"]
+                    .as_array()
+                    .is_some_and(|f| f.iter().any(|x| x["label"] == "pump_trip"));
+            }
+        }
+    }
+}
+
+fn until(ws: &mut WebSocket<TcpStream>, tripped: bool) {
+    while next_frame(ws) != tripped {}
+}
+
+fn console(c: &mut Criterion) {
+    let sim = sim_thread::spawn(
+        Default::default(),
+        Scenario::load("amc").unwrap(),
+        None,
+        None,
+        None,
+        None,
+    )
+    .unwrap();
+    let tokens = Tokens::random().unwrap();
+    let server = Server::start(Link::of(&sim), "127.0.0.1:0".parse().unwrap(), tokens.clone()).unwrap();
+    let stream = TcpStream::connect(server.addr()).unwrap();
+    stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+    let url = format!("ws://{}/ws?token={}", server.addr(), tokens.token(Role::Instructor));
+    let (mut ws, _) = tungstenite::client(url.as_str(), stream).unwrap();
+    let mut g = c.benchmark_group("console");
+    g.sample_size(10).measurement_time(Duration::from_secs(30));
+    g.bench_function("fault_to_state_stream", |b| {
+        b.iter_custom(|n| {
+            let mut total = Duration::ZERO;
+            for _ in 0..n {
+                let t0 = Instant::now();
+                ws.send(Message::Text(INJECT.into())).unwrap();
+                until(&mut ws, true);
+                total += t0.elapsed();
+                ws.send(Message::Text(CLEAR.into())).unwrap();
+                until(&mut ws, false);
+                // within the console's 20 messages a second
+                std::thread::sleep(Duration::from_millis(60));
+            }
+            total
+        })
+    });
+    g.bench_function("state_frame_interval", |b| {
+        b.iter(|| {
+            next_frame(&mut ws);
+        })
+    });
+    g.finish();
+    drop(server);
+    drop(sim);
+}
+
+criterion_group!(benches, console);
+criterion_main!(benches);
