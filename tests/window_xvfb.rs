@@ -286,3 +286,117 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     let last = text.lines().last().unwrap_or("");
     assert!(last.starts_with("{\"end_step\":"), "ended whole: {last}");
 }
+
+#[cfg(feature = "server")]
+/// `window --bench S [--serve …]` under its own Xvfb, with `viewers`
+/// consoles reading the state stream meanwhile: (FPS, the bench line).
+fn window_fps(serve: bool, viewers: usize) -> (f64, String) {
+    use std::io::BufRead;
+    let xvfb = xvfb();
+    let dir = scratch("serve-window");
+    let rt = dir.join("rt");
+    private_dir(&rt);
+    let token = "instructor-token-for-the-window-test";
+    std::fs::write(
+        dir.join("tokens.toml"),
+        format!(
+            "instructor = \"{token}\"\noperator = \"operator-token-0123456\"\nviewer = \"viewer-token-0123456789\"\n"
+        ),
+    )
+    .unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gangway-sim"));
+    cmd.args(["window", "amc", "--bench", "12", "--no-record"]);
+    if serve {
+        cmd.args(["--serve", "127.0.0.1:0", "--token-file", "tokens.toml"]);
+    }
+    let mut child = Kill(
+        cmd.current_dir(&*dir)
+            .env("DISPLAY", &xvfb.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("XDG_RUNTIME_DIR", &rt)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the window starts"),
+    );
+    let (tx, rx) = std::sync::mpsc::channel::<String>();
+    let out = child.0.stdout.take().unwrap();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(out).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let mut readers = Vec::new();
+    let mut bench = None;
+    let until = Instant::now() + Duration::from_secs(60);
+    while bench.is_none() && Instant::now() < until {
+        let Ok(line) = rx.recv_timeout(Duration::from_secs(1)) else {
+            continue;
+        };
+        if line.starts_with("window bench:") {
+            bench = Some(line);
+        } else if let Some(url) = line.split_whitespace().find(|w| w.contains(token)) {
+            // the console beside the window serves its state, and the viewers connect
+            let addr = url.trim_start_matches("http://").split('/').next().unwrap().to_string();
+            let state = {
+                use std::io::{Read, Write};
+                let mut s = std::net::TcpStream::connect(&addr).unwrap();
+                write!(
+                    s,
+                    "GET /state?token={token} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+                )
+                .unwrap();
+                let mut text = String::new();
+                s.read_to_string(&mut text).unwrap();
+                text
+            };
+            assert!(
+                state.starts_with("HTTP/1.1 200") && state.contains("\"scenario\":\"amc\""),
+                "{state}"
+            );
+            for _ in 0..viewers {
+                let addr = addr.clone();
+                readers.push(std::thread::spawn(move || {
+                    let stream = std::net::TcpStream::connect(&addr).unwrap();
+                    stream.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+                    let url = format!("ws://{addr}/ws?token={token}");
+                    let (mut ws, _) = tungstenite::client(url.as_str(), stream).unwrap();
+                    let mut frames = 0u32;
+                    while ws.read().is_ok() {
+                        frames += 1;
+                    }
+                    frames
+                }));
+            }
+        }
+    }
+    let bench = bench.expect("the window's bench line");
+    let frames: Vec<u32> = readers.into_iter().map(|r| r.join().unwrap()).collect();
+    assert!(
+        frames.iter().all(|&n| n > 100),
+        "every viewer got the stream: {frames:?}"
+    );
+    let fps: f64 = bench
+        .trim_start_matches("window bench: ")
+        .split(' ')
+        .next()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{bench}"));
+    (fps, bench)
+}
+
+#[cfg(feature = "server")]
+/// The console beside the window: it serves the session's state, and twenty
+/// viewers on it leave the window's frame rate within 10 % of none.
+#[test]
+#[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
+fn twenty_console_viewers_leave_the_windows_frame_rate_within_ten_percent() {
+    assert!(have("Xvfb"), "the window test needs Xvfb");
+    let (alone, a) = window_fps(false, 0);
+    let (served, b) = window_fps(true, 20);
+    eprintln!("alone: {a}\nwith 20 viewers: {b}");
+    assert!(
+        served >= 0.9 * alone,
+        "{served:.1} FPS with 20 viewers, {alone:.1} without"
+    );
+}
