@@ -272,3 +272,130 @@ fn twenty_viewers_leave_the_sessions_pace_alone() {
     assert!(slowest > 0.9 * 30.0, "a viewer got {slowest:.1} frames/s of 30");
     s.stop();
 }
+
+/// The training centre's drill: `serve emergency`; the instructor starts the
+/// exercise, trips the pump when they choose and notes it; the operator,
+/// seeing only the machine's alarm, lifts off; the debrief of the recording
+/// shows the instructor's fault, the note and the reaction time.
+#[test]
+fn a_served_drill_is_in_the_debrief_with_the_fault_the_note_and_the_reaction_time() {
+    let s = Served::start("emergency", 60.0);
+    let mut instructor = s.ws(token("instructor")).unwrap();
+    next(&mut instructor, "hello");
+    assert!(
+        next(&mut instructor, "state")["frame"]["paused"] == true,
+        "it waits on its briefing"
+    );
+    send(&mut instructor, r#"{"control": "resume"}"#);
+    assert_eq!(reply(&mut instructor)["type"], "ok");
+    let mut f = next(&mut instructor, "state");
+    while f["frame"]["t_s"].as_f64().unwrap() < 4.0 {
+        f = next(&mut instructor, "state");
+    }
+    send(&mut instructor, PUMP_TRIP);
+    assert_eq!(reply(&mut instructor)["type"], "ok");
+    send(
+        &mut instructor,
+        r#"{"action": {"instructor_note": "pump tripped for the drill"}}"#,
+    );
+    assert_eq!(reply(&mut instructor)["type"], "ok");
+    let mut operator = s.ws(token("operator")).unwrap();
+    next(&mut operator, "hello");
+    let mut seen = next(&mut operator, "state");
+    while seen["frame"]["light"] == "green" {
+        seen = next(&mut operator, "state");
+    }
+    assert!(
+        seen["frame"]["faults"].as_array().unwrap().is_empty(),
+        "the operator is not told the fault"
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    send(&mut operator, r#"{"action": "lift_off"}"#);
+    assert_eq!(reply(&mut operator)["type"], "ok");
+    std::thread::sleep(Duration::from_millis(500));
+    let (dir, _) = s.stop();
+    let rec = std::fs::read_dir(dir.join("recordings"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let html = dir.join("debrief.html");
+    let out = Command::new(BIN)
+        .args(["report", rec.to_str().unwrap(), "--out", html.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("fault injected: pump_trip"), "the instructor's fault");
+    assert!(page.contains("pump tripped for the drill"), "the note");
+    assert!(page.contains("lift off"), "the operator's reaction");
+    assert!(page.contains("reaction_time_s"), "the reaction time");
+    // the reaction, as `score` gives it: from the alarm to the lift-off
+    let out = Command::new(BIN)
+        .args(["score", rec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let score: Value = serde_json::from_slice(&out.stdout).expect("the score as JSON");
+    let reaction = score["reaction_times_s"][0].as_f64().expect("a reaction time");
+    assert!((0.3..5.0).contains(&reaction), "reaction {reaction} s: {score}");
+}
+
+/// Messages mutated at random from valid ones (bytes flipped, cut, doubled,
+/// numbers made extreme): each gets an answer on its own connection, the
+/// server never falls over, and the session goes on.
+#[test]
+fn fuzzed_messages_each_get_an_answer_and_the_session_goes_on() {
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+    let valid = [
+        PUMP_TRIP,
+        r#"{"action": {"set_sea_state": {"hs_m": 2.0, "tp_s": 8.0, "heading_deg": 180.0, "ramp_s": 30.0}}}"#,
+        r#"{"action": {"joystick": [0.1, 0.0, -0.2]}}"#,
+        r#"{"action": {"instructor_note": "a note"}}"#,
+        r#"{"action": {"clear_fault": {"kind": "pump_trip", "axis": null}}}"#,
+        r#"{"control": "pause"}"#,
+        r#"{"action": "acknowledge"}"#,
+    ];
+    const EXTREMES: [&str; 6] = ["1e308", "-1e308", "NaN", "1e999", "-0", "99999999999999999999"];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut pick = |n: usize| (rng.next_u64() % n as u64) as usize;
+    let s = Served::start("amc", 60.0);
+    let mut ws = s.ws(token("instructor")).unwrap();
+    next(&mut ws, "hello");
+    let t0 = next(&mut ws, "state")["frame"]["t_s"].as_f64().unwrap();
+    let (mut ok, mut refused) = (0, 0);
+    for k in 0..150 {
+        let base = valid[pick(valid.len())].to_string();
+        let bytes = base.as_bytes();
+        let m = match pick(5) {
+            0 => {
+                let mut b = bytes.to_vec();
+                let i = pick(b.len());
+                b[i] = b[i].wrapping_add(1 + pick(200) as u8);
+                String::from_utf8_lossy(&b).to_string()
+            }
+            1 => base[..pick(base.len())].to_string(),
+            2 => format!("{base}{base}"),
+            3 => base.replacen(|c: char| c.is_ascii_digit(), EXTREMES[pick(EXTREMES.len())], 1),
+            _ => base.replace("\"", ""),
+        };
+        send(&mut ws, &m);
+        match reply(&mut ws)["type"].as_str() {
+            Some("ok") => ok += 1,
+            Some("refused") => refused += 1,
+            other => panic!("message {k} {m:?}: {other:?}"),
+        }
+        // under the rate limit, so that each answer is the message's own
+        std::thread::sleep(Duration::from_millis(55));
+    }
+    eprintln!("fuzzed messages: {ok} accepted, {refused} refused");
+    assert!(refused > 75, "the mutations reach the checks: {refused} refused");
+    send(&mut ws, r#"{"control": "resume"}"#);
+    reply(&mut ws);
+    let mut t1 = t0;
+    for _ in 0..60 {
+        t1 = next(&mut ws, "state")["frame"]["t_s"].as_f64().unwrap();
+    }
+    assert!(t1 > t0, "the session goes on: {t0} → {t1}");
+    s.stop();
+}
