@@ -313,6 +313,17 @@ fn a_served_drill_is_in_the_debrief_with_the_fault_the_note_and_the_reaction_tim
     send(&mut operator, r#"{"action": "lift_off"}"#);
     assert_eq!(reply(&mut operator)["type"], "ok");
     std::thread::sleep(Duration::from_millis(500));
+    // the instructor ends it there: scored as it stands, the session holds
+    send(&mut operator, r#"{"control": "end"}"#);
+    assert_eq!(reply(&mut operator)["type"], "refused", "only the instructor ends it");
+    send(&mut instructor, r#"{"control": "end"}"#);
+    assert_eq!(reply(&mut instructor)["type"], "ok");
+    let mut f = next(&mut instructor, "state");
+    while f["frame"]["exercise"]["finished"].is_null() {
+        f = next(&mut instructor, "state");
+    }
+    assert_eq!(f["frame"]["paused"], true, "{f}");
+    let live_total = f["frame"]["exercise"]["finished"][0].as_f64().unwrap();
     let (dir, _) = s.stop();
     let rec = std::fs::read_dir(dir.join("recordings"))
         .unwrap()
@@ -339,6 +350,11 @@ fn a_served_drill_is_in_the_debrief_with_the_fault_the_note_and_the_reaction_tim
     let score: Value = serde_json::from_slice(&out.stdout).expect("the score as JSON");
     let reaction = score["reaction_times_s"][0].as_f64().expect("a reaction time");
     assert!((0.3..5.0).contains(&reaction), "reaction {reaction} s: {score}");
+    assert_eq!(
+        score["total"].as_f64(),
+        Some(live_total),
+        "the score headless is the one shown live"
+    );
 }
 
 /// Messages mutated at random from valid ones (bytes flipped, cut, doubled,

@@ -414,6 +414,7 @@ fn handle(shared: &Shared, role: Role, id: u64, peer: SocketAddr, text: &str, bu
         }
         ClientMessage::Control(SessionControl::Pause) => (Command::Pause(true), "pause".to_string()),
         ClientMessage::Control(SessionControl::Resume) => (Command::Pause(false), "resume".to_string()),
+        ClientMessage::Control(SessionControl::End) => (Command::EndExercise, "end".to_string()),
         ClientMessage::Control(SessionControl::Restart) => {
             let p = shared.link.published();
             let cmd = Command::Reset {

@@ -38,6 +38,8 @@ pub enum SessionControl {
     Resume,
     /// The scenario or the exercise from its start, recorded anew.
     Restart,
+    /// The exercise ends now, scored as it stands; the session holds.
+    End,
 }
 
 /// Why a message was refused (the connection stays open).

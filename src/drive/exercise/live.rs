@@ -55,6 +55,15 @@ impl LiveExercise {
         }
     }
 
+    /// Ends the exercise now (the instructor's "end"): the score as it
+    /// stands is the final one. Nothing once it has finished.
+    pub fn end_now(&mut self) {
+        self.drain();
+        if self.finished.is_none() {
+            self.finished = Some(self.scorer.report(&self.exercise));
+        }
+    }
+
     /// Whether the time allowed is up.
     pub fn is_finished(&self) -> bool {
         self.finished.is_some()

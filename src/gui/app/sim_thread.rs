@@ -192,6 +192,17 @@ impl SimThread {
         }
         let action = match cmd {
             Command::Session(a) => Some(a),
+            Command::EndExercise => {
+                match self.exercise.as_mut() {
+                    Some(e) => {
+                        e.end_now();
+                        self.paused = true;
+                        self.reanchor();
+                    }
+                    None => self.notice = Some("no exercise is running".into()),
+                }
+                None
+            }
             Command::Seek(_) | Command::TakeOver => {
                 self.notice = Some("no recording is playing".into());
                 None

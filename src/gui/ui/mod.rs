@@ -43,6 +43,8 @@ pub enum Command {
     Seek(f64),
     /// Playback: go on live from here (a take-over).
     TakeOver,
+    /// End the exercise now: its score as it stands, and the session holds.
+    EndExercise,
 }
 
 /// The vessel motions the panel offers.
