@@ -305,13 +305,8 @@ impl Scenario {
                     c.within(&key(f), v, -1.0, 1.0, "(a spool command)");
                 }
             }
+            // (on a prescribed motion the event fades an irregular sea in)
             if let Some(h) = e.hs_m {
-                c.check(
-                    &key("hs_m"),
-                    h,
-                    matches!(self.vessel, VesselConfig::Irregular(_)),
-                    "an Hs change needs an irregular sea (vessel.kind = \"irregular\")",
-                );
                 SEA_LIMITS.check_hs(&mut c, &key("hs_m"), h);
             }
             for (f, v) in [("tp_s", e.tp_s), ("heading_deg", e.heading_deg)] {

@@ -66,7 +66,8 @@ pub struct Shared {
     tokens: Tokens,
     frames: watch::Sender<Arc<Frames>>,
     history: Mutex<History>,
-    clients: Mutex<Vec<(Client, Instant)>>,
+    /// Who is connected: each with when it came and its address.
+    clients: Mutex<Vec<(Client, Instant, IpAddr)>>,
     events: Mutex<VecDeque<String>>,
     admissions: Mutex<HashMap<IpAddr, VecDeque<Instant>>>,
     next_id: AtomicU64,
@@ -89,7 +90,7 @@ impl Shared {
     fn clients(&self) -> Vec<Client> {
         lock(&self.clients)
             .iter()
-            .map(|(c, since)| Client {
+            .map(|(c, since, _)| Client {
                 connected_s: since.elapsed().as_secs_f64(),
                 ..c.clone()
             })
@@ -132,11 +133,10 @@ impl Shared {
 
     /// Whether `ip` may open another connection now (and counts it).
     fn admit(&self, ip: IpAddr) -> bool {
-        let open = lock(&self.clients)
-            .iter()
-            .filter(|(c, _)| c.address.starts_with(&ip.to_string()))
-            .count();
+        let open = lock(&self.clients).iter().filter(|(_, _, from)| *from == ip).count();
         let mut a = lock(&self.admissions);
+        // an address quiet for a minute is forgotten
+        a.retain(|_, times| times.back().is_some_and(|t| t.elapsed() < Duration::from_secs(60)));
         let times = a.entry(ip).or_default();
         while times.front().is_some_and(|t| t.elapsed() > Duration::from_secs(60)) {
             times.pop_front();
@@ -354,6 +354,7 @@ async fn connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, peer
             connected_s: 0.0,
         },
         Instant::now(),
+        peer.ip(),
     ));
     shared.event(format!("{role} #{id} connected from {peer}"));
     let history = lock(&shared.history).points();
@@ -389,7 +390,7 @@ async fn connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, peer
             }
         }
     }
-    lock(&shared.clients).retain(|(c, _)| c.id != id);
+    lock(&shared.clients).retain(|(c, _, _)| c.id != id);
     shared.event(format!("{role} #{id} from {peer} left"));
 }
 
