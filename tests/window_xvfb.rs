@@ -31,6 +31,14 @@ fn xdotool(display: &str, args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// One window at a time: the tests share two cores, and one measures a
+/// frame rate that a second window beside it would halve.
+static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_window() -> std::sync::MutexGuard<'static, ()> {
+    ONE_WINDOW.lock().unwrap_or_else(|p| p.into_inner())
+}
+
 struct Kill(std::process::Child);
 impl Drop for Kill {
     fn drop(&mut self) {
@@ -138,6 +146,7 @@ fn private_dir(dir: &std::path::Path) {
 #[test]
 #[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
+    let _one = one_window();
     assert!(
         have("Xvfb") && have("xdotool"),
         "the window test needs Xvfb and xdotool (scripts/test.sh installs xvfb and xdotool)"
@@ -207,6 +216,7 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
 #[test]
 #[ignore = "needs Xvfb, xdotool and ImageMagick: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
+    let _one = one_window();
     assert!(
         have("Xvfb") && have("xdotool") && have("import"),
         "the bare-command test needs Xvfb, xdotool and ImageMagick (scripts/test.sh installs xvfb, xdotool and imagemagick)"
@@ -391,6 +401,7 @@ fn window_fps(serve: bool, viewers: usize) -> (f64, String) {
 #[test]
 #[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn twenty_console_viewers_leave_the_windows_frame_rate_within_ten_percent() {
+    let _one = one_window();
     assert!(have("Xvfb"), "the window test needs Xvfb");
     let (alone, a) = window_fps(false, 0);
     let (served, b) = window_fps(true, 20);
