@@ -173,6 +173,18 @@ fn documented_commands() -> Vec<(PathBuf, Vec<String>)> {
                 spans.push(code.to_string());
             }
         }
+        // the command line page's tables: each row's first cell gives its
+        // commands without the program's name
+        if doc.ends_with("user/command-line.md") {
+            for line in text.lines().filter(|l| l.starts_with("| `")) {
+                let cell = line[2..].split(" | ").next().unwrap_or("");
+                let mut parts = cell.split('`');
+                parts.next();
+                while let (Some(code), _) = (parts.next(), parts.next()) {
+                    spans.push(format!("gangway-sim {}", code.replace("\\|", "|")));
+                }
+            }
+        }
         for s in spans {
             for prefix in ["gangway-sim ", "cargo run --release -- "] {
                 if let Some(args) = s.strip_prefix(prefix) {
