@@ -7,7 +7,7 @@ mod scratch;
 mod served;
 use scratch::scratch;
 use serde_json::{json, Value};
-use served::{token, Served};
+use served::{fault_time_s, recording_in, token, Served};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
@@ -233,20 +233,9 @@ fn a_click_on_pump_trip_in_the_browser_trips_the_pump_within_100_ms_and_the_ligh
     );
     drop(b);
     let (dir, _) = s.stop();
-    let rec = std::fs::read_dir(dir.join("recordings"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
+    let rec = recording_in(&dir);
     let r = gangway_sim::record::Recording::read(&rec).unwrap();
-    let dt = r.header.dt_s.unwrap_or(0.002);
-    let fault = r
-        .records
-        .iter()
-        .find(|x| matches!(x.action, gangway_sim::Action::InjectFault(_)))
-        .expect("the click reached the session");
-    let lag_s = fault.step as f64 * dt - clicked_at_s;
+    let lag_s = fault_time_s(&r) - clicked_at_s;
     eprintln!(
         "the click's fault is in the session {:.0} ms of session time after the page's time",
         lag_s * 1e3

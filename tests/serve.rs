@@ -8,7 +8,7 @@
 mod scratch;
 mod served;
 use serde_json::Value;
-use served::{next, reply, send, token, Served, BIN, PUMP_TRIP};
+use served::{fault_time_s, next, recording_in, reply, send, token, Served, BIN, PUMP_TRIP};
 use std::process::Command;
 use std::time::{Duration, Instant};
 use tungstenite::Message;
@@ -122,22 +122,11 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
     std::thread::sleep(Duration::from_millis(300));
     let (dir, _) = s.stop();
     // the recording, closed whole: the fault at most 100 ms of session time after it was sent
-    let rec = std::fs::read_dir(dir.join("recordings"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
+    let rec = recording_in(&dir);
     let r = gangway_sim::record::Recording::read(&rec).expect("a whole recording");
-    let dt = r.header.dt_s.unwrap_or(0.002);
-    let fault = r
-        .records
-        .iter()
-        .find(|x| matches!(x.action, gangway_sim::Action::InjectFault(_)))
-        .expect("the fault is recorded");
     // (the frame's time is summed step by step, the record's counted: a
     // rounding apart when no step ran between them)
-    let lag_s = fault.step as f64 * dt - sent_at_s;
+    let lag_s = fault_time_s(&r) - sent_at_s;
     assert!(
         (-1e-9..=0.1).contains(&lag_s),
         "in the session {lag_s:.3} s after the frame it was sent on"
@@ -218,12 +207,7 @@ fn bad_messages_are_refused_one_by_one_and_the_session_goes_on() {
     assert!(err.contains("refused a message"), "each refusal is logged: {err}");
     // nothing refused reached the session: its recording holds only the
     // accepted acknowledgements, and it replays as the scenario itself
-    let rec = std::fs::read_dir(dir.join("recordings"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
+    let rec = recording_in(&dir);
     let r = gangway_sim::record::Recording::read(&rec).unwrap();
     assert!(
         r.records
@@ -325,12 +309,7 @@ fn a_served_drill_is_in_the_debrief_with_the_fault_the_note_and_the_reaction_tim
     assert_eq!(f["frame"]["paused"], true, "{f}");
     let live_total = f["frame"]["exercise"]["finished"][0].as_f64().unwrap();
     let (dir, _) = s.stop();
-    let rec = std::fs::read_dir(dir.join("recordings"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
+    let rec = recording_in(&dir);
     let html = dir.join("debrief.html");
     let out = Command::new(BIN)
         .args(["report", rec.to_str().unwrap(), "--out", html.to_str().unwrap()])

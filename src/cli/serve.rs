@@ -75,11 +75,15 @@ pub(crate) struct ServeArgs {
 
 /// An exercise where the name is one, else a scenario.
 fn session_of(name: &str) -> Result<(Scenario, Option<Exercise>)> {
-    let is_exercise_name = gangway_sim::exercise::BUILTIN.iter().any(|(n, _)| *n == name);
-    let is_file = std::path::Path::new(name).is_file();
-    if is_exercise_name || (is_file && Exercise::load(name).is_ok()) {
+    if gangway_sim::exercise::BUILTIN.iter().any(|(n, _)| *n == name) {
         let e = Exercise::load(name)?;
         return Ok((e.scenario.clone(), Some(e)));
+    }
+    // a file is an exercise when it reads as one
+    if std::path::Path::new(name).is_file() {
+        if let Ok(e) = Exercise::load(name) {
+            return Ok((e.scenario.clone(), Some(e)));
+        }
     }
     Ok((
         Scenario::load(name).with_context(|| format!("{name}: neither a scenario nor an exercise"))?,

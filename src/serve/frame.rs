@@ -103,24 +103,22 @@ pub struct Frame {
     pub clients: Vec<Client>,
     /// The faults in effect: the instructor's frame only (empty otherwise).
     pub faults: Vec<FaultShown>,
+    /// The server's events (connections, refusals): the instructor's frame only.
+    pub events: Vec<String>,
 }
 
 impl Frame {
-    /// The frame of `p` for a console of `role`.
-    pub fn of(p: &Published, role: Role, clients: &[Client]) -> Self {
+    /// The instructor's frame of `p`.
+    pub fn of(p: &Published, clients: &[Client], events: Vec<String>) -> Self {
         let st = &p.status;
         let s = &st.sample;
         let target = s.control.target_in_world;
-        let faults = if role == Role::Instructor {
-            let names = s.control.safety.faults.names();
-            names
-                .split('+')
-                .filter(|n| !n.is_empty())
-                .map(|n| FaultShown { label: n.to_string() })
-                .collect()
-        } else {
-            Vec::new()
-        };
+        let names = s.control.safety.faults.names();
+        let faults = names
+            .split('+')
+            .filter(|n| !n.is_empty())
+            .map(|n| FaultShown { label: n.to_string() })
+            .collect();
         Self {
             t_s: s.t_s,
             scenario: st.scenario.clone(),
@@ -161,7 +159,16 @@ impl Frame {
             recording: st.recording.clone(),
             clients: clients.to_vec(),
             faults,
+            events,
         }
+    }
+
+    /// The frame an operator's or a viewer's console gets: no faults named,
+    /// no server events.
+    pub fn for_trainee(mut self) -> Self {
+        self.faults.clear();
+        self.events.clear();
+        self
     }
 
     /// The plots' point of this frame.

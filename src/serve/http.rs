@@ -46,16 +46,15 @@ const EVENTS_KEPT: usize = 30;
 #[derive(Debug, Default)]
 struct Frames {
     instructor: String,
-    operator: String,
-    viewer: String,
+    /// The operator's and the viewers'.
+    trainee: String,
 }
 
 impl Frames {
     fn of(&self, role: Role) -> &str {
         match role {
             Role::Instructor => &self.instructor,
-            Role::Operator => &self.operator,
-            Role::Viewer => &self.viewer,
+            Role::Operator | Role::Viewer => &self.trainee,
         }
     }
 }
@@ -112,21 +111,12 @@ impl Shared {
         let p = self.link.published();
         let clients = self.clients();
         let events: Vec<String> = lock(&self.events).iter().cloned().collect();
-        let json = |role: Role| {
-            let frame = Frame::of(&p, role, &clients);
-            if role == Role::Instructor {
-                lock(&self.history).push(frame.plot_point());
-            }
-            let mut v = serde_json::json!({"type": "state", "frame": frame});
-            if role == Role::Instructor {
-                v["frame"]["events"] = serde_json::json!(events);
-            }
-            v.to_string()
-        };
+        let frame = Frame::of(&p, &clients, events);
+        lock(&self.history).push(frame.plot_point());
+        let json = |f: &Frame| serde_json::json!({"type": "state", "frame": f}).to_string();
         let frames = Frames {
-            instructor: json(Role::Instructor),
-            operator: json(Role::Operator),
-            viewer: json(Role::Viewer),
+            instructor: json(&frame),
+            trainee: json(&frame.for_trainee()),
         };
         self.frames.send_replace(Arc::new(frames));
     }

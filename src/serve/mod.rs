@@ -17,11 +17,11 @@ pub mod tokens;
 
 pub use tokens::{Role, TokenError, Tokens};
 
-use crate::app::sim_thread::{Published, SimHandle};
+use crate::app::sim_thread::{latest_of, Latest, Published, SimHandle};
 use crate::ui::Command;
 use std::net::SocketAddr;
 use std::sync::mpsc::Sender;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 
 /// The address the server listens on unless told otherwise: this machine only.
@@ -47,7 +47,7 @@ pub enum ServeError {
 #[derive(Clone)]
 pub struct Link {
     pub commands: Sender<Command>,
-    pub latest: Arc<Mutex<Arc<Published>>>,
+    pub latest: Latest,
 }
 
 impl Link {
@@ -59,10 +59,7 @@ impl Link {
     }
 
     fn published(&self) -> Arc<Published> {
-        match self.latest.lock() {
-            Ok(g) => g.clone(),
-            Err(p) => p.into_inner().clone(),
-        }
+        latest_of(&self.latest)
     }
 }
 

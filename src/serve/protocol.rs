@@ -4,6 +4,7 @@
 
 use super::tokens::Role;
 use crate::session::{Action, FORCE_TARGET_RANGE_N};
+use crate::validate::Checker;
 use crate::vessel::SEA_LIMITS;
 use serde::Deserialize;
 
@@ -94,32 +95,17 @@ pub fn action_name(a: &Action) -> String {
     }
 }
 
-/// The ranges a file's values are held to, for an action from the network.
+/// The ranges a file's values are held to, for an action from the network
+/// (checked by the files' own [`Checker`]).
 pub fn check_action(a: &Action) -> Result<(), String> {
-    let unit = |name: &str, v: f64| {
-        if v.is_finite() && (-1.0..=1.0).contains(&v) {
-            Ok(())
-        } else {
-            Err(format!("{name} = {v}: must be in [-1, 1]"))
-        }
-    };
+    let mut c = Checker::new("");
     match a {
-        Action::Joystick(axes) => axes.iter().try_for_each(|v| unit("a joystick axis", *v)),
-        Action::JoystickAxis { value, .. } => unit("a joystick axis", *value),
-        Action::TipVelocity(v) => {
-            if v.iter().all(|x| x.is_finite() && x.abs() <= 1.0) {
-                Ok(())
-            } else {
-                Err("tip_velocity: each component must be a number within ±1 m/s".into())
-            }
-        }
+        Action::Joystick(axes) => axes.iter().for_each(|v| c.within("joystick", *v, -1.0, 1.0, "")),
+        Action::JoystickAxis { value, .. } => c.within("joystick_axis.value", *value, -1.0, 1.0, ""),
+        Action::TipVelocity(v) => v.iter().for_each(|x| c.within("tip_velocity", *x, -1.0, 1.0, "m/s")),
         Action::SetForceTarget(f) => {
             let (lo, hi) = FORCE_TARGET_RANGE_N;
-            if f.is_finite() && (lo..=hi).contains(f) {
-                Ok(())
-            } else {
-                Err(format!("set_force_target = {f}: must be in [{lo}, {hi}] N"))
-            }
+            c.within("set_force_target", *f, lo, hi, "N");
         }
         Action::SetSeaState {
             hs_m,
@@ -127,70 +113,65 @@ pub fn check_action(a: &Action) -> Result<(), String> {
             heading_deg,
             ramp_s,
         } => {
-            let within = |name: &str, v: f64, (lo, hi): (f64, f64), unit: &str| {
-                if v.is_finite() && (lo..=hi).contains(&v) {
-                    Ok(())
-                } else {
-                    Err(format!("{name} = {v}: must be in [{lo}, {hi}] {unit}"))
-                }
-            };
-            within("hs_m", *hs_m, SEA_LIMITS.hs_m, "m")?;
+            SEA_LIMITS.check_hs(&mut c, "hs_m", *hs_m);
             if let Some(tp) = tp_s {
-                within("tp_s", *tp, SEA_LIMITS.tp_s, "s")?;
+                SEA_LIMITS.check_tp(&mut c, "tp_s", *tp);
             }
             if let Some(h) = heading_deg {
-                within("heading_deg", *h, (-360.0, 720.0), "deg")?;
+                c.within("heading_deg", *h, -360.0, 720.0, "deg");
             }
-            within("ramp_s", *ramp_s, (0.0, RAMP_MAX_S), "s")
+            c.within("ramp_s", *ramp_s, 0.0, RAMP_MAX_S, "s");
         }
         Action::InjectFault(f) => {
-            if f.kind.needs_axis() != f.axis.is_some() {
-                return Err(format!(
-                    "{}: {}",
-                    f.kind.name(),
-                    if f.kind.needs_axis() {
-                        "name the axis (slew, luff or telescope)"
-                    } else {
-                        "takes no axis"
-                    }
-                ));
+            let reason = if f.kind.needs_axis() {
+                "name the axis (slew, luff or telescope)"
+            } else {
+                "takes no axis"
+            };
+            c.check_shown(
+                f.kind.name(),
+                f.axis.map_or("null", |a| a.name()),
+                f.kind.needs_axis() == f.axis.is_some(),
+                reason,
+            );
+            if f.kind.rate_unit().is_some() {
+                c.within("rate", f.rate, -FAULT_RATE_MAX, FAULT_RATE_MAX, "");
+            } else {
+                c.check("rate", f.rate, f.rate == 0.0, "0 for a fault that does not drift");
             }
-            let rate_ok = f.rate.is_finite() && f.rate.abs() <= FAULT_RATE_MAX;
-            let rate_used = f.kind.rate_unit().is_some();
-            if !rate_ok || (!rate_used && f.rate != 0.0) {
-                return Err(format!(
-                    "{}: rate = {} (a drift rate within ±{FAULT_RATE_MAX}, and 0 for a fault that does not drift)",
-                    f.kind.name(),
-                    f.rate
-                ));
-            }
-            Ok(())
         }
-        // the session refuses a fault that is not in effect, with its reason
-        Action::ClearFault { .. } => Ok(()),
         Action::InstructorNote(text) => {
             let n = text.chars().count();
-            if n == 0 || n > NOTE_MAX_CHARS || text.chars().any(|c| c.is_control() && c != '\n') {
-                Err(format!("a note is 1 to {NOTE_MAX_CHARS} characters of text"))
-            } else {
-                Ok(())
-            }
+            let ok = n > 0 && n <= NOTE_MAX_CHARS && !text.chars().any(|ch| ch.is_control() && ch != '\n');
+            c.check_shown(
+                "instructor_note",
+                format!("{n} characters"),
+                ok,
+                format!("a note is 1 to {NOTE_MAX_CHARS} characters of text"),
+            );
         }
-        Action::SetPreset(name) => {
-            if name.len() <= 64 {
-                Ok(())
-            } else {
-                Err("a preset name is at most 64 characters".into())
-            }
-        }
-        Action::SetGains(_) => Err("set_gains is not sent over the network (tune gains in the window)".into()),
-        Action::RequestMode(_)
+        Action::SetPreset(name) => c.check_shown(
+            "set_preset",
+            name.len(),
+            name.len() <= 64,
+            "a preset name is at most 64 characters",
+        ),
+        Action::SetGains(_) => c.check_shown(
+            "set_gains",
+            "…",
+            false,
+            "not sent over the network (tune gains in the window)",
+        ),
+        // the session refuses a fault that is not in effect, with its reason
+        Action::ClearFault { .. }
+        | Action::RequestMode(_)
         | Action::Acknowledge
         | Action::ExtendCountdown
         | Action::LiftOff
         | Action::EStop
-        | Action::SafetyReset => Ok(()),
+        | Action::SafetyReset => {}
     }
+    c.finish().map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -224,7 +205,7 @@ mod tests {
         assert!(matches!(parse(&big, r), Err(Refused::TooLarge(_))));
         let sea = r#"{"action": {"set_sea_state": {"hs_m": 25.0, "tp_s": null, "heading_deg": null, "ramp_s": 10.0}}}"#;
         let e = parse(sea, r).unwrap_err().to_string();
-        assert!(e.contains("hs_m = 25") && e.contains("[0, 20]"), "{e}");
+        assert!(e.contains("`hs_m` = 25") && e.contains("[0, 20]"), "{e}");
         assert!(parse(r#"{"action": {"joystick": [2.0, 0.0, 0.0]}}"#, r).is_err());
         assert!(parse(r#"{"action": {"set_force_target": 1e9}}"#, r).is_err());
         let stuck = r#"{"action": {"inject_fault": {"kind": "dcv_stuck", "axis": null, "rate": 0.0}}}"#;

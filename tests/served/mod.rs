@@ -6,6 +6,7 @@ use crate::scratch::{scratch, Scratch};
 use serde_json::Value;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use tungstenite::{Message, WebSocket};
@@ -135,3 +136,24 @@ pub fn send(ws: &mut WebSocket<TcpStream>, text: &str) {
 }
 
 pub const PUMP_TRIP: &str = r#"{"action": {"inject_fault": {"kind": "pump_trip", "axis": null, "rate": 0.0}}}"#;
+
+/// The one recording a stopped server left in `dir/recordings/`.
+pub fn recording_in(dir: &Path) -> PathBuf {
+    std::fs::read_dir(dir.join("recordings"))
+        .expect("a recordings folder")
+        .next()
+        .expect("a recording")
+        .expect("its entry")
+        .path()
+}
+
+/// When the recording's first injected fault reached the session: its step
+/// × the recording's step, s.
+pub fn fault_time_s(r: &gangway_sim::record::Recording) -> f64 {
+    let fault = r
+        .records
+        .iter()
+        .find(|x| matches!(x.action, gangway_sim::Action::InjectFault(_)))
+        .expect("the fault is recorded");
+    fault.step as f64 * r.header.dt_s.unwrap_or(0.002)
+}

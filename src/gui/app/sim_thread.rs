@@ -42,7 +42,17 @@ pub struct Published {
     pub epoch: u64,
 }
 
-type Latest = Arc<Mutex<Arc<Published>>>;
+/// Where the thread leaves its latest status.
+pub type Latest = Arc<Mutex<Arc<Published>>>;
+
+/// The latest status in `latest` (a pointer copy under a lock held for
+/// nanoseconds; a poisoned lock still holds the last good status).
+pub fn latest_of(latest: &Latest) -> Arc<Published> {
+    match latest.lock() {
+        Ok(g) => g.clone(),
+        Err(p) => p.into_inner().clone(),
+    }
+}
 
 pub struct SimHandle {
     pub commands: Sender<Command>,
@@ -54,12 +64,9 @@ pub struct SimHandle {
 }
 
 impl SimHandle {
-    /// The latest status (a pointer copy under a lock held for nanoseconds).
+    /// The latest status.
     pub fn latest(&self) -> Arc<Published> {
-        match self.latest.lock() {
-            Ok(g) => g.clone(),
-            Err(p) => p.into_inner().clone(),
-        }
+        latest_of(&self.latest)
     }
 }
 

@@ -264,9 +264,9 @@ pub fn readable_log(entries: &[LogEntry]) -> Vec<LogLine> {
 }
 
 fn level_kind(e: &LogEntry) -> &'static str {
-    match e.severity.name() {
-        "prealarm" => "prealarm",
-        "action" => "action",
+    match e.severity {
+        LogSeverity::Level(Level::Prealarm) => "prealarm",
+        LogSeverity::Level(Level::Action) => "action",
         _ => "alarm",
     }
 }
