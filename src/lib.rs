@@ -26,6 +26,7 @@
 
 pub mod config;
 pub mod drive;
+pub mod fmu;
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod model;

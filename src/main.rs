@@ -28,6 +28,8 @@ macro_rules! outln {
 // the binary's own modules (not part of the library)
 #[path = "cli/args.rs"]
 mod args;
+#[path = "cli/fmu.rs"]
+mod fmu;
 #[path = "cli/headless.rs"]
 mod headless;
 #[path = "cli/modes.rs"]
@@ -91,6 +93,7 @@ fn run(mut cli: Cli) -> Result<()> {
         Command::Compare(a) => compare(&cli, a),
         Command::Sweep(a) => sweep(&cli, a),
         Command::Modes(a) => modes::run(&cli, a),
+        Command::Fmu(a) => fmu::run(&cli, a),
         #[cfg(feature = "gui")]
         Command::Screenshot(a) => screenshot(&cli, a),
         #[cfg(feature = "gui")]

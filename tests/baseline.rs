@@ -218,6 +218,7 @@ fn check(scenario: &str) {
             controller: Some(preset.into()),
             scene: Default::default(),
             plots: false,
+            exact_trace: false,
         };
         let sc = Scenario::load(scenario).expect("built-in loads");
         let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("runs");

@@ -34,6 +34,7 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
         controller: Some(preset.into()),
         scene: Default::default(),
         plots: true,
+        exact_trace: false,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     assert_eq!(s.status, RunStatus::Completed);
@@ -523,6 +524,7 @@ fn closed_loop_runs_are_deterministic_with_a_noisy_mru() {
             controller: Some("enhanced".into()),
             scene: Default::default(),
             plots: true,
+            exact_trace: false,
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let t = std::fs::read(dir.join("trace.csv")).unwrap();
@@ -569,6 +571,7 @@ fn bad_control_input_in_a_scenario_is_named() {
         controller: None,
         scene: Default::default(),
         plots: true,
+        exact_trace: false,
     };
     let err = run(&scenario, &opts, &AtomicBool::new(false)).unwrap_err().to_string();
     assert!(
@@ -592,6 +595,7 @@ fn a_refused_mode_in_a_scenario_is_logged_and_the_run_goes_on() {
         controller: None,
         scene: Default::default(),
         plots: true,
+        exact_trace: false,
     };
     let s = run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
     assert_eq!(s.refusals.len(), 1, "{:?}", s.refusals);

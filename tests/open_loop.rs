@@ -37,6 +37,7 @@ fn run_scenario(name: &str, dt: Option<f64>, tag: &str) -> (Summary, Trace) {
         controller: None,
         scene: Default::default(),
         plots: true,
+        exact_trace: false,
     };
     let summary = run(&scenario, &opts, &AtomicBool::new(false)).expect("scenario runs");
     let mut reader = csv::Reader::from_path(dir.join("trace.csv")).unwrap();
@@ -299,6 +300,7 @@ fn runs_are_deterministic_bit_for_bit() {
             controller: None,
             scene: Default::default(),
             plots: true,
+            exact_trace: false,
         };
         run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let text = std::fs::read(dir.join("trace.csv")).unwrap();

@@ -29,6 +29,7 @@ fn opts(out: &Path, duration_s: f64) -> RunOptions {
         controller: None,
         scene: Default::default(),
         plots: false,
+        exact_trace: false,
     }
 }
 

@@ -27,6 +27,7 @@ fn soak(file: &str, preset: &str, duration_s: f64) -> Summary {
         controller: Some(preset.into()),
         scene: Default::default(),
         plots: false,
+        exact_trace: false,
     };
     let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("the soak runs");
     // counted as a stream: reading the whole trace in would be the memory growth under test

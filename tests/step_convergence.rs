@@ -44,6 +44,7 @@ fn run(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, dt_s: 
         controller: controller.map(String::from),
         scene: Default::default(),
         plots: false,
+        exact_trace: false,
     };
     let scene = Scene::builtin(&sc.vessel).unwrap();
     let dt = dt_s.unwrap_or(scene.params.simulation.dt_s);

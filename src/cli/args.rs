@@ -55,6 +55,9 @@ pub(crate) enum Command {
     /// Operability sweep over sea states: `sweep FILE --out DIR [--jobs N] [--shard K/N]`,
     /// or `sweep merge SHARD_DIR... --out DIR`
     Sweep(SweepArgs),
+    /// Write an FMI 2.0 co-simulation FMU of the gangway (or of the vessel's
+    /// motion) for the Open Simulation Platform, FMPy or any FMI 2.0 tool
+    Fmu(crate::fmu::FmuArgs),
     /// Run a scenario headless to a time and render that instant to a PNG (no window)
     #[cfg(feature = "gui")]
     Screenshot(ScreenshotArgs),
@@ -277,6 +280,10 @@ pub(crate) struct RunArgs {
     /// Write no PNG plots (trace and summary only)
     #[arg(long)]
     pub(crate) no_plots: bool,
+    /// Write every trace number with all its bits (the shortest text that
+    /// reads back as the same f64), not ten significant digits
+    #[arg(long)]
+    pub(crate) exact_trace: bool,
     /// Record the session's live actions into FILE (a `gangway-recording`)
     #[arg(long)]
     pub(crate) record: Option<PathBuf>,

@@ -48,6 +48,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         controller: a.controller.clone(),
         scene: source(cli),
         plots: !a.no_plots,
+        exact_trace: a.exact_trace,
     };
     let recorder = match &a.record {
         Some(path) => {
@@ -134,6 +135,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         controller: None,
         scene: source(cli),
         plots: true,
+        exact_trace: false,
     };
     let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
     outln!(
@@ -241,6 +243,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         controller: rec.header.preset.clone(),
         scene,
         plots: !a.no_plots,
+        exact_trace: false,
     };
     let mut records = rec.checked_records();
     let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut records])?;

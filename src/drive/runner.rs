@@ -114,6 +114,9 @@ pub struct RunOptions {
     pub scene: crate::scene::SceneSource,
     /// Write the PNG plots (a sweep or a soak does not need them).
     pub plots: bool,
+    /// Write every trace number with all its bits (the shortest text that
+    /// reads back as the same f64) instead of ten significant digits.
+    pub exact_trace: bool,
 }
 
 fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunError> {
@@ -182,7 +185,7 @@ pub fn run_with(
     let _lock = OutputLock::acquire(out)?;
     let trace_path = out.join("trace.csv");
     let file = std::fs::File::create(&trace_path).map_err(|e| output_error(&trace_path, e))?;
-    let trace = TraceWriter::new(file).map_err(|e| output_error(&trace_path, e))?;
+    let trace = TraceWriter::with_precision(file, opts.exact_trace).map_err(|e| output_error(&trace_path, e))?;
     let steps = session.step_at(duration);
     let mut rows = RunRows {
         trace,
@@ -397,6 +400,7 @@ mod tests {
             controller: Some("enhanced".into()),
             scene: Default::default(),
             plots: false,
+            exact_trace: false,
         };
         let mut solve = crate::session::Before(|s: &mut Session| s.rig_mut().plant.net.solver = solver);
         let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut [&mut solve]).expect("runs");

@@ -272,6 +272,13 @@ impl Session {
         outcome
     }
 
+    /// The vessel's motion from another model (a co-simulation master's
+    /// inputs at this communication point, held until the next): the
+    /// scenario's own sea is left behind.
+    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+        self.rig.drive_vessel(motion);
+    }
+
     fn apply_due_events(&mut self) {
         while let Some((t_s, a)) = self.timeline.get(self.next_event) {
             if *t_s > self.rig.t_s() + 1e-9 {

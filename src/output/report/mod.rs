@@ -105,6 +105,7 @@ fn sea_of(s: &Session) -> String {
             "irregular sea: Hs {:.2} m, Tp {:.1} s, heading {:.0}°, JONSWAP γ {:.1}, seed {}",
             c.hs_m, c.tp_s, c.heading_deg, c.gamma, c.seed
         ),
+        crate::vessel::VesselConfig::Held(_) => "the vessel's motion from another model".into(),
     }
 }
 

@@ -50,14 +50,22 @@ pub struct TraceWriter<W: TraceSink> {
     pending: Vec<u8>,
     /// Bytes known to be on the sink, all whole rows.
     committed: u64,
+    /// Numbers with every bit (see [`schema::row_with`]).
+    exact: bool,
 }
 
 impl<W: TraceSink> TraceWriter<W> {
     pub fn new(sink: W) -> Result<Self, csv::Error> {
+        Self::with_precision(sink, false)
+    }
+
+    /// A trace whose numbers carry every bit when `exact`.
+    pub fn with_precision(sink: W, exact: bool) -> Result<Self, csv::Error> {
         let mut t = Self {
             sink,
             pending: Vec::new(),
             committed: 0,
+            exact,
         };
         t.push(schema::header())?;
         t.commit()?;
@@ -98,7 +106,7 @@ impl<W: TraceSink> TraceWriter<W> {
     }
 
     pub fn write(&mut self, s: &Sample) -> Result<(), csv::Error> {
-        self.push(schema::row(s))?;
+        self.push(schema::row_with(s, self.exact))?;
         if self.pending.len() >= TRACE_CHUNK_BYTES {
             self.commit()?;
         }

@@ -46,7 +46,14 @@ impl Column {
     /// The CSV cell: numbers in `{:.9e}` (every digit an f64 round trip of the
     /// plots needs, and fixed width for diffs), text as it is.
     pub fn cell(&self, s: &Sample) -> String {
+        self.cell_with(s, false)
+    }
+
+    /// The CSV cell; with `exact`, a number is the shortest text that reads
+    /// back as the same f64 (every bit).
+    pub fn cell_with(&self, s: &Sample, exact: bool) -> String {
         match self.read {
+            Read::Number(f) if exact => format!("{:e}", f(s)),
             Read::Number(f) => format!("{:.9e}", f(s)),
             Read::Text(f) => f(s),
         }
@@ -273,7 +280,12 @@ pub fn header() -> impl Iterator<Item = &'static str> {
 
 /// One CSV row.
 pub fn row(s: &Sample) -> impl Iterator<Item = String> + '_ {
-    COLUMNS.iter().map(move |c| c.cell(s))
+    row_with(s, false)
+}
+
+/// One CSV row, every number exact with `exact` (see [`Column::cell_with`]).
+pub fn row_with(s: &Sample, exact: bool) -> impl Iterator<Item = String> + '_ {
+    COLUMNS.iter().map(move |c| c.cell_with(s, exact))
 }
 
 /// The book's column table (Markdown, `docs/src/formats/trace.md`), one row per column.

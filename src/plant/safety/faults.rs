@@ -135,6 +135,10 @@ impl FaultSet {
     pub fn is_empty(&self) -> bool {
         self.0 == 0
     }
+    /// Whether `kind` on `axis` is in the set.
+    pub fn contains(&self, kind: FaultKind, axis: Option<Axis>) -> bool {
+        self.0 & Self::bit(&Fault { kind, axis, rate: 0.0 }) != 0
+    }
     /// Labels joined by `+` in the order of [`FaultKind::ALL`] (empty when none).
     pub fn names(&self) -> String {
         let mut out = Vec::new();

@@ -17,7 +17,7 @@ use crate::control::Controller;
 use crate::hydraulics::Network;
 use crate::integrator::MechState;
 use crate::safety::{Faults, SafetySystem};
-use crate::vessel::{IrregularConfig, RegularConfig, VesselConfig, VesselMotion, VesselState};
+use crate::vessel::{HeldMotion, IrregularConfig, RegularConfig, VesselConfig, VesselMotion, VesselState};
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -59,6 +59,8 @@ pub enum SeaConfig {
     Still,
     Regular(RegularConfig),
     Irregular(IrregularConfig),
+    /// Last, so that the checkpoints written before it decode as they were.
+    Held(HeldMotion),
 }
 
 impl From<VesselConfig> for SeaConfig {
@@ -67,6 +69,7 @@ impl From<VesselConfig> for SeaConfig {
             VesselConfig::Still => SeaConfig::Still,
             VesselConfig::Regular(r) => SeaConfig::Regular(r),
             VesselConfig::Irregular(i) => SeaConfig::Irregular(i),
+            VesselConfig::Held(m) => SeaConfig::Held(m),
         }
     }
 }
@@ -77,6 +80,7 @@ impl From<SeaConfig> for VesselConfig {
             SeaConfig::Still => VesselConfig::Still,
             SeaConfig::Regular(r) => VesselConfig::Regular(r),
             SeaConfig::Irregular(i) => VesselConfig::Irregular(i),
+            SeaConfig::Held(m) => VesselConfig::Held(m),
         }
     }
 }

@@ -91,6 +91,13 @@ impl Rig {
         self.sea = sea;
     }
 
+    /// The vessel moves as another model says from now on (see
+    /// [`Simulation::drive_vessel`]); there is no sea state of ours to change.
+    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+        self.plant.drive_vessel(motion);
+        self.sea = None;
+    }
+
     pub fn t_s(&self) -> f64 {
         self.plant.t_s
     }

@@ -112,6 +112,16 @@ impl Simulation {
         }
     }
 
+    /// From now on the vessel moves as another model says (a co-simulation
+    /// master's inputs, held over its communication step): any ramp or fade
+    /// of the sea ends.
+    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+        self.scene.vessel = std::sync::Arc::new(motion);
+        self.fade = None;
+        self.sea = SeaScale::ONE;
+        self.vessel_now = self.vessel_at(self.t_s);
+    }
+
     /// Whether a sea fade is running.
     pub fn fading(&self) -> bool {
         self.fade.is_some()

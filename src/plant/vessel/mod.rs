@@ -4,12 +4,14 @@
 //! world axes at rest), roll about x, pitch about y, yaw about z (rad), with the
 //! rotation `R = Rz(yaw) · Ry(pitch) · Rx(roll)`.
 
+mod held;
 mod irregular;
 mod knots;
 mod limits;
 mod rao;
 mod regular;
 
+pub use held::HeldMotion;
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
 pub use limits::{SeaLimits, SEA_LIMITS};
 pub use rao::{RaoError, RaoTable, DEFAULT_RAO_TOML};
@@ -125,6 +127,10 @@ pub enum VesselConfig {
     Regular(RegularConfig),
     /// JONSWAP sea state through response amplitude operators.
     Irregular(IrregularConfig),
+    /// Another model's motion, set by a co-simulation master (never in a
+    /// file: a session's checkpoint carries it).
+    #[serde(skip)]
+    Held(HeldMotion),
 }
 
 impl VesselConfig {
@@ -134,6 +140,7 @@ impl VesselConfig {
             VesselConfig::Still => Ok(()),
             VesselConfig::Regular(c) => c.validate(),
             VesselConfig::Irregular(c) => c.validate(),
+            VesselConfig::Held(_) => Ok(()),
         }
     }
 
@@ -143,6 +150,7 @@ impl VesselConfig {
             VesselConfig::Still => Box::new(RegularMotion::new(RegularConfig::still())),
             VesselConfig::Regular(c) => Box::new(RegularMotion::new(c.clone())),
             VesselConfig::Irregular(c) => Box::new(IrregularSea::builtin(c)?),
+            VesselConfig::Held(m) => Box::new(*m),
         })
     }
 }
