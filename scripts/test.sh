@@ -30,7 +30,8 @@ best_effort() {
     shift 2
     local missing=0 c
     for c in $cmds; do command -v "$c" >/dev/null 2>&1 || missing=1; done
-    [ "$missing" = 1 ] || return 0
+    # no commands named: the caller has found the package missing
+    [ -z "$cmds" ] || [ "$missing" = 1 ] || return 0
     local sudo=""
     if [ "$(id -u)" != 0 ] && command -v sudo >/dev/null 2>&1; then sudo="sudo"; fi
     if [ "$(id -u)" = 0 ] || [ -n "$sudo" ]; then
@@ -49,6 +50,19 @@ best_effort "window tests" "Xvfb xdotool import" xvfb xdotool imagemagick
 # The debrief report and the instructor console are opened in a real headless
 # browser (tests/report.rs, tests/console_browser.rs).
 best_effort "report browser test" "chromium" chromium
+# The FMU tests (tests/fmu.rs) load the FMI library into FMPy and OSP's
+# libcosim (libcosimpy), both from the Python package index, in a venv.
+cargo build --locked -p gangway-fmu
+fmu_venv=target/fmu-venv
+if ! "$fmu_venv/bin/python" -c "import fmpy, libcosimpy" >/dev/null 2>&1; then
+    if command -v python3 >/dev/null 2>&1 && ! python3 -c "import ensurepip" >/dev/null 2>&1; then
+        best_effort "FMU tests' venv" "" python3-venv
+    fi
+    echo "scripts/test.sh: making $fmu_venv with fmpy and libcosimpy for the FMU tests" >&2
+    rm -rf "$fmu_venv"
+    { python3 -m venv "$fmu_venv" && "$fmu_venv/bin/pip" install -q --disable-pip-version-check fmpy==0.3.32 libcosimpy==0.0.6; } \
+        || { rm -rf "$fmu_venv"; echo "scripts/test.sh: the FMU tests' venv could not be made; they will be skipped" >&2; }
+fi
 # winit and Mesa warn without a runtime directory; give them a private one
 if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
     XDG_RUNTIME_DIR="$(mktemp -d)"
@@ -56,6 +70,8 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
     export XDG_RUNTIME_DIR
 fi
 cargo test --locked "$@"
+# the FMI library's own tests (its entry points called as a master calls them)
+if [ "$#" = 0 ]; then cargo test --locked -p gangway-fmu; fi
 # The tests that need a tool are #[ignore]d in a plain `cargo test` (it says
 # so, with the reason); here they run where the tool is. In CI (CI set) a
 # missing tool fails the run; elsewhere it is reported as skipped.
@@ -86,6 +102,7 @@ if [ "$#" = 0 ]; then
     tool_tests "window tests" "Xvfb xdotool import" --test window_xvfb
     tool_tests "report browser test" "chromium" --test report
     tool_tests "console browser test" "chromium" --test console_browser
+    tool_tests "FMU tests (FMPy, OSP libcosim)" "$fmu_venv/bin/python $fmu_venv/bin/fmpy" --test fmu
     # a timing test: alone on the machine, after the suite
     tool_tests "console load test" "" --test serve
 fi

@@ -1,9 +1,9 @@
 //! `modelDescription.xml` of an FMI 2.0 co-simulation FMU, written from the
-//! model's variable table: units, enumeration types, log categories, the
+//! model's variable table: units, log categories, the
 //! variables and the model structure (every output, in order).
 
 use super::instance::Category;
-use super::variables::{enums, Causality, Start, Type, Variable};
+use super::variables::{Causality, Start, Type, Variable};
 use super::ModelKind;
 use std::fmt::Write;
 
@@ -171,10 +171,19 @@ fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
+/// A variable's description; an enumerated Integer's lists its values.
+pub fn described(v: &Variable) -> String {
+    match v.ty {
+        Type::Enumeration(e) => format!("{}: {}", v.description, e.listing()),
+        _ => v.description.clone(),
+    }
+}
+
 fn element(v: &Variable) -> String {
     let mut a = String::new();
     if let Type::Enumeration(e) = v.ty {
-        let _ = write!(a, " declaredType=\"{}\"", e.name);
+        let last = e.first + e.items.len() as i32 - 1;
+        let _ = write!(a, " min=\"{}\" max=\"{last}\"", e.first);
     }
     if let Some(u) = v.unit {
         if v.ty == Type::Real {
@@ -211,7 +220,9 @@ fn element(v: &Variable) -> String {
         Type::Integer => "Integer",
         Type::Boolean => "Boolean",
         Type::String => "String",
-        Type::Enumeration(_) => "Enumeration",
+        // an Integer whose values the description names: OSP's libcosim
+        // ignores Enumeration variables, and FMPy reads both alike
+        Type::Enumeration(_) => "Integer",
     };
     format!("<{tag}{a}/>")
 }
@@ -253,25 +264,6 @@ pub fn model_description(kind: ModelKind) -> String {
         let _ = writeln!(x, "    <Unit name=\"{}\"><BaseUnit{b}/></Unit>", escape(u.name));
     }
     x.push_str("  </UnitDefinitions>\n");
-    let types = enums(vars);
-    if !types.is_empty() {
-        x.push_str("  <TypeDefinitions>\n");
-        for e in types {
-            let _ = writeln!(x, "    <SimpleType name=\"{}\">", e.name);
-            x.push_str("      <Enumeration>\n");
-            for (k, (name, what)) in e.items.iter().enumerate() {
-                let _ = writeln!(
-                    x,
-                    "        <Item name=\"{}\" value=\"{}\" description=\"{}\"/>",
-                    escape(name),
-                    e.first + k as i32,
-                    escape(what)
-                );
-            }
-            x.push_str("      </Enumeration>\n    </SimpleType>\n");
-        }
-        x.push_str("  </TypeDefinitions>\n");
-    }
     x.push_str("  <LogCategories>\n");
     for c in Category::ALL {
         let _ = writeln!(
@@ -293,7 +285,7 @@ pub fn model_description(kind: ModelKind) -> String {
             v.vr,
             v.causality.name(),
             v.variability(),
-            escape(&v.description)
+            escape(&described(v))
         );
         let _ = writeln!(x, "      {}", element(v));
         x.push_str("    </ScalarVariable>\n");

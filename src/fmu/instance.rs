@@ -213,15 +213,9 @@ impl Instance {
         if let Type::Enumeration(e) = v.ty {
             if e.item(x).is_none() {
                 return Err(FmuError::new(format!(
-                    "{}: {x} is not an item of {} ({})",
+                    "{}: {x} is not one of its values ({})",
                     v.name,
-                    e.name,
-                    e.items
-                        .iter()
-                        .enumerate()
-                        .map(|(k, (n, _))| format!("{} = {n}", e.first + k as i32))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    e.listing()
                 )));
             }
         } else {

@@ -69,6 +69,15 @@ impl Enum {
             .position(|(n, _)| *n == item)
             .map(|k| self.first + k as i32)
     }
+    /// Its values and items: `1 = internal, 2 = inputs`.
+    pub fn listing(&self) -> String {
+        self.items
+            .iter()
+            .enumerate()
+            .map(|(k, (n, _))| format!("{} = {n}", self.first + k as i32))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
     /// The item of `value` (`None`: out of range).
     pub fn item(&self, value: i32) -> Option<&'static str> {
         let k = value.checked_sub(self.first)?;
@@ -652,19 +661,6 @@ pub fn gangway() -> &'static [Variable] {
 pub fn vessel() -> &'static [Variable] {
     static T: OnceLock<Vec<Variable>> = OnceLock::new();
     T.get_or_init(vessel_table)
-}
-
-/// Every enumeration type a table uses, once each, in first use.
-pub fn enums(vars: &[Variable]) -> Vec<&'static Enum> {
-    let mut out: Vec<&'static Enum> = Vec::new();
-    for v in vars {
-        if let Type::Enumeration(e) = v.ty {
-            if !out.iter().any(|o| std::ptr::eq(*o, e)) {
-                out.push(e);
-            }
-        }
-    }
-    out
 }
 
 /// The safety state's enumeration value.
