@@ -171,14 +171,6 @@ fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
-/// A variable's description; an enumerated Integer's lists its values.
-pub fn described(v: &Variable) -> String {
-    match v.ty {
-        Type::Enumeration(e) => format!("{}: {}", v.description, e.listing()),
-        _ => v.description.clone(),
-    }
-}
-
 fn element(v: &Variable) -> String {
     let mut a = String::new();
     if let Type::Enumeration(e) = v.ty {
@@ -285,7 +277,7 @@ pub fn model_description(kind: ModelKind) -> String {
             v.vr,
             v.causality.name(),
             v.variability(),
-            escape(&described(v))
+            escape(&v.described())
         );
         let _ = writeln!(x, "      {}", element(v));
         x.push_str("    </ScalarVariable>\n");

@@ -249,8 +249,9 @@ impl Instance {
     /// The model, built from the parameters as they are now (again if they
     /// changed since: only during initialization).
     fn model(&mut self) -> Result<&mut Model, FmuError> {
-        let stale = self.built_from.as_ref() != Some(&self.values);
-        if self.model.is_none() || (stale && self.phase != Phase::Stepping) {
+        // once stepping, the parameters are fixed: no comparison per call
+        let stale = || self.built_from.as_ref() != Some(&self.values);
+        if self.model.is_none() || (self.phase != Phase::Stepping && stale()) {
             let model = match self.kind {
                 ModelKind::Gangway => Model::Gangway(Box::new(GangwayRun::start(self)?)),
                 ModelKind::Vessel => Model::Vessel(Box::new(VesselRun::start(self)?)),

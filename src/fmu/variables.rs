@@ -253,6 +253,14 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// Its description; an enumerated Integer's lists its values.
+    pub fn described(&self) -> String {
+        match self.ty {
+            Type::Enumeration(e) => format!("{}: {}", self.description, e.listing()),
+            _ => self.description.clone(),
+        }
+    }
+
     /// FMI 2.0's `variability`.
     pub fn variability(&self) -> &'static str {
         match (self.causality, self.ty) {
@@ -661,6 +669,35 @@ pub fn gangway() -> &'static [Variable] {
 pub fn vessel() -> &'static [Variable] {
     static T: OnceLock<Vec<Variable>> = OnceLock::new();
     T.get_or_init(vessel_table)
+}
+
+/// The book's variable table of a model (Markdown, `docs/src/user/fmu.md`),
+/// one row per variable in value-reference order.
+pub fn markdown_table(vars: &[Variable]) -> String {
+    let mut t = String::from("| name | causality | type | unit | start | description |\n|---|---|---|---|---|---|\n");
+    for v in vars {
+        let ty = match v.ty {
+            Type::Enumeration(_) => "Integer",
+            other => other.base().name(),
+        };
+        let start = match &v.start {
+            Some(Start::Real(x)) => format!("{x}"),
+            Some(Start::Integer(x)) => format!("{x}"),
+            Some(Start::Boolean(x)) => format!("{x}"),
+            Some(Start::String(x)) if x.is_empty() => "\"\"".into(),
+            Some(Start::String(x)) => format!("`{x}`"),
+            None => String::new(),
+        };
+        let what = v.described();
+        t.push_str(&format!(
+            "| `{}` | {} | {ty} | {} | {start} | {} |\n",
+            v.name,
+            v.causality.name(),
+            v.unit.unwrap_or(""),
+            what.replace('|', "\\|")
+        ));
+    }
+    t
 }
 
 /// The safety state's enumeration value.
