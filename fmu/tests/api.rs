@@ -377,3 +377,53 @@ fn the_vessel_fmu_drives_the_gangway_through_its_inputs() {
     assert!(worst < 2e-3, "tip z differs by {worst} m");
     assert!(worst > 0.0, "the inputs, not the internal sea, drove it");
 }
+
+#[test]
+fn inputs_reach_the_session_as_actions_and_refusals_are_logged() {
+    let res = resources();
+    let f = gangway(res.path(), "amc");
+    let get_bool = |name: &str| {
+        let mut b: c_int = -1;
+        assert_eq!(unsafe { fmi2GetBoolean(f.c, &f.var(name).vr, 1, &mut b) }, FMI2_OK);
+        b
+    };
+    let get_int = |name: &str| {
+        let mut i: c_int = -1;
+        assert_eq!(unsafe { fmi2GetInteger(f.c, &f.var(name).vr, 1, &mut i) }, FMI2_OK);
+        i
+    };
+    assert_eq!(get_int("control.mode"), 2, "amc starts in AMC");
+    assert_eq!(get_bool("fault_active.pump_trip"), 0);
+    let on: c_int = 1;
+    assert_eq!(
+        unsafe { fmi2SetBoolean(f.c, &f.var("fault.pump_trip").vr, 1, &on) },
+        FMI2_OK
+    );
+    f.run(0.0, 0.01, 10);
+    assert_eq!(get_bool("fault_active.pump_trip"), 1, "the switch injected the fault");
+    // bumper mode with no platform in the scene: refused, with the reason logged
+    assert_eq!(f.set_integer("command.mode", 3), FMI2_OK);
+    f.run(0.1, 0.01, 1);
+    assert_eq!(get_int("control.mode"), 2);
+    let log = f.log.0.lock().expect("log").clone();
+    assert!(
+        log.iter()
+            .any(|(_, c, m)| c == "logEvents" && m.contains("fault.pump_trip")),
+        "{log:?}"
+    );
+    assert!(
+        log.iter()
+            .any(|(_, c, m)| c == "logStatusWarning" && m.contains("command.mode") && m.contains("no platform")),
+        "{log:?}"
+    );
+    assert_eq!(f.set_integer("command.mode", 1), FMI2_OK);
+    f.run(0.11, 0.01, 1);
+    assert_eq!(get_int("control.mode"), 1, "joint mode");
+    let off: c_int = 0;
+    assert_eq!(
+        unsafe { fmi2SetBoolean(f.c, &f.var("fault.pump_trip").vr, 1, &off) },
+        FMI2_OK
+    );
+    f.run(0.12, 0.01, 1);
+    assert_eq!(get_bool("fault_active.pump_trip"), 0, "the switch cleared it");
+}
