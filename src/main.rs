@@ -263,6 +263,10 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
+    #[cfg(feature = "server")]
+    if let Some(addr) = &a.connect {
+        return remote_screenshot(cli, a, addr);
+    }
     let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
     let opts = gangway_sim::screenshot::ShotOptions {
         time_s: a.time,
@@ -284,6 +288,43 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         a.out.display(),
         scenario.name,
         shot.sample.t_s,
+        a.camera,
+        opts.size.0,
+        opts.size.1,
+        shot.render_s * 1e3,
+        shot.adapter
+    );
+    Ok(())
+}
+
+/// `screenshot --connect`: one view frame of the live session, rendered.
+#[cfg(feature = "server")]
+fn remote_screenshot(cli: &Cli, a: &ScreenshotArgs, addr: &str) -> Result<()> {
+    use gangway_sim::serve::{remote::RemoteView, view::Seat};
+    let token = a.token.as_deref().context("--connect needs --token")?;
+    let opts = gangway_sim::screenshot::ShotOptions {
+        time_s: 0.0,
+        camera: camera_preset(&a.camera)?,
+        size: parse_size(&a.size)?,
+        ui: false,
+        controller: None,
+        msaa: a.msaa,
+        scene: source(cli),
+        conditions: a.view.conditions()?,
+        cctv_inset: false,
+    };
+    let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
+    let frame = view.next_frame()?;
+    view.close();
+    let shot = gangway_sim::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
+    shot.image
+        .save(&a.out)
+        .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
+    // the instant with every digit: `screenshot SCENARIO --time T` draws it again
+    outln!(
+        "{}: the session at {addr} at t = {:?} s, camera {}, {}x{} in {:.0} ms on {}",
+        a.out.display(),
+        frame.sample.t_s,
         a.camera,
         opts.size.0,
         opts.size.1,

@@ -181,6 +181,15 @@ pub(crate) struct ScreenshotArgs {
     /// Leave the CCTV inset (the tip camera, shown with the panels) out
     #[arg(long)]
     pub(crate) no_cctv: bool,
+    /// A still of the live session that `serve` (or `--serve`) runs at
+    /// HOST:PORT, as a viewer's seat sees it (the 3-D view, no panels)
+    #[cfg(feature = "server")]
+    #[arg(long, value_name = "HOST:PORT", requires = "token")]
+    pub(crate) connect: Option<String>,
+    /// The access token for --connect (any role's)
+    #[cfg(feature = "server")]
+    #[arg(long)]
+    pub(crate) token: Option<String>,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
 }

@@ -78,14 +78,7 @@ pub struct Shot {
 
 /// Runs `scenario` to `opts.time_s` and renders it.
 pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, ScreenshotError> {
-    let (w, h) = opts.size;
-    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
-        return Err(ScreenshotError::Option {
-            option: "--size",
-            value: format!("{w}x{h}"),
-            reason: "each side must be 16 to 8192 pixels".into(),
-        });
-    }
+    check_size(opts)?;
     if !(opts.time_s.is_finite() && opts.time_s >= 0.0 && opts.time_s <= scenario.duration_s) {
         return Err(ScreenshotError::Option {
             option: "--time",
@@ -111,36 +104,35 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     session.run(session.step_at(opts.time_s), &mut [&mut plot])?;
     let sample = session.sample();
     let scene = session.scene();
+    if !opts.ui {
+        return render_view(&scene.model, scene.vessel.as_ref(), &sample, opts);
+    }
     let start = Instant::now();
     let view = SceneView::new(&scene.model)?;
     let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size, opts.msaa)?;
     let mut frame = view.frame(&scene.model, scene.vessel.as_ref(), &sample, &opts.conditions, |rig| {
         opts.camera.camera(rig)
     });
-    let image = if opts.ui {
-        let mut status = Status::from_session(&session, VesselChoice::Scenario);
-        status.paused = true;
-        let mut state = UiState::new(&scenario.name);
-        state.camera = Some(opts.camera);
-        state.conditions = opts.conditions;
-        state.show_cctv = opts.cctv_inset;
-        state.view_camera = Some(frame.camera);
-        state.inset_texture = Some(off.renderer.inset_texture());
-        let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
-        frame.viewport = Some(painted.viewport);
-        frame.set_inset(crate::ui::view::inset_size_px(&state, 1.0));
-        off.render(
-            &frame.input(),
-            Some(crate::render::UiPaint {
-                primitives: &painted.primitives,
-                textures: painted.textures,
-                pixels_per_point: painted.pixels_per_point,
-                backdrop: painted.backdrop,
-            }),
-        )?
-    } else {
-        off.render(&frame.input(), None)?
-    };
+    let mut status = Status::from_session(&session, VesselChoice::Scenario);
+    status.paused = true;
+    let mut state = UiState::new(&scenario.name);
+    state.camera = Some(opts.camera);
+    state.conditions = opts.conditions;
+    state.show_cctv = opts.cctv_inset;
+    state.view_camera = Some(frame.camera);
+    state.inset_texture = Some(off.renderer.inset_texture());
+    let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
+    frame.viewport = Some(painted.viewport);
+    frame.set_inset(crate::ui::view::inset_size_px(&state, 1.0));
+    let image = off.render(
+        &frame.input(),
+        Some(crate::render::UiPaint {
+            primitives: &painted.primitives,
+            textures: painted.textures,
+            pixels_per_point: painted.pixels_per_point,
+            backdrop: painted.backdrop,
+        }),
+    )?;
     Ok(Shot {
         image,
         camera: frame.camera,
@@ -149,4 +141,55 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
         render_s: start.elapsed().as_secs_f64(),
         adapter: off.adapter_name.clone(),
     })
+}
+
+/// The 3-D view of `sample` on the sea of `motion`, no panels: what a local
+/// screenshot without its panels and a remote one both draw.
+fn render_view(
+    model: &crate::model::Model,
+    motion: &dyn crate::vessel::VesselMotion,
+    sample: &Sample,
+    opts: &ShotOptions,
+) -> Result<Shot, ScreenshotError> {
+    check_size(opts)?;
+    let start = Instant::now();
+    let view = SceneView::new(model)?;
+    let mut off = Offscreen::new(&view.geometry, &view.sea, opts.size, opts.msaa)?;
+    let frame = view.frame(model, motion, sample, &opts.conditions, |rig| opts.camera.camera(rig));
+    let image = off.render(&frame.input(), None)?;
+    Ok(Shot {
+        image,
+        camera: frame.camera,
+        sample: *sample,
+        world_from_vessel: frame.world_from_vessel,
+        render_s: start.elapsed().as_secs_f64(),
+        adapter: off.adapter_name.clone(),
+    })
+}
+
+/// A still of another process's session at the instant of `sample` (a
+/// remote view frame), on the sea `vessel` makes, with the local model files
+/// of `opts.scene`: the 3-D view, as a viewer's seat sees it.
+pub fn screenshot_of(
+    sample: &Sample,
+    vessel: &crate::vessel::VesselConfig,
+    opts: &ShotOptions,
+) -> Result<Shot, ScreenshotError> {
+    let scene = opts
+        .scene
+        .load(vessel)
+        .map_err(|e| ScreenshotError::Session(SessionError::from(e)))?;
+    render_view(&scene.model, scene.vessel.as_ref(), sample, opts)
+}
+
+fn check_size(opts: &ShotOptions) -> Result<(), ScreenshotError> {
+    let (w, h) = opts.size;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(ScreenshotError::Option {
+            option: "--size",
+            value: format!("{w}x{h}"),
+            reason: "each side must be 16 to 8192 pixels".into(),
+        });
+    }
+    Ok(())
 }

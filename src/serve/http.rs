@@ -6,11 +6,15 @@
 //! - `GET /ws?token=T`: the WebSocket. The server sends `hello` (the role,
 //!   the last 60 s of plots, the fault catalogue), then `state` at 30 Hz;
 //!   it answers each message with `ok` or `refused`.
+//! - `GET /view?token=T&seat=viewer|operator`: a remote window's WebSocket
+//!   ([`super::view`]): binary view frames at 30 Hz; the operator seat's
+//!   actions as the console's messages.
 
 use super::console::{CONSOLE_CSS, CONSOLE_JS, INDEX_HTML};
 use super::frame::{Client, Frame, History, PlotPoint};
 use super::protocol::{self, ClientMessage, Refused, SessionControl};
 use super::tokens::{Role, Tokens};
+use super::view::{Seat, ViewFrame};
 use super::Link;
 use crate::safety::FaultKind;
 use crate::ui::Command;
@@ -48,6 +52,8 @@ struct Frames {
     instructor: String,
     /// The operator's and the viewers'.
     trainee: String,
+    /// The remote windows' [`ViewFrame`], encoded.
+    view: Vec<u8>,
 }
 
 impl Frames {
@@ -70,6 +76,8 @@ pub struct Shared {
     events: Mutex<VecDeque<String>>,
     admissions: Mutex<HashMap<IpAddr, VecDeque<Instant>>>,
     next_id: AtomicU64,
+    /// The live operator seat: its connection's id and address.
+    operator_seat: Mutex<Option<(u64, SocketAddr)>>,
 }
 
 impl Shared {
@@ -83,6 +91,7 @@ impl Shared {
             events: Mutex::new(VecDeque::new()),
             admissions: Mutex::new(HashMap::new()),
             next_id: AtomicU64::new(1),
+            operator_seat: Mutex::new(None),
         })
     }
 
@@ -114,9 +123,15 @@ impl Shared {
         let frame = Frame::of(&p, &clients, events);
         lock(&self.history).push(frame.plot_point());
         let json = |f: &Frame| serde_json::json!({"type": "state", "frame": f}).to_string();
+        let view = super::view::encode(&ViewFrame {
+            sample: p.status.sample,
+            sea: p.vessel.clone().into(),
+            epoch: p.epoch,
+        });
         let frames = Frames {
             instructor: json(&frame),
             trainee: json(&frame.for_trainee()),
+            view,
         };
         self.frames.send_replace(Arc::new(frames));
     }
@@ -180,6 +195,7 @@ pub async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>, stop: t
         )
         .route("/state", get(state))
         .route("/ws", get(ws))
+        .route("/view", get(view))
         .with_state(shared);
     let served = axum::serve(listener, app.into_make_service_with_connect_info::<SocketAddr>())
         .with_graceful_shutdown(async {
@@ -422,4 +438,139 @@ fn handle(shared: &Shared, role: Role, id: u64, peer: SocketAddr, text: &str, bu
         shared.event(format!("{role} #{id}: {what}"));
     }
     serde_json::json!({"type": "ok", "what": what}).to_string()
+}
+
+#[derive(Deserialize)]
+struct ViewQuery {
+    token: Option<String>,
+    seat: Option<String>,
+}
+
+fn plain(status: StatusCode, text: String) -> Response {
+    (status, format!("{}: {text}\n", status.as_u16())).into_response()
+}
+
+async fn view(
+    State(shared): State<Arc<Shared>>,
+    Query(q): Query<ViewQuery>,
+    ConnectInfo(peer): ConnectInfo<SocketAddr>,
+    headers: HeaderMap,
+    upgrade: WebSocketUpgrade,
+) -> Response {
+    let tq = TokenQuery { token: q.token.clone() };
+    let Some(role) = role_of(&shared, &tq, &headers) else {
+        shared.event(format!("refused a remote view from {peer}: no valid token"));
+        return unauthorised();
+    };
+    let seat_name = q.seat.as_deref().unwrap_or("viewer");
+    let Some(seat) = Seat::parse(seat_name) else {
+        return plain(
+            StatusCode::BAD_REQUEST,
+            format!("no seat '{seat_name}' (viewer or operator)"),
+        );
+    };
+    if seat == Seat::Operator && role == Role::Viewer {
+        shared.event(format!("refused the operator's seat to viewer {peer}"));
+        return plain(
+            StatusCode::FORBIDDEN,
+            "a viewer's token cannot take the operator's seat".into(),
+        );
+    }
+    if seat == Seat::Operator {
+        if let Some(why) = seat_taken(&shared) {
+            shared.event(format!("refused a second operator seat to {peer}: {why}"));
+            return plain(StatusCode::CONFLICT, why);
+        }
+    }
+    if !shared.admit(peer.ip()) {
+        return plain(
+            StatusCode::TOO_MANY_REQUESTS,
+            "too many connections from this address".into(),
+        );
+    }
+    upgrade
+        .max_message_size(FRAME_MAX_BYTES)
+        .max_frame_size(FRAME_MAX_BYTES)
+        .on_upgrade(move |socket| view_connection(socket, shared, role, seat, peer))
+}
+
+/// Why the operator's seat cannot be taken now (`None`: it is free).
+fn seat_taken(shared: &Shared) -> Option<String> {
+    lock(&shared.operator_seat)
+        .map(|(id, at)| format!("the operator's seat is taken (connection #{id} from {at}); one operator at a time"))
+}
+
+async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, seat: Seat, peer: SocketAddr) {
+    let id = shared.next_id.fetch_add(1, Ordering::Relaxed);
+    if seat == Seat::Operator {
+        // claimed here, after the upgrade: a second window that raced the
+        // first past the HTTP check is closed with the reason
+        let refused = {
+            let mut held = lock(&shared.operator_seat);
+            match *held {
+                Some(_) => true,
+                None => {
+                    *held = Some((id, peer));
+                    false
+                }
+            }
+        };
+        if refused {
+            let why = seat_taken(&shared).unwrap_or_default();
+            let close = axum::extract::ws::CloseFrame {
+                code: 1008,
+                reason: why.into(),
+            };
+            let _ = socket.send(Message::Close(Some(close))).await;
+            return;
+        }
+    }
+    lock(&shared.clients).push((
+        Client {
+            id,
+            role,
+            address: format!("{peer}, {} seat", seat.name()),
+            connected_s: 0.0,
+        },
+        Instant::now(),
+        peer.ip(),
+    ));
+    shared.event(format!("{role} #{id} took a {} seat from {peer}", seat.name()));
+    let mut frames = shared.frames.subscribe();
+    let mut bucket = Bucket {
+        tokens: MESSAGE_BURST,
+        at: Instant::now(),
+    };
+    let first = frames.borrow_and_update().view.clone();
+    let mut open = socket.send(Message::Binary(first.into())).await.is_ok();
+    while open {
+        tokio::select! {
+            changed = frames.changed() => {
+                if changed.is_err() {
+                    break;
+                }
+                let bytes = frames.borrow_and_update().view.clone();
+                open = socket.send(Message::Binary(bytes.into())).await.is_ok();
+            }
+            incoming = socket.recv() => {
+                let reply = match incoming {
+                    Some(Ok(Message::Text(t))) if seat == Seat::Operator => {
+                        Some(handle(&shared, Role::Operator, id, peer, t.as_str(), &mut bucket))
+                    }
+                    Some(Ok(Message::Text(_))) => Some(refusal(&shared, role, id, peer, Refused::Role { role, what: "actions from a viewer seat".into() })),
+                    Some(Ok(Message::Binary(b))) => Some(refusal(&shared, role, id, peer, Refused::Schema(format!("a binary message of {} bytes (a seat sends JSON text)", b.len())))),
+                    Some(Ok(Message::Close(_))) | None | Some(Err(_)) => { open = false; None }
+                    Some(Ok(_)) => None,
+                };
+                if let Some(r) = reply {
+                    open = socket.send(Message::Text(r.into())).await.is_ok();
+                }
+            }
+        }
+    }
+    if seat == Seat::Operator {
+        *lock(&shared.operator_seat) = None;
+    }
+    lock(&shared.clients).retain(|(c, _, _)| c.id != id);
+    shared.event(format!("{role} #{id} left the {} seat ({peer})", seat.name()));
 }

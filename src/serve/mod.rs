@@ -13,7 +13,9 @@ mod console;
 pub mod frame;
 mod http;
 pub mod protocol;
+pub mod remote;
 pub mod tokens;
+pub mod view;
 
 pub use tokens::{Role, TokenError, Tokens};
 

@@ -18,7 +18,7 @@ mod sample;
 mod sea;
 mod sensors;
 
-pub use checkpoint::{CheckpointError, PlantState, RigState};
+pub use checkpoint::{CheckpointError, PlantState, RigState, SeaConfig};
 pub use rig::{Rig, RigError, SOLVER_ALARM_HOLD_S};
 pub use sample::{
     Actuators, ControlState, CylinderState, Joints, LinePair, Pressures, Reliefs, SafetySample, Sample, VesselPose,

@@ -6,7 +6,7 @@ use crate::kinematics::JointVector;
 use nalgebra::Point3;
 
 /// The joints: slew (rad), luff (rad), telescope (m), in URDF coordinates.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Joints {
     pub position: JointVector,
     /// rad/s, rad/s, m/s.
@@ -14,14 +14,14 @@ pub struct Joints {
 }
 
 /// A hydraulic cylinder between its mounts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CylinderState {
     pub length_m: f64,
     pub velocity_m_s: f64,
 }
 
 /// The actuators' motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Actuators {
     /// Slew motor shaft speed (the gear ratio times the slew rate), rad/s.
     pub motor_speed_rad_s: f64,
@@ -31,14 +31,14 @@ pub struct Actuators {
 
 /// The two sides of one actuator, absolute Pa: motor lines A/B, or a cylinder's
 /// piston side (A) and rod side (B).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LinePair {
     pub a_pa: f64,
     pub b_pa: f64,
 }
 
 /// Pressures of the network, absolute Pa.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pressures {
     /// Pump outlet (pressure pipe, pump end).
     pub pump_pa: f64,
@@ -53,7 +53,7 @@ pub struct Pressures {
 }
 
 /// The relief valves of the slew, luff and telescope circuits.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Reliefs {
     pub open: [bool; 3],
     /// m³/s.
@@ -62,7 +62,7 @@ pub struct Reliefs {
 
 /// The vessel's six degrees of freedom in the world (spec §2): surge, sway,
 /// heave (m) and roll, pitch, yaw (rad).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VesselPose {
     pub surge_m: f64,
     pub sway_m: f64,
@@ -96,7 +96,7 @@ impl VesselPose {
 }
 
 /// What the control system is doing.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ControlState {
     pub mode: Mode,
     /// Every active alarm (the plant's and the controller's).
@@ -107,7 +107,7 @@ pub struct ControlState {
 }
 
 /// The safety system's state in a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SafetySample {
     pub state: crate::safety::SafetyState,
     /// Time left to the automatic lift-off while `alarm` counts down, s.
@@ -119,7 +119,7 @@ pub struct SafetySample {
 }
 
 /// One instant of the simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sample {
     pub t_s: f64,
     pub joints: Joints,

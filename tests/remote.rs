@@ -1,0 +1,164 @@
+//! Remote views of a served session: a remote still equals a local
+//! screenshot of the same instant; a viewer's seat takes no action, the
+//! operator's seat moves the slew, a second operator's seat is refused; a
+//! window that comes and goes changes nothing in the session.
+
+mod scratch;
+mod served;
+
+use gangway_sim::control::Mode;
+use gangway_sim::serve::remote::{RemoteError, RemoteView};
+use gangway_sim::serve::view::Seat;
+use gangway_sim::Action;
+use served::{token, Served, BIN};
+use std::process::Command;
+
+/// The goldens' tolerance (`tests/screenshot.rs`): mean channel difference
+/// at most 1.5/255, at most 0.5 % of the pixels off by more than 48.
+fn assert_alike(a: &image::RgbaImage, b: &image::RgbaImage) {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let (mut sum, mut outliers) = (0u64, 0u64);
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let mut worst = 0u8;
+        for c in 0..3 {
+            let d = p[c].abs_diff(q[c]);
+            sum += d as u64;
+            worst = worst.max(d);
+        }
+        outliers += (worst > 48) as u64;
+    }
+    let n = (a.width() * a.height()) as f64;
+    let mean = sum as f64 / (3.0 * n);
+    assert!(
+        mean <= 1.5 && outliers as f64 / n <= 0.005,
+        "mean {mean}/255, {outliers} outliers"
+    );
+}
+
+#[test]
+fn a_remote_still_is_a_local_screenshot_of_the_same_instant() {
+    let s = Served::start("amc", 60.0);
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let dir = scratch::scratch("remote-still");
+    let remote = dir.join("remote.png");
+    let out = Command::new(BIN)
+        .args(["screenshot", "--connect", &s.addr, "--token", token("viewer")])
+        .args(["--size", "480x270", "--msaa", "1", "--out"])
+        .arg(&remote)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let said = String::from_utf8_lossy(&out.stdout);
+    let t: f64 = said
+        .split("at t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("the still names its instant: {said}"));
+    assert!(t > 0.5, "the session runs: t = {t}");
+    let local = dir.join("local.png");
+    let out = Command::new(BIN)
+        .args(["screenshot", "amc", "--time", &format!("{t:?}"), "--no-ui"])
+        .args(["--size", "480x270", "--msaa", "1", "--out"])
+        .arg(&local)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let a = image::open(&remote).expect("remote").to_rgba8();
+    let b = image::open(&local).expect("local").to_rgba8();
+    assert_alike(&a, &b);
+    s.stop();
+}
+
+#[test]
+fn seats_hold_a_viewer_acts_not_the_operator_slews_and_a_second_operator_is_refused() {
+    let s = Served::start("amc", 60.0);
+    // a viewer's seat: its action is refused, by name
+    let mut viewer = RemoteView::connect(&s.addr, token("viewer"), Seat::Viewer).expect("a viewer's seat");
+    viewer.send_action(&Action::Joystick([0.5, 0.0, 0.0])).expect("sent");
+    let start = viewer.next_frame().expect("a frame").sample;
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(5);
+    while viewer.replies.is_empty() && std::time::Instant::now() < until {
+        viewer.next_frame().expect("frames go on");
+    }
+    assert!(
+        viewer
+            .replies
+            .iter()
+            .any(|r| r.contains("refused") && r.contains("viewer seat")),
+        "{:?}",
+        viewer.replies
+    );
+    // a viewer's token cannot sit at the operator's seat
+    match RemoteView::connect(&s.addr, token("viewer"), Seat::Operator) {
+        Err(RemoteError::Refused { why, .. }) => assert!(why.contains("viewer's token"), "{why}"),
+        other => panic!("a viewer at the operator's seat: {:?}", other.map(|_| ())),
+    }
+    // the operator's seat: joint mode, then the slew moves
+    let mut op = RemoteView::connect(&s.addr, token("operator"), Seat::Operator).expect("the operator's seat");
+    match RemoteView::connect(&s.addr, token("operator"), Seat::Operator) {
+        Err(RemoteError::Refused { why, .. }) => assert!(why.contains("taken"), "{why}"),
+        other => panic!("a second operator's seat: {:?}", other.map(|_| ())),
+    }
+    op.send_action(&Action::RequestMode(Mode::Joint)).expect("sent");
+    op.send_action(&Action::Joystick([0.8, 0.0, 0.0])).expect("sent");
+    let mut moved = 0.0f64;
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while moved.abs() < 1e-3 && std::time::Instant::now() < until {
+        let f = op.next_frame().expect("frames");
+        moved = f.sample.joints.position[0] - start.joints.position[0];
+    }
+    assert!(moved > 1e-3, "the operator's joystick slews: {moved} rad");
+    assert!(op.replies.iter().all(|r| r.contains("\"ok\"")), "{:?}", op.replies);
+    // the seat is free again once its window leaves
+    op.close();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    RemoteView::connect(&s.addr, token("operator"), Seat::Operator).expect("the seat is free");
+    viewer.close();
+    s.stop();
+}
+
+#[test]
+fn a_window_that_comes_and_goes_changes_nothing_in_the_session() {
+    let s = Served::start("amc", 4.0);
+    for _ in 0..2 {
+        let mut v = RemoteView::connect(&s.addr, token("viewer"), Seat::Viewer).expect("a seat");
+        for _ in 0..10 {
+            v.next_frame().expect("frames");
+        }
+        v.close();
+        std::thread::sleep(std::time::Duration::from_millis(300));
+    }
+    let (dir, _) = s.stop();
+    let rec = served::recording_in(&dir);
+    let r = gangway_sim::record::Recording::read(&rec).expect("the recording");
+    assert!(r.records.is_empty(), "no action reached the session: {:?}", r.records);
+    // its replay is the scenario's own run, byte for byte
+    let replay = dir.join("replay");
+    let out = Command::new(BIN)
+        .args(["replay", rec.to_str().unwrap(), "--no-plots", "--out"])
+        .arg(&replay)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(replay.join("summary.json")).unwrap()).unwrap();
+    let duration = summary["simulated_s"].as_f64().expect("its length");
+    let run = dir.join("run");
+    let out = Command::new(BIN)
+        .args([
+            "run",
+            "amc",
+            "--no-plots",
+            "--duration",
+            &format!("{duration:?}"),
+            "--out",
+        ])
+        .arg(&run)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let a = std::fs::read(replay.join("trace.csv")).unwrap();
+    let b = std::fs::read(run.join("trace.csv")).unwrap();
+    assert!(a.len() > 1000 && a == b, "the served session's trace is the scenario's");
+}
