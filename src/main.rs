@@ -263,12 +263,7 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
-    #[cfg(feature = "server")]
-    if let Some(addr) = &a.connect {
-        return remote_screenshot(cli, a, addr);
-    }
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    let opts = gangway_sim::screenshot::ShotOptions {
+    let mut opts = gangway_sim::screenshot::ShotOptions {
         time_s: a.time,
         camera: camera_preset(&a.camera)?,
         size: parse_size(&a.size)?,
@@ -279,52 +274,48 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         conditions: a.view.conditions()?,
         cctv_inset: !a.no_cctv,
     };
+    #[cfg(feature = "server")]
+    if let Some(addr) = &a.connect {
+        // a viewer's seat: the 3-D view of the live session's latest frame
+        use gangway_sim::serve::{remote::RemoteView, view::Seat};
+        let token = a.token.as_deref().context("--connect needs --token")?;
+        opts.ui = false;
+        let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
+        let frame = view.next_frame()?;
+        view.close();
+        let shot = gangway_sim::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
+        // the instant with every digit: `screenshot SCENARIO --time T` draws it again
+        return save_shot(
+            a,
+            &opts,
+            &shot,
+            &format!("the session at {addr} at t = {:?} s", frame.sample.t_s),
+        );
+    }
+    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
     let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
-    shot.image
-        .save(&a.out)
-        .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
-    outln!(
-        "{}: {} at t = {:.2} s, camera {}, {}x{} in {:.0} ms on {}",
-        a.out.display(),
-        scenario.name,
-        shot.sample.t_s,
-        a.camera,
-        opts.size.0,
-        opts.size.1,
-        shot.render_s * 1e3,
-        shot.adapter
-    );
-    Ok(())
+    save_shot(
+        a,
+        &opts,
+        &shot,
+        &format!("{} at t = {:.2} s", scenario.name, shot.sample.t_s),
+    )
 }
 
-/// `screenshot --connect`: one view frame of the live session, rendered.
-#[cfg(feature = "server")]
-fn remote_screenshot(cli: &Cli, a: &ScreenshotArgs, addr: &str) -> Result<()> {
-    use gangway_sim::serve::{remote::RemoteView, view::Seat};
-    let token = a.token.as_deref().context("--connect needs --token")?;
-    let opts = gangway_sim::screenshot::ShotOptions {
-        time_s: 0.0,
-        camera: camera_preset(&a.camera)?,
-        size: parse_size(&a.size)?,
-        ui: false,
-        controller: None,
-        msaa: a.msaa,
-        scene: source(cli),
-        conditions: a.view.conditions()?,
-        cctv_inset: false,
-    };
-    let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
-    let frame = view.next_frame()?;
-    view.close();
-    let shot = gangway_sim::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
+/// Writes the still and says what it shows.
+#[cfg(feature = "gui")]
+fn save_shot(
+    a: &ScreenshotArgs,
+    opts: &gangway_sim::screenshot::ShotOptions,
+    shot: &gangway_sim::screenshot::Shot,
+    what: &str,
+) -> Result<()> {
     shot.image
         .save(&a.out)
         .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
-    // the instant with every digit: `screenshot SCENARIO --time T` draws it again
     outln!(
-        "{}: the session at {addr} at t = {:?} s, camera {}, {}x{} in {:.0} ms on {}",
+        "{}: {what}, camera {}, {}x{} in {:.0} ms on {}",
         a.out.display(),
-        frame.sample.t_s,
         a.camera,
         opts.size.0,
         opts.size.1,

@@ -3,6 +3,7 @@
 //! operator's seat moves the slew, a second operator's seat is refused; a
 //! window that comes and goes changes nothing in the session.
 
+mod images;
 mod scratch;
 mod served;
 
@@ -12,28 +13,6 @@ use gangway_sim::serve::view::Seat;
 use gangway_sim::Action;
 use served::{token, Served, BIN};
 use std::process::Command;
-
-/// The goldens' tolerance (`tests/screenshot.rs`): mean channel difference
-/// at most 1.5/255, at most 0.5 % of the pixels off by more than 48.
-fn assert_alike(a: &image::RgbaImage, b: &image::RgbaImage) {
-    assert_eq!(a.dimensions(), b.dimensions());
-    let (mut sum, mut outliers) = (0u64, 0u64);
-    for (p, q) in a.pixels().zip(b.pixels()) {
-        let mut worst = 0u8;
-        for c in 0..3 {
-            let d = p[c].abs_diff(q[c]);
-            sum += d as u64;
-            worst = worst.max(d);
-        }
-        outliers += (worst > 48) as u64;
-    }
-    let n = (a.width() * a.height()) as f64;
-    let mean = sum as f64 / (3.0 * n);
-    assert!(
-        mean <= 1.5 && outliers as f64 / n <= 0.005,
-        "mean {mean}/255, {outliers} outliers"
-    );
-}
 
 #[test]
 fn a_remote_still_is_a_local_screenshot_of_the_same_instant() {
@@ -66,7 +45,7 @@ fn a_remote_still_is_a_local_screenshot_of_the_same_instant() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let a = image::open(&remote).expect("remote").to_rgba8();
     let b = image::open(&local).expect("local").to_rgba8();
-    assert_alike(&a, &b);
+    assert!(images::alike(&a, &b), "{:?}", images::difference(&a, &b));
     s.stop();
 }
 

@@ -8,6 +8,8 @@
 //! `GANGWAY_UPDATE_GOLDENS=1 cargo test --test screenshot` (then look at them).
 #![cfg(feature = "gui")]
 
+mod images;
+
 use gangway_sim::kinematics::link_poses_in_world;
 use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
 use gangway_sim::render::CameraPreset;
@@ -50,12 +52,7 @@ fn builtin(name: &str) -> Scenario {
 // ---------------------------------------------------------------------------
 // Goldens
 
-/// Tolerance: mean absolute channel difference at most 1.5/255, and at most
-/// 0.5 % of the pixels differing by more than 48 in any channel (Vulkan and GL,
-/// or two Mesa versions, differ by a handful of edge pixels).
-const MEAN_TOL: f64 = 1.5;
-const OUTLIER_LEVEL: u8 = 48;
-const OUTLIER_FRACTION: f64 = 0.005;
+use images::{difference, MEAN_TOL, OUTLIER_FRACTION};
 
 fn compare_golden(name: &str, img: &RgbaImage) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -71,21 +68,7 @@ fn compare_golden(name: &str, img: &RgbaImage) {
         .unwrap_or_else(|e| panic!("{}: {e} (GANGWAY_UPDATE_GOLDENS=1 makes it)", path.display()))
         .to_rgba8();
     assert_eq!(golden.dimensions(), img.dimensions(), "{name}: size");
-    let (mut sum, mut outliers) = (0u64, 0u64);
-    for (a, b) in golden.pixels().zip(img.pixels()) {
-        let mut worst = 0u8;
-        for c in 0..3 {
-            let d = a[c].abs_diff(b[c]);
-            sum += d as u64;
-            worst = worst.max(d);
-        }
-        if worst > OUTLIER_LEVEL {
-            outliers += 1;
-        }
-    }
-    let n = (img.width() * img.height()) as f64;
-    let mean = sum as f64 / (3.0 * n);
-    let frac = outliers as f64 / n;
+    let (mean, frac) = difference(&golden, img);
     if mean > MEAN_TOL || frac > OUTLIER_FRACTION {
         let out = std::env::temp_dir().join(format!("gangway-{name}-actual.png"));
         let _ = img.save(&out);
