@@ -379,6 +379,16 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             conditions: a.view.conditions()?,
             #[cfg(feature = "server")]
             serve: a.serve.config()?,
+            #[cfg(feature = "server")]
+            connect: match (&a.connect, &a.token) {
+                (Some(addr), Some(token)) => Some(gangway_sim::app::remote::RemoteOptions {
+                    addr: addr.clone(),
+                    token: token.clone(),
+                    seat: gangway_sim::serve::view::Seat::parse(&a.seat).context("--seat is viewer or operator")?,
+                }),
+                _ => None,
+            },
+            camera: a.camera.as_deref().map(camera_preset).transpose()?,
         },
     )?;
     Ok(())

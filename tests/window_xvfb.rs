@@ -8,6 +8,8 @@
 #![cfg(feature = "gui")]
 
 mod scratch;
+#[cfg(feature = "server")]
+mod served;
 use scratch::scratch;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -410,4 +412,100 @@ fn twenty_console_viewers_leave_the_windows_frame_rate_within_ten_percent() {
         served >= 0.9 * alone,
         "{served:.1} FPS with 20 viewers, {alone:.1} without"
     );
+}
+
+#[cfg(feature = "server")]
+#[test]
+#[ignore = "needs Xvfb, xdotool and ImageMagick: scripts/test.sh runs it where they are, and fails in CI where they are not"]
+fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
+    use gangway_sim::serve::{remote::RemoteView, view::Seat};
+    let _one = one_window();
+    assert!(
+        have("Xvfb") && have("xdotool") && have("import"),
+        "the remote window test needs Xvfb, xdotool and ImageMagick"
+    );
+    let served = served::Served::start("amc", 120.0);
+    let xvfb = xvfb();
+    let display = xvfb.display.clone();
+    let dir = scratch("remote-window");
+    private_dir(&dir.join("rt"));
+    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+        .args([
+            "window",
+            "--connect",
+            &served.addr,
+            "--token",
+            served::token("operator"),
+        ])
+        .args(["--seat", "operator", "--camera", "side"])
+        .current_dir(&dir)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", dir.join("rt"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut child = Kill(child);
+    let id = wait_for_window(
+        &display,
+        &mut child,
+        Duration::from_secs(30),
+        "the remote window did not open",
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    let shot = dir.join("screen.png");
+    assert!(Command::new("import")
+        .args(["-display", &display, "-window", "root"])
+        .arg(&shot)
+        .status()
+        .expect("import runs")
+        .success());
+    let img = image::open(&shot).expect("a PNG").to_rgb8();
+    let colours: std::collections::HashSet<_> = img.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 200,
+        "the remote window draws the scene: {} colours",
+        colours.len()
+    );
+    // the operator's key 1 (joint mode) reaches the served session
+    let mut watch = RemoteView::connect(&served.addr, served::token("viewer"), Seat::Viewer).expect("a viewer");
+    assert_eq!(
+        watch.next_frame().unwrap().sample.control.mode,
+        gangway_sim::control::Mode::Amc
+    );
+    xdotool(&display, &["windowfocus", "--sync", id.trim()]);
+    xdotool(&display, &["key", "--window", id.trim(), "1"]);
+    let until = Instant::now() + Duration::from_secs(10);
+    let mut mode = gangway_sim::control::Mode::Amc;
+    while mode != gangway_sim::control::Mode::Joint && Instant::now() < until {
+        mode = watch.next_frame().expect("frames").sample.control.mode;
+    }
+    assert_eq!(
+        mode,
+        gangway_sim::control::Mode::Joint,
+        "the operator's seat switched the mode"
+    );
+    watch.close();
+    let pid = child.0.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.0.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(15),
+            "SIGTERM did not close the window"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let err = stderr_of(&mut child.0);
+    assert!(status.success() && !err.contains("panicked"), "exit {status:?}: {err}");
+    assert!(
+        !dir.join("recordings").exists(),
+        "a remote window records nothing of its own"
+    );
+    let (_, log) = served.stop();
+    assert!(log.contains("took the operator seat"), "{log}");
 }

@@ -227,6 +227,24 @@ pub(crate) struct WindowArgs {
     /// alarms marked on it), and "Take over" to go on live from any moment
     #[arg(long, value_name = "RECORDING", conflicts_with = "take_over")]
     pub(crate) replay: Option<PathBuf>,
+    /// The camera preset at start: overview, operator, side, tip, platform,
+    /// console, cctv (a viewer on cctv is the CCTV monitor)
+    #[arg(long)]
+    pub(crate) camera: Option<String>,
+    /// Open on the session that `serve` (or `--serve`) runs at HOST:PORT
+    /// instead of running one: its state drawn, nothing stepped here
+    #[cfg(feature = "server")]
+    #[arg(long, value_name = "HOST:PORT", requires = "token", conflicts_with_all = ["take_over", "replay", "serve"])]
+    pub(crate) connect: Option<String>,
+    /// The access token for --connect
+    #[cfg(feature = "server")]
+    #[arg(long, requires = "connect")]
+    pub(crate) token: Option<String>,
+    /// The seat taken with --connect: viewer (no panels, no actions) or
+    /// operator (the joystick, mode keys and safety buttons go to the session)
+    #[cfg(feature = "server")]
+    #[arg(long, default_value = "viewer", value_parser = ["viewer", "operator"])]
+    pub(crate) seat: String,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
     #[cfg(feature = "server")]

@@ -535,7 +535,7 @@ async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role,
         Instant::now(),
         peer.ip(),
     ));
-    shared.event(format!("{role} #{id} took a {} seat from {peer}", seat.name()));
+    shared.event(format!("{role} #{id} took the {} seat from {peer}", seat.name()));
     let mut frames = shared.frames.subscribe();
     let mut bucket = Bucket {
         tokens: MESSAGE_BURST,

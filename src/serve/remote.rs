@@ -99,6 +99,38 @@ impl RemoteView {
         }
     }
 
+    /// The next view frame if one comes within `wait` (`None`: none yet; the
+    /// view stays open).
+    pub fn poll_frame(&mut self, wait: Duration) -> Result<Option<ViewFrame>, RemoteError> {
+        let _ = self
+            .socket
+            .get_ref()
+            .set_read_timeout(Some(wait.max(Duration::from_millis(1))));
+        let got = match self.socket.read() {
+            Ok(Message::Binary(b)) => Ok(Some(decode(&b).map_err(RemoteError::Protocol)?)),
+            Ok(Message::Text(t)) => {
+                self.replies.push(t.to_string());
+                Ok(None)
+            }
+            Ok(Message::Close(frame)) => Err(RemoteError::Closed {
+                addr: self.addr.clone(),
+                why: frame.map_or("no reason given".into(), |f| f.reason.to_string()),
+            }),
+            Ok(_) => Ok(None),
+            Err(tungstenite::Error::Io(e))
+                if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
+            {
+                Ok(None)
+            }
+            Err(e) => Err(RemoteError::Closed {
+                addr: self.addr.clone(),
+                why: e.to_string(),
+            }),
+        };
+        let _ = self.socket.get_ref().set_read_timeout(Some(Duration::from_secs(10)));
+        got
+    }
+
     /// Sends `action` as the console protocol's message.
     pub fn send_action(&mut self, action: &Action) -> Result<(), RemoteError> {
         let text = serde_json::json!({ "action": action }).to_string();

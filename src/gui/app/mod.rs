@@ -4,6 +4,8 @@
 
 mod horn;
 mod input;
+#[cfg(feature = "server")]
+pub mod remote;
 pub mod sim_thread;
 
 use crate::model::Model;
@@ -65,6 +67,11 @@ pub enum AppError {
     #[cfg(feature = "server")]
     #[error(transparent)]
     Serve(#[from] crate::serve::ServeError),
+    #[cfg(feature = "server")]
+    #[error(transparent)]
+    Remote(#[from] crate::serve::remote::RemoteError),
+    #[error(transparent)]
+    Session(#[from] crate::session::SessionError),
 }
 
 /// What the window opens on and how.
@@ -92,6 +99,12 @@ pub struct WindowOptions {
     /// these tokens.
     #[cfg(feature = "server")]
     pub serve: Option<(std::net::SocketAddr, crate::serve::Tokens)>,
+    /// Open on a session another process serves instead of running one:
+    /// its state is drawn, the seat decides what is sent back.
+    #[cfg(feature = "server")]
+    pub connect: Option<remote::RemoteOptions>,
+    /// The camera preset at start (default: overview).
+    pub camera: Option<CameraPreset>,
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -177,6 +190,8 @@ struct Running {
     egui_state: egui_winit::State,
     ui_state: UiState,
     history: History,
+    /// Whether the panels are drawn (not on a remote seat).
+    panels: bool,
     sim: SimHandle,
     orbit: Option<OrbitCamera>,
     keys: HashSet<KeyCode>,
@@ -244,14 +259,29 @@ impl App {
         let health = crate::render::DeviceHealth::watch(&device);
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
         let inset_texture = renderer.inset_texture();
-        let sim = sim_thread::spawn(
-            self.source.clone(),
-            self.scenario.clone(),
-            self.opts.controller.clone(),
-            self.opts.record_dir.clone(),
-            self.opts.exercise.clone(),
-            self.opts.from_recording.take(),
-        )?;
+        #[cfg(feature = "server")]
+        let remote = self.opts.connect.clone();
+        #[cfg(not(feature = "server"))]
+        let remote: Option<()> = None;
+        // a remote window draws the served session with no panels of its own
+        let panels = remote.is_none();
+        let sim = match remote {
+            #[cfg(feature = "server")]
+            Some(r) => {
+                let local = crate::session::Session::load(self.scenario.clone(), &self.source, &Default::default())?;
+                let template = crate::ui::Status::from_session(&local, crate::ui::VesselChoice::Scenario);
+                window.set_title(&format!("gangway-sim — {} seat on {}", r.seat.name(), r.addr));
+                remote::connect(&r, template)?
+            }
+            _ => sim_thread::spawn(
+                self.source.clone(),
+                self.scenario.clone(),
+                self.opts.controller.clone(),
+                self.opts.record_dir.clone(),
+                self.opts.exercise.clone(),
+                self.opts.from_recording.take(),
+            )?,
+        };
         #[cfg(feature = "server")]
         let server = match self.opts.serve.take() {
             Some((addr, tokens)) => {
@@ -293,10 +323,12 @@ impl App {
                 // the ripples and the CCTV inset each cost a software renderer
                 // about a tenth of its frame (measured): there they start off
                 u.conditions.ripples &= !software;
-                u.show_cctv = !software;
+                u.show_cctv = !software && panels;
                 u.inset_texture = Some(inset_texture);
+                u.camera = self.opts.camera.or(u.camera);
                 u
             },
+            panels,
             history: History::default(),
             sim,
             orbit: None,
@@ -507,8 +539,11 @@ impl Running {
         let input = self.egui_state.take_egui_input(&self.window);
         let (ui_state, history) = (&mut self.ui_state, &self.history);
         let mut cmds = Vec::new();
+        let panels = self.panels;
         let mut out = self.egui_ctx.run_ui(input, |ui| {
-            cmds = ui::draw(ui, ui_state, &status, history);
+            if panels {
+                cmds = ui::draw(ui, ui_state, &status, history);
+            }
         });
         if self.ui_state.camera.is_some() {
             self.orbit = None;

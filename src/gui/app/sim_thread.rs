@@ -64,6 +64,26 @@ pub struct SimHandle {
 }
 
 impl SimHandle {
+    /// A handle on a thread that is not a simulation of ours (a remote
+    /// view's client): it publishes into `latest`, sends `samples`, takes
+    /// `commands`, and ends when `stop` is set.
+    #[cfg(feature = "server")]
+    pub(crate) fn of_thread(
+        commands: Sender<Command>,
+        latest: Latest,
+        samples: Receiver<Sample>,
+        stop: Arc<AtomicBool>,
+        join: JoinHandle<()>,
+    ) -> Self {
+        Self {
+            commands,
+            latest,
+            samples,
+            stop,
+            join: Some(join),
+        }
+    }
+
     /// The latest status.
     pub fn latest(&self) -> Arc<Published> {
         latest_of(&self.latest)
