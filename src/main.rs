@@ -263,7 +263,7 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
-    let mut opts = gangway_sim::screenshot::ShotOptions {
+    let opts = gangway_sim::screenshot::ShotOptions {
         time_s: a.time,
         camera: camera_preset(&a.camera)?,
         size: parse_size(&a.size)?,
@@ -279,7 +279,7 @@ fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         // a viewer's seat: the 3-D view of the live session's latest frame
         use gangway_sim::serve::{remote::RemoteView, view::Seat};
         let token = a.token.as_deref().context("--connect needs --token")?;
-        opts.ui = false;
+        let opts = gangway_sim::screenshot::ShotOptions { ui: false, ..opts };
         let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
         let frame = view.next_frame()?;
         view.close();
