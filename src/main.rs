@@ -205,6 +205,17 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--size` of a window: as a screenshot's, each side 16 to 8192 pixels.
+#[cfg(feature = "gui")]
+fn window_size(s: &str) -> Result<(u32, u32)> {
+    let (w, h) = parse_size(s)?;
+    anyhow::ensure!(
+        (16..=8192).contains(&w) && (16..=8192).contains(&h),
+        "--size {s}: each side must be 16 to 8192 pixels"
+    );
+    Ok((w, h))
+}
+
 #[cfg(feature = "gui")]
 fn parse_size(s: &str) -> Result<(u32, u32)> {
     let (w, h) = s
@@ -389,6 +400,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 _ => None,
             },
             camera: a.camera.as_deref().map(camera_preset).transpose()?,
+            size: Some(window_size(&a.size)?),
         },
     )?;
     Ok(())

@@ -231,6 +231,9 @@ pub(crate) struct WindowArgs {
     /// console, cctv (a viewer on cctv is the CCTV monitor)
     #[arg(long)]
     pub(crate) camera: Option<String>,
+    /// The window's size at start, WIDTHxHEIGHT pixels
+    #[arg(long, default_value = "1280x720")]
+    pub(crate) size: String,
     /// Open on the session that `serve` (or `--serve`) runs at HOST:PORT
     /// instead of running one: its state drawn, nothing stepped here
     #[cfg(feature = "server")]

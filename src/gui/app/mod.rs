@@ -105,6 +105,8 @@ pub struct WindowOptions {
     pub connect: Option<remote::RemoteOptions>,
     /// The camera preset at start (default: overview).
     pub camera: Option<CameraPreset>,
+    /// The window's size at start, pixels (default 1280 × 720).
+    pub size: Option<(u32, u32)>,
 }
 
 /// Opens the window on `scenario` and runs until it is closed (or, with
@@ -219,7 +221,10 @@ impl App {
     fn start(&mut self, el: &ActiveEventLoop) -> Result<Running, AppError> {
         let attrs = Window::default_attributes()
             .with_title(format!("gangway-sim — {}", self.scenario.name))
-            .with_inner_size(winit::dpi::PhysicalSize::new(1280, 720));
+            .with_inner_size({
+                let (w, h) = self.opts.size.unwrap_or((1280, 720));
+                winit::dpi::PhysicalSize::new(w, h)
+            });
         let window = Arc::new(el.create_window(attrs).map_err(|e| AppError::Window(Box::new(e)))?);
         let inst = instance();
         let surface = inst.create_surface(window.clone()).map_err(AppError::Surface)?;
