@@ -1,12 +1,19 @@
-//! The instructor console's two figures, on localhost with the session at 1x:
-//! how long an instructor's fault takes from the WebSocket to the state
-//! stream that shows it (through the session), and the stream's frame
-//! interval. Run: `cargo bench --bench console`.
+//! The instructor console's and the remote seats' figures, on localhost with
+//! the session at 1x: how long an instructor's fault takes from the WebSocket
+//! to the state stream that shows it (through the session), the stream's
+//! frame interval; how long a mode request from the operator's seat takes to
+//! reach the session (seen in the simulation thread's own published state,
+//! polled at once) against the controller's 2 ms period, and the view
+//! stream's bytes per second. Run: `cargo bench --bench console`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gangway_sim::app::sim_thread;
+use gangway_sim::control::Mode;
 use gangway_sim::scenario::Scenario;
+use gangway_sim::serve::remote::RemoteView;
+use gangway_sim::serve::view::{encode, Seat};
 use gangway_sim::serve::{Link, Role, Server, Tokens};
+use gangway_sim::Action;
 use serde_json::Value;
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
@@ -70,6 +77,35 @@ fn console(c: &mut Criterion) {
     g.bench_function("state_frame_interval", |b| {
         b.iter(|| {
             next_frame(&mut ws);
+        })
+    });
+    g.finish();
+    // the operator's seat of a remote window
+    let mut op = RemoteView::connect(&server.addr().to_string(), tokens.token(Role::Operator), Seat::Operator).unwrap();
+    let bytes = encode(&op.next_frame().unwrap()).len();
+    println!("view stream: {bytes} bytes a frame, {} bytes/s at 30 Hz", bytes * 30);
+    let mut g = c.benchmark_group("seat");
+    g.sample_size(10).measurement_time(Duration::from_secs(30));
+    let mut next = Mode::Joint;
+    g.bench_function("mode_request_to_session", |b| {
+        b.iter_custom(|n| {
+            let mut total = Duration::ZERO;
+            for _ in 0..n {
+                let t0 = Instant::now();
+                op.send_action(&Action::RequestMode(next)).unwrap();
+                while sim.latest().status.sample.control.mode != next {
+                    std::hint::spin_loop();
+                }
+                total += t0.elapsed();
+                next = if next == Mode::Joint { Mode::Amc } else { Mode::Joint };
+                // the replies and frames meanwhile are read and dropped, and the
+                // next request waits out the seat's 20 messages a second
+                let paced = Instant::now() + Duration::from_millis(60);
+                while Instant::now() < paced {
+                    let _ = op.poll_frame(Duration::from_millis(5)).unwrap();
+                }
+            }
+            total
         })
     });
     g.finish();
