@@ -102,6 +102,13 @@ if [ "$#" = 0 ]; then
     tool_tests "window tests" "Xvfb xdotool import" --test window_xvfb
     tool_tests "report browser test" "chromium" --test report
     tool_tests "console browser test" "chromium" --test console_browser
+    # a virtual joystick made with uinput: only where the kernel offers it
+    # (reported skipped elsewhere, CI included: a CI machine may have none)
+    if [ -w /dev/uinput ]; then
+        cargo test --locked --test joystick_uinput -- --ignored
+    else
+        echo "scripts/test.sh: SKIPPED the uinput joystick test (no writable /dev/uinput on this machine)" >&2
+    fi
     tool_tests "FMU tests (FMPy, OSP libcosim)" "$fmu_venv/bin/python $fmu_venv/bin/fmpy" --test fmu
     # a timing test: alone on the machine, after the suite
     tool_tests "console load test" "" --test serve

@@ -36,7 +36,7 @@ pub mod plant;
 #[cfg(feature = "server")]
 pub mod serve;
 
-pub use config::{param_ranges, params, scenario, scene, validate};
+pub use config::{joystick, param_ranges, params, scenario, scene, validate};
 pub use drive::{exercise, playback, record, runner, session, sweep};
 #[cfg(feature = "gui")]
 pub use gui::{app, render, screenshot, ui};

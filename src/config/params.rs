@@ -30,6 +30,7 @@ pub struct Params {
     pub hydraulics: crate::hydraulics::HydraulicParams,
     pub control: crate::control::ControlParams,
     pub safety: crate::safety::SafetyParams,
+    pub joystick: super::joystick::JoystickParams,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]

@@ -3,6 +3,8 @@
 //! depends on the core; nothing in the core depends on it.
 
 pub mod app;
+#[cfg(target_os = "linux")]
+pub mod joystick;
 pub mod render;
 pub mod screenshot;
 pub mod ui;

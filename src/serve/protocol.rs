@@ -150,6 +150,12 @@ pub fn check_action(a: &Action) -> Result<(), String> {
                 format!("a note is 1 to {NOTE_MAX_CHARS} characters of text"),
             );
         }
+        Action::OperatorInput { device, .. } => c.check_shown(
+            "operator_input.device",
+            device.len(),
+            device.len() <= 128 && !device.chars().any(char::is_control),
+            "a device name is at most 128 characters of text",
+        ),
         Action::SetPreset(name) => c.check_shown(
             "set_preset",
             name.len(),

@@ -44,6 +44,7 @@ impl Role {
                 | Action::LiftOff
                 | Action::EStop
                 | Action::SafetyReset
+                | Action::OperatorInput { .. }
         );
         match self {
             Role::Instructor => true,

@@ -330,6 +330,14 @@ pub static RANGES: &[KeyRange] = &[
         "Hz",
         "a controller rate; at most one cycle per 0.2 ms step",
     ),
+    closed(
+        "joystick.dead_band",
+        0.0,
+        0.5,
+        "",
+        "a dead band past half the travel leaves no stick",
+    ),
+    closed("joystick.expo", 0.0, 1.0, "", "0 linear to 1 cubic"),
     closed("control.joystick_tau_s", 0.0, 5.0, "s", "joystick smoothing"),
     closed("control.soft_start_s", 0.0, 30.0, "s", "the compensation's fade-in"),
     pos(

@@ -58,6 +58,12 @@ pub enum Action {
     /// The instructor's note at this moment, for the debrief (changes nothing
     /// in the plant; kept in the recording and shown in the report).
     InstructorNote(String),
+    /// The operator's input device went (`connected: false`: the joystick is
+    /// centred and the operator-input alarm stands) or came back.
+    OperatorInput {
+        connected: bool,
+        device: String,
+    },
 }
 
 /// The force targets an operator can set, N: from a light touch to twice the

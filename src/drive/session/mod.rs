@@ -92,6 +92,8 @@ pub struct Session {
     next_event: usize,
     refusals: Vec<TimedRefusal>,
     steps: u64,
+    /// The operator's input device that went and has not come back.
+    input_lost: Option<String>,
     observers: Vec<ActionObserver>,
     step_observers: Vec<StepObserver>,
 }
@@ -114,6 +116,7 @@ impl Session {
             next_event: 0,
             refusals: Vec::new(),
             steps: 0,
+            input_lost: None,
             observers: Vec::new(),
             step_observers: Vec::new(),
         };
@@ -132,6 +135,7 @@ impl Session {
             next_event: self.next_event,
             refusals: self.refusals.clone(),
             steps: self.steps,
+            input_lost: self.input_lost.clone(),
             observers: Vec::new(),
             step_observers: Vec::new(),
         }
@@ -250,6 +254,15 @@ impl Session {
             }
             Action::SafetyReset => self.rig.reset_safety().map_err(Refusal::from),
             Action::InstructorNote(_) => Ok(()),
+            Action::OperatorInput { connected, device } => {
+                if *connected {
+                    self.input_lost = None;
+                } else {
+                    c.joystick = [0.0; 3];
+                    self.input_lost = Some(device.clone());
+                }
+                Ok(())
+            }
         };
         if let Err(r) = &outcome {
             self.refusals.push(TimedRefusal {
@@ -291,9 +304,19 @@ impl Session {
         }
     }
 
-    /// The snapshot of now.
+    /// The snapshot of now (with the operator-input alarm while an input
+    /// device is gone).
     pub fn sample(&self) -> Sample {
-        self.rig.sample()
+        let mut s = self.rig.sample();
+        if self.input_lost.is_some() {
+            s.control.alarms.set(crate::control::Alarm::OperatorInputLost, true);
+        }
+        s
+    }
+
+    /// The operator's input device that is gone, if one is.
+    pub fn input_lost(&self) -> Option<&str> {
+        self.input_lost.as_deref()
     }
 
     /// Simulated time, s.
@@ -552,5 +575,56 @@ mode = "bumper"
             .expect("refused");
         let text = e.to_string();
         assert!(text.contains("t.toml") && text.contains("initial.luff_deg"), "{text}");
+    }
+
+    #[test]
+    fn a_lost_joystick_centres_the_valves_and_stands_as_an_alarm_until_it_is_back() {
+        let mut sc = scenario();
+        sc.events.clear();
+        let mut s = session(sc);
+        let log = log_of(&mut s);
+        s.apply(Action::Joystick([0.8, 0.0, 0.0])).expect("joystick");
+        s.run(s.step_at(1.0), &mut []).expect("steps");
+        assert!(s.sample().valve_signals[0] > 0.5, "the slew valve opens");
+        let lost = Action::OperatorInput {
+            connected: false,
+            device: "Test Stick".into(),
+        };
+        s.apply(lost.clone()).expect("taken");
+        assert_eq!(s.input_lost(), Some("Test Stick"));
+        s.run(s.step_at(3.0), &mut []).expect("steps");
+        let smp = s.sample();
+        assert!(smp.control.alarms.contains(crate::control::Alarm::OperatorInputLost));
+        assert!(
+            smp.valve_signals[0].abs() < 1e-3,
+            "the valve closes: {}",
+            smp.valve_signals[0]
+        );
+        // the state travels in a checkpoint, and one written before it decodes
+        let bytes = s.state_bytes().expect("encodes");
+        let mut other = session(scenario());
+        other.restore_state(&bytes).expect("decodes");
+        assert_eq!(other.input_lost(), Some("Test Stick"));
+        assert_eq!(other.sample(), s.sample());
+        s.apply(Action::OperatorInput {
+            connected: true,
+            device: "Test Stick".into(),
+        })
+        .expect("taken");
+        assert!(!s
+            .sample()
+            .control
+            .alarms
+            .contains(crate::control::Alarm::OperatorInputLost));
+        let without = s.state_bytes().expect("encodes");
+        // a checkpoint of the layout before the operator input (no last field)
+        let mut old = session(scenario());
+        old.restore_state(&without[..without.len() - 1])
+            .expect("an older checkpoint decodes");
+        assert_eq!(old.input_lost(), None);
+        assert!(
+            log.lock().expect("log").iter().any(|a| a.action == lost),
+            "recorded as an action"
+        );
     }
 }

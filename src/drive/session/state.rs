@@ -26,6 +26,17 @@ struct SessionState {
     next_event: usize,
     refusals: Vec<TimedRefusal>,
     steps: u64,
+    /// Last: a checkpoint written before it decodes as [`SessionStateV1`].
+    input_lost: Option<String>,
+}
+
+/// A session's state as the checkpoints before the operator-input alarm hold it.
+#[derive(Deserialize)]
+struct SessionStateV1 {
+    rig: RigState,
+    next_event: usize,
+    refusals: Vec<TimedRefusal>,
+    steps: u64,
 }
 
 /// bincode 1 with fixed-size integers, no trailing bytes, and a limit (a
@@ -48,6 +59,7 @@ impl Session {
             next_event,
             refusals,
             steps,
+            input_lost,
             observers: _,
             step_observers: _,
         } = self;
@@ -56,6 +68,7 @@ impl Session {
             next_event: *next_event,
             refusals: refusals.clone(),
             steps: *steps,
+            input_lost: input_lost.clone(),
         };
         bincode::Options::serialize(codec(), &state).map_err(|e| StateError::Encode(e.to_string()))
     }
@@ -63,8 +76,19 @@ impl Session {
     /// Takes the state `bytes` (from [`Self::state_bytes`] of a session of
     /// the same scenario and files); on an error the session is unchanged.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), StateError> {
-        let state: SessionState =
-            bincode::Options::deserialize(codec(), bytes).map_err(|e| StateError::Decode(e.to_string()))?;
+        let state: SessionState = match bincode::Options::deserialize(codec(), bytes) {
+            Ok(s) => s,
+            Err(e) => match bincode::Options::deserialize::<SessionStateV1>(codec(), bytes) {
+                Ok(v1) => SessionState {
+                    rig: v1.rig,
+                    next_event: v1.next_event,
+                    refusals: v1.refusals,
+                    steps: v1.steps,
+                    input_lost: None,
+                },
+                Err(_) => return Err(StateError::Decode(e.to_string())),
+            },
+        };
         if state.next_event > self.timeline.len() {
             return Err(StateError::Decode(format!(
                 "event {} of a timeline of {}",
@@ -78,6 +102,7 @@ impl Session {
         self.next_event = state.next_event;
         self.refusals = state.refusals;
         self.steps = state.steps;
+        self.input_lost = state.input_lost;
         Ok(())
     }
 }

@@ -36,7 +36,8 @@ impl Running {
         false
     }
 
-    /// Joystick axes from the held keys (and the gamepad's sticks).
+    /// Joystick axes from the held keys (or the operator's joystick, or the
+    /// gamepad's sticks).
     pub(super) fn joystick_axes(&mut self, mode: Mode) -> [f64; 3] {
         let k = |a: KeyCode, b: KeyCode| (self.keys.contains(&b) as i32 - self.keys.contains(&a) as i32) as f64;
         let scale = if self.modifiers.shift_key() { 0.5 } else { 1.0 };
@@ -45,13 +46,17 @@ impl Running {
             k(KeyCode::KeyS, KeyCode::KeyW),
             k(KeyCode::KeyQ, KeyCode::KeyE),
         );
+        // the stick's slew, luff and telescope axes stand where the keys are idle
+        let (ad, ws, qe) = match self.stick_axes {
+            Some([slew, luff, tele]) if ad == 0.0 && ws == 0.0 && qe == 0.0 => (slew, luff, tele),
+            _ => (ad * scale, ws * scale, qe * scale),
+        };
         #[allow(unused_mut)]
         let mut axes = match mode {
             Mode::Joint => [ad, ws, qe],
             // AMC / bumper: world x (E/Q), y (A/D: −y/+y), z (W/S)
             _ => [qe, -ad, ws],
-        }
-        .map(|v| v * scale);
+        };
         #[cfg(feature = "gamepad")]
         if let Some(g) = self.gamepad.as_mut() {
             while g.next_event().is_some() {}

@@ -72,6 +72,8 @@ pub enum AppError {
     Remote(#[from] crate::serve::remote::RemoteError),
     #[error(transparent)]
     Session(#[from] crate::session::SessionError),
+    #[error("the parameter file's {0}")]
+    Joystick(String),
 }
 
 /// What the window opens on and how.
@@ -194,6 +196,12 @@ struct Running {
     history: History,
     /// Whether the panels are drawn (not on a remote seat).
     panels: bool,
+    /// The operator's joystick (evdev), its axes at the last poll, and the
+    /// stick that went and has not come back.
+    #[cfg(target_os = "linux")]
+    stick: crate::gui::joystick::Joystick,
+    stick_axes: Option<[f64; 3]>,
+    stick_lost: Option<String>,
     sim: SimHandle,
     orbit: Option<OrbitCamera>,
     keys: HashSet<KeyCode>,
@@ -309,6 +317,8 @@ impl App {
         );
         let published = sim.latest();
         let motion = published.vessel.build()?;
+        #[cfg(target_os = "linux")]
+        let stick = crate::gui::joystick::Joystick::new(&scene.params.joystick).map_err(AppError::Joystick)?;
         Ok(Running {
             window,
             surface,
@@ -334,6 +344,10 @@ impl App {
                 u
             },
             panels,
+            #[cfg(target_os = "linux")]
+            stick,
+            stick_axes: None,
+            stick_lost: None,
             history: History::default(),
             sim,
             orbit: None,
@@ -479,6 +493,36 @@ impl Running {
         let _ = self.sim.commands.send(c);
     }
 
+    /// The joystick's axes, buttons and plugging: a stick that goes is the
+    /// session's operator-input alarm (its axes centred), one that comes
+    /// back clears it.
+    #[cfg(target_os = "linux")]
+    fn poll_stick(&mut self) {
+        use crate::gui::joystick::StickEvent;
+        let (axes, events) = self.stick.poll();
+        self.stick_axes = axes;
+        for e in events {
+            match e {
+                StickEvent::Connected(device) => {
+                    if self.stick_lost.take().is_some() {
+                        self.send(Command::Session(Action::OperatorInput {
+                            connected: true,
+                            device,
+                        }));
+                    }
+                }
+                StickEvent::Lost(device) => {
+                    self.stick_lost = Some(device.clone());
+                    self.send(Command::Session(Action::OperatorInput {
+                        connected: false,
+                        device,
+                    }));
+                }
+                StickEvent::Action(a) => self.send(Command::Session(a)),
+            }
+        }
+    }
+
     /// Switches from a preset to the mouse's orbit camera, seeing the same view.
     fn ensure_orbit(&mut self) {
         if self.orbit.is_none() {
@@ -504,6 +548,8 @@ impl Running {
         while let Ok(s) = self.sim.samples.try_recv() {
             self.history.push(s);
         }
+        #[cfg(target_os = "linux")]
+        self.poll_stick();
         let axes = self.joystick_axes(published.status.sample.control.mode);
         if axes != self.joystick {
             self.joystick = axes;
@@ -513,6 +559,10 @@ impl Running {
         status.fps = self.fps;
         if let Some(h) = self.horn.as_mut() {
             h.set(status.sample.control.safety.horn);
+        }
+        #[cfg(target_os = "linux")]
+        {
+            status.gamepad = self.stick.name().map(String::from);
         }
         #[cfg(feature = "gamepad")]
         {

@@ -94,6 +94,14 @@ pub fn describe(a: &Action) -> String {
         Action::EStop => "E-STOP".into(),
         Action::SafetyReset => "safety reset".into(),
         Action::InstructorNote(t) => t.clone(),
+        Action::OperatorInput {
+            connected: true,
+            device,
+        } => format!("joystick back: {device}"),
+        Action::OperatorInput {
+            connected: false,
+            device,
+        } => format!("joystick lost: {device}"),
     }
 }
 

@@ -17,10 +17,13 @@ pub enum Alarm {
     /// The hydraulic step's Newton iteration did not converge (the step was
     /// accepted; the results near it are less accurate).
     SolverUnconverged,
+    /// The operator's joystick was unplugged: its axes are centred until it
+    /// comes back (last, so that its bit leaves the others' as they were).
+    OperatorInputLost,
 }
 
 impl Alarm {
-    pub const ALL: [Alarm; 11] = [
+    pub const ALL: [Alarm; 12] = [
         Alarm::EndStopSlew,
         Alarm::EndStopLuff,
         Alarm::EndStopTelescope,
@@ -32,6 +35,7 @@ impl Alarm {
         Alarm::TargetOutOfReach,
         Alarm::ContactLost,
         Alarm::SolverUnconverged,
+        Alarm::OperatorInputLost,
     ];
 
     /// The name used in the trace and the summary.
@@ -48,6 +52,7 @@ impl Alarm {
             Alarm::TargetOutOfReach => "target_out_of_reach",
             Alarm::ContactLost => "contact_lost",
             Alarm::SolverUnconverged => "solver_unconverged",
+            Alarm::OperatorInputLost => "operator_input_lost",
         }
     }
 
@@ -65,6 +70,7 @@ impl Alarm {
             Alarm::TargetOutOfReach => "target out of reach: holding at the workspace limit",
             Alarm::ContactLost => "contact with the platform lost",
             Alarm::SolverUnconverged => "simulation: a hydraulic step did not converge",
+            Alarm::OperatorInputLost => "operator input lost: the joystick is unplugged, its axes centred",
         }
     }
 
