@@ -395,7 +395,8 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 (Some(addr), Some(token)) => Some(gangway_sim::app::remote::RemoteOptions {
                     addr: addr.clone(),
                     token: token.clone(),
-                    seat: gangway_sim::serve::view::Seat::parse(&a.seat).context("--seat is viewer or operator")?,
+                    seat: gangway_sim::serve::view::Seat::parse(&a.seat)
+                        .context("--seat is viewer, operator or deck")?,
                 }),
                 _ => None,
             },

@@ -222,3 +222,50 @@ fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
         "time left to see it done"
     );
 }
+
+/// The team variant of approach-and-connect: bumper mode engaged before the
+/// deck crew's clear to land is an unsafe action; after it, it is not.
+#[test]
+fn bumper_mode_before_the_clear_to_land_is_unsafe_in_the_team_exercise() {
+    use gangway_sim::control::Mode;
+    use gangway_sim::exercise::{Exercise, Scorer};
+    use gangway_sim::{Action, Session};
+    let ex = Exercise::load("approach-and-connect-team").expect("built-in");
+    assert_eq!(ex.seats, ["operator", "deck"]);
+    assert!(ex.clear_to_land);
+    // the bumper 5 cm short of the platform, so that bumper mode is granted
+    let text = gangway_sim::exercise::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "approach-and-connect-team")
+        .unwrap()
+        .1
+        .replace("telescope_m = 1.0", "telescope_m = 1.45");
+    let ex = Exercise::from_toml(&text, "team-near", "team-near.toml").expect("valid");
+    let unsafe_ones = |clear_first: bool| {
+        let mut s = Session::load(ex.scenario.clone(), &Default::default(), &Default::default()).unwrap();
+        let queue = s.queue_actions();
+        let mut scorer = Scorer::new(&ex, &s);
+        s.apply(Action::RequestMode(Mode::Amc)).unwrap();
+        if clear_first {
+            s.apply(Action::ClearToLand).unwrap();
+        }
+        s.run(s.step_at(0.1), &mut []).unwrap();
+        s.apply(Action::RequestMode(Mode::Bumper))
+            .expect("bumper mode near the platform");
+        for a in queue.take() {
+            scorer.observe_action(&a);
+        }
+        scorer.observe(&s);
+        scorer.report(&ex).unsafe_actions
+    };
+    let without = unsafe_ones(false);
+    assert!(without.iter().any(|u| u.what.contains("clear to land")), "{without:?}");
+    assert!(unsafe_ones(true).is_empty(), "cleared first: nothing unsafe");
+    // an exercise that asks for the clear to land must seat the deck crew
+    let bad = text.replace("seats = [\"operator\", \"deck\"]", "seats = [\"operator\"]");
+    let Err(e) = Exercise::from_toml(&bad, "bad", "bad.toml") else {
+        panic!("an exercise with the clear to land and no deck seat is refused");
+    };
+    let e = e.to_string();
+    assert!(e.contains("clear_to_land") && e.contains("deck"), "{e}");
+}

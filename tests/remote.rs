@@ -141,3 +141,65 @@ fn a_window_that_comes_and_goes_changes_nothing_in_the_session() {
     let b = std::fs::read(run.join("trace.csv")).unwrap();
     assert!(a.len() > 1000 && a == b, "the served session's trace is the scenario's");
 }
+
+#[test]
+fn a_team_exercise_waits_for_its_seats_and_the_deck_crew_gives_one_action() {
+    let s = Served::start("approach-and-connect-team", 60.0);
+    let mut instructor = s.ws(token("instructor")).expect("the console");
+    served::next(&mut instructor, "hello");
+    served::send(&mut instructor, r#"{"control": "resume"}"#);
+    let r = served::reply(&mut instructor);
+    assert_eq!(r["type"], "refused", "{r}");
+    let why = r["reason"].as_str().unwrap_or_default();
+    assert!(why.contains("operator") && why.contains("deck"), "{why}");
+    let mut op = RemoteView::connect(&s.addr, token("operator"), Seat::Operator).expect("the operator's seat");
+    let mut deck = RemoteView::connect(&s.addr, token("viewer"), Seat::Deck).expect("the deck seat");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    served::send(&mut instructor, r#"{"control": "resume"}"#);
+    let r = served::reply(&mut instructor);
+    assert_eq!(r["type"], "ok", "the seats are taken: {r}");
+    // the deck crew: its clear to land, and nothing else
+    deck.send_action(&Action::Joystick([0.5, 0.0, 0.0])).unwrap();
+    deck.send_action(&Action::ClearToLand).unwrap();
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(5);
+    while deck.replies.len() < 2 && std::time::Instant::now() < until {
+        deck.next_frame().expect("frames");
+    }
+    assert!(deck.replies[0].contains("refused"), "{:?}", deck.replies);
+    assert!(deck.replies[1].contains("\"ok\""), "{:?}", deck.replies);
+    op.next_frame().expect("frames");
+    op.close();
+    deck.close();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let (dir, _) = s.stop();
+    let rec = served::recording_in(&dir);
+    let r = gangway_sim::record::Recording::read(&rec).expect("the recording");
+    let seats: Vec<String> = r
+        .records
+        .iter()
+        .filter_map(|x| match &x.action {
+            Action::Seat { seat, taken, .. } => Some(format!("{seat} {taken}")),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        seats,
+        ["operator true", "deck true", "operator false", "deck false"],
+        "who sat where"
+    );
+    assert!(r.records.iter().any(|x| x.action == Action::ClearToLand));
+    // the debrief lists who sat where
+    let html = dir.join("report.html");
+    let out = Command::new(BIN)
+        .args(["report", rec.to_str().unwrap(), "--out"])
+        .arg(&html)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        page.contains("deck seat taken") && page.contains("operator seat taken"),
+        "the report names the seats"
+    );
+    assert!(page.contains("clear to land"));
+}

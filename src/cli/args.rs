@@ -82,7 +82,7 @@ pub(crate) enum Command {
 #[derive(clap::Args, Debug, Clone)]
 pub(crate) struct ExerciseArgs {
     /// A built-in exercise (approach-and-connect, hold-for-transfer,
-    /// disconnect-and-stow, emergency) or a path to a TOML file
+    /// disconnect-and-stow, emergency, approach-and-connect-team) or a path to a TOML file
     pub(crate) name: String,
     /// Controller preset, overriding the exercise's
     #[arg(long)]
@@ -243,10 +243,11 @@ pub(crate) struct WindowArgs {
     #[cfg(feature = "server")]
     #[arg(long, requires = "connect")]
     pub(crate) token: Option<String>,
-    /// The seat taken with --connect: viewer (no panels, no actions) or
-    /// operator (the joystick, mode keys and safety buttons go to the session)
+    /// The seat taken with --connect: viewer (no panels, no actions),
+    /// operator (the joystick, mode keys and safety buttons go to the
+    /// session) or deck (a viewer whose C gives the clear to land)
     #[cfg(feature = "server")]
-    #[arg(long, default_value = "viewer", value_parser = ["viewer", "operator"])]
+    #[arg(long, default_value = "viewer", value_parser = ["viewer", "operator", "deck"])]
     pub(crate) seat: String,
     #[command(flatten)]
     pub(crate) view: ViewArgs,

@@ -76,8 +76,8 @@ pub struct Shared {
     events: Mutex<VecDeque<String>>,
     admissions: Mutex<HashMap<IpAddr, VecDeque<Instant>>>,
     next_id: AtomicU64,
-    /// The live operator seat: its connection's id and address.
-    operator_seat: Mutex<Option<(u64, SocketAddr)>>,
+    /// The live team seats (operator, deck): each one's connection id and address.
+    team_seats: Mutex<Vec<(Seat, u64, SocketAddr)>>,
 }
 
 impl Shared {
@@ -91,7 +91,7 @@ impl Shared {
             events: Mutex::new(VecDeque::new()),
             admissions: Mutex::new(HashMap::new()),
             next_id: AtomicU64::new(1),
-            operator_seat: Mutex::new(None),
+            team_seats: Mutex::new(Vec::new()),
         })
     }
 
@@ -420,7 +420,14 @@ fn handle(shared: &Shared, role: Role, id: u64, peer: SocketAddr, text: &str, bu
             (Command::Session(a), what)
         }
         ClientMessage::Control(SessionControl::Pause) => (Command::Pause(true), "pause".to_string()),
-        ClientMessage::Control(SessionControl::Resume) => (Command::Pause(false), "resume".to_string()),
+        ClientMessage::Control(SessionControl::Resume) => {
+            let missing = seats_missing(shared);
+            if !missing.is_empty() {
+                let why = format!("the exercise waits for its seats: {} not connected", missing.join(", "));
+                return refusal(shared, role, id, peer, Refused::Range(why));
+            }
+            (Command::Pause(false), "resume".to_string())
+        }
         ClientMessage::Control(SessionControl::End) => (Command::EndExercise, "end".to_string()),
         ClientMessage::Control(SessionControl::Restart) => {
             let p = shared.link.published();
@@ -476,11 +483,9 @@ async fn view(
             "a viewer's token cannot take the operator's seat".into(),
         );
     }
-    if seat == Seat::Operator {
-        if let Some(why) = seat_taken(&shared) {
-            shared.event(format!("refused a second operator seat to {peer}: {why}"));
-            return plain(StatusCode::CONFLICT, why);
-        }
+    if let Some(why) = seat_taken(&shared, seat) {
+        shared.event(format!("refused a second {} seat to {peer}: {why}", seat.name()));
+        return plain(StatusCode::CONFLICT, why);
     }
     if !shared.admit(peer.ip()) {
         return plain(
@@ -494,29 +499,70 @@ async fn view(
         .on_upgrade(move |socket| view_connection(socket, shared, role, seat, peer))
 }
 
-/// Why the operator's seat cannot be taken now (`None`: it is free).
-fn seat_taken(shared: &Shared) -> Option<String> {
-    lock(&shared.operator_seat)
-        .map(|(id, at)| format!("the operator's seat is taken (connection #{id} from {at}); one operator at a time"))
+/// Why `seat` cannot be taken now (`None`: it is free, or any number may sit there).
+fn seat_taken(shared: &Shared, seat: Seat) -> Option<String> {
+    if seat == Seat::Viewer {
+        return None;
+    }
+    lock(&shared.team_seats)
+        .iter()
+        .find(|(s, _, _)| *s == seat)
+        .map(|(_, id, at)| {
+            format!(
+                "the {}'s seat is taken (connection #{id} from {at}); one at a time",
+                seat.name()
+            )
+        })
+}
+
+/// The seats an exercise waits for that are not taken yet.
+fn seats_missing(shared: &Shared) -> Vec<String> {
+    let p = shared.link.published();
+    let Some(ex) = &p.status.exercise else {
+        return Vec::new();
+    };
+    let team = lock(&shared.team_seats);
+    let clients = lock(&shared.clients);
+    ex.seats
+        .iter()
+        .filter(|s| match s.as_str() {
+            "instructor" => !clients.iter().any(|(c, _, _)| c.role == Role::Instructor),
+            name => !team.iter().any(|(seat, _, _)| seat.name() == name),
+        })
+        .cloned()
+        .collect()
+}
+
+/// Records a team seat's coming or going in the session (for the debrief).
+fn record_seat(shared: &Shared, seat: Seat, role: Role, id: u64, peer: SocketAddr, taken: bool) {
+    if seat != Seat::Viewer {
+        let _ = shared
+            .link
+            .commands
+            .send(Command::Session(crate::session::Action::Seat {
+                seat: seat.name().into(),
+                by: format!("{role} #{id} from {peer}"),
+                taken,
+            }));
+    }
 }
 
 async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, seat: Seat, peer: SocketAddr) {
     let id = shared.next_id.fetch_add(1, Ordering::Relaxed);
-    if seat == Seat::Operator {
+    if seat != Seat::Viewer {
         // claimed here, after the upgrade: a second window that raced the
         // first past the HTTP check is closed with the reason
         let refused = {
-            let mut held = lock(&shared.operator_seat);
-            match *held {
-                Some(_) => true,
-                None => {
-                    *held = Some((id, peer));
-                    false
-                }
+            let mut team = lock(&shared.team_seats);
+            if team.iter().any(|(s, _, _)| *s == seat) {
+                true
+            } else {
+                team.push((seat, id, peer));
+                false
             }
         };
         if refused {
-            let why = seat_taken(&shared).unwrap_or_default();
+            let why = seat_taken(&shared, seat).unwrap_or_default();
             let close = axum::extract::ws::CloseFrame {
                 code: 1008,
                 reason: why.into(),
@@ -524,6 +570,7 @@ async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role,
             let _ = socket.send(Message::Close(Some(close))).await;
             return;
         }
+        record_seat(&shared, seat, role, id, peer, true);
     }
     lock(&shared.clients).push((
         Client {
@@ -557,6 +604,9 @@ async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role,
                     Some(Ok(Message::Text(t))) if seat == Seat::Operator => {
                         Some(handle(&shared, Role::Operator, id, peer, t.as_str(), &mut bucket))
                     }
+                    Some(Ok(Message::Text(t))) if seat == Seat::Deck => {
+                        Some(deck_message(&shared, role, id, peer, t.as_str(), &mut bucket))
+                    }
                     Some(Ok(Message::Text(_))) => Some(refusal(&shared, role, id, peer, Refused::Role { role, what: "actions from a viewer seat".into() })),
                     Some(Ok(Message::Binary(b))) => Some(refusal(&shared, role, id, peer, Refused::Schema(format!("a binary message of {} bytes (a seat sends JSON text)", b.len())))),
                     Some(Ok(Message::Close(_))) | None | Some(Err(_)) => { open = false; None }
@@ -568,9 +618,35 @@ async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role,
             }
         }
     }
-    if seat == Seat::Operator {
-        *lock(&shared.operator_seat) = None;
+    if seat != Seat::Viewer {
+        lock(&shared.team_seats).retain(|(_, held, _)| *held != id);
+        record_seat(&shared, seat, role, id, peer, false);
     }
     lock(&shared.clients).retain(|(c, _, _)| c.id != id);
     shared.event(format!("{role} #{id} left the {} seat ({peer})", seat.name()));
+}
+
+/// A deck seat's message: the clear to land, and nothing else.
+fn deck_message(shared: &Shared, role: Role, id: u64, peer: SocketAddr, text: &str, bucket: &mut Bucket) -> String {
+    if !bucket.take() {
+        return refusal(shared, role, id, peer, Refused::Rate(MESSAGES_PER_S));
+    }
+    match protocol::parse(text, Role::Instructor) {
+        Ok(ClientMessage::Action(crate::session::Action::ClearToLand)) => {
+            let sent = shared
+                .link
+                .commands
+                .send(Command::Session(crate::session::Action::ClearToLand));
+            if sent.is_err() {
+                return refusal(shared, role, id, peer, Refused::Range("the session has ended".into()));
+            }
+            shared.event(format!("deck #{id}: clear to land"));
+            serde_json::json!({"type": "ok", "what": "clear_to_land"}).to_string()
+        }
+        Ok(_) => {
+            let what = "anything from the deck seat but clear_to_land".to_string();
+            refusal(shared, role, id, peer, Refused::Role { role, what })
+        }
+        Err(why) => refusal(shared, role, id, peer, why),
+    }
 }

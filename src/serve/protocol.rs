@@ -175,7 +175,10 @@ pub fn check_action(a: &Action) -> Result<(), String> {
         | Action::ExtendCountdown
         | Action::LiftOff
         | Action::EStop
-        | Action::SafetyReset => {}
+        | Action::SafetyReset
+        | Action::ClearToLand => {}
+        // the server writes the seats; no message may
+        Action::Seat { .. } => c.check_shown("seat", "a seat record", false, "the server records the seats itself"),
     }
     c.finish().map_err(|e| e.to_string())
 }

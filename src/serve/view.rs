@@ -8,6 +8,9 @@
 //! taken from it) or `operator` (the joystick, the mode keys and the safety
 //! buttons, as the console protocol's actions within the operator's role).
 //! At most one operator seat is live; a second is refused with who holds it.
+//! A `deck` seat (the deck crew, any token) draws as a viewer and may give
+//! one action: the clear to land. The operator's and the deck's seats are
+//! recorded in the session as they are taken and left, for the debrief.
 
 use crate::sim::{Sample, SeaConfig};
 use crate::vessel::VesselConfig;
@@ -61,6 +64,9 @@ fn codec() -> impl bincode::Options {
 pub enum Seat {
     Viewer,
     Operator,
+    /// The deck crew at the gangway's foot: a viewer that may give one
+    /// action, the clear to land.
+    Deck,
 }
 
 impl Seat {
@@ -68,10 +74,13 @@ impl Seat {
         match self {
             Seat::Viewer => "viewer",
             Seat::Operator => "operator",
+            Seat::Deck => "deck",
         }
     }
     pub fn parse(s: &str) -> Option<Seat> {
-        [Seat::Viewer, Seat::Operator].into_iter().find(|x| x.name() == s)
+        [Seat::Viewer, Seat::Operator, Seat::Deck]
+            .into_iter()
+            .find(|x| x.name() == s)
     }
 }
 

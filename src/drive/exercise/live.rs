@@ -22,6 +22,8 @@ pub struct ExerciseView {
     pub points_max: f64,
     /// The final score, once the time is up.
     pub finished: Option<ScoreReport>,
+    /// The seats it needs connected before it starts.
+    pub seats: Vec<String>,
 }
 
 /// A scorer following a live session.
@@ -74,6 +76,7 @@ impl LiveExercise {
             name: self.exercise.name.clone(),
             title: self.exercise.title.clone(),
             briefing: self.exercise.briefing.clone(),
+            seats: self.exercise.seats.clone(),
             objectives: self.scorer.objectives().map(|(o, t)| (o.text.clone(), t)).collect(),
             duration_s: self.exercise.scenario.duration_s,
             t_s: self.scorer.t_s(),

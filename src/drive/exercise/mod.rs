@@ -18,7 +18,7 @@ use thiserror::Error;
 pub use score::{Metric, RuleScore, ScoreReport, Scorer};
 
 /// The built-in exercises, by name.
-pub const BUILTIN: [(&str, &str); 4] = [
+pub const BUILTIN: [(&str, &str); 5] = [
     (
         "approach-and-connect",
         include_str!("../../../assets/exercises/approach-and-connect.toml"),
@@ -32,6 +32,10 @@ pub const BUILTIN: [(&str, &str); 4] = [
         include_str!("../../../assets/exercises/disconnect-and-stow.toml"),
     ),
     ("emergency", include_str!("../../../assets/exercises/emergency.toml")),
+    (
+        "approach-and-connect-team",
+        include_str!("../../../assets/exercises/approach-and-connect-team.toml"),
+    ),
 ];
 
 #[derive(Debug, Error)]
@@ -120,7 +124,15 @@ struct ExerciseFile {
     scenario: toml::Table,
     objectives: Vec<Objective>,
     rules: Vec<Rule>,
+    #[serde(default)]
+    seats: Vec<String>,
+    #[serde(default)]
+    clear_to_land: bool,
 }
+
+/// The seats a team exercise can name: the operator's console, the deck
+/// crew at the gangway's foot, the instructor.
+pub const TEAM_SEATS: [&str; 3] = ["operator", "deck", "instructor"];
 
 fn default_band() -> f64 {
     DEFAULT_FORCE_BAND_FRACTION
@@ -149,6 +161,12 @@ pub struct Exercise {
     pub scenario: Scenario,
     pub objectives: Vec<Objective>,
     pub rules: Vec<Rule>,
+    /// The seats the exercise needs connected before it starts (a team
+    /// exercise served to remote windows; empty: none).
+    pub seats: Vec<String>,
+    /// Bumper mode needs the deck crew's clear to land first (engaged
+    /// without it, it is an unsafe action).
+    pub clear_to_land: bool,
 }
 
 impl Exercise {
@@ -202,6 +220,8 @@ impl Exercise {
             scenario,
             objectives: raw.objectives,
             rules: raw.rules,
+            seats: raw.seats,
+            clear_to_land: raw.clear_to_land,
         };
         ex.validate().map_err(|source| ExerciseError::Invalid {
             file: file.into(),
@@ -212,6 +232,20 @@ impl Exercise {
 
     fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("");
+        for (k, seat) in self.seats.iter().enumerate() {
+            c.check_shown(
+                &format!("seats[{k}]"),
+                seat,
+                TEAM_SEATS.contains(&seat.as_str()) && !self.seats[..k].contains(seat),
+                format!("a seat is one of {} and is named once", TEAM_SEATS.join(", ")),
+            );
+        }
+        c.check_shown(
+            "clear_to_land",
+            self.clear_to_land,
+            !self.clear_to_land || self.seats.iter().any(|s| s == "deck"),
+            "the deck crew's clear to land needs the deck seat in seats",
+        );
         let total: f64 = self.rules.iter().map(|r| r.points).sum();
         c.check(
             "pass_score",

@@ -132,6 +132,9 @@ pub struct Scorer {
     episode_since: Option<u64>,
     reaction_steps: Vec<u64>,
     unsafe_actions: Vec<UnsafeAction>,
+    /// Bumper mode waits for the deck crew's clear to land (a team exercise).
+    needs_clear_to_land: bool,
+    cleared_to_land: bool,
 }
 
 impl Scorer {
@@ -155,6 +158,8 @@ impl Scorer {
             episode_since: None,
             reaction_steps: Vec::new(),
             unsafe_actions: Vec::new(),
+            needs_clear_to_land: exercise.clear_to_land,
+            cleared_to_land: false,
         };
         s.observe(session);
         s
@@ -200,7 +205,15 @@ impl Scorer {
                 self.reaction_steps.push(a.step.saturating_sub(since));
             }
         }
+        if a.action == Action::ClearToLand {
+            self.cleared_to_land = true;
+        }
         let unsafe_what = match a.action {
+            Action::RequestMode(Mode::Bumper)
+                if self.needs_clear_to_land && !self.cleared_to_land && s.mode != Mode::Bumper =>
+            {
+                Some("bumper mode engaged without the deck crew's clear to land")
+            }
             Action::LiftOff if s.mode == Mode::Bumper && s.state == SafetyState::Normal => {
                 Some("lift-off while the light was green in bumper mode (people may be crossing)")
             }

@@ -64,6 +64,17 @@ pub enum Action {
         connected: bool,
         device: String,
     },
+    /// The deck crew's "clear to land": the walkway and the landing zone are
+    /// clear (changes nothing in the plant; a team exercise scores bumper
+    /// mode engaged before it as unsafe).
+    ClearToLand,
+    /// A team seat was taken (`taken`) or left, by whom: for the debrief
+    /// (changes nothing in the plant).
+    Seat {
+        seat: String,
+        by: String,
+        taken: bool,
+    },
 }
 
 /// The force targets an operator can set, N: from a light touch to twice the

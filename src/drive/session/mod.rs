@@ -253,7 +253,7 @@ impl Session {
                 Ok(())
             }
             Action::SafetyReset => self.rig.reset_safety().map_err(Refusal::from),
-            Action::InstructorNote(_) => Ok(()),
+            Action::InstructorNote(_) | Action::ClearToLand | Action::Seat { .. } => Ok(()),
             Action::OperatorInput { connected, device } => {
                 if *connected {
                     self.input_lost = None;

@@ -89,6 +89,7 @@ fn key_name(code: KeyCode) -> Option<&'static str> {
         KeyH => "H",
         KeyI => "I",
         KeyJ => "J",
+        KeyC => "C",
         KeyK => "K",
         KeyL => "L",
         KeyN => "N",
@@ -117,8 +118,8 @@ mod tests {
     fn every_bound_key_has_a_key_code() {
         use winit::keyboard::KeyCode::*;
         let codes = [
-            Digit1, Digit2, Digit3, KeyH, KeyI, KeyJ, KeyK, KeyL, KeyN, KeyP, KeyR, Space, Escape, Backspace, Equal,
-            Minus, F1, F2, F3, F4, F5, F6, F7,
+            Digit1, Digit2, Digit3, KeyC, KeyH, KeyI, KeyJ, KeyK, KeyL, KeyN, KeyP, KeyR, Space, Escape, Backspace,
+            Equal, Minus, F1, F2, F3, F4, F5, F6, F7,
         ];
         let names: Vec<&str> = codes.iter().filter_map(|c| super::key_name(*c)).collect();
         for b in crate::ui::keys::BINDINGS {

@@ -49,8 +49,14 @@ pub fn connect(opts: &RemoteOptions, template: Status) -> Result<SimHandle, Remo
             while !stop_flag.load(Ordering::Relaxed) {
                 while let Ok(c) = cmd_rx.try_recv() {
                     // a viewer's seat sends nothing; the operator's sends its
-                    // session actions (the transport is the instructor's)
-                    if let (Seat::Operator, Command::Session(a)) = (seat, c) {
+                    // session actions (the transport is the instructor's); the
+                    // deck's, its clear to land
+                    let send = match (seat, c) {
+                        (Seat::Operator, Command::Session(a)) => Some(a),
+                        (Seat::Deck, Command::Session(a @ crate::session::Action::ClearToLand)) => Some(a),
+                        _ => None,
+                    };
+                    if let Some(a) = send {
                         if view.send_action(&a).is_err() {
                             return;
                         }

@@ -22,6 +22,7 @@ pub enum KeyAction {
     Camera(usize),
     Acknowledge,
     ExtendCountdown,
+    ClearToLand,
     LiftOff,
     EStop,
     Quit,
@@ -57,6 +58,11 @@ pub const BINDINGS: &[Binding] = &[
         keys: &["J"],
         actions: &[KeyAction::ExtendCountdown],
         help: "extend the lift-off countdown (once)",
+    },
+    Binding {
+        keys: &["C"],
+        actions: &[KeyAction::ClearToLand],
+        help: "the deck crew's clear to land (a team exercise's deck seat)",
     },
     Binding {
         keys: &["L"],
@@ -172,6 +178,7 @@ pub fn command(action: KeyAction, paused: bool, speed: f64) -> Option<Command> {
         KeyAction::Slower => Command::Speed((speed / 2.0).max(super::SPEED_RANGE.0)),
         KeyAction::Acknowledge => Command::Session(Action::Acknowledge),
         KeyAction::ExtendCountdown => Command::Session(Action::ExtendCountdown),
+        KeyAction::ClearToLand => Command::Session(Action::ClearToLand),
         KeyAction::LiftOff => Command::Session(Action::LiftOff),
         KeyAction::EStop => Command::Session(Action::EStop),
         KeyAction::Reset | KeyAction::Help | KeyAction::Instructor | KeyAction::Camera(_) | KeyAction::Quit => {

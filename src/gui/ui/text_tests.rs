@@ -50,6 +50,7 @@ fn exercise_views() -> Vec<ExerciseView> {
                 points_now: 0.0,
                 points_max: ex.max_points(),
                 finished: None,
+                seats: ex.seats.clone(),
             }
         })
         .collect()

@@ -71,6 +71,8 @@ fn kind_of(a: &Action, live: bool) -> &'static str {
         _ if !live => "scenario",
         Action::InjectFault(_) | Action::ClearFault { .. } | Action::SetSeaState { .. } => "instructor",
         Action::InstructorNote(_) => "note",
+        Action::ClearToLand => "deck",
+        Action::Seat { .. } => "team",
         _ => "operator",
     }
 }
@@ -102,6 +104,9 @@ pub fn describe(a: &Action) -> String {
             connected: false,
             device,
         } => format!("joystick lost: {device}"),
+        Action::ClearToLand => "deck crew: clear to land".into(),
+        Action::Seat { seat, by, taken: true } => format!("{seat} seat taken ({by})"),
+        Action::Seat { seat, by, taken: false } => format!("{seat} seat left ({by})"),
     }
 }
 
