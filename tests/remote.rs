@@ -182,11 +182,15 @@ fn a_team_exercise_waits_for_its_seats_and_the_deck_crew_gives_one_action() {
             _ => None,
         })
         .collect();
-    assert_eq!(
-        seats,
-        ["operator true", "deck true", "operator false", "deck false"],
-        "who sat where"
-    );
+    // each team seat taken, then left (the two windows' order is theirs)
+    for seat in ["operator", "deck"] {
+        let mine: Vec<&String> = seats.iter().filter(|x| x.starts_with(seat)).collect();
+        assert_eq!(
+            mine,
+            [&format!("{seat} true"), &format!("{seat} false")],
+            "who sat where: {seats:?}"
+        );
+    }
     assert!(r.records.iter().any(|x| x.action == Action::ClearToLand));
     // the debrief lists who sat where
     let html = dir.join("report.html");

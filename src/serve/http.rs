@@ -473,7 +473,7 @@ async fn view(
     let Some(seat) = Seat::parse(seat_name) else {
         return plain(
             StatusCode::BAD_REQUEST,
-            format!("no seat '{seat_name}' (viewer or operator)"),
+            format!("no seat '{seat_name}' (viewer, operator or deck)"),
         );
     };
     if seat == Seat::Operator && role == Role::Viewer {
@@ -483,36 +483,59 @@ async fn view(
             "a viewer's token cannot take the operator's seat".into(),
         );
     }
-    if let Some(why) = seat_taken(&shared, seat) {
-        shared.event(format!("refused a second {} seat to {peer}: {why}", seat.name()));
-        return plain(StatusCode::CONFLICT, why);
-    }
     if !shared.admit(peer.ip()) {
         return plain(
             StatusCode::TOO_MANY_REQUESTS,
             "too many connections from this address".into(),
         );
     }
+    let id = shared.next_id.fetch_add(1, Ordering::Relaxed);
+    // a team seat is claimed now, before the handshake's answer, so that a
+    // second window is refused at once; the claim goes if the upgrade fails
+    let claim = match SeatClaim::take(&shared, seat, id, peer) {
+        Ok(c) => c,
+        Err(why) => {
+            shared.event(format!("refused a second {} seat to {peer}: {why}", seat.name()));
+            return plain(StatusCode::CONFLICT, why);
+        }
+    };
     upgrade
         .max_message_size(FRAME_MAX_BYTES)
         .max_frame_size(FRAME_MAX_BYTES)
-        .on_upgrade(move |socket| view_connection(socket, shared, role, seat, peer))
+        .on_upgrade(move |socket| view_connection(socket, shared, role, seat, peer, id, claim))
 }
 
-/// Why `seat` cannot be taken now (`None`: it is free, or any number may sit there).
-fn seat_taken(shared: &Shared, seat: Seat) -> Option<String> {
-    if seat == Seat::Viewer {
-        return None;
-    }
-    lock(&shared.team_seats)
-        .iter()
-        .find(|(s, _, _)| *s == seat)
-        .map(|(_, id, at)| {
-            format!(
-                "the {}'s seat is taken (connection #{id} from {at}); one at a time",
+/// A team seat held by one connection, freed when it is dropped.
+struct SeatClaim {
+    shared: Arc<Shared>,
+    id: u64,
+}
+
+impl SeatClaim {
+    /// Claims `seat` for connection `id` (a viewer's seat needs no claim).
+    fn take(shared: &Arc<Shared>, seat: Seat, id: u64, peer: SocketAddr) -> Result<Option<SeatClaim>, String> {
+        if seat == Seat::Viewer {
+            return Ok(None);
+        }
+        let mut team = lock(&shared.team_seats);
+        if let Some((_, held, at)) = team.iter().find(|(s, _, _)| *s == seat) {
+            return Err(format!(
+                "the {}'s seat is taken (connection #{held} from {at}); one at a time",
                 seat.name()
-            )
-        })
+            ));
+        }
+        team.push((seat, id, peer));
+        Ok(Some(SeatClaim {
+            shared: shared.clone(),
+            id,
+        }))
+    }
+}
+
+impl Drop for SeatClaim {
+    fn drop(&mut self) {
+        lock(&self.shared.team_seats).retain(|(_, held, _)| *held != self.id);
+    }
 }
 
 /// The seats an exercise waits for that are not taken yet.
@@ -547,29 +570,16 @@ fn record_seat(shared: &Shared, seat: Seat, role: Role, id: u64, peer: SocketAdd
     }
 }
 
-async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role, seat: Seat, peer: SocketAddr) {
-    let id = shared.next_id.fetch_add(1, Ordering::Relaxed);
-    if seat != Seat::Viewer {
-        // claimed here, after the upgrade: a second window that raced the
-        // first past the HTTP check is closed with the reason
-        let refused = {
-            let mut team = lock(&shared.team_seats);
-            if team.iter().any(|(s, _, _)| *s == seat) {
-                true
-            } else {
-                team.push((seat, id, peer));
-                false
-            }
-        };
-        if refused {
-            let why = seat_taken(&shared, seat).unwrap_or_default();
-            let close = axum::extract::ws::CloseFrame {
-                code: 1008,
-                reason: why.into(),
-            };
-            let _ = socket.send(Message::Close(Some(close))).await;
-            return;
-        }
+async fn view_connection(
+    mut socket: WebSocket,
+    shared: Arc<Shared>,
+    role: Role,
+    seat: Seat,
+    peer: SocketAddr,
+    id: u64,
+    claim: Option<SeatClaim>,
+) {
+    if claim.is_some() {
         record_seat(&shared, seat, role, id, peer, true);
     }
     lock(&shared.clients).push((
@@ -618,8 +628,8 @@ async fn view_connection(mut socket: WebSocket, shared: Arc<Shared>, role: Role,
             }
         }
     }
-    if seat != Seat::Viewer {
-        lock(&shared.team_seats).retain(|(_, held, _)| *held != id);
+    if claim.is_some() {
+        drop(claim);
         record_seat(&shared, seat, role, id, peer, false);
     }
     lock(&shared.clients).retain(|(c, _, _)| c.id != id);
