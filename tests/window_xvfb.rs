@@ -135,6 +135,36 @@ fn wait_for_window(display: &str, child: &mut Kill, limit: Duration, what: &str)
     }
 }
 
+/// The whole screen of `display`, grabbed with ImageMagick's `import` into `path`.
+fn grab_screen(display: &str, path: &std::path::Path) -> image::RgbImage {
+    let grabbed = Command::new("import")
+        .args(["-display", display, "-window", "root"])
+        .arg(path)
+        .status()
+        .expect("import runs");
+    assert!(grabbed.success(), "import grabbed the screen");
+    image::open(path).expect("a PNG").to_rgb8()
+}
+
+/// SIGTERM, as a desktop's logout or `kill` sends it; the window must close
+/// within 15 s. Its exit status and stderr.
+fn sigterm_and_wait(child: &mut Kill) -> (std::process::ExitStatus, String) {
+    let pid = child.0.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.0.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(15),
+            "SIGTERM did not close the window"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    (status, stderr_of(&mut child.0))
+}
+
 /// A folder only this user may enter (what XDG_RUNTIME_DIR must be).
 fn private_dir(dir: &std::path::Path) {
     std::fs::create_dir_all(dir).unwrap();
@@ -246,14 +276,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     );
     // a few seconds of frames, then a grab of the screen
     std::thread::sleep(Duration::from_secs(4));
-    let shot = dir.join("screen.png");
-    let grabbed = Command::new("import")
-        .args(["-display", &display, "-window", "root"])
-        .arg(&shot)
-        .status()
-        .expect("import runs");
-    assert!(grabbed.success(), "import grabbed the screen");
-    let img = image::open(&shot).expect("a PNG").to_rgb8();
+    let img = grab_screen(&display, &dir.join("screen.png"));
     let mut counts = std::collections::HashMap::new();
     for p in img.pixels() {
         *counts.entry(p.0).or_insert(0u64) += 1;
@@ -266,20 +289,7 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
         counts.len()
     );
     // SIGTERM, as a desktop's logout or `kill` sends it
-    let pid = child.0.id().to_string();
-    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.0.try_wait().unwrap() {
-            break s;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(15),
-            "SIGTERM did not close the window"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    let err = stderr_of(&mut child.0);
+    let (status, err) = sigterm_and_wait(&mut child);
     assert!(status.success(), "exit {status:?} on SIGTERM; stderr:\n{err}");
     assert!(!err.contains("panicked"), "{err}");
     // its recording of the default scene is closed whole
@@ -454,14 +464,7 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
         "the remote window did not open",
     );
     std::thread::sleep(Duration::from_secs(3));
-    let shot = dir.join("screen.png");
-    assert!(Command::new("import")
-        .args(["-display", &display, "-window", "root"])
-        .arg(&shot)
-        .status()
-        .expect("import runs")
-        .success());
-    let img = image::open(&shot).expect("a PNG").to_rgb8();
+    let img = grab_screen(&display, &dir.join("screen.png"));
     let colours: std::collections::HashSet<_> = img.pixels().map(|p| p.0).collect();
     assert!(
         colours.len() > 200,
@@ -487,20 +490,7 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
         "the operator's seat switched the mode"
     );
     watch.close();
-    let pid = child.0.id().to_string();
-    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.0.try_wait().unwrap() {
-            break s;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(15),
-            "SIGTERM did not close the window"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    let err = stderr_of(&mut child.0);
+    let (status, err) = sigterm_and_wait(&mut child);
     assert!(status.success() && !err.contains("panicked"), "exit {status:?}: {err}");
     assert!(
         !dir.join("recordings").exists(),

@@ -269,20 +269,27 @@ pub unsafe extern "C" fn fmi2SetString(c: Comp, vr: *const u32, nvr: usize, valu
     })
 }
 
+/// Puts `snap` where `state` points: a new state when it is null, else
+/// over the one there (FMI: a non-null state is overwritten in place).
+///
+/// # Safety
+/// `state` is valid, and null or a state of this library.
+unsafe fn store(state: *mut *mut c_void, snap: Snapshot) {
+    let old = *state as *mut Snapshot;
+    if old.is_null() {
+        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+    } else {
+        *old = snap;
+    }
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Comp, state: *mut *mut c_void) -> Fmi2Status {
     guarded(c, "fmi2GetFMUstate", |comp| {
         if state.is_null() {
             return Err(FmuError::new("the state pointer is null"));
         }
-        let snap = comp.inst.snapshot();
-        let old = *state as *mut Snapshot;
-        if old.is_null() {
-            *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-        } else {
-            // FMI: a non-null state is overwritten in place
-            *old = snap;
-        }
+        store(state, comp.inst.snapshot());
         Ok(FMI2_OK)
     })
 }
@@ -358,13 +365,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return Err(FmuError::new("a null buffer or state pointer"));
         }
         let data = std::slice::from_raw_parts(bytes as *const u8, size);
-        let snap = comp.inst.deserialize_snapshot(data)?;
-        let old = *state as *mut Snapshot;
-        if old.is_null() {
-            *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-        } else {
-            *old = snap;
-        }
+        store(state, comp.inst.deserialize_snapshot(data)?);
         Ok(FMI2_OK)
     })
 }

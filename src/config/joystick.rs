@@ -56,23 +56,6 @@ impl JoystickParams {
         let y = (1.0 - self.expo) * x + self.expo * x * x * x;
         y.copysign(v)
     }
-
-    /// The names the evdev tables must know, with their keys (for the
-    /// window's check at start).
-    pub fn names(&self) -> Vec<(&'static str, &str)> {
-        let b = &self.buttons;
-        vec![
-            ("joystick.axes[0]", self.axes[0].as_str()),
-            ("joystick.axes[1]", self.axes[1].as_str()),
-            ("joystick.axes[2]", self.axes[2].as_str()),
-            ("joystick.buttons.joint", b.joint.as_str()),
-            ("joystick.buttons.amc", b.amc.as_str()),
-            ("joystick.buttons.bumper", b.bumper.as_str()),
-            ("joystick.buttons.acknowledge", b.acknowledge.as_str()),
-            ("joystick.buttons.lift_off", b.lift_off.as_str()),
-            ("joystick.buttons.estop", b.estop.as_str()),
-        ]
-    }
 }
 
 #[cfg(test)]

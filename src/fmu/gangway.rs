@@ -57,7 +57,7 @@ pub(super) fn scenario_of(inst: &Instance, name: &str, var: &str) -> Result<Scen
 impl GangwayRun {
     pub(super) fn start(inst: &Instance) -> Result<Self, FmuError> {
         let v = &inst.values;
-        let at = |role| value_of_table(variables::gangway(), role);
+        let at = |role| variables::index_of(variables::gangway(), role);
         let name = &v.strings[at(Role::Scenario)];
         let mut scenario = scenario_of(inst, name, "scenario")?;
         let tip_mass = v.reals[at(Role::TipMass)];
@@ -155,7 +155,7 @@ impl GangwayRun {
                 || v.ints[k] != self.applied.ints[k]
                 || v.bools[k] != self.applied.bools[k]
         };
-        let real = |role| v.reals[value_of_table(vars, role)];
+        let real = |role| v.reals[variables::index_of(vars, role)];
         let mut joystick = false;
         let mut tip = false;
         for var in vars.iter().filter(|var| changed(var)) {
@@ -303,10 +303,4 @@ impl GangwayRun {
         self.sample = self.session.sample();
         Ok(())
     }
-}
-
-fn value_of_table(vars: &[Variable], role: Role) -> usize {
-    vars.iter()
-        .position(|v| v.role == role)
-        .expect("every role the model reads is in its table")
 }

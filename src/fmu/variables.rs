@@ -659,6 +659,13 @@ fn vessel_table() -> Vec<Variable> {
     t.0
 }
 
+/// The value reference of the variable with `role` in `vars`.
+pub fn index_of(vars: &[Variable], role: Role) -> usize {
+    vars.iter()
+        .position(|v| v.role == role)
+        .expect("every role a model reads is in its table")
+}
+
 /// The gangway model's variables, value reference = index.
 pub fn gangway() -> &'static [Variable] {
     static T: OnceLock<Vec<Variable>> = OnceLock::new();

@@ -20,7 +20,7 @@ pub(super) struct VesselRun {
 impl VesselRun {
     pub(super) fn start(inst: &Instance) -> Result<Self, FmuError> {
         let vars = variables::vessel();
-        let at = |role| vars.iter().position(|v| v.role == role).expect("in the table");
+        let at = |role| variables::index_of(vars, role);
         let v = &inst.values;
         let config = match variables::VESSEL_MOTION.item(v.ints[at(Role::SeaMotion)]) {
             Some("irregular") => {

@@ -556,18 +556,17 @@ fn seats_missing(shared: &Shared) -> Vec<String> {
         .collect()
 }
 
-/// Records a team seat's coming or going in the session (for the debrief).
+/// Records a team seat's coming or going in the session (for the debrief;
+/// only a connection holding a [`SeatClaim`] calls it).
 fn record_seat(shared: &Shared, seat: Seat, role: Role, id: u64, peer: SocketAddr, taken: bool) {
-    if seat != Seat::Viewer {
-        let _ = shared
-            .link
-            .commands
-            .send(Command::Session(crate::session::Action::Seat {
-                seat: seat.name().into(),
-                by: format!("{role} #{id} from {peer}"),
-                taken,
-            }));
-    }
+    let _ = shared
+        .link
+        .commands
+        .send(Command::Session(crate::session::Action::Seat {
+            seat: seat.name().into(),
+            by: format!("{role} #{id} from {peer}"),
+            taken,
+        }));
 }
 
 async fn view_connection(

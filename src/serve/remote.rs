@@ -76,25 +76,19 @@ impl RemoteView {
     }
 
     /// The next view frame (the server's answers met on the way are kept in
-    /// [`Self::replies`]).
+    /// [`Self::replies`]); none within 10 s closes the view.
     pub fn next_frame(&mut self) -> Result<ViewFrame, RemoteError> {
+        let until = std::time::Instant::now() + Duration::from_secs(10);
         loop {
-            match self.socket.read() {
-                Ok(Message::Binary(b)) => return decode(&b).map_err(RemoteError::Protocol),
-                Ok(Message::Text(t)) => self.replies.push(t.to_string()),
-                Ok(Message::Close(frame)) => {
-                    return Err(RemoteError::Closed {
-                        addr: self.addr.clone(),
-                        why: frame.map_or("no reason given".into(), |f| f.reason.to_string()),
-                    })
-                }
-                Ok(_) => {}
-                Err(e) => {
-                    return Err(RemoteError::Closed {
-                        addr: self.addr.clone(),
-                        why: e.to_string(),
-                    })
-                }
+            let left = until.saturating_duration_since(std::time::Instant::now());
+            if left.is_zero() {
+                return Err(RemoteError::Closed {
+                    addr: self.addr.clone(),
+                    why: "no view frame in 10 s".into(),
+                });
+            }
+            if let Some(frame) = self.poll_frame(left)? {
+                return Ok(frame);
             }
         }
     }
