@@ -81,9 +81,20 @@ fn console(c: &mut Criterion) {
     });
     g.finish();
     // the operator's seat of a remote window
-    let mut op = RemoteView::connect(&server.addr().to_string(), tokens.token(Role::Operator), Seat::Operator).unwrap();
+    let addr = server.addr().to_string();
+    let mut viewer = RemoteView::connect(&addr, tokens.token(Role::Viewer), Seat::Viewer).unwrap();
+    let bytes = encode(&viewer.next_frame().unwrap()).len();
+    println!(
+        "view stream, a viewer's seat: {bytes} bytes a frame, {} bytes/s at 30 Hz",
+        bytes * 30
+    );
+    viewer.close();
+    let mut op = RemoteView::connect(&addr, tokens.token(Role::Operator), Seat::Operator).unwrap();
     let bytes = encode(&op.next_frame().unwrap()).len();
-    println!("view stream: {bytes} bytes a frame, {} bytes/s at 30 Hz", bytes * 30);
+    println!(
+        "view stream, the operator's seat (with its panels): {bytes} bytes a frame, {} bytes/s at 30 Hz",
+        bytes * 30
+    );
     let mut g = c.benchmark_group("seat");
     g.sample_size(10).measurement_time(Duration::from_secs(30));
     let mut next = Mode::Joint;

@@ -52,8 +52,10 @@ struct Frames {
     instructor: String,
     /// The operator's and the viewers'.
     trainee: String,
-    /// The remote windows' [`ViewFrame`], encoded.
+    /// The remote viewers' and the deck's [`ViewFrame`], encoded.
     view: Vec<u8>,
+    /// The operator seat's: the view frame with the operator's panels.
+    operator_view: Vec<u8>,
 }
 
 impl Frames {
@@ -123,15 +125,19 @@ impl Shared {
         let frame = Frame::of(&p, &clients, events);
         lock(&self.history).push(frame.plot_point());
         let json = |f: &Frame| serde_json::json!({"type": "state", "frame": f}).to_string();
-        let view = super::view::encode(&ViewFrame {
+        let mut view_frame = ViewFrame {
             sample: p.status.sample,
             sea: p.vessel.clone().into(),
             epoch: p.epoch,
-        });
+            panels: None,
+        };
+        let view = super::view::encode(&view_frame);
+        view_frame.panels = Some(super::view::OperatorPanels::of(&p.status));
         let frames = Frames {
             instructor: json(&frame),
             trainee: json(&frame.for_trainee()),
             view,
+            operator_view: super::view::encode(&view_frame),
         };
         self.frames.send_replace(Arc::new(frames));
     }
@@ -597,7 +603,14 @@ async fn view_connection(
         tokens: MESSAGE_BURST,
         at: Instant::now(),
     };
-    let first = frames.borrow_and_update().view.clone();
+    let bytes_of = |f: &Frames| {
+        if seat == Seat::Operator {
+            f.operator_view.clone()
+        } else {
+            f.view.clone()
+        }
+    };
+    let first = bytes_of(&frames.borrow_and_update());
     let mut open = socket.send(Message::Binary(first.into())).await.is_ok();
     while open {
         tokio::select! {
@@ -605,7 +618,7 @@ async fn view_connection(
                 if changed.is_err() {
                     break;
                 }
-                let bytes = frames.borrow_and_update().view.clone();
+                let bytes = bytes_of(&frames.borrow_and_update());
                 open = socket.send(Message::Binary(bytes.into())).await.is_ok();
             }
             incoming = socket.recv() => {

@@ -26,6 +26,51 @@ pub struct ViewFrame {
     pub sea: SeaConfig,
     /// Counts the session's resets.
     pub epoch: u64,
+    /// What the operator's panels show besides the sample: the operator's
+    /// seat only (`None` on a viewer's or the deck's).
+    pub panels: Option<OperatorPanels>,
+}
+
+/// The operator's panels' state: the mode's refusal, the alarms with their
+/// acknowledgement, the countdown's gauges, the exercise's briefing and
+/// objectives. The simulation's own controls (pause, speed, scenario, sea,
+/// the instructor station) are not the operator's, and not in it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OperatorPanels {
+    pub preset: String,
+    pub force_target_n: f64,
+    pub refusal: Option<String>,
+    /// Why the simulation stopped, if it did.
+    pub failure: Option<String>,
+    pub exercise: Option<crate::exercise::live::ExerciseView>,
+    pub safety: crate::ui::safety::SafetyView,
+    pub paused: bool,
+}
+
+impl OperatorPanels {
+    /// The operator's part of a session's `status`.
+    pub fn of(status: &crate::ui::Status) -> Self {
+        Self {
+            preset: status.preset.clone(),
+            force_target_n: status.force_target_n,
+            refusal: status.refusal.clone(),
+            failure: status.failure.clone(),
+            exercise: status.exercise.clone(),
+            safety: status.safety.clone(),
+            paused: status.paused,
+        }
+    }
+
+    /// Writes itself into a window's `status`.
+    pub fn fill(&self, status: &mut crate::ui::Status) {
+        status.preset = self.preset.clone();
+        status.force_target_n = self.force_target_n;
+        status.refusal = self.refusal.clone();
+        status.failure = self.failure.clone();
+        status.exercise = self.exercise.clone();
+        status.safety = self.safety.clone();
+        status.paused = self.paused;
+    }
 }
 
 impl ViewFrame {
@@ -100,11 +145,60 @@ mod tests {
             sample: session.sample(),
             sea: session.scenario().vessel.clone().into(),
             epoch: 3,
+            panels: None,
         };
         let bytes = encode(&frame);
         assert_eq!(decode(&bytes).expect("decodes"), frame);
         assert!(decode(&bytes[..bytes.len() - 3]).is_err());
         // the state, not pixels: well under a kilobyte a frame
         assert!(bytes.len() < 1024, "{} bytes", bytes.len());
+    }
+
+    /// The operator's frame carries its panels (an alarm, the exercise and a
+    /// refusal) and they arrive as they left.
+    #[test]
+    fn the_operators_panels_travel_whole() {
+        let ex = crate::exercise::Exercise::load("emergency").expect("built-in");
+        let mut session = crate::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default())
+            .expect("starts");
+        let trip = crate::safety::Fault::new(crate::safety::FaultKind::PumpTrip);
+        session
+            .apply(crate::session::Action::InjectFault(trip))
+            .expect("injected");
+        for _ in 0..2000 {
+            session.step().expect("steps");
+        }
+        let mut status = crate::ui::Status::from_session(&session, crate::ui::VesselChoice::Scenario);
+        status.refusal = Some("bumper mode needs contact".into());
+        status.exercise = Some(crate::exercise::live::ExerciseView {
+            name: ex.name.clone(),
+            title: ex.title.clone(),
+            briefing: ex.briefing.clone(),
+            objectives: ex.objectives.iter().map(|o| (o.text.clone(), Some(1.5))).collect(),
+            duration_s: ex.scenario.duration_s,
+            t_s: 4.0,
+            points_now: 10.0,
+            points_max: ex.max_points(),
+            finished: None,
+            seats: ex.seats.clone(),
+        });
+        assert!(!status.safety.active.is_empty(), "the pump trip raises a condition");
+        let frame = ViewFrame {
+            sample: session.sample(),
+            sea: session.scenario().vessel.clone().into(),
+            epoch: 0,
+            panels: Some(OperatorPanels::of(&status)),
+        };
+        let bytes = encode(&frame);
+        // still the state, not pixels: a few kilobytes with an alarm, its log and the exercise
+        assert!(bytes.len() < 4096, "{} bytes", bytes.len());
+        let back = decode(&bytes).expect("decodes");
+        assert_eq!(back, frame);
+        let mut shown = crate::ui::Status::from_session(&session, crate::ui::VesselChoice::Scenario);
+        shown.safety = Default::default();
+        back.panels.expect("panels").fill(&mut shown);
+        assert_eq!(shown.safety, status.safety);
+        assert_eq!(shown.exercise, status.exercise);
+        assert_eq!(shown.refusal, status.refusal);
     }
 }

@@ -7,7 +7,7 @@ use super::{Exercise, ScoreReport, Scorer};
 use crate::session::{ActionQueue, Flow, Session, Sink};
 
 /// What the panels show of a running exercise.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ExerciseView {
     pub name: String,
     pub title: String,

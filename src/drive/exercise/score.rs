@@ -62,20 +62,20 @@ struct Seen {
     alarms: bool,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ObjectiveScore {
     pub text: String,
     /// When it was met (its condition held for its hold time), s.
     pub met_at_s: Option<f64>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RuleScore {
     pub metric: Metric,
     /// The measured value (`null`: not measurable, as the time of an exercise
     /// not completed).
     pub value: Option<f64>,
-    pub unit: &'static str,
+    pub unit: String,
     pub points: f64,
     pub max_points: f64,
     /// The value passed the rule's `fail_above`.
@@ -83,14 +83,14 @@ pub struct RuleScore {
     pub reason: String,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UnsafeAction {
     pub t_s: f64,
     pub what: String,
 }
 
 /// The score of one session.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScoreReport {
     pub exercise: String,
     pub title: String,
@@ -417,7 +417,7 @@ pub fn rule_score(r: &Rule, value: Option<f64>) -> RuleScore {
     RuleScore {
         metric: r.metric,
         value,
-        unit: r.metric.unit(),
+        unit: r.metric.unit().to_string(),
         points,
         max_points: r.points,
         failed: match (r.fail_above, value) {

@@ -194,8 +194,8 @@ struct Running {
     egui_state: egui_winit::State,
     ui_state: UiState,
     history: History,
-    /// Whether the panels are drawn (not on a remote seat).
-    panels: bool,
+    /// Which panels are drawn (a remote seat's, or none).
+    panels: ui::Panels,
     /// The operator's joystick (evdev), its axes at the last poll, and the
     /// stick that went and has not come back.
     #[cfg(target_os = "linux")]
@@ -276,8 +276,16 @@ impl App {
         let remote = self.opts.connect.clone();
         #[cfg(not(feature = "server"))]
         let remote: Option<()> = None;
-        // a remote window draws the served session with no panels of its own
-        let panels = remote.is_none();
+        // a remote window draws the served session: the operator's seat with
+        // the trainee's panels, a viewer's and the deck's with none
+        #[cfg(feature = "server")]
+        let panels = match &remote {
+            None => ui::Panels::All,
+            Some(r) if r.seat == crate::serve::view::Seat::Operator => ui::Panels::Operator,
+            Some(_) => ui::Panels::None,
+        };
+        #[cfg(not(feature = "server"))]
+        let panels = ui::Panels::All;
         let sim = match remote {
             #[cfg(feature = "server")]
             Some(r) => {
@@ -338,7 +346,7 @@ impl App {
                 // the ripples and the CCTV inset each cost a software renderer
                 // about a tenth of its frame (measured): there they start off
                 u.conditions.ripples &= !software;
-                u.show_cctv = !software && panels;
+                u.show_cctv = !software && panels != ui::Panels::None;
                 u.inset_texture = Some(inset_texture);
                 u.camera = self.opts.camera.or(u.camera);
                 u
@@ -595,10 +603,10 @@ impl Running {
         let (ui_state, history) = (&mut self.ui_state, &self.history);
         let mut cmds = Vec::new();
         let panels = self.panels;
-        let mut out = self.egui_ctx.run_ui(input, |ui| {
-            if panels {
-                cmds = ui::draw(ui, ui_state, &status, history);
-            }
+        let mut out = self.egui_ctx.run_ui(input, |ui| match panels {
+            ui::Panels::All => cmds = ui::draw(ui, ui_state, &status, history),
+            ui::Panels::Operator => cmds = ui::operator::draw(ui, ui_state, &status, history),
+            ui::Panels::None => {}
         });
         if self.ui_state.camera.is_some() {
             self.orbit = None;

@@ -28,6 +28,9 @@ pub fn connect(opts: &RemoteOptions, template: Status) -> Result<SimHandle, Remo
     let publish = |frame: &crate::serve::view::ViewFrame, status: &Status| {
         let mut s = status.clone();
         s.sample = frame.sample;
+        if let Some(panels) = &frame.panels {
+            panels.fill(&mut s);
+        }
         Arc::new(Published {
             status: s,
             vessel: frame.vessel(),

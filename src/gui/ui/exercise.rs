@@ -18,6 +18,17 @@ pub fn briefing_window(ctx: &egui::Context, state: &mut ExerciseState, view: &Ex
     if state.begun {
         return;
     }
+    briefing_shell(ctx, view, |ui| {
+        if ui.button("Begin the exercise").clicked() {
+            state.begun = true;
+            cmds.push(Command::Pause(false));
+        }
+    });
+}
+
+/// The briefing's window: the text, the objectives and the time allowed,
+/// then what `below` adds (how the exercise begins).
+pub fn briefing_shell(ctx: &egui::Context, view: &ExerciseView, below: impl FnOnce(&mut egui::Ui)) {
     egui::Window::new(format!("Exercise: {}", view.title))
         .collapsible(false)
         .resizable(false)
@@ -31,10 +42,7 @@ pub fn briefing_window(ctx: &egui::Context, state: &mut ExerciseState, view: &Ex
                 ui.label(format!("{}. {text}", i + 1));
             }
             ui.label(format!("Time allowed: {:.0} s", view.duration_s));
-            if ui.button("Begin the exercise").clicked() {
-                state.begun = true;
-                cmds.push(Command::Pause(false));
-            }
+            below(ui);
         });
 }
 
@@ -59,8 +67,10 @@ pub fn objectives_panel(ui: &mut egui::Ui, view: &ExerciseView) {
     }
 }
 
-/// The score, once the time is up: pass or fail, the reasons, every rule.
-pub fn score_window(ctx: &egui::Context, view: &ExerciseView, status: &Status, cmds: &mut Vec<Command>) {
+/// The score, once the time is up: pass or fail, the reasons, every rule;
+/// with `cmds`, the button that tries it again (a remote seat has none: the
+/// instructor restarts a served session).
+pub fn score_window(ctx: &egui::Context, view: &ExerciseView, status: &Status, cmds: Option<&mut Vec<Command>>) {
     let Some(report) = &view.finished else {
         return;
     };
@@ -89,6 +99,9 @@ pub fn score_window(ctx: &egui::Context, view: &ExerciseView, status: &Status, c
                 ui.colored_label(FAIL, format!("{:.1} s: {}", u.t_s, u.what));
             }
             ui.label("The session is recorded: `gangway-sim score FILE` scores it again headless.");
+            let Some(cmds) = cmds else {
+                return;
+            };
             if ui.button("Try again").clicked() {
                 cmds.push(Command::Reset {
                     scenario: status.scenario.clone(),

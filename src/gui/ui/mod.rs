@@ -6,6 +6,7 @@
 pub mod exercise;
 pub mod headless;
 pub mod keys;
+pub mod operator;
 mod plots;
 pub mod replay;
 pub mod safety;
@@ -122,6 +123,17 @@ impl Status {
     }
 }
 
+/// Which panels a window draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Panels {
+    /// Every panel: the window runs its own session.
+    All,
+    /// The operator's seat on a served session ([`operator::draw`]).
+    Operator,
+    /// None: a viewer's or the deck's seat, the 3-D view alone.
+    None,
+}
+
 /// The panels' own state (what is open, edits in progress).
 #[derive(Debug, Clone)]
 pub struct UiState {
@@ -177,12 +189,43 @@ const GREEN: egui::Color32 = egui::Color32::from_rgb(90, 200, 110);
 /// middle); returns the operator's commands.
 pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &History) -> Vec<Command> {
     let mut cmds = Vec::new();
+    side_panels(ui, state, status, &mut cmds, control_panel);
+    if let Some(view) = &status.replay {
+        egui::Panel::bottom("replay").frame(panel_frame(ui)).show(ui, |ui| {
+            replay::timeline(ui, &mut state.replay, view, status, &mut cmds)
+        });
+    }
+    plots_and_help(ui, state, status, history);
+    safety::countdown_banner(ui.ctx(), status);
+    if let Some(failure) = &status.failure {
+        failure_window(ui.ctx(), failure, status, &mut cmds);
+    }
+    if let Some(view) = &status.exercise {
+        exercise::briefing_window(ui.ctx(), &mut state.exercise, view, &mut cmds);
+        exercise::score_window(ui.ctx(), view, status, Some(&mut cmds));
+    }
+    safety::instructor_panel(ui, &mut state.instructor, status, &mut cmds);
+    let central = ui.available_rect_before_wrap();
+    view::overlays(ui.ctx(), state, status, central);
+    state.central = Some(central);
+    cmds
+}
+
+/// The left panel (drawn by `left`) and the trainee's right panel: the
+/// exercise's objectives, the safety system, the machine's status.
+fn side_panels(
+    ui: &mut egui::Ui,
+    state: &mut UiState,
+    status: &Status,
+    cmds: &mut Vec<Command>,
+    left: fn(&mut egui::Ui, &mut UiState, &Status, &mut Vec<Command>),
+) {
     egui::Panel::left("control")
         .frame(panel_frame(ui))
         .resizable(false)
         .default_size(250.0)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| control_panel(ui, state, status, &mut cmds));
+            egui::ScrollArea::vertical().show(ui, |ui| left(ui, state, status, cmds));
         });
     egui::Panel::right("status")
         .frame(panel_frame(ui))
@@ -194,16 +237,15 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
                     exercise::objectives_panel(ui, view);
                     ui.separator();
                 }
-                safety::trainee_panel(ui, status, &mut cmds);
+                safety::trainee_panel(ui, status, cmds);
                 ui.separator();
                 status_panel(ui, status)
             });
         });
-    if let Some(view) = &status.replay {
-        egui::Panel::bottom("replay").frame(panel_frame(ui)).show(ui, |ui| {
-            replay::timeline(ui, &mut state.replay, view, status, &mut cmds)
-        });
-    }
+}
+
+/// The plots along the bottom and the keyboard's help, where they are open.
+fn plots_and_help(ui: &mut egui::Ui, state: &UiState, status: &Status, history: &History) {
     if state.show_plots {
         egui::Panel::bottom("plots")
             .frame(panel_frame(ui))
@@ -218,19 +260,6 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, status: &Status, history: &H
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ui.ctx(), help);
     }
-    safety::countdown_banner(ui.ctx(), status);
-    if let Some(failure) = &status.failure {
-        failure_window(ui.ctx(), failure, status, &mut cmds);
-    }
-    if let Some(view) = &status.exercise {
-        exercise::briefing_window(ui.ctx(), &mut state.exercise, view, &mut cmds);
-        exercise::score_window(ui.ctx(), view, status, &mut cmds);
-    }
-    safety::instructor_panel(ui, &mut state.instructor, status, &mut cmds);
-    let central = ui.available_rect_before_wrap();
-    view::overlays(ui.ctx(), state, status, central);
-    state.central = Some(central);
-    cmds
 }
 
 /// A side or bottom panel's frame without its fill: the renderer clears the
@@ -283,21 +312,7 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
     ui.heading("gangway-sim");
     ui.label(format!("t = {:.2} s   {:.0} FPS", status.sample.t_s, status.fps));
     ui.separator();
-    ui.strong("Mode");
-    ui.horizontal(|ui| {
-        for (mode, label) in [
-            (Mode::Joint, "Joint (1)"),
-            (Mode::Amc, "AMC (2)"),
-            (Mode::Bumper, "Bumper (3)"),
-        ] {
-            if ui.selectable_label(status.sample.control.mode == mode, label).clicked() {
-                cmds.push(Command::Session(Action::RequestMode(mode)));
-            }
-        }
-    });
-    if let Some(r) = &status.refusal {
-        ui.colored_label(RED, r);
-    }
+    mode_buttons(ui, status, cmds);
     ui.separator();
     ui.strong("Simulation");
     ui.horizontal(|ui| {
@@ -415,6 +430,33 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
         cmds.push(Command::Session(Action::SetForceTarget(f)));
     }
     ui.separator();
+    camera_and_view(ui, state);
+    if let Some(g) = &status.gamepad {
+        ui.label(format!("gamepad: {g}"));
+    }
+}
+
+/// The mode's buttons and the last refusal.
+fn mode_buttons(ui: &mut egui::Ui, status: &Status, cmds: &mut Vec<Command>) {
+    ui.strong("Mode");
+    ui.horizontal(|ui| {
+        for (mode, label) in [
+            (Mode::Joint, "Joint (1)"),
+            (Mode::Amc, "AMC (2)"),
+            (Mode::Bumper, "Bumper (3)"),
+        ] {
+            if ui.selectable_label(status.sample.control.mode == mode, label).clicked() {
+                cmds.push(Command::Session(Action::RequestMode(mode)));
+            }
+        }
+    });
+    if let Some(r) = &status.refusal {
+        ui.colored_label(RED, r);
+    }
+}
+
+/// The camera's presets, the view's settings, and the plots' and help's switches.
+fn camera_and_view(ui: &mut egui::Ui, state: &mut UiState) {
     ui.strong("Camera (F1–F7, drag to orbit)");
     ui.horizontal_wrapped(|ui| {
         for p in CameraPreset::ALL {
@@ -430,9 +472,6 @@ fn control_panel(ui: &mut egui::Ui, state: &mut UiState, status: &Status, cmds: 
         ui.checkbox(&mut state.show_plots, "plots");
         ui.checkbox(&mut state.show_help, "help (H)");
     });
-    if let Some(g) = &status.gamepad {
-        ui.label(format!("gamepad: {g}"));
-    }
 }
 
 fn status_panel(ui: &mut egui::Ui, status: &Status) {

@@ -6,14 +6,14 @@
 
 use super::Command;
 use crate::control::Axis;
-use crate::safety::{Fault, FaultKind, Level, LogEntry, SafetyState, TrafficLight};
+use crate::safety::{Cond, Fault, FaultKind, Level, LogEntry, SafetyState, TrafficLight};
 use crate::session::{Action, Session};
 
 /// What the panels show of the safety system.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SafetyView {
-    /// Active conditions: name, text, level, acknowledged.
-    pub active: Vec<(&'static str, &'static str, Level, bool)>,
+    /// Active conditions: the condition (its name and text), level, acknowledged.
+    pub active: Vec<(Cond, Level, bool)>,
     /// The last entries of the alarm log, oldest first.
     pub log_tail: Vec<LogEntry>,
     /// Telescope stroke used from mid-stroke (1 = at the end stop).
@@ -45,11 +45,7 @@ impl SafetyView {
         let params = &rig.plant.scene.params;
         let log = rig.safety.log();
         Self {
-            active: rig
-                .safety
-                .active()
-                .map(|(c, l, ack)| (c.name(), c.text(), l, ack))
-                .collect(),
+            active: rig.safety.active().collect(),
             log_tail: log[log.len().saturating_sub(LOG_SHOWN)..].to_vec(),
             stroke_usage: lim
                 .usage(crate::model::TELESCOPE, rig.plant.mech.q[crate::model::TELESCOPE])
@@ -145,7 +141,8 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
     if v.active.is_empty() && machine.is_empty() {
         ui.colored_label(light_color(TrafficLight::Green), "nothing");
     }
-    for (_, text, level, ack) in &v.active {
+    for (cond, level, ack) in &v.active {
+        let text = cond.text();
         let color = if *level >= Level::Alarm {
             light_color(TrafficLight::Red)
         } else {
@@ -158,7 +155,7 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
         ui.colored_label(light_color(TrafficLight::Yellow), format!("machine: {}", a.text()));
     }
     ui.horizontal_wrapped(|ui| {
-        let unacked = v.active.iter().any(|a| !a.3);
+        let unacked = v.active.iter().any(|a| !a.2);
         if ui.add_enabled(unacked, egui::Button::new("Acknowledge")).clicked() {
             cmds.push(Command::Session(Action::Acknowledge));
         }

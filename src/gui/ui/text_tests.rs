@@ -7,6 +7,15 @@ use crate::exercise::live::ExerciseView;
 /// The texts of the panels' last pass for `status`, each with the font
 /// family of each of its sections; and the context that laid them out.
 fn laid_out(state: &mut UiState, status: &Status) -> (egui::Context, Vec<(String, egui::FontFamily)>) {
+    laid_out_by(draw, state, status)
+}
+
+/// [`laid_out`] by the panels' drawing function `panels`.
+fn laid_out_by(
+    panels: fn(&mut egui::Ui, &mut UiState, &Status, &History) -> Vec<super::Command>,
+    state: &mut UiState,
+    status: &Status,
+) -> (egui::Context, Vec<(String, egui::FontFamily)>) {
     let ctx = egui::Context::default();
     super::headless::setup(&ctx);
     let mut out = None;
@@ -16,7 +25,7 @@ fn laid_out(state: &mut UiState, status: &Status) -> (egui::Context, Vec<(String
             ..Default::default()
         };
         let mut o = ctx.run_ui(input, |ui| {
-            draw(ui, state, status, &History::default());
+            panels(ui, state, status, &History::default());
         });
         o.textures_delta.clear();
         out = Some(o);
@@ -68,7 +77,8 @@ fn every_pass() -> Vec<(egui::Context, Vec<(String, egui::FontFamily)>)> {
     for view in exercise_views() {
         let mut status = status.clone();
         status.exercise = Some(view);
-        passes.push(laid_out(&mut UiState::new("bumper"), &status));
+        passes.push(laid_out(&mut UiState::new("bumper"), &status.clone()));
+        passes.push(laid_out_by(super::operator::draw, &mut UiState::new("bumper"), &status));
     }
     passes
 }
@@ -113,6 +123,7 @@ fn every_glyph_the_panels_print_is_in_their_fonts() {
     o.textures_delta.clear();
     let sources = [
         include_str!("mod.rs"),
+        include_str!("operator.rs"),
         include_str!("safety.rs"),
         include_str!("exercise.rs"),
         include_str!("plots.rs"),
@@ -174,5 +185,36 @@ fn the_help_lists_every_bound_key() {
             .expect("a row per binding");
         assert!(texts.iter().any(|(t, _)| *t == row.0), "the help shows {}", row.0);
         assert!(texts.iter().any(|(t, _)| t == b.help), "the help shows {}", b.help);
+    }
+}
+
+/// The operator's seat shows the trainee's panels (the mode, the alarms with
+/// their buttons, the exercise) and none of the simulation's own controls.
+#[test]
+fn the_operators_seat_has_the_trainees_panels_and_not_the_instructors() {
+    let session = super::safety::tests::alarmed_session();
+    let mut status = Status::from_session(&session, VesselChoice::Scenario);
+    status.exercise = exercise_views().into_iter().next();
+    let mut state = UiState::new("bumper");
+    state.instructor.open = true;
+    let texts = |(_, t): (egui::Context, Vec<(String, egui::FontFamily)>)| -> Vec<String> {
+        t.into_iter().map(|(s, _)| s).collect()
+    };
+    let local = texts(laid_out(&mut state.clone(), &status));
+    let seat = texts(laid_out_by(super::operator::draw, &mut state, &status));
+    let has = |t: &[String], s: &str| t.iter().any(|x| x.contains(s));
+    for shown in [
+        "Bumper (3)",
+        "Acknowledge",
+        "Lift off",
+        "E-STOP",
+        "Active",
+        "Exercise: ",
+    ] {
+        assert!(has(&seat, shown), "the operator's seat shows {shown:?}");
+    }
+    for local_only in ["Pause (P)", "Reset (R)", "× real time", "Scenario and sea", "Inject"] {
+        assert!(has(&local, local_only), "the local window shows {local_only:?}");
+        assert!(!has(&seat, local_only), "the operator's seat hides {local_only:?}");
     }
 }
