@@ -165,6 +165,18 @@ fn sigterm_and_wait(child: &mut Kill) -> (std::process::ExitStatus, String) {
     (status, stderr_of(&mut child.0))
 }
 
+/// The program, to run under the X server `display` with its runtime folder
+/// `rt` (no Wayland, so winit takes X), stdout and stderr piped.
+fn gangway_on(display: &str, rt: &std::path::Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gangway-sim"));
+    cmd.env("DISPLAY", display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", rt)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    cmd
+}
+
 /// A folder only this user may enter (what XDG_RUNTIME_DIR must be).
 fn private_dir(dir: &std::path::Path) {
     std::fs::create_dir_all(dir).unwrap();
@@ -188,13 +200,8 @@ fn the_window_survives_being_shrunk_minimised_restored_and_resized() {
     let scratch = scratch("xvfb");
     let rt = scratch.join("rt");
     private_dir(&rt);
-    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+    let child = gangway_on(&display, &rt)
         .args(["window", "amc", "--bench", "14", "--no-record"])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", &rt)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
         .spawn()
         .expect("the window starts");
     let mut child = Kill(child);
@@ -258,13 +265,8 @@ fn the_bare_command_draws_the_default_scene_and_ends_cleanly_on_sigterm() {
     let dir = scratch("bare");
     private_dir(&dir.join("rt"));
     // exactly as the README gives it: the binary and nothing else
-    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+    let child = gangway_on(&display, &dir.join("rt"))
         .current_dir(&dir)
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", dir.join("rt"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
         .spawn()
         .expect("the binary starts");
     let mut child = Kill(child);
@@ -326,17 +328,13 @@ fn window_fps(serve: bool, viewers: usize) -> (f64, String) {
         ),
     )
     .unwrap();
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gangway-sim"));
+    let mut cmd = gangway_on(&xvfb.display, &rt);
     cmd.args(["window", "amc", "--bench", "12", "--no-record"]);
     if serve {
         cmd.args(["--serve", "127.0.0.1:0", "--token-file", "tokens.toml"]);
     }
     let mut child = Kill(
         cmd.current_dir(&*dir)
-            .env("DISPLAY", &xvfb.display)
-            .env_remove("WAYLAND_DISPLAY")
-            .env("XDG_RUNTIME_DIR", &rt)
-            .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
             .expect("the window starts"),
@@ -454,7 +452,7 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
     let display = xvfb.display.clone();
     let dir = scratch("remote-window");
     private_dir(&dir.join("rt"));
-    let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+    let child = gangway_on(&display, &dir.join("rt"))
         .args([
             "window",
             "--connect",
@@ -464,11 +462,6 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
         ])
         .args(["--seat", "operator", "--camera", "side"])
         .current_dir(&dir)
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", dir.join("rt"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
         .spawn()
         .expect("the binary starts");
     let mut child = Kill(child);
@@ -537,15 +530,11 @@ fn eight_remote_windows_leave_the_sessions_pace_within_one_percent() {
     let mut windows: Vec<Kill> = cameras[..WINDOWS]
         .iter()
         .map(|camera| {
-            let child = Command::new(env!("CARGO_BIN_EXE_gangway-sim"))
+            let child = gangway_on(&display, &dir.join("rt"))
                 .args(["window", "--connect", &served.addr, "--token", served::token("viewer")])
                 .args(["--camera", camera, "--size", "640x360", "--msaa", "1"])
                 .current_dir(&dir)
-                .env("DISPLAY", &display)
-                .env_remove("WAYLAND_DISPLAY")
-                .env("XDG_RUNTIME_DIR", dir.join("rt"))
                 .stdout(Stdio::null())
-                .stderr(Stdio::piped())
                 .spawn()
                 .expect("the binary starts");
             Kill(child)
