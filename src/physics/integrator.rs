@@ -10,7 +10,9 @@
 //! behind large orifices, eigenvalues of 10⁵–10⁶ s⁻¹); they are to be advanced
 //! inside each step by an L-stable linearly-implicit step with the actuator motion
 //! of the step, so the stiff part never limits the mechanical step. The step
-//! takes the forces as a closure so that coupling stays in one place.
+//! takes the forces as a closure so that coupling stays in one place (the
+//! simulation's closure holds the pose's geometry over the step:
+//! `plant::sim::mechanics`).
 
 use crate::kinematics::JointVector;
 

@@ -298,6 +298,30 @@ impl Dynamics {
         (self.joint_space_inertia(x, &ic), bias)
     }
 
+    /// D(q) at a pose whose frames are computed, factorised: the mass matrix
+    /// a step holds over its stages ([`Self::bias_in`] gives the rest of the
+    /// right-hand side). `None` where D is not positive definite.
+    pub fn factored_mass_in(&self, frames: &Frames) -> Option<Cholesky3> {
+        let d = self.mass_matrix_with(&Self::transforms_in(frames));
+        Cholesky3::new(&d)
+    }
+
+    /// h(q, q̇, base) at a pose whose frames are computed: RNEA with q̈ = 0
+    /// (the operations of [`Self::mass_matrix_and_bias_in`]'s bias, without
+    /// the composite inertias).
+    pub fn bias_in(&self, frames: &Frames, qd: &JointVector, base: &BaseMotion) -> JointVector {
+        let x = |k: usize| Self::transform_in(frames, k);
+        let mut f = self.body_forces(x, qd, None, base);
+        let mut bias = JointVector::zeros();
+        for k in (0..NDOF).rev() {
+            bias[k] = self.subspace[k].dot(&f[k]);
+            if let Some(p) = self.chain.parent[k] {
+                f[p] = f[p].add(&x(k).force_to_parent(&f[k]));
+            }
+        }
+        bias
+    }
+
     /// Kinetic energy of the three bodies relative to the base (J): ½ q̇ᵀ D q̇.
     pub fn kinetic_energy(&self, q: &JointVector, qd: &JointVector) -> f64 {
         0.5 * qd.dot(&(self.mass_matrix(q) * qd))
@@ -313,27 +337,51 @@ impl Dynamics {
     }
 }
 
-/// Solves D x = b for a symmetric positive definite 3 × 3 D by Cholesky
-/// (D = L Lᵀ, written out); `None` where D is not positive definite.
+/// A symmetric positive definite 3 × 3 D factorised as D = L Lᵀ (Cholesky,
+/// written out): the lower triangle row by row, l00, l10, l11, l20, l21, l22.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cholesky3 {
+    l: [f64; 6],
+}
+
+impl Cholesky3 {
+    /// The factor of `d`; `None` where `d` is not positive definite (or not finite).
+    #[inline]
+    pub fn new(d: &Matrix3<f64>) -> Option<Self> {
+        let l00 = d[(0, 0)].sqrt();
+        let l10 = d[(1, 0)] / l00;
+        let l20 = d[(2, 0)] / l00;
+        let s11 = d[(1, 1)] - l10 * l10;
+        let l11 = s11.sqrt();
+        let l21 = (d[(2, 1)] - l20 * l10) / l11;
+        let s22 = d[(2, 2)] - l20 * l20 - l21 * l21;
+        let l22 = s22.sqrt();
+        // NaN fails every comparison: a non-finite D is rejected too
+        if !(d[(0, 0)] > 0.0 && s11 > 0.0 && s22 > 0.0) {
+            return None;
+        }
+        Some(Self {
+            l: [l00, l10, l11, l20, l21, l22],
+        })
+    }
+
+    /// x with D x = b.
+    #[inline]
+    pub fn solve(&self, b: &JointVector) -> JointVector {
+        let [l00, l10, l11, l20, l21, l22] = self.l;
+        let y0 = b[0] / l00;
+        let y1 = (b[1] - l10 * y0) / l11;
+        let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
+        let x2 = y2 / l22;
+        let x1 = (y1 - l21 * x2) / l11;
+        let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+        JointVector::new(x0, x1, x2)
+    }
+}
+
+/// Solves D x = b for a symmetric positive definite 3 × 3 D by Cholesky;
+/// `None` where D is not positive definite.
 #[inline]
 fn solve_spd3(d: &Matrix3<f64>, b: &JointVector) -> Option<JointVector> {
-    let l00 = d[(0, 0)].sqrt();
-    let l10 = d[(1, 0)] / l00;
-    let l20 = d[(2, 0)] / l00;
-    let s11 = d[(1, 1)] - l10 * l10;
-    let l11 = s11.sqrt();
-    let l21 = (d[(2, 1)] - l20 * l10) / l11;
-    let s22 = d[(2, 2)] - l20 * l20 - l21 * l21;
-    let l22 = s22.sqrt();
-    // NaN fails every comparison: a non-finite D is rejected too
-    if !(d[(0, 0)] > 0.0 && s11 > 0.0 && s22 > 0.0) {
-        return None;
-    }
-    let y0 = b[0] / l00;
-    let y1 = (b[1] - l10 * y0) / l11;
-    let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
-    let x2 = y2 / l22;
-    let x1 = (y1 - l21 * x2) / l11;
-    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
-    Some(JointVector::new(x0, x1, x2))
+    Cholesky3::new(d).map(|c| c.solve(b))
 }

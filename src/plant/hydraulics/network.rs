@@ -273,16 +273,14 @@ impl Network {
     }
 
     /// Net flow into every node (the ΣQ_in of each node equation, before V̇),
-    /// and its partial derivatives into `jac` where given (zeroed first); for
-    /// flow states, the pipe law. Every element's slopes are analytic (the
+    /// and its partial derivatives added into `jac` where given (which must be
+    /// zero); for flow states, the pipe law. Every element's slopes are analytic (the
     /// tests compare them with central differences of the flows).
-    fn stamps<'a>(&self, x: &State, u: &[f64; 3], mut jac: Option<&'a mut Jac>) -> Stamps<'a> {
-        if let Some(j) = jac.as_deref_mut() {
-            // (a plain slice fill: nalgebra's `fill` walks the matrix
-            // element by element with stride checks, which was most of
-            // the stamps' time)
-            j.as_mut_slice().fill(0.0);
-        }
+    fn stamps<'a>(&self, x: &State, u: &[f64; 3], jac: Option<&'a mut Jac>) -> Stamps<'a> {
+        debug_assert!(
+            jac.as_deref().is_none_or(|j| j.iter().all(|v| *v == 0.0)),
+            "the stamps add into a zeroed Jacobian"
+        );
         let mut s = Stamps {
             net: State::zeros(),
             jac,
@@ -378,7 +376,7 @@ impl Network {
         (f, jac)
     }
 
-    /// The state derivative f(x), and its Jacobian into `jac` where given.
+    /// The state derivative f(x), and its Jacobian into `jac` where given (zero on entry).
     fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], jac: Option<&mut Jac>) -> State {
         // the node rows of the Jacobian are the stamps' rows scaled in place
         // (the pipe rows, which no element stamps, are set below)

@@ -193,6 +193,9 @@ impl Network {
             if !worst.is_finite() {
                 return Err(HydraulicError::NonFinite);
             }
+            // (a plain slice fill: nalgebra's `fill` walks the matrix
+            // element by element with stride checks)
+            jac.as_mut_slice().fill(0.0);
             f = self.evaluate(&x, m, u, Some(&mut jac));
         }
         Ok((x, false))

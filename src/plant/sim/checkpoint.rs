@@ -118,6 +118,8 @@ impl Simulation {
             fade,
             // a constant of the scene, made again with it
             cylinder_mass_min_kg: _,
+            // derived from `mech`, made again from it
+            pose_now: _,
         } = self;
         let fade = match fade {
             Some(f) => Some((config_of(f.next.as_ref())?, f.t0_s, f.t1_s)),
@@ -156,6 +158,7 @@ impl Simulation {
         self.fade = fade;
         self.net = state.net;
         self.mech = state.mech;
+        self.refresh_pose();
         self.t_s = state.t_s;
         self.options = state.options;
         self.u = state.u;

@@ -2,14 +2,17 @@
 //! vessel, the three hydraulic circuits, the bumper contact and the tip load,
 //! advanced together at a fixed step.
 //!
-//! One step (h = dt): (1) the hydraulic network takes a linearly-implicit step
+//! One step (h = dt): (1) the hydraulic network takes a backward-Euler step
 //! with the actuator motion at the start of the step; (2) the mechanics take an
-//! RK4 step with the new pressures held, friction, end stops, contact and load
-//! evaluated at every stage. This staggering (pressures from the new state,
-//! motion from the old) is the semi-implicit Euler pattern for the oil-column
-//! springs: stable for ω·h < 2 and without artificial damping.
+//! RK4 step with the new pressures held ([`mechanics`]): friction, end stops,
+//! contact and load evaluated at every stage, the pose's geometry and the
+//! bias forces held over the step at its midpoint. This staggering (pressures
+//! from the new state, motion from the old) is the semi-implicit Euler pattern
+//! for the oil-column springs: stable for ω·h < 2 and without artificial
+//! damping.
 
 mod checkpoint;
+mod mechanics;
 pub mod modes;
 mod monitor;
 pub use monitor::tip_excursion_m;
@@ -30,7 +33,7 @@ pub use sensors::{Reading, Sensors};
 use crate::contact::ContactForce;
 use crate::dynamics::SingularMassMatrix;
 use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
-use crate::integrator::{rk4_step, MechState};
+use crate::integrator::MechState;
 use crate::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointVector};
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::scene::Scene;
@@ -140,6 +143,8 @@ pub struct Simulation {
     /// The smallest mass each cylinder (luff, telescope) drives over the
     /// joint range, kg ([`Scene::cylinder_masses_min_kg`]): a constant of the scene.
     cylinder_mass_min_kg: [f64; 2],
+    /// The geometry at `mech.q` ([`Self::pose_at`] checks that it is).
+    pose_now: mechanics::Pose,
 }
 
 /// The largest damping rate × substep the mechanics takes (RK4 is stable to
@@ -196,7 +201,9 @@ impl Simulation {
             sea: SeaScale::ONE,
             fade: None,
             cylinder_mass_min_kg,
+            pose_now: mechanics::Pose::placeholder(),
         };
+        sim.pose_now = sim.pose_fresh(&q0);
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
         let zero = JointVector::zeros();
@@ -221,8 +228,11 @@ impl Simulation {
 
     /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
     fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
-        let (s, t) = self.scene.actuators.positions_and_transmission(q);
-        (self.actuator_motion_from(&s, &t, qd), t)
+        let pose = self.pose_at(q);
+        (
+            self.actuator_motion_from(&pose.actuators, &pose.transmission, qd),
+            pose.transmission,
+        )
     }
 
     /// Actuator motion from the actuator positions `s` and the diagonal of T.
@@ -303,8 +313,13 @@ impl Simulation {
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
     pub fn contact(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> ContactForce {
-        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, q);
-        self.contact_with(v, &tip, &(jac * qd))
+        let pose = self.pose_at(q);
+        self.contact_with(v, &pose.tip_in_base, &(pose.jac * qd))
+    }
+
+    /// The tip in the base frame at joint values `q`, m.
+    pub fn tip_in_base(&self, q: &JointVector) -> Point3<f64> {
+        self.pose_at(q).tip_in_base
     }
 
     fn contact_with(
@@ -340,7 +355,13 @@ impl Simulation {
     /// the luffing geometry from the pose's `frames`.
     fn actuator_joint_forces(&self, frames: &Frames, q: &JointVector, qd: &JointVector) -> JointVector {
         let (s, t) = self.scene.actuators.positions_and_transmission_in(frames, q);
-        let m = self.actuator_motion_from(&s, &t, qd);
+        self.actuator_joint_forces_at(&s, &t, qd)
+    }
+
+    /// Actuator forces on the joints with the actuators at positions `s`, the
+    /// diagonal of T(q) `t`, the joints at rates `qd` and the current pressures.
+    fn actuator_joint_forces_at(&self, s: &Vector3<f64>, t: &Vector3<f64>, qd: &JointVector) -> JointVector {
+        let m = self.actuator_motion_from(s, t, qd);
         let x = &self.net.x;
         let motor = if self.faults.slew_torque_lost {
             0.0
@@ -392,6 +413,7 @@ impl Simulation {
             mech = self.mech_step(&mech, t0 + i as f64 * h, h, &stages)?;
         }
         self.mech = mech;
+        self.refresh_pose();
         self.t_s = t_end;
         self.vessel_now = stages[2].1;
         self.finish_fade();
@@ -441,26 +463,6 @@ impl Simulation {
         ((rate * dt / MECH_RATE_STEP_MAX).ceil() as u32).clamp(1, MECH_SUBSTEPS_MAX)
     }
 
-    /// One RK4 step of the mechanics from `mech` at `t0` over `h`, the
-    /// pressures held (`stages`: the vessel's state at the step's own stage
-    /// times, computed once).
-    fn mech_step(
-        &self,
-        mech: &MechState,
-        t0: f64,
-        h: f64,
-        stages: &[(f64, VesselState); 3],
-    ) -> Result<MechState, SimError> {
-        let next = rk4_step(mech, t0, h, |t, q, qd| {
-            let v = match stages.iter().find(|(ts, _)| *ts == t) {
-                Some((_, v)) => *v,
-                None => self.vessel_at(t),
-            };
-            self.joint_accel(&v, q, qd)
-        });
-        next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
-    }
-
     /// The joints' accelerations at (q, q̇) with the vessel at `v` and the
     /// pressures now held (rad/s², m/s²): the mechanics' right-hand side.
     pub(crate) fn joint_accel(
@@ -507,11 +509,10 @@ impl Simulation {
     pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
         let v = self.vessel_now;
-        let act = &self.scene.actuators;
-        let s = act.actuator_positions(&q);
-        let sd = act.actuator_rates(&q, &qd);
-        let (tip, jac) = tip_jacobian_in_base(&self.scene.model, &q);
-        let contact = self.contact_with(&v, &tip, &(jac * qd));
+        let pose = self.pose_at(&q);
+        let (s, tip) = (pose.actuators, pose.tip_in_base);
+        let sd = pose.transmission.component_mul(&qd);
+        let contact = self.contact_with(&v, &tip, &(pose.jac * qd));
         let x = &self.net.x;
         let pressures = || {
             (0..crate::hydraulics::N)

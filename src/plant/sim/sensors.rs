@@ -94,7 +94,7 @@ impl Sensors {
         }
         let face_x = p.platform_face_x_m();
         let deflection_force_n = face_x.map(|_| p.contact(&vessel, &q, &qd).force_n);
-        let tip_x = (vessel.world_from_vessel * crate::kinematics::tip_in_base(&p.scene.model, &q)).x;
+        let tip_x = (vessel.world_from_vessel * p.tip_in_base(&q)).x;
         let gap_m = face_x.map(|f| f - tip_x);
         Reading {
             measurements: Measurements {

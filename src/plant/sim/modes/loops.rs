@@ -108,7 +108,10 @@ pub fn sampled_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, 
 /// fixed-step scheme advances the linearised plant: each step the pilots'
 /// exact lag and a backward-Euler step of the network with the joints'
 /// motion held, then an RK4 step of the joints with the new pressures held;
-/// the controller (`c`, at the period) behind a zero-order hold.
+/// the controller (`c`, at the period) behind a zero-order hold. (The
+/// simulation's mechanical step holds the pose's geometry and bias forces at
+/// the step's midpoint: on a linear plant that differs from RK4 only in how
+/// the slow geometric and bias terms enter, by O(h²) of them.)
 pub fn scheme_matrix(lin: &Linearisation, c: &ControllerJacobians, part: Part, h: f64, steps: u64) -> DMatrix<f64> {
     let l = part_loop(lin, c, part);
     let keep = part.plant_states();

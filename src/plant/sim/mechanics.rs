@@ -1,0 +1,269 @@
+//! The mechanical step: RK4 over the forces that change within a step, the
+//! pose's geometry held at the step's midpoint, and the geometry of the
+//! pose now that the sample, the sensors and the next step read.
+
+use super::{SimError, Simulation};
+use crate::dynamics::{Cholesky3, SingularMassMatrix};
+use crate::integrator::{rk4_step, MechState};
+use crate::kinematics::{Frames, JointVector};
+use crate::model::TELESCOPE;
+use crate::vessel::VesselState;
+use nalgebra::{Matrix3, Point3, Vector3};
+use std::borrow::Cow;
+
+/// The chain's geometry at one pose: its frames, the tip and its Jacobian,
+/// the actuators' positions and transmissions.
+#[derive(Debug, Clone)]
+pub(super) struct Pose {
+    /// The joint values the pose is at.
+    pub q: JointVector,
+    pub frames: Frames,
+    /// The tip in the base frame, m, and its Jacobian ∂tip/∂q.
+    pub tip_in_base: Point3<f64>,
+    pub jac: Matrix3<f64>,
+    /// The actuators' positions (motor rad, cylinder lengths m) and the
+    /// diagonal of T = ∂S/∂q.
+    pub actuators: Vector3<f64>,
+    pub transmission: Vector3<f64>,
+}
+
+impl Pose {
+    /// A pose at no joint values (NaN): never taken for one.
+    pub fn placeholder() -> Self {
+        Self {
+            q: JointVector::repeat(f64::NAN),
+            frames: Frames {
+                parent_from_body: [Matrix3::zeros(); crate::model::NDOF],
+                origin_in_parent: [Vector3::zeros(); crate::model::NDOF],
+                base_from_body: [Matrix3::zeros(); crate::model::NDOF],
+                origin_in_base: [Vector3::zeros(); crate::model::NDOF],
+            },
+            tip_in_base: Point3::origin(),
+            jac: Matrix3::zeros(),
+            actuators: Vector3::zeros(),
+            transmission: Vector3::zeros(),
+        }
+    }
+}
+
+/// Bitwise equality of two joint vectors: a cached pose is the pose only at
+/// the very same bits (0.0 and −0.0 give different signs of zero downstream).
+fn same_bits(a: &JointVector, b: &JointVector) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+impl Simulation {
+    /// The geometry at joint values `q`.
+    pub(super) fn pose_fresh(&self, q: &JointVector) -> Pose {
+        let chain = self.scene.dynamics.chain();
+        let frames = chain.frames(q);
+        let (tip_in_base, jac) = chain.tip_jacobian(&frames);
+        let (s, t) = self.scene.actuators.positions_and_transmission_in(&frames, q);
+        Pose {
+            q: *q,
+            frames,
+            tip_in_base,
+            jac,
+            actuators: s,
+            transmission: t,
+        }
+    }
+
+    /// The geometry at `q`: the one kept for the state now where `q` is its
+    /// joint values (the sample, the sensors and the next step all read it),
+    /// computed otherwise.
+    pub(super) fn pose_at(&self, q: &JointVector) -> Cow<'_, Pose> {
+        if same_bits(&self.pose_now.q, q) {
+            Cow::Borrowed(&self.pose_now)
+        } else {
+            Cow::Owned(self.pose_fresh(q))
+        }
+    }
+
+    /// Keeps the geometry of the joint values now.
+    pub(super) fn refresh_pose(&mut self) {
+        if !same_bits(&self.pose_now.q, &self.mech.q) {
+            self.pose_now = self.pose_fresh(&self.mech.q);
+        }
+    }
+
+    /// One RK4 step of the mechanics from `mech` at `t0` over `h`, the
+    /// pressures held (`stages`: the vessel's state at the step's own stage
+    /// times, computed once).
+    ///
+    /// The pose's geometry (frames, mass matrix, tip Jacobian,
+    /// transmissions) is held over the stages at the step's predicted
+    /// midpoint q₀ + q̇₀ h/2: the stages' joint values lie within |q̇| h/2 of
+    /// it (0.1 mrad at the 2 ms step), over which the matrices barely move,
+    /// and holding them at the midpoint, not the start, makes their
+    /// first-order error cancel between the first and the last stage (RK4's
+    /// weights are symmetric about it). The positions the forces depend on
+    /// (the tip, the cylinders' strokes) are carried from it to each stage's
+    /// q to first order. The bias forces (gravity, the base's motion, the
+    /// velocity terms) are evaluated at the first two stages and carried on
+    /// as a line from them, exact to first order at every stage as well.
+    /// Every stage evaluates the forces that change fast within a step:
+    /// friction, the motor's and cylinders' laws, end stops and contact.
+    pub(super) fn mech_step(
+        &self,
+        mech: &MechState,
+        t0: f64,
+        h: f64,
+        stages: &[(f64, VesselState); 3],
+    ) -> Result<MechState, SimError> {
+        let mid = mech.q + mech.qd * (0.5 * h);
+        let pose = self.pose_fresh(&mid);
+        let mass = self.scene.dynamics.factored_mass_in(&pose.frames).ok_or_else(|| {
+            self.diverged(
+                SingularMassMatrix {
+                    q: [mid[0], mid[1], mid[2]],
+                }
+                .into(),
+            )
+        })?;
+        let g = self.gravity();
+        let dynamics = &self.scene.dynamics;
+        let mut bias_start = JointVector::zeros();
+        let mut bias_mid = JointVector::zeros();
+        let mut stage = 0;
+        let next = rk4_step(mech, t0, h, |t, q, qd| {
+            let v = match stages.iter().find(|(ts, _)| *ts == t) {
+                Some((_, v)) => *v,
+                None => self.vessel_at(t),
+            };
+            let bias = match stage {
+                0 => {
+                    bias_start = dynamics.bias_in(&pose.frames, qd, &v.base_motion(g));
+                    bias_start
+                }
+                1 => {
+                    bias_mid = dynamics.bias_in(&pose.frames, qd, &v.base_motion(g));
+                    bias_mid
+                }
+                2 => bias_mid,
+                _ => bias_mid * 2.0 - bias_start,
+            };
+            stage += 1;
+            Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, &v, q, qd))
+        });
+        next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
+    }
+
+    /// The joints' accelerations at (q, q̇) with the geometry of `pose`, its
+    /// factorised mass matrix `mass`, the bias forces `bias`, the vessel at
+    /// `v` and the pressures now held.
+    fn joint_accel_held(
+        &self,
+        pose: &Pose,
+        mass: &Cholesky3,
+        bias: &JointVector,
+        v: &VesselState,
+        q: &JointVector,
+        qd: &JointVector,
+    ) -> JointVector {
+        let dq = q - pose.q;
+        let s = pose.actuators + pose.transmission.component_mul(&dq);
+        let tip = pose.tip_in_base + pose.jac * dq;
+        let tau = self.actuator_joint_forces_at(&s, &pose.transmission, qd)
+            + self.external_joint_forces_with(v, (tip, pose.jac), qd);
+        let free = mass.solve(&(tau - bias));
+        if !self.faults.telescope_locked {
+            return free;
+        }
+        // a locked joint: the constraint force along it that makes its
+        // acceleration zero, from D⁻¹ e (the response to a unit force there)
+        let mut unit = JointVector::zeros();
+        unit[TELESCOPE] = 1.0;
+        let col = mass.solve(&unit);
+        free - col * (free[TELESCOPE] / col[TELESCOPE])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use crate::sim::SimOptions;
+    use crate::vessel::{RegularConfig, VesselConfig};
+
+    /// A gangway moving on all three axes in the reference sea, 300 kg at
+    /// the tip; with `contact`, the bumper pressed 10 mm into the platform
+    /// at the start and the telescope driven out against it.
+    fn moving(contact: bool) -> Simulation {
+        let vessel = VesselConfig::Regular(RegularConfig::reference());
+        let q0 = JointVector::new(0.0, 0.1, 1.5);
+        let scene = Scene::builtin(&vessel).expect("scene");
+        let mut opts = SimOptions {
+            dt_s: scene.params.simulation.dt_s,
+            tip_load_kg: 300.0,
+            platform_face_x_m: None,
+            contact_enabled: contact,
+        };
+        if contact {
+            let probe = Simulation::new(scene.clone(), q0, opts.clone()).expect("sim");
+            let tip_x = (probe.vessel_state().world_from_vessel * probe.tip_in_base(&q0)).x;
+            opts.platform_face_x_m = Some(tip_x - 0.01);
+        }
+        let mut sim = Simulation::new(scene, q0, opts).expect("sim");
+        sim.u = if contact { [0.3, -0.2, 0.4] } else { [0.6, -0.5, 0.4] };
+        for _ in 0..400 {
+            sim.step().expect("steps");
+        }
+        let (q, qd) = (sim.mech.q, sim.mech.qd);
+        let force = sim.contact(&sim.vessel_state(), &q, &qd).force_n;
+        assert_eq!(force > 0.0, contact, "contact {contact}: {force} N");
+        sim
+    }
+
+    /// One step of `h` from the state now: the held-geometry step and RK4
+    /// with every stage's exact right-hand side; their difference in q̇
+    /// (rad/s, m/s) and in q (rad, m), and how much the exact step changes q̇.
+    fn difference(sim: &Simulation, h: f64) -> (f64, f64, f64) {
+        let t0 = sim.t_s;
+        let stages = [
+            (t0, sim.vessel_at(t0)),
+            (t0 + h / 2.0, sim.vessel_at(t0 + h / 2.0)),
+            (t0 + h, sim.vessel_at(t0 + h)),
+        ];
+        let held = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
+        let exact = rk4_step(&sim.mech, t0, h, |t, q, qd| sim.joint_accel(&sim.vessel_at(t), q, qd)).expect("rk4");
+        (
+            (held.qd - exact.qd).amax(),
+            (held.q - exact.q).amax(),
+            (exact.qd - sim.mech.qd).amax(),
+        )
+    }
+
+    /// The held geometry is second order: a step differs from RK4 with the
+    /// exact right-hand side by O(h³) (the first-order errors of the held
+    /// terms cancel between the first and the last stage), so halving the
+    /// step divides the difference by about 8, where a first-order hold
+    /// would divide it by 4. At the default step the difference is under
+    /// 0.1 % of what the step changes the joints' rates by, with and without
+    /// the bumper's 1 MN/m spring in the loop.
+    #[test]
+    fn the_held_geometry_differs_from_exact_rk4_at_third_order() {
+        for contact in [false, true] {
+            let sim = moving(contact);
+            assert!(
+                sim.mech.qd.iter().all(|v| v.abs() > 1e-3),
+                "every joint moves: {:?}",
+                sim.mech.qd
+            );
+            let h0 = sim.options.dt_s;
+            let d: Vec<(f64, f64, f64)> = (0..4).map(|k| difference(&sim, h0 / f64::powi(2.0, k))).collect();
+            for w in d.windows(2) {
+                let (rate, pos) = (w[0].0 / w[1].0, w[0].1 / w[1].1);
+                assert!(
+                    rate > 6.0 && pos > 6.0,
+                    "contact {contact}: ratios {rate:.2} {pos:.2} ({d:?})"
+                );
+            }
+            let (diff, _, change) = d[0];
+            assert!(
+                diff < 1e-3 * change,
+                "contact {contact}: {diff:e} against a change of {change:e} at {h0} s"
+            );
+        }
+    }
+}
