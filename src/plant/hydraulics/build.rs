@@ -135,6 +135,7 @@ impl Network {
             faults: Default::default(),
             accumulator_valve_open: false,
             last_increment: State::zeros(),
+            chord: None,
         };
         net.x[super::QP] = 0.0;
         net.x[super::QR] = 0.0;

@@ -174,6 +174,18 @@ pub struct Network {
     /// step to step, so it starts closer to the answer than x itself).
     #[serde(default = "zero_state")]
     pub last_increment: State,
+    /// The factorised W = 1 − h J of the last step that formed one, and its
+    /// h: the next steps' chord iterations solve with it. Part of the state,
+    /// so that a run restored from a checkpoint goes on with the same bits.
+    #[serde(default)]
+    pub(super) chord: Option<Box<Chord>>,
+}
+
+/// A kept Newton matrix: W's factors and the step h it was formed for.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Chord {
+    pub(super) h: f64,
+    pub(super) factors: super::solve::Factors,
 }
 
 /// The predictor is used after a step that converged in at most this many

@@ -55,7 +55,11 @@ impl Default for SolverSettings {
     }
 }
 
-/// Why a hydraulic step failed.
+/// Chord iterations a step at most before a fresh Jacobian is formed: a kept
+/// W close to the step's converges in one, and where it takes more the
+/// state has moved far enough for a fresh one to pay.
+const CHORD_ITERATIONS: u64 = 2;
+
 impl Network {
     /// Advances the network by `dt_s` with the actuator motion and spool commands
     /// held.
@@ -77,12 +81,15 @@ impl Network {
         let iterations_before = self.newton_iterations;
         let mut start = x0 + self.last_increment;
         floor_pressures(&mut start);
-        let (x, converged) = match self.solve_backward_euler(&x0, &start, dt_s, m, u)? {
-            (x, true) => (x, true),
-            (_, false) => {
-                self.substepped_steps += 1;
-                self.substeps(&x0, dt_s, m, u, 1)?
-            }
+        let (x, converged) = match self.chord_iterations(&x0, &start, dt_s, m, u) {
+            Some(x) => (x, true),
+            None => match self.solve_backward_euler(&x0, &start, dt_s, m, u, true)? {
+                (x, true) => (x, true),
+                (_, false) => {
+                    self.substepped_steps += 1;
+                    self.substeps(&x0, dt_s, m, u, 1)?
+                }
+            },
         };
         if !converged {
             self.unconverged_steps += 1;
@@ -112,7 +119,7 @@ impl Network {
         let mut x = *x0;
         let mut all = true;
         for _ in 0..2 {
-            let (next, ok) = match self.solve_backward_euler(&x, &x, h, m, u)? {
+            let (next, ok) = match self.solve_backward_euler(&x, &x, h, m, u, false)? {
                 (next, true) => (next, true),
                 (next, false) if depth >= self.solver.max_substep_depth => (next, false),
                 (_, false) => self.substeps(&x, h, m, u, depth + 1)?,
@@ -123,10 +130,60 @@ impl Network {
         Ok((x, all))
     }
 
+    /// The backward-Euler step of `h` seconds from `x0` by chord iterations:
+    /// Newton's with the matrix W an earlier step formed (kept while the
+    /// state moves smoothly, it is close to this step's), so no Jacobian is
+    /// stamped and nothing is factorised. The end state where the scaled
+    /// residual falls below `residual_tolerance_pa` within
+    /// [`CHORD_ITERATIONS`]; `None` where there is no kept W for this `h`,
+    /// or the residual does not fall each iteration (a valve's kink, a
+    /// fault): a Newton solve with a fresh Jacobian decides then.
+    fn chord_iterations(
+        &mut self,
+        x0: &State,
+        start: &State,
+        h: f64,
+        m: &ActuatorMotion,
+        u: &[f64; 3],
+    ) -> Option<State> {
+        let chord = self.chord.as_ref().filter(|c| c.h == h)?;
+        let scale = self.solver.flow_scale_pa_per_m3_s;
+        let scaled_norm = |mut g: State| {
+            g[QP] *= scale;
+            g[QR] *= scale;
+            g.amax()
+        };
+        let mut x = *start;
+        let mut g = x - x0 - self.evaluate(&x, m, u, None) * h;
+        let mut norm = scaled_norm(g);
+        let mut iterations = 0;
+        let mut found = None;
+        while iterations < CHORD_ITERATIONS {
+            let dx = chord.factors.solve(&(-g));
+            let mut trial = x + dx;
+            floor_pressures(&mut trial);
+            let g_trial = trial - x0 - self.evaluate(&trial, m, u, None) * h;
+            let n_trial = scaled_norm(g_trial);
+            iterations += 1;
+            if n_trial < self.solver.residual_tolerance_pa {
+                found = Some(trial);
+                break;
+            }
+            // (a NaN residual is not smaller either)
+            if n_trial.partial_cmp(&norm) != Some(std::cmp::Ordering::Less) {
+                break;
+            }
+            (x, g, norm) = (trial, g_trial, n_trial);
+        }
+        self.newton_iterations += iterations;
+        found
+    }
+
     /// One backward-Euler step of `h` seconds from `x0` by Newton's method
     /// with a backtracking line search; the end state and whether it
     /// converged (the last update below `tolerance_pa`, or the residual at
-    /// the new point below `residual_tolerance_pa`).
+    /// the new point below `residual_tolerance_pa`). With `keep`, the last
+    /// W it factorised is kept for the next steps' chord iterations.
     fn solve_backward_euler(
         &mut self,
         x0: &State,
@@ -134,6 +191,7 @@ impl Network {
         h: f64,
         m: &ActuatorMotion,
         u: &[f64; 3],
+        keep: bool,
     ) -> Result<(State, bool), HydraulicError> {
         let x0 = *x0;
         let mut x = *start;
@@ -155,7 +213,15 @@ impl Network {
             for i in 0..N {
                 jac[(i, i)] += 1.0;
             }
-            let mut dx = super::super::solve::solve_step(&jac, &(-g)).ok_or(HydraulicError::Singular)?;
+            let factors = super::super::solve::factor(&jac);
+            let mut dx = factors
+                .as_ref()
+                .map(|f| f.solve(&(-g)))
+                .or_else(|| jac.lu().solve(&(-g)))
+                .ok_or(HydraulicError::Singular)?;
+            if keep {
+                self.chord = factors.map(|factors| Box::new(Chord { h, factors }));
+            }
             // Backtracking line search on the scaled residual: the PCV and check
             // valves are piecewise laws, where a full Newton step can cycle.
             let g_norm = scaled_norm(g);
@@ -199,5 +265,108 @@ impl Network {
             f = self.evaluate(&x, m, u, Some(&mut jac));
         }
         Ok((x, false))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use crate::sim::{SimOptions, Simulation};
+    use crate::vessel::{RegularConfig, VesselConfig};
+
+    /// All three circuits flowing with the vessel heaving and surging: the
+    /// plant, and the step's starting point (the network now, the predictor's
+    /// start, the actuator motion and spools the next step holds).
+    fn moving() -> (Simulation, State, State, ActuatorMotion, [f64; 3]) {
+        let scene = Scene::builtin(&VesselConfig::Regular(RegularConfig::reference())).expect("scene");
+        let opts = SimOptions {
+            dt_s: scene.params.simulation.dt_s,
+            tip_load_kg: 300.0,
+            platform_face_x_m: None,
+            contact_enabled: false,
+        };
+        let mut sim = Simulation::new(scene, nalgebra::Vector3::new(0.0, 0.0, 1.0), opts).expect("sim");
+        sim.u = [0.6, 0.6, 0.6];
+        for _ in 0..300 {
+            sim.step().expect("steps");
+        }
+        let x0 = sim.net.x;
+        let mut start = x0 + sim.net.last_increment;
+        floor_pressures(&mut start);
+        let m = sim.actuator_motion(&sim.mech.q, &sim.mech.qd);
+        let u = sim.spools();
+        (sim, x0, start, m, u)
+    }
+
+    /// The scaled residual of the backward-Euler equations at `x`.
+    fn residual(net: &Network, x0: &State, x: &State, h: f64, m: &ActuatorMotion, u: &[f64; 3]) -> f64 {
+        let mut g = x - x0 - net.evaluate(x, m, u, None) * h;
+        g[QP] *= net.solver.flow_scale_pa_per_m3_s;
+        g[QR] *= net.solver.flow_scale_pa_per_m3_s;
+        g.amax()
+    }
+
+    /// Chord iterations with the kept W solve the step's own equations: the
+    /// residual below the tolerance, and the state within the Newton
+    /// solver's update tolerance of a fresh Newton solve's.
+    #[test]
+    fn chord_iterations_land_on_the_backward_euler_solution() {
+        let (sim, x0, start, m, u) = moving();
+        let h = sim.options.dt_s;
+        assert!(
+            sim.net.chord.as_ref().is_some_and(|c| c.h == h),
+            "a kept W for the step"
+        );
+        let mut chord = sim.net.clone();
+        let before = chord.newton_iterations;
+        let x_chord = chord
+            .chord_iterations(&x0, &start, h, &m, &u)
+            .expect("the chord converges");
+        assert!(chord.newton_iterations - before <= CHORD_ITERATIONS);
+        let mut fresh = sim.net.clone();
+        fresh.chord = None;
+        let (x_fresh, ok) = fresh
+            .solve_backward_euler(&x0, &start, h, &m, &u, false)
+            .expect("solves");
+        assert!(ok);
+        let tol = sim.net.solver.residual_tolerance_pa;
+        assert!(residual(&sim.net, &x0, &x_chord, h, &m, &u) < tol);
+        let mut d = x_chord - x_fresh;
+        d[QP] *= sim.net.solver.flow_scale_pa_per_m3_s;
+        d[QR] *= sim.net.solver.flow_scale_pa_per_m3_s;
+        assert!(d.amax() < sim.net.solver.tolerance_pa, "{} Pa apart", d.amax());
+        // a kept W for another step size is not used
+        assert!(chord.clone().chord_iterations(&x0, &start, h / 2.0, &m, &u).is_none());
+    }
+
+    /// A kept W far from the step's (here the identity, as if the network
+    /// had no stiffness) makes the residual grow: the chord gives up, and the
+    /// step is solved with a fresh Jacobian, to the same bits as a step with
+    /// no kept W, whose W it then keeps.
+    #[test]
+    fn a_kept_matrix_far_from_the_steps_is_given_up_for_a_fresh_one() {
+        let (sim, x0, start, m, u) = moving();
+        let h = sim.options.dt_s;
+        let mut net = sim.net.clone();
+        let identity = super::super::super::solve::factor(&Jac::identity()).expect("regular");
+        net.chord = Some(Box::new(Chord { h, factors: identity }));
+        assert!(net.clone().chord_iterations(&x0, &start, h, &m, &u).is_none());
+        let mut fresh = sim.net.clone();
+        fresh.chord = None;
+        net.step(h, &m, &u).expect("steps");
+        fresh.step(h, &m, &u).expect("steps");
+        assert_eq!(net.unconverged_steps, sim.net.unconverged_steps);
+        assert!(net
+            .x
+            .iter()
+            .zip(fresh.x.iter())
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        let kept = net.chord.as_ref().expect("a fresh W kept");
+        let probe = State::from_fn(|i, _| 1.0 + i as f64);
+        assert!(
+            (kept.factors.solve(&probe) - probe).amax() > 1e-3,
+            "the identity was replaced"
+        );
     }
 }

@@ -10,6 +10,7 @@
 //! where a block or the border is singular the dense LU decides instead.
 
 use super::network::{Jac, State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES};
+use nalgebra::{SMatrix, SVector};
 
 /// The power-unit states, which every circuit may couple to.
 pub const BORDER: [usize; 6] = [P1, P2, QP, R, QR, ACC];
@@ -17,16 +18,12 @@ const NB: usize = BORDER.len();
 // the border and the three circuits are every state, once
 const _: () = assert!(NB + SLEW_NODES.len() + LUFF_NODES.len() + TELE_NODES.len() == N);
 
-/// Solves `w x = rhs`; `None` if `w` is singular.
-pub fn solve_step(w: &Jac, rhs: &State) -> Option<State> {
-    // (a non-finite matrix, from non-finite parameters scaling whole rows,
-    // has no structure to check: its solution is non-finite and the step's
-    // guard reports it)
-    debug_assert!(
-        circuits_uncoupled(w) || w.iter().any(|v| !v.is_finite()),
-        "an element couples two circuits directly: the block solve would be wrong"
-    );
-    solve_bordered(w, rhs).or_else(|| w.lu().solve(rhs))
+/// Solves `w x = rhs` as a Newton iteration does: by the block factors, or
+/// by the dense LU where a block or the border is singular; `None` if `w`
+/// is singular.
+#[cfg(test)]
+fn solve_step(w: &Jac, rhs: &State) -> Option<State> {
+    factor(w).map(|f| f.solve(rhs)).or_else(|| w.lu().solve(rhs))
 }
 
 /// Whether `w` has no entry between two different circuits (the structure
@@ -42,10 +39,11 @@ pub fn circuits_uncoupled(w: &Jac) -> bool {
     })
 }
 
-/// Solves `a x = b` for the `M` columns of `b` by Gaussian elimination with
-/// partial pivoting (small fixed sizes, on the stack); `None` where a pivot
-/// is zero.
-fn gauss<const B: usize, const M: usize>(mut a: [[f64; B]; B], mut b: [[f64; M]; B]) -> Option<[[f64; M]; B]> {
+/// The inverse of a small matrix by Gaussian elimination with partial
+/// pivoting (on the stack); `None` where a pivot is zero or not finite.
+fn inverse<const B: usize>(m: SMatrix<f64, B, B>) -> Option<SMatrix<f64, B, B>> {
+    let mut a: [[f64; B]; B] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+    let mut b: [[f64; B]; B] = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }));
     for k in 0..B {
         let p = (k..B).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
         if a[p][k] == 0.0 || !a[p][k].is_finite() {
@@ -61,13 +59,13 @@ fn gauss<const B: usize, const M: usize>(mut a: [[f64; B]; B], mut b: [[f64; M];
             for j in k + 1..B {
                 a[i][j] -= l * a[k][j];
             }
-            for j in 0..M {
+            for j in 0..B {
                 b[i][j] -= l * b[k][j];
             }
         }
     }
     for k in (0..B).rev() {
-        for j in 0..M {
+        for j in 0..B {
             let mut v = b[k][j];
             for i in k + 1..B {
                 v -= a[k][i] * b[i][j];
@@ -75,81 +73,102 @@ fn gauss<const B: usize, const M: usize>(mut a: [[f64; B]; B], mut b: [[f64; M];
             b[k][j] = v / a[k][k];
         }
     }
-    Some(b)
+    Some(SMatrix::from_fn(|i, j| b[i][j]))
 }
 
-/// One circuit block eliminated: A⁻¹ [C g], its solutions for the border
-/// columns (the first `NB`) and for the right-hand side (the last).
-struct Eliminated<const B: usize> {
-    idx: [usize; B],
-    zy: [[f64; NB + 1]; B],
+/// One circuit block of W, eliminated: A⁻¹, Z = A⁻¹ C (its solutions for
+/// the border columns) and D (the border rows' entries in its columns).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Block<const B: usize> {
+    inv: SMatrix<f64, B, B>,
+    z: SMatrix<f64, B, NB>,
+    d: SMatrix<f64, NB, B>,
 }
 
-/// Eliminates one circuit block: folds −D A⁻¹ C into the border matrix `s`
-/// and −D A⁻¹ g into the border right-hand side (its last column).
-fn eliminate<const B: usize>(
-    w: &Jac,
-    rhs: &State,
-    idx: [usize; B],
-    s: &mut [[f64; NB + 1]; NB],
-) -> Option<Eliminated<B>> {
-    let a: [[f64; B]; B] = std::array::from_fn(|i| std::array::from_fn(|j| w[(idx[i], idx[j])]));
-    let cg: [[f64; NB + 1]; B] =
-        std::array::from_fn(|i| std::array::from_fn(|j| if j < NB { w[(idx[i], BORDER[j])] } else { rhs[idx[i]] }));
-    let zy = gauss(a, cg)?;
-    for (r, row) in s.iter_mut().enumerate() {
-        for (k, &col) in idx.iter().enumerate() {
-            let d = w[(BORDER[r], col)];
-            if d != 0.0 {
-                for (j, v) in row.iter_mut().enumerate() {
-                    *v -= d * zy[k][j];
-                }
-            }
-        }
+impl<const B: usize> Block<B> {
+    fn new(w: &Jac, idx: [usize; B]) -> Option<Self> {
+        let inv = inverse(SMatrix::<f64, B, B>::from_fn(|i, j| w[(idx[i], idx[j])]))?;
+        let c = SMatrix::<f64, B, NB>::from_fn(|i, j| w[(idx[i], BORDER[j])]);
+        let d = SMatrix::<f64, NB, B>::from_fn(|i, j| w[(BORDER[i], idx[j])]);
+        Some(Self { inv, z: inv * c, d })
     }
-    Some(Eliminated { idx, zy })
-}
 
-impl<const B: usize> Eliminated<B> {
+    /// A⁻¹ g for the block's part of `rhs`.
+    fn solve(&self, idx: [usize; B], rhs: &State) -> SVector<f64, B> {
+        self.inv * SVector::<f64, B>::from_fn(|i, _| rhs[idx[i]])
+    }
+
     /// Back-substitution: x_block = y − Z x_border.
-    fn write(&self, xb: &[f64; NB], x: &mut State) {
-        for (i, &k) in self.idx.iter().enumerate() {
-            let row = &self.zy[i];
-            let mut v = row[NB];
-            for j in 0..NB {
-                v -= row[j] * xb[j];
-            }
-            x[k] = v;
+    fn write(&self, idx: [usize; B], y: &SVector<f64, B>, xb: &SVector<f64, NB>, x: &mut State) {
+        let xk = y - self.z * xb;
+        for (i, &k) in idx.iter().enumerate() {
+            x[k] = xk[i];
         }
     }
 }
 
-/// The block solve; `None` where a block or the border is singular.
-fn solve_bordered(w: &Jac, rhs: &State) -> Option<State> {
-    // the border's matrix and right-hand side, side by side
-    let mut s: [[f64; NB + 1]; NB] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            if j < NB {
-                w[(BORDER[i], BORDER[j])]
-            } else {
-                rhs[BORDER[i]]
-            }
-        })
-    });
-    let slew = eliminate(w, rhs, SLEW_NODES, &mut s)?;
-    let luff = eliminate(w, rhs, LUFF_NODES, &mut s)?;
-    let tele = eliminate(w, rhs, TELE_NODES, &mut s)?;
-    let a: [[f64; NB]; NB] = std::array::from_fn(|i| std::array::from_fn(|j| s[i][j]));
-    let b: [[f64; 1]; NB] = std::array::from_fn(|i| [s[i][NB]]);
-    let xb: [f64; NB] = gauss(a, b)?.map(|r| r[0]);
-    let mut x = State::zeros();
-    for (i, &k) in BORDER.iter().enumerate() {
-        x[k] = xb[i];
+/// W factorised by block elimination: the three circuit blocks and the
+/// border's Schur complement S = W_bb − Σ D A⁻¹ C, each inverted. A solve
+/// with it is a few small matrix-vector products, so a Newton iteration that keeps
+/// an earlier step's W (a chord iteration) costs no factorisation.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Factors {
+    slew: Block<3>,
+    luff: Block<5>,
+    tele: Block<5>,
+    /// S⁻¹.
+    border: SMatrix<f64, NB, NB>,
+}
+
+/// W's block factorisation; `None` where a block or the border is singular
+/// (the dense LU decides then).
+pub fn factor(w: &Jac) -> Option<Factors> {
+    // (a non-finite matrix, from non-finite parameters scaling whole rows,
+    // has no structure to check: its solution is non-finite and the step's
+    // guard reports it)
+    debug_assert!(
+        circuits_uncoupled(w) || w.iter().any(|v| !v.is_finite()),
+        "an element couples two circuits directly: the block solve would be wrong"
+    );
+    let slew = Block::new(w, SLEW_NODES)?;
+    let luff = Block::new(w, LUFF_NODES)?;
+    let tele = Block::new(w, TELE_NODES)?;
+    let s = SMatrix::<f64, NB, NB>::from_fn(|i, j| w[(BORDER[i], BORDER[j])])
+        - slew.d * slew.z
+        - luff.d * luff.z
+        - tele.d * tele.z;
+    let border = inverse(s)?;
+    Some(Factors {
+        slew,
+        luff,
+        tele,
+        border,
+    })
+}
+
+impl Factors {
+    /// x with W x = `rhs`.
+    pub fn solve(&self, rhs: &State) -> State {
+        let ys = self.slew.solve(SLEW_NODES, rhs);
+        let yl = self.luff.solve(LUFF_NODES, rhs);
+        let yt = self.tele.solve(TELE_NODES, rhs);
+        let rb =
+            SVector::<f64, NB>::from_fn(|i, _| rhs[BORDER[i]]) - self.slew.d * ys - self.luff.d * yl - self.tele.d * yt;
+        let xb = self.border * rb;
+        let mut x = State::zeros();
+        for (i, &k) in BORDER.iter().enumerate() {
+            x[k] = xb[i];
+        }
+        self.slew.write(SLEW_NODES, &ys, &xb, &mut x);
+        self.luff.write(LUFF_NODES, &yl, &xb, &mut x);
+        self.tele.write(TELE_NODES, &yt, &xb, &mut x);
+        x
     }
-    slew.write(&xb, &mut x);
-    luff.write(&xb, &mut x);
-    tele.write(&xb, &mut x);
-    Some(x)
+}
+
+#[cfg(test)]
+fn solve_bordered(w: &Jac, rhs: &State) -> Option<State> {
+    factor(w).map(|f| f.solve(rhs))
 }
 
 #[cfg(test)]

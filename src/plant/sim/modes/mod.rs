@@ -152,8 +152,21 @@ fn eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
             }
         }
     }
-    b.complex_eigenvalues().iter().copied().collect()
+    // nalgebra's own `complex_eigenvalues` iterates without a bound, and its
+    // shifted QR can cycle on a matrix of this kind without converging (seen
+    // on a sampled telescope loop): a bounded Schur decomposition, then the
+    // transpose's (the same eigenvalues by another path) where it does not
+    // converge
+    let max_iterations = SCHUR_ITERATIONS_PER_STATE * n.max(1);
+    let schur = nalgebra::Schur::try_new(b.clone(), f64::EPSILON, max_iterations)
+        .or_else(|| nalgebra::Schur::try_new(b.transpose(), f64::EPSILON, max_iterations));
+    // (neither converging: no eigenvalues, so no modes, rather than a hang)
+    schur.map_or_else(Vec::new, |s| s.complex_eigenvalues().iter().copied().collect())
 }
+
+/// Shifted-QR iterations a state at most (a converging decomposition takes
+/// two or three a state).
+const SCHUR_ITERATIONS_PER_STATE: usize = 100;
 
 fn mode(s: Complex<f64>, part: &'static str) -> LoopMode {
     LoopMode {
