@@ -41,6 +41,16 @@ pub struct SolverSettings {
     pub divergence_bound_pa: f64,
 }
 
+impl SolverSettings {
+    /// The largest entry of a residual or an update with its flows scaled by
+    /// `flow_scale_pa_per_m3_s`, so that flows and pressures share one norm, Pa.
+    pub fn scaled_norm(&self, mut g: State) -> f64 {
+        g[QP] *= self.flow_scale_pa_per_m3_s;
+        g[QR] *= self.flow_scale_pa_per_m3_s;
+        g.amax()
+    }
+}
+
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
@@ -147,12 +157,7 @@ impl Network {
         u: &[f64; 3],
     ) -> Option<State> {
         let chord = self.chord.as_ref().filter(|c| c.h == h)?;
-        let scale = self.solver.flow_scale_pa_per_m3_s;
-        let scaled_norm = |mut g: State| {
-            g[QP] *= scale;
-            g[QR] *= scale;
-            g.amax()
-        };
+        let scaled_norm = |g: State| self.solver.scaled_norm(g);
         let mut x = *start;
         let mut g = x - x0 - self.evaluate(&x, m, u, None) * h;
         let mut norm = scaled_norm(g);
@@ -199,11 +204,7 @@ impl Network {
         let residual = |x: &State, f: &State| x - x0 - f * h;
         let cfg = self.solver;
         let scale = cfg.flow_scale_pa_per_m3_s;
-        let scaled_norm = |mut g: State| {
-            g[QP] *= scale;
-            g[QR] *= scale;
-            g.amax()
-        };
+        let scaled_norm = |g: State| cfg.scaled_norm(g);
         let mut jac = Jac::zeros();
         let mut f = self.evaluate(&x, m, u, Some(&mut jac));
         for _ in 0..cfg.max_iterations {
@@ -214,11 +215,8 @@ impl Network {
                 jac[(i, i)] += 1.0;
             }
             let factors = super::super::solve::factor(&jac);
-            let mut dx = factors
-                .as_ref()
-                .map(|f| f.solve(&(-g)))
-                .or_else(|| jac.lu().solve(&(-g)))
-                .ok_or(HydraulicError::Singular)?;
+            let mut dx =
+                super::super::solve::solve_step(&jac, factors.as_ref(), &(-g)).ok_or(HydraulicError::Singular)?;
             if keep {
                 self.chord = factors.map(|factors| Box::new(Chord { h, factors }));
             }
@@ -301,10 +299,7 @@ mod tests {
 
     /// The scaled residual of the backward-Euler equations at `x`.
     fn residual(net: &Network, x0: &State, x: &State, h: f64, m: &ActuatorMotion, u: &[f64; 3]) -> f64 {
-        let mut g = x - x0 - net.evaluate(x, m, u, None) * h;
-        g[QP] *= net.solver.flow_scale_pa_per_m3_s;
-        g[QR] *= net.solver.flow_scale_pa_per_m3_s;
-        g.amax()
+        net.solver.scaled_norm(x - x0 - net.evaluate(x, m, u, None) * h)
     }
 
     /// Chord iterations with the kept W solve the step's own equations: the
@@ -332,10 +327,8 @@ mod tests {
         assert!(ok);
         let tol = sim.net.solver.residual_tolerance_pa;
         assert!(residual(&sim.net, &x0, &x_chord, h, &m, &u) < tol);
-        let mut d = x_chord - x_fresh;
-        d[QP] *= sim.net.solver.flow_scale_pa_per_m3_s;
-        d[QR] *= sim.net.solver.flow_scale_pa_per_m3_s;
-        assert!(d.amax() < sim.net.solver.tolerance_pa, "{} Pa apart", d.amax());
+        let apart = sim.net.solver.scaled_norm(x_chord - x_fresh);
+        assert!(apart < sim.net.solver.tolerance_pa, "{apart} Pa apart");
         // a kept W for another step size is not used
         assert!(chord.clone().chord_iterations(&x0, &start, h / 2.0, &m, &u).is_none());
     }

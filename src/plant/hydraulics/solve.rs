@@ -18,12 +18,11 @@ const NB: usize = BORDER.len();
 // the border and the three circuits are every state, once
 const _: () = assert!(NB + SLEW_NODES.len() + LUFF_NODES.len() + TELE_NODES.len() == N);
 
-/// Solves `w x = rhs` as a Newton iteration does: by the block factors, or
-/// by the dense LU where a block or the border is singular; `None` if `w`
-/// is singular.
-#[cfg(test)]
-fn solve_step(w: &Jac, rhs: &State) -> Option<State> {
-    factor(w).map(|f| f.solve(rhs)).or_else(|| w.lu().solve(rhs))
+/// Solves `w x = rhs` by `factors`, W's block factors ([`factor`]), or by
+/// the dense LU where there are none (a block or the border is singular);
+/// `None` if `w` is singular.
+pub fn solve_step(w: &Jac, factors: Option<&Factors>, rhs: &State) -> Option<State> {
+    factors.map(|f| f.solve(rhs)).or_else(|| w.lu().solve(rhs))
 }
 
 /// Whether `w` has no entry between two different circuits (the structure
@@ -167,11 +166,6 @@ impl Factors {
 }
 
 #[cfg(test)]
-fn solve_bordered(w: &Jac, rhs: &State) -> Option<State> {
-    factor(w).map(|f| f.solve(rhs))
-}
-
-#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -209,7 +203,7 @@ mod tests {
             assert!(circuits_uncoupled(&w));
             let rhs = State::from_fn(|i, _| (i as f64 - 9.0) * 1e4);
             let dense = w.lu().solve(&rhs).expect("regular");
-            let block = solve_bordered(&w, &rhs).expect("regular");
+            let block = factor(&w).expect("regular").solve(&rhs);
             let err = (block - dense).amax() / dense.amax();
             assert!(err < 1e-12, "relative difference {err:e}");
             // and it solves the system
@@ -238,8 +232,8 @@ mod tests {
             w[(BORDER[k], i)] = 1.0;
         }
         let rhs = State::from_fn(|i, _| 1.0 + i as f64);
-        assert!(solve_bordered(&w, &rhs).is_none());
-        let x = solve_step(&w, &rhs).expect("regular");
+        assert!(factor(&w).is_none());
+        let x = solve_step(&w, factor(&w).as_ref(), &rhs).expect("regular");
         assert!((w * x - rhs).amax() < 1e-12);
     }
 }

@@ -7,6 +7,7 @@ use crate::dynamics::{Cholesky3, SingularMassMatrix};
 use crate::integrator::{rk4_step, MechState};
 use crate::kinematics::{Frames, JointVector};
 use crate::model::TELESCOPE;
+use crate::scene::Scene;
 use crate::vessel::VesselState;
 use nalgebra::{Matrix3, Point3, Vector3};
 use std::borrow::Cow;
@@ -28,20 +29,19 @@ pub(super) struct Pose {
 }
 
 impl Pose {
-    /// A pose at no joint values (NaN): never taken for one.
-    pub fn placeholder() -> Self {
+    /// The geometry of `scene`'s chain at joint values `q`.
+    pub fn at(scene: &Scene, q: &JointVector) -> Self {
+        let chain = scene.dynamics.chain();
+        let frames = chain.frames(q);
+        let (tip_in_base, jac) = chain.tip_jacobian(&frames);
+        let (s, t) = scene.actuators.positions_and_transmission_in(&frames, q);
         Self {
-            q: JointVector::repeat(f64::NAN),
-            frames: Frames {
-                parent_from_body: [Matrix3::zeros(); crate::model::NDOF],
-                origin_in_parent: [Vector3::zeros(); crate::model::NDOF],
-                base_from_body: [Matrix3::zeros(); crate::model::NDOF],
-                origin_in_base: [Vector3::zeros(); crate::model::NDOF],
-            },
-            tip_in_base: Point3::origin(),
-            jac: Matrix3::zeros(),
-            actuators: Vector3::zeros(),
-            transmission: Vector3::zeros(),
+            q: *q,
+            frames,
+            tip_in_base,
+            jac,
+            actuators: s,
+            transmission: t,
         }
     }
 }
@@ -53,22 +53,6 @@ fn same_bits(a: &JointVector, b: &JointVector) -> bool {
 }
 
 impl Simulation {
-    /// The geometry at joint values `q`.
-    pub(super) fn pose_fresh(&self, q: &JointVector) -> Pose {
-        let chain = self.scene.dynamics.chain();
-        let frames = chain.frames(q);
-        let (tip_in_base, jac) = chain.tip_jacobian(&frames);
-        let (s, t) = self.scene.actuators.positions_and_transmission_in(&frames, q);
-        Pose {
-            q: *q,
-            frames,
-            tip_in_base,
-            jac,
-            actuators: s,
-            transmission: t,
-        }
-    }
-
     /// The geometry at `q`: the one kept for the state now where `q` is its
     /// joint values (the sample, the sensors and the next step all read it),
     /// computed otherwise.
@@ -76,14 +60,14 @@ impl Simulation {
         if same_bits(&self.pose_now.q, q) {
             Cow::Borrowed(&self.pose_now)
         } else {
-            Cow::Owned(self.pose_fresh(q))
+            Cow::Owned(Pose::at(&self.scene, q))
         }
     }
 
     /// Keeps the geometry of the joint values now.
     pub(super) fn refresh_pose(&mut self) {
         if !same_bits(&self.pose_now.q, &self.mech.q) {
-            self.pose_now = self.pose_fresh(&self.mech.q);
+            self.pose_now = Pose::at(&self.scene, &self.mech.q);
         }
     }
 
@@ -112,7 +96,7 @@ impl Simulation {
         stages: &[(f64, VesselState); 3],
     ) -> Result<MechState, SimError> {
         let mid = mech.q + mech.qd * (0.5 * h);
-        let pose = self.pose_fresh(&mid);
+        let pose = Pose::at(&self.scene, &mid);
         let mass = self.scene.dynamics.factored_mass_in(&pose.frames).ok_or_else(|| {
             self.diverged(
                 SingularMassMatrix {
@@ -182,7 +166,6 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
     use crate::sim::SimOptions;
     use crate::vessel::{RegularConfig, VesselConfig};
 

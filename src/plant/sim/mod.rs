@@ -182,6 +182,7 @@ impl Simulation {
         };
         let vessel_now = scene.vessel.state(0.0);
         let cylinder_mass_min_kg = scene.cylinder_masses_min_kg();
+        let pose_now = mechanics::Pose::at(&scene, &q0);
         let mut sim = Self {
             scene,
             net,
@@ -201,9 +202,8 @@ impl Simulation {
             sea: SeaScale::ONE,
             fade: None,
             cylinder_mass_min_kg,
-            pose_now: mechanics::Pose::placeholder(),
+            pose_now,
         };
-        sim.pose_now = sim.pose_fresh(&q0);
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
         let zero = JointVector::zeros();
