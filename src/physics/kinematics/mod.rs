@@ -18,6 +18,38 @@ use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 /// Joint vector: slew (rad), luff (rad), telescope (m).
 pub type JointVector = Vector3<f64>;
 
+/// The geometry of one pose that the forces and a control cycle read, from
+/// one set of frames: the tip in the base frame {0} (m) with its Jacobian
+/// ∂tip/∂q, the actuators' positions S (motor rad, cylinder lengths m) and the
+/// diagonal of T = ∂S/∂q.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointGeometry {
+    pub tip_in_base: Point3<f64>,
+    pub tip_jacobian: Matrix3<f64>,
+    pub actuator_positions: Vector3<f64>,
+    pub transmission: Vector3<f64>,
+}
+
+impl JointGeometry {
+    /// The geometry at joint values `q`.
+    pub fn at(chain: &Chain, actuators: &ActuatorMap, q: &JointVector) -> Self {
+        Self::in_frames(chain, actuators, &chain.frames(q), q)
+    }
+
+    /// The geometry at joint values `q` whose frames are computed
+    /// (`frames` = `chain.frames(q)`).
+    pub fn in_frames(chain: &Chain, actuators: &ActuatorMap, frames: &Frames, q: &JointVector) -> Self {
+        let (tip_in_base, tip_jacobian) = chain.tip_jacobian(frames);
+        let (actuator_positions, transmission) = actuators.positions_and_transmission_in(frames, q);
+        Self {
+            tip_in_base,
+            tip_jacobian,
+            actuator_positions,
+            transmission,
+        }
+    }
+}
+
 /// `world_from_link` for every link of the model, given the vessel's pose in the
 /// world and the joint values.
 pub fn link_poses_in_world(model: &Model, world_from_vessel: &Isometry3<f64>, q: &JointVector) -> Vec<Isometry3<f64>> {

@@ -12,7 +12,9 @@
 //! hydraulics' lag), an integral term, and dead-band compensation.
 
 use super::params::PresetParams;
-use crate::kinematics::{inverse_kinematics_and_jacobian_near, tip_jacobian_in_base, ActuatorMap, JointVector};
+use crate::kinematics::{
+    inverse_kinematics_and_jacobian_near, tip_jacobian_in_base, ActuatorMap, JointGeometry, JointVector,
+};
 use crate::model::{Model, NDOF};
 use crate::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
@@ -29,6 +31,8 @@ pub struct LoopInput<'a> {
     pub vessel: &'a VesselState,
     pub q: &'a JointVector,
     pub qd: &'a JointVector,
+    /// The geometry at `q`.
+    pub geometry: &'a JointGeometry,
     /// Each actuator's measured load pressure, Pa.
     pub load_pressure_pa: [f64; 3],
     /// Margin kept from each joint limit when the target is out of reach (rad or m).
@@ -155,7 +159,8 @@ impl AmcLoop {
             Ok((q, jac)) => (q, jac, false),
             Err(_) => (self.desired.q, tip_jacobian_in_base(inp.model, &self.desired.q).1, true),
         };
-        let mut qd_d = jac.lu().solve(&v_d).unwrap_or_else(JointVector::zeros);
+        // the 3 × 3 inverse in closed form (a singular Jacobian: no rate)
+        let mut qd_d = jac.try_inverse().map_or_else(JointVector::zeros, |inv| inv * v_d);
         let lim = &inp.model.limits;
         for k in 0..NDOF {
             if !(lim.lower[k].is_finite() && lim.upper[k].is_finite()) {
@@ -214,7 +219,7 @@ impl AmcLoop {
         let act = inp.actuators;
         let (s_d, t_d) = act.positions_and_transmission(&desired.q);
         let sd_d = t_d.component_mul(&desired.qd);
-        let (s, t) = act.positions_and_transmission(inp.q);
+        let (s, t) = (inp.geometry.actuator_positions, inp.geometry.transmission);
         let sd = t.component_mul(inp.qd);
         // desired actuator acceleration by differencing (for the feedforward lead)
         if let Some(prev) = self.prev_sd_d {

@@ -18,7 +18,7 @@ pub use alarms::{Alarm, Alarms};
 pub use mru::{Mru, MruConfig};
 pub use params::{ActuatorGains, AlarmParams, ControlParams, PresetParams};
 
-use crate::kinematics::{tip_jacobian_in_base, ActuatorMap, JointVector};
+use crate::kinematics::{ActuatorMap, JointGeometry, JointVector};
 use crate::model::Model;
 use crate::vessel::VesselState;
 use amc::{AmcLoop, LoopInput};
@@ -102,6 +102,10 @@ pub struct Measurements {
     /// Joint encoders (rad, rad, m) and their rates.
     pub q: JointVector,
     pub qd: JointVector,
+    /// The encoders' forward kinematics (the tip in the vessel frame, its
+    /// Jacobian, the actuators' positions and transmissions), computed once
+    /// a cycle for every function that reads them.
+    pub geometry: JointGeometry,
     /// The vessel's motion as the MRU reports it.
     pub vessel: VesselState,
     /// Bumper force, N (≥ 0): the load cell, or the bumper's deflection once
@@ -268,15 +272,15 @@ impl Controller {
 
     /// Asks for a mode. Bumper mode needs the tip in contact or within the set
     /// distance of the platform face; a refusal says why and changes nothing.
-    pub fn request_mode(&mut self, mode: Mode, m: &Measurements, model: &Model) -> Result<(), ModeRefusal> {
+    pub fn request_mode(&mut self, mode: Mode, m: &Measurements) -> Result<(), ModeRefusal> {
         if mode == self.mode {
             return Ok(());
         }
         if self.hold != Hold::None {
             return Err(ModeRefusal::SafetyHold);
         }
-        let tip = tip_in_world(model, m);
-        let tip_base = crate::kinematics::tip_in_base(model, &m.q);
+        let tip = tip_in_world(m);
+        let tip_base = m.geometry.tip_in_base;
         // the compensation fades in, unless the platform already holds the tip
         // (then the vessel would push the bumper meanwhile) or AMC already runs
         let soft = if self.amc.is_some() || m.contact_force_n > 0.0 {
@@ -358,6 +362,7 @@ impl Controller {
                     vessel: &m.vessel,
                     q: &m.q,
                     qd: &m.qd,
+                    geometry: &m.geometry,
                     load_pressure_pa: m.load_pressure_pa,
                     limit_margin: 2.0 * p.alarms.end_stop_margin,
                     t_s: m.t_s,
@@ -371,7 +376,7 @@ impl Controller {
                 if mode == Mode::Bumper {
                     v_op.x = 0.0; // along x the force loop has the say
                     if let Some(f) = self.force.as_mut() {
-                        let tip_rate = tip_velocity_in_world(model, m);
+                        let tip_rate = tip_velocity_in_world(m);
                         f.update(
                             m.contact_force_n,
                             tip_rate.x,
@@ -405,13 +410,13 @@ impl Controller {
 }
 
 /// The tip's world position as the controller estimates it (MRU pose, encoders), m.
-pub fn tip_in_world(model: &Model, m: &Measurements) -> Point3<f64> {
-    m.vessel.world_from_vessel * crate::kinematics::tip_in_base(model, &m.q)
+pub fn tip_in_world(m: &Measurements) -> Point3<f64> {
+    m.vessel.world_from_vessel * m.geometry.tip_in_base
 }
 
 /// The tip's world velocity as the controller estimates it, m/s.
-pub fn tip_velocity_in_world(model: &Model, m: &Measurements) -> Vector3<f64> {
-    let (tip, jac) = tip_jacobian_in_base(model, &m.q);
+pub fn tip_velocity_in_world(m: &Measurements) -> Vector3<f64> {
+    let (tip, jac) = (m.geometry.tip_in_base, m.geometry.tip_jacobian);
     let pose = m.vessel.world_from_vessel;
     let r = pose.rotation * tip.coords;
     m.vessel.velocity_in_world + m.vessel.angular_velocity_in_world.cross(&r) + pose.rotation * (jac * m.qd)

@@ -5,11 +5,10 @@
 use super::{SimError, Simulation};
 use crate::dynamics::{Cholesky3, SingularMassMatrix};
 use crate::integrator::{rk4_step, MechState};
-use crate::kinematics::{Frames, JointVector};
+use crate::kinematics::{Frames, JointGeometry, JointVector};
 use crate::model::TELESCOPE;
 use crate::scene::Scene;
 use crate::vessel::VesselState;
-use nalgebra::{Matrix3, Point3, Vector3};
 use std::borrow::Cow;
 
 /// The chain's geometry at one pose: its frames, the tip and its Jacobian,
@@ -19,13 +18,7 @@ pub(super) struct Pose {
     /// The joint values the pose is at.
     pub q: JointVector,
     pub frames: Frames,
-    /// The tip in the base frame, m, and its Jacobian ∂tip/∂q.
-    pub tip_in_base: Point3<f64>,
-    pub jac: Matrix3<f64>,
-    /// The actuators' positions (motor rad, cylinder lengths m) and the
-    /// diagonal of T = ∂S/∂q.
-    pub actuators: Vector3<f64>,
-    pub transmission: Vector3<f64>,
+    pub geometry: JointGeometry,
 }
 
 impl Pose {
@@ -33,15 +26,11 @@ impl Pose {
     pub fn at(scene: &Scene, q: &JointVector) -> Self {
         let chain = scene.dynamics.chain();
         let frames = chain.frames(q);
-        let (tip_in_base, jac) = chain.tip_jacobian(&frames);
-        let (s, t) = scene.actuators.positions_and_transmission_in(&frames, q);
+        let geometry = JointGeometry::in_frames(chain, &scene.actuators, &frames, q);
         Self {
             q: *q,
             frames,
-            tip_in_base,
-            jac,
-            actuators: s,
-            transmission: t,
+            geometry,
         }
     }
 }
@@ -93,7 +82,7 @@ impl Simulation {
         mech: &MechState,
         t0: f64,
         h: f64,
-        stages: &[(f64, VesselState); 3],
+        stages: &[(f64, &VesselState); 3],
     ) -> Result<MechState, SimError> {
         let mid = mech.q + mech.qd * (0.5 * h);
         let pose = Pose::at(&self.scene, &mid);
@@ -111,9 +100,13 @@ impl Simulation {
         let mut bias_mid = JointVector::zeros();
         let mut stage = 0;
         let next = rk4_step(mech, t0, h, |t, q, qd| {
+            let between;
             let v = match stages.iter().find(|(ts, _)| *ts == t) {
-                Some((_, v)) => *v,
-                None => self.vessel_at(t),
+                Some((_, v)) => v,
+                None => {
+                    between = self.vessel_at(t);
+                    &between
+                }
             };
             let bias = match stage {
                 0 => {
@@ -128,7 +121,7 @@ impl Simulation {
                 _ => bias_mid * 2.0 - bias_start,
             };
             stage += 1;
-            Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, &v, q, qd))
+            Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, v, q, qd))
         });
         next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
     }
@@ -146,10 +139,11 @@ impl Simulation {
         qd: &JointVector,
     ) -> JointVector {
         let dq = q - pose.q;
-        let s = pose.actuators + pose.transmission.component_mul(&dq);
-        let tip = pose.tip_in_base + pose.jac * dq;
-        let tau = self.actuator_joint_forces_at(&s, &pose.transmission, qd)
-            + self.external_joint_forces_with(v, (tip, pose.jac), qd);
+        let g = &pose.geometry;
+        let s = g.actuator_positions + g.transmission.component_mul(&dq);
+        let tip = g.tip_in_base + g.tip_jacobian * dq;
+        let tau = self.actuator_joint_forces_at(&s, &g.transmission, qd)
+            + self.external_joint_forces_with(v, (tip, g.tip_jacobian), qd);
         let free = mass.solve(&(tau - bias));
         if !self.faults.telescope_locked {
             return free;
@@ -203,11 +197,8 @@ mod tests {
     /// (rad/s, m/s) and in q (rad, m), and how much the exact step changes q̇.
     fn difference(sim: &Simulation, h: f64) -> (f64, f64, f64) {
         let t0 = sim.t_s;
-        let stages = [
-            (t0, sim.vessel_at(t0)),
-            (t0 + h / 2.0, sim.vessel_at(t0 + h / 2.0)),
-            (t0 + h, sim.vessel_at(t0 + h)),
-        ];
+        let v = [t0, t0 + h / 2.0, t0 + h].map(|t| sim.vessel_at(t));
+        let stages = [(t0, &v[0]), (t0 + h / 2.0, &v[1]), (t0 + h, &v[2])];
         let held = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
         let exact = rk4_step(&sim.mech, t0, h, |t, q, qd| sim.joint_accel(&sim.vessel_at(t), q, qd)).expect("rk4");
         (

@@ -34,7 +34,7 @@ use crate::contact::ContactForce;
 use crate::dynamics::SingularMassMatrix;
 use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
 use crate::integrator::MechState;
-use crate::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointVector};
+use crate::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointGeometry, JointVector};
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::scene::Scene;
 use crate::units::pa_to_bar;
@@ -228,10 +228,10 @@ impl Simulation {
 
     /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
     fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
-        let pose = self.pose_at(q);
+        let g = self.pose_at(q).geometry;
         (
-            self.actuator_motion_from(&pose.actuators, &pose.transmission, qd),
-            pose.transmission,
+            self.actuator_motion_from(&g.actuator_positions, &g.transmission, qd),
+            g.transmission,
         )
     }
 
@@ -267,6 +267,10 @@ impl Simulation {
 
     /// The vessel's state at `t_s` with the sea's scale and any fade applied.
     fn vessel_at(&self, t_s: f64) -> VesselState {
+        if self.sea == SeaScale::ONE && self.fade.is_none() {
+            // the plain sea, returned in place
+            return self.scene.vessel.state(t_s);
+        }
         let v = self.scene.vessel.state(t_s);
         let v = if self.sea == SeaScale::ONE {
             v
@@ -313,13 +317,19 @@ impl Simulation {
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
     pub fn contact(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> ContactForce {
-        let pose = self.pose_at(q);
-        self.contact_with(v, &pose.tip_in_base, &(pose.jac * qd))
+        let g = self.pose_at(q).geometry;
+        self.contact_with(v, &g.tip_in_base, &(g.tip_jacobian * qd))
+    }
+
+    /// The geometry at joint values `q`: the one kept for the state now
+    /// where `q` is its joint values, computed otherwise.
+    pub fn geometry_at(&self, q: &JointVector) -> JointGeometry {
+        self.pose_at(q).geometry
     }
 
     /// The tip in the base frame at joint values `q`, m.
     pub fn tip_in_base(&self, q: &JointVector) -> Point3<f64> {
-        self.pose_at(q).tip_in_base
+        self.pose_at(q).geometry.tip_in_base
     }
 
     fn contact_with(
@@ -397,11 +407,8 @@ impl Simulation {
         let t0 = self.t_s;
         // the RK4 stages' times, written as `rk4_step` computes them
         let (t_half, t_end) = (t0 + dt / 2.0, t0 + dt);
-        let stages = [
-            (t0, self.vessel_now),
-            (t_half, self.vessel_at(t_half)),
-            (t_end, self.vessel_at(t_end)),
-        ];
+        let (v_half, v_end) = (self.vessel_at(t_half), self.vessel_at(t_end));
+        let stages = [(t0, &self.vessel_now), (t_half, &v_half), (t_end, &v_end)];
         // the cylinders' friction and end-stop dampers are real modes whose
         // rate grows with the held pressures: the mechanics takes as many
         // equal substeps as keep them inside RK4's stability region (one in
@@ -415,7 +422,7 @@ impl Simulation {
         self.mech = mech;
         self.refresh_pose();
         self.t_s = t_end;
-        self.vessel_now = stages[2].1;
+        self.vessel_now = v_end;
         self.finish_fade();
         if self.mech.q.iter().chain(self.mech.qd.iter()).any(|v| !v.is_finite()) {
             return Err(self.diverged(Divergence::NonFiniteJoints));
@@ -508,11 +515,11 @@ impl Simulation {
     /// The plant's state now, with the control system's `control` state.
     pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
-        let v = self.vessel_now;
-        let pose = self.pose_at(&q);
-        let (s, tip) = (pose.actuators, pose.tip_in_base);
-        let sd = pose.transmission.component_mul(&qd);
-        let contact = self.contact_with(&v, &tip, &(pose.jac * qd));
+        let v = &self.vessel_now;
+        let g = self.pose_at(&q).geometry;
+        let (s, tip) = (g.actuator_positions, g.tip_in_base);
+        let sd = g.transmission.component_mul(&qd);
+        let contact = self.contact_with(v, &tip, &(g.tip_jacobian * qd));
         let x = &self.net.x;
         let pressures = || {
             (0..crate::hydraulics::N)

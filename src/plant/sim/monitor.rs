@@ -129,7 +129,7 @@ impl Monitor {
             (false, _) => None,
         };
         let target = c.target_in_world().filter(|_| tracking);
-        let tip = crate::control::tip_in_world(&plant.scene.model, m);
+        let tip = crate::control::tip_in_world(m);
         let tip_excursion_m = target.map(|g| tip_excursion_m(tip, g, c.mode()));
         let slew_deviation_deg = c
             .desired()

@@ -134,8 +134,7 @@ impl Rig {
             .sensors
             .clone()
             .read(&self.plant, &self.faults, self.safety.params());
-        self.controller
-            .request_mode(mode, &r.measurements, &self.plant.scene.model)
+        self.controller.request_mode(mode, &r.measurements)
     }
 
     /// Injects a fault now.

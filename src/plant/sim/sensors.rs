@@ -56,9 +56,9 @@ impl Sensors {
     /// Reads every sensor at the plant's time.
     pub fn read(&mut self, p: &Simulation, faults: &Faults, sp: &SafetyParams) -> Reading {
         let t = p.t_s;
-        let truth = p.vessel_state();
-        let mut m1 = self.mru1.measure(t, &truth);
-        let m2 = self.mru2.measure(t, &truth);
+        let truth = &p.vessel_now;
+        let mut m1 = self.mru1.measure(t, truth);
+        let m2 = self.mru2.measure(t, truth);
         if faults.has(FaultKind::MruFreeze) {
             m1 = *self.mru1_frozen.get_or_insert(m1);
         } else {
@@ -87,7 +87,7 @@ impl Sensors {
         let vessel = if mru1_ok { m1 } else { m2 };
         let mru_disagree = mru1_ok && disagree(&m1, &m2, sp);
         let (q, qd) = (p.mech.q, p.mech.qd);
-        let true_force = p.contact(&truth, &q, &qd).force_n;
+        let true_force = p.contact(truth, &q, &qd).force_n;
         let mut load_cell = true_force + faults.drift(FaultKind::LoadCellDrift, t);
         if faults.has(FaultKind::LoadCellFail) {
             load_cell = 0.0;
@@ -101,6 +101,7 @@ impl Sensors {
                 t_s: t,
                 q,
                 qd,
+                geometry: p.geometry_at(&q),
                 vessel,
                 contact_force_n: load_cell.max(0.0),
                 landed: true_force > 0.0 || faults.has(FaultKind::FalseLanded),

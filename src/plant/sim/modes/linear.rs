@@ -133,6 +133,7 @@ fn measurements_at(scratch: &mut Simulation, base: &Measurements, z: &DVector<f6
     let mut m = *base;
     m.q = scratch.mech.q;
     m.qd = scratch.mech.qd;
+    m.geometry = scratch.geometry_at(&m.q);
     m.load_pressure_pa = scratch.load_pressures_pa();
     let force = scratch.contact(&scratch.vessel_state(), &m.q, &m.qd).force_n;
     m.contact_force_n = force.max(0.0);
