@@ -298,14 +298,6 @@ impl Dynamics {
         (self.joint_space_inertia(x, &ic), bias)
     }
 
-    /// D(q) at a pose whose frames are computed, factorised: the mass matrix
-    /// a step holds over its stages ([`Self::bias_in`] gives the rest of the
-    /// right-hand side). `None` where D is not positive definite.
-    pub fn factored_mass_in(&self, frames: &Frames) -> Option<Cholesky3> {
-        let d = self.mass_matrix_with(&Self::transforms_in(frames));
-        Cholesky3::new(&d)
-    }
-
     /// h(q, q̇, base) at a pose whose frames are computed: RNEA with q̈ = 0
     /// (the operations of [`Self::mass_matrix_and_bias_in`]'s bias, without
     /// the composite inertias).

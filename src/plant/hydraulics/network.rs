@@ -242,7 +242,22 @@ impl Stamps<'_> {
     }
 }
 
+/// What the node equations hold over a step, from the actuators' motion:
+/// each node's volume at the strokes (m³) and its rate V̇ (m³/s).
+pub(super) struct Displacement {
+    vol: [f64; N],
+    vd: State,
+}
+
 impl Network {
+    /// The node volumes and their rates with the actuators moving as `m`.
+    pub(super) fn displacement(&self, m: &ActuatorMotion) -> Displacement {
+        Displacement {
+            vol: self.volumes(m),
+            vd: self.volume_rates(m),
+        }
+    }
+
     /// Node volumes (m³) at the current strokes.
     pub fn volumes(&self, m: &ActuatorMotion) -> [f64; N] {
         let mut v = [f64::NAN; N];
@@ -384,17 +399,17 @@ impl Network {
     /// The state derivative f(x) and its Jacobian.
     pub fn derivative(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3]) -> (State, SMatrix<f64, N, N>) {
         let mut jac = Jac::zeros();
-        let f = self.evaluate(x, m, u, Some(&mut jac));
+        let f = self.evaluate(x, &self.displacement(m), u, Some(&mut jac));
         (f, jac)
     }
 
-    /// The state derivative f(x), and its Jacobian into `jac` where given (zero on entry).
-    fn evaluate(&self, x: &State, m: &ActuatorMotion, u: &[f64; 3], jac: Option<&mut Jac>) -> State {
+    /// The state derivative f(x) with the actuators' displacement `d`, and its
+    /// Jacobian into `jac` where given (zero on entry).
+    fn evaluate(&self, x: &State, d: &Displacement, u: &[f64; 3], jac: Option<&mut Jac>) -> State {
         // the node rows of the Jacobian are the stamps' rows scaled in place
         // (the pipe rows, which no element stamps, are set below)
         let mut s = self.stamps(x, u, jac);
-        let vol = self.volumes(m);
-        let vd = self.volume_rates(m);
+        let (vol, vd) = (&d.vol, &d.vd);
         let mut f = State::zeros();
         let (beta, knee) = (self.power.bulk_modulus_pa, self.power.cavitation_knee_pa);
         for i in 0..N {

@@ -91,13 +91,14 @@ impl Network {
         let iterations_before = self.newton_iterations;
         let mut start = x0 + self.last_increment;
         floor_pressures(&mut start);
-        let (x, converged) = match self.chord_iterations(&x0, &start, dt_s, m, u) {
+        let d = self.displacement(m);
+        let (x, converged) = match self.chord_iterations(&x0, &start, dt_s, &d, u) {
             Some(x) => (x, true),
-            None => match self.solve_backward_euler(&x0, &start, dt_s, m, u, true)? {
+            None => match self.solve_backward_euler(&x0, &start, dt_s, &d, u, true)? {
                 (x, true) => (x, true),
                 (_, false) => {
                     self.substepped_steps += 1;
-                    self.substeps(&x0, dt_s, m, u, 1)?
+                    self.substeps(&x0, dt_s, &d, u, 1)?
                 }
             },
         };
@@ -121,7 +122,7 @@ impl Network {
         &mut self,
         x0: &State,
         dt_s: f64,
-        m: &ActuatorMotion,
+        d: &Displacement,
         u: &[f64; 3],
         depth: usize,
     ) -> Result<(State, bool), HydraulicError> {
@@ -129,10 +130,10 @@ impl Network {
         let mut x = *x0;
         let mut all = true;
         for _ in 0..2 {
-            let (next, ok) = match self.solve_backward_euler(&x, &x, h, m, u, false)? {
+            let (next, ok) = match self.solve_backward_euler(&x, &x, h, d, u, false)? {
                 (next, true) => (next, true),
                 (next, false) if depth >= self.solver.max_substep_depth => (next, false),
-                (_, false) => self.substeps(&x, h, m, u, depth + 1)?,
+                (_, false) => self.substeps(&x, h, d, u, depth + 1)?,
             };
             x = next;
             all &= ok;
@@ -148,18 +149,11 @@ impl Network {
     /// [`CHORD_ITERATIONS`]; `None` where there is no kept W for this `h`,
     /// or the residual does not fall each iteration (a valve's kink, a
     /// fault): a Newton solve with a fresh Jacobian decides then.
-    fn chord_iterations(
-        &mut self,
-        x0: &State,
-        start: &State,
-        h: f64,
-        m: &ActuatorMotion,
-        u: &[f64; 3],
-    ) -> Option<State> {
+    fn chord_iterations(&mut self, x0: &State, start: &State, h: f64, d: &Displacement, u: &[f64; 3]) -> Option<State> {
         let chord = self.chord.as_ref().filter(|c| c.h == h)?;
         let scaled_norm = |g: State| self.solver.scaled_norm(g);
         let mut x = *start;
-        let mut g = x - x0 - self.evaluate(&x, m, u, None) * h;
+        let mut g = x - x0 - self.evaluate(&x, d, u, None) * h;
         let mut norm = scaled_norm(g);
         let mut iterations = 0;
         let mut found = None;
@@ -167,7 +161,7 @@ impl Network {
             let dx = chord.factors.solve(&(-g));
             let mut trial = x + dx;
             floor_pressures(&mut trial);
-            let g_trial = trial - x0 - self.evaluate(&trial, m, u, None) * h;
+            let g_trial = trial - x0 - self.evaluate(&trial, d, u, None) * h;
             let n_trial = scaled_norm(g_trial);
             iterations += 1;
             if n_trial < self.solver.residual_tolerance_pa {
@@ -194,7 +188,7 @@ impl Network {
         x0: &State,
         start: &State,
         h: f64,
-        m: &ActuatorMotion,
+        d: &Displacement,
         u: &[f64; 3],
         keep: bool,
     ) -> Result<(State, bool), HydraulicError> {
@@ -206,7 +200,7 @@ impl Network {
         let scale = cfg.flow_scale_pa_per_m3_s;
         let scaled_norm = |g: State| cfg.scaled_norm(g);
         let mut jac = Jac::zeros();
-        let mut f = self.evaluate(&x, m, u, Some(&mut jac));
+        let mut f = self.evaluate(&x, d, u, Some(&mut jac));
         for _ in 0..cfg.max_iterations {
             let g = residual(&x, &f);
             // W = 1 − h J, in place
@@ -229,7 +223,7 @@ impl Network {
             for _ in 0..cfg.line_search_halvings {
                 trial = x + dx * alpha;
                 floor_pressures(&mut trial);
-                f = self.evaluate(&trial, m, u, None);
+                f = self.evaluate(&trial, d, u, None);
                 trial_norm = scaled_norm(residual(&trial, &f));
                 if trial_norm < g_norm || g_norm < cfg.tolerance_pa {
                     break;
@@ -260,7 +254,7 @@ impl Network {
             // (a plain slice fill: nalgebra's `fill` walks the matrix
             // element by element with stride checks)
             jac.as_mut_slice().fill(0.0);
-            f = self.evaluate(&x, m, u, Some(&mut jac));
+            f = self.evaluate(&x, d, u, Some(&mut jac));
         }
         Ok((x, false))
     }
@@ -299,7 +293,8 @@ mod tests {
 
     /// The scaled residual of the backward-Euler equations at `x`.
     fn residual(net: &Network, x0: &State, x: &State, h: f64, m: &ActuatorMotion, u: &[f64; 3]) -> f64 {
-        net.solver.scaled_norm(x - x0 - net.evaluate(x, m, u, None) * h)
+        net.solver
+            .scaled_norm(x - x0 - net.evaluate(x, &net.displacement(m), u, None) * h)
     }
 
     /// Chord iterations with the kept W solve the step's own equations: the
@@ -316,13 +311,13 @@ mod tests {
         let mut chord = sim.net.clone();
         let before = chord.newton_iterations;
         let x_chord = chord
-            .chord_iterations(&x0, &start, h, &m, &u)
+            .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u)
             .expect("the chord converges");
         assert!(chord.newton_iterations - before <= CHORD_ITERATIONS);
         let mut fresh = sim.net.clone();
         fresh.chord = None;
         let (x_fresh, ok) = fresh
-            .solve_backward_euler(&x0, &start, h, &m, &u, false)
+            .solve_backward_euler(&x0, &start, h, &sim.net.displacement(&m), &u, false)
             .expect("solves");
         assert!(ok);
         let tol = sim.net.solver.residual_tolerance_pa;
@@ -330,7 +325,10 @@ mod tests {
         let apart = sim.net.solver.scaled_norm(x_chord - x_fresh);
         assert!(apart < sim.net.solver.tolerance_pa, "{apart} Pa apart");
         // a kept W for another step size is not used
-        assert!(chord.clone().chord_iterations(&x0, &start, h / 2.0, &m, &u).is_none());
+        assert!(chord
+            .clone()
+            .chord_iterations(&x0, &start, h / 2.0, &sim.net.displacement(&m), &u)
+            .is_none());
     }
 
     /// A kept W far from the step's (here the identity, as if the network
@@ -344,7 +342,10 @@ mod tests {
         let mut net = sim.net.clone();
         let identity = super::super::super::solve::factor(&Jac::identity()).expect("regular");
         net.chord = Some(Box::new(Chord { h, factors: identity }));
-        assert!(net.clone().chord_iterations(&x0, &start, h, &m, &u).is_none());
+        assert!(net
+            .clone()
+            .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u)
+            .is_none());
         let mut fresh = sim.net.clone();
         fresh.chord = None;
         net.step(h, &m, &u).expect("steps");

@@ -86,7 +86,16 @@ impl Simulation {
     ) -> Result<MechState, SimError> {
         let mid = mech.q + mech.qd * (0.5 * h);
         let pose = Pose::at(&self.scene, &mid);
-        let mass = self.scene.dynamics.factored_mass_in(&pose.frames).ok_or_else(|| {
+        let g = self.gravity();
+        let dynamics = &self.scene.dynamics;
+        // the vessel at a stage's time: computed once a step, or here for a substep's
+        let vessel = |t: f64| match stages.iter().find(|(ts, _)| *ts == t) {
+            Some((_, v)) => Cow::Borrowed(*v),
+            None => Cow::Owned(self.vessel_at(t)),
+        };
+        // D and the first stage's bias in one pass over the chain
+        let (d, bias_start) = dynamics.mass_matrix_and_bias_in(&pose.frames, &mech.qd, &vessel(t0).base_motion(g));
+        let mass = Cholesky3::new(&d).ok_or_else(|| {
             self.diverged(
                 SingularMassMatrix {
                     q: [mid[0], mid[1], mid[2]],
@@ -94,25 +103,12 @@ impl Simulation {
                 .into(),
             )
         })?;
-        let g = self.gravity();
-        let dynamics = &self.scene.dynamics;
-        let mut bias_start = JointVector::zeros();
         let mut bias_mid = JointVector::zeros();
         let mut stage = 0;
         let next = rk4_step(mech, t0, h, |t, q, qd| {
-            let between;
-            let v = match stages.iter().find(|(ts, _)| *ts == t) {
-                Some((_, v)) => v,
-                None => {
-                    between = self.vessel_at(t);
-                    &between
-                }
-            };
+            let v = vessel(t);
             let bias = match stage {
-                0 => {
-                    bias_start = dynamics.bias_in(&pose.frames, qd, &v.base_motion(g));
-                    bias_start
-                }
+                0 => bias_start,
                 1 => {
                     bias_mid = dynamics.bias_in(&pose.frames, qd, &v.base_motion(g));
                     bias_mid
@@ -121,7 +117,7 @@ impl Simulation {
                 _ => bias_mid * 2.0 - bias_start,
             };
             stage += 1;
-            Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, v, q, qd))
+            Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, &v, q, qd))
         });
         next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
     }
