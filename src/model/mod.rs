@@ -227,15 +227,29 @@ pub struct Model {
 pub struct ZeroPose {
     pub luff_pivot_in_base: Point3<f64>,
     pub tip_in_base: Point3<f64>,
+    /// The closed form's constants, from the two points: the tip's azimuth
+    /// about the slew axis (rad), the pivot's distance from that axis (m), and
+    /// the pivot-to-tip arm's elevation (rad) and length (m).
+    pub tip_azimuth_rad: f64,
+    pub pivot_radius_m: f64,
+    pub arm_elevation_rad: f64,
+    pub arm_length_m: f64,
 }
 
 impl ZeroPose {
     /// The zero pose of `model` as its bodies are now.
     pub fn of(model: &Model) -> Self {
         let q0 = crate::kinematics::JointVector::zeros();
+        let pivot = crate::kinematics::luff_pivot_in_base(model, &q0);
+        let tip = crate::kinematics::tip_in_base(model, &q0);
+        let arm = tip - pivot;
         Self {
-            luff_pivot_in_base: crate::kinematics::luff_pivot_in_base(model, &q0),
-            tip_in_base: crate::kinematics::tip_in_base(model, &q0),
+            luff_pivot_in_base: pivot,
+            tip_in_base: tip,
+            tip_azimuth_rad: tip.y.atan2(tip.x),
+            pivot_radius_m: (pivot.x * pivot.x + pivot.y * pivot.y).sqrt(),
+            arm_elevation_rad: arm.z.atan2((arm.x * arm.x + arm.y * arm.y).sqrt()),
+            arm_length_m: arm.norm(),
         }
     }
 }

@@ -46,21 +46,18 @@ pub fn inverse_kinematics_and_jacobian_near(
     if !(x.is_finite() && y.is_finite() && z.is_finite()) {
         return Err(IkError::NotFinite(x, y, z));
     }
-    let pivot = model.zero_pose.luff_pivot_in_base;
-    let tip0 = model.zero_pose.tip_in_base;
-    let arm0 = tip0 - pivot;
+    let zero = &model.zero_pose;
     let r_target = (x * x + y * y).sqrt();
     if r_target < 1e-9 {
         return Err(IkError::OnSlewAxis(x, y, z));
     }
-    // Closed form (errata form: valid for every slew quadrant).
-    let slew = y.atan2(x) - tip0.y.atan2(tip0.x);
-    let r_pivot = (pivot.x * pivot.x + pivot.y * pivot.y).sqrt();
-    let horiz = r_target - r_pivot;
-    let vert = z - pivot.z;
-    let elev0 = arm0.z.atan2((arm0.x * arm0.x + arm0.y * arm0.y).sqrt());
-    let luff = vert.atan2(horiz) - elev0;
-    let telescope = (horiz * horiz + vert * vert).sqrt() - arm0.norm();
+    // Closed form (errata form: valid for every slew quadrant), from the zero
+    // pose's constants
+    let slew = y.atan2(x) - zero.tip_azimuth_rad;
+    let horiz = r_target - zero.pivot_radius_m;
+    let vert = z - zero.luff_pivot_in_base.z;
+    let luff = vert.atan2(horiz) - zero.arm_elevation_rad;
+    let telescope = (horiz * horiz + vert * vert).sqrt() - zero.arm_length_m;
     let mut q = Vector3::new(wrap_near(slew, slew_ref_rad), luff, telescope);
     // Newton polish on the generic kinematics.
     let mut residual = f64::INFINITY;

@@ -136,6 +136,7 @@ impl Network {
             accumulator_valve_open: false,
             last_increment: State::zeros(),
             chord: None,
+            pilot_lag: None,
         };
         net.x[super::QP] = 0.0;
         net.x[super::QR] = 0.0;

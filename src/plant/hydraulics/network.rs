@@ -179,6 +179,18 @@ pub struct Network {
     /// so that a run restored from a checkpoint goes on with the same bits.
     #[serde(default)]
     pub(super) chord: Option<Box<Chord>>,
+    /// Each pilot line's lag factor 1 − e^(−h/τ) over a step, with the h and
+    /// τs it is for: derived from them alone, so not part of the state.
+    #[serde(skip)]
+    pub(super) pilot_lag: Option<PilotLag>,
+}
+
+/// The pilot lines' lag factors over a step of `h` with time constants `taus`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PilotLag {
+    pub h: f64,
+    pub taus: [f64; 3],
+    pub factors: [f64; 3],
 }
 
 /// A kept Newton matrix: W's factors and the step h it was formed for.

@@ -77,8 +77,17 @@ impl Network {
         // pilot lines: exact first-order lag towards the opposite line's pressure
         let sources = Self::pilot_sources(&self.x);
         let taus = self.pilot_taus_s();
+        let lag = match self.pilot_lag {
+            Some(l) if l.h == dt_s && l.taus == taus => l,
+            _ => PilotLag {
+                h: dt_s,
+                taus,
+                factors: taus.map(|tau| 1.0 - (-dt_s / tau).exp()),
+            },
+        };
+        self.pilot_lag = Some(lag);
         for k in 0..3 {
-            self.pilots[k] += (sources[k] - self.pilots[k]) * (1.0 - (-dt_s / taus[k]).exp());
+            self.pilots[k] += (sources[k] - self.pilots[k]) * lag.factors[k];
         }
         // Backward Euler (L-stable), x⁺ = x + h f(x⁺), solved by Newton's method:
         // the orifice and check-valve laws are too curved for a single
