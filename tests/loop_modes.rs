@@ -36,7 +36,7 @@ fn the_sampled_loop_tends_to_the_continuous_one_as_its_rate_rises() {
     let part = Part::Axis(Axis::Telescope);
     let lin = modes::linearise(s.rig()).unwrap();
     let cont = weakest(
-        &modes::continuous_modes(&modes::continuous_matrix(&lin, part), part),
+        &modes::continuous_modes(&modes::continuous_matrix(&lin, part), part).expect("the eigenvalues converge"),
         "telescope",
     );
     let mut last_gap = f64::INFINITY;
@@ -44,7 +44,8 @@ fn the_sampled_loop_tends_to_the_continuous_one_as_its_rate_rises() {
         let dt = 1.0 / rate;
         let c = modes::controller_jacobians(s.rig(), dt);
         let m = weakest(
-            &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, dt), part, dt),
+            &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, dt), part, dt)
+                .expect("the eigenvalues converge"),
             "telescope",
         );
         let gap = (m.damping_ratio - cont.damping_ratio).abs() + (m.frequency_hz / cont.frequency_hz - 1.0).abs();
@@ -70,13 +71,17 @@ fn the_schemes_map_tends_to_the_exact_one_as_its_step_shrinks() {
     let period = 2e-3;
     let c = modes::controller_jacobians(s.rig(), period);
     let exact = weakest(
-        &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, period), part, period),
+        &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, period), part, period)
+            .expect("the eigenvalues converge"),
         "telescope",
     );
     let mut gaps = Vec::new();
     for steps in [1u64, 4, 16, 64] {
         let m = modes::scheme_matrix(&lin, &c, part, period / steps as f64, steps);
-        let mode = weakest(&modes::discrete_modes(&m, part, period), "telescope");
+        let mode = weakest(
+            &modes::discrete_modes(&m, part, period).expect("the eigenvalues converge"),
+            "telescope",
+        );
         gaps.push((mode.damping_ratio - exact.damping_ratio).abs());
     }
     for w in gaps.windows(2) {
@@ -121,7 +126,8 @@ fn at_500_hz(s: &Session, params_rig: Option<&gangway_sim::sim::Rig>) -> [LoopMo
     [Axis::Telescope, Axis::Luff].map(|axis| {
         let part = Part::Axis(axis);
         weakest(
-            &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, dt), part, dt),
+            &modes::discrete_modes(&modes::sampled_matrix(&lin, &c, part, dt), part, dt)
+                .expect("the eigenvalues converge"),
             axis.name(),
         )
     })

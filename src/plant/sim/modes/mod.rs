@@ -44,6 +44,11 @@ pub enum ModesError {
     Sim(#[from] SimError),
     #[error("a controller rate must be positive and finite, not {0} Hz")]
     Rate(f64),
+    #[error(
+        "the loop's eigenvalues did not converge: the {states}-state matrix took more than \
+         {iterations} shifted-QR iterations, as did its transpose (a state far out of scale, or not finite?)"
+    )]
+    Eigenvalues { states: usize, iterations: usize },
 }
 
 /// One eigenvalue of a closed loop.
@@ -116,8 +121,9 @@ fn part_of(m: &DMatrix<f64>, keep: &[usize], lambda: Complex<f64>) -> &'static s
 /// powers of two, as LAPACK's gebal: rows and columns of each state brought
 /// to comparable norms). The loop's states span pascals, metres and newtons,
 /// twelve decades; unbalanced, the eigenvalue solver's error on the slow
-/// modes grows with the largest entry.
-fn eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
+/// modes grows with the largest entry. An error where neither the matrix's
+/// Schur decomposition nor its transpose's converges.
+fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, ModesError> {
     let mut b = m.clone();
     let n = b.nrows();
     let mut changed = true;
@@ -160,8 +166,13 @@ fn eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
     let max_iterations = SCHUR_ITERATIONS_PER_STATE * n.max(1);
     let schur = nalgebra::Schur::try_new(b.clone(), f64::EPSILON, max_iterations)
         .or_else(|| nalgebra::Schur::try_new(b.transpose(), f64::EPSILON, max_iterations));
-    // (neither converging: no eigenvalues, so no modes, rather than a hang)
-    schur.map_or_else(Vec::new, |s| s.complex_eigenvalues().iter().copied().collect())
+    // (neither converging: an error that says so, rather than a hang)
+    schur
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+        .ok_or(ModesError::Eigenvalues {
+            states: n,
+            iterations: max_iterations,
+        })
 }
 
 /// Shifted-QR iterations a state at most (a converging decomposition takes
@@ -180,29 +191,29 @@ fn mode(s: Complex<f64>, part: &'static str) -> LoopMode {
 
 /// The oscillatory modes (one of each conjugate pair) of a continuous
 /// closed-loop matrix, lowest frequency first.
-pub fn continuous_modes(m: &DMatrix<f64>, part: Part) -> Vec<LoopMode> {
+pub fn continuous_modes(m: &DMatrix<f64>, part: Part) -> Result<Vec<LoopMode>, ModesError> {
     let keep = part.plant_states();
-    let mut out: Vec<LoopMode> = eigenvalues(m)
+    let mut out: Vec<LoopMode> = eigenvalues(m)?
         .iter()
         .filter(|s| s.im > 1e-9 * s.norm())
         .map(|s| mode(*s, part_of(m, &keep, *s)))
         .collect();
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    out
+    Ok(out)
 }
 
 /// The oscillatory modes of a discrete map over `dt`, as s = ln z / dt
 /// (z on the negative real axis is a mode at the Nyquist frequency; z ≈ 0,
 /// a mode far faster than the period, is left out).
-pub fn discrete_modes(m: &DMatrix<f64>, part: Part, dt: f64) -> Vec<LoopMode> {
+pub fn discrete_modes(m: &DMatrix<f64>, part: Part, dt: f64) -> Result<Vec<LoopMode>, ModesError> {
     let keep = part.plant_states();
-    let mut out: Vec<LoopMode> = eigenvalues(m)
+    let mut out: Vec<LoopMode> = eigenvalues(m)?
         .iter()
         .filter(|z| z.norm() > 1e-9 && (z.im > 1e-9 * z.norm() || (z.im == 0.0 && z.re < 0.0)))
         .map(|z| mode(z.ln() / dt, part_of(m, &keep, *z)))
         .collect();
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    out
+    Ok(out)
 }
 
 /// All three sets for `part` at the rig's instant: continuous, sampled at
@@ -213,7 +224,7 @@ pub fn report(rig: &Rig, part: Part, rates_hz: &[f64]) -> Result<ModeReport, Mod
         return Err(ModesError::Rate(*r));
     }
     let lin = linearise(rig)?;
-    let continuous = continuous_modes(&continuous_matrix(&lin, part), part);
+    let continuous = continuous_modes(&continuous_matrix(&lin, part), part)?;
     // the controller at the rig's own period serves the scheme and, when it
     // is one of the rates asked for (500 Hz by default), that rate too
     let period = rig.control_period_s();
@@ -229,9 +240,9 @@ pub fn report(rig: &Rig, part: Part, rates_hz: &[f64]) -> Result<ModeReport, Mod
             own = controller_jacobians(rig, dt);
             &own
         };
-        sampled.push((r, discrete_modes(&sampled_matrix(&lin, c_dt, part, dt), part, dt)));
+        sampled.push((r, discrete_modes(&sampled_matrix(&lin, c_dt, part, dt), part, dt)?));
     }
-    let scheme = discrete_modes(&scheme_matrix(&lin, &c, part, h, rig.control_every), part, period);
+    let scheme = discrete_modes(&scheme_matrix(&lin, &c, part, h, rig.control_every), part, period)?;
     Ok(ModeReport {
         // the instant as steps × step (the plant's own clock sums its steps)
         t_s: rig.steps as f64 * h,
@@ -239,4 +250,29 @@ pub fn report(rig: &Rig, part: Part, rates_hz: &[f64]) -> Result<ModeReport, Mod
         sampled,
         scheme: (h, 1.0 / period, scheme),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A matrix whose decomposition cannot converge (not finite) is an error
+    /// that says so, not an empty list of modes.
+    #[test]
+    fn eigenvalues_that_do_not_converge_are_an_error() {
+        let m = DMatrix::from_element(4, 4, f64::NAN);
+        let err = continuous_modes(&m, Part::Whole).expect_err("no eigenvalues of NaN");
+        assert!(
+            matches!(
+                err,
+                ModesError::Eigenvalues {
+                    states: 4,
+                    iterations: 400
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("did not converge"), "{err}");
+        assert!(discrete_modes(&m, Part::Whole, 2e-3).is_err());
+    }
 }
