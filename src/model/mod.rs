@@ -226,8 +226,7 @@ pub struct Model {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ZeroPose {
     pub luff_pivot_in_base: Point3<f64>,
-    pub tip_in_base: Point3<f64>,
-    /// The closed form's constants, from the two points: the tip's azimuth
+    /// The closed form's constants, from the pivot and the tip: the tip's azimuth
     /// about the slew axis (rad), the pivot's distance from that axis (m), and
     /// the pivot-to-tip arm's elevation (rad) and length (m).
     pub tip_azimuth_rad: f64,
@@ -245,7 +244,6 @@ impl ZeroPose {
         let arm = tip - pivot;
         Self {
             luff_pivot_in_base: pivot,
-            tip_in_base: tip,
             tip_azimuth_rad: tip.y.atan2(tip.x),
             pivot_radius_m: (pivot.x * pivot.x + pivot.y * pivot.y).sqrt(),
             arm_elevation_rad: arm.z.atan2((arm.x * arm.x + arm.y * arm.y).sqrt()),

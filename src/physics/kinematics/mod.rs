@@ -31,11 +31,6 @@ pub struct JointGeometry {
 }
 
 impl JointGeometry {
-    /// The geometry at joint values `q`.
-    pub fn at(chain: &Chain, actuators: &ActuatorMap, q: &JointVector) -> Self {
-        Self::in_frames(chain, actuators, &chain.frames(q), q)
-    }
-
     /// The geometry at joint values `q` whose frames are computed
     /// (`frames` = `chain.frames(q)`).
     pub fn in_frames(chain: &Chain, actuators: &ActuatorMap, frames: &Frames, q: &JointVector) -> Self {

@@ -174,7 +174,7 @@ mod tests {
         };
         if contact {
             let probe = Simulation::new(scene.clone(), q0, opts.clone()).expect("sim");
-            let tip_x = (probe.vessel_state().world_from_vessel * probe.tip_in_base(&q0)).x;
+            let tip_x = (probe.vessel_state().world_from_vessel * probe.geometry_at(&q0).tip_in_base).x;
             opts.platform_face_x_m = Some(tip_x - 0.01);
         }
         let mut sim = Simulation::new(scene, q0, opts).expect("sim");

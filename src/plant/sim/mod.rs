@@ -327,11 +327,6 @@ impl Simulation {
         self.pose_at(q).geometry
     }
 
-    /// The tip in the base frame at joint values `q`, m.
-    pub fn tip_in_base(&self, q: &JointVector) -> Point3<f64> {
-        self.pose_at(q).geometry.tip_in_base
-    }
-
     fn contact_with(
         &self,
         v: &VesselState,

@@ -94,14 +94,15 @@ impl Sensors {
         }
         let face_x = p.platform_face_x_m();
         let deflection_force_n = face_x.map(|_| p.contact(&vessel, &q, &qd).force_n);
-        let tip_x = (vessel.world_from_vessel * p.tip_in_base(&q)).x;
+        let geometry = p.geometry_at(&q);
+        let tip_x = (vessel.world_from_vessel * geometry.tip_in_base).x;
         let gap_m = face_x.map(|f| f - tip_x);
         Reading {
             measurements: Measurements {
                 t_s: t,
                 q,
                 qd,
-                geometry: p.geometry_at(&q),
+                geometry,
                 vessel,
                 contact_force_n: load_cell.max(0.0),
                 landed: true_force > 0.0 || faults.has(FaultKind::FalseLanded),
