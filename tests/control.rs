@@ -388,8 +388,8 @@ fn an_ideal_mru_reports_the_truth_and_a_delayed_one_the_past() {
     let dt = 0.002;
     for k in 0..2000 {
         let t = k as f64 * dt;
-        assert_eq!(ideal.measure(t, &state_at(t)), state_at(t));
-        let m = late.measure(t, &state_at(t));
+        assert_eq!(*ideal.measure(t, &state_at(t)), state_at(t));
+        let m = *late.measure(t, &state_at(t));
         let expect = state_at((t - 0.1).max(0.0));
         assert!(
             (m.dof[2] - expect.dof[2]).abs() < 1e-12,
@@ -397,7 +397,7 @@ fn an_ideal_mru_reports_the_truth_and_a_delayed_one_the_past() {
             m.dof[2],
             expect.dof[2]
         );
-        let held = slow.measure(t, &state_at(t));
+        let held = *slow.measure(t, &state_at(t));
         let last_sample = (t / 0.1 + 1e-9).floor() * 0.1;
         assert!((held.dof[2] - state_at(last_sample).dof[2]).abs() < 1e-12, "t = {t}");
     }
@@ -416,7 +416,7 @@ fn mru_noise_is_seeded_and_has_the_stated_spread() {
     for k in 0..n {
         let t = k as f64 * 0.002;
         let truth = state_at(t);
-        let (ma, mb) = (a.measure(t, &truth), b.measure(t, &truth));
+        let (ma, mb) = (*a.measure(t, &truth), *b.measure(t, &truth));
         assert_eq!(ma, mb, "same seed, same noise");
         sum2 += (ma.dof[2] - truth.dof[2]).powi(2);
     }

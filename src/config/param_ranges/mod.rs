@@ -48,13 +48,25 @@ pub use table::RANGES;
 /// Whether `key` (dot-separated) matches `pattern` (`*` a whole segment, or a
 /// segment's prefix before `*`, as in `*_usage`).
 pub fn matches(pattern: &str, key: &str) -> bool {
-    let (p, k): (Vec<&str>, Vec<&str>) = (pattern.split('.').collect(), key.split('.').collect());
-    p.len() == k.len()
-        && p.iter().zip(&k).all(|(p, k)| match p.strip_prefix('*') {
-            Some("") => true,
-            Some(suffix) => k.ends_with(suffix),
-            None => p == k,
-        })
+    // segment by segment, allocating nothing: every key of a parameter file
+    // is tried against every pattern at start-up
+    let (mut p, mut k) = (pattern.split('.'), key.split('.'));
+    loop {
+        match (p.next(), k.next()) {
+            (None, None) => return true,
+            (Some(p), Some(k)) => {
+                let ok = match p.strip_prefix('*') {
+                    Some("") => true,
+                    Some(suffix) => k.ends_with(suffix),
+                    None => p == k,
+                };
+                if !ok {
+                    return false;
+                }
+            }
+            _ => return false,
+        }
+    }
 }
 
 /// The range that applies to `key`.
@@ -130,5 +142,27 @@ fn walk(t: &toml::Table, prefix: &str, c: &mut Checker) {
             ),
             None => c.check_shown(&key, number, false, "no range is known for this key"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matches;
+
+    #[test]
+    fn a_pattern_matches_segment_by_segment() {
+        assert!(matches("hydraulics.pump.flow_m3_s", "hydraulics.pump.flow_m3_s"));
+        assert!(matches("hydraulics.*.flow_m3_s", "hydraulics.pump.flow_m3_s"));
+        assert!(matches("hydraulics.*_pa", "hydraulics.tank_pa"));
+        assert!(!matches("hydraulics.*_pa", "hydraulics.tank_bar"));
+        assert!(
+            !matches("hydraulics.*", "hydraulics.pump.flow_m3_s"),
+            "one segment, not two"
+        );
+        assert!(
+            !matches("hydraulics.pump.flow_m3_s", "hydraulics.pump"),
+            "a shorter key"
+        );
+        assert!(!matches("a.b", "a.c"));
     }
 }

@@ -16,7 +16,7 @@ pub fn to_json_pretty<T: Serialize>(value: &T) -> serde_json::Result<String> {
 
 /// `x` to ten significant digits (as the trace's `{:.9e}` cells).
 pub fn ten_digits(x: f64) -> f64 {
-    format!("{x:.9e}").parse().unwrap_or(x)
+    super::decimal::Sci::new(x).as_str().parse().unwrap_or(x)
 }
 
 fn round_numbers(v: &mut Value) {

@@ -2,6 +2,7 @@
 //! columns; [`summary`] gathers `summary.json`; [`plots`] says what is plotted;
 //! [`TraceWriter`] writes `trace.csv`.
 
+pub mod decimal;
 pub mod json;
 pub mod plots;
 pub mod schema;

@@ -4,6 +4,7 @@
 //! summary's extremes, the book's column table, the PNG plots and the live
 //! plots all come from [`COLUMNS`].
 
+use super::decimal::Sci;
 use crate::sim::Sample;
 use crate::units::{pa_to_bar, rad_s_to_rpm};
 
@@ -15,7 +16,9 @@ pub enum Read {
 }
 
 /// The summary reports `{min, max}` of a column, over every step, as `key`,
-/// converted by `convert` (the summary speaks bar and rpm).
+/// converted by `convert` (the summary speaks bar and rpm). A conversion is
+/// a positive scale, non-decreasing, so the summary converts the column's
+/// two extremes, not every value.
 #[derive(Clone, Copy)]
 pub struct Extreme {
     pub key: &'static str,
@@ -45,18 +48,39 @@ impl Column {
 
     /// The CSV cell: numbers in `{:.9e}` (every digit an f64 round trip of the
     /// plots needs, and fixed width for diffs), text as it is.
-    pub fn cell(&self, s: &Sample) -> String {
+    pub fn cell(&self, s: &Sample) -> Cell {
         self.cell_with(s, false)
     }
 
     /// The CSV cell; with `exact`, a number is the shortest text that reads
     /// back as the same f64 (every bit).
-    pub fn cell_with(&self, s: &Sample, exact: bool) -> String {
+    pub fn cell_with(&self, s: &Sample, exact: bool) -> Cell {
         match self.read {
-            Read::Number(f) if exact => format!("{:e}", f(s)),
-            Read::Number(f) => format!("{:.9e}", f(s)),
-            Read::Text(f) => f(s),
+            Read::Number(f) if exact => Cell::Text(format!("{:e}", f(s))),
+            Read::Number(f) => Cell::Number(Sci::new(f(s))),
+            Read::Text(f) => Cell::Text(f(s)),
         }
+    }
+}
+
+/// One CSV cell's text: a number's on the stack, or owned text.
+pub enum Cell {
+    Number(Sci),
+    Text(String),
+}
+
+impl Cell {
+    pub fn as_str(&self) -> &str {
+        match self {
+            Cell::Number(n) => n.as_str(),
+            Cell::Text(t) => t,
+        }
+    }
+}
+
+impl AsRef<[u8]> for Cell {
+    fn as_ref(&self) -> &[u8] {
+        self.as_str().as_bytes()
     }
 }
 
@@ -279,12 +303,12 @@ pub fn header() -> impl Iterator<Item = &'static str> {
 }
 
 /// One CSV row.
-pub fn row(s: &Sample) -> impl Iterator<Item = String> + '_ {
+pub fn row(s: &Sample) -> impl Iterator<Item = Cell> + '_ {
     row_with(s, false)
 }
 
 /// One CSV row, every number exact with `exact` (see [`Column::cell_with`]).
-pub fn row_with(s: &Sample, exact: bool) -> impl Iterator<Item = String> + '_ {
+pub fn row_with(s: &Sample, exact: bool) -> impl Iterator<Item = Cell> + '_ {
     COLUMNS.iter().map(move |c| c.cell_with(s, exact))
 }
 
@@ -384,5 +408,37 @@ mod tests {
             assert!(!keys[..k].contains(key), "{key} twice");
         }
         assert_eq!(keys.len(), 12);
+    }
+
+    /// The summary converts a column's two extremes, not every value: each
+    /// conversion must keep the order of any two values.
+    #[test]
+    fn every_conversion_of_an_extreme_keeps_order() {
+        let mut values: Vec<f64> = (-400..=400).map(|k| f64::from(k) * 1.37e4).collect();
+        values.extend([
+            -1e9,
+            -1.0,
+            -1e-12,
+            -0.0,
+            0.0,
+            1e-12,
+            1.0,
+            2.5e7,
+            1e9,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ]);
+        values.sort_by(f64::total_cmp);
+        for e in COLUMNS.iter().filter_map(|c| c.extreme) {
+            for w in values.windows(2) {
+                assert!(
+                    (e.convert)(w[0]) <= (e.convert)(w[1]),
+                    "{}: {} and {}",
+                    e.key,
+                    w[0],
+                    w[1]
+                );
+            }
+        }
     }
 }

@@ -176,7 +176,10 @@ pub struct SummaryBuilder {
     /// Each alarm's first step and its steps active.
     alarms: BTreeMap<String, (u64, u64)>,
     unconverged_at_step: Vec<u64>,
+    /// Steps in each safety state, but for the run of steps in the state
+    /// now (`safety_run`), counted into it when the state changes.
     safety_steps: BTreeMap<SafetyState, u64>,
+    safety_run: Option<(SafetyState, u64)>,
     last_safety: SafetyState,
 }
 
@@ -211,6 +214,7 @@ impl SummaryBuilder {
             alarms: BTreeMap::new(),
             unconverged_at_step: Vec::new(),
             safety_steps: BTreeMap::new(),
+            safety_run: None,
             last_safety: SafetyState::Normal,
         }
     }
@@ -254,7 +258,14 @@ impl SummaryBuilder {
             self.unconverged_at_step.push(step);
         }
         let state = s.control.safety.state;
-        *self.safety_steps.entry(state).or_insert(0) += steps;
+        match &mut self.safety_run {
+            Some((run_state, run_steps)) if *run_state == state => *run_steps += steps,
+            run => {
+                if let Some((before, n)) = run.replace((state, steps)) {
+                    *self.safety_steps.entry(before).or_insert(0) += n;
+                }
+            }
+        }
         self.last_safety = state;
         for a in s.control.alarms.iter() {
             // looked up by name first: an alarm active for hours allocates its
@@ -266,9 +277,11 @@ impl SummaryBuilder {
                 }
             }
         }
-        for (e, k, r) in &mut self.extremes {
+        // in the column's own unit: a conversion is non-decreasing, so it
+        // commutes with min and max, and `finish` converts the two extremes
+        for (_, k, r) in &mut self.extremes {
             if let Some(v) = COLUMNS[*k].number(s) {
-                r.add((e.convert)(v));
+                r.add(v);
             }
         }
         self.min_pressure_pa = self.min_pressure_pa.min(s.pressures.min_pa);
@@ -292,7 +305,17 @@ impl SummaryBuilder {
             steps,
             wall_time_s: wall,
             real_time_factor: if wall > 0.0 { simulated_s / wall } else { f64::INFINITY },
-            extremes: self.extremes.iter().map(|(e, _, r)| (e.key.to_string(), *r)).collect(),
+            extremes: self
+                .extremes
+                .iter()
+                .map(|(e, _, r)| {
+                    let converted = Range {
+                        min: (e.convert)(r.min),
+                        max: (e.convert)(r.max),
+                    };
+                    (e.key.to_string(), converted)
+                })
+                .collect(),
             min_pressure_pa: self.min_pressure_pa,
             newton_iterations_per_step: run.newton_iterations as f64 / steps.max(1) as f64,
             substepped_steps: run.substepped_steps,
@@ -328,11 +351,16 @@ impl SummaryBuilder {
                 .collect(),
             refusals: run.refusals,
             safety_state: self.last_safety.name().to_string(),
-            safety_state_s: self
-                .safety_steps
-                .iter()
-                .map(|(k, &v)| (k.name().to_string(), time_s(v)))
-                .collect(),
+            safety_state_s: {
+                let mut steps_in = self.safety_steps.clone();
+                if let Some((state, n)) = self.safety_run {
+                    *steps_in.entry(state).or_insert(0) += n;
+                }
+                steps_in
+                    .iter()
+                    .map(|(k, &v)| (k.name().to_string(), time_s(v)))
+                    .collect()
+            },
             alarm_log: run.alarm_log,
             alarm_log_dropped: run.alarm_log_dropped,
         }

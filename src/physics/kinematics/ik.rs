@@ -6,7 +6,7 @@
 //! polished by Newton steps on the generic forward kinematics, so that an edited
 //! URDF (a pivot offset, say) still round-trips to machine precision.
 
-use super::{tip_jacobian_in_base, JointVector};
+use super::{Frames, JointVector};
 use crate::model::Model;
 use nalgebra::{Matrix3, Point3, Vector3};
 use std::f64::consts::PI;
@@ -32,16 +32,19 @@ pub fn inverse_kinematics(model: &Model, tip_in_base: &Point3<f64>) -> Result<Jo
 /// As [`inverse_kinematics`], with the slew angle on the branch (2π multiple)
 /// nearest to `slew_ref_rad`, so that a continuous slew does not jump.
 pub fn inverse_kinematics_near(model: &Model, target: &Point3<f64>, slew_ref_rad: f64) -> Result<JointVector, IkError> {
-    inverse_kinematics_and_jacobian_near(model, target, slew_ref_rad).map(|(q, _)| q)
+    inverse_kinematics_with_near(model, target, slew_ref_rad, |_, _, _| ()).map(|(q, ())| q)
 }
 
-/// As [`inverse_kinematics_near`], with the tip Jacobian at the solution
-/// (the polish's last one, where it stopped there).
-pub fn inverse_kinematics_and_jacobian_near(
+/// As [`inverse_kinematics_near`], with what `at_solution` reads from the
+/// chain's frames, the joint values and the tip Jacobian at the solution
+/// (the polish's last ones, where it stopped there), so that a caller needing
+/// more of that pose computes no frames of its own.
+pub fn inverse_kinematics_with_near<T>(
     model: &Model,
     target: &Point3<f64>,
     slew_ref_rad: f64,
-) -> Result<(JointVector, Matrix3<f64>), IkError> {
+    at_solution: impl FnOnce(&Frames, &JointVector, Matrix3<f64>) -> T,
+) -> Result<(JointVector, T), IkError> {
     let (x, y, z) = (target.x, target.y, target.z);
     if !(x.is_finite() && y.is_finite() && z.is_finite()) {
         return Err(IkError::NotFinite(x, y, z));
@@ -61,12 +64,15 @@ pub fn inverse_kinematics_and_jacobian_near(
     let mut q = Vector3::new(wrap_near(slew, slew_ref_rad), luff, telescope);
     // Newton polish on the generic kinematics.
     let mut residual = f64::INFINITY;
+    let chain = &model.chain;
     for _ in 0..8 {
-        let (tip, jac) = tip_jacobian_in_base(model, &q);
+        let frames = chain.frames(&q);
+        let (tip, jac) = chain.tip_jacobian(&frames);
         let err = target - tip;
         residual = err.norm();
         if residual < 1e-12 * (1.0 + target.coords.norm()) {
-            return Ok((q, jac));
+            let found = at_solution(&frames, &q, jac);
+            return Ok((q, found));
         }
         match jac.lu().solve(&err) {
             Some(dq) => q += dq,
@@ -75,7 +81,9 @@ pub fn inverse_kinematics_and_jacobian_near(
     }
     let tol = 1e-9 * (1.0 + target.coords.norm());
     if residual < tol {
-        Ok((q, tip_jacobian_in_base(model, &q).1))
+        let frames = chain.frames(&q);
+        let found = at_solution(&frames, &q, chain.tip_jacobian(&frames).1);
+        Ok((q, found))
     } else {
         Err(IkError::NoConvergence(x, y, z, residual))
     }

@@ -10,7 +10,7 @@ mod ik;
 
 pub use actuators::ActuatorMap;
 pub use frames::{Chain, Frames};
-pub use ik::{inverse_kinematics, inverse_kinematics_and_jacobian_near, inverse_kinematics_near, IkError};
+pub use ik::{inverse_kinematics, inverse_kinematics_near, inverse_kinematics_with_near, IkError};
 
 use crate::model::{joint_from_child, JointKind, Model, LUFF, NDOF};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
@@ -22,7 +22,7 @@ pub type JointVector = Vector3<f64>;
 /// one set of frames: the tip in the base frame {0} (m) with its Jacobian
 /// ∂tip/∂q, the actuators' positions S (motor rad, cylinder lengths m) and the
 /// diagonal of T = ∂S/∂q.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointGeometry {
     pub tip_in_base: Point3<f64>,
     pub tip_jacobian: Matrix3<f64>,

@@ -12,9 +12,7 @@
 //! hydraulics' lag), an integral term, and dead-band compensation.
 
 use super::params::PresetParams;
-use crate::kinematics::{
-    inverse_kinematics_and_jacobian_near, tip_jacobian_in_base, ActuatorMap, JointGeometry, JointVector,
-};
+use crate::kinematics::{inverse_kinematics_with_near, tip_jacobian_in_base, ActuatorMap, JointGeometry, JointVector};
 use crate::model::{Model, NDOF};
 use crate::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
@@ -40,6 +38,9 @@ pub struct LoopInput<'a> {
     pub t_s: f64,
     pub dt_s: f64,
 }
+
+/// The actuators' positions S and the diagonal of T = ∂S/∂q at one pose.
+type ActuatorsAt = (Vector3<f64>, Vector3<f64>);
 
 /// The desired joint state for a world tip target.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -124,18 +125,21 @@ impl AmcLoop {
         target_in_world: &Point3<f64>,
         target_rate_in_world: &Vector3<f64>,
     ) -> Desired {
-        self.desired_blended(inp, target_in_world, target_rate_in_world, true)
+        self.desired_blended(inp, target_in_world, target_rate_in_world, true).0
     }
 
     /// As [`desired`](Self::desired); `soft_start = false` ignores the fade-in
-    /// (where the target itself lies, for the reach check).
+    /// (where the target itself lies, for the reach check). With it, the
+    /// actuators' positions and transmission at the desired joints, from the
+    /// inverse kinematics' frames, where it solved for them (not where a
+    /// limit or a miss set them).
     fn desired_blended(
         &self,
         inp: &LoopInput,
         target_in_world: &Point3<f64>,
         target_rate_in_world: &Vector3<f64>,
         soft_start: bool,
-    ) -> Desired {
+    ) -> (Desired, Option<ActuatorsAt>) {
         let pose = inp.vessel.world_from_vessel;
         let rel = target_in_world - Point3::from(pose.translation.vector);
         let comp = Point3::from(pose.rotation.inverse() * rel);
@@ -155,10 +159,17 @@ impl AmcLoop {
         };
         let tip_d = self.hold_in_base + (comp - self.hold_in_base) * w;
         let v_d = comp_rate * w + (comp - self.hold_in_base) * w_rate;
-        let (mut q_d, jac, mut saturated) = match inverse_kinematics_and_jacobian_near(inp.model, &tip_d, inp.q[0]) {
-            Ok((q, jac)) => (q, jac, false),
-            Err(_) => (self.desired.q, tip_jacobian_in_base(inp.model, &self.desired.q).1, true),
-        };
+        let at_solution = |frames: &_, q: &_, jac| (jac, inp.actuators.positions_and_transmission_in(frames, q));
+        let (mut q_d, jac, mut actuators, mut saturated) =
+            match inverse_kinematics_with_near(inp.model, &tip_d, inp.q[0], at_solution) {
+                Ok((q, (jac, actuators))) => (q, jac, Some(actuators), false),
+                Err(_) => (
+                    self.desired.q,
+                    tip_jacobian_in_base(inp.model, &self.desired.q).1,
+                    None,
+                    true,
+                ),
+            };
         // the 3 × 3 inverse in closed form (a singular Jacobian: no rate)
         let mut qd_d = jac.try_inverse().map_or_else(JointVector::zeros, |inv| inv * v_d);
         let lim = &inp.model.limits;
@@ -171,16 +182,18 @@ impl AmcLoop {
                 q_d[k] = q_d[k].clamp(lo, hi);
                 qd_d[k] = 0.0;
                 saturated = true;
+                actuators = None;
             }
         }
         if !qd_d.iter().all(|v| v.is_finite()) {
             qd_d = JointVector::zeros();
         }
-        Desired {
+        let desired = Desired {
             q: q_d,
             qd: qd_d,
             saturated,
-        }
+        };
+        (desired, actuators)
     }
 
     /// Moves the target at `v_op`, slowing down as it nears the workspace limit:
@@ -195,7 +208,7 @@ impl AmcLoop {
         let mut v = *v_op;
         for _ in 0..8 {
             let ahead = self.target_in_world + v * LOOK_AHEAD_S;
-            if !self.desired_blended(inp, &ahead, &v, false).saturated {
+            if !self.desired_blended(inp, &ahead, &v, false).0.saturated {
                 self.target_in_world += v * inp.dt_s;
                 return v;
             }
@@ -214,10 +227,11 @@ impl AmcLoop {
         offset_rate: &Vector3<f64>,
     ) -> [f64; 3] {
         let target = self.target_in_world + offset;
-        let desired = self.desired(inp, &target, &(v_op + offset_rate));
+        let (desired, actuators) = self.desired_blended(inp, &target, &(v_op + offset_rate), true);
         self.desired = desired;
-        let act = inp.actuators;
-        let (s_d, t_d) = act.positions_and_transmission(&desired.q);
+        // the cylinder's length at the desired joints from the inverse
+        // kinematics' frames there, where it has them
+        let (s_d, t_d) = actuators.unwrap_or_else(|| inp.actuators.positions_and_transmission(&desired.q));
         let sd_d = t_d.component_mul(&desired.qd);
         let (s, t) = (inp.geometry.actuator_positions, inp.geometry.transmission);
         let sd = t.component_mul(inp.qd);
@@ -228,6 +242,7 @@ impl AmcLoop {
         self.prev_sd_d = Some(sd_d);
         let g = inp.gains;
         let db = g.dead_band_compensation;
+        let pressure_lag = super::joint::lag_factor(g.pressure_feedback_tau_s, inp.dt_s);
         std::array::from_fn(|k| {
             let a = g.actuator(k);
             let k_ff = if sd_d[k] >= 0.0 { a.k_ff_out } else { a.k_ff_in };
@@ -235,8 +250,7 @@ impl AmcLoop {
             let lim = g.integral_limit;
             self.integral[k] = (self.integral[k] + a.k_i * e * inp.dt_s).clamp(-lim, lim);
             let p_l = inp.load_pressure_pa[k];
-            self.pressure_low_pa[k] =
-                super::joint::low_pass(self.pressure_low_pa[k], p_l, g.pressure_feedback_tau_s, inp.dt_s);
+            self.pressure_low_pa[k] = super::joint::low_pass_by(self.pressure_low_pa[k], p_l, pressure_lag);
             let p_high_bar = (p_l - self.pressure_low_pa[k]) / crate::units::BAR;
             let u = k_ff * (sd_d[k] + g.feedforward_lead_s * self.sdd_d[k])
                 + a.k_p * e

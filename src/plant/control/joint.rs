@@ -4,10 +4,21 @@
 /// One step of a first-order lag y' = (x − y)/τ, exact for x held over `dt_s`;
 /// τ = 0 passes `x` through.
 pub fn low_pass(y: f64, x: f64, tau_s: f64, dt_s: f64) -> f64 {
-    if tau_s <= 0.0 {
-        x
-    } else {
-        y + (x - y) * (1.0 - (-dt_s / tau_s).exp())
+    low_pass_by(y, x, lag_factor(tau_s, dt_s))
+}
+
+/// The factor 1 − e^(−dt/τ) by which a first-order lag moves towards its
+/// input over `dt_s`, for several lags of one τ; `None` where τ = 0 (the
+/// input passes through).
+pub fn lag_factor(tau_s: f64, dt_s: f64) -> Option<f64> {
+    (tau_s > 0.0).then(|| 1.0 - (-dt_s / tau_s).exp())
+}
+
+/// [`low_pass`] with its factor from [`lag_factor`].
+pub fn low_pass_by(y: f64, x: f64, factor: Option<f64>) -> f64 {
+    match factor {
+        Some(f) => y + (x - y) * f,
+        None => x,
     }
 }
 

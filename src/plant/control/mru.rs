@@ -88,10 +88,11 @@ impl Mru {
             }
     }
 
-    /// The measurement at `t_s`, given the true state then.
-    pub fn measure(&mut self, t_s: f64, truth: &VesselState) -> VesselState {
+    /// The measurement at `t_s`, given the true state then (an ideal MRU's is
+    /// the truth itself, not a copy).
+    pub fn measure<'a>(&'a mut self, t_s: f64, truth: &'a VesselState) -> &'a VesselState {
         if self.is_ideal() {
-            return *truth;
+            return truth;
         }
         self.pipeline.push_back((t_s, *truth));
         // the newest state at least `latency` old (the oldest one until then)
@@ -112,7 +113,8 @@ impl Mru {
             }
             self.output = Some(self.corrupt(&delayed));
         }
-        self.output.unwrap_or(delayed)
+        // (set above whenever it was empty)
+        self.output.get_or_insert(delayed)
     }
 
     fn corrupt(&mut self, s: &VesselState) -> VesselState {

@@ -135,6 +135,7 @@ impl Network {
             faults: Default::default(),
             accumulator_valve_open: false,
             last_increment: State::zeros(),
+            prev_increment: None,
             chord: None,
             pilot_lag: None,
         };

@@ -98,8 +98,7 @@ impl Network {
         // them). Only a step still unconverged at the finest cut is counted.
         let x0 = self.x;
         let iterations_before = self.newton_iterations;
-        let mut start = x0 + self.last_increment;
-        floor_pressures(&mut start);
+        let start = self.predicted();
         let d = self.displacement(m);
         let (x, converged) = match self.chord_iterations(&x0, &start, dt_s, &d, u) {
             Some(x) => (x, true),
@@ -117,12 +116,33 @@ impl Network {
         // a step that took more than two iterations is a valve's kink or a
         // limit cycle, where the last change is no guide to the next one
         let smooth = converged && self.newton_iterations - iterations_before <= PREDICT_AFTER_ITERATIONS;
-        self.last_increment = if smooth { x - x0 } else { State::zeros() };
+        if smooth {
+            // (a zero last change is a step that was not smooth, or no step yet)
+            self.prev_increment = (self.last_increment != State::zeros()).then_some(self.last_increment);
+            self.last_increment = x - x0;
+        } else {
+            self.prev_increment = None;
+            self.last_increment = State::zeros();
+        }
         self.x = x;
         if self.x.iter().any(|v| !v.is_finite()) {
             return Err(HydraulicError::NonFinite);
         }
         Ok(())
+    }
+
+    /// The Newton iteration's start for the next step: the state now carried
+    /// on by the last steps' changes (a quadratic through the last three
+    /// states where the last two steps were smooth, a line through two
+    /// after one, the state itself after a kink), with no pressure below the
+    /// floor.
+    pub(super) fn predicted(&self) -> State {
+        let mut start = match self.prev_increment {
+            Some(prev) => self.x + self.last_increment * 2.0 - prev,
+            None => self.x + self.last_increment,
+        };
+        floor_pressures(&mut start);
+        start
     }
 
     /// Two backward-Euler half steps from `x0`, each cut again where it does
@@ -293,8 +313,7 @@ mod tests {
             sim.step().expect("steps");
         }
         let x0 = sim.net.x;
-        let mut start = x0 + sim.net.last_increment;
-        floor_pressures(&mut start);
+        let start = sim.net.predicted();
         let m = sim.actuator_motion(&sim.mech.q, &sim.mech.qd);
         let u = sim.spools();
         (sim, x0, start, m, u)

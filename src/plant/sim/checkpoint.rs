@@ -9,6 +9,7 @@
 //! Both captures destructure their struct whole, so a field added to
 //! [`Simulation`] or [`Rig`] does not compile until it is checkpointed too.
 
+use super::mechanics::PoseNow;
 use super::monitor::Monitor;
 use super::rig::Rig;
 use super::sensors::Sensors;
@@ -43,6 +44,9 @@ pub struct PlantState {
     tele_len_min_m: f64,
     world_from_face: Option<Isometry3<f64>>,
     vessel_now: VesselState,
+    /// The geometry kept for the joints now (carried, not exact: computed
+    /// again it would change the next step's bits).
+    pose_now: PoseNow,
     last_step_unconverged: bool,
     faults: PlantFaults,
     sea: SeaScale,
@@ -118,8 +122,7 @@ impl Simulation {
             fade,
             // a constant of the scene, made again with it
             cylinder_mass_min_kg: _,
-            // derived from `mech`, made again from it
-            pose_now: _,
+            pose_now,
         } = self;
         let fade = match fade {
             Some(f) => Some((config_of(f.next.as_ref())?, f.t0_s, f.t1_s)),
@@ -135,6 +138,7 @@ impl Simulation {
             tele_len_min_m: *tele_len_min_m,
             world_from_face: *world_from_face,
             vessel_now: *vessel_now,
+            pose_now: *pose_now,
             last_step_unconverged: *last_step_unconverged,
             faults: *faults,
             sea: *sea,
@@ -158,7 +162,7 @@ impl Simulation {
         self.fade = fade;
         self.net = state.net;
         self.mech = state.mech;
-        self.refresh_pose();
+        self.pose_now = state.pose_now;
         self.t_s = state.t_s;
         self.options = state.options;
         self.u = state.u;

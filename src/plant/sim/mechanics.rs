@@ -35,6 +35,44 @@ impl Pose {
     }
 }
 
+/// The geometry the plant keeps for its joint values now: the last step's
+/// held geometry carried to the step's end, as its last stage carried it.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct PoseNow {
+    /// The joint values it is for.
+    pub q: JointVector,
+    pub geometry: JointGeometry,
+}
+
+impl PoseNow {
+    /// The exact geometry at `q`, from its frames.
+    pub fn exact(scene: &Scene, q: &JointVector) -> Self {
+        Self {
+            q: *q,
+            geometry: Pose::at(scene, q).geometry,
+        }
+    }
+
+    /// `pose`'s geometry carried to `q` to first order: the tip and the
+    /// actuators' positions moved along the tip Jacobian and the
+    /// transmission, which are held. Within a step's |q − pose.q| ≤ |q̇| h/2
+    /// (0.1 mrad at 2 ms on a 20 m boom) the tip is 1e-7 m from the exact
+    /// one and the held matrices 1e-4 of themselves.
+    pub fn carried(pose: &Pose, q: &JointVector) -> Self {
+        let dq = q - pose.q;
+        let g = &pose.geometry;
+        Self {
+            q: *q,
+            geometry: JointGeometry {
+                tip_in_base: g.tip_in_base + g.tip_jacobian * dq,
+                tip_jacobian: g.tip_jacobian,
+                actuator_positions: g.actuator_positions + g.transmission.component_mul(&dq),
+                transmission: g.transmission,
+            },
+        }
+    }
+}
+
 /// Bitwise equality of two joint vectors: a cached pose is the pose only at
 /// the very same bits (0.0 and −0.0 give different signs of zero downstream).
 fn same_bits(a: &JointVector, b: &JointVector) -> bool {
@@ -45,24 +83,17 @@ impl Simulation {
     /// The geometry at `q`: the one kept for the state now where `q` is its
     /// joint values (the sample, the sensors and the next step all read it),
     /// computed otherwise.
-    pub(super) fn pose_at(&self, q: &JointVector) -> Cow<'_, Pose> {
+    pub(super) fn pose_at(&self, q: &JointVector) -> JointGeometry {
         if same_bits(&self.pose_now.q, q) {
-            Cow::Borrowed(&self.pose_now)
+            self.pose_now.geometry
         } else {
-            Cow::Owned(Pose::at(&self.scene, q))
-        }
-    }
-
-    /// Keeps the geometry of the joint values now.
-    pub(super) fn refresh_pose(&mut self) {
-        if !same_bits(&self.pose_now.q, &self.mech.q) {
-            self.pose_now = Pose::at(&self.scene, &self.mech.q);
+            Pose::at(&self.scene, q).geometry
         }
     }
 
     /// One RK4 step of the mechanics from `mech` at `t0` over `h`, the
     /// pressures held (`stages`: the vessel's state at the step's own stage
-    /// times, computed once).
+    /// times, computed once); the end state and the geometry held over it.
     ///
     /// The pose's geometry (frames, mass matrix, tip Jacobian,
     /// transmissions) is held over the stages at the step's predicted
@@ -83,7 +114,7 @@ impl Simulation {
         t0: f64,
         h: f64,
         stages: &[(f64, &VesselState); 3],
-    ) -> Result<MechState, SimError> {
+    ) -> Result<(MechState, Pose), SimError> {
         let mid = mech.q + mech.qd * (0.5 * h);
         let pose = Pose::at(&self.scene, &mid);
         let g = self.gravity();
@@ -119,7 +150,10 @@ impl Simulation {
             stage += 1;
             Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, &v, q, qd))
         });
-        next.map_err(|e: SingularMassMatrix| self.diverged(e.into()))
+        match next {
+            Ok(next) => Ok((next, pose)),
+            Err(e) => Err(self.diverged(e.into())),
+        }
     }
 
     /// The joints' accelerations at (q, q̇) with the geometry of `pose`, its
@@ -134,12 +168,9 @@ impl Simulation {
         q: &JointVector,
         qd: &JointVector,
     ) -> JointVector {
-        let dq = q - pose.q;
-        let g = &pose.geometry;
-        let s = g.actuator_positions + g.transmission.component_mul(&dq);
-        let tip = g.tip_in_base + g.tip_jacobian * dq;
-        let tau = self.actuator_joint_forces_at(&s, &g.transmission, qd)
-            + self.external_joint_forces_with(v, (tip, g.tip_jacobian), qd);
+        let g = PoseNow::carried(pose, q).geometry;
+        let tau = self.actuator_joint_forces_at(&g.actuator_positions, &g.transmission, qd)
+            + self.external_joint_forces_with(v, (g.tip_in_base, g.tip_jacobian), qd);
         let free = mass.solve(&(tau - bias));
         if !self.faults.telescope_locked {
             return free;
@@ -195,7 +226,7 @@ mod tests {
         let t0 = sim.t_s;
         let v = [t0, t0 + h / 2.0, t0 + h].map(|t| sim.vessel_at(t));
         let stages = [(t0, &v[0]), (t0 + h / 2.0, &v[1]), (t0 + h, &v[2])];
-        let held = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
+        let held = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step").0;
         let exact = rk4_step(&sim.mech, t0, h, |t, q, qd| sim.joint_accel(&sim.vessel_at(t), q, qd)).expect("rk4");
         (
             (held.qd - exact.qd).amax(),
@@ -235,5 +266,34 @@ mod tests {
                 "contact {contact}: {diff:e} against a change of {change:e} at {h0} s"
             );
         }
+    }
+
+    /// The geometry kept for the state after a step (the held geometry
+    /// carried to the step's end) against the exact geometry there: the tip
+    /// and the cylinders' lengths within a micrometre at the default step,
+    /// and second order in the step (halving it quarters the gap), as a
+    /// first-order carry over |q̇| h/2 is.
+    #[test]
+    fn the_kept_geometry_is_the_exact_one_to_second_order() {
+        let sim = moving(false);
+        let gap = |h: f64| {
+            let t0 = sim.t_s;
+            let v = [t0, t0 + h / 2.0, t0 + h].map(|t| sim.vessel_at(t));
+            let stages = [(t0, &v[0]), (t0 + h / 2.0, &v[1]), (t0 + h, &v[2])];
+            let (next, held) = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
+            let kept = PoseNow::carried(&held, &next.q).geometry;
+            let exact = PoseNow::exact(&sim.scene, &next.q).geometry;
+            (
+                (kept.tip_in_base - exact.tip_in_base).norm(),
+                (kept.actuator_positions - exact.actuator_positions).amax(),
+            )
+        };
+        let h0 = sim.options.dt_s;
+        let (tip, cylinders) = gap(h0);
+        assert!(tip < 1e-6 && cylinders < 1e-6, "{tip:e} m, {cylinders:e} m at {h0} s");
+        assert!(tip > 0.0, "the carried tip is not the exact one");
+        let (tip_half, _) = gap(h0 / 2.0);
+        let ratio = tip / tip_half;
+        assert!((3.5..4.5).contains(&ratio), "halving the step: ratio {ratio:.2}");
     }
 }

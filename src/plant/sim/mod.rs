@@ -143,8 +143,10 @@ pub struct Simulation {
     /// The smallest mass each cylinder (luff, telescope) drives over the
     /// joint range, kg ([`Scene::cylinder_masses_min_kg`]): a constant of the scene.
     cylinder_mass_min_kg: [f64; 2],
-    /// The geometry at `mech.q` ([`Self::pose_at`] checks that it is).
-    pose_now: mechanics::Pose,
+    /// The geometry at `mech.q` ([`Self::pose_at`] checks that it is): the
+    /// last step's held geometry carried to its end, or exact where the
+    /// joints were set.
+    pose_now: mechanics::PoseNow,
 }
 
 /// The largest damping rate × substep the mechanics takes (RK4 is stable to
@@ -182,7 +184,7 @@ impl Simulation {
         };
         let vessel_now = scene.vessel.state(0.0);
         let cylinder_mass_min_kg = scene.cylinder_masses_min_kg();
-        let pose_now = mechanics::Pose::at(&scene, &q0);
+        let pose_now = mechanics::PoseNow::exact(&scene, &q0);
         let mut sim = Self {
             scene,
             net,
@@ -228,7 +230,7 @@ impl Simulation {
 
     /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
     fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
-        let g = self.pose_at(q).geometry;
+        let g = self.pose_at(q);
         (
             self.actuator_motion_from(&g.actuator_positions, &g.transmission, qd),
             g.transmission,
@@ -317,14 +319,18 @@ impl Simulation {
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
     pub fn contact(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> ContactForce {
-        let g = self.pose_at(q).geometry;
+        self.contact_in(v, &self.pose_at(q), qd)
+    }
+
+    /// [`Self::contact`] with the geometry `g` at the joints already read.
+    pub fn contact_in(&self, v: &VesselState, g: &JointGeometry, qd: &JointVector) -> ContactForce {
         self.contact_with(v, &g.tip_in_base, &(g.tip_jacobian * qd))
     }
 
     /// The geometry at joint values `q`: the one kept for the state now
     /// where `q` is its joint values, computed otherwise.
     pub fn geometry_at(&self, q: &JointVector) -> JointGeometry {
-        self.pose_at(q).geometry
+        self.pose_at(q)
     }
 
     fn contact_with(
@@ -411,11 +417,19 @@ impl Simulation {
         let substeps = self.substeps_at(dt, &motion);
         let h = dt / substeps as f64;
         let mut mech = self.mech;
+        let mut held = None;
         for i in 0..substeps {
-            mech = self.mech_step(&mech, t0 + i as f64 * h, h, &stages)?;
+            let (next, pose) = self.mech_step(&mech, t0 + i as f64 * h, h, &stages)?;
+            mech = next;
+            held = Some(pose);
         }
         self.mech = mech;
-        self.refresh_pose();
+        // the geometry now: the last held geometry carried to the step's end,
+        // as its last RK4 stage carried it (the next step computes its own)
+        self.pose_now = match &held {
+            Some(pose) => mechanics::PoseNow::carried(pose, &mech.q),
+            None => mechanics::PoseNow::exact(&self.scene, &mech.q),
+        };
         self.t_s = t_end;
         self.vessel_now = v_end;
         self.finish_fade();
@@ -511,7 +525,7 @@ impl Simulation {
     pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
         let v = &self.vessel_now;
-        let g = self.pose_at(&q).geometry;
+        let g = self.pose_at(&q);
         let (s, tip) = (g.actuator_positions, g.tip_in_base);
         let sd = g.transmission.component_mul(&qd);
         let contact = self.contact_with(v, &tip, &(g.tip_jacobian * qd));

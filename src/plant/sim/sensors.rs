@@ -6,7 +6,8 @@
 use super::Simulation;
 use crate::control::{Measurements, Mru, MruConfig};
 use crate::safety::{FaultKind, Faults, SafetyParams};
-use crate::vessel::VesselState;
+use crate::vessel::{Dof6, VesselState};
+use std::borrow::Cow;
 
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Sensors {
@@ -14,9 +15,10 @@ pub struct Sensors {
     mru2: Mru,
     /// MRU 1's output held by a freeze fault.
     mru1_frozen: Option<VesselState>,
-    /// MRU 1's and MRU 2's last outputs, and since when MRU 1's has not changed.
-    mru1_last: Option<(VesselState, f64)>,
-    mru2_last: Option<VesselState>,
+    /// MRU 1's and MRU 2's last outputs' six motions (what staleness
+    /// compares), and since when MRU 1's have not changed.
+    mru1_last: Option<(Dof6, f64)>,
+    mru2_last: Option<Dof6>,
     mru2_changed_since_s: f64,
 }
 
@@ -57,44 +59,45 @@ impl Sensors {
     pub fn read(&mut self, p: &Simulation, faults: &Faults, sp: &SafetyParams) -> Reading {
         let t = p.t_s;
         let truth = &p.vessel_now;
-        let mut m1 = self.mru1.measure(t, truth);
+        let m1 = self.mru1.measure(t, truth);
         let m2 = self.mru2.measure(t, truth);
-        if faults.has(FaultKind::MruFreeze) {
-            m1 = *self.mru1_frozen.get_or_insert(m1);
+        let mut m1 = if faults.has(FaultKind::MruFreeze) {
+            Cow::Owned(*self.mru1_frozen.get_or_insert(*m1))
         } else {
             self.mru1_frozen = None;
-        }
+            Cow::Borrowed(m1)
+        };
         let drift = faults.drift(FaultKind::MruDrift, t);
         if drift != 0.0 {
             let mut dof = m1.dof;
             dof[2] += drift;
-            m1 = VesselState::from_dofs(dof, m1.dof_rate, m1.dof_acc);
+            m1 = Cow::Owned(VesselState::from_dofs(dof, m1.dof_rate, m1.dof_acc));
         }
         // stale: MRU 1 unchanged for the stale time while MRU 2 moved (a
         // still sea leaves both unchanged, and that is no fault)
         let since = match self.mru1_last {
-            Some((last, since)) if last.dof == m1.dof => since,
+            Some((last, since)) if last == m1.dof => since,
             _ => t,
         };
-        self.mru1_last = Some((m1, since));
-        if self.mru2_last.is_some_and(|l| l.dof != m2.dof) {
+        self.mru1_last = Some((m1.dof, since));
+        if self.mru2_last.is_some_and(|l| l != m2.dof) {
             self.mru2_changed_since_s = t;
         }
-        self.mru2_last = Some(m2);
+        self.mru2_last = Some(m2.dof);
         let stale = t - since >= sp.mru_stale_s && self.mru2_changed_since_s > since;
         let valid = !faults.has(FaultKind::MruLoss);
         let mru1_ok = valid && !stale;
-        let vessel = if mru1_ok { m1 } else { m2 };
-        let mru_disagree = mru1_ok && disagree(&m1, &m2, sp);
+        let vessel = if mru1_ok { *m1 } else { *m2 };
+        let mru_disagree = mru1_ok && disagree(&m1, m2, sp);
         let (q, qd) = (p.mech.q, p.mech.qd);
-        let true_force = p.contact(truth, &q, &qd).force_n;
+        let geometry = p.geometry_at(&q);
+        let true_force = p.contact_in(truth, &geometry, &qd).force_n;
         let mut load_cell = true_force + faults.drift(FaultKind::LoadCellDrift, t);
         if faults.has(FaultKind::LoadCellFail) {
             load_cell = 0.0;
         }
         let face_x = p.platform_face_x_m();
-        let deflection_force_n = face_x.map(|_| p.contact(&vessel, &q, &qd).force_n);
-        let geometry = p.geometry_at(&q);
+        let deflection_force_n = face_x.map(|_| p.contact_in(&vessel, &geometry, &qd).force_n);
         let tip_x = (vessel.world_from_vessel * geometry.tip_in_base).x;
         let gap_m = face_x.map(|f| f - tip_x);
         Reading {
