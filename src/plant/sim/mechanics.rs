@@ -93,7 +93,8 @@ impl Simulation {
 
     /// One RK4 step of the mechanics from `mech` at `t0` over `h`, the
     /// pressures held (`stages`: the vessel's state at the step's own stage
-    /// times, computed once); the end state and the geometry held over it.
+    /// times, computed once); the end state and the geometry kept for it
+    /// (the held geometry carried to the end state's joints).
     ///
     /// The pose's geometry (frames, mass matrix, tip Jacobian,
     /// transmissions) is held over the stages at the step's predicted
@@ -114,7 +115,7 @@ impl Simulation {
         t0: f64,
         h: f64,
         stages: &[(f64, &VesselState); 3],
-    ) -> Result<(MechState, Pose), SimError> {
+    ) -> Result<(MechState, PoseNow), SimError> {
         let mid = mech.q + mech.qd * (0.5 * h);
         let pose = Pose::at(&self.scene, &mid);
         let g = self.gravity();
@@ -151,7 +152,7 @@ impl Simulation {
             Ok::<_, SingularMassMatrix>(self.joint_accel_held(&pose, &mass, &bias, &v, q, qd))
         });
         match next {
-            Ok(next) => Ok((next, pose)),
+            Ok(next) => Ok((next, PoseNow::carried(&pose, &next.q))),
             Err(e) => Err(self.diverged(e.into())),
         }
     }
@@ -280,8 +281,9 @@ mod tests {
             let t0 = sim.t_s;
             let v = [t0, t0 + h / 2.0, t0 + h].map(|t| sim.vessel_at(t));
             let stages = [(t0, &v[0]), (t0 + h / 2.0, &v[1]), (t0 + h, &v[2])];
-            let (next, held) = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
-            let kept = PoseNow::carried(&held, &next.q).geometry;
+            let (next, kept) = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
+            assert!(same_bits(&kept.q, &next.q));
+            let kept = kept.geometry;
             let exact = PoseNow::exact(&sim.scene, &next.q).geometry;
             (
                 (kept.tip_in_base - exact.tip_in_base).norm(),

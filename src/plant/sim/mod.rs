@@ -417,19 +417,16 @@ impl Simulation {
         let substeps = self.substeps_at(dt, &motion);
         let h = dt / substeps as f64;
         let mut mech = self.mech;
-        let mut held = None;
+        // the geometry now: the last held geometry carried to the step's end,
+        // as its last RK4 stage carried it (the next step computes its own)
+        let mut kept = None;
         for i in 0..substeps {
             let (next, pose) = self.mech_step(&mech, t0 + i as f64 * h, h, &stages)?;
             mech = next;
-            held = Some(pose);
+            kept = Some(pose);
         }
         self.mech = mech;
-        // the geometry now: the last held geometry carried to the step's end,
-        // as its last RK4 stage carried it (the next step computes its own)
-        self.pose_now = match &held {
-            Some(pose) => mechanics::PoseNow::carried(pose, &mech.q),
-            None => mechanics::PoseNow::exact(&self.scene, &mech.q),
-        };
+        self.pose_now = kept.unwrap_or_else(|| mechanics::PoseNow::exact(&self.scene, &mech.q));
         self.t_s = t_end;
         self.vessel_now = v_end;
         self.finish_fade();
