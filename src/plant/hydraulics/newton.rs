@@ -391,4 +391,25 @@ mod tests {
             "the identity was replaced"
         );
     }
+
+    /// In smooth work the quadratic predictor starts at least four times
+    /// nearer the step's backward-Euler solution than the line through the
+    /// last two states (measured: 430 Pa against 2900 Pa, scaled norm).
+    #[test]
+    fn the_quadratic_predictor_starts_nearer_than_the_line() {
+        let (sim, x0, start, m, u) = moving();
+        assert!(sim.net.prev_increment.is_some(), "two smooth steps behind");
+        let h = sim.options.dt_s;
+        let mut fresh = sim.net.clone();
+        fresh.chord = None;
+        let (x, ok) = fresh
+            .solve_backward_euler(&x0, &start, h, &sim.net.displacement(&m), &u, false)
+            .expect("solves");
+        assert!(ok);
+        let mut line = x0 + sim.net.last_increment;
+        floor_pressures(&mut line);
+        let gap = |from: State| sim.net.solver.scaled_norm(from - x);
+        let (quadratic, linear) = (gap(start), gap(line));
+        assert!(quadratic < 0.25 * linear, "{quadratic} Pa against {linear} Pa");
+    }
 }
