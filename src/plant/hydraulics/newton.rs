@@ -319,6 +319,18 @@ mod tests {
         (sim, x0, start, m, u)
     }
 
+    /// The step's backward-Euler solution by a Newton solve with a fresh
+    /// Jacobian (no kept W) from `start`, which must converge.
+    fn fresh_solution(sim: &Simulation, x0: &State, start: &State, m: &ActuatorMotion, u: &[f64; 3]) -> State {
+        let mut fresh = sim.net.clone();
+        fresh.chord = None;
+        let (x, ok) = fresh
+            .solve_backward_euler(x0, start, sim.options.dt_s, &sim.net.displacement(m), u, false)
+            .expect("solves");
+        assert!(ok, "a fresh Newton solve converges");
+        x
+    }
+
     /// The scaled residual of the backward-Euler equations at `x`.
     fn residual(net: &Network, x0: &State, x: &State, h: f64, m: &ActuatorMotion, u: &[f64; 3]) -> f64 {
         net.solver
@@ -342,12 +354,7 @@ mod tests {
             .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u)
             .expect("the chord converges");
         assert!(chord.newton_iterations - before <= CHORD_ITERATIONS);
-        let mut fresh = sim.net.clone();
-        fresh.chord = None;
-        let (x_fresh, ok) = fresh
-            .solve_backward_euler(&x0, &start, h, &sim.net.displacement(&m), &u, false)
-            .expect("solves");
-        assert!(ok);
+        let x_fresh = fresh_solution(&sim, &x0, &start, &m, &u);
         let tol = sim.net.solver.residual_tolerance_pa;
         assert!(residual(&sim.net, &x0, &x_chord, h, &m, &u) < tol);
         let apart = sim.net.solver.scaled_norm(x_chord - x_fresh);
@@ -399,13 +406,7 @@ mod tests {
     fn the_quadratic_predictor_starts_nearer_than_the_line() {
         let (sim, x0, start, m, u) = moving();
         assert!(sim.net.prev_increment.is_some(), "two smooth steps behind");
-        let h = sim.options.dt_s;
-        let mut fresh = sim.net.clone();
-        fresh.chord = None;
-        let (x, ok) = fresh
-            .solve_backward_euler(&x0, &start, h, &sim.net.displacement(&m), &u, false)
-            .expect("solves");
-        assert!(ok);
+        let x = fresh_solution(&sim, &x0, &start, &m, &u);
         let mut line = x0 + sim.net.last_increment;
         floor_pressures(&mut line);
         let gap = |from: State| sim.net.solver.scaled_norm(from - x);

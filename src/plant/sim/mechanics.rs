@@ -80,10 +80,10 @@ fn same_bits(a: &JointVector, b: &JointVector) -> bool {
 }
 
 impl Simulation {
-    /// The geometry at `q`: the one kept for the state now where `q` is its
-    /// joint values (the sample, the sensors and the next step all read it),
-    /// computed otherwise.
-    pub(super) fn pose_at(&self, q: &JointVector) -> JointGeometry {
+    /// The geometry at joint values `q`: the one kept for the state now
+    /// where `q` is its joint values (the sample, the sensors and the next
+    /// step all read it), computed otherwise.
+    pub fn geometry_at(&self, q: &JointVector) -> JointGeometry {
         if same_bits(&self.pose_now.q, q) {
             self.pose_now.geometry
         } else {

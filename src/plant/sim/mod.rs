@@ -143,7 +143,7 @@ pub struct Simulation {
     /// The smallest mass each cylinder (luff, telescope) drives over the
     /// joint range, kg ([`Scene::cylinder_masses_min_kg`]): a constant of the scene.
     cylinder_mass_min_kg: [f64; 2],
-    /// The geometry at `mech.q` ([`Self::pose_at`] checks that it is): the
+    /// The geometry at `mech.q` ([`Self::geometry_at`] checks that it is): the
     /// last step's held geometry carried to its end, or exact where the
     /// joints were set.
     pose_now: mechanics::PoseNow,
@@ -230,7 +230,7 @@ impl Simulation {
 
     /// Actuator motion and the diagonal of T(q), from one evaluation of the maps.
     fn actuator_motion_and_transmission(&self, q: &JointVector, qd: &JointVector) -> (ActuatorMotion, Vector3<f64>) {
-        let g = self.pose_at(q);
+        let g = self.geometry_at(q);
         (
             self.actuator_motion_from(&g.actuator_positions, &g.transmission, qd),
             g.transmission,
@@ -319,18 +319,12 @@ impl Simulation {
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
     pub fn contact(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> ContactForce {
-        self.contact_in(v, &self.pose_at(q), qd)
+        self.contact_in(v, &self.geometry_at(q), qd)
     }
 
     /// [`Self::contact`] with the geometry `g` at the joints already read.
     pub fn contact_in(&self, v: &VesselState, g: &JointGeometry, qd: &JointVector) -> ContactForce {
         self.contact_with(v, &g.tip_in_base, &(g.tip_jacobian * qd))
-    }
-
-    /// The geometry at joint values `q`: the one kept for the state now
-    /// where `q` is its joint values, computed otherwise.
-    pub fn geometry_at(&self, q: &JointVector) -> JointGeometry {
-        self.pose_at(q)
     }
 
     fn contact_with(
@@ -522,7 +516,7 @@ impl Simulation {
     pub fn sample(&self, control: ControlState) -> Sample {
         let (q, qd) = (self.mech.q, self.mech.qd);
         let v = &self.vessel_now;
-        let g = self.pose_at(&q);
+        let g = self.geometry_at(&q);
         let (s, tip) = (g.actuator_positions, g.tip_in_base);
         let sd = g.transmission.component_mul(&qd);
         let contact = self.contact_with(v, &tip, &(g.tip_jacobian * qd));
