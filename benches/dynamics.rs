@@ -1,4 +1,4 @@
-//! Time per dynamics evaluation (issue: foundation). Run: `cargo bench --bench dynamics`.
+//! Time per dynamics evaluation. Run: `cargo bench --bench dynamics`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gangway_sim::dynamics::{BaseMotion, Dynamics};
@@ -17,6 +17,9 @@ fn bench(c: &mut Criterion) {
     let qd = JointVector::new(0.02, -0.05, 0.1);
     let tau = JointVector::new(100.0, 4.0e4, 500.0);
     c.bench_function("mass_matrix (CRBA)", |b| b.iter(|| dynamics.mass_matrix(black_box(&q))));
+    c.bench_function("mass_matrix (series)", |b| {
+        b.iter(|| dynamics.mass_matrix_by_series(black_box(&q)).expect("a series"))
+    });
     c.bench_function("bias_forces (RNEA, moving base)", |b| {
         b.iter(|| dynamics.bias_forces(black_box(&q), black_box(&qd), black_box(&base)))
     });

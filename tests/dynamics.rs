@@ -8,6 +8,7 @@ use gangway_sim::integrator::{rk4_step, MechState};
 use gangway_sim::kinematics::JointVector;
 use gangway_sim::params::Params;
 use nalgebra::{Matrix3, Vector3, Vector6};
+use std::f64::consts::PI;
 
 fn dynamics() -> Dynamics {
     Dynamics::new(&model(), G)
@@ -217,21 +218,50 @@ fn energy_is_conserved_over_600_s_at_the_default_step() {
     assert!(drift / e0.abs() <= 1e-6, "drift {drift:e} J of {e0:e} J total");
 }
 
+/// Joint rates and a moving, tilted base, drawn from `rng`.
+fn random_motion(rng: &mut Rng) -> (JointVector, BaseMotion) {
+    let qd = JointVector::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0.5));
+    let base = BaseMotion {
+        velocity: Vector6::from_fn(|_, _| rng.uniform(-0.5, 0.5)),
+        acceleration: Vector6::from_fn(|_, _| rng.uniform(-2.0, 2.0)),
+        gravity_in_base: Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -G),
+    };
+    (qd, base)
+}
+
+#[test]
+fn the_mass_matrix_series_is_the_algorithms_to_rounding() {
+    // the step's D (the exact series in luff and telescope, the armature
+    // added) against the composite-rigid-body algorithm, at poses across
+    // the joints' ranges and past them; the bias is the same computation
+    let mut dyn_ = dynamics();
+    dyn_.armature = [123.0, 0.0, 0.0];
+    assert!(dyn_.has_mass_series(), "the gangway's chain has a series");
+    let mut rng = Rng::new(32);
+    let mut worst: f64 = 0.0;
+    for _ in 0..2000 {
+        let q = JointVector::new(rng.uniform(-PI, PI), rng.uniform(-1.5, 1.5), rng.uniform(-1.0, 12.0));
+        let (qd, base) = random_motion(&mut rng);
+        let frames = dyn_.chain().frames(&q);
+        let (d, h) = dyn_.mass_matrix_and_bias_at(&frames, &q, &qd, &base);
+        let (d_crba, h_rnea) = dyn_.mass_matrix_and_bias_in(&frames, &qd, &base);
+        worst = worst.max((d - d_crba).abs().max() / d_crba.abs().max());
+        assert_eq!(d, d.transpose(), "symmetric at {q:?}");
+        assert_eq!(h, h_rnea, "h at {q:?}");
+    }
+    assert!(worst <= 1e-13, "the series is {worst:e} of D off the algorithm");
+}
+
 #[test]
 fn the_one_pass_dynamics_equals_crba_and_rnea() {
-    // the fused pass the simulation steps with against the two separate
+    // the fused pass (the forward dynamics') against the two separate
     // algorithms, and its 3 × 3 Cholesky against the inverse dynamics:
     // q̈ = D⁻¹(τ − h) must give back τ
     let dyn_ = dynamics();
     let mut rng = Rng::new(31);
     for _ in 0..2000 {
         let q = rng.joints();
-        let qd = JointVector::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0.5));
-        let base = BaseMotion {
-            velocity: Vector6::from_fn(|_, _| rng.uniform(-0.5, 0.5)),
-            acceleration: Vector6::from_fn(|_, _| rng.uniform(-2.0, 2.0)),
-            gravity_in_base: Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -G),
-        };
+        let (qd, base) = random_motion(&mut rng);
         let frames = dyn_.chain().frames(&q);
         let (d, h) = dyn_.mass_matrix_and_bias_in(&frames, &qd, &base);
         assert_eq!(d, dyn_.mass_matrix(&q), "D at {q:?}");

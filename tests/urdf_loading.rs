@@ -225,6 +225,8 @@ fn a_rotated_inertial_frame_rotates_only_the_tensor() {
     let b = gangway_sim::dynamics::Dynamics::new(&model(), 9.81);
     let q = nalgebra::Vector3::new(0.3, 0.2, 1.0);
     assert!((a.mass_matrix(&q) - b.mass_matrix(&q)).abs().max() < 1e-9);
+    // the step's closed-form series holds for the rotated inertial frame too
+    assert!(a.has_mass_series());
 }
 
 #[test]

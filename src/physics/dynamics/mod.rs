@@ -5,11 +5,13 @@
 //! Equation of motion: D(q) q̈ + h(q, q̇, base) = τ, with h = C(q, q̇) q̇ + g(q)
 //! plus every effect of the base's velocity and acceleration (and gravity).
 
+pub mod series;
 pub mod spatial;
 
 use crate::kinematics::{body_poses_in_base, Chain, Frames, JointVector};
 use crate::model::{JointKind, Model, NDOF};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3, Vector6};
+use series::MassSeries;
 use spatial::{spatial, Force, Motion, RigidInertia, Transform};
 
 /// The vessel's motion as the dynamics needs it, in the vessel (base) frame.
@@ -79,12 +81,15 @@ pub struct Dynamics {
     /// Reflected rotor inertia added to each joint's diagonal (kg·m² or kg): the
     /// slew motor spins r times faster than the king, so it adds J_m r².
     pub armature: [f64; NDOF],
+    /// D(q) as an exact finite series (the armature left out), where the
+    /// chain has one: see [`series`].
+    series: Option<MassSeries>,
 }
 
 impl Dynamics {
     pub fn new(model: &Model, gravity_m_s2: f64) -> Self {
         let b = &model.bodies;
-        Self {
+        let mut dynamics = Self {
             inertia: std::array::from_fn(|k| RigidInertia::from_mass_properties(&b[k].mass)),
             chain: model.chain.clone(),
             subspace: std::array::from_fn(|k| match b[k].joint {
@@ -102,7 +107,29 @@ impl Dynamics {
             com_in_body: std::array::from_fn(|k| b[k].mass.com_in_link),
             gravity_m_s2,
             armature: [0.0; NDOF],
-        }
+            series: None,
+        };
+        // (the armature is still zero here: the series leaves it out)
+        dynamics.series = MassSeries::fit(&dynamics.chain.joint, &model.limits, |q| dynamics.mass_matrix(q));
+        dynamics
+    }
+
+    /// Whether D is evaluated as its series (the chain has one).
+    pub fn has_mass_series(&self) -> bool {
+        self.series.is_some()
+    }
+
+    /// D(q) from its series, the armature added; `None` where the chain
+    /// has no series.
+    #[inline]
+    pub fn mass_matrix_by_series(&self, q: &JointVector) -> Option<Matrix3<f64>> {
+        self.series.as_ref().map(|series| {
+            let mut d = series.mass_matrix(q);
+            for k in 0..NDOF {
+                d[(k, k)] += self.armature[k];
+            }
+            d
+        })
     }
 
     /// The chain whose frames the `*_in` functions take.
@@ -270,6 +297,23 @@ impl Dynamics {
         solve_spd3(&d, &rhs)
             .or_else(|| d.lu().solve(&rhs))
             .ok_or(SingularMassMatrix { q: [q[0], q[1], q[2]] })
+    }
+
+    /// D(q) and h(q, q̇, base) at a pose whose frames are `frames`: D from
+    /// its series where the chain has one (within about 1e-15 of the
+    /// algorithm's, for about a fifth of its arithmetic), else in one pass
+    /// with the bias ([`Self::mass_matrix_and_bias_in`]).
+    pub fn mass_matrix_and_bias_at(
+        &self,
+        frames: &Frames,
+        q: &JointVector,
+        qd: &JointVector,
+        base: &BaseMotion,
+    ) -> (Matrix3<f64>, JointVector) {
+        match self.mass_matrix_by_series(q) {
+            Some(d) => (d, self.bias_in(frames, qd, base)),
+            None => self.mass_matrix_and_bias_in(frames, qd, base),
+        }
     }
 
     /// D(q) and h(q, q̇, base) in one pass over the chain: the same

@@ -125,8 +125,9 @@ impl Simulation {
             Some((_, v)) => Cow::Borrowed(*v),
             None => Cow::Owned(self.vessel_at(t)),
         };
-        // D and the first stage's bias in one pass over the chain
-        let (d, bias_start) = dynamics.mass_matrix_and_bias_in(&pose.frames, &mech.qd, &vessel(t0).base_motion(g));
+        // D and the first stage's bias
+        let (d, bias_start) =
+            dynamics.mass_matrix_and_bias_at(&pose.frames, &mid, &mech.qd, &vessel(t0).base_motion(g));
         let mass = Cholesky3::new(&d).ok_or_else(|| {
             self.diverged(
                 SingularMassMatrix {
