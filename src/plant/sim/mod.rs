@@ -530,6 +530,7 @@ impl Simulation {
         let actuator_side = SLEW_NODES[1..].iter().chain(&LUFF_NODES[1..]).chain(&TELE_NODES[1..]);
         let max_actuator_pa = actuator_side.map(|i| x[*i]).fold(f64::NEG_INFINITY, f64::max);
         let pair = |a: usize, b: usize| LinePair { a_pa: x[a], b_pa: x[b] };
+        let relief_flows = self.net.relief_flows();
         Sample {
             t_s: self.t_s,
             joints: Joints { position: q, rate: qd },
@@ -554,8 +555,8 @@ impl Simulation {
                 max_actuator_pa,
             },
             reliefs: Reliefs {
-                open: self.net.relief_open(),
-                flow_m3_s: self.net.relief_flows(),
+                open: relief_flows.map(|q| q > 0.0),
+                flow_m3_s: relief_flows,
             },
             vessel: VesselPose::from_dofs(v.dof),
             tip_in_world: v.world_from_vessel * tip,
