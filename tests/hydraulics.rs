@@ -365,14 +365,17 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
     };
     let mut sim = Simulation::new(scene, nalgebra::Vector3::new(0.0, 0.0, 2.9), opts).unwrap();
     sim.u[2] = 1.0;
+    // (it diverges seconds into the drive, the rod side's pressure past the
+    // bound, at an instant that depends on the solver's path: 4.4 s at the
+    // time of writing)
     let mut error = None;
-    for _ in 0..2000 {
+    for _ in 0..5000 {
         if let Err(e) = sim.step() {
             error = Some(e.to_string());
             break;
         }
     }
-    let msg = error.expect("the run diverges and says so");
+    let msg = error.expect("the run diverges within 10 s and says so");
     // one line saying what went wrong and the likely parameter, then the dump
     let (first, dump) = msg.split_once('\n').expect("two parts");
     assert!(

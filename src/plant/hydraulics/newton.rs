@@ -101,8 +101,8 @@ impl Network {
         let start = self.predicted();
         let d = self.displacement(m);
         let (x, converged) = match self.chord_iterations(&x0, &start, dt_s, &d, u) {
-            Some(x) => (x, true),
-            None => match self.solve_backward_euler(&x0, &start, dt_s, &d, u, true)? {
+            (x, true) => (x, true),
+            (best, false) => match self.solve_backward_euler(&x0, &best, dt_s, &d, u, true)? {
                 (x, true) => (x, true),
                 (_, false) => {
                     self.substepped_steps += 1;
@@ -173,13 +173,17 @@ impl Network {
     /// The backward-Euler step of `h` seconds from `x0` by chord iterations:
     /// Newton's with the matrix W an earlier step formed (kept while the
     /// state moves smoothly, it is close to this step's), so no Jacobian is
-    /// stamped and nothing is factorised. The end state where the scaled
-    /// residual falls below `residual_tolerance_pa` within
-    /// [`CHORD_ITERATIONS`]; `None` where there is no kept W for this `h`,
-    /// or the residual does not fall each iteration (a valve's kink, a
-    /// fault): a Newton solve with a fresh Jacobian decides then.
-    fn chord_iterations(&mut self, x0: &State, start: &State, h: f64, d: &Displacement, u: &[f64; 3]) -> Option<State> {
-        let chord = self.chord.as_ref().filter(|c| c.h == h)?;
+    /// stamped and nothing is factorised; an iterate and whether it is the
+    /// step's end state. It is where the scaled residual falls below
+    /// `residual_tolerance_pa` within [`CHORD_ITERATIONS`]. Otherwise (no kept W for this `h`, or a
+    /// residual that does not fall each iteration or not far enough: a
+    /// valve's kink, a fault) the iterate with the smallest residual, which
+    /// a Newton solve with a fresh Jacobian starts from: at a kink the
+    /// chord's first iterations still bring the state most of the way.
+    fn chord_iterations(&mut self, x0: &State, start: &State, h: f64, d: &Displacement, u: &[f64; 3]) -> (State, bool) {
+        let Some(chord) = self.chord.as_ref().filter(|c| c.h == h) else {
+            return (*start, false);
+        };
         let scaled_norm = |g: State| self.solver.scaled_norm(g);
         let mut x = *start;
         let mut g = x - x0 - self.evaluate(&x, d, u, None) * h;
@@ -204,7 +208,7 @@ impl Network {
             (x, g, norm) = (trial, g_trial, n_trial);
         }
         self.newton_iterations += iterations;
-        found
+        found.map_or((x, false), |end| (end, true))
     }
 
     /// One backward-Euler step of `h` seconds from `x0` by Newton's method
@@ -350,20 +354,19 @@ mod tests {
         );
         let mut chord = sim.net.clone();
         let before = chord.newton_iterations;
-        let x_chord = chord
-            .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u)
-            .expect("the chord converges");
+        let (x_chord, converged) = chord.chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u);
+        assert!(converged, "the chord converges");
         assert!(chord.newton_iterations - before <= CHORD_ITERATIONS);
         let x_fresh = fresh_solution(&sim, &x0, &start, &m, &u);
         let tol = sim.net.solver.residual_tolerance_pa;
         assert!(residual(&sim.net, &x0, &x_chord, h, &m, &u) < tol);
         let apart = sim.net.solver.scaled_norm(x_chord - x_fresh);
         assert!(apart < sim.net.solver.tolerance_pa, "{apart} Pa apart");
-        // a kept W for another step size is not used
-        assert!(chord
+        // a kept W for another step size is not used: the start comes back
+        let (back, converged) = chord
             .clone()
-            .chord_iterations(&x0, &start, h / 2.0, &sim.net.displacement(&m), &u)
-            .is_none());
+            .chord_iterations(&x0, &start, h / 2.0, &sim.net.displacement(&m), &u);
+        assert!(!converged && back == start);
     }
 
     /// A kept W far from the step's (here the identity, as if the network
@@ -377,10 +380,11 @@ mod tests {
         let mut net = sim.net.clone();
         let identity = super::super::super::solve::factor(&Jac::identity()).expect("regular");
         net.chord = Some(Box::new(Chord { h, factors: identity }));
-        assert!(net
+        // no iterate came nearer: the fresh solve starts where the chord did
+        let (best, converged) = net
             .clone()
-            .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u)
-            .is_none());
+            .chord_iterations(&x0, &start, h, &sim.net.displacement(&m), &u);
+        assert!(!converged && best == start);
         let mut fresh = sim.net.clone();
         fresh.chord = None;
         net.step(h, &m, &u).expect("steps");
