@@ -40,17 +40,22 @@ enum Basis {
     Poly { mid: f64, half: f64 },
 }
 
+/// A joint's range (lower, upper) where both ends are finite and apart.
+fn finite_range(limits: &JointLimits, k: usize) -> Option<(f64, f64)> {
+    let (lo, hi) = (limits.lower[k], limits.upper[k]);
+    (lo.is_finite() && hi.is_finite() && hi > lo).then_some((lo, hi))
+}
+
 impl Basis {
-    fn for_joint(kind: JointKind, lower: f64, upper: f64) -> Option<Self> {
+    fn for_joint(kind: JointKind, range: Option<(f64, f64)>) -> Option<Self> {
         match kind {
             JointKind::Revolute { .. } => Some(Self::Trig),
-            JointKind::Prismatic { .. } => Some(if lower.is_finite() && upper.is_finite() && upper > lower {
-                Self::Poly {
+            JointKind::Prismatic { .. } => Some(match range {
+                Some((lower, upper)) => Self::Poly {
                     mid: 0.5 * (lower + upper),
                     half: 0.5 * (upper - lower),
-                }
-            } else {
-                Self::Poly { mid: 0.0, half: 1.0 }
+                },
+                None => Self::Poly { mid: 0.0, half: 1.0 },
             }),
             JointKind::Fixed | JointKind::Floating => None,
         }
@@ -91,8 +96,7 @@ impl Basis {
         match self {
             Self::Trig => {
                 let mut c = [0.0; TERMS];
-                for (m, fm) in f.iter().enumerate() {
-                    let th = TAU * m as f64 / 5.0;
+                for (fm, th) in f.iter().zip(Self::Trig.nodes()) {
                     let [_, c1, s1, c2, s2] = Self::Trig.at(th);
                     c[0] += fm / 5.0;
                     c[1] += 0.4 * fm * c1;
@@ -128,8 +132,8 @@ impl MassSeries {
         mass_matrix: impl Fn(&JointVector) -> Matrix3<f64>,
     ) -> Option<Self> {
         let bases = [
-            Basis::for_joint(kinds[1], limits.lower[1], limits.upper[1])?,
-            Basis::for_joint(kinds[2], limits.lower[2], limits.upper[2])?,
+            Basis::for_joint(kinds[1], finite_range(limits, 1))?,
+            Basis::for_joint(kinds[2], finite_range(limits, 2))?,
         ];
         let (n1, n2) = (bases[0].len(), bases[1].len());
         let (nodes1, nodes2) = (bases[0].nodes(), bases[1].nodes());
@@ -174,13 +178,9 @@ impl MassSeries {
             (0.05, 0.46, 0.77),
             (0.94, 0.72, 0.03),
         ];
-        let value = |k: usize, frac: f64| {
-            let (lo, hi) = (limits.lower[k], limits.upper[k]);
-            if lo.is_finite() && hi.is_finite() && hi > lo {
-                lo + frac * (hi - lo)
-            } else {
-                TAU * frac - 0.5 * TAU
-            }
+        let value = |k: usize, frac: f64| match finite_range(limits, k) {
+            Some((lo, hi)) => lo + frac * (hi - lo),
+            None => TAU * frac - 0.5 * TAU,
         };
         AT.iter().all(|&(a, b, c)| {
             let q = JointVector::new(value(0, a), value(1, b), value(2, c));

@@ -557,11 +557,6 @@ impl Network {
             stuck_open(self.tele.relief, stuck[2]).flow(self.x[TELE_NODES[2]] - self.x[R]),
         ]
     }
-
-    /// Whether a relief valve is passing flow: slew (either way), luff, telescope.
-    pub fn relief_open(&self) -> [bool; 3] {
-        self.relief_flows().map(|q| q > 0.0)
-    }
 }
 
 /// Scales row `i` of `jac` by `g` (column-major storage: one entry per
