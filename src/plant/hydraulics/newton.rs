@@ -7,7 +7,8 @@ use super::*;
 /// The settings of the hydraulic step's Newton solver, in one place.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverSettings {
-    /// Newton iterations per step at most. The valve laws converge in 2–7
+    /// Newton iterations per step at most, in the line-searched solve (which
+    /// a solve by full steps that did not converge falls back to). The valve laws converge in 2–7
     /// where the state is smooth; near a valve's kink the slowest steps of the
     /// built-in runs need up to about 20 (measured: 24 leaves 4 of them
     /// unconverged, in `bumper`/reference, and 40 the same 4, which cycle).
@@ -66,9 +67,11 @@ impl Default for SolverSettings {
 }
 
 /// Chord iterations a step at most before a fresh Jacobian is formed: a kept
-/// W close to the step's converges in one, and where it takes more the
-/// state has moved far enough for a fresh one to pay.
-const CHORD_ITERATIONS: u64 = 2;
+/// W close to the step's converges in one, and where it takes more than
+/// three the state has moved far enough for a fresh one to pay (measured:
+/// three save 1.2–1.8 % of a bumper-mode sweep case's instructions against
+/// two, and are the same in the built-in runs).
+const CHORD_ITERATIONS: u64 = 3;
 
 impl Network {
     /// Advances the network by `dt_s` with the actuator motion and spool commands
@@ -211,11 +214,23 @@ impl Network {
         found.map_or((x, false), |end| (end, true))
     }
 
-    /// One backward-Euler step of `h` seconds from `x0` by Newton's method
-    /// with a backtracking line search; the end state and whether it
-    /// converged (the last update below `tolerance_pa`, or the residual at
-    /// the new point below `residual_tolerance_pa`). With `keep`, the last
-    /// W it factorised is kept for the next steps' chord iterations.
+    /// One backward-Euler step of `h` seconds from `x0` by Newton's method;
+    /// the end state and whether it converged (the last update below
+    /// `tolerance_pa`, or the residual at the new point below
+    /// `residual_tolerance_pa`). With `keep`, the last W it factorised is
+    /// kept for the next steps' chord iterations.
+    ///
+    /// Newton's full steps first, up to [`FULL_STEP_ITERATIONS`]; where they
+    /// do not converge (a step that cycles between two sides of a valve's
+    /// kink, or a singular or non-finite one), the step is solved again
+    /// from `start` with the backtracking line search. At a kink the first
+    /// full step often makes the residual's largest entry grow, and the
+    /// next, from a Jacobian on the kink's far side, lands: the line search
+    /// would refuse that first step, halve it six times and take a step of
+    /// a sixty-fourth. (Measured over the 7043 fresh solves of a bumper-mode
+    /// sweep case in an oblique sea: full steps converge in 7036 of them,
+    /// in five iterations at most, with 23 % fewer iterations and 54 %
+    /// fewer evaluations than the line search alone.)
     fn solve_backward_euler(
         &mut self,
         x0: &State,
@@ -225,16 +240,37 @@ impl Network {
         u: &[f64; 3],
         keep: bool,
     ) -> Result<(State, bool), HydraulicError> {
-        let x0 = *x0;
+        let step = Step { x0: *x0, h, d, u };
+        match self.newton(&step, start, keep, Damping::FullSteps) {
+            Ok((x, true)) => Ok((x, true)),
+            Ok((_, false)) | Err(_) => self.newton(&step, start, keep, Damping::LineSearch),
+        }
+    }
+
+    /// Newton's method on the backward-Euler equations of `step` from
+    /// `start`, with the steps `damping` allows; see
+    /// [`Self::solve_backward_euler`].
+    fn newton(
+        &mut self,
+        step: &Step,
+        start: &State,
+        keep: bool,
+        damping: Damping,
+    ) -> Result<(State, bool), HydraulicError> {
+        let Step { x0, h, d, u } = *step;
         let mut x = *start;
         // the residual, and its norm with flows scaled to compare with pascals
         let residual = |x: &State, f: &State| x - x0 - f * h;
         let cfg = self.solver;
         let scale = cfg.flow_scale_pa_per_m3_s;
         let scaled_norm = |g: State| cfg.scaled_norm(g);
+        let (max_iterations, halvings) = match damping {
+            Damping::FullSteps => (FULL_STEP_ITERATIONS, 1),
+            Damping::LineSearch => (cfg.max_iterations, cfg.line_search_halvings),
+        };
         let mut jac = Jac::zeros();
         let mut f = self.evaluate(&x, d, u, Some(&mut jac));
-        for _ in 0..cfg.max_iterations {
+        for _ in 0..max_iterations {
             let g = residual(&x, &f);
             // W = 1 − h J, in place
             jac.as_mut_slice().iter_mut().for_each(|v| *v *= -h);
@@ -253,12 +289,12 @@ impl Network {
             let mut trial = x;
             let mut alpha = 1.0;
             let mut trial_norm = f64::INFINITY;
-            for _ in 0..cfg.line_search_halvings {
+            for _ in 0..halvings {
                 trial = x + dx * alpha;
                 floor_pressures(&mut trial);
                 f = self.evaluate(&trial, d, u, None);
                 trial_norm = scaled_norm(residual(&trial, &f));
-                if trial_norm < g_norm || g_norm < cfg.tolerance_pa {
+                if trial_norm < g_norm || g_norm < cfg.tolerance_pa || damping == Damping::FullSteps {
                     break;
                 }
                 alpha *= 0.5;
@@ -292,6 +328,31 @@ impl Network {
         Ok((x, false))
     }
 }
+
+/// The backward-Euler equations of one step: from `x0` over `h` seconds,
+/// with the actuators' displacement `d` and the spool commands `u` held.
+#[derive(Clone, Copy)]
+struct Step<'a> {
+    x0: State,
+    h: f64,
+    d: &'a Displacement,
+    u: &'a [f64; 3],
+}
+
+/// How far a Newton iteration goes along its step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Damping {
+    /// The whole step, always.
+    FullSteps,
+    /// The step halved until the scaled residual falls (at most
+    /// `line_search_halvings` tries).
+    LineSearch,
+}
+
+/// Newton's full steps a solve takes at most before it falls back to the
+/// line search: the full steps of the sweep case above converge in five at
+/// most, and a sixth that has not is a cycle.
+const FULL_STEP_ITERATIONS: usize = 6;
 
 #[cfg(test)]
 mod tests {
@@ -401,6 +462,65 @@ mod tests {
             (kept.factors.solve(&probe) - probe).amax() > 1e-3,
             "the identity was replaced"
         );
+    }
+
+    /// From a start off the step's answer (the slew circuit's PCV–DCV node
+    /// up to 0.1 bar out, a scaled residual of some 1e6 Pa, as a spool's
+    /// change leaves a fresh solve), Newton's full steps land on the
+    /// line-searched solve's answer, within the solver's tolerances, in no
+    /// more iterations.
+    #[test]
+    fn full_steps_land_where_the_line_search_does() {
+        let (sim, x0, start, m, u) = moving();
+        let h = sim.options.dt_s;
+        let d = sim.net.displacement(&m);
+        for offset_pa in [-1.0e4, 1.0e4, -1.0e5] {
+            let mut far = start;
+            far[SLEW_NODES[0]] += offset_pa;
+            let solve = |damping| {
+                let mut net = sim.net.clone();
+                let before = net.newton_iterations;
+                let step = Step { x0, h, d: &d, u: &u };
+                let (x, ok) = net.newton(&step, &far, false, damping).expect("solves");
+                (x, ok, net.newton_iterations - before)
+            };
+            let (x_full, ok_full, n_full) = solve(Damping::FullSteps);
+            let (x_ls, ok_ls, n_ls) = solve(Damping::LineSearch);
+            assert!(ok_full && ok_ls, "both converge from {offset_pa} Pa");
+            assert!(n_full <= n_ls, "{n_full} full steps against {n_ls} line-searched");
+            let tol = sim.net.solver.residual_tolerance_pa;
+            assert!(residual(&sim.net, &x0, &x_full, h, &m, &u) < tol);
+            let apart = sim.net.solver.scaled_norm(x_full - x_ls);
+            assert!(apart < sim.net.solver.tolerance_pa, "{apart} Pa apart");
+        }
+    }
+
+    /// Where full steps do not converge (here a start with the slew
+    /// circuit's PCV–DCV node 1 bar out: six do not), the solve falls back
+    /// to the line search from the same start, and its answer is the
+    /// line-searched solve's, bit for bit.
+    #[test]
+    fn a_solve_whose_full_steps_fail_is_the_line_searched_one() {
+        let (sim, x0, start, m, u) = moving();
+        let h = sim.options.dt_s;
+        let d = sim.net.displacement(&m);
+        let mut far = start;
+        far[SLEW_NODES[0]] += 1.0e5;
+        let step = Step { x0, h, d: &d, u: &u };
+        let (_, full_converged) = sim
+            .net
+            .clone()
+            .newton(&step, &far, false, Damping::FullSteps)
+            .expect("solves");
+        assert!(!full_converged, "the full steps cycle from this start");
+        let mut both = sim.net.clone();
+        let (x, ok) = both.solve_backward_euler(&x0, &far, h, &d, &u, false).expect("solves");
+        let mut alone = sim.net.clone();
+        let (x_ls, ok_ls) = alone.newton(&step, &far, false, Damping::LineSearch).expect("solves");
+        assert!(ok && ok_ls);
+        assert!(x.iter().zip(x_ls.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+        let taken = |net: &Network| net.newton_iterations - sim.net.newton_iterations;
+        assert_eq!(taken(&both), FULL_STEP_ITERATIONS as u64 + taken(&alone));
     }
 
     /// In smooth work the quadratic predictor starts at least four times
