@@ -1,15 +1,15 @@
 //! The bumper contact (spec §7) and the parameter file.
 
-use gangway_sim::contact::BumperContact;
+use gangway_sim::contact::{BumperContact, ContactFace};
 use gangway_sim::params::Params;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
-fn face() -> Isometry3<f64> {
+fn face() -> ContactFace {
     // the reference platform face: x = 9.29 m, normal towards the vessel (−x)
-    Isometry3::from_parts(
+    ContactFace::new(Isometry3::from_parts(
         Translation3::new(9.29, 0.0, 1.82),
         UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::PI),
-    )
+    ))
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! A loaded scene: model, parameters and the derived physics objects, plus the
 //! passive (braked) evaluation the binary runs until the hydraulics exist.
 
-use crate::contact::{BumperContact, ContactForce};
+use crate::contact::{BumperContact, ContactFace, ContactForce};
 use crate::dynamics::Dynamics;
 use crate::kinematics::{link_poses_in_world, tip_jacobian_in_base, ActuatorMap, JointVector};
 use crate::model::{load_urdf_file, load_urdf_str, Model, ModelError};
@@ -295,7 +295,7 @@ impl Scene {
         let pose = vessel.world_from_vessel;
         let (tip_in_base, jac_in_base) = tip_jacobian_in_base(&self.model, q);
         let tip_in_world = pose * tip_in_base;
-        let face = self.world_from_face(&pose, q);
+        let face = self.world_from_face(&pose, q).map(ContactFace::new);
         let contact = self
             .contact
             .tip_force(face.as_ref(), &vessel, &tip_in_base, &Vector3::zeros());

@@ -45,6 +45,26 @@ impl ContactForce {
     }
 }
 
+/// The platform face: its pose, and its outward normal and origin in the
+/// world, taken from the pose once (the face does not move) rather than at
+/// every contact evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactFace {
+    pub world_from_face: Isometry3<f64>,
+    normal_in_world: Vector3<f64>,
+    origin_in_world: Point3<f64>,
+}
+
+impl ContactFace {
+    pub fn new(world_from_face: Isometry3<f64>) -> Self {
+        Self {
+            world_from_face,
+            normal_in_world: world_from_face * Vector3::x(),
+            origin_in_world: world_from_face * Point3::origin(),
+        }
+    }
+}
+
 impl BumperContact {
     pub fn new(p: &ContactParams) -> Self {
         Self {
@@ -54,16 +74,15 @@ impl BumperContact {
     }
 
     /// Contact force for a tip at `tip_in_world` moving at `tip_velocity_in_world`
-    /// against the face `world_from_face`.
+    /// against `face`.
     pub fn force(
         &self,
-        world_from_face: &Isometry3<f64>,
+        face: &ContactFace,
         tip_in_world: &Point3<f64>,
         tip_velocity_in_world: &Vector3<f64>,
     ) -> ContactForce {
-        let normal = world_from_face * Vector3::x();
-        let face = world_from_face * Point3::origin();
-        let penetration_m = (face - tip_in_world).dot(&normal);
+        let normal = face.normal_in_world;
+        let penetration_m = (face.origin_in_world - tip_in_world).dot(&normal);
         let force_n = if penetration_m > 0.0 {
             let rate = -tip_velocity_in_world.dot(&normal);
             (self.stiffness_n_m * penetration_m + self.damping_n_s_m * rate).max(0.0)
@@ -79,15 +98,15 @@ impl BumperContact {
 
     /// Contact force for the tip at `tip_in_base` moving at `tip_rate_in_base`
     /// relative to the vessel (base frame {0}), with the vessel at `vessel`,
-    /// against `world_from_face` (`None`: nothing to touch).
+    /// against `face` (`None`: nothing to touch).
     pub fn tip_force(
         &self,
-        world_from_face: Option<&Isometry3<f64>>,
+        face: Option<&ContactFace>,
         vessel: &VesselState,
         tip_in_base: &Point3<f64>,
         tip_rate_in_base: &Vector3<f64>,
     ) -> ContactForce {
-        let Some(face) = world_from_face else {
+        let Some(face) = face else {
             return ContactForce::none();
         };
         let pose = vessel.world_from_vessel;

@@ -14,6 +14,7 @@ use super::monitor::Monitor;
 use super::rig::Rig;
 use super::sensors::Sensors;
 use super::{PlantFaults, SeaFade, SeaScale, SimOptions, Simulation};
+use crate::contact::ContactFace;
 use crate::control::Controller;
 use crate::hydraulics::Network;
 use crate::integrator::MechState;
@@ -114,7 +115,7 @@ impl Simulation {
             u,
             luff_len_min_m,
             tele_len_min_m,
-            world_from_face,
+            face,
             vessel_now,
             last_step_unconverged,
             faults,
@@ -136,7 +137,7 @@ impl Simulation {
             u: *u,
             luff_len_min_m: *luff_len_min_m,
             tele_len_min_m: *tele_len_min_m,
-            world_from_face: *world_from_face,
+            world_from_face: face.map(|f| f.world_from_face),
             vessel_now: *vessel_now,
             pose_now: *pose_now,
             last_step_unconverged: *last_step_unconverged,
@@ -168,7 +169,7 @@ impl Simulation {
         self.u = state.u;
         self.luff_len_min_m = state.luff_len_min_m;
         self.tele_len_min_m = state.tele_len_min_m;
-        self.world_from_face = state.world_from_face;
+        self.face = state.world_from_face.map(ContactFace::new);
         self.vessel_now = state.vessel_now;
         self.last_step_unconverged = state.last_step_unconverged;
         self.faults = state.faults;

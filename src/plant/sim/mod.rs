@@ -30,7 +30,7 @@ use sea::blend;
 pub use sea::{SeaFade, SeaScale};
 pub use sensors::{Reading, Sensors};
 
-use crate::contact::ContactForce;
+use crate::contact::{ContactFace, ContactForce};
 use crate::dynamics::SingularMassMatrix;
 use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
 use crate::integrator::MechState;
@@ -130,7 +130,8 @@ pub struct Simulation {
     pub u: [f64; 3],
     luff_len_min_m: f64,
     tele_len_min_m: f64,
-    world_from_face: Option<Isometry3<f64>>,
+    /// The platform face the tip can touch (`None`: contact off, or no face).
+    face: Option<ContactFace>,
     /// The vessel's state at `t_s`: a step's last RK4 stage is the next
     /// step's first, the sensors' and the sample's, so it is evaluated once (an
     /// irregular sea costs 120 components × 6 DOF an evaluation).
@@ -172,12 +173,12 @@ impl Simulation {
         let net = Network::new(&scene.params.hydraulics, luff_stroke, tele_stroke);
         let r = act.gear_ratio;
         scene.dynamics.armature[SLEW] = net.slew.motor.inertia_kg_m2 * r * r;
-        let world_from_face = if options.contact_enabled {
+        let face = if options.contact_enabled {
             scene.world_from_face(&Isometry3::identity(), &q0).map(|mut f| {
                 if let Some(x) = options.platform_face_x_m {
                     f.translation = Translation3::new(x, f.translation.y, f.translation.z);
                 }
-                f
+                ContactFace::new(f)
             })
         } else {
             None
@@ -197,7 +198,7 @@ impl Simulation {
             u: [0.0; 3],
             luff_len_min_m,
             tele_len_min_m,
-            world_from_face,
+            face,
             vessel_now,
             last_step_unconverged: false,
             faults: PlantFaults::default(),
@@ -314,7 +315,7 @@ impl Simulation {
 
     /// World x of the platform face, m (`None` when contact is off or there is no face).
     pub fn platform_face_x_m(&self) -> Option<f64> {
-        self.world_from_face.map(|f| f.translation.x)
+        self.face.map(|f| f.world_from_face.translation.x)
     }
 
     /// Contact force at the tip for joint state (q, q̇) with the vessel at `v`.
@@ -335,7 +336,7 @@ impl Simulation {
     ) -> ContactForce {
         self.scene
             .contact
-            .tip_force(self.world_from_face.as_ref(), v, tip_in_base, tip_rate_in_base)
+            .tip_force(self.face.as_ref(), v, tip_in_base, tip_rate_in_base)
     }
 
     /// Joint forces of the contact and the tip load: Jᵀ F (base frame).
@@ -561,7 +562,7 @@ impl Simulation {
             vessel: VesselPose::from_dofs(v.dof),
             tip_in_world: v.world_from_vessel * tip,
             contact_force_n: contact.force_n,
-            gap_to_face_m: self.world_from_face.map(|_| -contact.penetration_m),
+            gap_to_face_m: self.face.map(|_| -contact.penetration_m),
             solver_unconverged: self.last_step_unconverged,
             control,
         }
