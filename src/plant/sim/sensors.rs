@@ -97,7 +97,16 @@ impl Sensors {
             load_cell = 0.0;
         }
         let face_x = p.platform_face_x_m();
-        let deflection_force_n = face_x.map(|_| p.contact_in(&vessel, &geometry, &qd).force_n);
+        // the deflection as the measured vessel gives it: where the MRU
+        // passes the truth on unchanged (no noise, bias or latency), the
+        // contact just computed
+        let deflection_force_n = face_x.map(|_| {
+            if same_motion(&vessel, truth) {
+                true_force
+            } else {
+                p.contact_in(&vessel, &geometry, &qd).force_n
+            }
+        });
         let tip_x = (vessel.world_from_vessel * geometry.tip_in_base).x;
         let gap_m = face_x.map(|f| f - tip_x);
         Reading {
@@ -118,6 +127,20 @@ impl Sensors {
             gap_m,
         }
     }
+}
+
+/// Whether `a` and `b` hold the same pose and velocities, bit for bit (all
+/// the contact reads of the vessel).
+fn same_motion(a: &VesselState, b: &VesselState) -> bool {
+    let (pa, pb) = (&a.world_from_vessel, &b.world_from_vessel);
+    let bits = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits());
+    bits(pa.translation.vector.as_slice(), pb.translation.vector.as_slice())
+        && bits(pa.rotation.coords.as_slice(), pb.rotation.coords.as_slice())
+        && bits(a.velocity_in_world.as_slice(), b.velocity_in_world.as_slice())
+        && bits(
+            a.angular_velocity_in_world.as_slice(),
+            b.angular_velocity_in_world.as_slice(),
+        )
 }
 
 fn disagree(a: &VesselState, b: &VesselState, sp: &SafetyParams) -> bool {
