@@ -8,8 +8,8 @@ use super::*;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverSettings {
     /// Newton iterations per step at most, in the line-searched solve (which
-    /// a solve by full steps that did not converge falls back to). The valve laws converge in 2–7
-    /// where the state is smooth; near a valve's kink the slowest steps of the
+    /// a solve by full steps that did not converge falls back to). The valve
+    /// laws converge in 2–7 where the state is smooth; near a valve's kink the slowest steps of the
     /// built-in runs need up to about 20 (measured: 24 leaves 4 of them
     /// unconverged, in `bumper`/reference, and 40 the same 4, which cycle).
     pub max_iterations: usize,
@@ -221,8 +221,8 @@ impl Network {
     /// kept for the next steps' chord iterations.
     ///
     /// Newton's full steps first, up to [`FULL_STEP_ITERATIONS`]; where they
-    /// do not converge (a step that cycles between two sides of a valve's
-    /// kink, or a singular or non-finite one), the step is solved again
+    /// do not converge (steps that do not settle about a valve's kink, or a
+    /// singular or non-finite one), the step is solved again
     /// from `start` with the backtracking line search. At a kink the first
     /// full step often makes the residual's largest entry grow, and the
     /// next, from a Jacobian on the kink's far side, lands: the line search
@@ -230,7 +230,8 @@ impl Network {
     /// a sixty-fourth. (Measured over the 7043 fresh solves of a bumper-mode
     /// sweep case in an oblique sea: full steps converge in 7036 of them,
     /// in five iterations at most, with 23 % fewer iterations and 54 %
-    /// fewer evaluations than the line search alone.)
+    /// fewer evaluations than the line search alone; the other 7 did not
+    /// converge in 24 full steps either.)
     fn solve_backward_euler(
         &mut self,
         x0: &State,
@@ -351,7 +352,7 @@ enum Damping {
 
 /// Newton's full steps a solve takes at most before it falls back to the
 /// line search: the full steps of the sweep case above converge in five at
-/// most, and a sixth that has not is a cycle.
+/// most, and those that had not in six did not in 24 either.
 const FULL_STEP_ITERATIONS: usize = 6;
 
 #[cfg(test)]
@@ -394,6 +395,11 @@ mod tests {
             .expect("solves");
         assert!(ok, "a fresh Newton solve converges");
         x
+    }
+
+    /// Whether two states are the same, bit for bit.
+    fn same_state_bits(a: &State, b: &State) -> bool {
+        a.iter().zip(b.iter()).all(|(u, v)| u.to_bits() == v.to_bits())
     }
 
     /// The scaled residual of the backward-Euler equations at `x`.
@@ -451,11 +457,7 @@ mod tests {
         net.step(h, &m, &u).expect("steps");
         fresh.step(h, &m, &u).expect("steps");
         assert_eq!(net.unconverged_steps, sim.net.unconverged_steps);
-        assert!(net
-            .x
-            .iter()
-            .zip(fresh.x.iter())
-            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(same_state_bits(&net.x, &fresh.x));
         let kept = net.chord.as_ref().expect("a fresh W kept");
         let probe = State::from_fn(|i, _| 1.0 + i as f64);
         assert!(
@@ -465,8 +467,7 @@ mod tests {
     }
 
     /// From a start off the step's answer (the slew circuit's PCV–DCV node
-    /// up to 0.1 bar out, a scaled residual of some 1e6 Pa, as a spool's
-    /// change leaves a fresh solve), Newton's full steps land on the
+    /// 0.1 to 1 bar out, as a spool's change leaves a fresh solve), Newton's full steps land on the
     /// line-searched solve's answer, within the solver's tolerances, in no
     /// more iterations.
     #[test]
@@ -512,13 +513,13 @@ mod tests {
             .clone()
             .newton(&step, &far, false, Damping::FullSteps)
             .expect("solves");
-        assert!(!full_converged, "the full steps cycle from this start");
+        assert!(!full_converged, "six full steps do not converge from this start");
         let mut both = sim.net.clone();
         let (x, ok) = both.solve_backward_euler(&x0, &far, h, &d, &u, false).expect("solves");
         let mut alone = sim.net.clone();
         let (x_ls, ok_ls) = alone.newton(&step, &far, false, Damping::LineSearch).expect("solves");
         assert!(ok && ok_ls);
-        assert!(x.iter().zip(x_ls.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(same_state_bits(&x, &x_ls));
         let taken = |net: &Network| net.newton_iterations - sim.net.newton_iterations;
         assert_eq!(taken(&both), FULL_STEP_ITERATIONS as u64 + taken(&alone));
     }

@@ -73,10 +73,11 @@ impl PoseNow {
     }
 }
 
-/// Bitwise equality of two joint vectors: a cached pose is the pose only at
-/// the very same bits (0.0 and −0.0 give different signs of zero downstream).
-fn same_bits(a: &JointVector, b: &JointVector) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+/// Bitwise equality of two runs of numbers: a cached result is the result
+/// only at the very same bits (0.0 and −0.0 give different signs of zero
+/// downstream).
+pub(super) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 impl Simulation {
@@ -84,7 +85,7 @@ impl Simulation {
     /// where `q` is its joint values (the sample, the sensors and the next
     /// step all read it), computed otherwise.
     pub fn geometry_at(&self, q: &JointVector) -> JointGeometry {
-        if same_bits(&self.pose_now.q, q) {
+        if same_bits(self.pose_now.q.as_slice(), q.as_slice()) {
             self.pose_now.geometry
         } else {
             Pose::at(&self.scene, q).geometry
@@ -283,7 +284,7 @@ mod tests {
             let v = [t0, t0 + h / 2.0, t0 + h].map(|t| sim.vessel_at(t));
             let stages = [(t0, &v[0]), (t0 + h / 2.0, &v[1]), (t0 + h, &v[2])];
             let (next, kept) = sim.mech_step(&sim.mech, t0, h, &stages).expect("held step");
-            assert!(same_bits(&kept.q, &next.q));
+            assert!(same_bits(kept.q.as_slice(), next.q.as_slice()));
             let kept = kept.geometry;
             let exact = PoseNow::exact(&sim.scene, &next.q).geometry;
             (

@@ -3,6 +3,7 @@
 //! standby), the joint encoders, the bumper's load cell and its landed
 //! switch, the pump's running contact and the accumulator's pressure.
 
+use super::mechanics::same_bits;
 use super::Simulation;
 use crate::control::{Measurements, Mru, MruConfig};
 use crate::safety::{FaultKind, Faults, SafetyParams};
@@ -133,11 +134,10 @@ impl Sensors {
 /// the contact reads of the vessel).
 fn same_motion(a: &VesselState, b: &VesselState) -> bool {
     let (pa, pb) = (&a.world_from_vessel, &b.world_from_vessel);
-    let bits = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits());
-    bits(pa.translation.vector.as_slice(), pb.translation.vector.as_slice())
-        && bits(pa.rotation.coords.as_slice(), pb.rotation.coords.as_slice())
-        && bits(a.velocity_in_world.as_slice(), b.velocity_in_world.as_slice())
-        && bits(
+    same_bits(pa.translation.vector.as_slice(), pb.translation.vector.as_slice())
+        && same_bits(pa.rotation.coords.as_slice(), pb.rotation.coords.as_slice())
+        && same_bits(a.velocity_in_world.as_slice(), b.velocity_in_world.as_slice())
+        && same_bits(
             a.angular_velocity_in_world.as_slice(),
             b.angular_velocity_in_world.as_slice(),
         )
