@@ -408,32 +408,30 @@ fn window_fps(serve: bool, viewers: usize) -> (f64, String) {
 #[cfg(feature = "server")]
 /// The console beside the window: it serves the session's state, and twenty
 /// viewers on it leave the window's frame rate within 10 % of none. A
-/// software renderer's frame rate on a shared 2-core machine spreads by
-/// about ±1 FPS from one run to the next, as much as the 10 % asked: each
-/// case runs twice, alternated, and its better run counts (whatever else
-/// the machine does only ever slows a run).
+/// software renderer's frame rate on a shared 2-core machine drifts by up
+/// to 15 % between two runs of the same case, more than the 10 % asked, so
+/// no single pair of runs can judge it. The two cases alternate five times,
+/// each served run is set against the lone run just before it, and the
+/// median of the five ratios is judged: two lucky or unlucky runs cannot
+/// decide, while a real cost shows in most pairs.
 #[test]
 #[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn twenty_console_viewers_leave_the_windows_frame_rate_within_ten_percent() {
     let _one = one_window();
     assert!(have("Xvfb"), "the window test needs Xvfb");
-    let (mut alone, mut served) = ((0.0f64, String::new()), (0.0f64, String::new()));
-    for _ in 0..2 {
-        let a = window_fps(false, 0);
-        let b = window_fps(true, 20);
-        eprintln!("alone: {}\nwith 20 viewers: {}", a.1, b.1);
-        if a.0 > alone.0 {
-            alone = a;
-        }
-        if b.0 > served.0 {
-            served = b;
-        }
+    let mut ratios = Vec::new();
+    for _ in 0..5 {
+        let (alone, a) = window_fps(false, 0);
+        let (served, b) = window_fps(true, 20);
+        eprintln!("alone: {a}\nwith 20 viewers: {b}");
+        ratios.push(served / alone);
     }
-    let ((alone, a), (served, b)) = (alone, served);
-    eprintln!("the better runs: alone: {a}\nwith 20 viewers: {b}");
+    ratios.sort_by(f64::total_cmp);
+    eprintln!("served / alone, each pair: {ratios:.3?}");
     assert!(
-        served >= 0.9 * alone,
-        "{served:.1} FPS with 20 viewers, {alone:.1} without"
+        ratios[2] >= 0.9,
+        "with 20 viewers the window draws {:.1} % of its lone frame rate (the median of {ratios:.3?})",
+        100.0 * ratios[2]
     );
 }
 
