@@ -419,19 +419,21 @@ fn window_fps(serve: bool, viewers: usize) -> (f64, String) {
 fn twenty_console_viewers_leave_the_windows_frame_rate_within_ten_percent() {
     let _one = one_window();
     assert!(have("Xvfb"), "the window test needs Xvfb");
+    const PAIRS: usize = 5;
     let mut ratios = Vec::new();
-    for _ in 0..5 {
+    for _ in 0..PAIRS {
         let (alone, a) = window_fps(false, 0);
         let (served, b) = window_fps(true, 20);
         eprintln!("alone: {a}\nwith 20 viewers: {b}");
         ratios.push(served / alone);
     }
+    eprintln!("served / alone, pair by pair: {ratios:.3?}");
     ratios.sort_by(f64::total_cmp);
-    eprintln!("served / alone, each pair: {ratios:.3?}");
+    let median = ratios[PAIRS / 2];
     assert!(
-        ratios[2] >= 0.9,
+        median >= 0.9,
         "with 20 viewers the window draws {:.1} % of its lone frame rate (the median of {ratios:.3?})",
-        100.0 * ratios[2]
+        100.0 * median
     );
 }
 
