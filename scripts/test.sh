@@ -110,6 +110,20 @@ if [ "$#" = 0 ]; then
         echo "scripts/test.sh: SKIPPED the uinput joystick test (no writable /dev/uinput on this machine)" >&2
     fi
     tool_tests "FMU tests (FMPy, OSP libcosim)" "$fmu_venv/bin/python $fmu_venv/bin/fmpy" --test fmu
+    # The x86-64-v3 build (AVX2, the book's faster build): every built-in
+    # scenario's trace and summary, bit for bit, as the portable build's
+    # (tests/baseline.rs). Only on a CPU that runs it; reported skipped elsewhere.
+    v3_flags="avx avx2 bmi1 bmi2 f16c fma abm movbe xsave"
+    v3_missing=""
+    for f in $v3_flags; do grep -qw "$f" /proc/cpuinfo 2>/dev/null || v3_missing="$v3_missing $f"; done
+    if [ "$(uname -m)" != x86_64 ]; then
+        echo "scripts/test.sh: SKIPPED the x86-64-v3 build's baseline test (not an x86-64 machine)" >&2
+    elif [ -n "$v3_missing" ]; then
+        echo "scripts/test.sh: SKIPPED the x86-64-v3 build's baseline test (this CPU lacks:$v3_missing)" >&2
+    else
+        RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
+            cargo test --locked --release --no-default-features --test baseline
+    fi
     # a timing test: alone on the machine, after the suite
     tool_tests "console load test" "" --test serve
 fi
