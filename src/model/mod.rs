@@ -244,9 +244,9 @@ impl ZeroPose {
         let arm = tip - pivot;
         Self {
             luff_pivot_in_base: pivot,
-            tip_azimuth_rad: tip.y.atan2(tip.x),
+            tip_azimuth_rad: libm::atan2(tip.y, tip.x),
             pivot_radius_m: (pivot.x * pivot.x + pivot.y * pivot.y).sqrt(),
-            arm_elevation_rad: arm.z.atan2((arm.x * arm.x + arm.y * arm.y).sqrt()),
+            arm_elevation_rad: libm::atan2(arm.z, (arm.x * arm.x + arm.y * arm.y).sqrt()),
             arm_length_m: arm.norm(),
         }
     }

@@ -77,7 +77,7 @@ mod tests {
                 _ => (i as f64) * std::f64::consts::FRAC_PI_4,
             };
             let (s, c) = sin_cos(x);
-            let (ws, wc) = x.sin_cos();
+            let (ws, wc) = libm::sincos(x);
             worst = worst.max((s - ws).abs()).max((c - wc).abs());
         }
         assert!(worst < 5e-16, "largest difference from libm {worst:e}");

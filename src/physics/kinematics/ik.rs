@@ -56,10 +56,10 @@ pub fn inverse_kinematics_with_near<T>(
     }
     // Closed form (errata form: valid for every slew quadrant), from the zero
     // pose's constants
-    let slew = y.atan2(x) - zero.tip_azimuth_rad;
+    let slew = libm::atan2(y, x) - zero.tip_azimuth_rad;
     let horiz = r_target - zero.pivot_radius_m;
     let vert = z - zero.luff_pivot_in_base.z;
-    let luff = vert.atan2(horiz) - zero.arm_elevation_rad;
+    let luff = libm::atan2(vert, horiz) - zero.arm_elevation_rad;
     let telescope = (horiz * horiz + vert * vert).sqrt() - zero.arm_length_m;
     let mut q = Vector3::new(wrap_near(slew, slew_ref_rad), luff, telescope);
     // Newton polish on the generic kinematics.

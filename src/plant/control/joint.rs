@@ -11,7 +11,7 @@ pub fn low_pass(y: f64, x: f64, tau_s: f64, dt_s: f64) -> f64 {
 /// input over `dt_s`, for several lags of one τ; `None` where τ = 0 (the
 /// input passes through).
 pub fn lag_factor(tau_s: f64, dt_s: f64) -> Option<f64> {
-    (tau_s > 0.0).then(|| 1.0 - (-dt_s / tau_s).exp())
+    (tau_s > 0.0).then(|| 1.0 - libm::exp(-dt_s / tau_s))
 }
 
 /// [`low_pass`] with its factor from [`lag_factor`].

@@ -39,7 +39,7 @@ impl Accumulator {
         if p_pa <= self.precharge_pa {
             self.volume_m3
         } else {
-            self.volume_m3 * (self.precharge_pa / p_pa).powf(1.0 / self.polytropic_index)
+            self.volume_m3 * libm::pow(self.precharge_pa / p_pa, 1.0 / self.polytropic_index)
         }
     }
 

@@ -85,7 +85,7 @@ impl Network {
             _ => PilotLag {
                 h: dt_s,
                 taus,
-                factors: taus.map(|tau| 1.0 - (-dt_s / tau).exp()),
+                factors: taus.map(|tau| 1.0 - libm::exp(-dt_s / tau)),
             },
         };
         self.pilot_lag = Some(lag);

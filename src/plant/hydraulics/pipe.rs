@@ -52,9 +52,9 @@ impl Pipe {
         }
         // X = ε/(3.7 d) + 5.74 Re^-0.9, f = 0.25 / log10(X)²
         let rough = self.roughness_m / (3.7 * d);
-        let re_term = 5.74 / re.powf(0.9);
+        let re_term = 5.74 / libm::pow(re, 0.9);
         let big_x = rough + re_term;
-        let lg = big_x.log10();
+        let lg = libm::log10(big_x);
         let f_turb = 0.25 / lg.powi(2);
         let df_dx = -0.5 / (lg * lg * lg) / (big_x * std::f64::consts::LN_10);
         let df_dre = df_dx * (-0.9 * re_term / re);

@@ -96,14 +96,14 @@ impl Jonswap {
         }
         let wp = TAU / self.tp_s;
         let sigma = if omega <= wp { 0.07 } else { 0.09 };
-        let a_gamma = 1.0 - 0.287 * self.gamma.ln();
-        let r = (-0.5 * ((omega - wp) / (sigma * wp)).powi(2)).exp();
+        let a_gamma = 1.0 - 0.287 * libm::log(self.gamma);
+        let r = libm::exp(-0.5 * ((omega - wp) / (sigma * wp)).powi(2));
         a_gamma * 5.0 / 16.0
             * self.hs_m.powi(2)
             * wp.powi(4)
             * omega.powi(-5)
-            * (-1.25 * (omega / wp).powi(-4)).exp()
-            * self.gamma.powf(r)
+            * libm::exp(-1.25 * (omega / wp).powi(-4))
+            * libm::pow(self.gamma, r)
     }
 }
 
@@ -354,7 +354,7 @@ mod tests {
                 std::array::from_fn(|j| {
                     sea.components
                         .iter()
-                        .map(|c| c.amplitude_m * c.omega.powi(n) * c.response[j].0.hypot(c.response[j].1))
+                        .map(|c| c.amplitude_m * c.omega.powi(n) * libm::hypot(c.response[j].0, c.response[j].1))
                         .sum::<f64>()
                 })
             };
@@ -402,7 +402,7 @@ mod tests {
             let (v, r, a) = sum_components(&sea.lanes, t);
             let mut want = ([0.0; 6], [0.0; 6], [0.0; 6]);
             for c in &sea.components {
-                let (s, co) = (c.omega * t + c.phase_rad).sin_cos();
+                let (s, co) = libm::sincos(c.omega * t + c.phase_rad);
                 for j in 0..6 {
                     let (hr, hi) = c.response[j];
                     want.0[j] += c.amplitude_m * (hr * co - hi * s);
