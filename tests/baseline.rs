@@ -271,13 +271,21 @@ fn check(scenario: &str) {
             );
         }
         // the same alarms (the solver's own alarm is new: it reports the steps above)
-        let raised: Vec<&String> = summary.alarms.keys().filter(|k| *k != "solver_unconverged").collect();
+        let raised: Vec<&str> = summary
+            .machine_alarms()
+            .map(|(k, _)| k)
+            .filter(|k| *k != "solver_unconverged")
+            .collect();
         assert_eq!(raised, {
             let a = &runs(&baseline, scenario)
                 .into_iter()
                 .find(|b| b["preset"] == preset)
                 .expect("baseline")["summary"]["alarms"];
-            a.as_object().expect("alarms").keys().collect::<Vec<_>>()
+            a.as_object()
+                .expect("alarms")
+                .keys()
+                .map(String::as_str)
+                .collect::<Vec<_>>()
         });
         // no step is accepted unconverged
         assert_eq!(
@@ -288,7 +296,7 @@ fn check(scenario: &str) {
         // and none is silent: each is listed with its time and raises the alarm
         assert_eq!(summary.unconverged_at_s.len() as u64, summary.unconverged_steps);
         assert_eq!(
-            summary.alarms.contains_key("solver_unconverged"),
+            summary.conditions.contains_key("solver_unconverged"),
             summary.unconverged_steps > 0
         );
     }

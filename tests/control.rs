@@ -9,6 +9,7 @@ use gangway_sim::control::{Alarm, Mode, Mru, MruConfig};
 use gangway_sim::hydraulics::Dcv;
 use gangway_sim::hydraulics::Orifice;
 use gangway_sim::runner::{run, RunOptions, Summary};
+use gangway_sim::safety::Level;
 use gangway_sim::scenario::Scenario;
 use gangway_sim::scene::Scene;
 use gangway_sim::session::RunStatus;
@@ -43,7 +44,7 @@ fn run_named(name: &str, preset: &str, duration: Option<f64>) -> Summary {
 }
 
 fn alarm_names(s: &Summary) -> Vec<String> {
-    s.alarms.keys().cloned().collect()
+    s.conditions.keys().cloned().collect()
 }
 
 #[test]
@@ -55,7 +56,7 @@ fn amc_reference_compensates_95_percent_without_alarms() {
         assert!(cx >= 0.95 && cz >= 0.95, "{name}: compensation x {cx:.4}, z {cz:.4}");
         // the vessel moved as spec §8 says: 1 m p-p surge, 2 m p-p heave
         assert!((s.vessel_range_x_m - 1.0).abs() < 0.01 && (s.vessel_range_z_m - 2.0).abs() < 0.01);
-        assert!(s.alarms.is_empty(), "{name}: alarms {:?}", alarm_names(&s));
+        assert!(s.conditions.is_empty(), "{name}: conditions {:?}", alarm_names(&s));
         assert!(s.refusals.is_empty());
         assert_eq!(s.contact_force_after_settle_n.max, 0.0, "no platform in {name}");
     }
@@ -70,7 +71,7 @@ fn amc_enhanced_reaches_99_percent_in_x_and_98_in_z() {
         println!("{name} enhanced: x {:.2} %, z {:.2} %", 100.0 * cx, 100.0 * cz);
         assert!(cx >= 0.99 && cz >= 0.98, "{name}: compensation x {cx:.4}, z {cz:.4}");
         assert!(s.residual_tip_range_z_m < reference.residual_tip_range_z_m);
-        assert!(s.alarms.is_empty(), "{name}: alarms {:?}", alarm_names(&s));
+        assert!(s.conditions.is_empty(), "{name}: conditions {:?}", alarm_names(&s));
     }
 }
 
@@ -100,7 +101,7 @@ fn bumper_enhanced_stays_within_10_percent_of_4000_n() {
     assert!(s.first_contact_loss_t_s.is_none());
     // the only alarm is the start: the vessel surges into the platform at
     // 0.26 m/s while the gangway starts at rest; nothing after the first second
-    for (name, a) in &s.alarms {
+    for (name, a) in &s.conditions {
         assert!(a.first_t_s < 1.0 && a.active_s < 0.5, "{name}: {a:?}");
     }
 }
@@ -119,12 +120,17 @@ fn irregular_sea_enhanced_beats_reference_and_raises_nothing() {
     assert!(e.residual_tip_range_x_m < r.residual_tip_range_x_m);
     assert!(e.residual_tip_range_z_m < r.residual_tip_range_z_m);
     assert!(e.compensation_z.unwrap() > 0.98);
+    // no alarm of the machine's; of the safety system's conditions only the
+    // sea itself, at the in-service limit's prealarm (Hs 2.5 m), and the
+    // reference's tip off its target for a while
     assert!(
-        e.alarms.is_empty() && r.alarms.is_empty(),
+        e.machine_alarms().next().is_none() && r.machine_alarms().next().is_none(),
         "{:?} {:?}",
         alarm_names(&r),
         alarm_names(&e)
     );
+    assert_eq!(alarm_names(&e), ["sea_state"]);
+    assert_eq!(e.conditions["sea_state"].severity, Level::Prealarm);
 }
 
 // ---------------------------------------------------------------------------
@@ -563,15 +569,8 @@ fn bad_control_input_in_a_scenario_is_named() {
     let scenario = Scenario::from_toml(&format!("{base}[control]\npreset = \"turbo\"\n"), "p.toml").unwrap();
     let dir = out_dir("preset");
     let opts = RunOptions {
-        out_dir: dir.to_path_buf(),
-        duration_s: None,
-        dt_s: None,
-        sample_hz: 10.0,
-        progress: false,
-        controller: None,
-        scene: Default::default(),
         plots: true,
-        exact_trace: false,
+        ..RunOptions::quiet(dir.to_path_buf())
     };
     let err = run(&scenario, &opts, &AtomicBool::new(false)).unwrap_err().to_string();
     assert!(

@@ -68,49 +68,95 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
         assert_eq!(read(&one, f), read(&two, f), "{f}: 1 vs 2 threads");
         assert_eq!(read(&one, f), read(&merged, f), "{f}: whole vs 3 shards merged");
     }
-    // each row is judged by the criteria, and the limits follow from the rows
+    // each row is judged by the criteria for both questions, and the limits
+    // follow from the rows
     let csv = String::from_utf8(read(&one, "operability.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4);
-    let num = |r: &Vec<&str>, k: usize| r[k].parse::<f64>().unwrap();
-    for r in &rows {
-        let ok = r[5] == "completed" && num(r, 6) <= 0.10 && num(r, 7) <= 0.25 && num(r, 8) <= 0.9 && r[9].is_empty();
-        assert_eq!(r[11], if ok { "yes" } else { "no" }, "{r:?}");
-    }
-    let json: serde_json::Value = serde_json::from_slice(&read(&one, "operability.json")).unwrap();
-    for l in json["limits"].as_array().unwrap() {
-        let heading = l["heading_deg"].as_f64().unwrap();
-        let workable = |hs: f64| {
-            rows.iter()
-                .filter(|r| num(r, 1) == hs && num(r, 3) == heading)
-                .all(|r| r[11] == "yes")
-        };
-        let want = if !workable(1.0) {
-            serde_json::Value::Null
-        } else if !workable(3.0) {
-            1.0.into()
-        } else {
-            3.0.into()
-        };
-        assert_eq!(l["limiting_hs_m"], want, "{l}");
-        // a limit at an edge of the grid says so
-        let (bound, text) = if want.is_null() {
-            ("below", "< 1.0 m")
-        } else if want == 3.0 {
-            ("at_least", "≥ 3.0 m")
-        } else {
-            ("within", "1.0 m")
-        };
-        assert_eq!(l["bound"], bound, "{l}");
-        assert_eq!(l["limit"], text, "{l}");
-        // above a limit inside the grid, every seed's verdict is shown
-        let seeds = l["seeds_above"].as_array().unwrap();
-        if bound == "at_least" {
-            assert!(seeds.is_empty(), "{l}");
-        } else {
-            assert!(!seeds.is_empty() && seeds.iter().any(|v| v["workable"] == false), "{l}");
+    let num = |r: &Vec<&str>, k: &str| r[col(k)].parse::<f64>().unwrap();
+    // (question, its verdict column, its light's columns, the alarm it sets aside)
+    let questions = [
+        ("machine", "workable", "red_light_s", "prealarm_fraction", ""),
+        (
+            "compensation",
+            "compensation_workable",
+            "red_light_without_sea_limit_s",
+            "prealarm_fraction_without_sea_limit",
+            "sea_state",
+        ),
+    ];
+    for (_, verdict, red, yellow, set_aside) in questions {
+        for r in &rows {
+            let alarms = r[col("alarms")].split('+').filter(|a| !a.is_empty() && *a != set_aside);
+            let ok = r[col("status")] == "completed"
+                && num(r, "tip_excursion_m") <= 0.10
+                && num(r, "force_band_fraction") <= 0.25
+                && num(r, "stroke_usage") <= 0.9
+                && alarms.count() == 0
+                && num(r, red) == 0.0
+                && num(r, yellow) <= 0.1;
+            assert_eq!(r[col(verdict)], if ok { "yes" } else { "no" }, "{verdict}: {r:?}");
         }
     }
+    // Hs 3.0 m is above the parameter file's in-service sea limit: red for
+    // the machine, not for the compensation
+    for r in rows.iter().filter(|r| num(r, "hs_m") == 3.0) {
+        assert!(r[col("alarms")].split('+').any(|a| a == "sea_state"), "{r:?}");
+        assert!(
+            num(r, "red_light_s") > 0.0 && num(r, "red_light_without_sea_limit_s") == 0.0,
+            "{r:?}"
+        );
+        assert_eq!(r[col("workable")], "no", "{r:?}");
+    }
+    let json: serde_json::Value = serde_json::from_slice(&read(&one, "operability.json")).unwrap();
+    for (question, verdict, ..) in questions {
+        for l in json[question]["limits"].as_array().unwrap() {
+            let heading = l["heading_deg"].as_f64().unwrap();
+            let workable = |hs: f64| {
+                rows.iter()
+                    .filter(|r| num(r, "hs_m") == hs && num(r, "heading_deg") == heading)
+                    .all(|r| r[col(verdict)] == "yes")
+            };
+            let want = if !workable(1.0) {
+                serde_json::Value::Null
+            } else if !workable(3.0) {
+                1.0.into()
+            } else {
+                3.0.into()
+            };
+            assert_eq!(l["limiting_hs_m"], want, "{l}");
+            // a limit at an edge of the grid says so
+            let (bound, text) = if want.is_null() {
+                ("below", "< 1.0 m")
+            } else if want == 3.0 {
+                ("at_least", "≥ 3.0 m")
+            } else {
+                ("within", "1.0 m")
+            };
+            assert_eq!(l["bound"], bound, "{l}");
+            assert_eq!(l["limit"], text, "{l}");
+            // above a limit inside the grid, every seed's verdict is shown
+            let seeds = l["seeds_above"].as_array().unwrap();
+            if bound == "at_least" {
+                assert!(seeds.is_empty(), "{l}");
+            } else {
+                assert!(!seeds.is_empty() && seeds.iter().any(|v| v["workable"] == false), "{l}");
+            }
+        }
+        assert!(json[question]["asks"]
+            .as_str()
+            .unwrap()
+            .contains("in-service sea limit"));
+    }
+    assert_eq!(json["in_service_hs_m"]["prealarm"], 2.5);
 }
 
 #[test]
@@ -215,4 +261,117 @@ fn a_cluster_task_finds_its_shard_in_the_environment() {
 fn the_standard_sweep_file_loads() {
     let (s, _) = SweepSpec::load("standard").unwrap();
     assert_eq!(s.cases().len(), 5 * 3 * 3 * 2);
+}
+
+/// A one-case sweep file: bumper mode, `enhanced`, 300 kg, head seas.
+fn one_sea(hs: &str, tp: &str, duration_s: f64) -> SweepSpec {
+    spec(
+        &SPEC
+            .replace("hs_m = [1.0, 3.0]", &format!("hs_m = [{hs}]"))
+            .replace("tp_s = [8.0]", &format!("tp_s = [{tp}]"))
+            .replace("heading_deg = [150.0, 180.0]", "heading_deg = [180.0]")
+            .replace("duration_s = 6.0", &format!("duration_s = {duration_s}")),
+    )
+}
+
+#[test]
+fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the_compensation() {
+    // the parameter file's in-service sea limit: prealarm 2.5 m, alarm 3.0 m
+    let scene = gangway_sim::scene::SceneSource::default();
+    let hs = scene.load(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let sea = hs.params.safety.envelope.hs_m;
+    assert_eq!((sea.prealarm, sea.alarm), (2.5, 3.0));
+    let no = AtomicBool::new(false);
+    let s = one_sea("2.0, 3.0", "6.0", 30.0);
+    let cases = s.cases();
+    let run = |k: usize| {
+        let c = &cases[k];
+        let scene = scene
+            .load(&gangway_sim::vessel::VesselConfig::Irregular(s.sea(c)))
+            .unwrap();
+        sweep::case::run_case(&s, c, scene, &no).unwrap()
+    };
+    let (under, above) = (run(0), run(1));
+    // Hs 3.0 m: the light is red from t = 0; the machine, as configured,
+    // would let nobody cross, while the compensation holds
+    assert!(above.alarms.contains(&"sea_state".to_string()), "{above:?}");
+    assert_eq!(above.light.red_s, 27.0, "red the whole settled time: {above:?}");
+    assert!(!above.workable && above.failing.contains("red_light"), "{above:?}");
+    assert_eq!(above.light_without_sea_limit.red_s, 0.0, "{above:?}");
+    assert!(above.compensation_workable, "{above:?}");
+    // one step under the in-service limit the sea limit raises nothing, so
+    // the two questions have one answer, the compensation's
+    assert!(under.alarms.is_empty() && under.prealarms.is_empty(), "{under:?}");
+    assert_eq!(under.light, under.light_without_sea_limit);
+    assert_eq!(
+        (under.workable, &under.failing),
+        (under.compensation_workable, &under.compensation_failing)
+    );
+    assert!(under.workable, "{under:?}");
+
+    // the same case as a run: summary.json names the condition, its source,
+    // severity and times, and the state it held after the settling time
+    let d = tmp("red-run");
+    let opts = gangway_sim::runner::RunOptions::quiet(d.to_path_buf());
+    let summary = gangway_sim::runner::run(&sweep::case::scenario(&s, &cases[1]), &opts, &no).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&read(&d, "summary.json")).unwrap();
+    let c = &json["conditions"]["sea_state"];
+    assert_eq!(c["source"], "envelope", "{c}");
+    assert_eq!(c["severity"], "alarm", "{c}");
+    // raised at the safety system's first cycle (the log's t = 0), so in the
+    // first sample, the end of the first step
+    assert_eq!(c["first_t_s"], summary.dt_s, "{c}");
+    let raise = summary
+        .alarm_log
+        .iter()
+        .find(|e| e.event.name() == "raise" && e.name.to_string() == "sea_state")
+        .expect("the raise is logged");
+    assert_eq!(raise.t_s, 0.0);
+    assert_eq!(c["active_after_settle_s"], 27.0, "{c}");
+    assert_eq!(c["severity_after_settle"], "alarm", "{c}");
+    assert!(json["conditions_after_settle"]
+        .as_array()
+        .unwrap()
+        .contains(&"sea_state".into()));
+    assert_eq!(json["safety_state_after_settle_s"]["alarm"], 27.0, "{json}");
+    // the sweep's bypass holds the countdown's lift-off back, and says how long
+    assert_eq!(summary.lift_off_held_back_after_settle_s, 20.0);
+    assert_eq!(json["lift_off_held_back_after_settle_s"], 20.0);
+}
+
+#[test]
+fn the_light_recomputed_from_the_levels_is_the_safety_systems_own() {
+    use gangway_sim::session::{Each, Flow, Session, SessionOptions};
+    use gangway_sim::sweep::light::LightTally;
+    // the sea limit's three levels (its action limit latches the alarm), and
+    // a long swell that the compensation does not follow (the envelope's
+    // prealarms and alarms come and go)
+    let scene = gangway_sim::scene::SceneSource::default();
+    let mut states = std::collections::BTreeSet::new();
+    for (hs, tp) in [("2.6", "6.0"), ("3.2", "6.0"), ("3.6", "6.0"), ("2.0", "10.0")] {
+        let s = one_sea(hs, tp, 40.0);
+        let case = s.cases()[0];
+        let loaded = scene
+            .load(&gangway_sim::vessel::VesselConfig::Irregular(s.sea(&case)))
+            .unwrap();
+        let mut session = Session::new(sweep::case::scenario(&s, &case), loaded, &SessionOptions::default()).unwrap();
+        let mut light = LightTally::recomputed(None, 0);
+        let mut compared = 0u64;
+        let mut check = Each(|session: &Session| {
+            let safety = session.sample().control.safety;
+            assert_eq!(
+                light.state(&safety),
+                safety.state,
+                "Hs {hs} m, Tp {tp} s at {} s",
+                session.t_s()
+            );
+            states.insert(format!("{:?}", safety.state));
+            compared += 1;
+            Flow::Continue
+        });
+        session.run(session.step_at(40.0), &mut [&mut check]).unwrap();
+        assert_eq!(compared, 20_000);
+    }
+    // every state a bypassed sweep case can be in was compared
+    assert_eq!(states.len(), 3, "{states:?}");
 }

@@ -109,13 +109,20 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
             f.max
         );
     }
-    if !summary.alarms.is_empty() {
+    if !summary.conditions.is_empty() {
         let names: Vec<String> = summary
-            .alarms
+            .conditions
             .iter()
-            .map(|(k, v)| format!("{k} (first at {:.2} s, {:.2} s in all)", v.first_t_s, v.active_s))
+            .map(|(k, v)| {
+                format!(
+                    "{k} ({}, first at {:.2} s, {:.2} s in all)",
+                    v.severity.name(),
+                    v.first_t_s,
+                    v.active_s
+                )
+            })
             .collect();
-        outln!("alarms: {}", names.join(", "));
+        outln!("conditions raised: {}", names.join(", "));
     }
     Ok(())
 }
@@ -139,7 +146,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
     };
     let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
     outln!(
-        "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | alarms |"
+        "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | conditions raised |"
     );
     outln!("|---|---|---|---|---|---|---|");
     for s in &summaries {
@@ -150,7 +157,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         } else {
             "-".into()
         };
-        let alarms: Vec<&str> = s.alarms.keys().map(String::as_str).collect();
+        let alarms: Vec<&str> = s.conditions.keys().map(String::as_str).collect();
         outln!(
             "| {} | {} | {} | {:.1} | {:.1} | {} | {} |",
             s.controller,

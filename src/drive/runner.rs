@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use thiserror::Error;
 
-pub use crate::trace::{AlarmStat, ForceStats, Range, Summary, SETTLE_S};
+pub use crate::trace::{ConditionSource, ConditionStat, ForceStats, Range, Summary, SETTLE_S};
 
 #[derive(Debug, Error)]
 pub enum RunError {
@@ -117,6 +117,25 @@ pub struct RunOptions {
     /// Write every trace number with all its bits (the shortest text that
     /// reads back as the same f64) instead of ten significant digits.
     pub exact_trace: bool,
+}
+
+impl RunOptions {
+    /// A quiet run into `out_dir`: the scenario's own duration, step and
+    /// controller on the built-in model files, a 10 Hz trace at ten digits,
+    /// no plots and no progress bar.
+    pub fn quiet(out_dir: PathBuf) -> Self {
+        Self {
+            out_dir,
+            duration_s: None,
+            dt_s: None,
+            sample_hz: 10.0,
+            progress: false,
+            controller: None,
+            scene: Default::default(),
+            plots: false,
+            exact_trace: false,
+        }
+    }
 }
 
 fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunError> {

@@ -134,13 +134,14 @@ fn draw_panels<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A polar chart of limits against direction: each series is (label, points of
-/// (direction in degrees, radius)). The direction `top_deg` is drawn at the top
-/// and angles grow clockwise; rings mark the radius every `ring_step`.
 /// One point of a polar line: the angle (degrees), the radius, and a mark
 /// drawn beside it ("" for none; "≥" for a value at the top of its grid,
 /// "<" for one below its bottom).
 pub type PolarPoint = (f64, f64, &'static str);
+
+/// One chart of a polar figure: its title and its series, each (label,
+/// points).
+pub type PolarPanel = (String, Vec<(String, Vec<PolarPoint>)>);
 
 /// The direction (degrees) for the rings' labels: midway between two spokes
 /// (drawn every 30°), as far as can be from every point's angle, so that no
@@ -164,13 +165,16 @@ fn label_direction(series: &[(String, Vec<PolarPoint>)]) -> f64 {
         .unwrap_or(15.0)
 }
 
+/// Polar charts of limits against direction, side by side on one scale:
+/// the direction `top_deg` is drawn at the top and angles grow clockwise;
+/// rings mark the radius every `ring_step`.
 pub fn plot_polar(
     path: &Path,
     title: &str,
     radius_label: &str,
     top_deg: f64,
     ring_step: f64,
-    series: &[(String, Vec<PolarPoint>)],
+    panels: &[PolarPanel],
 ) -> Result<(), PlotError> {
     register_font();
     let err = |e: &dyn std::fmt::Display| PlotError {
@@ -178,15 +182,35 @@ pub fn plot_polar(
         message: e.to_string(),
     };
     let (w, h) = (760u32, 720u32);
-    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    let root = BitMapBackend::new(path, (w * panels.len().max(1) as u32, h)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 20)).map_err(|e| err(&e))?;
-    let (cx, cy, r_px) = (w as f64 / 2.0 - 60.0, h as f64 / 2.0 - 10.0, 280.0);
-    let r_max = series
+    let r_max = panels
         .iter()
-        .flat_map(|(_, p)| p.iter().map(|(_, r, _)| *r))
+        .flat_map(|(_, s)| s.iter().flat_map(|(_, p)| p.iter().map(|(_, r, _)| *r)))
         .fold(ring_step, f64::max);
     let rings = (r_max / ring_step).ceil().max(1.0);
+    for (area, (subtitle, series)) in root.split_evenly((1, panels.len().max(1))).iter().zip(panels) {
+        let area = area.titled(subtitle, ("sans-serif", 16)).map_err(|e| err(&e))?;
+        polar_panel(&area, w, h, radius_label, top_deg, ring_step, rings, series).map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// One polar chart on `root`, a `w` × `h` area, with `rings` rings.
+#[allow(clippy::too_many_arguments)]
+fn polar_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: u32,
+    h: u32,
+    radius_label: &str,
+    top_deg: f64,
+    ring_step: f64,
+    rings: f64,
+    series: &[(String, Vec<PolarPoint>)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (cx, cy, r_px) = (w as f64 / 2.0 - 60.0, h as f64 / 2.0 - 30.0, 280.0);
     let scale = r_px / (rings * ring_step);
     let at = |deg: f64, r: f64| {
         let a = (deg - top_deg).to_radians();
@@ -197,53 +221,48 @@ pub fn plot_polar(
     for k in 1..=rings as usize {
         let r = k as f64 * ring_step;
         let ring: Vec<(i32, i32)> = (0..=72).map(|i| at(i as f64 * 5.0, r)).collect();
-        root.draw(&PathElement::new(ring, grey.stroke_width(1)))
-            .map_err(|e| err(&e))?;
+        root.draw(&PathElement::new(ring, grey.stroke_width(1)))?;
         let (x, y) = at(labels_deg, r);
         root.draw(&Text::new(
             format!("{r} {radius_label}"),
             (x + 4, y + 2),
             ("sans-serif", 12),
-        ))
-        .map_err(|e| err(&e))?;
+        ))?;
     }
     for i in 0..12 {
         let deg = i as f64 * 30.0;
         root.draw(&PathElement::new(
             vec![at(deg, 0.0), at(deg, rings * ring_step)],
             grey.stroke_width(1),
-        ))
-        .map_err(|e| err(&e))?;
+        ))?;
         let (x, y) = at(deg, rings * ring_step * 1.08);
-        root.draw(&Text::new(format!("{deg:.0}°"), (x - 12, y - 6), ("sans-serif", 12)))
-            .map_err(|e| err(&e))?;
+        root.draw(&Text::new(format!("{deg:.0}°"), (x - 12, y - 6), ("sans-serif", 12)))?;
     }
     for (k, (label, pts)) in series.iter().enumerate() {
         let c = COLOURS[k % COLOURS.len()];
         let mut sorted = pts.clone();
         sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
         let line: Vec<(i32, i32)> = sorted.iter().map(|(d, r, _)| at(*d, *r)).collect();
-        root.draw(&PathElement::new(line.clone(), c.stroke_width(3)))
-            .map_err(|e| err(&e))?;
+        // the first lines drawn widest, so that a line another one covers
+        // (two periods with the same limits) still shows beside it
+        let width = 3 + 3 * (series.len() - 1 - k) as u32;
+        root.draw(&PathElement::new(line.clone(), c.stroke_width(width)))?;
         for (p, (_, _, mark)) in line.into_iter().zip(&sorted) {
-            root.draw(&Circle::new(p, 4, c.filled())).map_err(|e| err(&e))?;
+            root.draw(&Circle::new(p, 4, c.filled()))?;
             if !mark.is_empty() {
                 root.draw(&Text::new(
                     mark.to_string(),
                     (p.0 + 6, p.1 - 16),
                     ("sans-serif", 16).into_font().color(&c),
-                ))
-                .map_err(|e| err(&e))?;
+                ))?;
             }
         }
         let ly = 40 + 22 * k as i32;
         root.draw(&PathElement::new(
             vec![(w as i32 - 140, ly), (w as i32 - 116, ly)],
             c.stroke_width(3),
-        ))
-        .map_err(|e| err(&e))?;
-        root.draw(&Text::new(label.clone(), (w as i32 - 110, ly - 7), ("sans-serif", 14)))
-            .map_err(|e| err(&e))?;
+        ))?;
+        root.draw(&Text::new(label.clone(), (w as i32 - 110, ly - 7), ("sans-serif", 14)))?;
     }
     if series.iter().any(|(_, p)| p.iter().any(|q| !q.2.is_empty())) {
         let ly = 40 + 22 * series.len() as i32;
@@ -255,11 +274,9 @@ pub fn plot_polar(
                 note.to_string(),
                 (w as i32 - 140, ly + 16 * k as i32),
                 ("sans-serif", 12),
-            ))
-            .map_err(|e| err(&e))?;
+            ))?;
         }
     }
-    root.present().map_err(|e| err(&e))?;
     Ok(())
 }
 

@@ -1,8 +1,10 @@
 //! One case of a sweep: a closed-loop run with no trace and no plots, reduced
 //! to the figures the criteria judge.
 
+use super::light::{LightFigures, LightTally};
 use super::spec::{Case, Criteria, SweepMode, SweepSpec};
 use crate::control::MruConfig;
+use crate::safety::{Cond, Level};
 use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
 use crate::scene::Scene;
 use crate::session::{Flow, RunStatus, Session, SessionOptions, Sink};
@@ -23,13 +25,41 @@ pub struct CaseResult {
     pub force_band_fraction: f64,
     /// Largest stroke usage of the luff and the telescope (0 mid-stroke, 1 at a stop).
     pub stroke_usage: f64,
-    /// Alarms raised after the settling time, by name.
+    /// The conditions active at alarm level or above at any step after the
+    /// settling time, by name: the machine's alarms and the safety
+    /// system's conditions alike (`sea_state` among them above the
+    /// in-service sea limit).
     pub alarms: Vec<String>,
+    /// The safety system's conditions active after the settling time at
+    /// prealarm level only.
+    pub prealarms: Vec<String>,
     pub unconverged_steps: u64,
+    /// The gangway's light as the machine is configured.
+    pub light: LightFigures,
+    /// The light with the in-service sea limit (`sea_state`) set aside.
+    pub light_without_sea_limit: LightFigures,
+    /// Workable for the machine as configured: every criterion, the
+    /// in-service sea limit's condition included.
     pub workable: bool,
     /// The criteria it failed, joined by `+` (empty when workable).
     pub failing: String,
+    /// Workable for the compensation alone: the same criteria with the
+    /// in-service sea limit set aside.
+    pub compensation_workable: bool,
+    pub compensation_failing: String,
 }
+
+/// Which of a sweep's two questions a verdict answers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Question {
+    /// Where will this machine, as configured, let people cross?
+    Machine,
+    /// What can the compensation do, the in-service sea limit set aside?
+    Compensation,
+}
+
+/// The condition that the compensation's question sets aside.
+pub const SEA_LIMIT: Cond = Cond::SeaState;
 
 /// The scenario of a case.
 pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
@@ -84,8 +114,12 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
     }
 }
 
-/// Which criteria fail, in a fixed order.
-pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str> {
+/// Which criteria fail, in a fixed order, for one of the two questions.
+pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<&'static str> {
+    let (light, set_aside) = match q {
+        Question::Machine => (&r.light, None),
+        Question::Compensation => (&r.light_without_sea_limit, Some(SEA_LIMIT.name())),
+    };
     // within a limit, and a number (NaN fails)
     let within = |v: f64, limit: f64| v.partial_cmp(&limit).is_some_and(|o| o.is_le());
     let mut fail = Vec::new();
@@ -101,8 +135,14 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str>
     if !within(r.stroke_usage, c.max_stroke_usage) {
         fail.push("stroke_usage");
     }
-    if c.no_alarm && !r.alarms.is_empty() {
+    if c.no_alarm && r.alarms.iter().any(|a| Some(a.as_str()) != set_aside) {
         fail.push("alarm");
+    }
+    if light.red_s > 0.0 {
+        fail.push("red_light");
+    }
+    if !within(light.prealarm_fraction, c.max_prealarm_fraction) {
+        fail.push("prealarm");
     }
     fail
 }
@@ -118,9 +158,14 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         force_band_fraction: 0.0,
         stroke_usage: 0.0,
         alarms: Vec::new(),
+        prealarms: Vec::new(),
         unconverged_steps: 0,
+        light: LightFigures::default(),
+        light_without_sea_limit: LightFigures::default(),
         workable: false,
         failing: String::new(),
+        compensation_workable: false,
+        compensation_failing: String::new(),
     };
     let opts = SessionOptions::default();
     let mut session = match Session::new(scenario(spec, case), scene, &opts) {
@@ -130,12 +175,16 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
             return Some(finish(result, spec));
         }
     };
+    let summary = SummaryBuilder::new(session.dt_s(), session.rig().plant.scene.model.limits);
+    let settle_step = summary.settle_step();
     let mut figures = CaseFigures {
-        summary: SummaryBuilder::new(session.dt_s(), session.rig().plant.scene.model.limits),
+        summary,
+        light: LightTally::machine(settle_step),
+        light_without_sea_limit: LightTally::recomputed(Some(SEA_LIMIT), settle_step),
         interrupt,
         interrupted: false,
     };
-    figures.summary.add(session.steps(), &session.sample());
+    figures.add(session.steps(), &session.sample());
     let status = match session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
         Ok(_) => RunStatus::Completed,
         Err(e) => RunStatus::Error(e.to_string()),
@@ -151,16 +200,34 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         result.force_band_fraction = ((f_d - force.min).max(force.max - f_d) / f_d).max(0.0);
     }
     result.stroke_usage = summary.stroke_usage_max;
-    result.alarms = summary.alarms_after_settle;
+    for (name, c) in &summary.conditions {
+        match c.severity_after_settle {
+            Some(Level::Prealarm) => result.prealarms.push(name.clone()),
+            Some(_) => result.alarms.push(name.clone()),
+            None => {}
+        }
+    }
     result.unconverged_steps = summary.unconverged_steps;
+    result.light = figures.light.figures(summary.dt_s);
+    result.light_without_sea_limit = figures.light_without_sea_limit.figures(summary.dt_s);
     Some(finish(result, spec))
 }
 
-/// A case on the driver: the run's summary, and Ctrl-C.
+/// A case on the driver: the run's summary, the two lights, and Ctrl-C.
 struct CaseFigures<'a> {
     summary: SummaryBuilder,
+    light: LightTally,
+    light_without_sea_limit: LightTally,
     interrupt: &'a AtomicBool,
     interrupted: bool,
+}
+
+impl CaseFigures<'_> {
+    fn add(&mut self, step: u64, s: &crate::sim::Sample) {
+        self.light.add(step, &s.control.safety);
+        self.light_without_sea_limit.add(step, &s.control.safety);
+        self.summary.add(step, s);
+    }
 }
 
 impl Sink for CaseFigures<'_> {
@@ -169,15 +236,18 @@ impl Sink for CaseFigures<'_> {
             self.interrupted = true;
             return Flow::Stop;
         }
-        self.summary.add(session.steps(), &session.sample());
+        self.add(session.steps(), &session.sample());
         Flow::Continue
     }
 }
 
 fn finish(mut r: CaseResult, spec: &SweepSpec) -> CaseResult {
-    let fail = judge(&r, spec.mode, &spec.criteria);
+    let fail = judge(&r, spec.mode, &spec.criteria, Question::Machine);
     r.workable = fail.is_empty();
     r.failing = fail.join("+");
+    let fail = judge(&r, spec.mode, &spec.criteria, Question::Compensation);
+    r.compensation_workable = fail.is_empty();
+    r.compensation_failing = fail.join("+");
     r
 }
 
@@ -199,33 +269,83 @@ mod tests {
             force_band_fraction: force,
             stroke_usage: stroke,
             alarms: alarms.iter().map(|a| a.to_string()).collect(),
+            prealarms: Vec::new(),
             unconverged_steps: 0,
+            light: LightFigures::default(),
+            light_without_sea_limit: LightFigures::default(),
             workable: false,
             failing: String::new(),
+            compensation_workable: false,
+            compensation_failing: String::new(),
         }
     }
 
-    #[test]
-    fn each_criterion_fails_on_its_own_and_nan_fails() {
-        let c = Criteria {
+    fn criteria() -> Criteria {
+        Criteria {
             max_tip_excursion_m: 0.1,
             force_band_fraction: 0.25,
             max_stroke_usage: 0.9,
             no_alarm: true,
-        };
+            max_prealarm_fraction: 0.1,
+        }
+    }
+
+    fn judge_m(r: &CaseResult, mode: SweepMode, c: &Criteria) -> Vec<&'static str> {
+        judge(r, mode, c, Question::Machine)
+    }
+
+    #[test]
+    fn each_criterion_fails_on_its_own_and_nan_fails() {
+        let c = criteria();
         let b = SweepMode::Bumper;
-        assert!(judge(&result(0.05, 0.2, 0.5, &[]), b, &c).is_empty());
-        assert_eq!(judge(&result(0.2, 0.2, 0.5, &[]), b, &c), ["tip_excursion"]);
-        assert_eq!(judge(&result(0.05, 0.3, 0.5, &[]), b, &c), ["force_band"]);
+        assert!(judge_m(&result(0.05, 0.2, 0.5, &[]), b, &c).is_empty());
+        assert_eq!(judge_m(&result(0.2, 0.2, 0.5, &[]), b, &c), ["tip_excursion"]);
+        assert_eq!(judge_m(&result(0.05, 0.3, 0.5, &[]), b, &c), ["force_band"]);
         assert!(
-            judge(&result(0.05, 0.3, 0.5, &[]), SweepMode::Amc, &c).is_empty(),
+            judge_m(&result(0.05, 0.3, 0.5, &[]), SweepMode::Amc, &c).is_empty(),
             "AMC has no band"
         );
-        assert_eq!(judge(&result(0.05, 0.2, 0.95, &[]), b, &c), ["stroke_usage"]);
-        assert_eq!(judge(&result(0.05, 0.2, 0.5, &["pressure_high"]), b, &c), ["alarm"]);
-        assert_eq!(judge(&result(f64::NAN, 0.2, 0.5, &[]), b, &c), ["tip_excursion"]);
+        assert_eq!(judge_m(&result(0.05, 0.2, 0.95, &[]), b, &c), ["stroke_usage"]);
+        assert_eq!(judge_m(&result(0.05, 0.2, 0.5, &["pressure_high"]), b, &c), ["alarm"]);
+        assert_eq!(judge_m(&result(f64::NAN, 0.2, 0.5, &[]), b, &c), ["tip_excursion"]);
         let mut d = result(0.05, 0.2, 0.5, &[]);
         d.status = RunStatus::Error("diverged".into());
-        assert_eq!(judge(&d, b, &c), ["diverged"]);
+        assert_eq!(judge_m(&d, b, &c), ["diverged"]);
+    }
+
+    #[test]
+    fn the_light_fails_a_case_and_the_compensation_sets_the_sea_limit_aside() {
+        let c = criteria();
+        let b = SweepMode::Bumper;
+        let both = |r: &CaseResult| {
+            (
+                judge(r, b, &c, Question::Machine),
+                judge(r, b, &c, Question::Compensation),
+            )
+        };
+        // above the in-service sea limit: red for the machine, nothing for
+        // the compensation
+        let mut sea = result(0.05, 0.2, 0.5, &["sea_state"]);
+        sea.light.red_s = 117.0;
+        assert_eq!(both(&sea), (vec!["alarm", "red_light"], vec![]));
+        // the sea limit's prealarm the whole time: yellow past the share
+        let mut yellow = result(0.05, 0.2, 0.5, &[]);
+        yellow.light.prealarm_fraction = 1.0;
+        assert_eq!(both(&yellow), (vec!["prealarm"], vec![]));
+        yellow.light.prealarm_fraction = 0.1;
+        assert_eq!(both(&yellow).0, Vec::<&str>::new(), "a share at the limit passes");
+        // another alarm counts for both questions
+        let mut other = result(0.05, 0.2, 0.5, &["mru_disagree", "sea_state"]);
+        other.light.red_s = 5.0;
+        other.light_without_sea_limit.red_s = 5.0;
+        assert_eq!(both(&other), (vec!["alarm", "red_light"], vec!["alarm", "red_light"]));
+        // a lift-off held back (red) without any alarm still fails
+        let mut held = result(0.05, 0.2, 0.5, &[]);
+        held.light_without_sea_limit.red_s = 0.002;
+        assert_eq!(both(&held).1, ["red_light"]);
+        // a NaN share fails
+        let mut nan = result(0.05, 0.2, 0.5, &[]);
+        nan.light.prealarm_fraction = f64::NAN;
+        assert_eq!(both(&nan).0, ["prealarm"]);
     }
 }

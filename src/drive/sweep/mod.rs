@@ -12,6 +12,7 @@
 //! `operability.png`.
 
 pub mod case;
+pub mod light;
 mod report;
 pub mod spec;
 
@@ -150,6 +151,10 @@ pub struct Manifest {
     pub fingerprint: String,
     pub shard: Shard,
     pub cases_in_sweep: usize,
+    /// The parameter file's in-service sea limit (`[safety.envelope] hs_m`),
+    /// which the machine's verdict applies and the compensation's sets aside.
+    #[serde(default)]
+    pub in_service_hs_m: Option<crate::safety::Limits>,
 }
 
 /// How a sweep is run.
@@ -194,13 +199,20 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
 
 /// Prepares `dir` for `spec`: a new folder gets the file and the manifest; one
 /// that holds the same sweep and shard is resumed; anything else is refused.
-fn prepare(dir: &Path, spec: &SweepSpec, text: &str, shard: Shard) -> Result<(), SweepError> {
+fn prepare(
+    dir: &Path,
+    spec: &SweepSpec,
+    text: &str,
+    shard: Shard,
+    in_service_hs_m: crate::safety::Limits,
+) -> Result<(), SweepError> {
     std::fs::create_dir_all(dir.join("cases")).map_err(io(dir))?;
     let manifest = Manifest {
         sweep: spec.name.clone(),
         fingerprint: spec.fingerprint(),
         shard,
         cases_in_sweep: spec.cases().len(),
+        in_service_hs_m: Some(in_service_hs_m),
     };
     let path = dir.join("sweep.json");
     if path.exists() {
@@ -241,7 +253,8 @@ pub fn run(
         }
     }
     let dir = &opts.out_dir;
-    prepare(dir, spec, text, opts.shard)?;
+    let in_service_hs_m = probe.params.safety.envelope.hs_m;
+    prepare(dir, spec, text, opts.shard, in_service_hs_m)?;
     let mine: Vec<Case> = spec.cases().into_iter().filter(|c| opts.shard.holds(c.index)).collect();
     let todo: Vec<Case> = mine
         .iter()
@@ -296,7 +309,7 @@ pub fn run(
             .iter()
             .map(|c| read_case(&case_path(dir, c.index)))
             .collect::<Result<Vec<_>, _>>()?;
-        report::write(dir, spec, &results)?;
+        report::write(dir, spec, &results, Some(in_service_hs_m))?;
     }
     Ok(SweepOutcome {
         cases: mine.len(),
@@ -379,7 +392,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError>
     let results: Vec<CaseResult> = results.into_iter().flatten().collect();
     std::fs::create_dir_all(out).map_err(io(out))?;
     std::fs::write(out.join("sweep.toml"), &text).map_err(io(out))?;
-    report::write(out, &spec, &results)?;
+    report::write(out, &spec, &results, m0.in_service_hs_m)?;
     Ok(SweepOutcome {
         cases: total,
         ran: 0,

@@ -1,10 +1,11 @@
 //! The operability report of a finished sweep: one CSV row per case, the
 //! limiting Hs per heading and Tp (JSON), and a chart of the limit.
 
-use super::case::CaseResult;
+use super::case::{CaseResult, Question};
 use super::spec::SweepSpec;
 use super::SweepError;
-use crate::plot::plot_polar;
+use crate::plot::{plot_polar, PolarPanel};
+use crate::safety::Limits;
 use serde::Serialize;
 use std::path::Path;
 
@@ -48,9 +49,21 @@ pub struct SeedVerdict {
     pub failing: String,
     pub force_band_fraction: f64,
     pub tip_excursion_m: f64,
-    /// Alarms after the settling time (`contact_lost` among them when the
-    /// bumper left the platform).
+    /// Conditions at alarm level after the settling time (`contact_lost`
+    /// among them when the bumper left the platform).
     pub alarms: Vec<String>,
+    /// The light this question reads: time red and share yellow.
+    pub light: super::light::LightFigures,
+}
+
+/// The answer to one of a sweep's two questions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct Answer {
+    /// The question, as it reads.
+    asks: String,
+    /// Cases workable for this question.
+    workable: usize,
+    limits: Vec<Limit>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,12 +72,42 @@ struct Report<'a> {
     fingerprint: String,
     mode: super::SweepMode,
     cases: usize,
-    workable: usize,
-    limits: Vec<Limit>,
+    /// The parameter file's in-service sea limit, Hs in m (null: not known
+    /// to the folder, one written by an older build).
+    in_service_hs_m: Option<Limits>,
+    /// Where this machine, as configured, lets people cross: every
+    /// criterion, the in-service sea limit's condition and its light included.
+    machine: Answer,
+    /// What the compensation can do: the same criteria with the in-service
+    /// sea limit set aside.
+    compensation: Answer,
 }
 
-/// The limits from the results (in case order).
-pub fn limits(spec: &SweepSpec, results: &[CaseResult]) -> Vec<Limit> {
+/// Whether a case is workable for a question, and what it failed.
+fn verdict(r: &CaseResult, q: Question) -> (bool, &str) {
+    match q {
+        Question::Machine => (r.workable, &r.failing),
+        Question::Compensation => (r.compensation_workable, &r.compensation_failing),
+    }
+}
+
+/// The two questions as the report and the chart word them.
+fn asks(q: Question, sea: Option<Limits>) -> String {
+    let sea = sea.map_or("the parameter file's".to_string(), |l| {
+        format!("prealarm Hs {:.1} m, alarm {:.1} m", l.prealarm, l.alarm)
+    });
+    match q {
+        Question::Machine => format!(
+            "where this machine, as configured, lets people cross: every criterion, with the in-service sea limit ({sea}) and the light it sets"
+        ),
+        Question::Compensation => format!(
+            "what the compensation can do: the same criteria with the in-service sea limit ({sea}) set aside"
+        ),
+    }
+}
+
+/// The limits from the results (in case order), for one question.
+pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limit> {
     let mut hs: Vec<f64> = spec.hs_m.clone();
     hs.sort_by(f64::total_cmp);
     let mut out = Vec::new();
@@ -79,17 +122,29 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult]) -> Vec<Limit> {
             let mut limited_by = String::new();
             let mut seeds_above = Vec::new();
             for &h in &hs {
-                if let Some(bad) = at(h).find(|r| !r.workable) {
-                    limited_by = format!("Hs {h} m, seed {}: {}", bad.case.seed, bad.failing);
+                if let Some(bad) = at(h).find(|r| !verdict(r, q).0) {
+                    limited_by = format!("Hs {h} m, seed {}: {}", bad.case.seed, verdict(bad, q).1);
                     seeds_above = at(h)
                         .map(|r| SeedVerdict {
                             hs_m: h,
                             seed: r.case.seed,
-                            workable: r.workable,
-                            failing: r.failing.clone(),
+                            workable: verdict(r, q).0,
+                            failing: verdict(r, q).1.to_string(),
                             force_band_fraction: r.force_band_fraction,
                             tip_excursion_m: r.tip_excursion_m,
-                            alarms: r.alarms.clone(),
+                            alarms: match q {
+                                Question::Machine => r.alarms.clone(),
+                                Question::Compensation => r
+                                    .alarms
+                                    .iter()
+                                    .filter(|a| a.as_str() != super::case::SEA_LIMIT.name())
+                                    .cloned()
+                                    .collect(),
+                            },
+                            light: match q {
+                                Question::Machine => r.light,
+                                Question::Compensation => r.light_without_sea_limit,
+                            },
                         })
                         .collect();
                     break;
@@ -118,7 +173,9 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult]) -> Vec<Limit> {
 
 fn csv_text(results: &[CaseResult]) -> String {
     let mut t = String::from(
-        "case,hs_m,tp_s,heading_deg,seed,status,tip_excursion_m,force_band_fraction,stroke_usage,alarms,unconverged_steps,workable,failing\n",
+        "case,hs_m,tp_s,heading_deg,seed,status,tip_excursion_m,force_band_fraction,stroke_usage,alarms,prealarms,\
+         red_light_s,prealarm_fraction,red_light_without_sea_limit_s,prealarm_fraction_without_sea_limit,\
+         unconverged_steps,workable,failing,compensation_workable,compensation_failing\n",
     );
     let quote = |s: &str| {
         if s.contains([',', '"', '\n']) {
@@ -130,7 +187,7 @@ fn csv_text(results: &[CaseResult]) -> String {
     for r in results {
         let c = &r.case;
         t.push_str(&format!(
-            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{}\n",
             c.index,
             c.hs_m,
             c.tp_s,
@@ -141,54 +198,92 @@ fn csv_text(results: &[CaseResult]) -> String {
             r.force_band_fraction,
             r.stroke_usage,
             r.alarms.join("+"),
+            r.prealarms.join("+"),
+            r.light.red_s,
+            r.light.prealarm_fraction,
+            r.light_without_sea_limit.red_s,
+            r.light_without_sea_limit.prealarm_fraction,
             r.unconverged_steps,
-            if r.workable { "yes" } else { "no" },
-            r.failing
+            yes_no(r.workable),
+            r.failing,
+            yes_no(r.compensation_workable),
+            r.compensation_failing
         ));
     }
     t
 }
 
-/// Writes `operability.csv`, `operability.json` and `operability.png` into `dir`.
-pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(), SweepError> {
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+/// Writes `operability.csv`, `operability.json` and `operability.png` into
+/// `dir`; `in_service_hs_m` is the parameter file's sea limit, to name it.
+pub fn write(
+    dir: &Path,
+    spec: &SweepSpec,
+    results: &[CaseResult],
+    in_service_hs_m: Option<Limits>,
+) -> Result<(), SweepError> {
     let io = |p: &Path| {
         let p = p.to_path_buf();
         move |source| SweepError::Io { path: p, source }
     };
     let csv = dir.join("operability.csv");
     std::fs::write(&csv, csv_text(results)).map_err(io(&csv))?;
-    let limits = limits(spec, results);
+    let answer = |q: Question| Answer {
+        asks: asks(q, in_service_hs_m),
+        workable: results.iter().filter(|r| verdict(r, q).0).count(),
+        limits: limits(spec, results, q),
+    };
     let report = Report {
         sweep: &spec.name,
         fingerprint: spec.fingerprint(),
         mode: spec.mode,
         cases: results.len(),
-        workable: results.iter().filter(|r| r.workable).count(),
-        limits: limits.clone(),
+        in_service_hs_m,
+        machine: answer(Question::Machine),
+        compensation: answer(Question::Compensation),
     };
     let json = dir.join("operability.json");
     std::fs::write(&json, crate::trace::to_json_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
     // one line per Tp (radius 0 where not even the lowest Hs works), a
     // limit at the top of the grid marked "≥" and one below it "<"
-    let series: Vec<(String, Vec<crate::plot::PolarPoint>)> = spec
-        .tp_s
-        .iter()
-        .map(|tp| {
-            let pts = limits
-                .iter()
-                .filter(|l| l.tp_s == *tp)
-                .map(|l| {
-                    let mark = match l.bound {
-                        Bound::Within => "",
-                        Bound::AtLeast => "≥",
-                        Bound::Below => "<",
-                    };
-                    (l.heading_deg, l.limiting_hs_m.unwrap_or(0.0), mark)
-                })
-                .collect();
-            (format!("Tp {tp} s"), pts)
-        })
-        .collect();
+    let series = |limits: &[Limit]| -> Vec<(String, Vec<crate::plot::PolarPoint>)> {
+        spec.tp_s
+            .iter()
+            .map(|tp| {
+                let pts = limits
+                    .iter()
+                    .filter(|l| l.tp_s == *tp)
+                    .map(|l| {
+                        let mark = match l.bound {
+                            Bound::Within => "",
+                            Bound::AtLeast => "≥",
+                            Bound::Below => "<",
+                        };
+                        (l.heading_deg, l.limiting_hs_m.unwrap_or(0.0), mark)
+                    })
+                    .collect();
+                (format!("Tp {tp} s"), pts)
+            })
+            .collect()
+    };
+    let sea = in_service_hs_m.map_or(String::new(), |l| format!(" (Hs {:.1} m prealarm)", l.prealarm));
+    let panels: [PolarPanel; 2] = [
+        (
+            format!("the machine as configured: the in-service sea limit{sea} applied"),
+            series(&report.machine.limits),
+        ),
+        (
+            format!("the compensation alone: the in-service sea limit{sea} set aside"),
+            series(&report.compensation.limits),
+        ),
+    ];
     // heading on the compass (head seas, 180°, at the top), limiting Hs as the radius
     let step = if spec.hs_m.iter().fold(0.0f64, |a, b| a.max(*b)) > 4.0 {
         1.0
@@ -204,7 +299,7 @@ pub fn write(dir: &Path, spec: &SweepSpec, results: &[CaseResult]) -> Result<(),
         "m",
         180.0,
         step,
-        &series,
+        &panels,
     )?;
     Ok(())
 }

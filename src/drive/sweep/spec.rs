@@ -44,9 +44,24 @@ pub struct Criteria {
     /// 1 at an end stop).
     #[serde(default = "default_stroke")]
     pub max_stroke_usage: f64,
-    /// No alarm after the settling time.
+    /// No condition at alarm level after the settling time: neither the
+    /// machine's alarms nor the safety system's conditions (the sea state,
+    /// the strokes, the force, the fault detectors), counted when active at
+    /// any step after it, whenever raised.
     #[serde(default = "yes")]
     pub no_alarm: bool,
+    /// The largest share of the settled time the light may be yellow
+    /// (prealarm: finish crossing, no new crossings). A red light (alarm,
+    /// lift-off or E-stop) after the settling time always fails a case.
+    #[serde(default = "default_prealarm_fraction")]
+    pub max_prealarm_fraction: f64,
+}
+
+/// A crossing takes a minute or two, and a yellow light stops new ones: a
+/// tenth of the time yellow is a working window with interruptions, more
+/// is not one.
+fn default_prealarm_fraction() -> f64 {
+    0.1
 }
 
 fn default_force_band() -> f64 {
@@ -149,6 +164,13 @@ impl SweepSpec {
         ] {
             c.positive(key, v);
         }
+        c.within(
+            "criteria.max_prealarm_fraction",
+            self.criteria.max_prealarm_fraction,
+            0.0,
+            1.0,
+            "",
+        );
         c.finish()
     }
 

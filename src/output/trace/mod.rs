@@ -11,7 +11,7 @@ mod thinned;
 
 pub use json::to_json_pretty;
 pub use schema::{column, Column, PanelSpec, Scale, Series, COLUMNS};
-pub use summary::{AlarmStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
+pub use summary::{ConditionSource, ConditionStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
 pub use thinned::Thinned;
 
 use crate::sim::Sample;

@@ -3,13 +3,14 @@
 //! are the schema's ([`super::schema::Extreme`]).
 
 use super::schema::{Extreme, COLUMNS};
+use crate::control::Alarm;
 use crate::model::{JointLimits, LUFF, TELESCOPE};
-use crate::safety::SafetyState;
+use crate::safety::{Cond, CondSource, Level, SafetyState};
 use crate::session::RunStatus;
 use crate::sim::tip_excursion_m;
 use crate::sim::Sample;
 use serde::Serialize;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 
 /// The window the compensation figures skip (spec §8: after the first 3 s), s.
 pub const SETTLE_S: f64 = 3.0;
@@ -53,10 +54,54 @@ pub struct ForceStats {
     pub max: f64,
 }
 
+/// Where a condition of the summary's `conditions` comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConditionSource {
+    /// One of the machine's own alarms (end stops, reliefs, pressure, contact).
+    Machine,
+    /// The simulation's own alarm (`solver_unconverged`).
+    Simulation,
+    /// The safety system's operating envelope (strokes, force, sea state, …).
+    Envelope,
+    /// The safety system's fault detectors (MRUs, load cell, valves, pump, …).
+    FaultDetector,
+}
+
+impl ConditionSource {
+    fn of_alarm(a: Alarm) -> Self {
+        match a {
+            Alarm::SolverUnconverged => ConditionSource::Simulation,
+            _ => ConditionSource::Machine,
+        }
+    }
+    fn of_cond(c: Cond) -> Self {
+        match c.source() {
+            CondSource::Envelope => ConditionSource::Envelope,
+            CondSource::FaultDetector => ConditionSource::FaultDetector,
+        }
+    }
+    /// A machine's or the simulation's alarm, not the safety system's.
+    pub fn is_alarm(self) -> bool {
+        matches!(self, ConditionSource::Machine | ConditionSource::Simulation)
+    }
+}
+
+/// One condition raised in a run, the machine's alarm or the safety
+/// system's condition.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
-pub struct AlarmStat {
+pub struct ConditionStat {
+    pub source: ConditionSource,
+    /// The highest level it reached. The machine's alarms have one level,
+    /// reported as `alarm`.
+    pub severity: Level,
     pub first_t_s: f64,
+    /// Time active in all, s.
     pub active_s: f64,
+    /// Time active after `settle_s`, s.
+    pub active_after_settle_s: f64,
+    /// The highest level after `settle_s` (null: not active after it).
+    pub severity_after_settle: Option<Level>,
 }
 
 /// `summary.json` (documented in `docs/src/formats/summary.md`).
@@ -107,18 +152,26 @@ pub struct Summary {
     /// The largest use of the luff's and the telescope's travel over the
     /// run: 0 mid-stroke, 1 at an end stop.
     pub stroke_usage_max: f64,
-    /// The alarms active at any step after `settle_s`, by name.
-    pub alarms_after_settle: Vec<String>,
+    /// Every condition active at any step after `settle_s`, by name: the
+    /// machine's alarms and the safety system's conditions alike.
+    pub conditions_after_settle: Vec<String>,
     /// First time the bumper left the platform after touching it, s.
     pub first_contact_loss_t_s: Option<f64>,
-    /// Every alarm raised: when first, and for how long in all.
-    pub alarms: BTreeMap<String, AlarmStat>,
+    /// Every condition raised in the run, by name: the machine's alarms and
+    /// the safety system's envelope and fault detectors, each with its
+    /// source, its highest level, when first and for how long.
+    pub conditions: BTreeMap<String, ConditionStat>,
     /// Mode requests the controller refused, with the time and the reason.
     pub refusals: Vec<String>,
     /// The safety state at the end of the run.
     pub safety_state: String,
     /// Time spent in each safety state, s.
     pub safety_state_s: BTreeMap<String, f64>,
+    /// Time spent in each safety state after `settle_s`, s.
+    pub safety_state_after_settle_s: BTreeMap<String, f64>,
+    /// Time after `settle_s` in which a lift-off was due and the scenario's
+    /// bypass (`[safety] auto_lift_off = false`) held it back, s.
+    pub lift_off_held_back_after_settle_s: f64,
     /// The alarm log: every raise, escalation, acknowledgement and clear, and
     /// every safety-state change, in time order.
     pub alarm_log: Vec<crate::safety::LogEntry>,
@@ -130,6 +183,14 @@ impl Summary {
     /// The `{min, max}` reported under `key` (see the schema).
     pub fn extreme(&self, key: &str) -> Option<Range> {
         self.extremes.get(key).copied()
+    }
+
+    /// The machine's and the simulation's alarms among the conditions.
+    pub fn machine_alarms(&self) -> impl Iterator<Item = (&str, &ConditionStat)> {
+        self.conditions
+            .iter()
+            .filter(|(_, c)| c.source.is_alarm())
+            .map(|(k, c)| (k.as_str(), c))
     }
 }
 
@@ -151,6 +212,17 @@ pub struct RunInfo {
     pub alarm_log_dropped: u64,
 }
 
+/// One condition's figures as the run goes.
+#[derive(Debug, Clone, Copy)]
+struct ConditionTally {
+    source: ConditionSource,
+    severity: Level,
+    first_step: u64,
+    active_steps: u64,
+    after_settle_steps: u64,
+    severity_after_settle: Option<Level>,
+}
+
 /// Gathers the summary from one sample per step. Its times are step counts
 /// times the step, so they carry no summed rounding.
 pub struct SummaryBuilder {
@@ -158,7 +230,6 @@ pub struct SummaryBuilder {
     limits: JointLimits,
     tip_excursion_max_m: Option<f64>,
     stroke_usage_max: f64,
-    alarms_after_settle: BTreeSet<&'static str>,
     /// The first step of the settled part (`SETTLE_S`, to the nearest step).
     settle_step: u64,
     last_step: u64,
@@ -173,8 +244,11 @@ pub struct SummaryBuilder {
     settled_steps: u64,
     was_in_contact: bool,
     first_loss_step: Option<u64>,
-    /// Each alarm's first step and its steps active.
-    alarms: BTreeMap<String, (u64, u64)>,
+    /// Each condition raised so far, by name.
+    conditions: BTreeMap<&'static str, ConditionTally>,
+    /// Steps in each safety state after the settling time.
+    safety_steps_after_settle: BTreeMap<SafetyState, u64>,
+    held_back_steps_after_settle: u64,
     unconverged_at_step: Vec<u64>,
     /// Steps in each safety state, but for the run of steps in the state
     /// now (`safety_run`), counted into it when the state changes.
@@ -197,7 +271,6 @@ impl SummaryBuilder {
             limits,
             tip_excursion_max_m: None,
             stroke_usage_max: 0.0,
-            alarms_after_settle: BTreeSet::new(),
             settle_step: (SETTLE_S / dt_s).round() as u64,
             last_step: 0,
             extremes,
@@ -211,7 +284,9 @@ impl SummaryBuilder {
             settled_steps: 0,
             was_in_contact: false,
             first_loss_step: None,
-            alarms: BTreeMap::new(),
+            conditions: BTreeMap::new(),
+            safety_steps_after_settle: BTreeMap::new(),
+            held_back_steps_after_settle: 0,
             unconverged_at_step: Vec::new(),
             safety_steps: BTreeMap::new(),
             safety_run: None,
@@ -227,6 +302,8 @@ impl SummaryBuilder {
     /// The sample after step `step` (the run's first sample is step 0's).
     pub fn add(&mut self, step: u64, s: &Sample) {
         let steps = step.saturating_sub(self.last_step);
+        // the steps since the last sample that lie after the settling time
+        let settled_steps = step.saturating_sub(self.last_step.max(self.settle_step));
         self.last_step = step;
         let q = s.joints.position;
         let usage = self
@@ -234,13 +311,21 @@ impl SummaryBuilder {
             .usage(LUFF, q[LUFF])
             .max(self.limits.usage(TELESCOPE, q[TELESCOPE]));
         self.stroke_usage_max = self.stroke_usage_max.max(usage);
-        if step >= self.settle_step {
+        let settled = step >= self.settle_step;
+        if settled {
             if let Some(target) = s.control.target_in_world {
                 let e = tip_excursion_m(s.tip_in_world, target, s.control.mode);
                 self.tip_excursion_max_m = Some(self.tip_excursion_max_m.map_or(e, |m| m.max(e)));
             }
-            self.alarms_after_settle
-                .extend(s.control.alarms.iter().map(|a| a.name()));
+            if settled_steps > 0 {
+                *self
+                    .safety_steps_after_settle
+                    .entry(s.control.safety.state)
+                    .or_insert(0) += settled_steps;
+            }
+            if s.control.safety.lift_off_held_back.is_some() {
+                self.held_back_steps_after_settle += settled_steps;
+            }
             self.tip_x.add(s.tip_in_world.x);
             self.tip_z.add(s.tip_in_world.z);
             self.ship_x.add(s.vessel.surge_m);
@@ -267,14 +352,32 @@ impl SummaryBuilder {
             }
         }
         self.last_safety = state;
-        for a in s.control.alarms.iter() {
-            // looked up by name first: an alarm active for hours allocates its
-            // key once, not on every step
-            match self.alarms.get_mut(a.name()) {
-                Some((_, active)) => *active += steps,
-                None => {
-                    self.alarms.insert(a.name().to_string(), (step, steps));
-                }
+        let raised = s
+            .control
+            .alarms
+            .iter()
+            .map(|a| (a.name(), ConditionSource::of_alarm(a), Level::Alarm))
+            .chain(
+                s.control
+                    .safety
+                    .conditions
+                    .iter()
+                    .map(|(c, l)| (c.name(), ConditionSource::of_cond(c), l)),
+            );
+        for (name, source, level) in raised {
+            let t = self.conditions.entry(name).or_insert(ConditionTally {
+                source,
+                severity: level,
+                first_step: step,
+                active_steps: 0,
+                after_settle_steps: 0,
+                severity_after_settle: None,
+            });
+            t.severity = t.severity.max(level);
+            t.active_steps += steps;
+            if settled {
+                t.after_settle_steps += settled_steps;
+                t.severity_after_settle = t.severity_after_settle.max(Some(level));
             }
         }
         // in the column's own unit: a conversion is non-decreasing, so it
@@ -336,17 +439,26 @@ impl SummaryBuilder {
             },
             tip_excursion_max_m: self.tip_excursion_max_m,
             stroke_usage_max: self.stroke_usage_max,
-            alarms_after_settle: self.alarms_after_settle.iter().map(|a| a.to_string()).collect(),
-            first_contact_loss_t_s: self.first_loss_step.map(time_s),
-            alarms: self
-                .alarms
+            conditions_after_settle: self
+                .conditions
                 .iter()
-                .map(|(name, &(first, active))| {
-                    let stat = AlarmStat {
-                        first_t_s: time_s(first),
-                        active_s: time_s(active),
+                .filter(|(_, t)| t.severity_after_settle.is_some())
+                .map(|(name, _)| name.to_string())
+                .collect(),
+            first_contact_loss_t_s: self.first_loss_step.map(time_s),
+            conditions: self
+                .conditions
+                .iter()
+                .map(|(name, t)| {
+                    let stat = ConditionStat {
+                        source: t.source,
+                        severity: t.severity,
+                        first_t_s: time_s(t.first_step),
+                        active_s: time_s(t.active_steps),
+                        active_after_settle_s: time_s(t.after_settle_steps),
+                        severity_after_settle: t.severity_after_settle,
                     };
-                    (name.clone(), stat)
+                    (name.to_string(), stat)
                 })
                 .collect(),
             refusals: run.refusals,
@@ -361,6 +473,12 @@ impl SummaryBuilder {
                     .map(|(k, &v)| (k.name().to_string(), time_s(v)))
                     .collect()
             },
+            safety_state_after_settle_s: self
+                .safety_steps_after_settle
+                .iter()
+                .map(|(k, &v)| (k.name().to_string(), time_s(v)))
+                .collect(),
+            lift_off_held_back_after_settle_s: time_s(self.held_back_steps_after_settle),
             alarm_log: run.alarm_log,
             alarm_log_dropped: run.alarm_log_dropped,
         }

@@ -126,6 +126,82 @@ impl Cond {
     }
 }
 
+/// Where a condition comes from: the operating envelope (a physical quantity
+/// against its limits: the strokes, the force, the sea state) or a fault
+/// detector (a sensor or a component that disagrees with the others).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CondSource {
+    Envelope,
+    FaultDetector,
+}
+
+impl Cond {
+    pub fn source(self) -> CondSource {
+        match self {
+            Cond::TelescopeStroke
+            | Cond::LuffAngle
+            | Cond::SlewDeviation
+            | Cond::ContactForce
+            | Cond::ValveSaturation
+            | Cond::TipExcursion
+            | Cond::SeaState
+            | Cond::AccumulatorLow => CondSource::Envelope,
+            _ => CondSource::FaultDetector,
+        }
+    }
+}
+
+/// The confirmed level of every condition at one instant, two bits each
+/// (0: clear, 1 to 3: prealarm, alarm, action), so that a sample carries
+/// them in one word.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, serde::Deserialize)]
+pub struct CondLevels(u64);
+
+const _: () = assert!(2 * Cond::COUNT <= 64, "CondLevels holds two bits a condition in a u64");
+
+impl CondLevels {
+    fn code(l: Option<Level>) -> u64 {
+        match l {
+            None => 0,
+            Some(Level::Prealarm) => 1,
+            Some(Level::Alarm) => 2,
+            Some(Level::Action) => 3,
+        }
+    }
+
+    pub fn from_levels(levels: &[Option<Level>; Cond::COUNT]) -> Self {
+        let bits = levels
+            .iter()
+            .enumerate()
+            .fold(0, |acc, (i, l)| acc | Self::code(*l) << (2 * i));
+        Self(bits)
+    }
+
+    pub fn get(self, c: Cond) -> Option<Level> {
+        match (self.0 >> (2 * c.index())) & 3 {
+            1 => Some(Level::Prealarm),
+            2 => Some(Level::Alarm),
+            3 => Some(Level::Action),
+            _ => None,
+        }
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The active conditions with their levels, in [`Cond::ALL`]'s order.
+    pub fn iter(self) -> impl Iterator<Item = (Cond, Level)> {
+        Cond::ALL.into_iter().filter_map(move |c| self.get(c).map(|l| (c, l)))
+    }
+
+    /// The highest level of any condition but `set_aside`.
+    pub fn worst_except(self, set_aside: Option<Cond>) -> Option<Level> {
+        self.iter().filter(|(c, _)| Some(*c) != set_aside).map(|(_, l)| l).max()
+    }
+}
+
 /// What the sensors and the controller read at one control cycle, as the
 /// safety system takes it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

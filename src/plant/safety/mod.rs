@@ -13,7 +13,7 @@ mod faults;
 mod log;
 mod params;
 
-pub use conditions::{hard_limit, Cond, Level, Readings};
+pub use conditions::{hard_limit, Cond, CondLevels, CondSource, Level, Readings};
 pub use faults::{ActiveFault, Fault, FaultKind, FaultSet, Faults};
 pub use log::{readable_log, LogEntry, LogEvent, LogLine, LogSeverity, LogSubject, StateCause, UnknownName};
 pub use params::{EnvelopeParams, Limits, SafetyParams};
@@ -151,6 +151,10 @@ pub struct SafetySystem {
     /// (false: an engineering test's bypass, which logs what it would do).
     auto_lift_off: bool,
     inhibited_logged: bool,
+    /// The lift-off the bypass held back at the last cycle, if one was due
+    /// (recomputed every cycle, so a checkpoint need not carry it).
+    #[serde(skip)]
+    held_back: Option<LiftOffCause>,
 }
 
 impl SafetySystem {
@@ -171,6 +175,7 @@ impl SafetySystem {
             log_dropped: 0,
             auto_lift_off: true,
             inhibited_logged: false,
+            held_back: None,
         }
     }
 
@@ -180,7 +185,8 @@ impl SafetySystem {
         self.auto_lift_off = on;
     }
 
-    fn inhibited(&mut self, t_s: f64, why: &'static str) {
+    fn inhibited(&mut self, t_s: f64, cause: LiftOffCause, why: &'static str) {
+        self.held_back = Some(cause);
         if !self.inhibited_logged {
             self.inhibited_logged = true;
             self.push(LogEntry {
@@ -205,6 +211,16 @@ impl SafetySystem {
     }
     pub fn level(&self, c: Cond) -> Option<Level> {
         self.levels[c.index()]
+    }
+    /// Every condition's confirmed level, packed.
+    pub fn levels(&self) -> CondLevels {
+        CondLevels::from_levels(&self.levels)
+    }
+    /// The lift-off that the engineering bypass held back at the last
+    /// cycle: one was due (a hard limit, or the countdown run out) and the
+    /// machine, as it is normally configured, would have lifted off.
+    pub fn lift_off_held_back(&self) -> Option<LiftOffCause> {
+        self.held_back
     }
     /// Active conditions with their level and whether they are acknowledged.
     pub fn active(&self) -> impl Iterator<Item = (Cond, Level, bool)> + '_ {
@@ -262,6 +278,7 @@ impl SafetySystem {
     pub fn update(&mut self, r: &Readings, raw: &[(Cond, Option<Level>); Cond::COUNT], force_limit_n: f64) -> Demands {
         let dt = (r.t_s - self.last_t_s).max(0.0);
         self.last_t_s = r.t_s;
+        self.held_back = None;
         for (c, want) in raw {
             let i = c.index();
             // raising waits for the confirmation time; clearing is at once
@@ -299,7 +316,7 @@ impl SafetySystem {
             if self.auto_lift_off {
                 return self.start_lift_off(r.t_s, LiftOffCause::HardLimit, why);
             }
-            self.inhibited(r.t_s, why);
+            self.inhibited(r.t_s, LiftOffCause::HardLimit, why);
         }
         let worst = self.levels.iter().flatten().max().copied();
         if worst == Some(Level::Action) {
@@ -318,7 +335,7 @@ impl SafetySystem {
                         if self.auto_lift_off {
                             return self.start_lift_off(r.t_s, LiftOffCause::Countdown, "the countdown ran out");
                         }
-                        self.inhibited(r.t_s, "the countdown ran out");
+                        self.inhibited(r.t_s, LiftOffCause::Countdown, "the countdown ran out");
                     }
                     self.countdown_remaining_s = Some(left.max(0.0));
                 }

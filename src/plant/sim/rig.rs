@@ -347,6 +347,8 @@ impl Rig {
                 warning_remaining_s: self.safety.warning_remaining_s(),
                 faults: self.faults.set(),
                 horn: self.safety.horn(),
+                conditions: self.safety.levels(),
+                lift_off_held_back: self.safety.lift_off_held_back(),
             },
         });
         s.control.alarms = self.plant_alarms(&s).union(s.control.alarms);

@@ -116,6 +116,13 @@ pub struct SafetySample {
     pub faults: crate::safety::FaultSet,
     /// The alarm horn sounds.
     pub horn: bool,
+    /// Every safety condition's confirmed level (the envelope's and the
+    /// fault detectors'; the machine's own alarms are `ControlState::alarms`).
+    #[serde(default)]
+    pub conditions: crate::safety::CondLevels,
+    /// A lift-off was due, for this cause, and the scenario's bypass held it back.
+    #[serde(default)]
+    pub lift_off_held_back: Option<crate::safety::LiftOffCause>,
 }
 
 /// One instant of the simulation.
