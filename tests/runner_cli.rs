@@ -394,3 +394,82 @@ fn run_record_then_replay_from_the_command_line() {
     assert_eq!(code, 1);
     assert!(err.contains("r.jsonl") && err.contains("line 1"), "{err}");
 }
+
+/// A bumper run in an irregular sea whose MRU 1 drifts from 30 s: the
+/// MRUs disagree, the countdown runs, and the safety system lifts off.
+const MRU_DRIFT: &str = r#"
+description = "bumper in an irregular sea, MRU 1 drifting from 30 s"
+duration_s = 80.0
+[initial]
+slew_deg = 0.0
+luff_deg = 0.0
+telescope_m = 1.5
+[vessel]
+kind = "irregular"
+hs_m = 2.0
+tp_s = 8.0
+seed = 1
+[load]
+tip_mass_kg = 300.0
+[platform]
+contact = true
+face_gap_m = -0.004
+[control]
+preset = "enhanced"
+[[events]]
+t_s = 0.0
+mode = "bumper"
+[[faults]]
+t_s = 30.0
+kind = "mru_drift"
+rate = 0.05
+"#;
+
+#[test]
+fn the_run_report_leads_with_the_safety_system_and_quotes_no_compensation_past_a_lift_off() {
+    let d = tmp("drift");
+    let file = d.join("drift.toml");
+    std::fs::write(&file, MRU_DRIFT).unwrap();
+    let out = d.join("out");
+    let (code, stdout, err) = run(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    // after the run's first line: the first warning, the alarm with its
+    // cause, the lift-off, and the state at the end, before any figure
+    assert!(lines[1].starts_with("safety: first warning at 3"), "{stdout}");
+    let alarm = lines
+        .iter()
+        .position(|l| l.contains("safety state alarm") && l.contains("mru_disagree"));
+    let lift = lines.iter().position(|l| l.contains("lift-off (lift_off_countdown)"));
+    let end = lines
+        .iter()
+        .position(|l| l.starts_with("safety: at the end lift_off (red)"));
+    let figures = lines.iter().position(|l| l.starts_with("compensation"));
+    assert!(
+        matches!((alarm, lift, end, figures), (Some(a), Some(l), Some(e), Some(f)) if a < l && l < e && e < f),
+        "{stdout}"
+    );
+    // the compensation's figures stop at the lift-off, and say so
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let until = summary["compensating_until_s"].as_f64().expect("a lift-off");
+    assert!((40.0..45.0).contains(&until), "{until}");
+    assert!(stdout.contains(&format!("to {until:.2} s")), "{stdout}");
+    for key in ["compensation_x", "compensation_z"] {
+        let c = summary[key].as_f64().unwrap();
+        assert!(c > 0.0, "{key} {c}: over the compensating part only");
+    }
+    // no percentage below −100 % anywhere in the report
+    for word in stdout.split_whitespace() {
+        if let Ok(v) = word.parse::<f64>() {
+            let pct = stdout.contains(&format!("{word} %"));
+            assert!(!pct || v >= -100.0, "{word} % in {stdout}");
+        }
+    }
+}

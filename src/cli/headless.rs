@@ -88,41 +88,8 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         summary.controller,
         out.display()
     );
-    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
-    if summary.compensation_x.is_some() || summary.compensation_z.is_some() {
-        outln!(
-            "compensation after {:.0} s: x {}, z {}; residual tip range x {:.1} mm, z {:.1} mm",
-            summary.settle_s,
-            pct(summary.compensation_x),
-            pct(summary.compensation_z),
-            summary.residual_tip_range_x_m * 1e3,
-            summary.residual_tip_range_z_m * 1e3
-        );
-    }
-    let f = &summary.contact_force_after_settle_n;
-    if f.max > 0.0 {
-        outln!(
-            "contact force after {:.0} s: min {:.0} N, mean {:.0} N, max {:.0} N",
-            summary.settle_s,
-            f.min,
-            f.mean,
-            f.max
-        );
-    }
-    if !summary.conditions.is_empty() {
-        let names: Vec<String> = summary
-            .conditions
-            .iter()
-            .map(|(k, v)| {
-                format!(
-                    "{k} ({}, first at {:.2} s, {:.2} s in all)",
-                    v.severity.name(),
-                    v.first_t_s,
-                    v.active_s
-                )
-            })
-            .collect();
-        outln!("conditions raised: {}", names.join(", "));
+    for line in gangway_sim::trace::readout(&summary) {
+        outln!("{line}");
     }
     Ok(())
 }

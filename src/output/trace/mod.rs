@@ -5,11 +5,13 @@
 pub mod decimal;
 pub mod json;
 pub mod plots;
+mod readout;
 pub mod schema;
 pub mod summary;
 mod thinned;
 
 pub use json::to_json_pretty;
+pub use readout::readout;
 pub use schema::{column, Column, PanelSpec, Scale, Series, COLUMNS};
 pub use summary::{ConditionSource, ConditionStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
 pub use thinned::Thinned;

@@ -132,8 +132,16 @@ pub struct Summary {
     pub unconverged_at_s: Vec<f64>,
     /// Controller preset of the run.
     pub controller: String,
+    /// The compensation's figures below (the compensation ratios, the
+    /// residual and vessel ranges, the contact force after settling and
+    /// the tip excursion) cover the run from `settle_s` to
+    /// `compensating_until_s`: the first time the safety system took the
+    /// valves (a lift-off or an E-stop), after which nothing compensates;
+    /// null when it never did (they then cover the run to its end).
+    pub compensating_until_s: Option<f64>,
     /// Spec §8: 1 − p-p(tip, world) / p-p(vessel), per axis, after `settle_s`
-    /// (null when the vessel does not move along that axis).
+    /// (null when the vessel does not move along that axis, or when no
+    /// sample lies in the compensating part: a run shorter than `settle_s`).
     pub settle_s: f64,
     pub compensation_x: Option<f64>,
     pub compensation_z: Option<f64>,
@@ -241,7 +249,11 @@ pub struct SummaryBuilder {
     ship_z: Range,
     force: Range,
     force_sum: f64,
+    /// Settled samples that the compensation's figures gathered.
     settled_steps: u64,
+    /// The first step at which the safety system held the valves (lift-off
+    /// or E-stop): the compensation's figures stop there.
+    taken_over_step: Option<u64>,
     was_in_contact: bool,
     first_loss_step: Option<u64>,
     /// Each condition raised so far, by name.
@@ -282,6 +294,7 @@ impl SummaryBuilder {
             force: Range::empty(),
             force_sum: 0.0,
             settled_steps: 0,
+            taken_over_step: None,
             was_in_contact: false,
             first_loss_step: None,
             conditions: BTreeMap::new(),
@@ -312,11 +325,26 @@ impl SummaryBuilder {
             .max(self.limits.usage(TELESCOPE, q[TELESCOPE]));
         self.stroke_usage_max = self.stroke_usage_max.max(usage);
         let settled = step >= self.settle_step;
-        if settled {
+        if self.taken_over_step.is_none() && matches!(s.control.safety.state, SafetyState::LiftOff | SafetyState::Estop)
+        {
+            self.taken_over_step = Some(step);
+        }
+        // the compensation's figures: from the settling time until the
+        // safety system takes the valves (a lift-off or an E-stop)
+        if settled && self.taken_over_step.is_none() {
             if let Some(target) = s.control.target_in_world {
                 let e = tip_excursion_m(s.tip_in_world, target, s.control.mode);
                 self.tip_excursion_max_m = Some(self.tip_excursion_max_m.map_or(e, |m| m.max(e)));
             }
+            self.tip_x.add(s.tip_in_world.x);
+            self.tip_z.add(s.tip_in_world.z);
+            self.ship_x.add(s.vessel.surge_m);
+            self.ship_z.add(s.vessel.heave_m);
+            self.force.add(s.contact_force_n);
+            self.force_sum += s.contact_force_n;
+            self.settled_steps += 1;
+        }
+        if settled {
             if settled_steps > 0 {
                 *self
                     .safety_steps_after_settle
@@ -326,13 +354,6 @@ impl SummaryBuilder {
             if s.control.safety.lift_off_held_back.is_some() {
                 self.held_back_steps_after_settle += settled_steps;
             }
-            self.tip_x.add(s.tip_in_world.x);
-            self.tip_z.add(s.tip_in_world.z);
-            self.ship_x.add(s.vessel.surge_m);
-            self.ship_z.add(s.vessel.heave_m);
-            self.force.add(s.contact_force_n);
-            self.force_sum += s.contact_force_n;
-            self.settled_steps += 1;
         }
         let in_contact = s.contact_force_n > 0.0;
         if self.was_in_contact && !in_contact && self.first_loss_step.is_none() {
@@ -425,6 +446,7 @@ impl SummaryBuilder {
             unconverged_steps: run.unconverged_steps,
             unconverged_at_s: self.unconverged_at_step.iter().map(|&k| time_s(k)).collect(),
             controller: run.controller,
+            compensating_until_s: self.taken_over_step.map(time_s),
             settle_s: SETTLE_S,
             compensation_x: ratio(&self.tip_x, &self.ship_x),
             compensation_z: ratio(&self.tip_z, &self.ship_z),
