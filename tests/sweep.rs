@@ -375,3 +375,35 @@ fn the_light_recomputed_from_the_levels_is_the_safety_systems_own() {
     // every state a bypassed sweep case can be in was compared
     assert_eq!(states.len(), 3, "{states:?}");
 }
+
+#[test]
+fn changing_only_the_criteria_judges_the_stored_cases_again_without_running_them() {
+    let no = AtomicBool::new(false);
+    let d = tmp("rejudge");
+    sweep::run(&spec(SPEC), SPEC, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    let tight = SPEC.replace("max_tip_excursion_m = 0.10", "max_tip_excursion_m = 0.001");
+    let out = sweep::run(&spec(&tight), &tight, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    assert_eq!((out.ran, out.rejudged, out.report), (0, 4, true));
+    // the same report, bit for bit, as a sweep run afresh with those criteria
+    let fresh = tmp("rejudge-fresh");
+    sweep::run(&spec(&tight), &tight, &opts(&fresh, 1, Shard::WHOLE), &no).unwrap();
+    for f in REPORT
+        .iter()
+        .chain(&["sweep.toml", "sweep.json", "cases/00000.json", "cases/00003.json"])
+    {
+        assert_eq!(read(&d, f), read(&fresh, f), "{f}: re-judged vs run afresh");
+    }
+    let csv = String::from_utf8(read(&d, "operability.csv")).unwrap();
+    assert!(csv.lines().skip(1).all(|l| l.contains("tip_excursion")), "{csv}");
+    // another axis is not a matter of judging: refused, naming what differs
+    let other = tight.replace("seeds = [1]", "seeds = [1, 2]");
+    let e = sweep::run(&spec(&other), &other, &opts(&d, 1, Shard::WHOLE), &no)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("differ in seeds") && !e.contains("criteria"), "{e}");
+    // and so is another shard, saying that shards count from 0
+    let e = sweep::run(&spec(&tight), &tight, &opts(&d, 1, Shard::parse("1/2").unwrap()), &no)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("shard 0/1, not 1/2 (shards count from 0)"), "{e}");
+}

@@ -179,13 +179,21 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
     let start = std::time::Instant::now();
     let done = sweep::run(&spec, &text, &opts, &interrupt)?;
     outln!(
-        "{}: shard {}/{}, {} cases ({} run now, {} on disk already) in {:.1} s; {}",
+        "{}: shard {}/{}, {} cases ({} run now, {} on disk already{}) in {:.1} s; {}",
         spec.name,
         shard.index,
         shard.count,
         done.cases,
         done.ran,
         done.cases - done.ran,
+        if done.rejudged > 0 {
+            format!(
+                ", {} of them judged again by the new criteria without running",
+                done.rejudged
+            )
+        } else {
+            String::new()
+        },
         start.elapsed().as_secs_f64(),
         if done.report {
             format!("report in {}", a.out.join("operability.csv").display())

@@ -172,7 +172,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         Ok(s) => s,
         Err(e) => {
             result.status = RunStatus::Error(e.to_string());
-            return Some(finish(result, spec));
+            return Some(judged(result, spec));
         }
     };
     let summary = SummaryBuilder::new(session.dt_s(), session.rig().plant.scene.model.limits);
@@ -210,7 +210,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     result.unconverged_steps = summary.unconverged_steps;
     result.light = figures.light.figures(summary.dt_s);
     result.light_without_sea_limit = figures.light_without_sea_limit.figures(summary.dt_s);
-    Some(finish(result, spec))
+    Some(judged(result, spec))
 }
 
 /// A case on the driver: the run's summary, the two lights, and Ctrl-C.
@@ -241,7 +241,8 @@ impl Sink for CaseFigures<'_> {
     }
 }
 
-fn finish(mut r: CaseResult, spec: &SweepSpec) -> CaseResult {
+/// A case's figures judged by `spec`'s criteria, for both questions.
+pub fn judged(mut r: CaseResult, spec: &SweepSpec) -> CaseResult {
     let fail = judge(&r, spec.mode, &spec.criteria, Question::Machine);
     r.workable = fail.is_empty();
     r.failing = fail.join("+");

@@ -42,13 +42,14 @@ pub enum SweepError {
     },
     #[error("{}: {reason}", path.display())]
     Corrupt { path: PathBuf, reason: String },
-    #[error("{}: holds the sweep '{found}' (fingerprint {found_fp}), not '{want}' ({want_fp}): use another --out", dir.display())]
+    #[error("{}: holds the sweep {found}, not {want}: {what}; use another --out", dir.display())]
     OtherSweep {
         dir: PathBuf,
+        /// The folder's sweep, its shard and its fingerprint, as it reads.
         found: String,
-        found_fp: String,
         want: String,
-        want_fp: String,
+        /// What differs, as it reads ("the sweep files differ in hs_m, seeds").
+        what: String,
     },
     #[error("merge: {0}")]
     Merge(String),
@@ -155,6 +156,10 @@ pub struct Manifest {
     /// which the machine's verdict applies and the compensation's sets aside.
     #[serde(default)]
     pub in_service_hs_m: Option<crate::safety::Limits>,
+    /// [`SweepSpec::cases_fingerprint`]: a folder of the same sweep is
+    /// judged again when only its criteria change.
+    #[serde(default)]
+    pub cases_fingerprint: Option<String>,
 }
 
 /// How a sweep is run.
@@ -177,6 +182,9 @@ pub struct SweepOutcome {
     pub ran: usize,
     /// Whether the operability outputs were written (a whole sweep, not a shard).
     pub report: bool,
+    /// Cases on disk judged again, not run again, because only the
+    /// criteria changed since they ran.
+    pub rejudged: usize,
 }
 
 fn case_path(dir: &Path, index: usize) -> PathBuf {
@@ -197,15 +205,27 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
     std::fs::rename(&tmp, path).map_err(io(path))
 }
 
+/// What [`prepare`] found in the folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Prepared {
+    /// A new folder, or the same sweep to resume.
+    Ready,
+    /// The same sweep under other criteria: the stored cases are to be
+    /// judged again.
+    Rejudge,
+}
+
 /// Prepares `dir` for `spec`: a new folder gets the file and the manifest; one
-/// that holds the same sweep and shard is resumed; anything else is refused.
+/// that holds the same sweep and shard is resumed; one that holds the same
+/// sweep under other criteria gets the new file and manifest, and its cases
+/// are judged again; anything else is refused, saying what differs.
 fn prepare(
     dir: &Path,
     spec: &SweepSpec,
     text: &str,
     shard: Shard,
     in_service_hs_m: crate::safety::Limits,
-) -> Result<(), SweepError> {
+) -> Result<Prepared, SweepError> {
     std::fs::create_dir_all(dir.join("cases")).map_err(io(dir))?;
     let manifest = Manifest {
         sweep: spec.name.clone(),
@@ -213,28 +233,81 @@ fn prepare(
         shard,
         cases_in_sweep: spec.cases().len(),
         in_service_hs_m: Some(in_service_hs_m),
+        cases_fingerprint: Some(spec.cases_fingerprint()),
     };
     let path = dir.join("sweep.json");
     if path.exists() {
-        let text = std::fs::read_to_string(&path).map_err(io(&path))?;
-        let found: Manifest = serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
+        let stored = std::fs::read_to_string(&path).map_err(io(&path))?;
+        let found: Manifest = serde_json::from_str(&stored).map_err(|e| SweepError::Corrupt {
             path: path.clone(),
             reason: e.to_string(),
         })?;
-        if found.fingerprint != manifest.fingerprint || found.shard != shard {
-            return Err(SweepError::OtherSweep {
-                dir: dir.to_path_buf(),
-                found: format!("{} shard {}/{}", found.sweep, found.shard.index, found.shard.count),
-                found_fp: found.fingerprint,
-                want: format!("{} shard {}/{}", manifest.sweep, shard.index, shard.count),
-                want_fp: manifest.fingerprint,
-            });
+        if found.fingerprint == manifest.fingerprint && found.shard == shard {
+            return Ok(Prepared::Ready);
         }
-        return Ok(());
+        if found.cases_fingerprint == manifest.cases_fingerprint && found.shard == shard {
+            write_spec(dir, text, &manifest)?;
+            return Ok(Prepared::Rejudge);
+        }
+        return Err(SweepError::OtherSweep {
+            dir: dir.to_path_buf(),
+            found: format!(
+                "'{} shard {}/{}' (fingerprint {})",
+                found.sweep, found.shard.index, found.shard.count, found.fingerprint
+            ),
+            want: format!(
+                "'{} shard {}/{}' ({})",
+                manifest.sweep, shard.index, shard.count, manifest.fingerprint
+            ),
+            what: what_differs(dir, &found, spec, shard),
+        });
     }
-    std::fs::write(dir.join("sweep.toml"), text).map_err(io(dir))?;
-    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    write_atomically(&path, &json)
+    write_spec(dir, text, &manifest)?;
+    Ok(Prepared::Ready)
+}
+
+/// The sweep file and the manifest of a folder.
+fn write_spec(dir: &Path, text: &str, manifest: &Manifest) -> Result<(), SweepError> {
+    write_atomically(&dir.join("sweep.toml"), text)?;
+    let json = serde_json::to_string_pretty(manifest).unwrap_or_default();
+    write_atomically(&dir.join("sweep.json"), &json)
+}
+
+/// Why a folder's sweep is not `spec`, as it reads.
+fn what_differs(dir: &Path, found: &Manifest, spec: &SweepSpec, shard: Shard) -> String {
+    if found.shard != shard {
+        return format!(
+            "it is shard {}/{}, not {}/{} (shards count from 0)",
+            found.shard.index, found.shard.count, shard.index, shard.count
+        );
+    }
+    let path = dir.join("sweep.toml");
+    let stored = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| SweepSpec::from_toml(&t, &path.display().to_string()).ok());
+    let Some(stored) = stored else {
+        return "its sweep.toml cannot be read to compare".into();
+    };
+    let keys = stored.differences(spec);
+    if keys.is_empty() {
+        return "its cases were judged by an older build of the simulator".into();
+    }
+    format!("the sweep files differ in {}", keys.join(", "))
+}
+
+/// Judges every case of `mine` on disk again by `spec`'s criteria.
+fn rejudge(dir: &Path, spec: &SweepSpec, mine: &[Case]) -> Result<usize, SweepError> {
+    let mut n = 0;
+    for c in mine {
+        let path = case_path(dir, c.index);
+        if !path.exists() {
+            continue;
+        }
+        let r = case::judged(read_case(&path)?, spec);
+        write_atomically(&path, &serde_json::to_string_pretty(&r).unwrap_or_default())?;
+        n += 1;
+    }
+    Ok(n)
 }
 
 /// Runs the cases of `opts.shard` that are not on disk yet; a whole sweep then
@@ -254,8 +327,12 @@ pub fn run(
     }
     let dir = &opts.out_dir;
     let in_service_hs_m = probe.params.safety.envelope.hs_m;
-    prepare(dir, spec, text, opts.shard, in_service_hs_m)?;
+    let prepared = prepare(dir, spec, text, opts.shard, in_service_hs_m)?;
     let mine: Vec<Case> = spec.cases().into_iter().filter(|c| opts.shard.holds(c.index)).collect();
+    let rejudged = match prepared {
+        Prepared::Rejudge => rejudge(dir, spec, &mine)?,
+        Prepared::Ready => 0,
+    };
     let todo: Vec<Case> = mine
         .iter()
         .filter(|c| !case_path(dir, c.index).exists())
@@ -315,6 +392,7 @@ pub fn run(
         cases: mine.len(),
         ran,
         report,
+        rejudged,
     })
 }
 
@@ -397,5 +475,6 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError>
         cases: total,
         ran: 0,
         report: true,
+        rejudged: 0,
     })
 }

@@ -208,14 +208,41 @@ impl SweepSpec {
     /// A fingerprint of the parsed spec (FNV-1a over its canonical JSON): shards
     /// and resumed runs must carry the same one.
     pub fn fingerprint(&self) -> String {
-        let json = serde_json::to_string(self).unwrap_or_default();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in json.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        fnv64_hex(&serde_json::to_string(self).unwrap_or_default())
     }
+
+    /// A fingerprint of the sweep but its criteria: two specs with the same
+    /// one run the same cases under the same name, so a folder of one can
+    /// be judged again by the other's criteria.
+    pub fn cases_fingerprint(&self) -> String {
+        let mut v = serde_json::to_value(self).unwrap_or_default();
+        if let Some(o) = v.as_object_mut() {
+            o.remove("criteria");
+        }
+        fnv64_hex(&v.to_string())
+    }
+
+    /// The top-level keys whose values differ between two specs, in the
+    /// file's order (`criteria` for any criterion).
+    pub fn differences(&self, other: &SweepSpec) -> Vec<String> {
+        let (a, b) = (serde_json::to_value(self), serde_json::to_value(other));
+        let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (a, b) else {
+            return Vec::new();
+        };
+        a.iter()
+            .filter(|(k, v)| b.get(*k) != Some(*v))
+            .map(|(k, _)| k.clone())
+            .collect()
+    }
+}
+
+fn fnv64_hex(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 /// One case of a sweep.
