@@ -153,3 +153,13 @@ fn modes_refuses_bad_input_by_name() {
         assert!(err.contains(says) && !err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn every_command_that_serves_the_console_takes_its_address_as_serve() {
+    for cmd in ["serve", "window", "exercise"] {
+        let (code, out, err) = run(&[cmd, "--help"]);
+        assert_eq!(code, 0, "{cmd}: {err}");
+        assert!(out.contains("--serve"), "{cmd} --help: {out}");
+        assert!(!out.contains("--listen"), "{cmd} --help names another flag: {out}");
+    }
+}

@@ -57,9 +57,10 @@ impl ServeFlags {
 pub(crate) struct ServeArgs {
     /// A built-in scenario or exercise, or a path to a scenario or exercise TOML file
     pub(crate) name: String,
-    /// The address to listen on
-    #[arg(long, value_name = "ADDR", default_value = DEFAULT_ADDR)]
-    pub(crate) listen: String,
+    /// The address to serve the console on, as `window --serve ADDR` takes it
+    // (`alias`: the flag's older name, still read, no longer shown)
+    #[arg(long = "serve", alias = "listen", value_name = "ADDR", default_value = DEFAULT_ADDR)]
+    pub(crate) addr: String,
     #[command(flatten)]
     pub(crate) access: Access,
     /// Controller preset (reference, enhanced)
@@ -96,7 +97,7 @@ pub(crate) fn serve(source: gangway_sim::scene::SceneSource, a: &ServeArgs) -> R
     if let Some(s) = a.for_s {
         anyhow::ensure!(s.is_finite() && s > 0.0, "--for-s {s}: a time in s, above 0");
     }
-    let (addr, tokens) = a.access.config(Some(&a.listen))?;
+    let (addr, tokens) = a.access.config(Some(&a.addr))?;
     let (scenario, exercise) = session_of(&a.name)?;
     let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
     let sim = sim_thread::spawn(source, scenario, a.controller.clone(), record_dir, exercise, None)?;

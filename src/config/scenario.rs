@@ -2,8 +2,9 @@
 //! timeline of valve commands. Built-ins ship as `assets/scenarios/NAME.toml`.
 
 use crate::control::{Mode, MruConfig};
+use crate::plant::limits;
 use crate::safety::{Fault, FaultKind};
-use crate::session::{Action, Axis, FORCE_TARGET_RANGE_N};
+use crate::session::{Action, Axis};
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use crate::vessel::{VesselConfig, SEA_LIMITS};
 use serde::Deserialize;
@@ -238,9 +239,7 @@ impl Event {
 /// The longest scenario, s (a day: sessions longer than that are split).
 pub const DURATION_MAX_S: f64 = 86_400.0;
 /// The heaviest live load at the tip, kg (the spec's rated SWL is well below).
-pub const TIP_LOAD_MAX_KG: f64 = 1000.0;
-/// A scenario's tip velocity command, per component, m/s.
-pub const TIP_VEL_MAX_M_S: f64 = 1.0;
+pub const TIP_LOAD_MAX_KG: f64 = limits::TIP_MASS_KG.hi;
 /// The joystick smoothing a scenario may set, s.
 pub const JOYSTICK_TAU_MAX_S: f64 = 5.0;
 
@@ -253,7 +252,7 @@ impl Scenario {
         c.finite("initial.slew_deg", self.initial.slew_deg);
         c.finite("initial.luff_deg", self.initial.luff_deg);
         c.finite("initial.telescope_m", self.initial.telescope_m);
-        c.within("load.tip_mass_kg", self.load.tip_mass_kg, 0.0, TIP_LOAD_MAX_KG, "kg");
+        limits::TIP_MASS_KG.check(&mut c, "load.tip_mass_kg", self.load.tip_mass_kg);
         if let Some(x) = self.platform.face_x_m {
             c.check("platform.face_x_m", x, x > 0.0, "must be a positive distance");
         }
@@ -270,8 +269,7 @@ impl Scenario {
             c.within("control.joystick_tau_s", t, 0.0, JOYSTICK_TAU_MAX_S, "s");
         }
         if let Some(f) = self.control.force_target_n {
-            let (lo, hi) = FORCE_TARGET_RANGE_N;
-            c.within("control.force_target_n", f, lo, hi, "N");
+            limits::FORCE_TARGET_N.check(&mut c, "control.force_target_n", f);
         }
         c.nested(self.vessel.validate());
         let mut last = 0.0;
@@ -293,16 +291,17 @@ impl Scenario {
                 );
             }
             if let Some(v) = e.tip_vel_m_s {
+                let r = limits::TIP_VELOCITY_M_S;
                 c.check_shown(
                     &key("tip_vel_m_s"),
                     format!("{v:?}"),
-                    v.iter().all(|x| x.is_finite() && x.abs() <= TIP_VEL_MAX_M_S),
-                    format!("each component within ±{TIP_VEL_MAX_M_S} m/s"),
+                    v.iter().all(|x| r.contains(*x)),
+                    format!("each component must be in {}", r.text()),
                 );
             }
             for (f, v) in [("u_slew", e.u_slew), ("u_luff", e.u_luff), ("u_tele", e.u_tele)] {
                 if let Some(v) = v {
-                    c.within(&key(f), v, -1.0, 1.0, "(a spool command)");
+                    limits::JOYSTICK.check(&mut c, &key(f), v);
                 }
             }
             // (on a prescribed motion the event fades an irregular sea in)
@@ -321,6 +320,9 @@ impl Scenario {
             }
             if let Some(t) = e.tp_s {
                 SEA_LIMITS.check_tp(&mut c, &key("tp_s"), t);
+            }
+            if let Some(h) = e.heading_deg {
+                limits::HEADING_DEG.check(&mut c, &key("heading_deg"), h);
             }
             if let Some(r) = e.hs_ramp_s {
                 c.within(&key("hs_ramp_s"), r, 0.0, self.duration_s, "s (at most the run)");
@@ -377,21 +379,18 @@ impl Scenario {
             (Some(a), false) => c.check_shown(&key("axis"), a, false, format!("{} has no axis", kind.name())),
             (None, false) => {}
         }
-        match (kind.rate_unit(), f.rate) {
-            (Some(unit), Some(r)) => c.check(
+        match (kind.rate_range(), f.rate) {
+            (Some(range), Some(r)) => c.check(
                 &key("rate"),
                 r,
-                r != 0.0 && r.abs() <= if unit == "m/s" { 1.0 } else { 1e5 },
-                format!(
-                    "a drift's rate, non-zero, within ±{} {unit}",
-                    if unit == "m/s" { "1" } else { "1e5" }
-                ),
+                r != 0.0 && range.contains(r),
+                format!("a drift's rate, non-zero, must be in {}", range.text()),
             ),
-            (Some(unit), None) => c.check_shown(
+            (Some(range), None) => c.check_shown(
                 &key("rate"),
                 "(missing)",
                 false,
-                format!("{} needs a rate in {unit}", kind.name()),
+                format!("{} needs a rate in {}", kind.name(), range.unit),
             ),
             (None, Some(r)) => c.check(&key("rate"), r, false, format!("{} has no rate", kind.name())),
             (None, None) => {}

@@ -402,12 +402,12 @@ fn gangway_table() -> Vec<Variable> {
         .unit("kg")
         .describe("live load at the tip; negative: the scenario's")
         .start(Start::Real(-1.0))
-        .bounds(-1.0, 2000.0);
+        .bounds(-1.0, crate::plant::limits::TIP_MASS_KG.hi);
     t.push("force_target", Type::Real, Parameter, Role::ForceTarget)
         .unit("N")
         .describe("bumper-mode contact force target F_d; negative: the scenario's")
         .start(Start::Real(-1.0))
-        .bounds(-1.0, crate::session::FORCE_TARGET_RANGE_N.1);
+        .bounds(-1.0, crate::plant::limits::FORCE_TARGET_N.hi);
     t.push(
         "vessel_source",
         Type::Enumeration(&VESSEL_SOURCE),
@@ -441,7 +441,7 @@ fn gangway_table() -> Vec<Variable> {
                 axis.name()
             ))
             .start(Start::Real(0.0))
-            .bounds(-1.0, 1.0);
+            .bounds(crate::plant::limits::JOYSTICK.lo, crate::plant::limits::JOYSTICK.hi);
     }
     for k in 0..3 {
         t.push(
@@ -456,7 +456,10 @@ fn gangway_table() -> Vec<Variable> {
             ["x", "y", "z"][k]
         ))
         .start(Start::Real(0.0))
-        .bounds(-10.0, 10.0);
+        .bounds(
+            crate::plant::limits::TIP_VELOCITY_M_S.lo,
+            crate::plant::limits::TIP_VELOCITY_M_S.hi,
+        );
     }
     for (b, name, what) in [
         (Button::Engage, "engage", "engages motion compensation (AMC)"),
@@ -489,20 +492,18 @@ fn gangway_table() -> Vec<Variable> {
         .describe("fault switch: true injects the fault, false clears it")
         .start(Start::Boolean(false));
     }
-    for (kind, unit, start) in [
-        (FaultKind::MruDrift, "m/s", 0.02),
-        (FaultKind::LoadCellDrift, "N/s", 200.0),
-    ] {
+    for (kind, start) in [(FaultKind::MruDrift, 0.02), (FaultKind::LoadCellDrift, 200.0)] {
+        let Some(range) = kind.rate_range() else { continue };
         t.push(
             format!("fault.{}.rate", kind.name()),
             Type::Real,
             Input,
             Role::DriftRate(kind),
         )
-        .unit(unit)
+        .unit(range.unit)
         .describe("growth rate of the drift, taken when its switch turns on")
         .start(Start::Real(start))
-        .bounds(-1e4, 1e4);
+        .bounds(range.lo, range.hi);
     }
     // inputs: the vessel
     push_motion(
@@ -637,7 +638,10 @@ fn vessel_table() -> Vec<Variable> {
         .unit("deg")
         .describe("direction the waves travel towards, from the vessel's +x axis (180 = head seas)")
         .start(Start::Real(180.0))
-        .bounds(-360.0, 360.0);
+        .bounds(
+            crate::plant::limits::HEADING_DEG.lo,
+            crate::plant::limits::HEADING_DEG.hi,
+        );
     t.push("sea.gamma", Type::Real, Parameter, Role::SeaGamma)
         .unit("1")
         .describe("JONSWAP peak enhancement factor")

@@ -4,6 +4,7 @@
 
 pub mod control;
 pub mod hydraulics;
+pub mod limits;
 pub mod safety;
 pub mod sim;
 pub mod vessel;

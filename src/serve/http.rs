@@ -1,7 +1,8 @@
 //! The routes and the WebSocket loop of the console server.
 //!
 //! - `GET /?token=T`: the console page (401 without a valid token);
-//!   `GET /console.js`, `GET /console.css`: its script and style.
+//!   `GET /console.js`, `GET /console.css`: its script and style, the two
+//!   public paths (compiled in, the same in every build, no session data).
 //! - `GET /state?token=T`: the role's current frame as JSON.
 //! - `GET /ws?token=T`: the WebSocket. The server sends `hello` (the role,
 //!   the last 60 s of plots, the fault catalogue), then `state` at 30 Hz;

@@ -3,7 +3,8 @@
 //! ones the server sends back.
 
 use super::tokens::Role;
-use crate::session::{Action, FORCE_TARGET_RANGE_N};
+use crate::plant::limits;
+use crate::session::Action;
 use crate::validate::Checker;
 use crate::vessel::SEA_LIMITS;
 use serde::Deserialize;
@@ -14,9 +15,6 @@ pub const MESSAGE_MAX_BYTES: usize = 4096;
 pub const NOTE_MAX_CHARS: usize = 1000;
 /// The longest sea-state ramp, s.
 pub const RAMP_MAX_S: f64 = 3600.0;
-/// The largest drift rate of a drifting sensor fault (m/s for an MRU, N/s
-/// for a load cell): ten times what a real fault shows.
-pub const FAULT_RATE_MAX: f64 = 1000.0;
 
 /// A console's message.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -100,13 +98,12 @@ pub fn action_name(a: &Action) -> String {
 pub fn check_action(a: &Action) -> Result<(), String> {
     let mut c = Checker::new("");
     match a {
-        Action::Joystick(axes) => axes.iter().for_each(|v| c.within("joystick", *v, -1.0, 1.0, "")),
-        Action::JoystickAxis { value, .. } => c.within("joystick_axis.value", *value, -1.0, 1.0, ""),
-        Action::TipVelocity(v) => v.iter().for_each(|x| c.within("tip_velocity", *x, -1.0, 1.0, "m/s")),
-        Action::SetForceTarget(f) => {
-            let (lo, hi) = FORCE_TARGET_RANGE_N;
-            c.within("set_force_target", *f, lo, hi, "N");
-        }
+        Action::Joystick(axes) => axes.iter().for_each(|v| limits::JOYSTICK.check(&mut c, "joystick", *v)),
+        Action::JoystickAxis { value, .. } => limits::JOYSTICK.check(&mut c, "joystick_axis.value", *value),
+        Action::TipVelocity(v) => v
+            .iter()
+            .for_each(|x| limits::TIP_VELOCITY_M_S.check(&mut c, "tip_velocity", *x)),
+        Action::SetForceTarget(f) => limits::FORCE_TARGET_N.check(&mut c, "set_force_target", *f),
         Action::SetSeaState {
             hs_m,
             tp_s,
@@ -118,7 +115,7 @@ pub fn check_action(a: &Action) -> Result<(), String> {
                 SEA_LIMITS.check_tp(&mut c, "tp_s", *tp);
             }
             if let Some(h) = heading_deg {
-                c.within("heading_deg", *h, -360.0, 720.0, "deg");
+                limits::HEADING_DEG.check(&mut c, "heading_deg", *h);
             }
             c.within("ramp_s", *ramp_s, 0.0, RAMP_MAX_S, "s");
         }
@@ -134,8 +131,8 @@ pub fn check_action(a: &Action) -> Result<(), String> {
                 f.kind.needs_axis() == f.axis.is_some(),
                 reason,
             );
-            if f.kind.rate_unit().is_some() {
-                c.within("rate", f.rate, -FAULT_RATE_MAX, FAULT_RATE_MAX, "");
+            if let Some(range) = f.kind.rate_range() {
+                range.check(&mut c, "rate", f.rate);
             } else {
                 c.check("rate", f.rate, f.rate == 0.0, "0 for a fault that does not drift");
             }

@@ -35,7 +35,7 @@ impl Served {
         let tokens: String = TOKENS.iter().map(|(r, t)| format!("{r} = \"{t}\"\n")).collect();
         std::fs::write(dir.join("tokens.toml"), tokens).unwrap();
         let mut child = Command::new(BIN)
-            .args(["serve", name, "--listen", "127.0.0.1:0", "--token-file", "tokens.toml"])
+            .args(["serve", name, "--serve", "127.0.0.1:0", "--token-file", "tokens.toml"])
             .args(["--for-s", &for_s.to_string()])
             .current_dir(&*dir)
             .stdout(Stdio::piped())

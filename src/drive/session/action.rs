@@ -79,7 +79,10 @@ pub enum Action {
 
 /// The force targets an operator can set, N: from a light touch to twice the
 /// contact parameters' rated force.
-pub const FORCE_TARGET_RANGE_N: (f64, f64) = (100.0, 50_000.0);
+pub const FORCE_TARGET_RANGE_N: (f64, f64) = (
+    crate::plant::limits::FORCE_TARGET_N.lo,
+    crate::plant::limits::FORCE_TARGET_N.hi,
+);
 
 /// Why an action was refused (nothing changed).
 #[derive(Debug, Error, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -1,8 +1,8 @@
 //! The sweep file: the axes (Hs, Tp, heading, seeds), the set-up every case
 //! shares (mode, preset, tip load, duration) and the workability criteria.
 
-use crate::scenario::{DURATION_MAX_S, TIP_LOAD_MAX_KG};
-use crate::session::FORCE_TARGET_RANGE_N;
+use crate::plant::limits;
+use crate::scenario::DURATION_MAX_S;
 use crate::trace::SETTLE_S;
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use crate::vessel::{IrregularConfig, SEA_LIMITS};
@@ -131,10 +131,9 @@ impl SweepSpec {
             self.duration_s > SETTLE_S && self.duration_s <= DURATION_MAX_S,
             format!("must be in ({SETTLE_S}, {DURATION_MAX_S}] s (the figures start after {SETTLE_S} s)"),
         );
-        c.within("tip_mass_kg", self.tip_mass_kg, 0.0, TIP_LOAD_MAX_KG, "kg");
+        limits::TIP_MASS_KG.check(&mut c, "tip_mass_kg", self.tip_mass_kg);
         if let Some(f) = self.force_target_n {
-            let (lo, hi) = FORCE_TARGET_RANGE_N;
-            c.within("force_target_n", f, lo, hi, "N");
+            limits::FORCE_TARGET_N.check(&mut c, "force_target_n", f);
         }
         for (key, n) in [
             ("hs_m", self.hs_m.len()),
@@ -152,7 +151,7 @@ impl SweepSpec {
             SEA_LIMITS.check_tp(&mut c, &format!("tp_s[{k}]"), *tp);
         }
         for (k, h) in self.heading_deg.iter().enumerate() {
-            c.finite(&format!("heading_deg[{k}]"), *h);
+            limits::HEADING_DEG.check(&mut c, &format!("heading_deg[{k}]"), *h);
         }
         if let Some(g) = self.gamma {
             SEA_LIMITS.check_gamma(&mut c, "gamma", g);

@@ -80,9 +80,14 @@ impl FaultKind {
 
     /// The unit of the fault's growth rate, for the drifts (`None`: no rate).
     pub fn rate_unit(self) -> Option<&'static str> {
+        self.rate_range().map(|r| r.unit)
+    }
+
+    /// The range a drift's rate is held to (`None`: the fault does not drift).
+    pub fn rate_range(self) -> Option<crate::plant::limits::InputRange> {
         match self {
-            FaultKind::MruDrift => Some("m/s"),
-            FaultKind::LoadCellDrift => Some("N/s"),
+            FaultKind::MruDrift => Some(crate::plant::limits::MRU_DRIFT_RATE_M_S),
+            FaultKind::LoadCellDrift => Some(crate::plant::limits::LOAD_CELL_DRIFT_RATE_N_S),
             _ => None,
         }
     }

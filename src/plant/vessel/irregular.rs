@@ -69,7 +69,7 @@ impl IrregularConfig {
         SEA_LIMITS.check_hs(&mut c, "hs_m", self.hs_m);
         SEA_LIMITS.check_tp(&mut c, "tp_s", self.tp_s);
         SEA_LIMITS.check_gamma(&mut c, "gamma", self.gamma);
-        c.finite("heading_deg", self.heading_deg);
+        crate::plant::limits::HEADING_DEG.check(&mut c, "heading_deg", self.heading_deg);
         c.check_shown(
             "components",
             self.components,

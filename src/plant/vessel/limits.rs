@@ -3,6 +3,7 @@
 //! envelope's Hs thresholds and the instructor's sea changes are checked
 //! against.
 
+use crate::plant::limits;
 use crate::validate::Checker;
 
 /// Closed ranges `[min, max]` of the sea-state parameters.
@@ -20,9 +21,9 @@ pub struct SeaLimits {
 
 /// The limits of every sea state.
 pub const SEA_LIMITS: SeaLimits = SeaLimits {
-    hs_m: (0.0, 20.0),
-    tp_s: (2.0, 30.0),
-    gamma: (1.0, 10.0),
+    hs_m: (limits::HS_M.lo, limits::HS_M.hi),
+    tp_s: (limits::TP_S.lo, limits::TP_S.hi),
+    gamma: (limits::GAMMA.lo, limits::GAMMA.hi),
 };
 
 impl SeaLimits {

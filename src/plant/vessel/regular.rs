@@ -105,8 +105,13 @@ impl RegularConfig {
     /// Checks amplitudes and periods; the message names the DOF.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("vessel");
-        for (name, h) in self.named() {
-            c.finite(&format!("{name}.amplitude"), h.amplitude);
+        for (k, (name, h)) in self.named().into_iter().enumerate() {
+            let amplitude = if k < 3 {
+                crate::plant::limits::REGULAR_TRANSLATION_M
+            } else {
+                crate::plant::limits::REGULAR_ROTATION_RAD
+            };
+            amplitude.check(&mut c, &format!("{name}.amplitude"), h.amplitude);
             c.finite(&format!("{name}.phase_rad"), h.phase_rad);
             c.check(
                 &format!("{name}.period_s"),
