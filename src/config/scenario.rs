@@ -257,11 +257,12 @@ impl Scenario {
             c.check("platform.face_x_m", x, x > 0.0, "must be a positive distance");
         }
         if let Some(g) = self.platform.face_gap_m {
+            c.within("platform.face_gap_m", g, -1.0, 1.0, "m");
             c.check(
                 "platform.face_gap_m",
                 g,
-                g.abs() <= 1.0 && self.platform.face_x_m.is_none(),
-                "must lie in [−1, 1] m, and not with face_x_m (one places the face or the other)",
+                self.platform.face_x_m.is_none(),
+                "give face_x_m or face_gap_m, not both: each places the platform face",
             );
         }
         c.nested(self.mru.validate());

@@ -141,6 +141,15 @@ pub enum FileError {
         #[source]
         error: toml::de::Error,
     },
+    /// An unknown key, at its own line (the TOML reader names the table's
+    /// header for a key of a table whose `kind` picks its fields).
+    #[error("{file}: TOML parse error at line {line}\n  |\n{line:>2} | {text}\n  |\n{message}")]
+    UnknownKey {
+        file: String,
+        line: usize,
+        text: String,
+        message: String,
+    },
 }
 
 /// Reads a text file; `what` names it in the error ("scenario", "sweep file").
@@ -154,8 +163,40 @@ pub fn read_text(path: &std::path::Path, what: &'static str) -> Result<String, F
 
 /// Parses TOML text; `file` names it in the error (with the line and column).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, FileError> {
-    toml::from_str(text).map_err(|error| FileError::Syntax {
-        file: file.to_string(),
-        error,
+    toml::from_str(text).map_err(|error| {
+        key_line(text, &error)
+            .map(|(line, key_text)| FileError::UnknownKey {
+                file: file.to_string(),
+                line,
+                text: key_text,
+                message: error.message().trim_end().to_string(),
+            })
+            .unwrap_or(FileError::Syntax {
+                file: file.to_string(),
+                error,
+            })
     })
+}
+
+/// Where an unknown key that the reader placed at its table's header is
+/// written: its line (1-based) and text, the first `KEY =` after the
+/// header and before the next table.
+fn key_line(text: &str, error: &toml::de::Error) -> Option<(usize, String)> {
+    let message = error.message();
+    let key = message.strip_prefix("unknown field `")?.split('`').next()?;
+    let start = error.span()?.start;
+    let header = text.get(..start)?.matches('\n').count();
+    let mut lines = text.lines().enumerate().skip(header);
+    let (_, first) = lines.next()?;
+    if !first.trim_start().starts_with('[') {
+        return None;
+    }
+    lines
+        .take_while(|(_, l)| !l.trim_start().starts_with('['))
+        .find(|(_, l)| {
+            l.trim_start()
+                .strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        })
+        .map(|(k, l)| (k + 1, l.to_string()))
 }
