@@ -98,7 +98,7 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
             let alarms = r[col("alarms")].split('+').filter(|a| !a.is_empty() && *a != set_aside);
             let ok = r[col("status")] == "completed"
                 && num(r, "tip_excursion_m") <= 0.10
-                && num(r, "force_band_fraction") <= 0.25
+                && num(r, "force_deviation_fraction") <= 0.25
                 && num(r, "stroke_usage") <= 0.9
                 && alarms.count() == 0
                 && num(r, red) == 0.0

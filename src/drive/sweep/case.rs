@@ -21,8 +21,9 @@ pub struct CaseResult {
     pub status: RunStatus,
     /// Largest distance of the tip from its target, m.
     pub tip_excursion_m: f64,
-    /// Largest |F − F_d| / F_d (bumper mode; 0 in AMC).
-    pub force_band_fraction: f64,
+    /// Largest |F − F_d| / F_d (bumper mode; 0 in AMC), which the criterion
+    /// `force_band_fraction` bounds.
+    pub force_deviation_fraction: f64,
     /// Largest stroke usage of the luff and the telescope (0 mid-stroke, 1 at a stop).
     pub stroke_usage: f64,
     /// The conditions active at alarm level or above at any step after the
@@ -129,7 +130,7 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<
     if !within(r.tip_excursion_m, c.max_tip_excursion_m) {
         fail.push("tip_excursion");
     }
-    if mode == SweepMode::Bumper && !within(r.force_band_fraction, c.force_band_fraction) {
+    if mode == SweepMode::Bumper && !within(r.force_deviation_fraction, c.force_band_fraction) {
         fail.push("force_band");
     }
     if !within(r.stroke_usage, c.max_stroke_usage) {
@@ -155,7 +156,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         case: *case,
         status: RunStatus::Completed,
         tip_excursion_m: 0.0,
-        force_band_fraction: 0.0,
+        force_deviation_fraction: 0.0,
         stroke_usage: 0.0,
         alarms: Vec::new(),
         prealarms: Vec::new(),
@@ -197,7 +198,7 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     result.status = summary.status;
     result.tip_excursion_m = summary.tip_excursion_max_m.unwrap_or(0.0);
     if spec.mode == SweepMode::Bumper {
-        result.force_band_fraction = ((f_d - force.min).max(force.max - f_d) / f_d).max(0.0);
+        result.force_deviation_fraction = ((f_d - force.min).max(force.max - f_d) / f_d).max(0.0);
     }
     result.stroke_usage = summary.stroke_usage_max;
     for (name, c) in &summary.conditions {
@@ -267,7 +268,7 @@ mod tests {
             },
             status: RunStatus::Completed,
             tip_excursion_m: tip,
-            force_band_fraction: force,
+            force_deviation_fraction: force,
             stroke_usage: stroke,
             alarms: alarms.iter().map(|a| a.to_string()).collect(),
             prealarms: Vec::new(),

@@ -47,7 +47,7 @@ pub struct SeedVerdict {
     pub seed: u64,
     pub workable: bool,
     pub failing: String,
-    pub force_band_fraction: f64,
+    pub force_deviation_fraction: f64,
     pub tip_excursion_m: f64,
     /// Conditions at alarm level after the settling time (`contact_lost`
     /// among them when the bumper left the platform).
@@ -130,7 +130,7 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limi
                             seed: r.case.seed,
                             workable: verdict(r, q).0,
                             failing: verdict(r, q).1.to_string(),
-                            force_band_fraction: r.force_band_fraction,
+                            force_deviation_fraction: r.force_deviation_fraction,
                             tip_excursion_m: r.tip_excursion_m,
                             alarms: match q {
                                 Question::Machine => r.alarms.clone(),
@@ -173,7 +173,7 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limi
 
 fn csv_text(results: &[CaseResult]) -> String {
     let mut t = String::from(
-        "case,hs_m,tp_s,heading_deg,seed,status,tip_excursion_m,force_band_fraction,stroke_usage,alarms,prealarms,\
+        "case,hs_m,tp_s,heading_deg,seed,status,tip_excursion_m,force_deviation_fraction,stroke_usage,alarms,prealarms,\
          red_light_s,prealarm_fraction,red_light_without_sea_limit_s,prealarm_fraction_without_sea_limit,\
          unconverged_steps,workable,failing,compensation_workable,compensation_failing\n",
     );
@@ -195,7 +195,7 @@ fn csv_text(results: &[CaseResult]) -> String {
             c.seed,
             quote(&r.status.to_string()),
             r.tip_excursion_m,
-            r.force_band_fraction,
+            r.force_deviation_fraction,
             r.stroke_usage,
             r.alarms.join("+"),
             r.prealarms.join("+"),
