@@ -240,5 +240,7 @@ fn a_click_on_pump_trip_in_the_browser_trips_the_pump_within_100_ms_and_the_ligh
         "the click's fault is in the session {:.0} ms of session time after the page's time",
         lag_s * 1e3
     );
-    assert!(lag_s <= 0.1, "{lag_s:.3} s after the click");
+    // the page shows a frame the session has passed, so the fault comes at
+    // or after the page's time, never before it
+    assert!((0.0..=0.1).contains(&lag_s), "{lag_s:.3} s after the click");
 }

@@ -291,23 +291,24 @@ fn runs_are_deterministic_bit_for_bit() {
     let scenario = Scenario::load("telescope-test").unwrap();
     let read = |tag: &str| {
         let dir = out_dir(tag);
+        // every trace number with all its bits, at every step
         let opts = RunOptions {
-            out_dir: dir.to_path_buf(),
             duration_s: Some(4.0),
-            dt_s: None,
             sample_hz: 500.0,
-            progress: false,
-            controller: None,
-            scene: Default::default(),
-            plots: true,
-            exact_trace: false,
+            exact_trace: true,
+            ..RunOptions::quiet(dir.to_path_buf())
         };
-        run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
+        let mut summary = run(&scenario, &opts, &AtomicBool::new(false)).unwrap();
         let text = std::fs::read(dir.join("trace.csv")).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
-        text
+        // the summary's numbers at full precision (JSON's shortest exact
+        // form), but the wall clock's
+        (summary.wall_time_s, summary.real_time_factor) = (0.0, 0.0);
+        (text, serde_json::to_string(&summary).unwrap())
     };
-    assert_eq!(read("det-a"), read("det-b"));
+    let (a, b) = (read("det-a"), read("det-b"));
+    assert_eq!(a.0, b.0, "the exact traces differ");
+    assert_eq!(a.1, b.1, "the summaries differ in their bits");
 }
 
 fn extreme(s: &gangway_sim::runner::Summary, key: &str) -> gangway_sim::trace::Range {

@@ -162,7 +162,12 @@ fn converged(scenario: &str, controller: Option<&str>, duration_s: Option<f64>, 
         figures(&fine, peaks_after_settling),
     );
     let mut failed = Vec::new();
-    for ((name, a, tol), (_, b, _)) in c.iter().zip(&f) {
+    // matched by name: a figure missing from either run fails, never shifts
+    // the pairs
+    let names = |v: &[(String, f64, Tol)]| v.iter().map(|(n, ..)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&c), names(&f), "{scenario}: the two runs give different figures");
+    for (name, a, tol) in &c {
+        let b = &f.iter().find(|(n, ..)| n == name).expect("matched above").1;
         let ok = tol.holds(*a, *b);
         println!(
             "{scenario}/{}: {name}: {a:.5} at the default step, {b:.5} at 0.25 ms{}",

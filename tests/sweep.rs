@@ -68,6 +68,13 @@ fn threads_and_shards_give_the_same_report_bit_for_bit() {
         assert_eq!(read(&one, f), read(&two, f), "{f}: 1 vs 2 threads");
         assert_eq!(read(&one, f), read(&merged, f), "{f}: whole vs 3 shards merged");
     }
+    // the report's text is rounded: the cases' own files hold every figure
+    // at full precision (JSON's shortest exact form), and they agree too
+    for k in 0..4 {
+        let f = format!("cases/{k:05}.json");
+        assert_eq!(read(&one, &f), read(&two, &f), "{f}: 1 vs 2 threads");
+        assert_eq!(read(&one, &f), read(&shards[k % 3], &f), "{f}: whole vs its shard");
+    }
     // each row is judged by the criteria for both questions, and the limits
     // follow from the rows
     let csv = String::from_utf8(read(&one, "operability.csv")).unwrap();
