@@ -175,9 +175,9 @@ fn every_fault_in_amc_and_bumper_mode_is_seen_as_the_readme_states() {
     every_fault(30.0);
 }
 
-/// The 10-minute version: `cargo test --release --test safety -- --ignored`.
+/// The 10-minute version of the test above.
 #[test]
-#[ignore]
+#[ignore = "ten minutes of every fault, long in a test build: scripts/long-tests.sh runs it in release"]
 fn every_fault_for_ten_minutes() {
     every_fault(600.0);
 }

@@ -99,7 +99,7 @@ fn one_hour_of_amc_in_an_irregular_sea_is_healthy_and_its_memory_flat() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "a day of simulated time, minutes in a release build: scripts/long-tests.sh runs it"]
 fn twenty_four_hours_of_amc_with_each_preset() {
     for preset in ["enhanced", "reference"] {
         let s = soak("soak-amc.toml", preset, 86_400.0);
@@ -108,7 +108,7 @@ fn twenty_four_hours_of_amc_with_each_preset() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "a day of simulated time, minutes in a release build: scripts/long-tests.sh runs it"]
 fn twenty_four_hours_of_bumper_mode() {
     let s = soak("soak-bumper.toml", "enhanced", 86_400.0);
     check(&s, 86_400.0);
