@@ -53,6 +53,14 @@ fn trace(scenario: &str, out: &Path, tunables: Option<&str>) -> Vec<u8> {
     ignore = "needs glibc: its tunables choose the C library's variants"
 )]
 fn a_run_writes_the_same_trace_whichever_variants_the_c_library_picks() {
+    // where the processor has neither, the two runs pick the same variants
+    // and compare nothing: say so rather than pass in silence
+    let cpu = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let has = |f: &str| cpu.split_whitespace().any(|w| w == f);
+    if !has("fma") && !has("avx") {
+        eprintln!("SKIPPED: this processor has neither FMA nor AVX, so hiding them changes no variant");
+        return;
+    }
     let dir = scratch("machine-independence");
     for scenario in ["amc-contact", "bumper"] {
         let with = trace(scenario, &dir.join(format!("{scenario}-all")), None);

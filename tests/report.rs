@@ -93,7 +93,12 @@ fn the_report_holds_score_conditions_timeline_notes_and_plots() {
 
 #[test]
 fn every_exercise_recording_has_a_report() {
-    for entry in std::fs::read_dir("tests/data/exercises").unwrap().flatten() {
+    let entries: Vec<_> = std::fs::read_dir("tests/data/exercises").unwrap().flatten().collect();
+    assert!(
+        !entries.is_empty(),
+        "tests/data/exercises holds no recording to report on"
+    );
+    for entry in entries {
         let (data, html) = report_of(&entry.path());
         let s = data.score.expect("scored");
         assert!(

@@ -91,10 +91,13 @@ fn one_hour_of_amc_in_an_irregular_sea_is_healthy_and_its_memory_flat() {
     let after_short = peak_rss_kb();
     let long = soak("soak-amc.toml", "enhanced", 3600.0);
     check(&long, 3600.0);
-    if let (Some(a), Some(b)) = (after_short, peak_rss_kb()) {
-        // ten times the run, the same memory: the runner streams
-        assert!(b <= a + 8 * 1024, "peak RSS grew from {a} kB (6 min) to {b} kB (1 h)");
-        eprintln!("peak RSS: {a} kB after 6 min, {b} kB after 1 h");
+    match (after_short, peak_rss_kb()) {
+        (Some(a), Some(b)) => {
+            // ten times the run, the same memory: the runner streams
+            assert!(b <= a + 8 * 1024, "peak RSS grew from {a} kB (6 min) to {b} kB (1 h)");
+            eprintln!("peak RSS: {a} kB after 6 min, {b} kB after 1 h");
+        }
+        _ => eprintln!("SKIPPED the peak-RSS check: no /proc/self/status on this system"),
     }
 }
 
