@@ -204,10 +204,13 @@ fn a_pump_trip_in_bumper_mode_is_ridden_out_on_the_accumulator_for_60_s() {
         warned.is_some_and(|t| t - FAULT_T_S <= 1.0),
         "prealarm or alarm within 1 s: {warned:?}"
     );
-    assert!(worst_tip <= 0.05, "tip within 50 mm for 60 s: {worst_tip:.4} m");
+    // measured 7.2 mm and 9.3 % (the book's figures), held with a margin
+    // of a few millimetres and under a percent: the run is the same bits
+    // on every machine, so only a change of the model moves them
+    assert!(worst_tip <= 0.010, "tip within 10 mm for 60 s: {worst_tip:.4} m");
     assert!(
-        worst_force <= 0.25,
-        "force within ±25 % of F_d: {:.1} %",
+        worst_force <= 0.10,
+        "force within ±10 % of F_d: {:.1} %",
         worst_force * 100.0
     );
     assert_ne!(s.rig().safety_state(), SafetyState::LiftOff, "still connected at 60 s");
