@@ -373,6 +373,24 @@ impl SummaryBuilder {
             }
         }
         self.last_safety = state;
+        // (most steps raise nothing: two words say so)
+        if !(s.control.alarms.is_empty() && s.control.safety.conditions.is_empty()) {
+            self.add_conditions(step, steps, settled.then_some(settled_steps), s);
+        }
+        // in the column's own unit: a conversion is non-decreasing, so it
+        // commutes with min and max, and `finish` converts the two extremes
+        for (_, k, r) in &mut self.extremes {
+            if let Some(v) = COLUMNS[*k].number(s) {
+                r.add(v);
+            }
+        }
+        self.min_pressure_pa = self.min_pressure_pa.min(s.pressures.min_pa);
+    }
+
+    /// The conditions active at the sample after step `step`, which stands
+    /// for `steps` steps, `settled_steps` of them after the settling time
+    /// (`None`: the sample lies before it).
+    fn add_conditions(&mut self, step: u64, steps: u64, settled_steps: Option<u64>, s: &Sample) {
         let raised = s
             .control
             .alarms
@@ -396,19 +414,11 @@ impl SummaryBuilder {
             });
             t.severity = t.severity.max(level);
             t.active_steps += steps;
-            if settled {
-                t.after_settle_steps += settled_steps;
+            if let Some(n) = settled_steps {
+                t.after_settle_steps += n;
                 t.severity_after_settle = t.severity_after_settle.max(Some(level));
             }
         }
-        // in the column's own unit: a conversion is non-decreasing, so it
-        // commutes with min and max, and `finish` converts the two extremes
-        for (_, k, r) in &mut self.extremes {
-            if let Some(v) = COLUMNS[*k].number(s) {
-                r.add(v);
-            }
-        }
-        self.min_pressure_pa = self.min_pressure_pa.min(s.pressures.min_pa);
     }
 
     pub fn finish(&self, run: RunInfo) -> Summary {
@@ -503,6 +513,20 @@ impl SummaryBuilder {
             lift_off_held_back_after_settle_s: time_s(self.held_back_steps_after_settle),
             alarm_log: run.alarm_log,
             alarm_log_dropped: run.alarm_log_dropped,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `conditions` is keyed by name: no machine alarm may share one with a
+    /// safety condition.
+    #[test]
+    fn the_alarms_and_the_safety_conditions_have_distinct_names() {
+        for a in Alarm::ALL {
+            assert!(Cond::ALL.iter().all(|c| c.name() != a.name()), "{}", a.name());
         }
     }
 }
