@@ -220,9 +220,13 @@ pub struct RunInfo {
     pub alarm_log_dropped: u64,
 }
 
+/// The machine's alarms and the safety system's conditions, a slot each.
+const CONDITION_SLOTS: usize = Alarm::ALL.len() + Cond::COUNT;
+
 /// One condition's figures as the run goes.
 #[derive(Debug, Clone, Copy)]
 struct ConditionTally {
+    name: &'static str,
     source: ConditionSource,
     severity: Level,
     first_step: u64,
@@ -257,7 +261,10 @@ pub struct SummaryBuilder {
     was_in_contact: bool,
     first_loss_step: Option<u64>,
     /// Each condition raised so far, by name.
-    conditions: BTreeMap<&'static str, ConditionTally>,
+    /// (the machine's alarms first, in [`Alarm::ALL`]'s order, then the
+    /// safety system's, in [`Cond::ALL`]'s: a slot each, no look-up by name
+    /// on a step)
+    conditions: [Option<ConditionTally>; CONDITION_SLOTS],
     /// Steps in each safety state after the settling time.
     safety_steps_after_settle: BTreeMap<SafetyState, u64>,
     held_back_steps_after_settle: u64,
@@ -297,7 +304,7 @@ impl SummaryBuilder {
             taken_over_step: None,
             was_in_contact: false,
             first_loss_step: None,
-            conditions: BTreeMap::new(),
+            conditions: [None; CONDITION_SLOTS],
             safety_steps_after_settle: BTreeMap::new(),
             held_back_steps_after_settle: 0,
             unconverged_at_step: Vec::new(),
@@ -395,16 +402,17 @@ impl SummaryBuilder {
             .control
             .alarms
             .iter()
-            .map(|a| (a.name(), ConditionSource::of_alarm(a), Level::Alarm))
+            .map(|a| (a as usize, a.name(), ConditionSource::of_alarm(a), Level::Alarm))
             .chain(
                 s.control
                     .safety
                     .conditions
-                    .iter()
-                    .map(|(c, l)| (c.name(), ConditionSource::of_cond(c), l)),
+                    .indexed()
+                    .map(|(i, c, l)| (Alarm::ALL.len() + i, c.name(), ConditionSource::of_cond(c), l)),
             );
-        for (name, source, level) in raised {
-            let t = self.conditions.entry(name).or_insert(ConditionTally {
+        for (slot, name, source, level) in raised {
+            let t = self.conditions[slot].get_or_insert(ConditionTally {
+                name,
                 source,
                 severity: level,
                 first_step: step,
@@ -471,17 +479,23 @@ impl SummaryBuilder {
             },
             tip_excursion_max_m: self.tip_excursion_max_m,
             stroke_usage_max: self.stroke_usage_max,
-            conditions_after_settle: self
-                .conditions
-                .iter()
-                .filter(|(_, t)| t.severity_after_settle.is_some())
-                .map(|(name, _)| name.to_string())
-                .collect(),
+            conditions_after_settle: {
+                let mut names: Vec<String> = self
+                    .conditions
+                    .iter()
+                    .flatten()
+                    .filter(|t| t.severity_after_settle.is_some())
+                    .map(|t| t.name.to_string())
+                    .collect();
+                names.sort();
+                names
+            },
             first_contact_loss_t_s: self.first_loss_step.map(time_s),
             conditions: self
                 .conditions
                 .iter()
-                .map(|(name, t)| {
+                .flatten()
+                .map(|t| {
                     let stat = ConditionStat {
                         source: t.source,
                         severity: t.severity,
@@ -490,7 +504,7 @@ impl SummaryBuilder {
                         active_after_settle_s: time_s(t.after_settle_steps),
                         severity_after_settle: t.severity_after_settle,
                     };
-                    (name.to_string(), stat)
+                    (t.name.to_string(), stat)
                 })
                 .collect(),
             refusals: run.refusals,

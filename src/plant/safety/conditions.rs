@@ -179,7 +179,12 @@ impl CondLevels {
     }
 
     pub fn get(self, c: Cond) -> Option<Level> {
-        match (self.0 >> (2 * c.index())) & 3 {
+        self.at(c.index())
+    }
+
+    /// The level of the condition at `i` in [`Cond::ALL`].
+    fn at(self, i: usize) -> Option<Level> {
+        match (self.0 >> (2 * i)) & 3 {
             1 => Some(Level::Prealarm),
             2 => Some(Level::Alarm),
             3 => Some(Level::Action),
@@ -193,7 +198,21 @@ impl CondLevels {
 
     /// The active conditions with their levels, in [`Cond::ALL`]'s order.
     pub fn iter(self) -> impl Iterator<Item = (Cond, Level)> {
-        Cond::ALL.into_iter().filter_map(move |c| self.get(c).map(|l| (c, l)))
+        self.indexed().map(|(_, c, l)| (c, l))
+    }
+
+    /// The same, each with its index in [`Cond::ALL`] (only the set ones
+    /// are visited: a step raises one or two).
+    pub fn indexed(self) -> impl Iterator<Item = (usize, Cond, Level)> {
+        let mut bits = self.0;
+        std::iter::from_fn(move || {
+            if bits == 0 {
+                return None;
+            }
+            let i = bits.trailing_zeros() as usize / 2;
+            bits &= !(3 << (2 * i));
+            self.at(i).map(|l| (i, Cond::ALL[i], l))
+        })
     }
 
     /// The highest level of any condition but `set_aside`.
@@ -256,4 +275,31 @@ pub fn hard_limit(r: &Readings, horizon_s: f64, force_limit_n: f64) -> Option<&'
         return Some("bumper force limit within the horizon");
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn packed_levels_read_back_as_given() {
+        let levels_of = |k: usize| [None, Some(Level::Prealarm), Some(Level::Alarm), Some(Level::Action)][k % 4];
+        let mut levels = [None; Cond::COUNT];
+        for (i, l) in levels.iter_mut().enumerate() {
+            *l = levels_of(i * 7 + 1);
+        }
+        let packed = CondLevels::from_levels(&levels);
+        for c in Cond::ALL {
+            assert_eq!(packed.get(c), levels[c.index()], "{}", c.name());
+        }
+        let listed: Vec<(usize, Cond, Level)> = packed.indexed().collect();
+        let want: Vec<(usize, Cond, Level)> = Cond::ALL
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| levels[i].map(|l| (i, *c, l)))
+            .collect();
+        assert_eq!(listed, want);
+        assert_eq!(packed.worst_except(None), Some(Level::Action));
+        assert!(CondLevels::from_levels(&[None; Cond::COUNT]).is_empty());
+    }
 }
