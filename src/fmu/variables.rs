@@ -685,7 +685,9 @@ pub fn vessel() -> &'static [Variable] {
 /// The book's variable table of a model (Markdown, `docs/src/user/fmu.md`),
 /// one row per variable in value-reference order.
 pub fn markdown_table(vars: &[Variable]) -> String {
-    let mut t = String::from("| name | causality | type | unit | start | description |\n|---|---|---|---|---|---|\n");
+    let mut t = String::from(
+        "| name | causality | type | unit | start | range | description |\n|---|---|---|---|---|---|---|\n",
+    );
     for v in vars {
         let ty = match v.ty {
             Type::Enumeration(_) => "Integer",
@@ -700,8 +702,13 @@ pub fn markdown_table(vars: &[Variable]) -> String {
             None => String::new(),
         };
         let what = v.described();
+        // the bounds an FMU checks a set value against (`min`, `max`)
+        let range = match (v.min, v.max) {
+            (Some(lo), Some(hi)) => format!("[{lo}, {hi}]"),
+            _ => String::new(),
+        };
         t.push_str(&format!(
-            "| `{}` | {} | {ty} | {} | {start} | {} |\n",
+            "| `{}` | {} | {ty} | {} | {start} | {range} | {} |\n",
             v.name,
             v.causality.name(),
             v.unit.unwrap_or(""),
