@@ -62,6 +62,32 @@ pub enum Question {
 /// The condition that the compensation's question sets aside.
 pub const SEA_LIMIT: Cond = Cond::SeaState;
 
+impl CaseResult {
+    /// The light a question reads.
+    pub fn light_for(&self, q: Question) -> LightFigures {
+        match q {
+            Question::Machine => self.light,
+            Question::Compensation => self.light_without_sea_limit,
+        }
+    }
+
+    /// The alarms a question counts (the compensation's without the sea
+    /// limit's).
+    pub fn alarms_for(&self, q: Question) -> impl Iterator<Item = &String> {
+        self.alarms
+            .iter()
+            .filter(move |a| q == Question::Machine || a.as_str() != SEA_LIMIT.name())
+    }
+
+    /// Whether a question finds the case workable, and what it failed.
+    pub fn verdict(&self, q: Question) -> (bool, &str) {
+        match q {
+            Question::Machine => (self.workable, &self.failing),
+            Question::Compensation => (self.compensation_workable, &self.compensation_failing),
+        }
+    }
+}
+
 /// The scenario of a case.
 pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
     let bumper = spec.mode == SweepMode::Bumper;
@@ -117,10 +143,7 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
 
 /// Which criteria fail, in a fixed order, for one of the two questions.
 pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<&'static str> {
-    let (light, set_aside) = match q {
-        Question::Machine => (&r.light, None),
-        Question::Compensation => (&r.light_without_sea_limit, Some(SEA_LIMIT.name())),
-    };
+    let light = r.light_for(q);
     // within a limit, and a number (NaN fails)
     let within = |v: f64, limit: f64| v.partial_cmp(&limit).is_some_and(|o| o.is_le());
     let mut fail = Vec::new();
@@ -136,7 +159,7 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<
     if !within(r.stroke_usage, c.max_stroke_usage) {
         fail.push("stroke_usage");
     }
-    if c.no_alarm && r.alarms.iter().any(|a| Some(a.as_str()) != set_aside) {
+    if c.no_alarm && r.alarms_for(q).next().is_some() {
         fail.push("alarm");
     }
     if light.red_s > 0.0 {

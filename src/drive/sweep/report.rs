@@ -83,14 +83,6 @@ struct Report<'a> {
     compensation: Answer,
 }
 
-/// Whether a case is workable for a question, and what it failed.
-fn verdict(r: &CaseResult, q: Question) -> (bool, &str) {
-    match q {
-        Question::Machine => (r.workable, &r.failing),
-        Question::Compensation => (r.compensation_workable, &r.compensation_failing),
-    }
-}
-
 /// The two questions as the report and the chart word them.
 fn asks(q: Question, sea: Option<Limits>) -> String {
     let sea = sea.map_or("the parameter file's".to_string(), |l| {
@@ -122,29 +114,18 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limi
             let mut limited_by = String::new();
             let mut seeds_above = Vec::new();
             for &h in &hs {
-                if let Some(bad) = at(h).find(|r| !verdict(r, q).0) {
-                    limited_by = format!("Hs {h} m, seed {}: {}", bad.case.seed, verdict(bad, q).1);
+                if let Some(bad) = at(h).find(|r| !r.verdict(q).0) {
+                    limited_by = format!("Hs {h} m, seed {}: {}", bad.case.seed, bad.verdict(q).1);
                     seeds_above = at(h)
                         .map(|r| SeedVerdict {
                             hs_m: h,
                             seed: r.case.seed,
-                            workable: verdict(r, q).0,
-                            failing: verdict(r, q).1.to_string(),
+                            workable: r.verdict(q).0,
+                            failing: r.verdict(q).1.to_string(),
                             force_deviation_fraction: r.force_deviation_fraction,
                             tip_excursion_m: r.tip_excursion_m,
-                            alarms: match q {
-                                Question::Machine => r.alarms.clone(),
-                                Question::Compensation => r
-                                    .alarms
-                                    .iter()
-                                    .filter(|a| a.as_str() != super::case::SEA_LIMIT.name())
-                                    .cloned()
-                                    .collect(),
-                            },
-                            light: match q {
-                                Question::Machine => r.light,
-                                Question::Compensation => r.light_without_sea_limit,
-                            },
+                            alarms: r.alarms_for(q).cloned().collect(),
+                            light: r.light_for(q),
                         })
                         .collect();
                     break;
@@ -237,7 +218,7 @@ pub fn write(
     std::fs::write(&csv, csv_text(results)).map_err(io(&csv))?;
     let answer = |q: Question| Answer {
         asks: asks(q, in_service_hs_m),
-        workable: results.iter().filter(|r| verdict(r, q).0).count(),
+        workable: results.iter().filter(|r| r.verdict(q).0).count(),
         limits: limits(spec, results, q),
     };
     let report = Report {
