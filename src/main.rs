@@ -153,6 +153,7 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
             heading_deg: a.heading,
             seed: a.seed,
             components: 120,
+            rao: None,
         }),
     };
     let scene = load(cli, &vessel)?;

@@ -13,6 +13,7 @@ fn irregular(seed: u64) -> IrregularSea {
         heading_deg: 150.0,
         seed,
         components: 120,
+        rao: None,
     };
     IrregularSea::new(&c, &RaoTable::builtin()).unwrap()
 }

@@ -200,7 +200,7 @@ impl Rig {
         if same_spectrum && base.hs_m > 0.0 {
             self.plant.ramp_sea(hs_m / base.hs_m, ramp_s);
         } else {
-            let sea = crate::vessel::IrregularSea::builtin(&next).map_err(|e| Refusal::SeaModel(e.to_string()))?;
+            let sea = crate::vessel::IrregularSea::from_config(&next).map_err(|e| Refusal::SeaModel(e.to_string()))?;
             self.plant.fade_sea(Box::new(sea), ramp_s);
             self.sea = Some(next);
         }

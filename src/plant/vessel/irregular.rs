@@ -37,6 +37,9 @@ pub struct IrregularConfig {
     /// Number of harmonic components.
     #[serde(default = "default_components")]
     pub components: usize,
+    /// The vessel's RAO file (absent: the built-in vessel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rao: Option<super::RaoFileConfig>,
 }
 
 fn default_gamma() -> f64 {
@@ -60,6 +63,7 @@ impl IrregularConfig {
             heading_deg: default_heading(),
             seed: 0,
             components: default_components(),
+            rao: None,
         }
     }
 
@@ -261,9 +265,16 @@ impl IrregularSea {
         })
     }
 
-    /// The sea of `config` with the built-in RAO table, which knows its config.
-    pub fn builtin(config: &IrregularConfig) -> Result<Self, RaoError> {
-        let mut sea = Self::new(config, &RaoTable::builtin())?;
+    /// The sea of `config` on its vessel (the built-in one, or its RAO
+    /// file's), which knows its config. Refused where the table does not hold
+    /// the sea's peak period or heading.
+    pub fn from_config(config: &IrregularConfig) -> Result<Self, RaoError> {
+        let table = match &config.rao {
+            None => RaoTable::builtin(),
+            Some(file) => file.load()?,
+        };
+        table.check_covers(TAU / config.tp_s, config.heading_deg)?;
+        let mut sea = Self::new(config, &table)?;
         sea.config = Some(config.clone());
         Ok(sea)
     }

@@ -5,16 +5,20 @@
 //! rotation `R = Rz(yaw) · Ry(pitch) · Rx(roll)`.
 
 mod held;
+pub mod hull;
 mod irregular;
 mod knots;
 mod limits;
 mod rao;
+mod rao_files;
 mod regular;
+pub mod ship;
 
 pub use held::HeldMotion;
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
 pub use limits::{SeaLimits, SEA_LIMITS};
-pub use rao::{RaoError, RaoTable, DEFAULT_RAO_TOML};
+pub use rao::{RaoError, RaoFrame, RaoTable, DEFAULT_RAO_TOML, DOF_NAMES};
+pub use rao_files::{RaoFileConfig, RaoFormat};
 pub use regular::{Harmonic, RegularConfig, RegularMotion};
 
 use crate::dynamics::BaseMotion;
@@ -149,7 +153,7 @@ impl VesselConfig {
         Ok(match self {
             VesselConfig::Still => Box::new(RegularMotion::new(RegularConfig::still())),
             VesselConfig::Regular(c) => Box::new(RegularMotion::new(c.clone())),
-            VesselConfig::Irregular(c) => Box::new(IrregularSea::builtin(c)?),
+            VesselConfig::Irregular(c) => Box::new(IrregularSea::from_config(c)?),
             VesselConfig::Held(m) => Box::new(*m),
         })
     }
