@@ -6,7 +6,7 @@ use crate::plant::limits;
 use crate::safety::{Fault, FaultKind};
 use crate::session::{Action, Axis};
 use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
-use crate::vessel::{VesselConfig, SEA_LIMITS};
+use crate::vessel::{IrregularConfig, VesselConfig, SEA_LIMITS};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -440,6 +440,12 @@ impl Scenario {
         let file = path.display().to_string();
         let text = read_text(path, "scenario")?;
         let mut s = Self::from_toml(&text, &file)?;
+        // a vessel's RAO file is named from the scenario's folder
+        if let VesselConfig::Irregular(IrregularConfig { rao: Some(rao), .. }) = &mut s.vessel {
+            if rao.file.is_relative() {
+                rao.file = path.parent().unwrap_or(Path::new(".")).join(&rao.file);
+            }
+        }
         if s.name.is_empty() {
             s.name = path
                 .file_stem()

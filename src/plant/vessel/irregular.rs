@@ -279,6 +279,26 @@ impl IrregularSea {
         Ok(sea)
     }
 
+    /// One regular wave, a cos(ωt) at the world origin (the pedestal at
+    /// rest), travelling along `heading_deg`, and the vessel's response to it.
+    pub fn regular_wave(amplitude_m: f64, omega_rad_s: f64, heading_deg: f64, rao: &RaoTable) -> Self {
+        let h = rao.at(omega_rad_s, heading_deg);
+        let components = vec![Component {
+            omega: omega_rad_s,
+            wavenumber: omega_rad_s * omega_rad_s / STANDARD_GRAVITY_M_S2,
+            amplitude_m,
+            phase_rad: 0.0,
+            response: std::array::from_fn(|j| (h[j].re, h[j].im)),
+        }];
+        Self {
+            knots: super::knots::Knots::for_max_frequency(omega_rad_s),
+            lanes: Lanes::pack(&components),
+            components,
+            heading_rad: heading_deg.to_radians(),
+            config: None,
+        }
+    }
+
     /// Significant wave height of the discrete spectrum, 4 √m0, m.
     pub fn discrete_hs_m(&self) -> f64 {
         4.0 * self

@@ -1,107 +1,73 @@
-//! The service operation vessel: a hull with a parallel midbody, a flared and
-//! raked bow and a transom stern, its bulwark and deck; the accommodation block
-//! and the bridge with their windows. Sized from link `vessel`'s envelopes
-//! `hull`, `accommodation` and `bridge`.
+//! The service operation vessel: the hull of `assets/vessel/hull.gdf` (the
+//! one the RAOs are computed on) with its topsides, bulwark and deck; the
+//! accommodation block and the bridge with their windows, sized from link
+//! `vessel`'s envelopes `accommodation` and `bridge` (`hull` gives the deck's
+//! height).
 
 use super::{push, BoxEnv, Dims, GeneratedMesh, MeshBuilder, MeshGenError};
 use glam::Vec3;
 
 /// Bulwark height above the deck, m (SOLAS asks for at least 1 m).
 const BULWARK_M: f32 = 1.1;
-/// Sections along the bow (the midbody needs only its two ends).
-const BOW_SECTIONS: usize = 16;
-
-/// Half-breadths of a hull section at bow fraction `f` (0: midbody, 1: stem):
-/// (deck edge, waterline, bilge) in m. The deck narrows slowest, so the bow flares.
-fn half_breadths(beam_m: f32, f: f32) -> (f32, f32, f32) {
-    let half = 0.5 * beam_m;
-    let deck = half * (1.0 - f.powf(2.2)).max(0.0).sqrt();
-    let wl = half * (1.0 - f.powf(1.5)).max(0.0).sqrt() * (1.0 - 0.1 * f);
-    let bilge = (half - 1.5) * (1.0 - f.powf(1.2)).max(0.0).sqrt();
-    (deck.max(0.02), wl.max(0.015), bilge.max(0.01))
-}
-
-/// One section, port deck edge round the keel to starboard deck edge, at station
-/// `x`; lower points lie aft by the stem rake (`rake_m` at the keel).
-fn section(x: f32, keel_z: f32, deck_z: f32, wl_z: f32, hb: (f32, f32, f32), rake_m: f32) -> Vec<Vec3> {
-    let (deck, wl, bilge) = hb;
-    let depth = deck_z - keel_z;
-    let p = |y: f32, z: f32| Vec3::new(x - rake_m * (deck_z - z) / depth, y, z);
-    let side = [
-        (deck, deck_z),
-        (0.5 * (deck + wl), 0.5 * (deck_z + wl_z)),
-        (wl, wl_z),
-        (bilge + 0.8 * (wl - bilge), keel_z + 1.4),
-        (bilge + 0.3 * (wl - bilge), keel_z + 0.3),
-        (bilge, keel_z),
-    ];
-    let mut pts: Vec<Vec3> = side.iter().map(|&(y, z)| p(y, z)).collect();
-    pts.push(p(0.0, keel_z));
-    pts.extend(side.iter().rev().map(|&(y, z)| p(-y, z)));
-    pts
-}
 
 pub(super) fn generate(d: &Dims, out: &mut Vec<GeneratedMesh>) -> Result<(), MeshGenError> {
     let hull = d.boxed("vessel", "hull", "vessel hull")?;
-    hull_and_deck(&hull, out);
+    hull_and_deck(&hull, out)?;
     let accommodation = d.boxed("vessel", "accommodation", "accommodation")?;
     let bridge = d.boxed("vessel", "bridge", "bridge")?;
     superstructure(&accommodation, &bridge, out);
     Ok(())
 }
 
-fn hull_and_deck(h: &BoxEnv, out: &mut Vec<GeneratedMesh>) {
-    let (stern, bow, beam) = (h.lo.x, h.hi.x, h.size().y);
-    let (keel, deck) = (h.lo.z, h.hi.z);
-    let wl = keel + 0.55 * (deck - keel);
-    let bow_len = (0.3 * (bow - stern)).min(26.0);
-    let rake = 0.25 * bow_len;
-    let start = bow - bow_len;
-    let mut stations = vec![(stern, 0.0f32)];
-    for k in 0..=BOW_SECTIONS {
-        let f = k as f32 / BOW_SECTIONS as f32;
-        // finer towards the stem, where the shape turns fastest
-        let f = 1.0 - (1.0 - f) * (1.0 - f);
-        stations.push((start + f * bow_len, f));
-    }
-    let sections: Vec<Vec<Vec3>> = stations
-        .iter()
-        .map(|&(x, f)| section(x, keel, deck, wl, half_breadths(beam, f), rake * f))
-        .collect();
+fn hull_and_deck(h: &BoxEnv, out: &mut Vec<GeneratedMesh>) -> Result<(), MeshGenError> {
+    // The hull's lines are the hydrodynamics' own: the wetted panels of
+    // `assets/vessel/hull.gdf` below the waterline and, above it, the
+    // waterline carried straight up to the deck (the topsides of a wall-sided
+    // hull, as the linear hydrostatics takes them), in the base frame {0}.
+    let ship = crate::vessel::ship::Ship::builtin();
+    let p = ship.spec.pedestal_m;
+    let to_base = |v: &[f64; 3]| Vec3::new((v[0] - p[0]) as f32, (v[1] - p[1]) as f32, (v[2] - p[2]) as f32);
+    let deck = h.hi.z;
     let mut b = MeshBuilder::new();
-    b.loft(&sections);
-    // the transom (the stern section is convex)
-    b.fan(&sections[0]);
-    // the bulwark on the deck edge, its top rail a little inboard
-    for sign in [1.0f32, -1.0] {
-        let rows: Vec<Vec<Vec3>> = stations
-            .iter()
-            .map(|&(x, f)| {
-                let y = sign * half_breadths(beam, f).0;
-                vec![Vec3::new(x, y, deck), Vec3::new(x, y, deck + BULWARK_M)]
-            })
-            .collect();
-        b.loft(&rows);
+    for panel in &ship.hull.panels {
+        let [a, bb, c, d] = panel.map(|v| to_base(&v));
+        b.quad(a, bb, c, d);
     }
-    let top = |x: f32, y: f32| Vec3::new(x, y, deck + BULWARK_M);
-    b.quad(
-        top(stern, 0.5 * beam),
-        top(stern, -0.5 * beam),
-        top(stern, -0.5 * beam) - Vec3::Z * BULWARK_M,
-        top(stern, 0.5 * beam) - Vec3::Z * BULWARK_M,
-    );
+    let waterline = ship.hull.waterline();
+    for [a, bb] in &waterline {
+        let (a, bb) = (to_base(a), to_base(bb));
+        let up = |v: Vec3| Vec3::new(v.x, v.y, deck);
+        b.quad(bb, a, up(a), up(bb));
+    }
+    // the deck's outline: the port waterline points stern to stem, then
+    // starboard back (convex, as a ship's waterline is)
+    let mut port: Vec<Vec3> = waterline.iter().flatten().map(to_base).filter(|v| v.y >= 0.0).collect();
+    // the outermost point at each station (the transom's edge has many)
+    port.sort_by(|a, b| a.x.total_cmp(&b.x).then(b.y.total_cmp(&a.y)));
+    port.dedup_by(|a, b| (a.x - b.x).abs() < 1e-4);
+    if port.len() < 3 {
+        return Err(MeshGenError::BadEnvelope {
+            link: "vessel".into(),
+            envelope: "hull".into(),
+            reason: "the hull's waterline has fewer than three points".into(),
+        });
+    }
+    let mut outline: Vec<Vec3> = port.iter().map(|v| Vec3::new(v.x, v.y, deck)).collect();
+    outline.extend(port.iter().rev().map(|v| Vec3::new(v.x, -v.y, deck)));
+    outline.dedup_by(|a, b| a.distance(*b) < 1e-4);
+    // the bulwark on the deck edge
+    for w in outline
+        .windows(2)
+        .chain(std::iter::once([outline[outline.len() - 1], outline[0]].as_slice()))
+    {
+        let lift = Vec3::Z * BULWARK_M;
+        b.quad(w[0], w[1], w[1] + lift, w[0] + lift);
+    }
     super::push(out, "vessel_hull", "vessel", b);
-
-    // the deck: the outline at deck level (convex), a little above the hull's edge
-    let mut outline: Vec<Vec3> = stations
-        .iter()
-        .map(|&(x, f)| Vec3::new(x, half_breadths(beam, f).0, deck + 0.02))
-        .collect();
-    let starboard: Vec<Vec3> = outline.iter().rev().map(|p| Vec3::new(p.x, -p.y, p.z)).collect();
-    outline.extend(starboard);
-    let mut b = MeshBuilder::new();
-    b.fan(&outline);
-    push(out, "vessel_deck", "vessel", b);
+    let mut d = MeshBuilder::new();
+    d.fan(&outline.iter().map(|v| *v + Vec3::Z * 0.02).collect::<Vec<_>>());
+    push(out, "vessel_deck", "vessel", d);
+    Ok(())
 }
 
 fn superstructure(acc: &BoxEnv, bridge: &BoxEnv, out: &mut Vec<GeneratedMesh>) {
