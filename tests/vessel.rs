@@ -172,8 +172,30 @@ fn rao_table_has_the_physical_limits() {
 }
 
 #[test]
+fn the_sov_s_bem_table_has_the_physical_limits() {
+    // the BEM's table as it is, about the centre of gravity
+    let rao = RaoTable::from_toml(SOV_RAO_TOML, "rao.toml").unwrap();
+    // long waves: heave follows the surface, surge the orbit in head seas,
+    // sway none (the BEM's port–starboard noise: under 1e-3)
+    let head = rao.at(0.1, 180.0);
+    assert!((head[2].norm() - 1.0).abs() < 0.02 && (head[0].norm() - 1.0).abs() < 0.02 && head[1].norm() < 1e-3);
+    // beam seas: roll peaks at its natural period (11.74 s with the added
+    // viscous damping); surge small beside sway
+    let beam: Vec<f64> = (2..41).map(|i| rao.at(i as f64 * 0.05, 90.0)[3].norm()).collect();
+    let i_peak = beam.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    let w_peak = (i_peak + 2) as f64 * 0.05;
+    assert!((w_peak - 2.0 * PI / 11.74).abs() < 0.03, "roll peak at {w_peak} rad/s");
+    assert!(rao.at(0.6, 90.0)[0].norm() < 0.1 * rao.at(0.6, 90.0)[1].norm());
+    // short waves: the hull averages them out
+    assert!(rao.at(2.0, 180.0)[2].norm() < 0.05);
+    // mirror: waves towards starboard give the opposite sway and roll
+    let (p, s) = (rao.at(0.7, 60.0), rao.at(0.7, 300.0));
+    assert!((p[1] + s[1]).norm() < 1e-12 && (p[3] + s[3]).norm() < 1e-12 && (p[2] - s[2]).norm() < 1e-12);
+}
+
+#[test]
 fn a_bad_rao_table_is_refused_with_the_key() {
-    let text = DEFAULT_RAO_TOML.replacen("heading_deg = [0.0,", "heading_deg = [5.0,", 1);
+    let text = DEFAULT_RAO_TOML.replacen("heading_deg = [0.0,", "heading_deg = [-5.0,", 1);
     let e = RaoTable::from_toml(&text, "rao.toml").unwrap_err().to_string();
     assert!(e.contains("rao.toml") && e.contains("heading_deg"), "{e}");
     let text = DEFAULT_RAO_TOML.replacen("[surge]\namplitude = [\n  [", "[surge]\namplitude = [\n  [1.0, ", 1);

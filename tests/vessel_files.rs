@@ -11,7 +11,7 @@ use std::path::PathBuf;
 /// The built-in RAO file as it is: about the centre of gravity, phases at
 /// the ship axes' origin.
 fn bem_table() -> RaoTable {
-    RaoTable::from_toml(DEFAULT_RAO_TOML, "assets/vessel/rao.toml").unwrap()
+    RaoTable::from_toml(SOV_RAO_TOML, "assets/vessel/rao.toml").unwrap()
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
@@ -73,6 +73,27 @@ fn as_orcaflex(t: &RaoTable) -> String {
     s
 }
 
+#[test]
+fn the_built_in_sov_is_named_by_its_format_alone() {
+    let mut c = IrregularConfig::new(2.0, 8.0);
+    c.rao = Some(RaoFileConfig::sov());
+    let a = IrregularSea::from_config(&c).unwrap();
+    let b = IrregularSea::new(&c, &RaoTable::sov()).unwrap();
+    for i in 0..100 {
+        let t = i as f64 * 1.7;
+        assert_eq!(a.state(t).dof, b.state(t).dof);
+    }
+    // and it differs from the default sea's table
+    let d = IrregularSea::new(&c, &RaoTable::builtin()).unwrap();
+    assert_ne!(a.state(50.0).dof, d.state(50.0).dof);
+    c.rao.as_mut().unwrap().pedestal_m = Some([0.0; 3]);
+    let e = IrregularSea::from_config(&c).err().unwrap().to_string();
+    assert!(
+        e.contains("vessel.rao.format") && e.contains("takes no file, pedestal_m"),
+        "{e}"
+    );
+}
+
 fn sea_on(table: &RaoTable) -> IrregularSea {
     let mut c = IrregularConfig::new(2.5, 8.0);
     c.heading_deg = 150.0;
@@ -84,22 +105,22 @@ fn a_wamit_file_and_an_orcaflex_table_give_the_vessel_motion_of_its_own_table() 
     let ship = Ship::builtin();
     let cog = ship.spec.centre_of_gravity_m;
     let pedestal = ship.spec.pedestal_m;
-    let want = sea_on(&RaoTable::builtin());
+    let want = sea_on(&RaoTable::sov());
     let raw = bem_table();
     let ulen = 76.0;
     let files = [
         (RaoFormat::Wamit, "sov.4", as_wamit(&raw, ulen), Some(ulen), Some(cog)),
         (RaoFormat::Orcaflex, "sov.txt", as_orcaflex(&raw), None, Some(cog)),
-        (RaoFormat::Table, "sov.toml", DEFAULT_RAO_TOML.to_string(), None, None),
+        (RaoFormat::Table, "sov.toml", SOV_RAO_TOML.to_string(), None, None),
     ];
     for (format, name, text, ulen_m, reference_point_m) in files {
         let config = RaoFileConfig {
             format,
-            file: temp_file(name, &text),
+            file: Some(temp_file(name, &text)),
             ulen_m,
             reference_point_m,
             phase_origin_m: reference_point_m.map(|_| [0.0, 0.0]),
-            pedestal_m: pedestal,
+            pedestal_m: Some(pedestal),
         };
         let got = sea_on(&config.load().unwrap());
         // every DOF within 1e-6 of its largest excursion over ten minutes
@@ -159,7 +180,7 @@ fn a_regular_wave_moves_the_centre_of_gravity_as_the_bem_raos_say() {
     let a = 0.01;
     for (ih, ip) in [(12usize, 11usize), (12, 13), (9, 8), (6, 8), (3, 15)] {
         let (heading, omega) = (headings[ih], omegas[ip]);
-        let sea = IrregularSea::regular_wave(a, omega, heading, &RaoTable::builtin());
+        let sea = IrregularSea::regular_wave(a, omega, heading, &RaoTable::sov());
         let period = TAU / omega;
         let times: Vec<f64> = (0..4000).map(|i| i as f64 * 10.0 * period / 4000.0).collect();
         let wave: Vec<(f64, f64)> = times
@@ -223,11 +244,11 @@ fn in_head_seas_heave_and_pitch_keep_the_bem_s_phases() {
 fn load_err(format: RaoFormat, text: &str, ulen_m: Option<f64>) -> String {
     RaoFileConfig {
         format,
-        file: PathBuf::from("x"),
+        file: Some(PathBuf::from("x")),
         ulen_m,
         reference_point_m: Some([0.0; 3]),
         phase_origin_m: None,
-        pedestal_m: [36.0, 0.0, 4.0],
+        pedestal_m: Some([36.0, 0.0, 4.0]),
     }
     .parse(text, "sov.in")
     .unwrap_err()
@@ -301,11 +322,11 @@ fn a_sea_the_file_does_not_hold_is_refused_and_says_why() {
         c.heading_deg = heading_deg;
         c.rao = Some(RaoFileConfig {
             format: RaoFormat::Orcaflex,
-            file: temp_file("head.txt", &head_half),
+            file: Some(temp_file("head.txt", &head_half)),
             ulen_m: None,
             reference_point_m: Some(Ship::builtin().spec.centre_of_gravity_m),
             phase_origin_m: Some([0.0, 0.0]),
-            pedestal_m: Ship::builtin().spec.pedestal_m,
+            pedestal_m: Some(Ship::builtin().spec.pedestal_m),
         });
         c
     };

@@ -442,8 +442,8 @@ impl Scenario {
         let mut s = Self::from_toml(&text, &file)?;
         // a vessel's RAO file is named from the scenario's folder
         if let VesselConfig::Irregular(IrregularConfig { rao: Some(rao), .. }) = &mut s.vessel {
-            if rao.file.is_relative() {
-                rao.file = path.parent().unwrap_or(Path::new(".")).join(&rao.file);
+            if let Some(file) = rao.file.as_mut().filter(|f| f.is_relative()) {
+                *file = path.parent().unwrap_or(Path::new(".")).join(&*file);
             }
         }
         if s.name.is_empty() {

@@ -96,11 +96,18 @@ pub struct SweepSpec {
     /// JONSWAP peak enhancement γ of every case (default 3.3).
     #[serde(default)]
     pub gamma: Option<f64>,
+    /// The vessel's RAOs (`[vessel]`, as a scenario's `[vessel.rao]`;
+    /// default: the default sea's table).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vessel: Option<crate::vessel::RaoFileConfig>,
     pub criteria: Criteria,
 }
 
 /// The built-in sweep files: (name, TOML).
-pub const BUILTIN: [(&str, &str); 1] = [("standard", include_str!("../../../assets/sweeps/standard.toml"))];
+pub const BUILTIN: [(&str, &str); 2] = [
+    ("standard", include_str!("../../../assets/sweeps/standard.toml")),
+    ("standard-sov", include_str!("../../../assets/sweeps/standard-sov.toml")),
+];
 
 impl SweepSpec {
     /// A built-in name or a path.
@@ -109,8 +116,19 @@ impl SweepSpec {
             let spec = Self::from_toml(text, &format!("assets/sweeps/{name}.toml"))?;
             return Ok((spec, text.to_string()));
         }
-        let text = read_text(std::path::Path::new(name_or_path), "sweep file")?;
-        Ok((Self::from_toml(&text, name_or_path)?, text))
+        let path = std::path::Path::new(name_or_path);
+        let text = read_text(path, "sweep file")?;
+        let mut spec = Self::from_toml(&text, name_or_path)?;
+        // a vessel's RAO file is named from the sweep file's folder
+        if let Some(file) = spec
+            .vessel
+            .as_mut()
+            .and_then(|v| v.file.as_mut())
+            .filter(|f| f.is_relative())
+        {
+            *file = path.parent().unwrap_or(std::path::Path::new(".")).join(&*file);
+        }
+        Ok((spec, text))
     }
 
     pub fn from_toml(text: &str, file: &str) -> Result<Self, SpecError> {
@@ -200,6 +218,7 @@ impl SweepSpec {
             heading_deg: case.heading_deg,
             seed: case.seed,
             gamma: self.gamma.unwrap_or(IrregularConfig::new(1.0, 8.0).gamma),
+            rao: self.vessel.clone(),
             ..IrregularConfig::new(case.hs_m, case.tp_s)
         }
     }

@@ -162,7 +162,7 @@ impl Hull {
         }
         let hull = Hull { panels };
         let h = hull.hydrostatics();
-        if !(h.volume_m3 > 0.0) {
+        if h.volume_m3.is_nan() || h.volume_m3 <= 0.0 {
             return Err(HullError::Shape {
                 file: file.into(),
                 reason: format!(

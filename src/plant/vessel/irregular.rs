@@ -38,7 +38,7 @@ pub struct IrregularConfig {
     #[serde(default = "default_components")]
     pub components: usize,
     /// The vessel's RAO file (absent: the built-in vessel).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub rao: Option<super::RaoFileConfig>,
 }
 

@@ -17,7 +17,7 @@ pub mod ship;
 pub use held::HeldMotion;
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
 pub use limits::{SeaLimits, SEA_LIMITS};
-pub use rao::{RaoError, RaoFrame, RaoTable, DEFAULT_RAO_TOML, DOF_NAMES};
+pub use rao::{RaoError, RaoFrame, RaoTable, DEFAULT_RAO_TOML, DOF_NAMES, SOV_RAO_TOML};
 pub use rao_files::{RaoFileConfig, RaoFormat};
 pub use regular::{Harmonic, RegularConfig, RegularMotion};
 

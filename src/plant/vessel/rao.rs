@@ -1,8 +1,9 @@
 //! Response amplitude operators: a table of complex vessel responses per unit
-//! wave amplitude over wave frequency and heading. The built-in vessel's
-//! (`assets/vessel/rao.toml`) is written by `scripts/bem_rao.py` from the hull
-//! and its mass properties; other vessels' come from their own files
-//! (`rao_files.rs`).
+//! wave amplitude over wave frequency and heading. The default sea's table
+//! (`assets/rao.toml`, hand-shaped by `scripts/make_rao.py`) is given at the
+//! pedestal. The built-in SOV's (`assets/vessel/rao.toml`) is written by
+//! `scripts/bem_rao.py` from its hull and mass properties; other vessels'
+//! come from their own files (`rao_files.rs`).
 //!
 //! Convention: a DOF moves as |H| a cos(ωt + arg H) for a wave a cos(ωt) at the
 //! table's phase origin (the phase is a lead); the translations are those of the
@@ -12,8 +13,10 @@ use nalgebra::Complex;
 use serde::Deserialize;
 use thiserror::Error;
 
-/// The built-in RAO table.
-pub const DEFAULT_RAO_TOML: &str = include_str!("../../../assets/vessel/rao.toml");
+/// The default sea's RAO table, hand-shaped, at the pedestal.
+pub const DEFAULT_RAO_TOML: &str = include_str!("../../../assets/rao.toml");
+/// The built-in SOV's RAO table, from the BEM, about its centre of gravity.
+pub const SOV_RAO_TOML: &str = include_str!("../../../assets/vessel/rao.toml");
 
 #[derive(Debug, Error)]
 pub enum RaoError {
@@ -90,14 +93,24 @@ pub struct RaoFrame {
 const G_M_S2: f64 = super::irregular::STANDARD_GRAVITY_M_S2;
 
 impl RaoTable {
-    /// The built-in vessel's table about the pedestal (read once).
+    /// The default sea's table (`assets/rao.toml`), at the pedestal.
     pub fn builtin() -> Self {
+        static TABLE: std::sync::OnceLock<RaoTable> = std::sync::OnceLock::new();
+        TABLE
+            .get_or_init(|| {
+                Self::from_toml(DEFAULT_RAO_TOML, "assets/rao.toml").expect("the built-in RAO table is valid (tested)")
+            })
+            .clone()
+    }
+
+    /// The built-in SOV's table about its pedestal (read once).
+    pub fn sov() -> Self {
         static TABLE: std::sync::OnceLock<RaoTable> = std::sync::OnceLock::new();
         TABLE
             .get_or_init(|| {
                 super::ship::Ship::builtin()
                     .rao_about_pedestal()
-                    .expect("the built-in RAO table is valid (tested)")
+                    .expect("the built-in SOV is valid (tested)")
             })
             .clone()
     }

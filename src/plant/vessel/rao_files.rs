@@ -28,6 +28,9 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RaoFormat {
+    /// The built-in SOV (`assets/vessel`): its hull's BEM table, about its
+    /// pedestal. No other key goes with it.
+    Sov,
     /// The simulator's own TOML table.
     Table,
     /// A WAMIT `.4` motion RAO file.
@@ -43,31 +46,66 @@ pub enum RaoFormat {
 pub struct RaoFileConfig {
     pub format: RaoFormat,
     /// The file; relative paths are taken from the scenario file's folder.
-    pub file: PathBuf,
+    #[serde(default)]
+    pub file: Option<PathBuf>,
     /// WAMIT's length scale ULEN, m (WAMIT files only).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub ulen_m: Option<f64>,
     /// The point whose translations the file gives (rotations about it); a
     /// table names its own.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub reference_point_m: Option<[f64; 3]>,
     /// Where the file's phases are measured (default: the reference point).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub phase_origin_m: Option<[f64; 2]>,
     /// The pedestal's bottom centre, the base frame {0}.
-    pub pedestal_m: [f64; 3],
+    #[serde(default)]
+    pub pedestal_m: Option<[f64; 3]>,
 }
 
 impl RaoFileConfig {
     /// Reads the file and gives its RAOs about the pedestal.
+    /// The built-in SOV.
+    pub fn sov() -> Self {
+        RaoFileConfig {
+            format: RaoFormat::Sov,
+            file: None,
+            ulen_m: None,
+            reference_point_m: None,
+            phase_origin_m: None,
+            pedestal_m: None,
+        }
+    }
+
     pub fn load(&self) -> Result<RaoTable, RaoError> {
-        let name = self.file.display().to_string();
-        let text = std::fs::read_to_string(&self.file).map_err(|e| RaoError::Read {
+        let bad = |key: &str, reason: &str| RaoError::Shape {
+            file: "the scenario".into(),
+            key: format!("vessel.rao.{key}"),
+            reason: reason.into(),
+        };
+        if self.format == RaoFormat::Sov {
+            if self.file.is_some() || self.pedestal_m.is_some() || self.reference_point_m.is_some() {
+                return Err(bad(
+                    "format",
+                    "\"sov\" is the built-in vessel: it takes no file, pedestal_m or reference_point_m",
+                ));
+            }
+            return Ok(RaoTable::sov());
+        }
+        let path = self
+            .file
+            .as_ref()
+            .ok_or_else(|| bad("file", "is needed: the vessel's RAO file"))?;
+        let pedestal_m = self
+            .pedestal_m
+            .ok_or_else(|| bad("pedestal_m", "is needed: where the gangway stands in the file's axes"))?;
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| RaoError::Read {
             file: name.clone(),
             reason: format!("cannot read the RAO file: {e}"),
         })?;
         let table = self.parse(&text, &name)?;
-        Ok(table.about_pedestal(self.pedestal_m))
+        Ok(table.about_pedestal(pedestal_m))
     }
 
     /// Parses the file's text (`file` names it in errors) into its table, in
@@ -79,10 +117,11 @@ impl RaoFileConfig {
             reason: reason.into(),
         };
         let finite = |p: &[f64]| p.iter().all(|v| v.is_finite());
-        if !finite(&self.pedestal_m) {
+        if !self.pedestal_m.is_none_or(|p| finite(&p)) {
             return Err(bad("pedestal_m", "has a value that is not finite"));
         }
         let frame = match (self.format, self.reference_point_m) {
+            (RaoFormat::Sov, _) => return Ok(RaoTable::sov()),
             (RaoFormat::Table, Some(_)) => {
                 return Err(bad("reference_point_m", "a table names its own reference point"));
             }
@@ -98,6 +137,7 @@ impl RaoFileConfig {
             return Err(bad("ulen_m", "is given for a WAMIT file, and only for one"));
         }
         match self.format {
+            RaoFormat::Sov => Ok(RaoTable::sov()),
             RaoFormat::Table => {
                 if self.phase_origin_m.is_some() {
                     return Err(bad("phase_origin_m", "a table names its own phase origin"));
@@ -260,11 +300,15 @@ const ORCAFLEX_COLUMNS: [(&str, &str); 6] = [
     ("RZA", "RZP"),
 ];
 
+/// An OrcaFlex block's header: its first column's kind (`WP`, `WFR`, `WFH`),
+/// each DOF's amplitude and phase columns, and its width.
+type Header = (String, [(usize, usize); 6], usize);
+
 fn read_orcaflex(text: &str, file: &str, frame: Option<RaoFrame>) -> Result<RaoTable, RaoError> {
     let mut g = Gathered { cells: BTreeMap::new() };
     // the block's heading and its header: the first column's kind and where each DOF's columns are
     let mut beta: Option<f64> = None;
-    let mut header: Option<(String, [(usize, usize); 6], usize)> = None;
+    let mut header: Option<Header> = None;
     for (i, l) in text.lines().enumerate() {
         let n = i + 1;
         let t = l.trim();

@@ -127,7 +127,7 @@ impl Ship {
 
     /// The built-in RAOs as the simulator uses them: about the pedestal.
     pub fn rao_about_pedestal(&self) -> Result<RaoTable, RaoError> {
-        let table = RaoTable::from_toml(super::DEFAULT_RAO_TOML, "assets/vessel/rao.toml")?;
+        let table = RaoTable::from_toml(super::rao::SOV_RAO_TOML, "assets/vessel/rao.toml")?;
         Ok(table.about_pedestal(self.spec.pedestal_m))
     }
 }
@@ -149,7 +149,7 @@ mod tests {
             "Cb {cb}, Cw {cw}"
         );
         // the RAO file names the mass file's centre of gravity as its reference
-        let table = RaoTable::from_toml(super::super::DEFAULT_RAO_TOML, "rao.toml").unwrap();
+        let table = RaoTable::from_toml(super::super::rao::SOV_RAO_TOML, "rao.toml").unwrap();
         assert_eq!(table.frame().unwrap().reference_point_m, ship.spec.centre_of_gravity_m);
     }
 
