@@ -1,20 +1,28 @@
 //! Results unchanged. Every built-in scenario, with both presets:
-//! - writes the trace of `tests/data/reference_summaries.json` byte for byte
-//!   (its `trace_fnv64`, at 10 rows a second);
-//! - gives the `summary.json` stored there exactly
-//!   (within 1e-9 relative; strings and counts equal): a refactor that moves a
-//!   result by a bit is caught;
-//! - keeps its key figures within 0.2 % of `tests/data/baseline_summaries.json`,
-//!   stored from an earlier build of the same model. The two differ by
-//!   two numerical changes since: the hydraulic Jacobian's stiffness term below the
-//!   cavitation knee and a Newton cap of 24, which made thousands of
-//!   unconverged steps converge. One baseline figure was found wrong and is
-//!   replaced by the converged answer ([`CORRECTED`]). This holds for the
-//!   runs without the AMC loop (the open-loop tests): both presets have
-//!   since gained dynamic pressure feedback, a change of the machine, so the
-//!   closed-loop runs ([`CONTROLLER_CHANGED`]) are held to their converged
-//!   answers by `tests/step_convergence.rs` instead, and to the reference
-//!   summaries here.
+//! - writes the same trace bit for bit: the exact trace (every number as the
+//!   shortest text that reads back as the same f64, 10 rows a second) hashes
+//!   to the FNV-1a 64 stored in `tests/data/exact/`;
+//! - gives the same summary bit for bit: a hash of every number's f64 bits,
+//!   with its path, stored beside it;
+//! - and, for a readable account of what moved, the summary stored in
+//!   `tests/data/reference_summaries.json` (ten digits) within 1e-9.
+//!
+//! Those are regression baselines: this code's own answers, kept so that a
+//! change of them is seen and said. `GANGWAY_UPDATE_EXACT=1 cargo test --test
+//! baseline` writes them again after a deliberate change of the model.
+//!
+//! Independent truths, where they exist: the open-loop runs keep their key
+//! figures within 0.2 % of `tests/data/baseline_summaries.json`, stored from
+//! an earlier build of the same model. The two builds differ by two
+//! numerical changes since: the hydraulic Jacobian's stiffness term below the
+//! cavitation knee and a Newton cap of 24, which made thousands of
+//! unconverged steps converge. A few baseline figures were numerically wrong;
+//! they are held to the converged answer, the same run at 0.25 ms, within
+//! the default step's own measured error ([`CONVERGED`]). The closed-loop
+//! runs ([`CLOSED_LOOP`]) have no earlier build of the same machine: both
+//! presets have since gained dynamic pressure feedback. They are held to
+//! their converged answers, at half and a quarter of the step, by
+//! `tests/step_convergence.rs`.
 //!
 //! Wall time and real-time factor are not results and are not stored.
 
@@ -30,55 +38,46 @@ const REFERENCE: &str = include_str!("data/reference_summaries.json");
 const REL_TOL: f64 = 1e-9;
 /// The bound on the key figures after a numerical change.
 const KEY_REL_TOL: f64 = 2e-3;
-/// Below this the difference of two figures is numerical noise in every unit
-/// used (m, m/s, rpm, bar, N, ratio): slew speeds of 1e-16 in a luff test.
-const KEY_ABS_TOL: f64 = 1e-6;
+/// Both figures under this are numerical noise in every unit used (m, m/s,
+/// rpm, bar, N, ratio): the speeds of a joint that stands still, 1e-16 rpm
+/// of slew in a luff test, 1.7e-9 m/s of luff in a slew test. 150 times
+/// below the smallest figure held ([`CONVERGED`]'s 1.57e-6 m/s).
+const NOISE_FLOOR: f64 = 1e-8;
 
-/// The scenarios whose runs close the AMC loop, whose controllers changed
-/// after the baseline was stored (dynamic pressure feedback on the luff and
-/// the telescope): the baseline describes another machine there.
-const CONTROLLER_CHANGED: &[&str] = &["demo", "amc", "amc-loaded", "amc-contact", "bumper", "amc-irregular"];
+/// The closed-loop scenarios: their controllers changed after the earlier
+/// build was stored (dynamic pressure feedback on the luff and the
+/// telescope), so that build describes another machine there.
+const CLOSED_LOOP: &[&str] = &["demo", "amc", "amc-loaded", "amc-contact", "bumper", "amc-irregular"];
 
-/// Baseline figures found numerically wrong, with the converged answer the
-/// key figure is held to instead: (scenario, preset, figure, baseline,
-/// converged). `amc-irregular`/enhanced's luff rod-side peak: the baseline's
-/// solver accepted a step that its line search had cut short as converged
-/// (a small update because it was cut, at a counterbalance valve's opening).
-/// A solve with both tolerances 100 times tighter gives 46.2133 bar; the
-/// default settings give it within 0.01 % since Newton's small-update test
-/// counts only full steps (unit test
-/// `runner::tests::the_default_solver_gives_the_converged_peak`).
+/// Figures of the earlier build found numerically wrong, held instead to the
+/// converged answer (the same run at 0.25 ms) within the default step's own
+/// error, measured: (scenario, preset, figure, the earlier build's, the
+/// converged answer, the bound, relative).
 ///
 /// The open-loop tests' telescope speed minima: a cylinder pressed into its
 /// stop under full pressure has a friction band too stiff for one RK4 step
-/// (see `tests/end_stops.rs`), which left a spurious velocity in the
-/// baseline. The mechanics substeps there now. `slew-test`: the telescope at
-/// rest against its inner stop, −1.04e-5 m/s in the baseline, −1.57e-6 m/s at
-/// 0.25 ms (held to that). `telescope-test`: the retraction's peak, whose
-/// start leaves the outer stop, −0.81794 in the baseline and −0.80535 m/s at
-/// 0.25 ms; the default step now gives −0.81577, nearer the converged answer,
-/// and is held to that (the 1.3 % left is the step's own, measured at 1, 0.5
-/// and 0.25 ms: −0.8089, −0.8062, −0.8054). And its rod side's peak: the
-/// baseline's 449.7 bar was that spurious velocity pumping the trapped
-/// chamber up during the 11 s hold at the inner stop (held longer it reached
-/// 2000 bar and the run diverged); the trapped peak is 211.45 bar at 0.25 ms
-/// and 210.64 bar at the default step, held to that. `slew-test`'s telescope
-/// rod side, at rest against the stop: 3.181 bar in the baseline, 3.1019 at
-/// 0.25 ms, 3.1079 at the default step (held to the converged answer).
-const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[
-    (
-        "amc-irregular",
-        "enhanced",
-        "p_luff_b_bar.max",
-        46.57847189646495,
-        46.2133,
-    ),
+/// (see `tests/end_stops.rs`), which left a spurious velocity in the earlier
+/// build. The mechanics substeps there now. `slew-test`: the telescope at
+/// rest against its inner stop, −1.04e-5 m/s then, −1.5729e-6 m/s at 0.25 ms;
+/// the default step gives −1.6587e-6, 5.5 % off (bound 6 %). `telescope-test`:
+/// the retraction's peak, whose start leaves the outer stop, −0.81794 then,
+/// −0.80535 m/s at 0.25 ms; the default step gives −0.81577, 1.29 % off
+/// (bound 1.5 %; measured at 1, 0.5 and 0.25 ms: −0.8089, −0.8062, −0.8054).
+/// Its rod side's peak: the earlier 449.7 bar was that spurious velocity
+/// pumping the trapped chamber up during the 11 s hold at the inner stop
+/// (held longer it reached 2000 bar and the run diverged); 211.45 bar at
+/// 0.25 ms, 210.64 at the default step, 0.38 % off (bound 0.5 %).
+/// `slew-test`'s telescope rod side at rest against the stop: 3.181 bar
+/// then, 3.1019 at 0.25 ms, 3.1079 at the default step, 0.19 % off (bound
+/// 0.25 %).
+const CONVERGED: &[(&str, &str, &str, f64, f64, f64)] = &[
     (
         "slew-test",
         "reference",
         "tele_cyl_vel_m_s.min",
         -1.040843509208054e-5,
         -1.5729e-6,
+        0.06,
     ),
     (
         "slew-test",
@@ -86,38 +85,95 @@ const CORRECTED: &[(&str, &str, &str, f64, f64)] = &[
         "tele_cyl_vel_m_s.min",
         -1.040843509208054e-5,
         -1.5729e-6,
+        0.06,
     ),
     (
         "telescope-test",
         "reference",
         "tele_cyl_vel_m_s.min",
         -0.8179427069425058,
-        -0.81577,
+        -0.80535,
+        0.015,
     ),
     (
         "telescope-test",
         "enhanced",
         "tele_cyl_vel_m_s.min",
         -0.8179427069425058,
-        -0.81577,
+        -0.80535,
+        0.015,
     ),
-    ("slew-test", "reference", "p_tele_b_bar.max", 3.180922674857383, 3.1019),
-    ("slew-test", "enhanced", "p_tele_b_bar.max", 3.180922674857383, 3.1019),
+    (
+        "slew-test",
+        "reference",
+        "p_tele_b_bar.max",
+        3.180922674857383,
+        3.1019,
+        0.0025,
+    ),
+    (
+        "slew-test",
+        "enhanced",
+        "p_tele_b_bar.max",
+        3.180922674857383,
+        3.1019,
+        0.0025,
+    ),
     (
         "telescope-test",
         "reference",
         "p_tele_b_bar.max",
         449.7223168067503,
-        210.639,
+        211.45,
+        0.005,
     ),
     (
         "telescope-test",
         "enhanced",
         "p_tele_b_bar.max",
         449.7223168067503,
-        210.639,
+        211.45,
+        0.005,
     ),
 ];
+
+/// FNV-1a 64 over every number of a summary as its f64 bits (integers as
+/// they are) and every string, each with its path, in the summary's order;
+/// wall time and real-time factor left out.
+fn summary_bits_fnv64(v: &Value) -> String {
+    fn walk(path: &str, v: &Value, out: &mut String) {
+        match v {
+            Value::Number(n) => match n.as_u64().or_else(|| n.as_i64().map(|i| i as u64)) {
+                Some(i) if n.is_u64() || n.is_i64() => out.push_str(&format!("{path}=i{i}\n")),
+                _ => out.push_str(&format!("{path}=f{:016x}\n", n.as_f64().unwrap_or(f64::NAN).to_bits())),
+            },
+            Value::Object(o) => {
+                for (k, x) in o
+                    .iter()
+                    .filter(|(k, _)| *k != "wall_time_s" && *k != "real_time_factor")
+                {
+                    walk(&format!("{path}.{k}"), x, out);
+                }
+            }
+            Value::Array(a) => {
+                for (k, x) in a.iter().enumerate() {
+                    walk(&format!("{path}[{k}]"), x, out);
+                }
+            }
+            other => out.push_str(&format!("{path}={other}\n")),
+        }
+    }
+    let mut text = String::new();
+    walk("summary", v, &mut text);
+    gangway_sim::record::fnv64(&text)
+}
+
+/// The stored exact hashes of a run: (trace, summary bits).
+fn exact_hashes(scenario: &str, preset: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/exact")
+        .join(format!("{scenario}-{preset}.txt"))
+}
 
 /// The key figures of a summary: compensation, residuals, force
 /// extremes, peak speeds and pressures.
@@ -218,24 +274,34 @@ fn check(scenario: &str) {
             controller: Some(preset.into()),
             scene: Default::default(),
             plots: false,
-            exact_trace: false,
+            exact_trace: true,
         };
         let sc = Scenario::load(scenario).expect("built-in loads");
         let summary = run(&sc, &opts, &AtomicBool::new(false)).expect("runs");
         let trace = std::fs::read_to_string(dir.join("trace.csv")).expect("a trace");
         let _ = std::fs::remove_dir_all(&dir);
-        // the trace itself, byte for byte (its FNV-1a 64 at 10 rows a second)
-        assert_eq!(
-            gangway_sim::record::fnv64(&trace),
-            r["trace_fnv64"].as_str().expect("a stored trace hash"),
-            "{scenario} / {preset}: the trace changed"
-        );
         let got = serde_json::to_value(&summary).expect("serialises");
+        // the exact trace and the summary's bits
+        let hashes = format!(
+            "trace {}\nsummary {}\n",
+            gangway_sim::record::fnv64(&trace),
+            summary_bits_fnv64(&got)
+        );
+        let stored = exact_hashes(scenario, preset);
+        if std::env::var_os("GANGWAY_UPDATE_EXACT").is_some() {
+            std::fs::write(&stored, &hashes).expect("writes the hashes");
+        }
+        let want_hashes = std::fs::read_to_string(&stored)
+            .unwrap_or_else(|e| panic!("{}: {e} (GANGWAY_UPDATE_EXACT=1 writes it)", stored.display()));
+        assert_eq!(
+            hashes, want_hashes,
+            "{scenario} / {preset}: the exact trace or the summary's bits changed"
+        );
         let mut diffs = Vec::new();
         diff("summary", &r["summary"], &got, &mut diffs);
         assert!(diffs.is_empty(), "{scenario} / {preset} changed:\n{}", diffs.join("\n"));
         // and within 0.2 % of the earlier build's figures
-        if CONTROLLER_CHANGED.contains(&scenario) {
+        if CLOSED_LOOP.contains(&scenario) {
             continue;
         }
         let old = runs(&baseline, scenario)
@@ -247,27 +313,28 @@ fn check(scenario: &str) {
         assert_eq!(old.len(), new.len());
         for ((k, a), (k_new, b)) in old.iter().zip(&new) {
             assert_eq!(k, k_new, "{scenario} / {preset}: the key figures differ in their names");
-            let corrected = CORRECTED
-                .iter()
-                .find(|c| c.0 == scenario && c.1 == preset && c.2 == k)
-                .map(|c| {
-                    assert_eq!(
-                        *a,
-                        Some(c.3),
-                        "{scenario} / {preset}: {k}'s baseline is not the corrected one"
-                    );
-                    Some(c.4)
-                });
-            let a = &corrected.unwrap_or(*a);
+            let converged = CONVERGED.iter().find(|c| c.0 == scenario && c.1 == preset && c.2 == k);
+            if let Some(c) = converged {
+                assert_eq!(
+                    *a,
+                    Some(c.3),
+                    "{scenario} / {preset}: {k}'s earlier figure is not the one held"
+                );
+            }
+            let (a, tol) = match converged {
+                Some(c) => (Some(c.4), c.5),
+                None => (*a, KEY_REL_TOL),
+            };
             let ok = match (a, b) {
                 (Some(a), Some(b)) => {
-                    (a - b).abs() <= KEY_REL_TOL * a.abs().max(b.abs()) || (a - b).abs() <= KEY_ABS_TOL
+                    (a - b).abs() <= tol * a.abs().max(b.abs()) || (a.abs() < NOISE_FLOOR && b.abs() < NOISE_FLOOR)
                 }
-                (a, b) => a == b,
+                (a, b) => a == *b,
             };
             assert!(
                 ok,
-                "{scenario} / {preset}: {k} moved from {a:?} to {b:?} (more than 0.2 %)"
+                "{scenario} / {preset}: {k} moved from {a:?} to {b:?} (more than {:.2} %)",
+                100.0 * tol
             );
         }
         // the same alarms (the solver's own alarm is new: it reports the steps above)
@@ -337,6 +404,24 @@ fn bumper_unchanged() {
 #[test]
 fn amc_irregular_unchanged() {
     check("amc-irregular");
+}
+
+/// The bits' hash sees one ulp of any figure, and nothing else moves it.
+#[test]
+fn one_ulp_of_a_figure_changes_the_summary_s_bits() {
+    let v: Value = serde_json::json!({"a": 0.1, "b": {"c": 2.0, "n": 3}, "s": "x", "wall_time_s": 1.0});
+    let base = summary_bits_fnv64(&v);
+    assert_eq!(base, summary_bits_fnv64(&v.clone()));
+    let mut w = v.clone();
+    w["a"] = serde_json::json!(f64::from_bits(0.1f64.to_bits() + 1));
+    assert_ne!(base, summary_bits_fnv64(&w));
+    let mut w = v.clone();
+    w["b"]["c"] = serde_json::json!(f64::from_bits(2.0f64.to_bits() - 1));
+    assert_ne!(base, summary_bits_fnv64(&w));
+    // the wall time is not a result
+    let mut w = v.clone();
+    w["wall_time_s"] = serde_json::json!(2.0);
+    assert_eq!(base, summary_bits_fnv64(&w));
 }
 
 /// The comparison itself can fail: a changed figure is reported.

@@ -47,7 +47,8 @@ fn a_remote_still_is_a_local_screenshot_of_the_same_instant() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let a = image::open(&remote).expect("remote").to_rgba8();
     let b = image::open(&local).expect("local").to_rgba8();
-    assert!(images::alike(&a, &b), "{:?}", images::difference(&a, &b));
+    // the same renderer on the same instant's state: the same pixels
+    assert!(a == b, "{:?}", images::difference(&a, &b));
     s.stop();
 }
 

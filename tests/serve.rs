@@ -185,16 +185,25 @@ fn bad_messages_are_refused_one_by_one_and_the_session_goes_on() {
     }
     ws.send(Message::Binary(vec![0u8; 16].into())).unwrap();
     assert_eq!(reply(&mut ws)["type"], "refused");
-    // a flood is held to the rate limit, each message over it refused
+    // a flood is held to the rate limit, each message over it refused: over
+    // the time it actually took, no more get through than a full bucket and
+    // its refill allow (however loaded the machine), and not none
+    let flood = Instant::now();
     for _ in 0..100 {
         send(&mut ws, r#"{"action": "acknowledge"}"#);
     }
     let replies: Vec<Value> = (0..100).map(|_| reply(&mut ws)).collect();
+    let took_s = flood.elapsed().as_secs_f64();
     let limited = replies
         .iter()
         .filter(|r| r["reason"].as_str().is_some_and(|x| x.contains("too many")))
         .count();
-    assert!((40..=80).contains(&limited), "{limited} of 100 limited");
+    let allowed = 100 - limited;
+    let most = gangway_sim::serve::MESSAGE_BURST + gangway_sim::serve::MESSAGES_PER_S as f64 * took_s;
+    assert!(
+        allowed as f64 <= most.floor() && allowed >= 1,
+        "{allowed} of 100 let through in {took_s:.3} s (the bucket allows {most:.1})"
+    );
     // a frame past the limit closes that connection, and only it
     let _ = ws.send(Message::Text("y".repeat(200_000).into()));
     let closed = (0..1000).any(|_| ws.read().is_err());

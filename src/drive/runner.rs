@@ -429,10 +429,10 @@ mod tests {
 
     /// The luff rod side's peak in `amc-irregular`/enhanced is a sharp event
     /// (a counterbalance valve opening): the default tolerances give the
-    /// answer of a solve 100 times tighter, within 0.01 %. The baseline's
+    /// answer of a solve 100 times tighter, within 0.01 %. An earlier build's
     /// 46.578 bar, from a solver that took a step the line search had cut
-    /// short for convergence, is 0.79 % off it (`tests/baseline.rs` holds the
-    /// corrected figure).
+    /// short for convergence, is 0.79 % off it. This test is that figure's
+    /// oracle: the tighter solve.
     #[test]
     fn the_default_solver_gives_the_converged_peak() {
         let default = crate::hydraulics::SolverSettings::default();

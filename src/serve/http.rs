@@ -37,7 +37,7 @@ use tokio::sync::watch;
 pub const FRAME_HZ: f64 = 30.0;
 /// Messages a connection may send per second (sustained), and in a burst.
 pub const MESSAGES_PER_S: u32 = 20;
-const MESSAGE_BURST: f64 = 40.0;
+pub const MESSAGE_BURST: f64 = 40.0;
 /// Connections open at once from one address, and new ones per minute.
 const CONNECTIONS_PER_ADDRESS: usize = 32;
 const NEW_CONNECTIONS_PER_MINUTE: usize = 120;

@@ -17,6 +17,7 @@ pub mod remote;
 pub mod tokens;
 pub mod view;
 
+pub use http::{MESSAGES_PER_S, MESSAGE_BURST};
 pub use tokens::{Role, TokenError, Tokens};
 
 use crate::app::sim_thread::{latest_of, Latest, Published, SimHandle};
