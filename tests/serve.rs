@@ -8,7 +8,7 @@
 mod scratch;
 mod served;
 use serde_json::Value;
-use served::{fault_time_s, next, recording_in, reply, send, token, Served, BIN, PUMP_TRIP};
+use served::{fault_time_s, judge_pace, next, pace, recording_in, reply, send, token, Served, BIN, PUMP_TRIP};
 use std::process::Command;
 use std::time::{Duration, Instant};
 use tungstenite::Message;
@@ -227,41 +227,47 @@ fn bad_messages_are_refused_one_by_one_and_the_session_goes_on() {
     );
 }
 
-/// Twenty viewers for 60 s: the session keeps its pace (drift against wall
-/// time under 1 %) and every viewer gets the stream at its rate.
+/// Twenty viewers: the session keeps its pace, and every viewer gets the
+/// stream at its rate. One measurement on a shared machine cannot judge 1 %,
+/// so windows alone and with the viewers alternate three times, each with
+/// the alone one just before it, and the medians are judged: the pace with
+/// viewers within 1 % of wall time, and within 1 % of the pace alone.
 #[test]
 #[ignore = "a timing test: scripts/test.sh runs it on its own, after the suite"]
 fn twenty_viewers_leave_the_sessions_pace_alone() {
     const VIEWERS: usize = 20;
-    const SECONDS: f64 = 60.0;
-    let s = Served::start("amc", SECONDS + 30.0);
-    let counts: Vec<_> = (0..VIEWERS)
-        .map(|_| {
-            let mut ws = s.ws(token("viewer")).unwrap();
-            std::thread::spawn(move || {
-                next(&mut ws, "hello");
-                let start = Instant::now();
-                let mut frames = 0u32;
-                while start.elapsed().as_secs_f64() < SECONDS {
-                    if let Ok(Message::Text(_)) = ws.read() {
-                        frames += 1;
+    const PAIRS: usize = 3;
+    const WINDOW_S: f64 = 20.0;
+    let s = Served::start("amc", PAIRS as f64 * 2.0 * (WINDOW_S + 5.0) + 30.0);
+    let (mut with, mut ratios, mut slowest) = (Vec::new(), Vec::new(), f64::INFINITY);
+    for _ in 0..PAIRS {
+        let alone = pace(&s, WINDOW_S);
+        let viewers: Vec<_> = (0..VIEWERS)
+            .map(|_| {
+                let mut ws = s.ws(token("viewer")).unwrap();
+                std::thread::spawn(move || {
+                    next(&mut ws, "hello");
+                    let start = Instant::now();
+                    let mut frames = 0u32;
+                    while start.elapsed().as_secs_f64() < WINDOW_S + 2.0 {
+                        if let Ok(Message::Text(_)) = ws.read() {
+                            frames += 1;
+                        }
                     }
-                }
-                frames
+                    frames as f64 / start.elapsed().as_secs_f64()
+                })
             })
-        })
-        .collect();
-    let frames: Vec<u32> = counts.into_iter().map(|h| h.join().unwrap()).collect();
-    let mut instructor = s.ws(token("instructor")).unwrap();
-    next(&mut instructor, "hello");
-    let f = next(&mut instructor, "state");
-    let drift = f["frame"]["drift_pct"].as_f64().unwrap();
-    let slowest = *frames.iter().min().unwrap() as f64 / SECONDS;
-    eprintln!(
-        "{VIEWERS} viewers, {SECONDS} s: drift {drift:.3} %, the slowest viewer got {slowest:.1} frames/s, {} clients listed",
-        f["frame"]["clients"].as_array().unwrap().len()
-    );
-    assert!(drift.abs() < 1.0, "the session drifted {drift:.2} % from wall time");
+            .collect();
+        let served = pace(&s, WINDOW_S);
+        for v in viewers {
+            slowest = slowest.min(v.join().unwrap());
+        }
+        eprintln!("pace alone {alone:.4}, with {VIEWERS} viewers {served:.4}");
+        with.push(served);
+        ratios.push(served / alone);
+    }
+    eprintln!("{VIEWERS} viewers: the slowest got {slowest:.1} frames/s");
+    judge_pace(with, ratios, &format!("{VIEWERS} viewers"));
     assert!(slowest > 0.9 * 30.0, "a viewer got {slowest:.1} frames/s of 30");
     s.stop();
 }

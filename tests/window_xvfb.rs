@@ -509,17 +509,21 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
 }
 
 /// Eight remote windows (viewers, 640 × 360, on the software renderer) on
-/// one served session for 60 s: the session keeps its pace, its drift
-/// against wall time under 1 %.
+/// one served session: the session keeps its pace. One measurement on a
+/// shared machine cannot judge 1 %, so windows of 20 s alone and with the
+/// eight windows open alternate three times, and the medians are judged:
+/// the pace with the windows within 1 % of wall time, and within 1 % of the
+/// pace alone just before.
 #[cfg(feature = "server")]
 #[test]
 #[ignore = "needs Xvfb and xdotool: scripts/test.sh runs it where they are, and fails in CI where they are not"]
 fn eight_remote_windows_leave_the_sessions_pace_within_one_percent() {
     const WINDOWS: usize = 8;
-    const SECONDS: u64 = 60;
+    const PAIRS: usize = 3;
+    const WINDOW_S: f64 = 20.0;
     let _one = one_window();
     assert!(have("Xvfb") && have("xdotool"), "needs Xvfb and xdotool");
-    let served = served::Served::start("amc", SECONDS as f64 + 60.0);
+    let served = served::Served::start("amc", PAIRS as f64 * (2.0 * WINDOW_S + 90.0) + 60.0);
     let xvfb = xvfb();
     let display = xvfb.display.clone();
     let dir = scratch("remote-eight");
@@ -527,47 +531,56 @@ fn eight_remote_windows_leave_the_sessions_pace_within_one_percent() {
     let cameras = [
         "cctv", "overview", "side", "tip", "platform", "console", "operator", "overview",
     ];
-    let mut windows: Vec<Kill> = cameras[..WINDOWS]
-        .iter()
-        .map(|camera| {
-            let child = gangway_on(&display, &dir.join("rt"))
-                .args(["window", "--connect", &served.addr, "--token", served::token("viewer")])
-                .args(["--camera", camera, "--size", "640x360", "--msaa", "1"])
-                .current_dir(&dir)
-                .stdout(Stdio::null())
-                .spawn()
-                .expect("the binary starts");
-            Kill(child)
-        })
-        .collect();
-    let until = Instant::now() + Duration::from_secs(60);
-    loop {
-        let open = xdotool(&display, &["search", "--name", "seat on"]).map_or(0, |w| w.lines().count());
-        if open >= WINDOWS {
-            break;
-        }
-        for w in &mut windows {
+    let (mut with, mut ratios) = (Vec::new(), Vec::new());
+    for _ in 0..PAIRS {
+        let alone = served::pace(&served, WINDOW_S);
+        let mut windows: Vec<Kill> = cameras[..WINDOWS]
+            .iter()
+            .map(|camera| {
+                let child = gangway_on(&display, &dir.join("rt"))
+                    .args(["window", "--connect", &served.addr, "--token", served::token("viewer")])
+                    .args(["--camera", camera, "--size", "640x360", "--msaa", "1"])
+                    .current_dir(&dir)
+                    .stdout(Stdio::null())
+                    .spawn()
+                    .expect("the binary starts");
+                Kill(child)
+            })
+            .collect();
+        let until = Instant::now() + Duration::from_secs(60);
+        loop {
+            let open = xdotool(&display, &["search", "--name", "seat on"]).map_or(0, |w| w.lines().count());
+            if open >= WINDOWS {
+                break;
+            }
+            for w in &mut windows {
+                assert!(
+                    w.0.try_wait().unwrap().is_none(),
+                    "a remote window ended: {}",
+                    stderr_of(&mut w.0)
+                );
+            }
             assert!(
-                w.0.try_wait().unwrap().is_none(),
-                "a remote window ended: {}",
-                stderr_of(&mut w.0)
+                Instant::now() < until,
+                "{open} of {WINDOWS} remote windows opened in 60 s"
             );
+            std::thread::sleep(Duration::from_millis(500));
         }
-        assert!(
-            Instant::now() < until,
-            "{open} of {WINDOWS} remote windows opened in 60 s"
-        );
-        std::thread::sleep(Duration::from_millis(500));
+        let pace = served::pace(&served, WINDOW_S);
+        let mut ws = served.ws(served::token("instructor")).expect("the console");
+        served::next(&mut ws, "hello");
+        let seats = served::next(&mut ws, "state")["frame"]["clients"]
+            .as_array()
+            .map_or(0, |c| c.len());
+        assert!(seats > WINDOWS, "every window holds its seat: {seats} clients");
+        drop(ws);
+        drop(windows);
+        eprintln!("pace alone {alone:.4}, with {WINDOWS} remote windows {pace:.4}");
+        with.push(pace);
+        ratios.push(pace / alone);
+        // the windows gone before the next lone window
+        std::thread::sleep(Duration::from_secs(2));
     }
-    std::thread::sleep(Duration::from_secs(SECONDS));
-    let mut ws = served.ws(served::token("instructor")).expect("the console");
-    served::next(&mut ws, "hello");
-    let f = served::next(&mut ws, "state");
-    let drift = f["frame"]["drift_pct"].as_f64().expect("the drift");
-    let seats = f["frame"]["clients"].as_array().map_or(0, |c| c.len());
-    eprintln!("{WINDOWS} remote windows, {SECONDS} s: the session's drift {drift:.3} %, {seats} clients listed");
-    assert!(seats > WINDOWS, "every window holds its seat: {seats} clients");
-    assert!(drift.abs() < 1.0, "the session drifted {drift:.2} % from wall time");
-    drop(windows);
+    served::judge_pace(with, ratios, &format!("{WINDOWS} remote windows"));
     served.stop();
 }

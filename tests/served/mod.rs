@@ -157,3 +157,41 @@ pub fn fault_time_s(r: &gangway_sim::record::Recording) -> f64 {
         .expect("the fault is recorded");
     fault.step as f64 * r.header.dt_s.unwrap_or(0.002)
 }
+
+/// The session's pace over `window_s` from now: simulated seconds per wall
+/// second, from a fresh instructor's first state frame at each end.
+#[allow(dead_code)] // not every test file that shares this module uses it
+pub fn pace(s: &Served, window_s: f64) -> f64 {
+    let sample = || {
+        let mut ws = s.ws(token("instructor")).unwrap();
+        next(&mut ws, "hello");
+        let t = next(&mut ws, "state")["frame"]["t_s"]
+            .as_f64()
+            .expect("the session's time");
+        (t, Instant::now())
+    };
+    let (t0, w0) = sample();
+    std::thread::sleep(Duration::from_secs_f64(window_s));
+    let (t1, w1) = sample();
+    (t1 - t0) / (w1 - w0).as_secs_f64()
+}
+
+/// Judges alternated pace windows: `with` the load, and each one's ratio
+/// to the lone window before it. The medians must be within 1 % of wall
+/// time and of the pace alone.
+#[allow(dead_code)] // not every test file that shares this module uses it
+pub fn judge_pace(mut with: Vec<f64>, mut ratios: Vec<f64>, load: &str) {
+    with.sort_by(f64::total_cmp);
+    ratios.sort_by(f64::total_cmp);
+    let (pace, ratio) = (with[with.len() / 2], ratios[ratios.len() / 2]);
+    eprintln!("{load}: the median pace {pace:.4}, the median ratio to alone {ratio:.4}");
+    assert!(
+        (pace - 1.0).abs() < 0.01,
+        "with {load} the session ran at {pace:.4} of wall time (the median of {with:.4?})"
+    );
+    assert!(
+        ratio > 0.99,
+        "{load} cost {:.2} % of the pace (the median of {ratios:.4?})",
+        100.0 * (1.0 - ratio)
+    );
+}
