@@ -85,6 +85,8 @@ fn the_report_holds_score_conditions_timeline_notes_and_plots() {
     // three inline SVG plots, the tip excursion in mm among them; nothing external
     assert_eq!(html.matches("<svg").count(), 3);
     assert!(html.contains("tip − target in the world (mm)"));
+    // the states' durations say they are durations
+    assert!(html.contains("<th>safety state</th><th>time in state</th>"));
     assert!(!html.contains("src=\"http") && !html.contains("<script") && !html.contains("<link"));
     // the force is the highest of each 0.1 s: the plot keeps the landing peak
     let peak = data.samples.iter().map(|s| s.force_n).fold(0.0, f64::max);

@@ -74,6 +74,15 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
         frame = next(&mut instructor, "state");
     }
     let sent_at_s = frame["frame"]["t_s"].as_f64().unwrap();
+    // times at the trace's precision: ten significant digits at most, no
+    // float noise from the summed steps (2.999999999999891)
+    let text = frame["frame"]["t_s"].to_string();
+    let digits: String = text
+        .chars()
+        .take_while(|c| *c != 'e')
+        .filter(char::is_ascii_digit)
+        .collect();
+    assert!(digits.trim_start_matches('0').len() <= 10, "t_s {text}");
     assert_eq!(frame["frame"]["light"], "green");
     send(&mut instructor, PUMP_TRIP);
     let wall = Instant::now();

@@ -282,6 +282,17 @@ fn bad_parameters_and_steps_are_errors_that_name_their_cause() {
         "{:?}",
         f.errors()
     );
+    // a step longer than the stated maximum: refused at once, named
+    let started = std::time::Instant::now();
+    assert_eq!(f.step(0.0, 1e9), FMI2_ERROR);
+    assert!(started.elapsed().as_secs_f64() < 5.0, "refused, not run");
+    assert!(
+        f.errors()
+            .iter()
+            .any(|m| m.contains("1000000000") && m.contains("maximum of 3600 s")),
+        "{:?}",
+        f.errors()
+    );
     assert_eq!(f.step(0.5, 0.01), FMI2_ERROR, "not the model's time");
     assert_eq!(f.step(0.0, 0.01), FMI2_OK, "the instance goes on");
     // a parameter cannot change once stepping

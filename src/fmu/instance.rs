@@ -10,6 +10,12 @@ use super::ModelKind;
 use std::path::PathBuf;
 use thiserror::Error;
 
+/// The longest communication step an instance takes, s: an hour of simulated
+/// time, four seconds of wall time at the gangway's 900 times real time. A
+/// master exchanges values far more often, and a longer call could not be
+/// stopped (1e9 s would run for weeks).
+pub const MAX_COMMUNICATION_STEP_S: f64 = 3600.0;
+
 /// A log category of the model description.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
@@ -339,12 +345,19 @@ impl Instance {
         Ok(())
     }
 
-    /// Advances from `t_s` by `h_s` (a whole number of the model's steps).
+    /// Advances from `t_s` by `h_s` (a whole number of the model's steps, at
+    /// most [`MAX_COMMUNICATION_STEP_S`]).
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), FmuError> {
         if self.phase != Phase::Stepping {
             return Err(FmuError::new(
                 "fmi2DoStep is called after initialization, before termination",
             ));
+        }
+        if h_s > MAX_COMMUNICATION_STEP_S {
+            return Err(FmuError::new(format!(
+                "communicationStepSize {h_s} s is over this FMU's maximum of {MAX_COMMUNICATION_STEP_S} s \
+                 (one call runs to its end without returning: take shorter steps)"
+            )));
         }
         let values = self.values.clone();
         let mut said = Vec::new();

@@ -125,7 +125,11 @@ impl Shared {
         let events: Vec<String> = lock(&self.events).iter().cloned().collect();
         let frame = Frame::of(&p, &clients, events);
         lock(&self.history).push(frame.plot_point());
-        let json = |f: &Frame| serde_json::json!({"type": "state", "frame": f}).to_string();
+        // at the trace's precision: ten significant digits
+        let json = |f: &Frame| {
+            let f = crate::output::trace::json::to_value_ten_digits(f).unwrap_or_default();
+            serde_json::json!({"type": "state", "frame": f}).to_string()
+        };
         let mut view_frame = ViewFrame {
             sample: p.status.sample,
             sea: p.vessel.clone().into(),
@@ -329,7 +333,7 @@ fn hello(role: Role, id: u64, history: Vec<PlotPoint>) -> String {
         "type": "hello",
         "role": role,
         "id": id,
-        "history": history,
+        "history": crate::output::trace::json::to_value_ten_digits(&history).unwrap_or_default(),
         "faults": fault_catalogue(),
         "frame_hz": FRAME_HZ,
     })

@@ -202,7 +202,7 @@ pub fn render(d: &ReportData) -> Result<String, PlotError> {
     ] {
         let _ = writeln!(h, "<tr><th>{k}</th><td>{}</td></tr>", esc(&v));
     }
-    h.push_str("</table>\n<table><tr><th>safety state</th><th>time</th></tr>\n");
+    h.push_str("</table>\n<table><tr><th>safety state</th><th>time in state</th></tr>\n");
     for (state, t) in state_times(&d.samples) {
         let _ = writeln!(h, "<tr class=\"state-{state}\"><td>{state}</td><td>{t:.1} s</td></tr>");
     }

@@ -14,6 +14,14 @@ pub fn to_json_pretty<T: Serialize>(value: &T) -> serde_json::Result<String> {
     serde_json::to_string_pretty(&v)
 }
 
+/// `value` as a JSON value with its numbers to ten significant digits (the
+/// console's frames: times read `3`, not `2.999999999999891`).
+pub fn to_value_ten_digits<T: Serialize>(value: &T) -> serde_json::Result<Value> {
+    let mut v = serde_json::to_value(value)?;
+    round_numbers(&mut v);
+    Ok(v)
+}
+
 /// `x` to ten significant digits (as the trace's `{:.9e}` cells).
 pub fn ten_digits(x: f64) -> f64 {
     super::decimal::Sci::new(x).as_str().parse().unwrap_or(x)
