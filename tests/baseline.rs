@@ -143,10 +143,10 @@ const CONVERGED: &[(&str, &str, &str, f64, f64, f64)] = &[
 fn summary_bits_fnv64(v: &Value) -> String {
     fn walk(path: &str, v: &Value, out: &mut String) {
         match v {
-            Value::Number(n) => match n.as_u64().or_else(|| n.as_i64().map(|i| i as u64)) {
-                Some(i) if n.is_u64() || n.is_i64() => out.push_str(&format!("{path}=i{i}\n")),
-                _ => out.push_str(&format!("{path}=f{:016x}\n", n.as_f64().unwrap_or(f64::NAN).to_bits())),
-            },
+            Value::Number(n) if n.is_f64() => {
+                out.push_str(&format!("{path}=f{:016x}\n", n.as_f64().unwrap_or(f64::NAN).to_bits()))
+            }
+            Value::Number(n) => out.push_str(&format!("{path}=i{n}\n")),
             Value::Object(o) => {
                 for (k, x) in o
                     .iter()

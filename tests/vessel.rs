@@ -152,6 +152,20 @@ fn jonswap_sea_has_the_requested_significant_height_and_peak() {
     );
 }
 
+/// The frequency (rad/s, on a 0.05 grid from 0.1 to `end` × 0.05) where
+/// beam seas roll the vessel most.
+fn roll_peak_rad_s(rao: &RaoTable, end: usize) -> f64 {
+    let beam: Vec<f64> = (2..end).map(|i| rao.at(i as f64 * 0.05, 90.0)[3].norm()).collect();
+    let i_peak = beam.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    (i_peak + 2) as f64 * 0.05
+}
+
+/// Waves towards starboard give the opposite sway and roll, the same heave.
+fn assert_mirrored(rao: &RaoTable) {
+    let (p, s) = (rao.at(0.7, 60.0), rao.at(0.7, 300.0));
+    assert!((p[1] + s[1]).norm() < 1e-12 && (p[3] + s[3]).norm() < 1e-12 && (p[2] - s[2]).norm() < 1e-12);
+}
+
 #[test]
 fn rao_table_has_the_physical_limits() {
     let rao = RaoTable::builtin();
@@ -159,16 +173,12 @@ fn rao_table_has_the_physical_limits() {
     let head = rao.at(0.1, 180.0);
     assert!((head[2].norm() - 1.0).abs() < 0.02 && (head[0].norm() - 1.0).abs() < 0.02 && head[1].norm() < 1e-9);
     // beam seas: no surge or pitch, roll peaks near its natural period (10 s)
-    let beam: Vec<f64> = (2..60).map(|i| rao.at(i as f64 * 0.05, 90.0)[3].norm()).collect();
-    let i_peak = beam.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
-    let w_peak = (i_peak + 2) as f64 * 0.05;
+    let w_peak = roll_peak_rad_s(&rao, 60);
     assert!((w_peak - 2.0 * PI / 10.0).abs() < 0.08, "roll peak at {w_peak} rad/s");
     assert!(rao.at(0.6, 90.0)[0].norm() < 1e-9 && rao.at(0.6, 90.0)[4].norm() < 1e-9);
     // short waves: the hull averages them out
     assert!(rao.at(3.0, 180.0)[2].norm() < 0.05);
-    // mirror: waves towards starboard give the opposite sway and roll
-    let (p, s) = (rao.at(0.7, 60.0), rao.at(0.7, 300.0));
-    assert!((p[1] + s[1]).norm() < 1e-12 && (p[3] + s[3]).norm() < 1e-12 && (p[2] - s[2]).norm() < 1e-12);
+    assert_mirrored(&rao);
 }
 
 #[test]
@@ -181,16 +191,12 @@ fn the_sov_s_bem_table_has_the_physical_limits() {
     assert!((head[2].norm() - 1.0).abs() < 0.02 && (head[0].norm() - 1.0).abs() < 0.02 && head[1].norm() < 1e-3);
     // beam seas: roll peaks at its natural period (11.74 s with the added
     // viscous damping); surge small beside sway
-    let beam: Vec<f64> = (2..41).map(|i| rao.at(i as f64 * 0.05, 90.0)[3].norm()).collect();
-    let i_peak = beam.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
-    let w_peak = (i_peak + 2) as f64 * 0.05;
+    let w_peak = roll_peak_rad_s(&rao, 41);
     assert!((w_peak - 2.0 * PI / 11.74).abs() < 0.03, "roll peak at {w_peak} rad/s");
     assert!(rao.at(0.6, 90.0)[0].norm() < 0.1 * rao.at(0.6, 90.0)[1].norm());
     // short waves: the hull averages them out
     assert!(rao.at(2.0, 180.0)[2].norm() < 0.05);
-    // mirror: waves towards starboard give the opposite sway and roll
-    let (p, s) = (rao.at(0.7, 60.0), rao.at(0.7, 300.0));
-    assert!((p[1] + s[1]).norm() < 1e-12 && (p[3] + s[3]).norm() < 1e-12 && (p[2] - s[2]).norm() < 1e-12);
+    assert_mirrored(&rao);
 }
 
 #[test]

@@ -92,6 +92,12 @@ fn the_built_in_sov_is_named_by_its_format_alone() {
         e.contains("vessel.rao.format") && e.contains("takes no file, pedestal_m"),
         "{e}"
     );
+    c.rao = Some(RaoFileConfig {
+        ulen_m: Some(76.0),
+        ..RaoFileConfig::sov()
+    });
+    let e = IrregularSea::from_config(&c).err().unwrap().to_string();
+    assert!(e.contains("vessel.rao.format") && e.contains("ulen_m"), "{e}");
 }
 
 fn sea_on(table: &RaoTable) -> IrregularSea {
@@ -331,6 +337,9 @@ fn a_sea_the_file_does_not_hold_is_refused_and_says_why() {
         c
     };
     assert!(IrregularSea::from_config(&config(180.0, 8.0)).is_ok());
+    // the default sea's table serves every sea the limits allow, as it always
+    // has: Tp 2 s peaks above its 3 rad/s and takes its end values
+    assert!(IrregularSea::from_config(&IrregularConfig::new(1.0, 2.0)).is_ok());
     let e = IrregularSea::from_config(&config(30.0, 8.0)).err().unwrap().to_string();
     assert!(
         e.contains("heading 30 deg lies outside the table's headings 90 to 180 deg: refused"),

@@ -442,9 +442,7 @@ impl Scenario {
         let mut s = Self::from_toml(&text, &file)?;
         // a vessel's RAO file is named from the scenario's folder
         if let VesselConfig::Irregular(IrregularConfig { rao: Some(rao), .. }) = &mut s.vessel {
-            if let Some(file) = rao.file.as_mut().filter(|f| f.is_relative()) {
-                *file = path.parent().unwrap_or(Path::new(".")).join(&*file);
-            }
+            rao.resolve_from(path.parent().unwrap_or(Path::new(".")));
         }
         if s.name.is_empty() {
             s.name = path

@@ -120,13 +120,8 @@ impl SweepSpec {
         let text = read_text(path, "sweep file")?;
         let mut spec = Self::from_toml(&text, name_or_path)?;
         // a vessel's RAO file is named from the sweep file's folder
-        if let Some(file) = spec
-            .vessel
-            .as_mut()
-            .and_then(|v| v.file.as_mut())
-            .filter(|f| f.is_relative())
-        {
-            *file = path.parent().unwrap_or(std::path::Path::new(".")).join(&*file);
+        if let Some(vessel) = spec.vessel.as_mut() {
+            vessel.resolve_from(path.parent().unwrap_or(std::path::Path::new(".")));
         }
         Ok((spec, text))
     }

@@ -122,6 +122,21 @@ struct Component {
     response: [(f64, f64); 6],
 }
 
+impl Component {
+    /// A wave of `amplitude_m` at `omega` (deep water), and the vessel's
+    /// response to it at `heading_deg` through `rao`.
+    fn new(omega: f64, amplitude_m: f64, phase_rad: f64, rao: &RaoTable, heading_deg: f64) -> Self {
+        let h = rao.at(omega, heading_deg);
+        Component {
+            omega,
+            wavenumber: omega * omega / STANDARD_GRAVITY_M_S2,
+            amplitude_m,
+            phase_rad,
+            response: std::array::from_fn(|j| (h[j].re, h[j].im)),
+        }
+    }
+}
+
 /// Wave components side by side, [`LANES`] at a time, for the vessel state:
 /// the sum over components then runs on several lanes at once (the padding
 /// components have zero amplitude).
@@ -239,14 +254,8 @@ impl IrregularSea {
             .map(|i| {
                 let omega = w_lo + dw * (i as f64 + uniform());
                 let phase_rad = TAU * uniform();
-                let h = rao.at(omega, config.heading_deg);
-                Component {
-                    omega,
-                    wavenumber: omega * omega / STANDARD_GRAVITY_M_S2,
-                    amplitude_m: (2.0 * spectrum.density(omega) * dw).sqrt(),
-                    phase_rad,
-                    response: std::array::from_fn(|j| (h[j].re, h[j].im)),
-                }
+                let amplitude_m = (2.0 * spectrum.density(omega) * dw).sqrt();
+                Component::new(omega, amplitude_m, phase_rad, rao, config.heading_deg)
             })
             .collect();
         // Scale to the exact Hs: m0 = Σ a²/2.
@@ -255,25 +264,35 @@ impl IrregularSea {
             let scale = config.hs_m / (4.0 * m0.sqrt());
             components.iter_mut().for_each(|c| c.amplitude_m *= scale);
         }
+        Ok(Self::of(components, config.heading_deg))
+    }
+
+    /// The sea of these components along `heading_deg`.
+    fn of(components: Vec<Component>, heading_deg: f64) -> Self {
         let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
-        Ok(Self {
+        Self {
             knots: super::knots::Knots::for_max_frequency(omega_max),
             lanes: Lanes::pack(&components),
             components,
-            heading_rad: config.heading_deg.to_radians(),
+            heading_rad: heading_deg.to_radians(),
             config: None,
-        })
+        }
     }
 
-    /// The sea of `config` on its vessel (the built-in one, or its RAO
-    /// file's), which knows its config. Refused where the table does not hold
-    /// the sea's peak period or heading.
+    /// The sea of `config` on its vessel (the default sea's table, or the
+    /// vessel `[vessel.rao]` names), which knows its config. A named vessel's
+    /// table is refused where it does not hold the sea's peak period or
+    /// heading; the default table serves every sea the limits allow, its
+    /// end values beyond its frequencies, as it always has.
     pub fn from_config(config: &IrregularConfig) -> Result<Self, RaoError> {
         let table = match &config.rao {
             None => RaoTable::builtin(),
-            Some(file) => file.load()?,
+            Some(file) => {
+                let table = file.load()?;
+                table.check_covers(TAU / config.tp_s, config.heading_deg)?;
+                table
+            }
         };
-        table.check_covers(TAU / config.tp_s, config.heading_deg)?;
         let mut sea = Self::new(config, &table)?;
         sea.config = Some(config.clone());
         Ok(sea)
@@ -282,21 +301,8 @@ impl IrregularSea {
     /// One regular wave, a cos(ωt) at the world origin (the pedestal at
     /// rest), travelling along `heading_deg`, and the vessel's response to it.
     pub fn regular_wave(amplitude_m: f64, omega_rad_s: f64, heading_deg: f64, rao: &RaoTable) -> Self {
-        let h = rao.at(omega_rad_s, heading_deg);
-        let components = vec![Component {
-            omega: omega_rad_s,
-            wavenumber: omega_rad_s * omega_rad_s / STANDARD_GRAVITY_M_S2,
-            amplitude_m,
-            phase_rad: 0.0,
-            response: std::array::from_fn(|j| (h[j].re, h[j].im)),
-        }];
-        Self {
-            knots: super::knots::Knots::for_max_frequency(omega_rad_s),
-            lanes: Lanes::pack(&components),
-            components,
-            heading_rad: heading_deg.to_radians(),
-            config: None,
-        }
+        let wave = Component::new(omega_rad_s, amplitude_m, 0.0, rao, heading_deg);
+        Self::of(vec![wave], heading_deg)
     }
 
     /// Significant wave height of the discrete spectrum, 4 √m0, m.

@@ -75,7 +75,8 @@ pub struct RaoTable {
     /// The file it was read from, for errors.
     file: String,
     /// Whether headings past 180° may take the mirror image of a table of
-    /// 0 to 180°: the points it refers to lie on the centreline.
+    /// 0 to 180°: the points it refers to (and, once moved, the pedestal) lie
+    /// on the centreline.
     mirror_ok: bool,
 }
 
@@ -178,7 +179,7 @@ impl RaoTable {
             values,
             frame,
             file: file.into(),
-            mirror_ok: true,
+            mirror_ok: on_centreline(frame),
         })
     }
 
@@ -215,7 +216,7 @@ impl RaoTable {
             values,
             frame,
             file: file.into(),
-            mirror_ok: true,
+            mirror_ok: on_centreline(frame),
         })
     }
 
@@ -273,7 +274,7 @@ impl RaoTable {
         RaoTable {
             values,
             frame: None,
-            mirror_ok: self.mirror_ok && pedestal_m[1] == 0.0 && r[1] == 0.0 && frame.phase_origin_m[1] == 0.0,
+            mirror_ok: self.mirror_ok && pedestal_m[1] == 0.0,
             ..self.clone()
         }
     }
@@ -314,11 +315,7 @@ impl RaoTable {
             return Some((h, false));
         }
         let m = 360.0 - h;
-        let symmetric = self.mirror_ok
-            && self
-                .frame
-                .is_none_or(|f| f.reference_point_m[1] == 0.0 && f.phase_origin_m[1] == 0.0);
-        (h0 == 0.0 && h1 == 180.0 && symmetric && (h0..=h1).contains(&m)).then_some((m, true))
+        (h0 == 0.0 && h1 == 180.0 && self.mirror_ok && (h0..=h1).contains(&m)).then_some((m, true))
     }
 
     /// Complex RAOs of the six DOFs at frequency `omega_rad_s` and heading
@@ -344,6 +341,12 @@ impl RaoTable {
             }
         })
     }
+}
+
+/// Whether the points a table refers to lie on the centreline (a table
+/// without them is at the pedestal, on it).
+fn on_centreline(frame: Option<RaoFrame>) -> bool {
+    frame.is_none_or(|f| f.reference_point_m[1] == 0.0 && f.phase_origin_m[1] == 0.0)
 }
 
 /// The DOFs' names, in order.

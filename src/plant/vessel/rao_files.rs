@@ -22,7 +22,7 @@ use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The formats a vessel's RAO file may be in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -64,7 +64,6 @@ pub struct RaoFileConfig {
 }
 
 impl RaoFileConfig {
-    /// Reads the file and gives its RAOs about the pedestal.
     /// The built-in SOV.
     pub fn sov() -> Self {
         RaoFileConfig {
@@ -77,6 +76,15 @@ impl RaoFileConfig {
         }
     }
 
+    /// Names a relative file from `folder` (the scenario's or the sweep
+    /// file's).
+    pub fn resolve_from(&mut self, folder: &Path) {
+        if let Some(file) = self.file.as_mut().filter(|f| f.is_relative()) {
+            *file = folder.join(&*file);
+        }
+    }
+
+    /// Reads the file and gives its RAOs about the pedestal.
     pub fn load(&self) -> Result<RaoTable, RaoError> {
         let bad = |key: &str, reason: &str| RaoError::Shape {
             file: "the scenario".into(),
@@ -84,10 +92,16 @@ impl RaoFileConfig {
             reason: reason.into(),
         };
         if self.format == RaoFormat::Sov {
-            if self.file.is_some() || self.pedestal_m.is_some() || self.reference_point_m.is_some() {
+            let others = self.file.is_some()
+                || self.pedestal_m.is_some()
+                || self.reference_point_m.is_some()
+                || self.phase_origin_m.is_some()
+                || self.ulen_m.is_some();
+            if others {
                 return Err(bad(
                     "format",
-                    "\"sov\" is the built-in vessel: it takes no file, pedestal_m or reference_point_m",
+                    "\"sov\" is the built-in vessel: it takes no file, pedestal_m, reference_point_m, \
+                     phase_origin_m or ulen_m",
                 ));
             }
             return Ok(RaoTable::sov());
@@ -121,7 +135,7 @@ impl RaoFileConfig {
             return Err(bad("pedestal_m", "has a value that is not finite"));
         }
         let frame = match (self.format, self.reference_point_m) {
-            (RaoFormat::Sov, _) => return Ok(RaoTable::sov()),
+            (RaoFormat::Sov, _) => None,
             (RaoFormat::Table, Some(_)) => {
                 return Err(bad("reference_point_m", "a table names its own reference point"));
             }
