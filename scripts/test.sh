@@ -50,6 +50,9 @@ best_effort "window tests" "Xvfb xdotool import" xvfb xdotool imagemagick
 # The debrief report and the instructor console are opened in a real headless
 # browser (tests/report.rs, tests/console_browser.rs).
 best_effort "report browser test" "chromium" chromium
+# The video tests (tests/video.rs) open the MP4 that ffmpeg writes, and the
+# built-in animated PNG, with ffprobe: a decoder this project does not write with.
+best_effort "video tests" "ffmpeg ffprobe" ffmpeg
 # The FMU tests (tests/fmu.rs) load the FMI library into FMPy and OSP's
 # libcosim (libcosimpy), both from the Python package index, in a venv.
 cargo build --locked -p gangway-fmu
@@ -102,6 +105,7 @@ if [ "$#" = 0 ]; then
     tool_tests "window tests" "Xvfb xdotool import" --test window_xvfb
     tool_tests "report browser test" "chromium" --test report
     tool_tests "console browser test" "chromium" --test console_browser
+    tool_tests "video tests (ffmpeg, ffprobe)" "ffmpeg ffprobe" --test video
     # a virtual joystick made with uinput: only where the kernel offers it
     # (reported skipped elsewhere, CI included: a CI machine may have none)
     if [ -w /dev/uinput ]; then

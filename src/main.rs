@@ -34,6 +34,9 @@ mod fmu;
 mod headless;
 #[path = "cli/modes.rs"]
 mod modes;
+#[path = "cli/pictures.rs"]
+#[cfg(feature = "gui")]
+mod pictures;
 #[path = "cli/serve.rs"]
 #[cfg(feature = "server")]
 mod serve;
@@ -95,7 +98,9 @@ fn run(mut cli: Cli) -> Result<()> {
         Command::Modes(a) => modes::run(&cli, a),
         Command::Fmu(a) => fmu::run(&cli, a),
         #[cfg(feature = "gui")]
-        Command::Screenshot(a) => screenshot(&cli, a),
+        Command::Screenshot(a) => pictures::screenshot(&cli, a),
+        #[cfg(feature = "gui")]
+        Command::Video(a) => pictures::video(&cli, a),
         #[cfg(feature = "gui")]
         Command::Window(a) => window(&cli, a),
         #[cfg(feature = "gui")]
@@ -219,18 +224,7 @@ fn window_size(s: &str) -> Result<(u32, u32)> {
 
 #[cfg(feature = "gui")]
 fn parse_size(s: &str) -> Result<(u32, u32)> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .with_context(|| format!("--size {s}: write it as WIDTHxHEIGHT, e.g. 1280x720"))?;
-    let w: u32 = w
-        .trim()
-        .parse()
-        .with_context(|| format!("--size {s}: width '{w}' is not a whole number"))?;
-    let h: u32 = h
-        .trim()
-        .parse()
-        .with_context(|| format!("--size {s}: height '{h}' is not a whole number"))?;
-    Ok((w, h))
+    gangway_sim::gui::shots::suite::parse_size(s).map_err(|r| anyhow::anyhow!("--size {r}"))
 }
 
 #[cfg(feature = "gui")]
@@ -269,70 +263,6 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
         "{} meshes, {triangles} triangles, from {urdf} into {}",
         meshes.len(),
         dir.join("meshes").display()
-    );
-    Ok(())
-}
-
-#[cfg(feature = "gui")]
-fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
-    let opts = gangway_sim::screenshot::ShotOptions {
-        time_s: a.time,
-        camera: camera_preset(&a.camera)?,
-        size: parse_size(&a.size)?,
-        ui: !a.no_ui,
-        controller: a.controller.clone(),
-        msaa: a.msaa,
-        scene: source(cli),
-        conditions: a.view.conditions()?,
-        cctv_inset: !a.no_cctv,
-    };
-    #[cfg(feature = "server")]
-    if let Some(addr) = &a.connect {
-        // a viewer's seat: the 3-D view of the live session's latest frame
-        use gangway_sim::serve::{remote::RemoteView, view::Seat};
-        let token = a.token.as_deref().context("--connect needs --token")?;
-        let opts = gangway_sim::screenshot::ShotOptions { ui: false, ..opts };
-        let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
-        let frame = view.next_frame()?;
-        view.close();
-        let shot = gangway_sim::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
-        // the instant with every digit: `screenshot SCENARIO --time T` draws it again
-        return save_shot(
-            a,
-            &opts,
-            &shot,
-            &format!("the session at {addr} at t = {:?} s", frame.sample.t_s),
-        );
-    }
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
-    save_shot(
-        a,
-        &opts,
-        &shot,
-        &format!("{} at t = {:.2} s", scenario.name, shot.sample.t_s),
-    )
-}
-
-/// Writes the still and says what it shows.
-#[cfg(feature = "gui")]
-fn save_shot(
-    a: &ScreenshotArgs,
-    opts: &gangway_sim::screenshot::ShotOptions,
-    shot: &gangway_sim::screenshot::Shot,
-    what: &str,
-) -> Result<()> {
-    shot.image
-        .save(&a.out)
-        .with_context(|| format!("{}: cannot write the PNG", a.out.display()))?;
-    outln!(
-        "{}: {what}, camera {}, {}x{} in {:.0} ms on {}",
-        a.out.display(),
-        a.camera,
-        opts.size.0,
-        opts.size.1,
-        shot.render_s * 1e3,
-        shot.adapter
     );
     Ok(())
 }

@@ -58,9 +58,14 @@ pub(crate) enum Command {
     /// Write an FMI 2.0 co-simulation FMU of the gangway (or of the vessel's
     /// motion) for the Open Simulation Platform, FMPy or any FMI 2.0 tool
     Fmu(crate::fmu::FmuArgs),
-    /// Run a scenario headless to a time and render that instant to a PNG (no window)
+    /// Run a scenario headless to a time and render that instant to a PNG (no
+    /// window); `--compare GOLDEN` judges it, `--suite FILE` runs many
     #[cfg(feature = "gui")]
     Screenshot(ScreenshotArgs),
+    /// Render a run offscreen, frame by frame at a fixed rate, into a video
+    /// (MP4 through ffmpeg where found, else animated PNG)
+    #[cfg(feature = "gui")]
+    Video(VideoArgs),
     /// Open the interactive 3-D window (the default command)
     #[cfg(feature = "gui")]
     Window(WindowArgs),
@@ -190,8 +195,96 @@ pub(crate) struct ScreenshotArgs {
     #[cfg(feature = "server")]
     #[arg(long)]
     pub(crate) token: Option<String>,
+    /// Compare the render with this golden PNG: print the figures judged,
+    /// write OUT's diff image beside it (NAME.diff.png), and exit 0 when
+    /// within the tolerance, 1 when not
+    #[arg(long, value_name = "GOLDEN.png")]
+    pub(crate) compare: Option<PathBuf>,
+    /// With --compare or --suite: write the golden from the render instead
+    #[arg(long)]
+    pub(crate) update: bool,
+    /// Render and compare every shot of a suite file (TOML) in one process;
+    /// exit 0 when all pass, 1 when not
+    #[arg(long, value_name = "FILE.toml", conflicts_with = "compare")]
+    pub(crate) suite: Option<PathBuf>,
+    /// With --suite: the JUnit XML report (default: OUT_DIR/junit.xml)
+    #[arg(long, value_name = "FILE.xml", requires = "suite")]
+    pub(crate) junit: Option<PathBuf>,
+    /// With --suite: the folder of the renders, the diffs and report.html
+    #[arg(long, default_value = "out/screenshots")]
+    pub(crate) out_dir: PathBuf,
+    #[command(flatten)]
+    pub(crate) tolerance: ToleranceArgs,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
+}
+
+/// How far a render may differ from its golden (`--compare`; a suite file
+/// sets its own).
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct ToleranceArgs {
+    /// A pixel differs when a colour channel differs by more than this many
+    /// levels of 255 (default 48)
+    #[arg(long, conflicts_with = "suite")]
+    pub(crate) threshold: Option<u8>,
+    /// The largest share of differing pixels that passes, 0 to 1 (default 0.005)
+    #[arg(long, conflicts_with = "suite")]
+    pub(crate) max_share: Option<f64>,
+    /// The largest mean channel difference that passes, levels (default 1.5)
+    #[arg(long, conflicts_with = "suite")]
+    pub(crate) max_mean: Option<f64>,
+}
+
+/// How a video is rendered (`video`, and `compare --video`).
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct VideoFlags {
+    /// Frames per second of simulated time
+    #[arg(long, default_value_t = 25)]
+    pub(crate) fps: u32,
+    /// Simulated time of the first frame, s
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) from: f64,
+    /// Simulated time of the last frame, s (default: the run's end)
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) to: Option<f64>,
+    /// Camera preset: overview, operator, side, tip, platform, console, cctv
+    #[arg(long, default_value = "overview")]
+    pub(crate) camera: String,
+    /// Frame size, WIDTHxHEIGHT pixels (side by side, each run gets an equal share of the width)
+    #[arg(long, default_value = "1280x720")]
+    pub(crate) size: String,
+    /// Leave the caption (time, mode, sea state, excursion) out
+    #[arg(long)]
+    pub(crate) no_overlay: bool,
+    /// Samples per pixel of the 3-D view: 4 (MSAA) or 1
+    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
+    pub(crate) msaa: u32,
+    /// auto (MP4 through ffmpeg where found, else animated PNG), ffmpeg, or builtin (animated PNG)
+    #[arg(long, default_value = "auto")]
+    pub(crate) encoder: String,
+    /// Write a trace row (every digit) per frame to this CSV, each run in turn
+    #[arg(long, value_name = "FILE.csv")]
+    pub(crate) trace: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) view: ViewArgs,
+}
+
+#[cfg(feature = "gui")]
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct VideoArgs {
+    /// A built-in scenario or a path to a TOML file (default: demo, the default scene)
+    #[arg(default_value = "demo")]
+    pub(crate) scenario: String,
+    /// The video: .mp4 (H.264, through ffmpeg) or .apng (animated PNG, built in)
+    #[arg(long, default_value = "video.mp4")]
+    pub(crate) out: PathBuf,
+    /// Controller preset (reference, enhanced), overriding the scenario's
+    #[arg(long)]
+    pub(crate) controller: Option<String>,
+    #[command(flatten)]
+    pub(crate) video: VideoFlags,
 }
 
 #[cfg(feature = "gui")]
@@ -286,6 +379,14 @@ pub(crate) struct CompareArgs {
     /// Presets to compare, comma-separated
     #[arg(long, value_delimiter = ',', default_value = "reference,enhanced")]
     pub(crate) presets: Vec<String>,
+    /// Also render the presets side by side, each with its caption, into this
+    /// video (.mp4 or .apng; see `video` for the other options)
+    #[cfg(feature = "gui")]
+    #[arg(long, value_name = "FILE")]
+    pub(crate) video: Option<PathBuf>,
+    #[cfg(feature = "gui")]
+    #[command(flatten)]
+    pub(crate) video_flags: VideoFlags,
 }
 
 #[derive(clap::Args, Debug, Clone)]

@@ -25,12 +25,18 @@ fn headless_setup(
     Ok((scenario, interrupt_flag()))
 }
 
-/// A flag that Ctrl-C or SIGTERM sets: the command then stops cleanly.
-fn interrupt_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
-    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = interrupt.clone();
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
-    interrupt
+/// The flag that Ctrl-C or SIGTERM sets: the command then stops cleanly. One
+/// flag for the process (the handler can be set only once), however many
+/// parts of a command ask for it.
+pub(crate) fn interrupt_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    static FLAG: std::sync::OnceLock<std::sync::Arc<std::sync::atomic::AtomicBool>> = std::sync::OnceLock::new();
+    FLAG.get_or_init(|| {
+        let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = interrupt.clone();
+        let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+        interrupt
+    })
+    .clone()
 }
 
 pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
@@ -141,6 +147,10 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         );
     }
     outln!("plot: {}", out.join("compare.png").display());
+    #[cfg(feature = "gui")]
+    if let Some(video) = &a.video {
+        super::pictures::compare_video(cli, a, video)?;
+    }
     Ok(())
 }
 

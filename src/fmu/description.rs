@@ -5,6 +5,7 @@
 use super::instance::Category;
 use super::variables::{Causality, Start, Type, Variable};
 use super::ModelKind;
+use crate::output::xml::escape_attribute;
 use std::fmt::Write;
 
 /// A unit's SI base-unit exponents (kg, m, s, rad) and factor.
@@ -140,23 +141,6 @@ const UNITS: [UnitDef; 15] = [
     },
 ];
 
-/// The XML text of `s`, escaped for an attribute.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c if (c as u32) < 0x20 => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 fn description_of(kind: ModelKind) -> &'static str {
     match kind {
         ModelKind::Gangway => {
@@ -179,7 +163,7 @@ fn element(v: &Variable) -> String {
     }
     if let Some(u) = v.unit {
         if v.ty == Type::Real {
-            let _ = write!(a, " unit=\"{}\"", escape(u));
+            let _ = write!(a, " unit=\"{}\"", escape_attribute(u));
         }
     }
     if matches!(v.ty, Type::Real | Type::Integer) {
@@ -203,7 +187,7 @@ fn element(v: &Variable) -> String {
             let _ = write!(a, " start=\"{x}\"");
         }
         Some(Start::String(x)) => {
-            let _ = write!(a, " start=\"{}\"", escape(x));
+            let _ = write!(a, " start=\"{}\"", escape_attribute(x));
         }
         None => {}
     }
@@ -229,7 +213,7 @@ pub fn model_description(kind: ModelKind) -> String {
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" generationTool="gangway-sim {ver}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         id = kind.identifier(),
         guid = kind.guid(),
-        desc = escape(description_of(kind)),
+        desc = escape_attribute(description_of(kind)),
         ver = env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(
@@ -253,7 +237,11 @@ pub fn model_description(kind: ModelKind) -> String {
         if u.factor != 1.0 {
             let _ = write!(b, " factor=\"{}\"", real(u.factor));
         }
-        let _ = writeln!(x, "    <Unit name=\"{}\"><BaseUnit{b}/></Unit>", escape(u.name));
+        let _ = writeln!(
+            x,
+            "    <Unit name=\"{}\"><BaseUnit{b}/></Unit>",
+            escape_attribute(u.name)
+        );
     }
     x.push_str("  </UnitDefinitions>\n");
     x.push_str("  <LogCategories>\n");
@@ -262,7 +250,7 @@ pub fn model_description(kind: ModelKind) -> String {
             x,
             "    <Category name=\"{}\" description=\"{}\"/>",
             c.name(),
-            escape(c.description())
+            escape_attribute(c.description())
         );
     }
     x.push_str("  </LogCategories>\n");
@@ -273,11 +261,11 @@ pub fn model_description(kind: ModelKind) -> String {
             x,
             "    <!-- index {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"{}\" variability=\"{}\" description=\"{}\">",
             k + 1,
-            escape(&v.name),
+            escape_attribute(&v.name),
             v.vr,
             v.causality.name(),
             v.variability(),
-            escape(&v.described())
+            escape_attribute(&v.described())
         );
         let _ = writeln!(x, "      {}", element(v));
         x.push_str("    </ScalarVariable>\n");
@@ -330,6 +318,6 @@ mod tests {
 
     #[test]
     fn text_is_escaped() {
-        assert_eq!(escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+        assert_eq!(escape_attribute("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
     }
 }

@@ -1,5 +1,6 @@
 //! The graphical front end (feature `gui`): the window and its simulation
-//! thread, the renderer, the egui panels, and offscreen screenshots. It
+//! thread, the renderer, the egui panels, offscreen screenshots and their
+//! comparison with goldens, and videos of runs. It
 //! depends on the core; nothing in the core depends on it.
 
 pub mod app;
@@ -7,4 +8,6 @@ pub mod app;
 pub mod joystick;
 pub mod render;
 pub mod screenshot;
+pub mod shots;
 pub mod ui;
+pub mod video;

@@ -2,6 +2,8 @@
 //! report, and the comparison of two runs.
 
 pub mod compare;
+pub mod image_diff;
 pub(crate) mod plot;
 pub mod report;
 pub mod trace;
+pub mod xml;

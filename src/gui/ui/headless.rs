@@ -27,15 +27,7 @@ pub fn paint(
     let mut textures = egui::TexturesDelta::default();
     let mut last = None;
     for _ in 0..3 {
-        let input = egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(size.0 as f32, size.1 as f32) / pixels_per_point,
-            )),
-            time: Some(0.0),
-            ..Default::default()
-        };
-        let mut out = ctx.run_ui(input, |ui| {
+        let mut out = ctx.run_ui(raw_input(size, pixels_per_point), |ui| {
             draw(ui, state, status, history);
         });
         textures.append(std::mem::take(&mut out.textures_delta));
@@ -49,6 +41,18 @@ pub fn paint(
         pixels_per_point,
         viewport: central_viewport(state, size, pixels_per_point),
         backdrop: super::backdrop(&ctx),
+    }
+}
+
+/// The input of one pass: a `size` (pixels) screen at time 0, nothing pressed.
+pub fn raw_input(size: (u32, u32), pixels_per_point: f32) -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(size.0 as f32, size.1 as f32) / pixels_per_point,
+        )),
+        time: Some(0.0),
+        ..Default::default()
     }
 }
 

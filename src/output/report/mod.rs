@@ -6,7 +6,7 @@
 //! questions (how far the tip strayed from its target, in mm; the contact
 //! force against its band; the stroke used; the valves).
 
-mod html;
+pub(crate) mod html;
 
 use crate::exercise::{score::ScoreReport, Exercise, Scorer};
 use crate::record::{Recording, ReplayError, Replayed};
