@@ -52,12 +52,20 @@ fn builtin(name: &str) -> Scenario {
 // ---------------------------------------------------------------------------
 // Goldens
 
-use images::{difference, MEAN_TOL, OUTLIER_FRACTION};
+use images::{difference, panel_outliers, MEAN_TOL, OUTLIER_FRACTION, PANEL_LEVEL, PANEL_MAX_PIXELS};
 
-fn compare_golden(name: &str, img: &RgbaImage) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+fn golden_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/golden")
-        .join(format!("{name}.png"));
+        .join(format!("{name}.png"))
+}
+
+/// Compares a shot with its golden: the whole image at the default
+/// tolerance, and, where the shot has panels, the panels' region at
+/// [`PANEL_MAX_PIXELS`].
+fn compare_golden(name: &str, s: &Shot) {
+    let img = &s.image;
+    let path = golden_path(name);
     if std::env::var_os("GANGWAY_UPDATE_GOLDENS").is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         img.save(&path).unwrap();
@@ -69,22 +77,26 @@ fn compare_golden(name: &str, img: &RgbaImage) {
         .to_rgba8();
     assert_eq!(golden.dimensions(), img.dimensions(), "{name}: size");
     let (mean, frac) = difference(&golden, img);
-    if mean > MEAN_TOL || frac > OUTLIER_FRACTION {
+    let panels = panel_outliers(&golden, img, s.viewport_px);
+    if mean > MEAN_TOL || frac > OUTLIER_FRACTION || panels > PANEL_MAX_PIXELS {
         let out = std::env::temp_dir().join(format!("gangway-{name}-actual.png"));
         let _ = img.save(&out);
         panic!(
-            "{name}: differs from its golden (mean {mean:.2}/255, {:.2} % outliers); the image is in {}",
+            "{name}: differs from its golden (mean {mean:.3}/255, {:.3} % outliers, {panels} pixels of the panels off by over {PANEL_LEVEL}); the image is in {}",
             100.0 * frac,
             out.display()
         );
     }
-    println!("{name}: mean difference {mean:.3}/255, outliers {:.3} %", 100.0 * frac);
+    println!(
+        "{name}: mean difference {mean:.3}/255, outliers {:.3} %, panels' outliers {panels}",
+        100.0 * frac
+    );
 }
 
 #[test]
 fn golden_default_scene_at_rest() {
     let s = shot(&builtin("demo"), 0.0, CameraPreset::Overview, (320, 180), false);
-    compare_golden("default-rest", &s.image);
+    compare_golden("default-rest", &s);
 }
 
 #[test]
@@ -96,7 +108,7 @@ fn golden_amc_at_a_wave_crest() {
         "crest: heave {}",
         s.sample.vessel.heave_m
     );
-    compare_golden("amc-crest", &s.image);
+    compare_golden("amc-crest", &s);
 }
 
 #[test]
@@ -107,19 +119,19 @@ fn golden_bumper_in_contact() {
         "in contact: {} N",
         s.sample.contact_force_n
     );
-    compare_golden("bumper-contact", &s.image);
+    compare_golden("bumper-contact", &s);
 }
 
 #[test]
 fn golden_console_view() {
     let s = shot(&builtin("amc"), 3.0, CameraPreset::Console, (480, 270), false);
-    compare_golden("console", &s.image);
+    compare_golden("console", &s);
 }
 
 #[test]
 fn golden_cctv_view() {
     let s = shot(&builtin("bumper"), 6.0, CameraPreset::Cctv, (480, 270), false);
-    compare_golden("cctv", &s.image);
+    compare_golden("cctv", &s);
 }
 
 #[test]
@@ -136,13 +148,32 @@ fn golden_night_view() {
         false,
         night,
     );
-    compare_golden("night", &s.image);
+    compare_golden("night", &s);
 }
 
 #[test]
 fn golden_ui_panels() {
     let s = shot(&builtin("demo"), 2.0, CameraPreset::Overview, (960, 540), true);
-    compare_golden("ui-panels", &s.image);
+    compare_golden("ui-panels", &s);
+}
+
+/// The panels' region check catches what the whole image's share lets
+/// through: 40 ms later the 3-D view has barely moved, but the panels'
+/// readouts (the time, the joints, the plots' ends) have changed.
+#[test]
+fn a_changed_readout_fails_the_panels_region_check() {
+    let golden = image::open(golden_path("ui-panels")).unwrap().to_rgba8();
+    let later = shot(&builtin("demo"), 2.04, CameraPreset::Overview, (960, 540), true);
+    let panels = panel_outliers(&golden, &later.image, later.viewport_px);
+    println!("{panels} pixels of the panels changed");
+    assert!(panels > 4 * PANEL_MAX_PIXELS, "{panels} pixels of the panels changed");
+    // the viewport is the 3-D view's: inside it nothing counts
+    let [x, y, w, h] = later.viewport_px;
+    assert!(
+        w > 300 && h > 200 && x + w <= 960 && y + h <= 540,
+        "{:?}",
+        later.viewport_px
+    );
 }
 
 // ---------------------------------------------------------------------------

@@ -228,10 +228,10 @@ pub(crate) struct ToleranceArgs {
     /// levels of 255 (default 48)
     #[arg(long, conflicts_with = "suite")]
     pub(crate) threshold: Option<u8>,
-    /// The largest share of differing pixels that passes, 0 to 1 (default 0.005)
+    /// The largest share of differing pixels that passes, 0 to 1 (default 0.0005)
     #[arg(long, conflicts_with = "suite")]
     pub(crate) max_share: Option<f64>,
-    /// The largest mean channel difference that passes, levels (default 1.5)
+    /// The largest mean channel difference that passes, levels (default 0.5)
     #[arg(long, conflicts_with = "suite")]
     pub(crate) max_mean: Option<f64>,
 }

@@ -71,6 +71,9 @@ pub struct Shot {
     pub camera: Camera,
     pub sample: Sample,
     pub world_from_vessel: Isometry3<f64>,
+    /// The 3-D view's area, pixels (x, y, width, height): the whole image
+    /// without the panels; with them, what they leave.
+    pub viewport_px: [u32; 4],
     /// Device creation and rendering (not the simulation), s.
     pub render_s: f64,
     pub adapter: String,
@@ -124,6 +127,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
     frame.viewport = Some(painted.viewport);
     frame.set_inset(crate::ui::view::inset_size_px(&state, 1.0));
+    let viewport_px = painted.viewport;
     let image = off.render(
         &frame.input(),
         Some(crate::render::UiPaint {
@@ -138,6 +142,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
         camera: frame.camera,
         sample,
         world_from_vessel: frame.world_from_vessel,
+        viewport_px,
         render_s: start.elapsed().as_secs_f64(),
         adapter: off.adapter_name.clone(),
     })
@@ -162,6 +167,7 @@ fn render_view(
         camera: frame.camera,
         sample: *sample,
         world_from_vessel: frame.world_from_vessel,
+        viewport_px: [0, 0, opts.size.0, opts.size.1],
         render_s: start.elapsed().as_secs_f64(),
         adapter: off.adapter_name.clone(),
     })

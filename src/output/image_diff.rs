@@ -3,10 +3,11 @@
 //! egui_kittest's snapshots count them), and the mean difference, each with
 //! its allowed bound; and a diff image that shows where they differ.
 //!
-//! The defaults are the ones this project's own goldens are held to: Vulkan
-//! and GL, or two Mesa versions, differ by a handful of edge pixels and by
-//! less than a level on average, and a moved camera or a missing body moves
-//! whole regions.
+//! The defaults are the ones this project's own goldens are held to. On one
+//! software renderer (Mesa's lavapipe) a render is the same, pixel for
+//! pixel, run after run; a state moved by a fraction of a pixel changes the
+//! edges of thin rails (0.1 to 0.2 % of the pixels), and a moved camera or a
+//! missing body whole regions.
 
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
@@ -25,12 +26,12 @@ pub struct Tolerance {
 }
 
 impl Default for Tolerance {
-    /// 48 levels, 0.5 % of the pixels and a mean of 1.5 levels.
+    /// 48 levels, 0.05 % of the pixels and a mean of 0.5 levels.
     fn default() -> Self {
         Self {
             threshold: 48,
-            max_share: 0.005,
-            max_mean: 1.5,
+            max_share: 0.0005,
+            max_mean: 0.5,
         }
     }
 }
@@ -133,21 +134,36 @@ pub fn write_png(image: &RgbaImage, path: &Path) -> Result<(), DiffError> {
 
 /// The figures of `render` against `golden` with `threshold` (levels).
 pub fn difference(golden: &RgbaImage, render: &RgbaImage, threshold: u8) -> Result<Difference, DiffError> {
+    difference_where(golden, render, threshold, &|_, _| true)
+}
+
+/// [`difference`] over the pixels (x, y) that `keep` keeps only: a region of
+/// the image, such as the panels around the 3-D view.
+pub fn difference_where(
+    golden: &RgbaImage,
+    render: &RgbaImage,
+    threshold: u8,
+    keep: &dyn Fn(u32, u32) -> bool,
+) -> Result<Difference, DiffError> {
     same_size(golden, render)?;
-    let (mut sum, mut differing, mut max) = (0u64, 0u64, 0u8);
-    for (p, q) in golden.pixels().zip(render.pixels()) {
+    let (mut sum, mut differing, mut max, mut pixels) = (0u64, 0u64, 0u8, 0u64);
+    for ((x, y, p), q) in golden.enumerate_pixels().zip(render.pixels()) {
+        if !keep(x, y) {
+            continue;
+        }
+        pixels += 1;
         let worst = channel_worst(p, q, &mut sum);
         max = max.max(worst);
         if worst > threshold {
             differing += 1;
         }
     }
-    let pixels = u64::from(golden.width()) * u64::from(golden.height());
+    let n = pixels.max(1) as f64;
     Ok(Difference {
         pixels,
         differing,
-        share: differing as f64 / pixels as f64,
-        mean: sum as f64 / (3.0 * pixels as f64),
+        share: differing as f64 / n,
+        mean: sum as f64 / (3.0 * n),
         max,
     })
 }
@@ -231,8 +247,11 @@ mod tests {
         assert_eq!(d.share, 0.01);
         assert_eq!(d.max, 49);
         assert!((d.mean - 97.0 / 300.0).abs() < 1e-12);
-        // 1 % is over the default 0.5 %
+        // 1 % is over the default 0.05 %
         assert!(!d.passes(&Tolerance::default()));
+        // the region without the changed pixels has none
+        let d = difference_where(&a, &b, 48, &|x, y| (x, y) != (0, 0)).unwrap();
+        assert_eq!((d.pixels, d.differing), (99, 0));
         let loose = Tolerance {
             max_share: 0.01,
             ..Default::default()

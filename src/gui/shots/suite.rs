@@ -7,8 +7,8 @@
 //!
 //! [tolerance]                      # optional: the defaults of every shot
 //! threshold = 48                   # levels of 255 a channel may differ by
-//! max_share = 0.005                # share of pixels over the threshold
-//! max_mean = 1.5                   # mean channel difference, levels
+//! max_share = 0.0005               # share of pixels over the threshold
+//! max_mean = 0.5                   # mean channel difference, levels
 //!
 //! [[shot]]
 //! name = "overview"                # unique; the render is NAME.png
