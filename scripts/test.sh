@@ -128,6 +128,9 @@ if [ "$#" = 0 ]; then
         RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
             cargo test --locked --release --no-default-features --test baseline
     fi
+    # the search for the limits against the whole grid on the two built-in
+    # sweeps (minutes of closed-loop runs: a release build of the core)
+    cargo test --locked --release --no-default-features --test sweep_search -- --ignored
     # a timing test: alone on the machine, after the suite
     tool_tests "console load test" "" --test serve
 fi

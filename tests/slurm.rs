@@ -148,6 +148,7 @@ fn a_slurm_job_array_gives_the_single_machine_report() {
         shard: gangway_sim::sweep::Shard::WHOLE,
         scene: Default::default(),
         progress: false,
+        early_stop: true,
     };
     gangway_sim::sweep::run(&spec, SPEC, &opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
 

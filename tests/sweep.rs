@@ -34,6 +34,7 @@ fn opts(dir: &Path, jobs: usize, shard: Shard) -> SweepOptions {
         shard,
         scene: Default::default(),
         progress: false,
+        early_stop: true,
     }
 }
 
@@ -296,7 +297,7 @@ fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the
         let scene = scene
             .load(&gangway_sim::vessel::VesselConfig::Irregular(s.sea(c)))
             .unwrap();
-        sweep::case::run_case(&s, c, scene, &no).unwrap()
+        sweep::case::run_case(&s, c, scene, &no, false).unwrap()
     };
     let (under, above) = (run(0), run(1));
     // Hs 3.0 m: the light is red from t = 0; the machine, as configured,
@@ -387,13 +388,18 @@ fn the_light_recomputed_from_the_levels_is_the_safety_systems_own() {
 fn changing_only_the_criteria_judges_the_stored_cases_again_without_running_them() {
     let no = AtomicBool::new(false);
     let d = tmp("rejudge");
-    sweep::run(&spec(SPEC), SPEC, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    // whole runs: their figures are the whole run's under any criteria
+    let full = |dir: &Path| SweepOptions {
+        early_stop: false,
+        ..opts(dir, 1, Shard::WHOLE)
+    };
+    sweep::run(&spec(SPEC), SPEC, &full(&d), &no).unwrap();
     let tight = SPEC.replace("max_tip_excursion_m = 0.10", "max_tip_excursion_m = 0.001");
-    let out = sweep::run(&spec(&tight), &tight, &opts(&d, 1, Shard::WHOLE), &no).unwrap();
+    let out = sweep::run(&spec(&tight), &tight, &full(&d), &no).unwrap();
     assert_eq!((out.ran, out.rejudged, out.report), (0, 4, true));
     // the same report, bit for bit, as a sweep run afresh with those criteria
     let fresh = tmp("rejudge-fresh");
-    sweep::run(&spec(&tight), &tight, &opts(&fresh, 1, Shard::WHOLE), &no).unwrap();
+    sweep::run(&spec(&tight), &tight, &full(&fresh), &no).unwrap();
     for f in REPORT
         .iter()
         .chain(&["sweep.toml", "sweep.json", "cases/00000.json", "cases/00003.json"])
@@ -413,4 +419,143 @@ fn changing_only_the_criteria_judges_the_stored_cases_again_without_running_them
         .unwrap_err()
         .to_string();
     assert!(e.contains("shard 0/1, not 1/2 (shards count from 0)"), "{e}");
+}
+
+/// A sweep whose file asks for the limits: two periods, four Hs, two seeds.
+const SEARCHED: &str = r#"
+name = "searched"
+mode = "bumper"
+preset = "enhanced"
+duration_s = 30.0
+tip_mass_kg = 300.0
+hs_m = [0.5, 1.5, 2.5, 3.5]
+tp_s = [6.0, 10.0]
+heading_deg = [180.0]
+seeds = [1, 2]
+search = "limits"
+[criteria]
+max_tip_excursion_m = 0.10
+"#;
+
+fn limits_of(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(&read(dir, "operability.json")).unwrap();
+    for q in ["machine", "compensation"] {
+        for l in v[q]["limits"].as_array_mut().unwrap() {
+            l.as_object_mut().unwrap().remove("monotone");
+        }
+    }
+    serde_json::json!([v["machine"]["limits"], v["compensation"]["limits"]])
+}
+
+#[test]
+fn the_search_finds_the_grids_limits_with_fewer_cases_and_shards_give_the_same_report() {
+    let searched = spec(SEARCHED);
+    let grid = spec(&SEARCHED.replace("search = \"limits\"\n", ""));
+    assert!(grid.search.is_grid());
+    let no = AtomicBool::new(false);
+    let (s_dir, g_dir) = (tmp("search"), tmp("grid"));
+    let found = sweep::run(&searched, SEARCHED, &opts(&s_dir, 2, Shard::WHOLE), &no).unwrap();
+    let all = sweep::run(&grid, SEARCHED, &opts(&g_dir, 2, Shard::WHOLE), &no).unwrap();
+    assert_eq!(all.cases, 16);
+    assert!(found.cases < all.cases, "the search read {} of 16 cases", found.cases);
+    assert_eq!(limits_of(&s_dir), limits_of(&g_dir));
+    let text = String::from_utf8(read(&g_dir, "operability.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // the grid checks the search's assumption on each line; the limits are not all trivial
+    let limits = report["compensation"]["limits"].as_array().unwrap();
+    assert!(
+        limits.iter().all(|l| l["monotone"] == serde_json::json!(true)),
+        "{text}"
+    );
+    assert!(limits.iter().any(|l| l["bound"] == "within"), "{text}");
+    let s_report: serde_json::Value = serde_json::from_slice(&read(&s_dir, "operability.json")).unwrap();
+    assert!(s_report["method"].as_str().unwrap().starts_with("search along Hs"));
+    assert_eq!(s_report["cases_in_grid"], 16);
+    // the CSV lists the cases the search ran, one row each
+    let csv = String::from_utf8(read(&s_dir, "operability.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + found.cases);
+    // shards hold whole groups; merged, they give the whole search's report
+    let shards: Vec<Scratch> = (0..2).map(|k| tmp(&format!("search-shard{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        let shard = Shard::parse(&format!("{k}/2")).unwrap();
+        sweep::run(&searched, SEARCHED, &opts(d, 1, shard), &no).unwrap();
+    }
+    let merged = tmp("search-merged");
+    let dirs: Vec<PathBuf> = shards.iter().map(|d| d.to_path_buf()).collect();
+    sweep::merge(&dirs, &merged).unwrap();
+    for f in REPORT {
+        assert_eq!(
+            read(&s_dir, f),
+            read(&merged, f),
+            "{f}: whole search vs 2 shards merged"
+        );
+    }
+    // a shard missing: the merge names it
+    let e = sweep::merge(&dirs[..1], &tmp("search-half")).unwrap_err().to_string();
+    assert!(e.contains("no shard holds heading 180°, Tp 10 s"), "{e}");
+}
+
+#[test]
+fn an_early_stopped_case_has_its_full_runs_verdict() {
+    let grid = spec(&SEARCHED.replace("search = \"limits\"\n", ""));
+    let no = AtomicBool::new(false);
+    let (early, full) = (tmp("early"), tmp("full"));
+    sweep::run(&grid, SEARCHED, &opts(&early, 2, Shard::WHOLE), &no).unwrap();
+    let full_opts = SweepOptions {
+        early_stop: false,
+        ..opts(&full, 2, Shard::WHOLE)
+    };
+    sweep::run(&grid, SEARCHED, &full_opts, &no).unwrap();
+    let mut stopped = 0;
+    for k in 0..16 {
+        let f = format!("cases/{k:05}.json");
+        let e: sweep::CaseResult = serde_json::from_slice(&read(&early, &f)).unwrap();
+        let w: sweep::CaseResult = serde_json::from_slice(&read(&full, &f)).unwrap();
+        assert_eq!(
+            (e.workable, e.compensation_workable),
+            (w.workable, w.compensation_workable),
+            "{f}: the verdicts"
+        );
+        assert_eq!(w.stopped_at_s, None, "{f}: a full run runs its duration");
+        if let Some(t) = e.stopped_at_s {
+            stopped += 1;
+            assert!(t < grid.duration_s && !e.compensation_workable, "{f}: stopped at {t} s");
+            // what it stopped for, the full run failed too
+            for by in e.stopped_by.split('+') {
+                assert!(
+                    w.compensation_failing.split('+').any(|f| f == by),
+                    "{f}: {by} in {}",
+                    w.compensation_failing
+                );
+            }
+        } else {
+            assert_eq!(e, w, "{f}: a case that ran its duration is the full run's");
+        }
+    }
+    assert!(stopped > 0, "some case stopped early");
+    // looser criteria: the stopped cases they no longer fail for good run
+    // again, and every verdict is a full run's under those criteria
+    let loose_text = SEARCHED.replace(
+        "max_tip_excursion_m = 0.10",
+        "max_tip_excursion_m = 10.0\nforce_band_fraction = 100.0\nno_alarm = false",
+    );
+    let loose = spec(&loose_text.replace("search = \"limits\"\n", ""));
+    let out = sweep::run(&loose, &loose_text, &opts(&early, 2, Shard::WHOLE), &no).unwrap();
+    assert!(out.ran > 0 && out.rejudged < 16, "{out:?}");
+    let fresh = tmp("loose-full");
+    let fresh_opts = SweepOptions {
+        early_stop: false,
+        ..opts(&fresh, 2, Shard::WHOLE)
+    };
+    sweep::run(&loose, &loose_text, &fresh_opts, &no).unwrap();
+    for k in 0..16 {
+        let f = format!("cases/{k:05}.json");
+        let e: sweep::CaseResult = serde_json::from_slice(&read(&early, &f)).unwrap();
+        let w: sweep::CaseResult = serde_json::from_slice(&read(&fresh, &f)).unwrap();
+        assert_eq!(
+            (e.workable, e.compensation_workable),
+            (w.workable, w.compensation_workable),
+            "{f}: the verdicts under the looser criteria"
+        );
+    }
 }

@@ -364,6 +364,12 @@ pub(crate) struct SweepArgs {
     /// SLURM_ARRAY_TASK_COUNT or JOB_COMPLETION_INDEX / JOB_COMPLETIONS when set)
     #[arg(long)]
     pub(crate) shard: Option<String>,
+    /// Run every case of the grid, though the file asks for the limits by search
+    #[arg(long)]
+    pub(crate) grid: bool,
+    /// Run every case its whole duration, though its verdict is already a fail
+    #[arg(long)]
+    pub(crate) full_runs: bool,
 }
 
 #[derive(clap::Args, Debug, Clone)]

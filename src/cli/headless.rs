@@ -173,7 +173,12 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
             a.inputs
         );
     }
-    let (spec, text) = SweepSpec::load(&a.inputs[0])?;
+    let (mut spec, mut text) = SweepSpec::load(&a.inputs[0])?;
+    if a.grid && !spec.search.is_grid() {
+        // the folder keeps the sweep it ran: this file, as a grid
+        spec.search = sweep::Search::Grid;
+        text = toml::to_string(&spec).context("writing the sweep as a grid")?;
+    }
     let shard = match &a.shard {
         Some(s) => Shard::parse(s)?,
         None => Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
@@ -185,6 +190,7 @@ pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
         shard,
         scene: source(cli),
         progress: true,
+        early_stop: !a.full_runs,
     };
     let start = std::time::Instant::now();
     let done = sweep::run(&spec, &text, &opts, &interrupt)?;

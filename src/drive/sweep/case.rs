@@ -48,6 +48,13 @@ pub struct CaseResult {
     /// in-service sea limit set aside.
     pub compensation_workable: bool,
     pub compensation_failing: String,
+    /// Where a case whose verdict was already a fail stopped, s (`None`:
+    /// it ran its whole duration). Its figures are those up to there.
+    #[serde(default)]
+    pub stopped_at_s: Option<f64>,
+    /// The criteria that had already failed there, joined by `+`.
+    #[serde(default)]
+    pub stopped_by: String,
 }
 
 /// Which of a sweep's two questions a verdict answers.
@@ -171,9 +178,56 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<
     fail
 }
 
+/// The criteria whose failure a run cannot undo: the maxima only grow
+/// (the tip's excursion, the force's deviation, the stroke used), an alarm
+/// or a red light once seen stays seen, and the prealarm's share is decided
+/// once its time passes the share of the whole settled run. Judged for the
+/// compensation's question: a case that fails it fails the machine's too
+/// (the machine's criteria are the compensation's and the sea limit's).
+fn decided_failures(
+    partial: &CaseResult,
+    spec: &SweepSpec,
+    prealarm_steps: u64,
+    settled_steps_in_run: u64,
+) -> Vec<&'static str> {
+    judge(partial, spec.mode, &spec.criteria, Question::Compensation)
+        .into_iter()
+        .filter(|f| match *f {
+            "prealarm" => prealarm_steps as f64 > spec.criteria.max_prealarm_fraction * settled_steps_in_run as f64,
+            "diverged" => false,
+            _ => true,
+        })
+        .collect()
+}
+
+/// For a case stopped at `stopped_at_s` and judged again by other criteria:
+/// what those criteria find failed for good on its figures up to the stop
+/// (`None`: nothing, and the case must run again to be judged).
+pub fn still_decided(r: &CaseResult, spec: &SweepSpec, stopped_at_s: f64) -> Option<String> {
+    let settled_so_far_s = (stopped_at_s - crate::trace::SETTLE_S).max(0.0);
+    let settled_in_run_s = (spec.duration_s - crate::trace::SETTLE_S).max(0.0);
+    // the prealarm's time so far, from its share of the settled time so far
+    let prealarm_s = r.light_without_sea_limit.prealarm_fraction * settled_so_far_s;
+    // in steps of 1 ms: the ratio is what the decision uses
+    let decided = decided_failures(r, spec, (prealarm_s * 1e3) as u64, (settled_in_run_s * 1e3) as u64);
+    (!decided.is_empty()).then(|| decided.join("+"))
+}
+
+/// How often a running case asks whether its verdict is already a fail,
+/// steps (1 s at the 2 ms step).
+const EARLY_STOP_CHECK_STEPS: u64 = 500;
+
 /// Runs one case on `scene` (a fresh copy per case: cases share nothing).
-/// Its figures are the run summary's, so a case reads as `run` would.
-pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicBool) -> Option<CaseResult> {
+/// Its figures are the run summary's, so a case reads as `run` would. With
+/// `early_stop`, a case whose verdict is already a fail stops there (its
+/// verdict is then what the whole run's would be).
+pub fn run_case(
+    spec: &SweepSpec,
+    case: &Case,
+    scene: Scene,
+    interrupt: &AtomicBool,
+    early_stop: bool,
+) -> Option<CaseResult> {
     let f_d = spec.force_target_n.unwrap_or(scene.params.control.force_target_n);
     let mut result = CaseResult {
         case: *case,
@@ -190,6 +244,8 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
         failing: String::new(),
         compensation_workable: false,
         compensation_failing: String::new(),
+        stopped_at_s: None,
+        stopped_by: String::new(),
     };
     let opts = SessionOptions::default();
     let mut session = match Session::new(scenario(spec, case), scene, &opts) {
@@ -201,24 +257,42 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     };
     let summary = SummaryBuilder::new(session.dt_s(), session.rig().plant.scene.model.limits);
     let settle_step = summary.settle_step();
+    let last_step = session.step_at(spec.duration_s);
     let mut figures = CaseFigures {
         summary,
         light: LightTally::machine(settle_step),
         light_without_sea_limit: LightTally::recomputed(Some(SEA_LIMIT), settle_step),
         interrupt,
         interrupted: false,
+        early: early_stop.then(|| EarlyStop {
+            spec,
+            template: result.clone(),
+            f_d,
+            settled_steps_in_run: last_step.saturating_sub(settle_step),
+            stopped: None,
+        }),
     };
     figures.add(session.steps(), &session.sample());
-    let status = match session.run(session.step_at(spec.duration_s), &mut [&mut figures]) {
+    let status = match session.run(last_step, &mut [&mut figures]) {
         Ok(_) => RunStatus::Completed,
         Err(e) => RunStatus::Error(e.to_string()),
     };
     if figures.interrupted {
         return None;
     }
+    if let Some((t_s, by)) = figures.early.as_ref().and_then(|e| e.stopped.clone()) {
+        result.stopped_at_s = Some(t_s);
+        result.stopped_by = by;
+    }
     let summary = figures.summary.finish(crate::runner::run_info(&session, status, 0.0));
+    fill(&mut result, &summary, &figures, f_d, spec);
+    Some(judged(result, spec))
+}
+
+/// A case's figures from its run's summary and lights.
+fn fill(result: &mut CaseResult, summary: &crate::trace::Summary, figures: &CaseFigures, f_d: f64, spec: &SweepSpec) {
     let force = &summary.contact_force_after_settle_n;
-    result.status = summary.status;
+    result.status = summary.status.clone();
     result.tip_excursion_m = summary.tip_excursion_max_m.unwrap_or(0.0);
     if spec.mode == SweepMode::Bumper {
         result.force_deviation_fraction = ((f_d - force.min).max(force.max - f_d) / f_d).max(0.0);
@@ -234,16 +308,47 @@ pub fn run_case(spec: &SweepSpec, case: &Case, scene: Scene, interrupt: &AtomicB
     result.unconverged_steps = summary.unconverged_steps;
     result.light = figures.light.figures(summary.dt_s);
     result.light_without_sea_limit = figures.light_without_sea_limit.figures(summary.dt_s);
-    Some(judged(result, spec))
 }
 
-/// A case on the driver: the run's summary, the two lights, and Ctrl-C.
+/// A case on the driver: the run's summary, the two lights, Ctrl-C, and
+/// the early stop.
 struct CaseFigures<'a> {
     summary: SummaryBuilder,
     light: LightTally,
     light_without_sea_limit: LightTally,
     interrupt: &'a AtomicBool,
     interrupted: bool,
+    early: Option<EarlyStop<'a>>,
+}
+
+/// What the early stop needs: the figures so far judged as the end judges
+/// them, and where it stopped, with why.
+struct EarlyStop<'a> {
+    spec: &'a SweepSpec,
+    template: CaseResult,
+    f_d: f64,
+    settled_steps_in_run: u64,
+    stopped: Option<(f64, String)>,
+}
+
+impl CaseFigures<'_> {
+    /// The criteria already failed for good at `session`'s step.
+    fn decided(&self, session: &Session) -> Vec<&'static str> {
+        let Some(e) = &self.early else {
+            return Vec::new();
+        };
+        let summary = self
+            .summary
+            .finish(crate::runner::run_info(session, RunStatus::Completed, 0.0));
+        let mut partial = e.template.clone();
+        fill(&mut partial, &summary, self, e.f_d, e.spec);
+        decided_failures(
+            &partial,
+            e.spec,
+            self.light_without_sea_limit.prealarm_steps(),
+            e.settled_steps_in_run,
+        )
+    }
 }
 
 impl CaseFigures<'_> {
@@ -261,6 +366,15 @@ impl Sink for CaseFigures<'_> {
             return Flow::Stop;
         }
         self.add(session.steps(), &session.sample());
+        if self.early.is_some() && session.steps().is_multiple_of(EARLY_STOP_CHECK_STEPS) {
+            let decided = self.decided(session);
+            if !decided.is_empty() {
+                if let Some(e) = &mut self.early {
+                    e.stopped = Some((session.t_s(), decided.join("+")));
+                }
+                return Flow::Stop;
+            }
+        }
         Flow::Continue
     }
 }
@@ -302,6 +416,8 @@ mod tests {
             failing: String::new(),
             compensation_workable: false,
             compensation_failing: String::new(),
+            stopped_at_s: None,
+            stopped_by: String::new(),
         }
     }
 

@@ -102,6 +102,11 @@ impl LightTally {
         }
     }
 
+    /// Settled steps counted in prealarm so far.
+    pub fn prealarm_steps(&self) -> u64 {
+        self.prealarm_steps
+    }
+
     pub fn figures(&self, dt_s: f64) -> LightFigures {
         LightFigures {
             red_s: self.red_steps as f64 * dt_s,

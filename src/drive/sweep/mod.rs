@@ -14,10 +14,11 @@
 pub mod case;
 pub mod light;
 mod report;
+pub mod search;
 pub mod spec;
 
 pub use case::CaseResult;
-pub use spec::{Case, SpecError, SweepMode, SweepSpec};
+pub use spec::{Case, Search, SpecError, SweepMode, SweepSpec};
 
 use crate::scene::{SceneError, SceneSource};
 use rayon::prelude::*;
@@ -171,6 +172,8 @@ pub struct SweepOptions {
     pub shard: Shard,
     pub scene: SceneSource,
     pub progress: bool,
+    /// Stop a case whose verdict is already a fail (`--full-runs` turns it off).
+    pub early_stop: bool,
 }
 
 /// What a run did.
@@ -295,7 +298,10 @@ fn what_differs(dir: &Path, found: &Manifest, spec: &SweepSpec, shard: Shard) ->
     format!("the sweep files differ in {}", keys.join(", "))
 }
 
-/// Judges every case of `mine` on disk again by `spec`'s criteria.
+/// Judges every case of `mine` on disk again by `spec`'s criteria. A case
+/// that stopped early holds its figures up to its stop only: it is judged
+/// again where the new criteria still find it failed for good there, and
+/// removed, to be run again, where they do not.
 fn rejudge(dir: &Path, spec: &SweepSpec, mine: &[Case]) -> Result<usize, SweepError> {
     let mut n = 0;
     for c in mine {
@@ -304,6 +310,16 @@ fn rejudge(dir: &Path, spec: &SweepSpec, mine: &[Case]) -> Result<usize, SweepEr
             continue;
         }
         let r = case::judged(read_case(&path)?, spec);
+        let r = match r.stopped_at_s {
+            None => r,
+            Some(t_s) => match case::still_decided(&r, spec, t_s) {
+                Some(by) => CaseResult { stopped_by: by, ..r },
+                None => {
+                    std::fs::remove_file(&path).map_err(io(&path))?;
+                    continue;
+                }
+            },
+        };
         write_atomically(&path, &serde_json::to_string_pretty(&r).unwrap_or_default())?;
         n += 1;
     }
@@ -328,41 +344,63 @@ pub fn run(
     let dir = &opts.out_dir;
     let in_service_hs_m = probe.params.safety.envelope.hs_m;
     let prepared = prepare(dir, spec, text, opts.shard, in_service_hs_m)?;
-    let mine: Vec<Case> = spec.cases().into_iter().filter(|c| opts.shard.holds(c.index)).collect();
+    let mine = shard_cases(spec, opts.shard);
     let rejudged = match prepared {
         Prepared::Rejudge => rejudge(dir, spec, &mine)?,
         Prepared::Ready => 0,
     };
-    let todo: Vec<Case> = mine
-        .iter()
-        .filter(|c| !case_path(dir, c.index).exists())
-        .copied()
-        .collect();
     let bar = (opts.progress && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
-        let b = indicatif::ProgressBar::new(todo.len() as u64);
+        let todo = mine.iter().filter(|c| !case_path(dir, c.index).exists()).count();
+        let b = indicatif::ProgressBar::new(todo as u64);
+        let what = if spec.search.is_grid() {
+            "{bar:40} {pos}/{len} cases, eta {eta}"
+        } else {
+            "{bar:40} {pos} cases run (the search needs at most {len}), {elapsed}"
+        };
         b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases, eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(what).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     });
-    let work = || -> Result<usize, SweepError> {
-        todo.par_iter()
-            .map(|c| {
-                let scene = opts.scene.load(&crate::vessel::VesselConfig::Irregular(spec.sea(c)))?;
-                let Some(r) = case::run_case(spec, c, scene, interrupt) else {
-                    return Ok(0);
-                };
-                let json = serde_json::to_string_pretty(&r).unwrap_or_default();
-                write_atomically(&case_path(dir, c.index), &json)?;
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-                Ok(1)
-            })
-            .try_reduce(|| 0, |a, b| Ok(a + b))
+    let ran = std::sync::atomic::AtomicUsize::new(0);
+    // a case's result: from disk, or run now and written (`None`: interrupted)
+    let eval = |c: &Case| -> Result<Option<CaseResult>, SweepError> {
+        let path = case_path(dir, c.index);
+        if path.exists() {
+            return read_case(&path).map(Some);
+        }
+        let scene = opts.scene.load(&crate::vessel::VesselConfig::Irregular(spec.sea(c)))?;
+        let Some(r) = case::run_case(spec, c, scene, interrupt, opts.early_stop) else {
+            return Ok(None);
+        };
+        let json = serde_json::to_string_pretty(&r).unwrap_or_default();
+        write_atomically(&path, &json)?;
+        ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        Ok(Some(r))
     };
-    let ran = match opts.jobs {
+    let work = || -> Result<Option<Vec<CaseResult>>, SweepError> {
+        match spec.search {
+            Search::Grid => {
+                let all: Vec<Option<CaseResult>> = mine.par_iter().map(eval).collect::<Result<_, _>>()?;
+                Ok(all.into_iter().collect())
+            }
+            Search::Limits => {
+                let groups: Vec<search::Group> = shard_groups(spec, opts.shard);
+                let found: Vec<Option<Vec<CaseResult>>> = groups
+                    .par_iter()
+                    .map(|g| search::search_group(g, &mut |c| eval(c)))
+                    .collect::<Result<_, _>>()?;
+                Ok(found
+                    .into_iter()
+                    .collect::<Option<Vec<_>>>()
+                    .map(|v| v.into_iter().flatten().collect()))
+            }
+        }
+    };
+    let results = match opts.jobs {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build()
@@ -373,27 +411,43 @@ pub fn run(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let done = mine.iter().filter(|c| case_path(dir, c.index).exists()).count();
-    if done < mine.len() {
+    let Some(mut results) = results else {
+        let done = mine.iter().filter(|c| case_path(dir, c.index).exists()).count();
         return Err(SweepError::Interrupted {
             done,
             total: mine.len(),
         });
-    }
+    };
+    results.sort_by_key(|r| r.case.index);
     let report = opts.shard == Shard::WHOLE;
     if report {
-        let results = mine
-            .iter()
-            .map(|c| read_case(&case_path(dir, c.index)))
-            .collect::<Result<Vec<_>, _>>()?;
         report::write(dir, spec, &results, Some(in_service_hs_m))?;
     }
     Ok(SweepOutcome {
-        cases: mine.len(),
-        ran,
+        cases: results.len(),
+        ran: ran.into_inner(),
         report,
         rejudged,
     })
+}
+
+/// The cases a shard holds: every K-th case of the grid, or, for a search,
+/// every K-th group's (a group is searched whole).
+fn shard_cases(spec: &SweepSpec, shard: Shard) -> Vec<Case> {
+    match spec.search {
+        Search::Grid => spec.cases().into_iter().filter(|c| shard.holds(c.index)).collect(),
+        Search::Limits => shard_groups(spec, shard)
+            .into_iter()
+            .flat_map(|g| g.lines.into_iter().flatten())
+            .collect(),
+    }
+}
+
+fn shard_groups(spec: &SweepSpec, shard: Shard) -> Vec<search::Group> {
+    search::groups(spec)
+        .into_iter()
+        .filter(|g| shard.holds(g.index))
+        .collect()
 }
 
 /// Joins shard folders into `out`: refuses shards of different sweep files,
@@ -435,6 +489,24 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError>
             reason: "the sweep file does not match the fingerprint in sweep.json".into(),
         });
     }
+    let results = match spec.search {
+        Search::Grid => merge_grid(&spec, shards, &manifests)?,
+        Search::Limits => merge_search(&spec, shards, &manifests)?,
+    };
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    std::fs::write(out.join("sweep.toml"), &text).map_err(io(out))?;
+    report::write(out, &spec, &results, m0.in_service_hs_m)?;
+    Ok(SweepOutcome {
+        cases: results.len(),
+        ran: 0,
+        report: true,
+        rejudged: 0,
+    })
+}
+
+/// A grid's cases from its shards: each case from the one shard that holds
+/// it, none missing.
+fn merge_grid(spec: &SweepSpec, shards: &[PathBuf], manifests: &[Manifest]) -> Result<Vec<CaseResult>, SweepError> {
     let cases = spec.cases();
     let total = cases.len();
     let mut owner: Vec<Option<usize>> = vec![None; total];
@@ -467,14 +539,55 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError>
             if missing.len() > 8 { ", …" } else { "" }
         )));
     }
-    let results: Vec<CaseResult> = results.into_iter().flatten().collect();
-    std::fs::create_dir_all(out).map_err(io(out))?;
-    std::fs::write(out.join("sweep.toml"), &text).map_err(io(out))?;
-    report::write(out, &spec, &results, m0.in_service_hs_m)?;
-    Ok(SweepOutcome {
-        cases: total,
-        ran: 0,
-        report: true,
-        rejudged: 0,
-    })
+    Ok(results.into_iter().flatten().collect())
+}
+
+/// A search's cases from its shards: each group searched again over the one
+/// shard that holds it, reading the cases that shard ran (none is run here).
+fn merge_search(spec: &SweepSpec, shards: &[PathBuf], manifests: &[Manifest]) -> Result<Vec<CaseResult>, SweepError> {
+    let mut results = Vec::new();
+    for g in search::groups(spec) {
+        let holders: Vec<usize> = (0..shards.len())
+            .filter(|k| manifests[*k].shard.holds(g.index))
+            .collect();
+        let k = match holders[..] {
+            [k] => k,
+            [] => {
+                return Err(SweepError::Merge(format!(
+                    "no shard holds heading {}°, Tp {} s: a shard is missing",
+                    g.heading_deg, g.tp_s
+                )))
+            }
+            [a, b, ..] => {
+                return Err(SweepError::Merge(format!(
+                    "heading {}°, Tp {} s is in both {} and {}: overlapping shards",
+                    g.heading_deg,
+                    g.tp_s,
+                    shards[a].display(),
+                    shards[b].display()
+                )))
+            }
+        };
+        let mut missing = None;
+        let found = search::search_group(&g, &mut |c: &Case| {
+            let p = case_path(&shards[k], c.index);
+            if !p.exists() {
+                missing = Some(c.index);
+                return Ok(None);
+            }
+            read_case(&p).map(Some)
+        })?;
+        match found {
+            Some(v) => results.extend(v),
+            None => {
+                return Err(SweepError::Merge(format!(
+                    "{}: case {} of the search is missing: the shard is unfinished",
+                    shards[k].display(),
+                    missing.unwrap_or_default()
+                )))
+            }
+        }
+    }
+    results.sort_by_key(|r| r.case.index);
+    Ok(results)
 }

@@ -29,6 +29,10 @@ pub struct Limit {
     /// failure (a contact loss in one realisation of the sea) is seen beside
     /// the seeds that passed (empty when every Hs is workable).
     pub seeds_above: Vec<SeedVerdict>,
+    /// Whether every seed's line passes up to its first failure and fails
+    /// above it, as a search assumes: known from a full grid, `null` from a
+    /// search (which does not run the cases that would tell).
+    pub monotone: Option<bool>,
 }
 
 /// Where a limit sits on the sweep's grid of Hs.
@@ -71,7 +75,11 @@ struct Report<'a> {
     sweep: &'a str,
     fingerprint: String,
     mode: super::SweepMode,
+    /// How the limits were found, as it reads.
+    method: &'static str,
+    /// The cases run (a search runs some of the grid's).
     cases: usize,
+    cases_in_grid: usize,
     /// The parameter file's in-service sea limit, Hs in m (null: not known
     /// to the folder, one written by an older build).
     in_service_hs_m: Option<Limits>,
@@ -102,9 +110,18 @@ fn asks(q: Question, sea: Option<Limits>) -> String {
 pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limit> {
     let mut hs: Vec<f64> = spec.hs_m.clone();
     hs.sort_by(f64::total_cmp);
+    let by_index: std::collections::BTreeMap<usize, &CaseResult> = results.iter().map(|r| (r.case.index, r)).collect();
+    let groups = super::search::groups(spec);
     let mut out = Vec::new();
     for &heading_deg in &spec.heading_deg {
         for &tp_s in &spec.tp_s {
+            let monotone = match spec.search {
+                super::Search::Limits => None,
+                super::Search::Grid => groups
+                    .iter()
+                    .find(|g| g.heading_deg == heading_deg && g.tp_s == tp_s)
+                    .and_then(|g| super::search::monotone(g, &by_index, q)),
+            };
             let at = |h: f64| {
                 results
                     .iter()
@@ -146,6 +163,7 @@ pub fn limits(spec: &SweepSpec, results: &[CaseResult], q: Question) -> Vec<Limi
                 limit: text,
                 limited_by,
                 seeds_above,
+                monotone,
             });
         }
     }
@@ -156,7 +174,7 @@ fn csv_text(results: &[CaseResult]) -> String {
     let mut t = String::from(
         "case,hs_m,tp_s,heading_deg,seed,status,tip_excursion_m,force_deviation_fraction,stroke_usage,alarms,prealarms,\
          red_light_s,prealarm_fraction,red_light_without_sea_limit_s,prealarm_fraction_without_sea_limit,\
-         unconverged_steps,workable,failing,compensation_workable,compensation_failing\n",
+         unconverged_steps,workable,failing,compensation_workable,compensation_failing,stopped_at_s,stopped_by\n",
     );
     let quote = |s: &str| {
         if s.contains([',', '"', '\n']) {
@@ -168,7 +186,7 @@ fn csv_text(results: &[CaseResult]) -> String {
     for r in results {
         let c = &r.case;
         t.push_str(&format!(
-            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{}\n",
             c.index,
             c.hs_m,
             c.tp_s,
@@ -188,7 +206,9 @@ fn csv_text(results: &[CaseResult]) -> String {
             yes_no(r.workable),
             r.failing,
             yes_no(r.compensation_workable),
-            r.compensation_failing
+            r.compensation_failing,
+            r.stopped_at_s.map_or(String::new(), |t| t.to_string()),
+            r.stopped_by
         ));
     }
     t
@@ -225,7 +245,14 @@ pub fn write(
         sweep: &spec.name,
         fingerprint: spec.fingerprint(),
         mode: spec.mode,
+        method: match spec.search {
+            super::Search::Grid => "every case of the grid",
+            super::Search::Limits => {
+                "search along Hs per seed, heading and Tp (bisection), assuming that a case that passes at some Hs passes at every lower Hs of its seed, heading and Tp; `sweep --grid` checks it"
+            }
+        },
         cases: results.len(),
+        cases_in_grid: spec.cases().len(),
         in_service_hs_m,
         machine: answer(Question::Machine),
         compensation: answer(Question::Compensation),

@@ -100,7 +100,26 @@ pub struct SweepSpec {
     /// default: the default sea's table).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vessel: Option<crate::vessel::RaoFileConfig>,
+    /// `limits`: find each limiting Hs by search along the Hs axis;
+    /// `grid` (the default): run every case.
+    #[serde(default, skip_serializing_if = "Search::is_grid")]
+    pub search: Search,
     pub criteria: Criteria,
+}
+
+/// How a sweep answers: every case of its grid, or the limits by search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Search {
+    #[default]
+    Grid,
+    Limits,
+}
+
+impl Search {
+    pub fn is_grid(&self) -> bool {
+        *self == Search::Grid
+    }
 }
 
 /// The built-in sweep files: (name, TOML).
@@ -224,13 +243,15 @@ impl SweepSpec {
         fnv64_hex(&serde_json::to_string(self).unwrap_or_default())
     }
 
-    /// A fingerprint of the sweep but its criteria: two specs with the same
+    /// A fingerprint of the sweep but its criteria and its search: two specs with the same
     /// one run the same cases under the same name, so a folder of one can
     /// be judged again by the other's criteria.
     pub fn cases_fingerprint(&self) -> String {
         let mut v = serde_json::to_value(self).unwrap_or_default();
         if let Some(o) = v.as_object_mut() {
+            // the cases are the same whichever way the limits are found
             o.remove("criteria");
+            o.remove("search");
         }
         fnv64_hex(&v.to_string())
     }
