@@ -120,17 +120,22 @@ if [ "$#" = 0 ]; then
     v3_flags="avx avx2 bmi1 bmi2 f16c fma abm movbe xsave"
     v3_missing=""
     for f in $v3_flags; do grep -qw "$f" /proc/cpuinfo 2>/dev/null || v3_missing="$v3_missing $f"; done
+    # The search for the limits against the whole grid on the two built-in
+    # sweeps (tests/sweep_search.rs: minutes of closed-loop runs, so a release
+    # build of the core; the v3 build's where it runs, which gives the same
+    # bits, so that one build serves both).
     if [ "$(uname -m)" != x86_64 ]; then
         echo "scripts/test.sh: SKIPPED the x86-64-v3 build's baseline test (not an x86-64 machine)" >&2
+        cargo test --locked --release --no-default-features --test sweep_search -- --ignored
     elif [ -n "$v3_missing" ]; then
         echo "scripts/test.sh: SKIPPED the x86-64-v3 build's baseline test (this CPU lacks:$v3_missing)" >&2
+        cargo test --locked --release --no-default-features --test sweep_search -- --ignored
     else
         RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
             cargo test --locked --release --no-default-features --test baseline
+        RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
+            cargo test --locked --release --no-default-features --test sweep_search -- --ignored
     fi
-    # the search for the limits against the whole grid on the two built-in
-    # sweeps (minutes of closed-loop runs: a release build of the core)
-    cargo test --locked --release --no-default-features --test sweep_search -- --ignored
     # a timing test: alone on the machine, after the suite
     tool_tests "console load test" "" --test serve
 fi
