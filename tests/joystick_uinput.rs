@@ -4,7 +4,7 @@
 //! alarm. It needs /dev/uinput (and the right to write it); where that is
 //! missing, scripts/test.sh reports the test as skipped.
 
-#![cfg(target_os = "linux")]
+#![cfg(all(target_os = "linux", feature = "gui"))]
 
 use evdev::uinput::VirtualDevice;
 use evdev::{AbsInfo, AbsoluteAxisCode, AttributeSet, InputEvent, KeyCode, UinputAbsSetup};

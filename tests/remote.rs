@@ -5,6 +5,8 @@
 //! operator's that drops out mid-exercise and comes back, changes nothing in
 //! the session.
 
+#![cfg(feature = "server")]
+
 mod images;
 mod scratch;
 mod served;

@@ -5,6 +5,8 @@
 //! 100 ms of session time, and the recording of a served session replays
 //! bit for bit.
 
+#![cfg(feature = "server")]
+
 mod scratch;
 mod served;
 use serde_json::Value;
