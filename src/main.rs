@@ -216,7 +216,7 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
 fn window_size(s: &str) -> Result<(u32, u32)> {
     let (w, h) = parse_size(s)?;
     anyhow::ensure!(
-        (16..=8192).contains(&w) && (16..=8192).contains(&h),
+        gangway_sim::screenshot::SIDE_PX.contains(&w) && gangway_sim::screenshot::SIDE_PX.contains(&h),
         "--size {s}: each side must be 16 to 8192 pixels"
     );
     Ok((w, h))

@@ -495,22 +495,30 @@ fn the_search_finds_the_grids_limits_with_fewer_cases_and_shards_give_the_same_r
     assert!(e.contains("no shard holds heading 180°, Tp 10 s"), "{e}");
 }
 
+/// Case `k` of the folder `dir`, read back.
+fn case_in(dir: &Path, k: usize) -> sweep::CaseResult {
+    serde_json::from_slice(&read(dir, &format!("cases/{k:05}.json"))).unwrap()
+}
+
+/// Options that run every case its whole duration.
+fn full_runs(dir: &Path) -> SweepOptions {
+    SweepOptions {
+        early_stop: false,
+        ..opts(dir, 2, Shard::WHOLE)
+    }
+}
+
 #[test]
 fn an_early_stopped_case_has_its_full_runs_verdict() {
     let grid = spec(&SEARCHED.replace("search = \"limits\"\n", ""));
     let no = AtomicBool::new(false);
     let (early, full) = (tmp("early"), tmp("full"));
     sweep::run(&grid, SEARCHED, &opts(&early, 2, Shard::WHOLE), &no).unwrap();
-    let full_opts = SweepOptions {
-        early_stop: false,
-        ..opts(&full, 2, Shard::WHOLE)
-    };
-    sweep::run(&grid, SEARCHED, &full_opts, &no).unwrap();
+    sweep::run(&grid, SEARCHED, &full_runs(&full), &no).unwrap();
     let mut stopped = 0;
     for k in 0..16 {
         let f = format!("cases/{k:05}.json");
-        let e: sweep::CaseResult = serde_json::from_slice(&read(&early, &f)).unwrap();
-        let w: sweep::CaseResult = serde_json::from_slice(&read(&full, &f)).unwrap();
+        let (e, w) = (case_in(&early, k), case_in(&full, k));
         assert_eq!(
             (e.workable, e.compensation_workable),
             (w.workable, w.compensation_workable),
@@ -543,19 +551,13 @@ fn an_early_stopped_case_has_its_full_runs_verdict() {
     let out = sweep::run(&loose, &loose_text, &opts(&early, 2, Shard::WHOLE), &no).unwrap();
     assert!(out.ran > 0 && out.rejudged < 16, "{out:?}");
     let fresh = tmp("loose-full");
-    let fresh_opts = SweepOptions {
-        early_stop: false,
-        ..opts(&fresh, 2, Shard::WHOLE)
-    };
-    sweep::run(&loose, &loose_text, &fresh_opts, &no).unwrap();
+    sweep::run(&loose, &loose_text, &full_runs(&fresh), &no).unwrap();
     for k in 0..16 {
-        let f = format!("cases/{k:05}.json");
-        let e: sweep::CaseResult = serde_json::from_slice(&read(&early, &f)).unwrap();
-        let w: sweep::CaseResult = serde_json::from_slice(&read(&fresh, &f)).unwrap();
+        let (e, w) = (case_in(&early, k), case_in(&fresh, k));
         assert_eq!(
             (e.workable, e.compensation_workable),
             (w.workable, w.compensation_workable),
-            "{f}: the verdicts under the looser criteria"
+            "case {k}: the verdicts under the looser criteria"
         );
     }
 }

@@ -188,9 +188,13 @@ pub fn screenshot_of(
     render_view(&scene.model, scene.vessel.as_ref(), sample, opts)
 }
 
+/// The sides an offscreen image may have, pixels (a screenshot's, a
+/// window's, each run's picture in a video).
+pub const SIDE_PX: std::ops::RangeInclusive<u32> = 16..=8192;
+
 fn check_size(opts: &ShotOptions) -> Result<(), ScreenshotError> {
     let (w, h) = opts.size;
-    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+    if !SIDE_PX.contains(&w) || !SIDE_PX.contains(&h) {
         return Err(ScreenshotError::Option {
             option: "--size",
             value: format!("{w}x{h}"),

@@ -184,16 +184,18 @@ pub fn judge(r: &CaseResult, mode: SweepMode, c: &Criteria, q: Question) -> Vec<
 /// once its time passes the share of the whole settled run. Judged for the
 /// compensation's question: a case that fails it fails the machine's too
 /// (the machine's criteria are the compensation's and the sea limit's).
+/// `prealarm_s` is the time yellow so far (the compensation's light), and
+/// `settled_in_run_s` the settled part of the whole run, s.
 fn decided_failures(
     partial: &CaseResult,
     spec: &SweepSpec,
-    prealarm_steps: u64,
-    settled_steps_in_run: u64,
+    prealarm_s: f64,
+    settled_in_run_s: f64,
 ) -> Vec<&'static str> {
     judge(partial, spec.mode, &spec.criteria, Question::Compensation)
         .into_iter()
         .filter(|f| match *f {
-            "prealarm" => prealarm_steps as f64 > spec.criteria.max_prealarm_fraction * settled_steps_in_run as f64,
+            "prealarm" => prealarm_s > spec.criteria.max_prealarm_fraction * settled_in_run_s,
             "diverged" => false,
             _ => true,
         })
@@ -208,8 +210,7 @@ pub fn still_decided(r: &CaseResult, spec: &SweepSpec, stopped_at_s: f64) -> Opt
     let settled_in_run_s = (spec.duration_s - crate::trace::SETTLE_S).max(0.0);
     // the prealarm's time so far, from its share of the settled time so far
     let prealarm_s = r.light_without_sea_limit.prealarm_fraction * settled_so_far_s;
-    // in steps of 1 ms: the ratio is what the decision uses
-    let decided = decided_failures(r, spec, (prealarm_s * 1e3) as u64, (settled_in_run_s * 1e3) as u64);
+    let decided = decided_failures(r, spec, prealarm_s, settled_in_run_s);
     (!decided.is_empty()).then(|| decided.join("+"))
 }
 
@@ -342,11 +343,12 @@ impl CaseFigures<'_> {
             .finish(crate::runner::run_info(session, RunStatus::Completed, 0.0));
         let mut partial = e.template.clone();
         fill(&mut partial, &summary, self, e.f_d, e.spec);
+        let dt_s = session.dt_s();
         decided_failures(
             &partial,
             e.spec,
-            self.light_without_sea_limit.prealarm_steps(),
-            e.settled_steps_in_run,
+            self.light_without_sea_limit.prealarm_steps() as f64 * dt_s,
+            e.settled_steps_in_run as f64 * dt_s,
         )
     }
 }

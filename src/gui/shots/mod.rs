@@ -122,34 +122,27 @@ pub fn run_suite(
         let diff_path = image_diff::diff_path(&render_path);
         // a diff of an earlier run must not stand beside this one's render
         let _ = std::fs::remove_file(&diff_path);
-        let mut result = ShotResult {
+        let (outcome, rendered) = match render(shot) {
+            Err(e) => (Outcome::Error(e), false),
+            Ok(image) => match image_diff::write_png(&image, &render_path) {
+                Err(e) => (Outcome::Error(e.to_string()), false),
+                Ok(()) => match check(&image, &shot.golden, &diff_path, &shot.tolerance, update) {
+                    Ok(o) => (o, true),
+                    Err(e) => (Outcome::Error(e.to_string()), true),
+                },
+            },
+        };
+        let result = ShotResult {
             name: shot.name.clone(),
             scenario: shot.scenario.clone(),
             camera: shot.options.camera.name(),
-            outcome: Outcome::Updated,
+            outcome,
             tolerance: shot.tolerance,
             golden: shot.golden.clone(),
-            render: None,
-            diff: None,
-            seconds: 0.0,
+            render: rendered.then_some(render_path),
+            diff: diff_path.exists().then_some(diff_path),
+            seconds: t0.elapsed().as_secs_f64(),
         };
-        result.outcome = match render(shot) {
-            Err(e) => Outcome::Error(e),
-            Ok(image) => match image_diff::write_png(&image, &render_path) {
-                Err(e) => Outcome::Error(e.to_string()),
-                Ok(()) => {
-                    result.render = Some(render_path.clone());
-                    match check(&image, &shot.golden, &diff_path, &shot.tolerance, update) {
-                        Ok(o) => o,
-                        Err(e) => Outcome::Error(e.to_string()),
-                    }
-                }
-            },
-        };
-        if diff_path.exists() {
-            result.diff = Some(diff_path);
-        }
-        result.seconds = t0.elapsed().as_secs_f64();
         on_shot(&result);
         results.push(result);
     }

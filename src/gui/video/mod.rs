@@ -96,8 +96,7 @@ pub struct VideoSummary {
     pub planned_frames: u64,
     /// Ctrl-C stopped it: the file holds the frames before.
     pub interrupted: bool,
-    /// Rendering, compositing and encoding, s (not the simulation).
-    pub render_s: f64,
+    /// The whole command's time, s (start-up, simulation, rendering, encoding).
     pub wall_s: f64,
     pub adapter: String,
 }
@@ -143,7 +142,8 @@ pub fn video(
     }
     let n = presets.len().max(1) as u32;
     let panel = (opts.size.0 / n, opts.size.1);
-    if !(16..=8192).contains(&panel.0) || !(16..=8192).contains(&panel.1) {
+    let side = crate::gui::screenshot::SIDE_PX;
+    if !side.contains(&panel.0) || !side.contains(&panel.1) {
         return Err(option(
             "--size",
             format!("{}x{}", opts.size.0, opts.size.1),
@@ -168,7 +168,7 @@ pub fn video(
     };
     let mut encoder = encode::Encoder::open(out, frame_size, opts.fps, planned, opts.encoder)?;
     let mut overlay = overlay::Overlay::default();
-    let (start, mut render_s) = (Instant::now(), 0.0);
+    let start = Instant::now();
     let mut failure = None;
     let mut rows: Vec<Vec<Sample>> = vec![Vec::new(); sessions.len()];
     'frames: for k in 0..planned {
@@ -183,8 +183,9 @@ pub fn video(
                 break 'frames;
             }
             let sample = session.sample();
-            rows[i].push(sample);
-            let t0 = Instant::now();
+            if trace.is_some() {
+                rows[i].push(sample);
+            }
             let scene = session.scene();
             let input = view.frame(&scene.model, scene.vessel.as_ref(), &sample, &opts.conditions, |rig| {
                 opts.camera.camera(rig)
@@ -196,11 +197,8 @@ pub fn video(
                 off.render(&input.input(), None)?
             };
             image::imageops::replace(&mut frame, &image, i64::from(panel.0) * i as i64, 0);
-            render_s += t0.elapsed().as_secs_f64();
         }
-        let t0 = Instant::now();
         encoder.push(&frame)?;
-        render_s += t0.elapsed().as_secs_f64();
         progress(k + 1, planned);
     }
     let written = encoder.finish()?;
@@ -218,7 +216,6 @@ pub fn video(
         interrupted: written.frames < planned,
         written,
         planned_frames: planned,
-        render_s,
         wall_s: start.elapsed().as_secs_f64(),
         adapter: off.adapter_name.clone(),
     })
