@@ -7,13 +7,13 @@
 //! stream's bytes per second. Run: `cargo bench --bench console`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gangway_sim::app::sim_thread;
-use gangway_sim::control::Mode;
-use gangway_sim::scenario::Scenario;
+use gangway_sim::drive::live::sim_thread;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::Action;
+use gangway_sim::plant::control::Mode;
 use gangway_sim::serve::remote::RemoteView;
 use gangway_sim::serve::view::{encode, Seat};
 use gangway_sim::serve::{Link, Role, Server, Tokens};
-use gangway_sim::Action;
 use serde_json::Value;
 use std::net::TcpStream;
 use std::time::{Duration, Instant};

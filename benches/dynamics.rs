@@ -1,15 +1,15 @@
 //! Time per dynamics evaluation. Run: `cargo bench --bench dynamics`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gangway_sim::dynamics::{BaseMotion, Dynamics};
-use gangway_sim::integrator::{rk4_step, MechState};
-use gangway_sim::kinematics::{inverse_kinematics, tip_jacobian_in_base, JointVector};
+use gangway_sim::model::kinematics::{inverse_kinematics, tip_jacobian_in_base, JointVector};
 use gangway_sim::model::load_urdf_str;
-use gangway_sim::vessel::{RegularConfig, RegularMotion, VesselMotion};
+use gangway_sim::physics::dynamics::{BaseMotion, Dynamics};
+use gangway_sim::physics::integrator::{rk4_step, MechState};
+use gangway_sim::plant::vessel::{RegularConfig, RegularMotion, VesselMotion};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let model = load_urdf_str(gangway_sim::DEFAULT_URDF, "assets/gangway.urdf").unwrap();
+    let model = load_urdf_str(gangway_sim::model::DEFAULT_URDF, "assets/gangway.urdf").unwrap();
     let dynamics = Dynamics::new(&model, 9.81);
     let vessel = RegularMotion::new(RegularConfig::reference());
     let base = vessel.state(1.3).base_motion(9.81);
@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("tip_jacobian", |b| {
         b.iter(|| tip_jacobian_in_base(&model, black_box(&q)))
     });
-    let tip = gangway_sim::kinematics::tip_in_base(&model, &q);
+    let tip = gangway_sim::model::kinematics::tip_in_base(&model, &q);
     c.bench_function("inverse_kinematics", |b| {
         b.iter(|| inverse_kinematics(&model, black_box(&tip)))
     });

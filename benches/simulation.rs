@@ -4,10 +4,10 @@
 //! Run: `cargo bench --bench simulation`.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use gangway_sim::control::Mode;
-use gangway_sim::scene::Scene;
-use gangway_sim::sim::{Rig, SimOptions, Simulation};
-use gangway_sim::vessel::{RegularConfig, VesselConfig};
+use gangway_sim::plant::control::Mode;
+use gangway_sim::plant::scene::Scene;
+use gangway_sim::plant::sim::{Rig, SimOptions, Simulation};
+use gangway_sim::plant::vessel::{RegularConfig, VesselConfig};
 use nalgebra::Vector3;
 
 fn options(scene: &Scene, contact: bool) -> SimOptions {
@@ -89,21 +89,23 @@ fn bench(c: &mut Criterion) {
     // actions (acknowledge, lift-off) and the scenario's pump trip
     group.bench_function("replay and score emergency-good (90 simulated s)", |b| {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exercises/emergency-good.jsonl");
-        let rec = gangway_sim::record::Recording::read(&path).unwrap();
-        let ex = gangway_sim::exercise::Exercise::load("emergency").unwrap();
-        b.iter(|| gangway_sim::exercise::score::score_recording(&rec, "bench", &ex, &Default::default()).unwrap())
+        let rec = gangway_sim::drive::record::Recording::read(&path).unwrap();
+        let ex = gangway_sim::drive::exercise::Exercise::load("emergency").unwrap();
+        b.iter(|| {
+            gangway_sim::drive::exercise::score::score_recording(&rec, "bench", &ex, &Default::default()).unwrap()
+        })
     });
     group.finish();
 }
 
 /// A session of a built-in scenario, 5 s into its run.
-fn settled_session(scenario: &str, preset: Option<&str>) -> gangway_sim::Session {
-    let sc = gangway_sim::Scenario::load(scenario).unwrap();
-    let opts = gangway_sim::session::SessionOptions {
+fn settled_session(scenario: &str, preset: Option<&str>) -> gangway_sim::drive::session::Session {
+    let sc = gangway_sim::drive::scenario::Scenario::load(scenario).unwrap();
+    let opts = gangway_sim::drive::session::SessionOptions {
         controller: preset.map(Into::into),
         ..Default::default()
     };
-    let mut s = gangway_sim::Session::load(sc, &Default::default(), &opts).unwrap();
+    let mut s = gangway_sim::drive::session::Session::load(sc, &Default::default(), &opts).unwrap();
     for _ in 0..2500 {
         s.step().unwrap();
     }
@@ -111,7 +113,7 @@ fn settled_session(scenario: &str, preset: Option<&str>) -> gangway_sim::Session
 }
 
 /// One simulated second of a session.
-fn one_second(mut s: gangway_sim::Session) -> gangway_sim::Session {
+fn one_second(mut s: gangway_sim::drive::session::Session) -> gangway_sim::drive::session::Session {
     let steps = (1.0 / s.dt_s()).round() as usize;
     for _ in 0..steps {
         s.step().unwrap();
@@ -161,20 +163,24 @@ fn rss_kb() -> u64 {
 /// with a first pass (its checkpoints dropped) are timed once each, then a
 /// seek to 35 min 59.998 s, the farthest past a checkpoint, is timed.
 fn seek(c: &mut Criterion) {
-    use gangway_sim::record::{Header, Recorder, Recording};
+    use gangway_sim::drive::record::{Header, Recorder, Recording};
     use std::sync::{Arc, Mutex};
-    let sc = gangway_sim::Scenario::load("amc-irregular").unwrap();
+    let sc = gangway_sim::drive::scenario::Scenario::load("amc-irregular").unwrap();
     let source = Default::default();
     let path = std::env::temp_dir().join(format!("gangway-bench-seek-{}.jsonl", std::process::id()));
     let mut header = Header::new(&sc, &source, None, None).unwrap();
     header.duration_s = Some(3600.0);
     let rec = Arc::new(Mutex::new(Recorder::create(&path, &header).unwrap()));
-    let mut live = gangway_sim::Session::load(sc.clone(), &source, &Default::default()).unwrap();
+    let mut live = gangway_sim::drive::session::Session::load(sc.clone(), &source, &Default::default()).unwrap();
     Recorder::attach(rec.clone(), &mut live);
     while live.steps() < 1_800_000 {
         match live.steps() {
-            1000 => live.apply(gangway_sim::Action::Joystick([0.2, 0.0, 0.0])).unwrap(),
-            3000 => live.apply(gangway_sim::Action::Joystick([0.0; 3])).unwrap(),
+            1000 => live
+                .apply(gangway_sim::drive::session::Action::Joystick([0.2, 0.0, 0.0]))
+                .unwrap(),
+            3000 => live
+                .apply(gangway_sim::drive::session::Action::Joystick([0.0; 3]))
+                .unwrap(),
             _ => {}
         }
         live.step().unwrap();
@@ -186,14 +192,16 @@ fn seek(c: &mut Criterion) {
     let t0 = std::time::Instant::now();
     let recording = Recording::read(&path).unwrap();
     let _ = std::fs::remove_file(&path);
-    let start = gangway_sim::Session::load(recording.scenario("bench").unwrap(), &source, &Default::default()).unwrap();
-    let mut playback = gangway_sim::playback::Playback::prepare(recording, "bench", &start).unwrap();
+    let start =
+        gangway_sim::drive::session::Session::load(recording.scenario("bench").unwrap(), &source, &Default::default())
+            .unwrap();
+    let mut playback = gangway_sim::drive::playback::Playback::prepare(recording, "bench", &start).unwrap();
     let from_file_s = t0.elapsed().as_secs_f64();
     let resident_mb = rss_kb().saturating_sub(before) / 1024;
     let mut stripped = playback.recording.clone();
     stripped.checkpoints.clear();
     let t1 = std::time::Instant::now();
-    let first_pass = gangway_sim::playback::Playback::prepare(stripped, "bench", &start).unwrap();
+    let first_pass = gangway_sim::drive::playback::Playback::prepare(stripped, "bench", &start).unwrap();
     eprintln!(
         "playback of 1 h ({size_mb:.1} MB file, {} checkpoints): opened from its checkpoints in {from_file_s:.2} s (read included, +{resident_mb} MB resident); with a first pass instead {:.1} s",
         playback.checkpoints(),

@@ -6,8 +6,8 @@
 //! Run: `cargo bench --bench video`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use gangway_sim::drive::scenario::Scenario;
 use gangway_sim::gui::video::{encode, frame_count, video, EncoderChoice, VideoOptions};
-use gangway_sim::scenario::Scenario;
 use std::sync::atomic::AtomicBool;
 
 fn bench(c: &mut Criterion) {

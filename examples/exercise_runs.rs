@@ -3,11 +3,11 @@
 //! scores). Run it after a change of the model's answers or of an exercise:
 //! `cargo run --release --example exercise_runs`.
 
-use gangway_sim::control::Mode;
-use gangway_sim::exercise::Exercise;
-use gangway_sim::record::{Header, Recorder};
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Action, Session, SessionOptions};
+use gangway_sim::drive::exercise::Exercise;
+use gangway_sim::drive::record::{Header, Recorder};
+use gangway_sim::drive::session::{Action, Session, SessionOptions};
+use gangway_sim::plant::control::Mode;
+use gangway_sim::plant::scene::SceneSource;
 use std::sync::{Arc, Mutex};
 
 /// A trainee: what to do at this state (an empty list: nothing new).
@@ -70,7 +70,7 @@ fn idle() -> Trainee {
 fn acknowledge_after(delay_s: f64) -> Trainee {
     let mut since = None;
     Box::new(move |s: &Session| {
-        if s.sample().control.safety.state == gangway_sim::safety::SafetyState::Normal {
+        if s.sample().control.safety.state == gangway_sim::plant::safety::SafetyState::Normal {
             since = None;
             return Vec::new();
         }
@@ -100,7 +100,7 @@ fn react(delay_s: f64) -> Trainee {
     let mut done = false;
     Box::new(move |s: &Session| {
         let state = s.sample().control.safety.state;
-        if done || state == gangway_sim::safety::SafetyState::Normal {
+        if done || state == gangway_sim::plant::safety::SafetyState::Normal {
             since = None;
             return Vec::new();
         }

@@ -1,7 +1,7 @@
 //! Prints a scenario's safety log: `cargo run --release --example safety_log -- SCENARIO [PRESET]`.
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Session, SessionOptions};
-use gangway_sim::Scenario;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::{Session, SessionOptions};
+use gangway_sim::plant::scene::SceneSource;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();

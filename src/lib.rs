@@ -1,54 +1,60 @@
 //! gangway-sim: an offshore motion-compensated gangway on a moving vessel,
 //! its hydraulics, control and safety systems, driven as a training session.
 //!
-//! The crate is in layers; each depends only on those above it:
+//! The crate is in layers, listed from the bottom; each uses only those
+//! below it, and every import names the layer it reaches
+//! (`crate::plant::hydraulics::Network`):
 //!
 //! | layer | modules | what it is |
 //! |---|---|---|
-//! | [`model`] | `model` | the URDF read into geometry, inertia and limits |
-//! | [`physics`] | `kinematics`, `dynamics`, `contact`, `integrator`, `trig`, `units` | the mechanics |
-//! | [`plant`] | `hydraulics`, `vessel`, `control`, `safety`, `sim` | the machine on its vessel, stepped |
-//! | [`config`] | `params`, `param_ranges`, `validate`, `scenario`, `scene` | the files a run is made of, checked |
-//! | [`drive`] | `session`, `record`, `playback`, `exercise`, `runner`, `sweep` | a session and its one driver |
-//! | [`output`] | `trace`, `report`, `compare` | what a run leaves behind |
-//! | `gui` (feature `gui`) | `app`, `render`, `ui`, `screenshot` | the window, the renderer, the panels |
-//! | `serve` (feature `server`) | `serve` | the instructor console: HTTP + WebSocket |
+//! | [`math`] | `trig`, `units` | the sine and cosine every machine computes alike, and unit conversions |
+//! | [`config`] | `validate`, `params`, `param_ranges`, `limits`, `sea_limits`, `joystick` | the parameter file, its ranges, and the checker every file is read through |
+//! | [`model`] | `kinematics`, the URDF | the URDF read into geometry, inertia and limits, and its kinematics |
+//! | [`physics`] | `dynamics`, `integrator` | the mechanics |
+//! | [`plant`] | `scene`, `hydraulics`, `vessel`, `contact`, `control`, `safety`, `action`, `sim` | the machine on its vessel, stepped |
+//! | [`output`] | `trace`, `plot`, `run_status`, `image_diff`, `xml` | what a run writes, and how |
+//! | [`drive`] | `scenario`, `session`, `live`, `record`, `playback`, `exercise`, `runner`, `compare`, `report`, `sweep` | a session, its one driver and what drives it |
+//! | [`fmu`] | | the gangway and the vessel as FMI 2.0 co-simulation units |
+//! | `serve` (feature `server`) | | the instructor console: HTTP + WebSocket |
+//! | `gui` (feature `gui`) | `app`, `render`, `ui`, `screenshot`, `shots`, `video` | the window, the renderer, the panels |
 //!
-//! Everything above `gui` builds and tests without any graphics crate
-//! (`cargo test --no-default-features --lib`). Data flows one way: URDF +
-//! parameters → [`model::Model`] → [`Session`] → [`Sample`] → the trace, the
-//! renderer and the panels; inputs go back as [`Action`]s through
-//! [`Session::apply`].
+//! `tests/layers.rs` reads every `crate::` path in `src/` and fails on one
+//! that reaches up this order. Everything below `gui` builds and tests
+//! without a graphics crate (`cargo test --no-default-features --lib`).
 //!
-//! Each module is also re-exported at the crate root under its own name
-//! (`gangway_sim::hydraulics`, `gangway_sim::session`), the paths its
-//! documentation uses.
+//! Data flows one way: URDF + parameters → [`model::Model`] →
+//! [`drive::session::Session`] → [`plant::sim::Sample`] → the trace, the
+//! renderer and the panels; inputs go back as [`plant::action::Action`]s
+//! through [`drive::session::Session::apply`].
+//!
+//! The crate root re-exports the few types a library user starts from:
+//! [`Scenario`], [`Scene`], [`Session`], [`Action`], [`Sample`] and
+//! [`DEFAULT_URDF`]. Everything else is reached by its layer's path.
+
+pub mod math;
 
 pub mod config;
-pub mod drive;
-pub mod fmu;
-#[cfg(feature = "gui")]
-pub mod gui;
 pub mod model;
-pub mod output;
+
 pub mod physics;
+
 pub mod plant;
+
+pub mod output;
+
+pub mod drive;
+
+pub mod fmu;
+
 #[cfg(feature = "server")]
 pub mod serve;
 
-pub use config::{joystick, param_ranges, params, scenario, scene, validate};
-pub use drive::{exercise, playback, record, runner, session, sweep};
 #[cfg(feature = "gui")]
-pub use gui::{app, render, screenshot, ui};
-pub(crate) use output::plot;
-pub use output::{compare, report, trace};
-pub use physics::{contact, dynamics, integrator, kinematics, trig, units};
-pub use plant::{control, hydraulics, safety, sim, vessel};
+pub mod gui;
 
-/// The built-in scene URDF (`assets/gangway.urdf`), compiled in.
-pub const DEFAULT_URDF: &str = include_str!("../assets/gangway.urdf");
-
-pub use scenario::Scenario;
-pub use scene::Scene;
-pub use session::{Action, Session};
-pub use sim::Sample;
+pub use drive::scenario::Scenario;
+pub use drive::session::Session;
+pub use model::DEFAULT_URDF;
+pub use plant::action::Action;
+pub use plant::scene::Scene;
+pub use plant::sim::Sample;

@@ -2,9 +2,9 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use gangway_sim::kinematics::JointVector;
-use gangway_sim::scene::Scene;
-use gangway_sim::vessel::{IrregularConfig, RegularConfig, VesselConfig};
+use gangway_sim::model::kinematics::JointVector;
+use gangway_sim::plant::scene::Scene;
+use gangway_sim::plant::vessel::{IrregularConfig, RegularConfig, VesselConfig};
 #[cfg(feature = "gui")]
 use std::path::PathBuf;
 
@@ -43,7 +43,7 @@ mod serve;
 #[path = "cli/training.rs"]
 mod training;
 use args::*;
-#[cfg(feature = "gui")]
+#[cfg(any(feature = "gui", feature = "server"))]
 use headless::source;
 use headless::{compare, replay, run_scenario, sweep};
 
@@ -164,7 +164,7 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
     let scene = load(cli, &vessel)?;
     let q = JointVector::new(a.joints[0].to_radians(), a.joints[1].to_radians(), a.joints[2]);
     anyhow::ensure!(
-        gangway_sim::kinematics::within_limits(&scene.model, &q),
+        gangway_sim::model::kinematics::within_limits(&scene.model, &q),
         "--joints {:?} are outside the joint limits",
         a.joints
     );
@@ -216,7 +216,7 @@ fn passive(cli: &Cli, a: &PassiveArgs) -> Result<()> {
 fn window_size(s: &str) -> Result<(u32, u32)> {
     let (w, h) = parse_size(s)?;
     anyhow::ensure!(
-        gangway_sim::screenshot::SIDE_PX.contains(&w) && gangway_sim::screenshot::SIDE_PX.contains(&h),
+        gangway_sim::gui::screenshot::SIDE_PX.contains(&w) && gangway_sim::gui::screenshot::SIDE_PX.contains(&h),
         "--size {s}: each side must be 16 to 8192 pixels"
     );
     Ok((w, h))
@@ -228,8 +228,8 @@ fn parse_size(s: &str) -> Result<(u32, u32)> {
 }
 
 #[cfg(feature = "gui")]
-fn camera_preset(name: &str) -> Result<gangway_sim::render::CameraPreset> {
-    use gangway_sim::render::CameraPreset;
+fn camera_preset(name: &str) -> Result<gangway_sim::gui::render::CameraPreset> {
+    use gangway_sim::gui::render::CameraPreset;
     CameraPreset::parse(name).with_context(|| {
         let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
         format!("--camera {name}: the presets are {}", names.join(", "))
@@ -238,7 +238,7 @@ fn camera_preset(name: &str) -> Result<gangway_sim::render::CameraPreset> {
 
 #[cfg(feature = "gui")]
 fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
-    use gangway_sim::render::meshgen;
+    use gangway_sim::gui::render::meshgen;
     let model = load(cli, &VesselConfig::Still)?.model;
     let dir = match (&a.out, &cli.urdf) {
         (Some(d), _) => d.clone(),
@@ -269,7 +269,7 @@ fn meshes(cli: &Cli, a: &MeshesArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
-    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
+    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::drive::record::DEFAULT_DIR));
     let (scenario, take_over) = match &a.take_over {
         Some(file) => {
             let (rec, scene) = headless::open_recording(cli, file, false, "taking over from")?;
@@ -282,7 +282,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                 Some(t) => anyhow::bail!("--at {t}: must be a time in s, 0 or more"),
                 None => end,
             };
-            let take_over = gangway_sim::app::sim_thread::FromRecording::TakeOver {
+            let take_over = gangway_sim::drive::live::sim_thread::FromRecording::TakeOver {
                 recording: rec,
                 path,
                 step,
@@ -301,16 +301,16 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
                         rec.last_step()
                     );
                 }
-                let replay = gangway_sim::app::sim_thread::FromRecording::Replay { recording: rec, path };
+                let replay = gangway_sim::drive::live::sim_thread::FromRecording::Replay { recording: rec, path };
                 (scenario, Some(replay))
             }
-            None => (gangway_sim::scenario::Scenario::load(&a.scenario)?, None),
+            None => (gangway_sim::drive::scenario::Scenario::load(&a.scenario)?, None),
         },
     };
-    gangway_sim::app::run(
+    gangway_sim::gui::app::run(
         source(cli),
         scenario,
-        gangway_sim::app::WindowOptions {
+        gangway_sim::gui::app::WindowOptions {
             controller: a.controller.clone(),
             bench_s: a.bench,
             msaa: a.msaa,
@@ -323,7 +323,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             serve: a.serve.config()?,
             #[cfg(feature = "server")]
             connect: match (&a.connect, &a.token) {
-                (Some(addr), Some(token)) => Some(gangway_sim::app::remote::RemoteOptions {
+                (Some(addr), Some(token)) => Some(gangway_sim::gui::app::remote::RemoteOptions {
                     addr: addr.clone(),
                     token: token.clone(),
                     seat: gangway_sim::serve::view::Seat::parse(&a.seat)
@@ -340,12 +340,12 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
 
 #[cfg(feature = "gui")]
 fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
-    let exercise = gangway_sim::exercise::Exercise::load(&a.name)?;
-    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
-    gangway_sim::app::run(
+    let exercise = gangway_sim::drive::exercise::Exercise::load(&a.name)?;
+    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::drive::record::DEFAULT_DIR));
+    gangway_sim::gui::app::run(
         source(cli),
         exercise.scenario.clone(),
-        gangway_sim::app::WindowOptions {
+        gangway_sim::gui::app::WindowOptions {
             controller: a.controller.clone(),
             bench_s: a.bench,
             instructor: a.instructor,
@@ -481,6 +481,6 @@ mod tests {
         };
         assert_eq!(w.scenario, "demo");
         let c = w.view.conditions().expect("the default view is valid");
-        assert_eq!(c, gangway_sim::render::lighting::Conditions::default());
+        assert_eq!(c, gangway_sim::gui::render::lighting::Conditions::default());
     }
 }

@@ -27,8 +27,8 @@
 //! Wall time and real-time factor are not results and are not stored.
 
 mod scratch;
-use gangway_sim::runner::{run, RunOptions};
-use gangway_sim::Scenario;
+use gangway_sim::drive::runner::{run, RunOptions};
+use gangway_sim::drive::scenario::Scenario;
 use scratch::scratch;
 use serde_json::Value;
 use std::sync::atomic::AtomicBool;
@@ -165,7 +165,7 @@ fn summary_bits_fnv64(v: &Value) -> String {
     }
     let mut text = String::new();
     walk("summary", v, &mut text);
-    gangway_sim::record::fnv64(&text)
+    gangway_sim::drive::record::fnv64(&text)
 }
 
 /// The stored exact hashes of a run: (trace, summary bits).
@@ -284,7 +284,7 @@ fn check(scenario: &str) {
         // the exact trace and the summary's bits
         let hashes = format!(
             "trace {}\nsummary {}\n",
-            gangway_sim::record::fnv64(&trace),
+            gangway_sim::drive::record::fnv64(&trace),
             summary_bits_fnv64(&got)
         );
         let stored = exact_hashes(scenario, preset);

@@ -234,7 +234,7 @@ fn a_click_on_pump_trip_in_the_browser_trips_the_pump_within_100_ms_and_the_ligh
     drop(b);
     let (dir, _) = s.stop();
     let rec = recording_in(&dir);
-    let r = gangway_sim::record::Recording::read(&rec).unwrap();
+    let r = gangway_sim::drive::record::Recording::read(&rec).unwrap();
     let lag_s = fault_time_s(&r) - clicked_at_s;
     eprintln!(
         "the click's fault is in the session {:.0} ms of session time after the page's time",

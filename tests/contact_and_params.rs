@@ -1,7 +1,7 @@
 //! The bumper contact (spec §7) and the parameter file.
 
-use gangway_sim::contact::{BumperContact, ContactFace};
-use gangway_sim::params::Params;
+use gangway_sim::config::params::Params;
+use gangway_sim::plant::contact::{BumperContact, ContactFace};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 fn face() -> ContactFace {
@@ -55,7 +55,7 @@ fn the_builtin_parameters_load() {
 
 #[test]
 fn bad_parameters_name_the_key() {
-    let base = gangway_sim::params::DEFAULT_PARAMS_TOML;
+    let base = gangway_sim::config::params::DEFAULT_PARAMS_TOML;
     let cases = [
         (base.replacen("dt_s = 0.002", "dt_s = 0.0", 1), "simulation.dt_s"),
         (

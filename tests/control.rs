@@ -3,18 +3,18 @@
 //! the enhanced controller against their own definitions.
 
 mod scratch;
-use gangway_sim::control::amc::dead_band_compensated;
-use gangway_sim::control::joint::low_pass;
-use gangway_sim::control::{Alarm, Mode, Mru, MruConfig};
-use gangway_sim::hydraulics::Dcv;
-use gangway_sim::hydraulics::Orifice;
-use gangway_sim::runner::{run, RunOptions, Summary};
-use gangway_sim::safety::Level;
-use gangway_sim::scenario::Scenario;
-use gangway_sim::scene::Scene;
-use gangway_sim::session::RunStatus;
-use gangway_sim::sim::{Rig, SimOptions};
-use gangway_sim::vessel::{RegularConfig, VesselConfig, VesselState};
+use gangway_sim::drive::runner::{run, RunOptions, Summary};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::RunStatus;
+use gangway_sim::plant::control::amc::dead_band_compensated;
+use gangway_sim::plant::control::joint::low_pass;
+use gangway_sim::plant::control::{Alarm, Mode, Mru, MruConfig};
+use gangway_sim::plant::hydraulics::Dcv;
+use gangway_sim::plant::hydraulics::Orifice;
+use gangway_sim::plant::safety::Level;
+use gangway_sim::plant::scene::Scene;
+use gangway_sim::plant::sim::{Rig, SimOptions};
+use gangway_sim::plant::vessel::{RegularConfig, VesselConfig, VesselState};
 use nalgebra::Vector3;
 use scratch::{scratch, Scratch};
 use std::sync::atomic::AtomicBool;

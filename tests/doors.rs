@@ -1,13 +1,13 @@
 //! Every number that enters the simulator is held to one range table
-//! (`gangway_sim::plant::limits`) at every door: a scenario file, a sweep
+//! (`gangway_sim::config::limits`) at every door: a scenario file, a sweep
 //! file, the instructor console and the FMU. Each door refuses a value just
 //! past either end of a range, naming the key, and takes both ends.
 
-use gangway_sim::plant::limits::{self, InputRange};
-use gangway_sim::safety::{Fault, FaultKind};
-use gangway_sim::session::Action;
-use gangway_sim::sweep::SweepSpec;
-use gangway_sim::Scenario;
+use gangway_sim::config::limits::{self, InputRange};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::Action;
+use gangway_sim::drive::sweep::SweepSpec;
+use gangway_sim::plant::safety::{Fault, FaultKind};
 
 /// A scenario with `{v}` where the value goes.
 const SCENARIO: &str = r#"

@@ -3,10 +3,10 @@
 
 mod common;
 use common::*;
-use gangway_sim::dynamics::{spatial::spatial, BaseMotion, Dynamics};
-use gangway_sim::integrator::{rk4_step, MechState};
-use gangway_sim::kinematics::JointVector;
-use gangway_sim::params::Params;
+use gangway_sim::config::params::Params;
+use gangway_sim::model::kinematics::JointVector;
+use gangway_sim::physics::dynamics::{spatial::spatial, BaseMotion, Dynamics};
+use gangway_sim::physics::integrator::{rk4_step, MechState};
 use nalgebra::{Matrix3, Vector3, Vector6};
 use std::f64::consts::PI;
 

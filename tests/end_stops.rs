@@ -9,9 +9,9 @@
 //! resolve. The mechanics substeps for it.
 
 mod scratch;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::Session;
 use gangway_sim::model::{DOF_NAMES, LUFF, TELESCOPE};
-use gangway_sim::scenario::Scenario;
-use gangway_sim::session::Session;
 use scratch::scratch;
 
 /// Holds `axis` (`u_luff` or `u_tele`) at `u` from 0.5 s, starting at
@@ -64,7 +64,7 @@ fn run_hold(sc: Scenario, joint: usize) -> Held {
             let q0 = *q_at_20.get_or_insert(q);
             held.creep = held.creep.max((q - q0).abs());
             for (i, p) in plant.net.x.iter().enumerate() {
-                if i != gangway_sim::hydraulics::QP && i != gangway_sim::hydraulics::QR {
+                if i != gangway_sim::plant::hydraulics::QP && i != gangway_sim::plant::hydraulics::QR {
                     held.p_max_bar = held.p_max_bar.max(p / 1e5);
                     held.p_min_bar = held.p_min_bar.min(p / 1e5);
                 }
@@ -144,7 +144,7 @@ fn the_mechanics_substeps_only_where_the_friction_band_is_stiff() {
     assert!(
         s.rig().plant.mech_substeps(dt) >= 2,
         "pressed into the stop at {:.0} bar",
-        s.rig().plant.net.x[gangway_sim::hydraulics::TELE_NODES[4]] / 1e5
+        s.rig().plant.net.x[gangway_sim::plant::hydraulics::TELE_NODES[4]] / 1e5
     );
 }
 
@@ -153,12 +153,15 @@ fn the_mechanics_substeps_only_where_the_friction_band_is_stiff() {
 /// one RK4 step (so the mechanics substeps), and within the substep cap.
 #[test]
 fn the_step_check_weighs_the_friction_band_at_a_stop() {
-    let scene = gangway_sim::scene::Scene::load(None, None, &gangway_sim::vessel::VesselConfig::Still).expect("loads");
+    let scene = gangway_sim::plant::scene::Scene::load(None, None, &gangway_sim::plant::vessel::VesselConfig::Still)
+        .expect("loads");
     let dt = scene.params.simulation.dt_s;
     let [(_, luff), (name, tele)] = scene.friction_rates_per_s();
     eprintln!("friction rates at a stop: luff {luff:.0} 1/s, {name} {tele:.0} 1/s; dt {dt} s");
-    assert!(tele * dt > gangway_sim::sim::MECH_RATE_STEP_MAX, "{tele} 1/s");
-    assert!(tele * dt < gangway_sim::sim::MECH_RATE_STEP_MAX * gangway_sim::sim::MECH_SUBSTEPS_MAX as f64);
+    assert!(tele * dt > gangway_sim::plant::sim::MECH_RATE_STEP_MAX, "{tele} 1/s");
+    assert!(
+        tele * dt < gangway_sim::plant::sim::MECH_RATE_STEP_MAX * gangway_sim::plant::sim::MECH_SUBSTEPS_MAX as f64
+    );
     // a friction band too narrow for even the cap is refused, naming the mode
     let dir = scratch("dtcheck");
     let params =
@@ -169,10 +172,11 @@ fn the_step_check_weighs_the_friction_band_at_a_stop() {
     );
     let file = dir.join("params.toml");
     std::fs::write(&file, params).unwrap();
-    let err = gangway_sim::scene::Scene::load(None, Some(&file), &gangway_sim::vessel::VesselConfig::Still)
-        .err()
-        .expect("refused")
-        .to_string();
+    let err =
+        gangway_sim::plant::scene::Scene::load(None, Some(&file), &gangway_sim::plant::vessel::VesselConfig::Still)
+            .err()
+            .expect("refused")
+            .to_string();
     assert!(err.contains("friction band"), "{err}");
     assert!(err.contains("simulation.dt_s"), "{err}");
 }

@@ -5,9 +5,9 @@
 //! exercise file is refused naming the file and the key; `score` prints JSON
 //! and says pass or fail in its exit status.
 
-use gangway_sim::exercise::score::{rule_score, score_recording};
-use gangway_sim::exercise::{Exercise, Metric, Rule, ScoreReport, BUILTIN};
-use gangway_sim::record::Recording;
+use gangway_sim::drive::exercise::score::{rule_score, score_recording};
+use gangway_sim::drive::exercise::{Exercise, Metric, Rule, ScoreReport, BUILTIN};
+use gangway_sim::drive::record::Recording;
 use std::path::Path;
 
 fn score(file: &str) -> ScoreReport {
@@ -183,10 +183,11 @@ fn score_prints_json_and_its_exit_status_says_pass_or_fail() {
 /// red with the countdown, and the automatic lift-off follows.
 #[test]
 fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
-    use gangway_sim::safety::{Cond, SafetyState};
+    use gangway_sim::plant::safety::{Cond, SafetyState};
     let ex = Exercise::load("emergency").unwrap();
     let mut s =
-        gangway_sim::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default()).unwrap();
+        gangway_sim::drive::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default())
+            .unwrap();
     let (mut yellow, mut red, mut countdown, mut lift_off) = (None, None, None, None);
     while s.t_s() < ex.scenario.duration_s - 1e-9 {
         s.step().unwrap();
@@ -227,14 +228,14 @@ fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
 /// deck crew's clear to land is an unsafe action; after it, it is not.
 #[test]
 fn bumper_mode_before_the_clear_to_land_is_unsafe_in_the_team_exercise() {
-    use gangway_sim::control::Mode;
-    use gangway_sim::exercise::{Exercise, Scorer};
-    use gangway_sim::{Action, Session};
+    use gangway_sim::drive::exercise::{Exercise, Scorer};
+    use gangway_sim::plant::control::Mode;
+    use gangway_sim::{drive::session::Action, drive::session::Session};
     let ex = Exercise::load("approach-and-connect-team").expect("built-in");
     assert_eq!(ex.seats, ["operator", "deck"]);
     assert!(ex.clear_to_land);
     // the bumper 5 cm short of the platform, so that bumper mode is granted
-    let text = gangway_sim::exercise::BUILTIN
+    let text = gangway_sim::drive::exercise::BUILTIN
         .iter()
         .find(|(n, _)| *n == "approach-and-connect-team")
         .unwrap()

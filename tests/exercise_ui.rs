@@ -5,13 +5,13 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use gangway_sim::control::Mode;
-use gangway_sim::exercise::live::{ExerciseView, LiveExercise};
-use gangway_sim::exercise::Exercise;
-use gangway_sim::safety::TrafficLight;
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Action, Session, SessionOptions};
-use gangway_sim::ui::{draw, Command, History, Status, UiState, VesselChoice};
+use gangway_sim::drive::exercise::live::{ExerciseView, LiveExercise};
+use gangway_sim::drive::exercise::Exercise;
+use gangway_sim::drive::session::{Action, Session, SessionOptions};
+use gangway_sim::gui::ui::{draw, Command, History, Status, UiState, VesselChoice};
+use gangway_sim::plant::control::Mode;
+use gangway_sim::plant::safety::TrafficLight;
+use gangway_sim::plant::scene::SceneSource;
 use std::cell::RefCell;
 
 /// The approach exercise after `steps` steps, AMC engaged at the start.
@@ -119,7 +119,7 @@ fn the_instructor_types_a_note_into_the_recording() {
 
 #[test]
 fn the_replay_timeline_plays_marks_its_alarms_and_takes_over() {
-    use gangway_sim::playback::{Mark, ReplayView};
+    use gangway_sim::drive::playback::{Mark, ReplayView};
     let (mut st, _) = running(5, false);
     st.exercise = None;
     st.paused = true;

@@ -124,7 +124,8 @@ fn fmpy_gives_the_runs_trace_bit_for_bit_at_every_communication_point() {
                 Role::WarningRemaining => t[col("warning_remaining_s")].parse().unwrap_or(0.0),
                 Role::ReliefOpen(a) => {
                     let open = &t[col("relief_open")];
-                    open.split('+').any(|n| n == gangway_sim::control::Axis::ALL[a].name()) as u8 as f64
+                    open.split('+')
+                        .any(|n| n == gangway_sim::plant::control::Axis::ALL[a].name()) as u8 as f64
                 }
                 Role::Alarm(a) => t[col("alarms")].split('+').any(|n| n == a.name()) as u8 as f64,
                 Role::FaultActive(..) => {

@@ -7,9 +7,9 @@
 //! the case. `GANGWAY_FUZZ_CASES=N` runs more cases.
 
 mod scratch;
+use gangway_sim::config::params::{Params, DEFAULT_PARAMS_TOML};
+use gangway_sim::drive::scenario::Scenario;
 use gangway_sim::model::load_urdf_str;
-use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
-use gangway_sim::Scenario;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scratch::scratch;
@@ -168,7 +168,7 @@ fn mutated_scenarios_load_or_are_refused_by_name() {
 
 #[test]
 fn mutated_urdfs_load_or_are_refused_by_name() {
-    let (ok, refused) = fuzz(gangway_sim::DEFAULT_URDF, "g.urdf", 13, |t| {
+    let (ok, refused) = fuzz(gangway_sim::model::DEFAULT_URDF, "g.urdf", 13, |t| {
         load_urdf_str(t, "g.urdf").map(|_| ()).map_err(|e| e.to_string())
     });
     eprintln!("URDF: {ok} loaded, {refused} refused");
@@ -179,8 +179,8 @@ fn mutated_urdfs_load_or_are_refused_by_name() {
 fn loaded_mutants_start_a_session_or_are_refused() {
     // the parameter mutants that load are run for a few steps with the
     // built-in URDF: a scene, a session and 50 steps end in a clear outcome
-    use gangway_sim::scene::SceneSource;
-    use gangway_sim::session::{Session, SessionOptions};
+    use gangway_sim::drive::session::{Session, SessionOptions};
+    use gangway_sim::plant::scene::SceneSource;
     let mut rng = ChaCha8Rng::seed_from_u64(14);
     let dir = scratch("fuzz");
     let mut ran = 0;
@@ -222,7 +222,7 @@ fn loaded_mutants_start_a_session_or_are_refused() {
 fn mutated_exercises_load_or_are_refused_by_name() {
     let base = include_str!("../assets/exercises/emergency.toml");
     let (ok, refused) = fuzz(base, "e.toml", 16, |t| {
-        gangway_sim::exercise::Exercise::from_toml(t, "e", "e.toml")
+        gangway_sim::drive::exercise::Exercise::from_toml(t, "e", "e.toml")
             .map(|_| ())
             .map_err(|e| e.to_string())
     });

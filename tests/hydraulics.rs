@@ -4,8 +4,8 @@
 mod common;
 
 mod scratch;
-use gangway_sim::hydraulics::*;
-use gangway_sim::params::Params;
+use gangway_sim::config::params::Params;
+use gangway_sim::plant::hydraulics::*;
 use scratch::scratch;
 
 fn params() -> HydraulicParams {
@@ -247,7 +247,7 @@ fn the_cylinder_force_friction_and_end_stops() {
 
 #[test]
 fn bad_hydraulic_parameters_name_their_key() {
-    let base = gangway_sim::params::DEFAULT_PARAMS_TOML;
+    let base = gangway_sim::config::params::DEFAULT_PARAMS_TOML;
     let cases = [
         (
             "piston_diameter_m = 0.092",
@@ -283,10 +283,10 @@ fn bad_hydraulic_parameters_name_their_key() {
     }
 }
 
-fn extending_telescope(seconds: f64) -> gangway_sim::sim::Simulation {
-    use gangway_sim::scene::Scene;
-    use gangway_sim::sim::{SimOptions, Simulation};
-    let scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+fn extending_telescope(seconds: f64) -> gangway_sim::plant::sim::Simulation {
+    use gangway_sim::plant::scene::Scene;
+    use gangway_sim::plant::sim::{SimOptions, Simulation};
+    let scene = Scene::builtin(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
     let dt = scene.params.simulation.dt_s;
     let opts = SimOptions {
         dt_s: dt,
@@ -333,28 +333,28 @@ fn divergence_is_an_error_with_time_and_state_not_a_hang() {
     // for one any more (10¹⁴ N/m is out of range; 10¹⁰ N/m is refused against
     // the 2 ms step, naming the end stop), so the step is set past the scene's
     // limit directly: 10 ms, where the oil column has ω·dt = 5.8.
-    use gangway_sim::scene::Scene;
-    use gangway_sim::sim::{SimOptions, Simulation};
-    let absurd = gangway_sim::params::DEFAULT_PARAMS_TOML
+    use gangway_sim::plant::scene::Scene;
+    use gangway_sim::plant::sim::{SimOptions, Simulation};
+    let absurd = gangway_sim::config::params::DEFAULT_PARAMS_TOML
         .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e14");
-    let e = gangway_sim::params::Params::from_toml(&absurd, "p.toml")
+    let e = gangway_sim::config::params::Params::from_toml(&absurd, "p.toml")
         .unwrap_err()
         .to_string();
     assert!(
         e.contains("end_stop_stiffness_n_m") && e.contains("(100000, 10000000000]"),
         "{e}"
     );
-    let text = gangway_sim::params::DEFAULT_PARAMS_TOML
+    let text = gangway_sim::config::params::DEFAULT_PARAMS_TOML
         .replace("end_stop_stiffness_n_m = 1.0e8", "end_stop_stiffness_n_m = 1.0e10");
     let dir = scratch("params");
     let path = dir.join("params.toml");
     std::fs::write(&path, text).unwrap();
-    let refused = Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
+    let refused = Scene::load(None, Some(&path), &gangway_sim::plant::vessel::VesselConfig::Still);
     let e = refused.err().expect("refused").to_string();
     assert!(e.contains("telescope end stop") && e.contains("simulation.dt_s"), "{e}");
     // past the check, as a parameter file the check refuses would be: the
     // mechanics' substeps resolve the dampers, not a spring this stiff
-    let mut scene = Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let mut scene = Scene::builtin(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
     scene.params.hydraulics.telescope.end_stop_stiffness_n_m = 1.0e11;
     assert!(scene.step_limit().dt_max_s < 0.002);
     let opts = SimOptions {

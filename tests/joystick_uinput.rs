@@ -8,9 +8,9 @@
 
 use evdev::uinput::VirtualDevice;
 use evdev::{AbsInfo, AbsoluteAxisCode, AttributeSet, InputEvent, KeyCode, UinputAbsSetup};
-use gangway_sim::control::{Alarm, Mode};
 use gangway_sim::gui::joystick::{Joystick, StickEvent};
-use gangway_sim::{Action, Scenario, Session};
+use gangway_sim::plant::control::{Alarm, Mode};
+use gangway_sim::{drive::scenario::Scenario, drive::session::Action, drive::session::Session};
 use std::time::{Duration, Instant};
 
 fn stick() -> VirtualDevice {
@@ -64,7 +64,7 @@ fn a_virtual_joystick_slews_the_gangway_and_its_unplugging_centres_the_valves() 
         std::fs::OpenOptions::new().write(true).open("/dev/uinput").is_ok(),
         "/dev/uinput is not writable here"
     );
-    let params = gangway_sim::params::Params::builtin().joystick;
+    let params = gangway_sim::config::params::Params::builtin().joystick;
     let mut j = Joystick::new(&params).expect("the built-in mapping");
     let mut device = stick();
     poll_until(&mut j, |_, ev| {

@@ -2,9 +2,9 @@
 
 mod common;
 use common::*;
-use gangway_sim::kinematics::*;
+use gangway_sim::config::params::Params;
+use gangway_sim::model::kinematics::*;
 use gangway_sim::model::{LUFF, SLEW, TELESCOPE};
-use gangway_sim::params::Params;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 #[test]

@@ -2,11 +2,11 @@
 //! truths, and the damping the controllers give the oil columns at their own
 //! 500 Hz.
 
-use gangway_sim::control::Axis;
-use gangway_sim::scenario::Scenario;
-use gangway_sim::session::SessionOptions;
-use gangway_sim::sim::modes::{self, LoopMode, Part};
-use gangway_sim::Session;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::Session;
+use gangway_sim::drive::session::SessionOptions;
+use gangway_sim::plant::control::Axis;
+use gangway_sim::plant::sim::modes::{self, LoopMode, Part};
 
 /// A session run to `t_s` (a control period's start) at the default step.
 fn session_at(scenario: &str, controller: &str, t_s: f64) -> Session {
@@ -101,11 +101,11 @@ fn the_plants_hydraulic_jacobian_is_the_networks_analytic_one() {
     let (_, j) = p
         .net
         .derivative(&p.net.x, &p.actuator_motion(&p.mech.q, &p.mech.qd), &p.spools());
-    for &r in &gangway_sim::hydraulics::TELE_NODES {
-        let scale = (0..gangway_sim::hydraulics::N)
+    for &r in &gangway_sim::plant::hydraulics::TELE_NODES {
+        let scale = (0..gangway_sim::plant::hydraulics::N)
             .map(|c| j[(r, c)].abs())
             .fold(0.0, f64::max);
-        for c in 0..gangway_sim::hydraulics::N {
+        for c in 0..gangway_sim::plant::hydraulics::N {
             let d = (a[(6 + r, 6 + c)] - j[(r, c)]).abs();
             assert!(
                 d <= 1e-5 * scale,
@@ -118,7 +118,7 @@ fn the_plants_hydraulic_jacobian_is_the_networks_analytic_one() {
 }
 
 /// The weakest telescope and luff pairs at 500 Hz, plant exact, for one instant.
-fn at_500_hz(s: &Session, params_rig: Option<&gangway_sim::sim::Rig>) -> [LoopMode; 2] {
+fn at_500_hz(s: &Session, params_rig: Option<&gangway_sim::plant::sim::Rig>) -> [LoopMode; 2] {
     let rig = params_rig.unwrap_or(s.rig());
     let lin = modes::linearise(rig).unwrap();
     let dt = 1.0 / 500.0;

@@ -2,11 +2,11 @@
 //! expectation computed from the parameter file (not typed in).
 
 mod scratch;
-use gangway_sim::hydraulics::{Cylinder, BAR, L_MIN};
-use gangway_sim::params::Params;
-use gangway_sim::runner::{run, RunOptions, Summary};
-use gangway_sim::scenario::Scenario;
-use gangway_sim::session::RunStatus;
+use gangway_sim::config::params::Params;
+use gangway_sim::drive::runner::{run, RunOptions, Summary};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::RunStatus;
+use gangway_sim::plant::hydraulics::{Cylinder, BAR, L_MIN};
 use scratch::{scratch, Scratch};
 use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
@@ -311,6 +311,6 @@ fn runs_are_deterministic_bit_for_bit() {
     assert_eq!(a.1, b.1, "the summaries differ in their bits");
 }
 
-fn extreme(s: &gangway_sim::runner::Summary, key: &str) -> gangway_sim::trace::Range {
+fn extreme(s: &gangway_sim::drive::runner::Summary, key: &str) -> gangway_sim::output::trace::Range {
     s.extreme(key).unwrap_or_else(|| panic!("summary has no {key}"))
 }

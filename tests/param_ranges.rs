@@ -5,8 +5,8 @@
 //! stops, the bumper contact).
 
 mod scratch;
-use gangway_sim::param_ranges::{range_of, KeyRange};
-use gangway_sim::params::{Params, DEFAULT_PARAMS_TOML};
+use gangway_sim::config::param_ranges::{range_of, KeyRange};
+use gangway_sim::config::params::{Params, DEFAULT_PARAMS_TOML};
 use scratch::scratch;
 
 fn numeric_keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
@@ -107,11 +107,11 @@ fn the_cross_field_rules_are_refused_with_their_reason() {
     }
 }
 
-fn scene_with(key: &str, v: f64) -> Result<gangway_sim::Scene, String> {
+fn scene_with(key: &str, v: f64) -> Result<gangway_sim::plant::scene::Scene, String> {
     scene_with_all(&[(key, v)])
 }
 
-fn scene_with_all(values: &[(&str, f64)]) -> Result<gangway_sim::Scene, String> {
+fn scene_with_all(values: &[(&str, f64)]) -> Result<gangway_sim::plant::scene::Scene, String> {
     let mut d = doc();
     for (key, v) in values {
         set(&mut d, key, *v);
@@ -120,7 +120,7 @@ fn scene_with_all(values: &[(&str, f64)]) -> Result<gangway_sim::Scene, String> 
     let dir = scratch("ranges");
     let path = dir.join(format!("{key}.toml"));
     std::fs::write(&path, toml::to_string(&d).unwrap()).unwrap();
-    let r = gangway_sim::Scene::load(None, Some(&path), &gangway_sim::vessel::VesselConfig::Still);
+    let r = gangway_sim::plant::scene::Scene::load(None, Some(&path), &gangway_sim::plant::vessel::VesselConfig::Still);
     r.map_err(|e| e.to_string())
 }
 
@@ -131,7 +131,7 @@ fn the_model_dependent_rules_name_the_key_and_state_the_limit() {
         .err()
         .expect("refused");
     assert!(e.contains("end_stop_margin"), "{e}");
-    let scene = gangway_sim::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let scene = gangway_sim::plant::scene::Scene::builtin(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
     let col = scene.step_limit();
     // the step limit, computed from the loaded parameters: the stiffest column
     // is the telescope's, and the built-in 2 ms step resolves it
@@ -139,7 +139,7 @@ fn the_model_dependent_rules_name_the_key_and_state_the_limit() {
     // a softer oil (a quarter of the bulk modulus) halves the column's ω and
     // doubles its limit; the telescope's end stop is then the stiffest mode
     let soft = scene_with("hydraulics.fluid.bulk_modulus_pa", 2.5e8).expect("valid");
-    let column = |s: &gangway_sim::Scene| {
+    let column = |s: &gangway_sim::plant::scene::Scene| {
         s.step_modes()
             .into_iter()
             .find(|m| m.mode == "telescope oil column")
@@ -197,13 +197,13 @@ fn the_step_must_resolve_the_end_stops_and_the_contact_too() {
 
 #[test]
 fn live_gains_are_held_to_the_parameter_files_ranges() {
-    use gangway_sim::session::{Action, Refusal, Session, SessionOptions};
-    let sc = gangway_sim::Scenario::load("amc").unwrap();
-    let scene = gangway_sim::Scene::builtin(&sc.vessel).unwrap();
+    use gangway_sim::drive::session::{Action, Refusal, Session, SessionOptions};
+    let sc = gangway_sim::drive::scenario::Scenario::load("amc").unwrap();
+    let scene = gangway_sim::plant::scene::Scene::builtin(&sc.vessel).unwrap();
     let mut s = Session::new(sc, scene, &SessionOptions::default()).unwrap();
     let before = s.rig().controller.gains.clone();
     // the preset's own gains pass
-    gangway_sim::param_ranges::check_gains(&before).expect("the built-in preset is in range");
+    gangway_sim::config::param_ranges::check_gains(&before).expect("the built-in preset is in range");
     for (value, what) in [(f64::NAN, "NaN"), (1e5, "above the range"), (-1.0, "negative")] {
         let mut g = before.clone();
         g.luff.k_p = value;

@@ -1,7 +1,7 @@
 //! The book documents what the code does: its trace column table
 //! (`docs/src/formats/trace.md`) is the schema's, row for row.
 
-use gangway_sim::trace::schema::markdown_table;
+use gangway_sim::output::trace::schema::markdown_table;
 
 const PAGE: &str = include_str!("../docs/src/formats/trace.md");
 const BEGIN: &str = "<!-- trace-columns:begin -->\n";

@@ -8,12 +8,12 @@
 //! them, and a corrupt one is named.
 
 mod scratch;
-use gangway_sim::control::{Axis, Mode};
-use gangway_sim::record::{Header, Recorder, Recording};
-use gangway_sim::runner::{run_with, RunOptions};
-use gangway_sim::safety::{Fault, FaultKind};
-use gangway_sim::session::Before;
-use gangway_sim::{Action, Scenario, Session};
+use gangway_sim::drive::record::{Header, Recorder, Recording};
+use gangway_sim::drive::runner::{run_with, RunOptions};
+use gangway_sim::drive::session::Before;
+use gangway_sim::plant::control::{Axis, Mode};
+use gangway_sim::plant::safety::{Fault, FaultKind};
+use gangway_sim::{drive::scenario::Scenario, drive::session::Action, drive::session::Session};
 use scratch::{scratch, Scratch};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -134,7 +134,7 @@ fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
 
 #[test]
 fn record_then_replay_is_byte_identical_for_every_built_in_scenario() {
-    for (name, _) in gangway_sim::scenario::BUILTIN {
+    for (name, _) in gangway_sim::drive::scenario::BUILTIN {
         let d = tmp(name);
         let sc = Scenario::load(name).unwrap();
         let rec_path = d.join("r.jsonl");
@@ -199,10 +199,10 @@ fn a_recording_of_other_model_files_is_refused_with_what_differs() {
     let other = d.join("params.toml");
     std::fs::write(
         &other,
-        gangway_sim::params::DEFAULT_PARAMS_TOML.replace("force_target_n = 4000.0", "force_target_n = 4500.0"),
+        gangway_sim::config::params::DEFAULT_PARAMS_TOML.replace("force_target_n = 4000.0", "force_target_n = 4500.0"),
     )
     .unwrap();
-    let source = gangway_sim::scene::SceneSource {
+    let source = gangway_sim::plant::scene::SceneSource {
         urdf: None,
         params: Some(other),
     };
@@ -295,7 +295,7 @@ fn run_to(rec: &Recording, step: u64) -> Session {
 }
 
 /// Replays `rec` for its duration, comparing with its checkpoints.
-fn checked_replay(rec: &Recording) -> gangway_sim::record::CheckpointCheck {
+fn checked_replay(rec: &Recording) -> gangway_sim::drive::record::CheckpointCheck {
     let mut records = rec.checked_records();
     let mut s = rec.session("r.jsonl", &Default::default()).unwrap();
     let end = s.step_at(rec.header.duration_s.unwrap());
@@ -305,8 +305,8 @@ fn checked_replay(rec: &Recording) -> gangway_sim::record::CheckpointCheck {
 
 #[test]
 fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
-    use gangway_sim::playback::Playback;
-    use gangway_sim::record::CheckpointCheck;
+    use gangway_sim::drive::playback::Playback;
+    use gangway_sim::drive::record::CheckpointCheck;
     let d = tmp("checkpoints");
     let sc = Scenario::load("amc-irregular").unwrap();
     let rec_path = d.join("r.jsonl");
@@ -385,7 +385,7 @@ fn the_checkpoints_in_a_recording_are_the_recorded_session_bit_for_bit() {
 
 #[test]
 fn a_replay_that_leaves_the_recorded_session_is_caught_at_the_next_checkpoint() {
-    use gangway_sim::record::CheckpointCheck;
+    use gangway_sim::drive::record::CheckpointCheck;
     let d = tmp("divergence");
     let sc = Scenario::load("amc").unwrap();
     let rec_path = d.join("r.jsonl");

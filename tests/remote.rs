@@ -11,10 +11,10 @@ mod images;
 mod scratch;
 mod served;
 
-use gangway_sim::control::Mode;
+use gangway_sim::drive::session::Action;
+use gangway_sim::plant::control::Mode;
 use gangway_sim::serve::remote::{RemoteError, RemoteView};
 use gangway_sim::serve::view::Seat;
-use gangway_sim::Action;
 use served::{token, Served, BIN};
 use std::process::Command;
 
@@ -130,7 +130,7 @@ fn a_window_that_comes_and_goes_changes_nothing_in_the_session() {
     }
     let (dir, _) = s.stop();
     let rec = served::recording_in(&dir);
-    let r = gangway_sim::record::Recording::read(&rec).expect("the recording");
+    let r = gangway_sim::drive::record::Recording::read(&rec).expect("the recording");
     assert!(r.records.is_empty(), "no action reached the session: {:?}", r.records);
     // its replay is the scenario's own run, byte for byte
     let replay = replayed(&dir);
@@ -255,7 +255,7 @@ fn a_team_exercise_waits_for_its_seats_and_the_deck_crew_gives_one_action() {
     std::thread::sleep(std::time::Duration::from_millis(300));
     let (dir, _) = s.stop();
     let rec = served::recording_in(&dir);
-    let r = gangway_sim::record::Recording::read(&rec).expect("the recording");
+    let r = gangway_sim::drive::record::Recording::read(&rec).expect("the recording");
     let seats: Vec<String> = r
         .records
         .iter()

@@ -3,12 +3,12 @@
 #![cfg(feature = "gui")]
 
 mod scratch;
-use gangway_sim::kinematics::{link_poses_in_world, tip_in_base, JointVector};
-use gangway_sim::render::camera::OrbitCamera;
-use gangway_sim::render::frame::{SceneGeometry, SeaGrid, MESH_CYLINDER, STILL_WATER_Z_M};
-use gangway_sim::render::{CameraPreset, CameraRig, Mesh};
-use gangway_sim::scene::Scene;
-use gangway_sim::vessel::{RegularConfig, VesselConfig};
+use gangway_sim::gui::render::camera::OrbitCamera;
+use gangway_sim::gui::render::frame::{SceneGeometry, SeaGrid, MESH_CYLINDER, STILL_WATER_Z_M};
+use gangway_sim::gui::render::{CameraPreset, CameraRig, Mesh};
+use gangway_sim::model::kinematics::{link_poses_in_world, tip_in_base, JointVector};
+use gangway_sim::plant::scene::Scene;
+use gangway_sim::plant::vessel::{RegularConfig, VesselConfig};
 use nalgebra::{Isometry3, Point3, Vector3};
 use scratch::{scratch, Scratch};
 
@@ -248,14 +248,14 @@ fn the_sea_surface_is_the_wave_model_and_the_vessel_rides_it() {
 // ---------------------------------------------------------------------------
 // The generated meshes
 
-fn generated() -> Vec<gangway_sim::render::meshgen::GeneratedMesh> {
+fn generated() -> Vec<gangway_sim::gui::render::meshgen::GeneratedMesh> {
     let scene = Scene::builtin(&VesselConfig::Still).unwrap();
-    gangway_sim::render::meshgen::generate(&scene.model).unwrap()
+    gangway_sim::gui::render::meshgen::generate(&scene.model).unwrap()
 }
 
 #[test]
 fn the_shipped_meshes_are_what_the_generator_makes_of_the_shipped_urdf() {
-    use gangway_sim::render::builtin_meshes::BUILTIN_MESHES;
+    use gangway_sim::gui::render::builtin_meshes::BUILTIN_MESHES;
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     let meshes = generated();
     let mut triangles = 0;
@@ -263,7 +263,7 @@ fn the_shipped_meshes_are_what_the_generator_makes_of_the_shipped_urdf() {
         let shipped = std::fs::read_to_string(dir.join(&m.file))
             .unwrap_or_else(|e| panic!("{}: {e} (run `gangway-sim meshes`)", m.file));
         assert!(
-            shipped == gangway_sim::render::meshgen::obj_text(m),
+            shipped == gangway_sim::gui::render::meshgen::obj_text(m),
             "{} is not what the URDF gives: run `gangway-sim meshes`",
             m.file
         );
@@ -284,7 +284,7 @@ fn the_shipped_meshes_are_what_the_generator_makes_of_the_shipped_urdf() {
     // every file is referenced by a visual of the built-in URDF
     for f in &files {
         assert!(
-            gangway_sim::DEFAULT_URDF.contains(&format!("\"{f}\"")),
+            gangway_sim::model::DEFAULT_URDF.contains(&format!("\"{f}\"")),
             "{f} is not used"
         );
     }
@@ -295,7 +295,7 @@ fn the_shipped_meshes_are_what_the_generator_makes_of_the_shipped_urdf() {
 #[test]
 fn the_meshes_follow_a_changed_urdf() {
     // a luffing boom 2 m longer (its envelope) and a platform 1 m higher (its joint)
-    let urdf = gangway_sim::DEFAULT_URDF
+    let urdf = gangway_sim::model::DEFAULT_URDF
         .replacen(
             "<origin xyz=\"3.55 0 0.525\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"7.9 1.1 1.95\"/>",
             "<origin xyz=\"4.55 0 0.525\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"9.9 1.1 1.95\"/>",
@@ -306,9 +306,9 @@ fn the_meshes_follow_a_changed_urdf() {
             "<origin xyz=\"-5.0 0 2.7\" rpy=\"0 0 0\"/>",
             1,
         );
-    assert_ne!(urdf, gangway_sim::DEFAULT_URDF, "the test's edits must apply");
+    assert_ne!(urdf, gangway_sim::model::DEFAULT_URDF, "the test's edits must apply");
     let model = gangway_sim::model::load_urdf_str(&urdf, "changed.urdf").unwrap();
-    let meshes = gangway_sim::render::meshgen::generate(&model).unwrap();
+    let meshes = gangway_sim::gui::render::meshgen::generate(&model).unwrap();
     let get = |name: &str| {
         &meshes
             .iter()
@@ -331,9 +331,12 @@ fn the_meshes_follow_a_changed_urdf() {
 
 #[test]
 fn a_missing_envelope_is_named() {
-    let urdf = gangway_sim::DEFAULT_URDF.replacen("<collision name=\"bridge\">", "<collision name=\"wheelhouse\">", 1);
+    let urdf =
+        gangway_sim::model::DEFAULT_URDF.replacen("<collision name=\"bridge\">", "<collision name=\"wheelhouse\">", 1);
     let model = gangway_sim::model::load_urdf_str(&urdf, "changed.urdf").unwrap();
-    let e = gangway_sim::render::meshgen::generate(&model).unwrap_err().to_string();
+    let e = gangway_sim::gui::render::meshgen::generate(&model)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("`vessel`") && e.contains("name=\"bridge\""), "{e}");
 }
 

@@ -6,10 +6,10 @@
 //! skips.
 
 mod scratch;
-use gangway_sim::exercise::Exercise;
-use gangway_sim::record::{Header, Recorder, Recording};
-use gangway_sim::report::{collect, render_html};
-use gangway_sim::session::{Action, Session, SessionOptions};
+use gangway_sim::drive::exercise::Exercise;
+use gangway_sim::drive::record::{Header, Recorder, Recording};
+use gangway_sim::drive::report::{collect, render_html};
+use gangway_sim::drive::session::{Action, Session, SessionOptions};
 use scratch::{scratch, Scratch};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -18,7 +18,7 @@ fn tmp(name: &str) -> Scratch {
     scratch(&format!("report-{name}"))
 }
 
-fn report_of(path: &Path) -> (gangway_sim::report::ReportData, String) {
+fn report_of(path: &Path) -> (gangway_sim::drive::report::ReportData, String) {
     let rec = Recording::read(path).unwrap();
     let ex = rec.header.exercise.as_deref().map(|n| Exercise::load(n).unwrap());
     let data = collect(&rec, &path.display().to_string(), &Default::default(), ex.as_ref()).unwrap();

@@ -40,7 +40,7 @@ fn a_builtin_run_writes_trace_summary_and_plots() {
     assert!(stdout.contains("real time"));
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
     let header = trace.lines().next().unwrap();
-    let want: Vec<&str> = gangway_sim::trace::COLUMNS.iter().map(|c| c.name).collect();
+    let want: Vec<&str> = gangway_sim::output::trace::COLUMNS.iter().map(|c| c.name).collect();
     assert_eq!(
         header.split(',').collect::<Vec<_>>(),
         want,
@@ -199,7 +199,7 @@ fn two_runs_never_write_to_one_folder() {
     let d = tmp("lock");
     let out = d.join("o");
     std::fs::create_dir_all(&out).unwrap();
-    let lock = out.join(gangway_sim::runner::LOCK_FILE);
+    let lock = out.join(gangway_sim::drive::runner::LOCK_FILE);
     // a live writer (this test's own process) holds it: refused, nothing written
     std::fs::write(&lock, std::process::id().to_string()).unwrap();
     let (code, _, err) = run(&["run", "slew-test", "--duration", "1", "--out", out.to_str().unwrap()]);

@@ -5,11 +5,11 @@
 //! hard limit; the lift-off ends clear of the platform and of the end stops;
 //! bad fault entries name their key.
 
-use gangway_sim::control::{Axis, Mode};
-use gangway_sim::safety::{Fault, FaultKind, LogEntry, LogEvent, SafetyState};
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Action, Session, SessionOptions};
-use gangway_sim::Scenario;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::{Action, Session, SessionOptions};
+use gangway_sim::plant::control::{Axis, Mode};
+use gangway_sim::plant::safety::{Fault, FaultKind, LogEntry, LogEvent, SafetyState};
+use gangway_sim::plant::scene::SceneSource;
 
 /// The spec's reference motion with 300 kg at the tip and the bumper on the
 /// platform (the built-in `bumper` scenario), plus a little sway and yaw so
@@ -473,7 +473,7 @@ fn a_new_heading_fades_in_without_a_jump_and_then_is_the_sea() {
     assert!(!s.rig().plant.fading(), "the fade ended");
     // the new sea alone now: the same as a session started in it
     let mut fresh_sc = irregular(40.0);
-    if let gangway_sim::vessel::VesselConfig::Irregular(c) = &mut fresh_sc.vessel {
+    if let gangway_sim::plant::vessel::VesselConfig::Irregular(c) = &mut fresh_sc.vessel {
         c.tp_s = 9.0;
         c.heading_deg = 150.0;
     }

@@ -3,8 +3,8 @@
 //! key it takes, the required keys are the ones whose absence is refused,
 //! the ranges are the range table's, and every example on the page reads.
 
-use gangway_sim::plant::limits::{self, InputRange};
-use gangway_sim::Scenario;
+use gangway_sim::config::limits::{self, InputRange};
+use gangway_sim::drive::scenario::Scenario;
 use std::collections::BTreeSet;
 
 const PAGE: &str = include_str!("../docs/src/formats/scenarios.md");

@@ -5,13 +5,13 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use gangway_sim::kinematics::link_poses_in_world;
-use gangway_sim::render::{CameraPreset, CameraRig, SceneView};
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Session, SessionOptions};
-use gangway_sim::ui::view::{distance_cue_text, project, CUE_LIFT};
-use gangway_sim::ui::{draw, History, Status, UiState, VesselChoice};
-use gangway_sim::Scenario;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::{Session, SessionOptions};
+use gangway_sim::gui::render::{CameraPreset, CameraRig, SceneView};
+use gangway_sim::gui::ui::view::{distance_cue_text, project, CUE_LIFT};
+use gangway_sim::gui::ui::{draw, History, Status, UiState, VesselChoice};
+use gangway_sim::model::kinematics::link_poses_in_world;
+use gangway_sim::plant::scene::SceneSource;
 use nalgebra::{Isometry3, Vector3};
 
 /// Face 0.5 m ahead of the bumper at the start.

@@ -10,11 +10,11 @@
 
 mod images;
 
-use gangway_sim::kinematics::link_poses_in_world;
-use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
-use gangway_sim::render::CameraPreset;
-use gangway_sim::scenario::Scenario;
-use gangway_sim::screenshot::{screenshot, Shot, ShotOptions};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::gui::render::lighting::{Conditions, Floodlights, TimeOfDay};
+use gangway_sim::gui::render::CameraPreset;
+use gangway_sim::gui::screenshot::{screenshot, Shot, ShotOptions};
+use gangway_sim::model::kinematics::link_poses_in_world;
 use image::{Rgba, RgbaImage};
 use nalgebra::Point3;
 use std::path::PathBuf;
@@ -203,7 +203,7 @@ fn is_sea(p: Rgba<u8>) -> bool {
 
 /// A point fixed in a link, in the world, for the shot's joints and vessel pose.
 fn point_on(shot: &Shot, link: &str, local: [f64; 3]) -> Point3<f64> {
-    let scene = gangway_sim::scene::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let scene = gangway_sim::plant::scene::Scene::builtin(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
     let model = &scene.model;
     let i = model.link_index(link).unwrap();
     let poses = link_poses_in_world(model, &shot.world_from_vessel, &shot.sample.joints.position);
@@ -328,18 +328,23 @@ fn the_traffic_light_shows_the_safety_state() {
     let size = (480, 270);
     let lamp_pixel = |t: f64| {
         let s = shot(&sc, t, CameraPreset::Side, size, false);
-        let scene = gangway_sim::scene::Scene::builtin(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+        let scene =
+            gangway_sim::plant::scene::Scene::builtin(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
         let poses = link_poses_in_world(&scene.model, &s.world_from_vessel, &s.sample.joints.position);
-        let lamp = gangway_sim::render::traffic_light_in_world(&scene.model, &poses);
+        let lamp = gangway_sim::gui::render::traffic_light_in_world(&scene.model, &poses);
         let p = s.camera.project(&lamp, size.0, size.1).expect("in front of the camera");
         (pixel(&s.image, p), s.sample.control.safety.state)
     };
     let (green, state) = lamp_pixel(0.5);
-    assert_eq!(state.light(), gangway_sim::safety::TrafficLight::Green);
+    assert_eq!(state.light(), gangway_sim::plant::safety::TrafficLight::Green);
     let (r, g, b) = (green[0] as i32, green[1] as i32, green[2] as i32);
     assert!(g > 150 && g > r + 60 && g > b + 60, "green lamp: {green:?}");
     let (red, state) = lamp_pixel(2.5);
-    assert_eq!(state.light(), gangway_sim::safety::TrafficLight::Red, "{state:?}");
+    assert_eq!(
+        state.light(),
+        gangway_sim::plant::safety::TrafficLight::Red,
+        "{state:?}"
+    );
     let (r, g, b) = (red[0] as i32, red[1] as i32, red[2] as i32);
     assert!(r > 150 && r > g + 80 && r > b + 80, "red lamp: {red:?}");
 }
@@ -461,8 +466,8 @@ fn fog_hides_the_transition_piece_and_clear_air_does_not() {
 fn the_panels_ground_is_the_renderers_clear() {
     let s = shot(&builtin("demo"), 2.0, CameraPreset::Overview, (1280, 720), true);
     let ctx = egui::Context::default();
-    gangway_sim::ui::headless::setup(&ctx);
-    let ground = gangway_sim::ui::backdrop(&ctx);
+    gangway_sim::gui::ui::headless::setup(&ctx);
+    let ground = gangway_sim::gui::ui::backdrop(&ctx);
     let mode = |x0: u32, x1: u32, y0: u32, y1: u32| {
         let mut counts = std::collections::HashMap::new();
         for y in y0..y1 {

@@ -155,7 +155,7 @@ fn the_example_suite_passes_and_its_junit_report_parses_as_junit() {
         assert_eq!(case.classname.as_deref(), Some(format!("screenshot.{c}").as_str()));
     }
     // every built-in camera is in the example
-    let names: Vec<&str> = gangway_sim::render::CameraPreset::ALL
+    let names: Vec<&str> = gangway_sim::gui::render::CameraPreset::ALL
         .iter()
         .map(|p| p.name())
         .collect();

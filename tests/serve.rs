@@ -134,7 +134,7 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
     let (dir, _) = s.stop();
     // the recording, closed whole: the fault at most 100 ms of session time after it was sent
     let rec = recording_in(&dir);
-    let r = gangway_sim::record::Recording::read(&rec).expect("a whole recording");
+    let r = gangway_sim::drive::record::Recording::read(&rec).expect("a whole recording");
     // (the frame's time is summed step by step, the record's counted: a
     // rounding apart when no step ran between them)
     let lag_s = fault_time_s(&r) - sent_at_s;
@@ -145,11 +145,11 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
     assert!(r
         .records
         .iter()
-        .any(|x| matches!(&x.action, gangway_sim::Action::InstructorNote(n) if n == "pump tripped on purpose")));
+        .any(|x| matches!(&x.action, gangway_sim::drive::session::Action::InstructorNote(n) if n == "pump tripped on purpose")));
     assert!(
         r.records
             .iter()
-            .all(|x| !matches!(x.action, gangway_sim::Action::EStop)),
+            .all(|x| !matches!(x.action, gangway_sim::drive::session::Action::EStop)),
         "the refused E-stop never reached the session"
     );
     // and it replays bit for bit
@@ -228,11 +228,11 @@ fn bad_messages_are_refused_one_by_one_and_the_session_goes_on() {
     // nothing refused reached the session: its recording holds only the
     // accepted acknowledgements, and it replays as the scenario itself
     let rec = recording_in(&dir);
-    let r = gangway_sim::record::Recording::read(&rec).unwrap();
+    let r = gangway_sim::drive::record::Recording::read(&rec).unwrap();
     assert!(
         r.records
             .iter()
-            .all(|x| matches!(x.action, gangway_sim::Action::Acknowledge)),
+            .all(|x| matches!(x.action, gangway_sim::drive::session::Action::Acknowledge)),
         "{:?}",
         r.records
     );

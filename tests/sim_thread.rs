@@ -4,16 +4,16 @@
 #![cfg(feature = "gui")]
 
 mod scratch;
-use gangway_sim::app::sim_thread::{spawn, SimHandle};
-use gangway_sim::control::Mode;
-use gangway_sim::scenario::Scenario;
-use gangway_sim::ui::{Command, VesselChoice};
-use gangway_sim::Action;
+use gangway_sim::drive::live::sim_thread::{spawn, SimHandle};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::Action;
+use gangway_sim::gui::ui::{Command, VesselChoice};
+use gangway_sim::plant::control::Mode;
 use scratch::scratch;
 use std::time::{Duration, Instant};
 
 /// Waits (up to 10 s) until the published status satisfies `ok`.
-fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::app::sim_thread::Published) -> bool) {
+fn wait_for(h: &SimHandle, what: &str, ok: impl Fn(&gangway_sim::drive::live::sim_thread::Published) -> bool) {
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(10) {
         if ok(&h.latest()) {
@@ -79,7 +79,7 @@ fn commands_drive_the_simulation_thread() {
     assert_eq!(p.status.scenario, "amc");
     assert_eq!(p.status.preset, "enhanced", "the preset survives a reset");
     assert!(p.status.sample.t_s < 0.01);
-    assert_eq!(p.vessel, gangway_sim::vessel::VesselConfig::Still);
+    assert_eq!(p.vessel, gangway_sim::plant::vessel::VesselConfig::Still);
     // resume: plot samples arrive
     h.commands.send(Command::Pause(false)).unwrap();
     let start = Instant::now();
@@ -132,8 +132,8 @@ fn a_scenario_file_can_be_reset_to() {
 
 #[test]
 fn the_window_records_every_live_action_into_its_recordings_folder() {
-    use gangway_sim::record::Recording;
-    use gangway_sim::safety::{Fault, FaultKind};
+    use gangway_sim::drive::record::Recording;
+    use gangway_sim::plant::safety::{Fault, FaultKind};
     let dir = scratch("window-rec");
     let h = spawn(
         Default::default(),
@@ -181,8 +181,8 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
 
 #[test]
 fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_same() {
-    use gangway_sim::exercise::{score::score_recording, Exercise};
-    use gangway_sim::record::Recording;
+    use gangway_sim::drive::exercise::{score::score_recording, Exercise};
+    use gangway_sim::drive::record::Recording;
     let dir = scratch("window-ex");
     // a short exercise: engage AMC, then hold it for a second, in 3 s
     let file = dir.join("short.toml");

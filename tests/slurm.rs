@@ -140,17 +140,17 @@ fn a_slurm_job_array_gives_the_single_machine_report() {
     // the same sweep on this machine, in-process
     let spec_path = dir.join("tiny.toml");
     std::fs::write(&spec_path, SPEC).unwrap();
-    let spec = gangway_sim::sweep::SweepSpec::from_toml(SPEC, "tiny.toml").unwrap();
+    let spec = gangway_sim::drive::sweep::SweepSpec::from_toml(SPEC, "tiny.toml").unwrap();
     let local = dir.join("local");
-    let opts = gangway_sim::sweep::SweepOptions {
+    let opts = gangway_sim::drive::sweep::SweepOptions {
         out_dir: local.clone(),
         jobs: Some(1),
-        shard: gangway_sim::sweep::Shard::WHOLE,
+        shard: gangway_sim::drive::sweep::Shard::WHOLE,
         scene: Default::default(),
         progress: false,
         early_stop: true,
     };
-    gangway_sim::sweep::run(&spec, SPEC, &opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    gangway_sim::drive::sweep::run(&spec, SPEC, &opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
 
     // a job array of 3 shards through sbatch, the shard taken from the environment
     let bin = env!("CARGO_BIN_EXE_gangway-sim");
@@ -180,7 +180,7 @@ fn a_slurm_job_array_gives_the_single_machine_report() {
     assert!(tasks.contains("shard 0/3") && tasks.contains("shard 2/3"), "{tasks}");
     let shards: Vec<PathBuf> = (0..3).map(|k| out.join(format!("shard-{k}"))).collect();
     let merged = dir.join("merged");
-    gangway_sim::sweep::merge(&shards, &merged).unwrap();
+    gangway_sim::drive::sweep::merge(&shards, &merged).unwrap();
     for f in ["operability.csv", "operability.json", "operability.png"] {
         assert_eq!(
             std::fs::read(local.join(f)).unwrap(),

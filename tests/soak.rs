@@ -7,10 +7,10 @@
 //! one core; the README gives their figures).
 
 mod scratch;
-use gangway_sim::runner::{run, RunOptions};
-use gangway_sim::session::RunStatus;
-use gangway_sim::trace::Summary;
-use gangway_sim::Scenario;
+use gangway_sim::drive::runner::{run, RunOptions};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::RunStatus;
+use gangway_sim::output::trace::Summary;
 use scratch::scratch;
 use std::sync::atomic::AtomicBool;
 

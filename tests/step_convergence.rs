@@ -11,11 +11,11 @@
 //! time.
 
 mod scratch;
-use gangway_sim::runner::{run_with, RunOptions};
-use gangway_sim::scenario::Scenario;
-use gangway_sim::scene::Scene;
-use gangway_sim::trace::{RunInfo, Summary, SummaryBuilder};
-use gangway_sim::Sample;
+use gangway_sim::drive::runner::{run_with, RunOptions};
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::output::trace::{RunInfo, Summary, SummaryBuilder};
+use gangway_sim::plant::scene::Scene;
+use gangway_sim::plant::sim::Sample;
 use scratch::scratch;
 use std::sync::atomic::AtomicBool;
 

@@ -2,7 +2,7 @@
 //! resuming an interrupted sweep, and every kind of bad input named.
 
 mod scratch;
-use gangway_sim::sweep::{self, Shard, SweepError, SweepOptions, SweepSpec};
+use gangway_sim::drive::sweep::{self, Shard, SweepError, SweepOptions, SweepSpec};
 use scratch::{scratch, Scratch};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -285,8 +285,8 @@ fn one_sea(hs: &str, tp: &str, duration_s: f64) -> SweepSpec {
 #[test]
 fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the_compensation() {
     // the parameter file's in-service sea limit: prealarm 2.5 m, alarm 3.0 m
-    let scene = gangway_sim::scene::SceneSource::default();
-    let hs = scene.load(&gangway_sim::vessel::VesselConfig::Still).unwrap();
+    let scene = gangway_sim::plant::scene::SceneSource::default();
+    let hs = scene.load(&gangway_sim::plant::vessel::VesselConfig::Still).unwrap();
     let sea = hs.params.safety.envelope.hs_m;
     assert_eq!((sea.prealarm, sea.alarm), (2.5, 3.0));
     let no = AtomicBool::new(false);
@@ -295,7 +295,7 @@ fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the
     let run = |k: usize| {
         let c = &cases[k];
         let scene = scene
-            .load(&gangway_sim::vessel::VesselConfig::Irregular(s.sea(c)))
+            .load(&gangway_sim::plant::vessel::VesselConfig::Irregular(s.sea(c)))
             .unwrap();
         sweep::case::run_case(&s, c, scene, &no, false).unwrap()
     };
@@ -320,8 +320,8 @@ fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the
     // the same case as a run: summary.json names the condition, its source,
     // severity and times, and the state it held after the settling time
     let d = tmp("red-run");
-    let opts = gangway_sim::runner::RunOptions::quiet(d.to_path_buf());
-    let summary = gangway_sim::runner::run(&sweep::case::scenario(&s, &cases[1]), &opts, &no).unwrap();
+    let opts = gangway_sim::drive::runner::RunOptions::quiet(d.to_path_buf());
+    let summary = gangway_sim::drive::runner::run(&sweep::case::scenario(&s, &cases[1]), &opts, &no).unwrap();
     let json: serde_json::Value = serde_json::from_slice(&read(&d, "summary.json")).unwrap();
     let c = &json["conditions"]["sea_state"];
     assert_eq!(c["source"], "envelope", "{c}");
@@ -349,18 +349,18 @@ fn a_sea_above_the_in_service_limit_is_red_for_the_machine_and_set_aside_for_the
 
 #[test]
 fn the_light_recomputed_from_the_levels_is_the_safety_systems_own() {
-    use gangway_sim::session::{Each, Flow, Session, SessionOptions};
-    use gangway_sim::sweep::light::LightTally;
+    use gangway_sim::drive::session::{Each, Flow, Session, SessionOptions};
+    use gangway_sim::drive::sweep::light::LightTally;
     // the sea limit's three levels (its action limit latches the alarm), and
     // a long swell that the compensation does not follow (the envelope's
     // prealarms and alarms come and go)
-    let scene = gangway_sim::scene::SceneSource::default();
+    let scene = gangway_sim::plant::scene::SceneSource::default();
     let mut states = std::collections::BTreeSet::new();
     for (hs, tp) in [("2.6", "6.0"), ("3.2", "6.0"), ("3.6", "6.0"), ("2.0", "10.0")] {
         let s = one_sea(hs, tp, 40.0);
         let case = s.cases()[0];
         let loaded = scene
-            .load(&gangway_sim::vessel::VesselConfig::Irregular(s.sea(&case)))
+            .load(&gangway_sim::plant::vessel::VesselConfig::Irregular(s.sea(&case)))
             .unwrap();
         let mut session = Session::new(sweep::case::scenario(&s, &case), loaded, &SessionOptions::default()).unwrap();
         let mut light = LightTally::recomputed(None, 0);

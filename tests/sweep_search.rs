@@ -3,7 +3,7 @@
 //! `limited_by` and `seeds_above`, from fewer cases. Minutes of closed-loop
 //! runs: scripts/test.sh runs it in a release build.
 
-use gangway_sim::sweep::{self, Search, Shard, SweepOptions, SweepSpec};
+use gangway_sim::drive::sweep::{self, Search, Shard, SweepOptions, SweepSpec};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 

@@ -3,8 +3,8 @@
 
 mod common;
 use common::model;
+use gangway_sim::model::DEFAULT_URDF;
 use gangway_sim::model::{load_urdf_file, load_urdf_str, ModelError, LUFF, SLEW, TELESCOPE};
-use gangway_sim::DEFAULT_URDF;
 
 /// The built-in URDF with one exact text replacement (which must occur).
 fn edited(from: &str, to: &str) -> String {
@@ -204,7 +204,7 @@ fn a_missing_prismatic_axis_defaults_to_x() {
         "scene.urdf",
     )
     .expect("axis defaults to 1 0 0");
-    let tip = gangway_sim::kinematics::tip_in_base(&m, &nalgebra::Vector3::new(0.0, 0.0, 1.5));
+    let tip = gangway_sim::model::kinematics::tip_in_base(&m, &nalgebra::Vector3::new(0.0, 0.0, 1.5));
     assert!((tip.x - 9.30).abs() < 1e-12);
 }
 
@@ -221,8 +221,8 @@ fn a_rotated_inertial_frame_rotates_only_the_tensor() {
       <inertia ixx="212" ixy="0" ixz="0" iyy="2170" iyz="0" izz="1973"/>"#,
     );
     let m = load_urdf_str(&text, "scene.urdf").unwrap();
-    let a = gangway_sim::dynamics::Dynamics::new(&m, 9.81);
-    let b = gangway_sim::dynamics::Dynamics::new(&model(), 9.81);
+    let a = gangway_sim::physics::dynamics::Dynamics::new(&m, 9.81);
+    let b = gangway_sim::physics::dynamics::Dynamics::new(&model(), 9.81);
     let q = nalgebra::Vector3::new(0.3, 0.2, 1.0);
     assert!((a.mass_matrix(&q) - b.mass_matrix(&q)).abs().max() < 1e-9);
     // the step's closed-form series holds for the rotated inertial frame too

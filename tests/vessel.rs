@@ -1,7 +1,7 @@
 //! Vessel motion: the spec's regular motion, the JONSWAP sea through the RAOs,
 //! determinism, and position/velocity/acceleration consistency.
 
-use gangway_sim::vessel::*;
+use gangway_sim::plant::vessel::*;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 

@@ -2,8 +2,8 @@
 //! as a WAMIT `.4` file and as an OrcaFlex-style table, a regular wave's
 //! response against the RAOs, and bad files.
 
-use gangway_sim::vessel::ship::Ship;
-use gangway_sim::vessel::*;
+use gangway_sim::plant::vessel::ship::Ship;
+use gangway_sim::plant::vessel::*;
 use nalgebra::{Complex, Point3, Vector3};
 use std::f64::consts::TAU;
 use std::path::PathBuf;

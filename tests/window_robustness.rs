@@ -8,10 +8,10 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use gangway_sim::scene::SceneSource;
-use gangway_sim::session::{Session, SessionOptions};
-use gangway_sim::ui::{draw, Command, History, Status, UiState, VesselChoice};
-use gangway_sim::Scenario;
+use gangway_sim::drive::scenario::Scenario;
+use gangway_sim::drive::session::{Session, SessionOptions};
+use gangway_sim::gui::ui::{draw, Command, History, Status, UiState, VesselChoice};
+use gangway_sim::plant::scene::SceneSource;
 use std::cell::RefCell;
 
 fn status() -> Status {
@@ -77,11 +77,11 @@ fn a_running_simulation_shows_no_failure_window_and_every_widget_is_named() {
 }
 
 /// A device of the software renderer, watched.
-fn watched_device() -> (wgpu::Device, wgpu::Queue, gangway_sim::render::DeviceHealth) {
-    let inst = gangway_sim::render::offscreen::instance();
-    let (_adapter, device, queue) = gangway_sim::render::offscreen::device(&inst, None)
+fn watched_device() -> (wgpu::Device, wgpu::Queue, gangway_sim::gui::render::DeviceHealth) {
+    let inst = gangway_sim::gui::render::offscreen::instance();
+    let (_adapter, device, queue) = gangway_sim::gui::render::offscreen::device(&inst, None)
         .unwrap_or_else(|e| panic!("no device (is Mesa's lavapipe installed?): {e}"));
-    let health = gangway_sim::render::DeviceHealth::watch(&device);
+    let health = gangway_sim::gui::render::DeviceHealth::watch(&device);
     (device, queue, health)
 }
 

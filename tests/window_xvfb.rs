@@ -483,18 +483,18 @@ fn a_remote_window_draws_the_served_session_and_its_operators_keys_reach_it() {
     let mut watch = RemoteView::connect(&served.addr, served::token("viewer"), Seat::Viewer).expect("a viewer");
     assert_eq!(
         watch.next_frame().unwrap().sample.control.mode,
-        gangway_sim::control::Mode::Amc
+        gangway_sim::plant::control::Mode::Amc
     );
     xdotool(&display, &["windowfocus", "--sync", id.trim()]);
     xdotool(&display, &["key", "--window", id.trim(), "1"]);
     let until = Instant::now() + Duration::from_secs(10);
-    let mut mode = gangway_sim::control::Mode::Amc;
-    while mode != gangway_sim::control::Mode::Joint && Instant::now() < until {
+    let mut mode = gangway_sim::plant::control::Mode::Amc;
+    while mode != gangway_sim::plant::control::Mode::Joint && Instant::now() < until {
         mode = watch.next_frame().expect("frames").sample.control.mode;
     }
     assert_eq!(
         mode,
-        gangway_sim::control::Mode::Joint,
+        gangway_sim::plant::control::Mode::Joint,
         "the operator's seat switched the mode"
     );
     watch.close();

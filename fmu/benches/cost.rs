@@ -17,8 +17,8 @@ fn resources(dir: &std::path::Path) {
     for (name, bytes) in package::files(&package::Contents {
         kind: ModelKind::Gangway,
         library: &[],
-        urdf: gangway_sim::DEFAULT_URDF,
-        params: gangway_sim::params::DEFAULT_PARAMS_TOML,
+        urdf: gangway_sim::model::DEFAULT_URDF,
+        params: gangway_sim::config::params::DEFAULT_PARAMS_TOML,
     }) {
         if let Some(rel) = name.strip_prefix("resources/") {
             let p = dir.join(rel);
@@ -81,8 +81,8 @@ fn fmu(dir: &std::path::Path) {
 
 /// `gangway-sim run amc-loaded --duration 20 --no-plots`, in-process.
 fn run(out: &std::path::Path) {
-    let scenario = gangway_sim::Scenario::load("amc-loaded").unwrap();
-    let opts = gangway_sim::runner::RunOptions {
+    let scenario = gangway_sim::drive::scenario::Scenario::load("amc-loaded").unwrap();
+    let opts = gangway_sim::drive::runner::RunOptions {
         out_dir: out.to_path_buf(),
         duration_s: Some(SECONDS),
         dt_s: None,
@@ -94,7 +94,7 @@ fn run(out: &std::path::Path) {
         exact_trace: false,
     };
     let stop = std::sync::atomic::AtomicBool::new(false);
-    gangway_sim::runner::run(&scenario, &opts, &stop).unwrap();
+    gangway_sim::drive::runner::run(&scenario, &opts, &stop).unwrap();
 }
 
 fn bench(c: &mut Criterion) {

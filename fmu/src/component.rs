@@ -126,7 +126,8 @@ impl Component {
 /// `c` is null or a pointer `fmi2Instantiate` returned and
 /// `fmi2FreeInstance` has not freed.
 pub unsafe fn component<'a>(c: *mut c_void) -> Option<&'a mut Component> {
-    let comp = (c as *mut Component).as_mut()?;
+    // SAFETY: the caller's contract: null (None here) or a live component
+    let comp = unsafe { (c as *mut Component).as_mut() }?;
     (comp.tag == TAG).then_some(comp)
 }
 
@@ -193,7 +194,8 @@ pub unsafe fn refs<'a>(vr: *const u32, nvr: usize) -> Result<&'a [u32], FmuError
     if vr.is_null() {
         return Err(FmuError::new("the value reference array is null"));
     }
-    Ok(std::slice::from_raw_parts(vr, nvr))
+    // SAFETY: not null, and the caller's contract gives `nvr` readable values
+    Ok(unsafe { std::slice::from_raw_parts(vr, nvr) })
 }
 
 /// A C string argument, as UTF-8.
@@ -204,7 +206,8 @@ pub unsafe fn text<'a>(s: *const c_char, what: &str) -> Result<&'a str, FmuError
     if s.is_null() {
         return Err(FmuError::new(format!("{what} is null")));
     }
-    CStr::from_ptr(s)
+    // SAFETY: not null, and the caller's contract makes it NUL-terminated
+    unsafe { CStr::from_ptr(s) }
         .to_str()
         .map_err(|_| FmuError::new(format!("{what} is not UTF-8")))
 }

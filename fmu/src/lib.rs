@@ -5,9 +5,19 @@
 //! Model-exchange and input-derivative functions are not supported; they
 //! return `fmi2Error` and say so.
 
-// The entry points are called from C with C's raw pointers; each checks them
-// before use.
-#![allow(clippy::missing_safety_doc)]
+//!
+//! # Safety
+//!
+//! Every entry point is called by an FMI 2.0 master, and relies on what the
+//! standard asks of it (FMI 2.0.4, section 2.1): a component argument is null
+//! or a pointer `fmi2Instantiate` returned and `fmi2FreeInstance` has not yet
+//! freed; an array argument is null or holds the number of elements its count
+//! argument names; a string argument is null or a NUL-terminated string; an
+//! FMU state is null or one this library made and has not freed; and calls
+//! on one component do not overlap. Within that contract each entry point
+//! checks the rest itself: null pointers, counts, references, and the
+//! component's own magic number ([`component::component`]).
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod component;
 
@@ -27,6 +37,8 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: *const c_char,
@@ -38,10 +50,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
     logging_on: Fmi2Boolean,
 ) -> Comp {
     caught(std::ptr::null_mut(), || {
-        let callbacks = functions.as_ref();
+        // SAFETY: null (None) or the master's callback table, as FMI asks
+        let callbacks = unsafe { functions.as_ref() };
         let logger = callbacks.and_then(|f| f.logger);
         let env = callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment);
-        let name = text(instance_name, "instanceName").unwrap_or("gangway").to_string();
+        // SAFETY: a string argument: null or NUL-terminated
+        let name = unsafe { text(instance_name, "instanceName") }
+            .unwrap_or("gangway")
+            .to_string();
         let refuse = |why: String| {
             // a component only to reach the logger with the reason
             let c = Component::new(
@@ -57,8 +73,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return refuse("this FMU is for co-simulation only (fmi2CoSimulation)".into());
         }
         let made = (|| -> Result<Instance, FmuError> {
-            let kind = kind_of(text(guid, "fmuGUID")?)?;
-            let folder = resource_folder(text(resource_location, "fmuResourceLocation")?)?;
+            // SAFETY: string arguments: null or NUL-terminated
+            let kind = kind_of(unsafe { text(guid, "fmuGUID") }?)?;
+            // SAFETY: as above
+            let folder = resource_folder(unsafe { text(resource_location, "fmuResourceLocation") }?)?;
             if !folder.is_dir() {
                 return Err(FmuError::new(format!(
                     "fmuResourceLocation {} is not a folder",
@@ -74,15 +92,22 @@ pub unsafe extern "C" fn fmi2Instantiate(
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Comp) {
     caught((), || {
-        if component(c).is_some() {
-            drop(Box::from_raw(c as *mut Component));
+        // SAFETY: a component argument: null or live (its tag is checked)
+        if unsafe { component(c) }.is_some() {
+            // SAFETY: ours, made by Box::into_raw in fmi2Instantiate, and freed
+            // once: the master frees an instance once
+            drop(unsafe { Box::from_raw(c as *mut Component) });
         }
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: Comp,
@@ -97,7 +122,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
                 return Err(FmuError::new("the category array is null"));
             }
             for k in 0..n_categories {
-                let name = text(*categories.add(k), "a category")?;
+                // SAFETY: not null, and it holds `n_categories` strings
+                let name = unsafe { text(*categories.add(k), "a category") }?;
                 if !Category::ALL.iter().any(|c| c.name() == name) {
                     return Err(FmuError::new(format!(
                         "no log category '{name}' (there are {})",
@@ -113,6 +139,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetupExperiment(
     c: Comp,
@@ -132,6 +160,8 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Comp) -> Fmi2Status {
     guarded(c, "fmi2EnterInitializationMode", |comp| {
@@ -139,6 +169,8 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Comp) -> Fmi2Status {
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Comp) -> Fmi2Status {
     guarded(c, "fmi2ExitInitializationMode", |comp| {
@@ -146,11 +178,15 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Comp) -> Fmi2Status {
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: Comp) -> Fmi2Status {
     guarded(c, "fmi2Terminate", |comp| comp.inst.terminate().map(|_| FMI2_OK))
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: Comp) -> Fmi2Status {
     guarded(c, "fmi2Reset", |comp| {
@@ -160,6 +196,10 @@ pub unsafe extern "C" fn fmi2Reset(c: Comp) -> Fmi2Status {
 }
 
 /// Gets `nvr` values through `get` into `out`.
+///
+/// # Safety
+/// `c` is null or a live component; `vr` and `out` are null or hold `nvr`
+/// elements.
 unsafe fn get_values<T: Copy>(
     c: Comp,
     what: &str,
@@ -169,18 +209,24 @@ unsafe fn get_values<T: Copy>(
     get: impl Fn(&mut Instance, u32) -> Result<T, FmuError>,
 ) -> Fmi2Status {
     guarded(c, what, |comp| {
-        let refs = refs(vr, nvr)?;
+        // SAFETY: `vr` holds `nvr` references (the caller's contract)
+        let refs = unsafe { refs(vr, nvr) }?;
         if nvr > 0 && out.is_null() {
             return Err(FmuError::new("the value array is null"));
         }
         for (k, r) in refs.iter().enumerate() {
-            *out.add(k) = get(&mut comp.inst, *r)?;
+            // SAFETY: not null, and it holds `nvr` values; k < nvr
+            unsafe { *out.add(k) = get(&mut comp.inst, *r)? };
         }
         Ok(FMI2_OK)
     })
 }
 
 /// Sets `nvr` values from `values` through `set`.
+///
+/// # Safety
+/// `c` is null or a live component; `vr` and `values` are null or hold `nvr`
+/// elements.
 unsafe fn set_values<T: Copy>(
     c: Comp,
     what: &str,
@@ -190,38 +236,54 @@ unsafe fn set_values<T: Copy>(
     set: impl Fn(&mut Instance, u32, T) -> Result<(), FmuError>,
 ) -> Fmi2Status {
     guarded(c, what, |comp| {
-        let refs = refs(vr, nvr)?;
+        // SAFETY: `vr` holds `nvr` references (the caller's contract)
+        let refs = unsafe { refs(vr, nvr) }?;
         if nvr > 0 && values.is_null() {
             return Err(FmuError::new("the value array is null"));
         }
         for (k, r) in refs.iter().enumerate() {
-            set(&mut comp.inst, *r, *values.add(k))?;
+            // SAFETY: not null, and it holds `nvr` values; k < nvr
+            set(&mut comp.inst, *r, unsafe { *values.add(k) })?;
         }
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(c: Comp, vr: *const u32, nvr: usize, value: *mut f64) -> Fmi2Status {
-    get_values(c, "fmi2GetReal", vr, nvr, value, |i, r| i.get_real(r))
+    // SAFETY: the caller's contract is get_values' own
+    unsafe { get_values(c, "fmi2GetReal", vr, nvr, value, |i, r| i.get_real(r)) }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetInteger(c: Comp, vr: *const u32, nvr: usize, value: *mut c_int) -> Fmi2Status {
-    get_values(c, "fmi2GetInteger", vr, nvr, value, |i, r| i.get_integer(r))
+    // SAFETY: the caller's contract is get_values' own
+    unsafe { get_values(c, "fmi2GetInteger", vr, nvr, value, |i, r| i.get_integer(r)) }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBoolean(c: Comp, vr: *const u32, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
-    get_values(c, "fmi2GetBoolean", vr, nvr, value, |i, r| {
-        i.get_boolean(r).map(c_int::from)
-    })
+    // SAFETY: the caller's contract is get_values' own
+    unsafe {
+        get_values(c, "fmi2GetBoolean", vr, nvr, value, |i, r| {
+            i.get_boolean(r).map(c_int::from)
+        })
+    }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(c: Comp, vr: *const u32, nvr: usize, value: *mut *const c_char) -> Fmi2Status {
     guarded(c, "fmi2GetString", |comp| {
-        let refs = refs(vr, nvr)?;
+        // SAFETY: `vr` holds `nvr` references (the caller's contract)
+        let refs = unsafe { refs(vr, nvr) }?;
         if nvr > 0 && value.is_null() {
             return Err(FmuError::new("the value array is null"));
         }
@@ -231,7 +293,8 @@ pub unsafe extern "C" fn fmi2GetString(c: Comp, vr: *const u32, nvr: usize, valu
             held.push(CString::new(s.replace('\0', " ")).unwrap_or_default());
         }
         for (k, s) in held.iter().enumerate() {
-            *value.add(k) = s.as_ptr();
+            // SAFETY: not null, and it holds `nvr` pointers; k < nvr
+            unsafe { *value.add(k) = s.as_ptr() };
         }
         // valid until the next call, as FMI asks
         comp.strings = held;
@@ -239,30 +302,44 @@ pub unsafe extern "C" fn fmi2GetString(c: Comp, vr: *const u32, nvr: usize, valu
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: Comp, vr: *const u32, nvr: usize, value: *const f64) -> Fmi2Status {
-    set_values(c, "fmi2SetReal", vr, nvr, value, |i, r, x| i.set_real(r, x))
+    // SAFETY: the caller's contract is set_values' own
+    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, |i, r, x| i.set_real(r, x)) }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(c: Comp, vr: *const u32, nvr: usize, value: *const c_int) -> Fmi2Status {
-    set_values(c, "fmi2SetInteger", vr, nvr, value, |i, r, x| i.set_integer(r, x))
+    // SAFETY: the caller's contract is set_values' own
+    unsafe { set_values(c, "fmi2SetInteger", vr, nvr, value, |i, r, x| i.set_integer(r, x)) }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(c: Comp, vr: *const u32, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
-    set_values(c, "fmi2SetBoolean", vr, nvr, value, |i, r, x| i.set_boolean(r, x != 0))
+    // SAFETY: the caller's contract is set_values' own
+    unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, |i, r, x| i.set_boolean(r, x != 0)) }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(c: Comp, vr: *const u32, nvr: usize, value: *const *const c_char) -> Fmi2Status {
     guarded(c, "fmi2SetString", |comp| {
-        let refs = refs(vr, nvr)?;
+        // SAFETY: `vr` holds `nvr` references (the caller's contract)
+        let refs = unsafe { refs(vr, nvr) }?;
         if nvr > 0 && value.is_null() {
             return Err(FmuError::new("the value array is null"));
         }
         for (k, r) in refs.iter().enumerate() {
-            let s = text(*value.add(k), "a string value")?;
+            // SAFETY: not null, it holds `nvr` strings (k < nvr), each
+            // NUL-terminated
+            let s = unsafe { text(*value.add(k), "a string value") }?;
             comp.inst.set_string(*r, s)?;
         }
         Ok(FMI2_OK)
@@ -275,61 +352,80 @@ pub unsafe extern "C" fn fmi2SetString(c: Comp, vr: *const u32, nvr: usize, valu
 /// # Safety
 /// `state` is valid, and null or a state of this library.
 unsafe fn store(state: *mut *mut c_void, snap: Snapshot) {
-    let old = *state as *mut Snapshot;
+    // SAFETY: `state` is valid (this function's contract)
+    let old = unsafe { *state } as *mut Snapshot;
     if old.is_null() {
-        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+        // SAFETY: as above
+        unsafe { *state = Box::into_raw(Box::new(snap)) as *mut c_void };
     } else {
-        *old = snap;
+        // SAFETY: a state of this library, not yet freed
+        unsafe { *old = snap };
     }
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Comp, state: *mut *mut c_void) -> Fmi2Status {
     guarded(c, "fmi2GetFMUstate", |comp| {
         if state.is_null() {
             return Err(FmuError::new("the state pointer is null"));
         }
-        store(state, comp.inst.snapshot());
+        // SAFETY: not null, and null or ours where it points (FMI's contract)
+        unsafe { store(state, comp.inst.snapshot()) };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Comp, state: *mut c_void) -> Fmi2Status {
     guarded(c, "fmi2SetFMUstate", |comp| {
-        let snap = (state as *const Snapshot)
-            .as_ref()
-            .ok_or_else(|| FmuError::new("the state is null"))?;
+        // SAFETY: an FMU state argument: null (refused) or one of ours
+        let snap = unsafe { (state as *const Snapshot).as_ref() }.ok_or_else(|| FmuError::new("the state is null"))?;
         comp.inst.restore(snap);
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Comp, state: *mut *mut c_void) -> Fmi2Status {
     guarded(c, "fmi2FreeFMUstate", |_| {
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Snapshot));
-            *state = std::ptr::null_mut();
+        // SAFETY: read only once `state` is known not null
+        if !state.is_null() && !unsafe { *state }.is_null() {
+            // SAFETY: ours, made by Box::into_raw in `store`, and nulled
+            // below so that it is freed once
+            unsafe {
+                drop(Box::from_raw(*state as *mut Snapshot));
+                *state = std::ptr::null_mut();
+            }
         }
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Comp, state: *mut c_void, size: *mut usize) -> Fmi2Status {
     guarded(c, "fmi2SerializedFMUstateSize", |comp| {
-        let snap = (state as *const Snapshot)
-            .as_ref()
-            .ok_or_else(|| FmuError::new("the state is null"))?;
+        // SAFETY: an FMU state argument: null (refused) or one of ours
+        let snap = unsafe { (state as *const Snapshot).as_ref() }.ok_or_else(|| FmuError::new("the state is null"))?;
         if size.is_null() {
             return Err(FmuError::new("the size pointer is null"));
         }
-        *size = comp.inst.serialize_snapshot(snap)?.len();
+        let len = comp.inst.serialize_snapshot(snap)?.len();
+        // SAFETY: not null, and the master's to write
+        unsafe { *size = len };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Comp,
@@ -338,9 +434,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     guarded(c, "fmi2SerializeFMUstate", |comp| {
-        let snap = (state as *const Snapshot)
-            .as_ref()
-            .ok_or_else(|| FmuError::new("the state is null"))?;
+        // SAFETY: an FMU state argument: null (refused) or one of ours
+        let snap = unsafe { (state as *const Snapshot).as_ref() }.ok_or_else(|| FmuError::new("the state is null"))?;
         let data = comp.inst.serialize_snapshot(snap)?;
         if bytes.is_null() || size < data.len() {
             return Err(FmuError::new(format!(
@@ -348,11 +443,15 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 data.len()
             )));
         }
-        std::ptr::copy_nonoverlapping(data.as_ptr(), bytes as *mut u8, data.len());
+        // SAFETY: `bytes` is not null and holds `size` ≥ data.len() bytes; a
+        // buffer of ours and one of the master's do not overlap
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), bytes as *mut u8, data.len()) };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: Comp,
@@ -364,12 +463,17 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         if bytes.is_null() || state.is_null() {
             return Err(FmuError::new("a null buffer or state pointer"));
         }
-        let data = std::slice::from_raw_parts(bytes as *const u8, size);
-        store(state, comp.inst.deserialize_snapshot(data)?);
+        // SAFETY: not null, and it holds `size` bytes (the caller's contract)
+        let data = unsafe { std::slice::from_raw_parts(bytes as *const u8, size) };
+        let snap = comp.inst.deserialize_snapshot(data)?;
+        // SAFETY: not null, and null or ours where it points
+        unsafe { store(state, snap) };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DoStep(
     c: Comp,
@@ -437,6 +541,8 @@ const DO_STEP_STATUS: c_int = 0;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Comp, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
     guarded(c, "fmi2GetStatus", |comp| {
@@ -445,27 +551,35 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Comp, kind: c_int, value: *mut Fmi2Sta
                 "only fmi2DoStepStatus is asked with fmi2GetStatus (steps are synchronous)",
             ));
         }
-        *value = comp.last_step;
+        // SAFETY: not null, and the master's to write
+        unsafe { *value = comp.last_step };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Comp, kind: c_int, value: *mut f64) -> Fmi2Status {
     guarded(c, "fmi2GetRealStatus", |comp| {
         if value.is_null() || kind != LAST_SUCCESSFUL_TIME {
             return Err(FmuError::new("only fmi2LastSuccessfulTime is a Real status"));
         }
-        *value = comp.inst.time_s().unwrap_or(0.0);
+        // SAFETY: not null, and the master's to write
+        unsafe { *value = comp.inst.time_s().unwrap_or(0.0) };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Comp, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
     unsupported(c, "fmi2GetIntegerStatus")
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Comp, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     guarded(c, "fmi2GetBooleanStatus", |_| {
@@ -473,11 +587,14 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Comp, kind: c_int, value: *mut 
             return Err(FmuError::new("only fmi2Terminated is a Boolean status"));
         }
         // the model never asks to end the simulation
-        *value = 0;
+        // SAFETY: not null, and the master's to write
+        unsafe { *value = 0 };
         Ok(FMI2_OK)
     })
 }
 
+/// # Safety
+/// The FMI 2.0 caller's contract in the crate's documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Comp, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
     unsupported(c, "fmi2GetStringStatus")

@@ -37,8 +37,8 @@ fn resources() -> tempfile::TempDir {
     let files = package::files(&package::Contents {
         kind: ModelKind::Gangway,
         library: &[],
-        urdf: gangway_sim::DEFAULT_URDF,
-        params: gangway_sim::params::DEFAULT_PARAMS_TOML,
+        urdf: gangway_sim::model::DEFAULT_URDF,
+        params: gangway_sim::config::params::DEFAULT_PARAMS_TOML,
     });
     for (name, bytes) in files {
         if let Some(rel) = name.strip_prefix("resources/") {

@@ -125,8 +125,8 @@ pub(crate) struct ViewArgs {
 
 #[cfg(feature = "gui")]
 impl ViewArgs {
-    pub(crate) fn conditions(&self) -> Result<gangway_sim::render::lighting::Conditions> {
-        use gangway_sim::render::lighting::{Conditions, Floodlights, TimeOfDay};
+    pub(crate) fn conditions(&self) -> Result<gangway_sim::gui::render::lighting::Conditions> {
+        use gangway_sim::gui::render::lighting::{Conditions, Floodlights, TimeOfDay};
         let time_of_day = TimeOfDay::parse(&self.time_of_day)
             .with_context(|| format!("--time-of-day {}: it is one of day, dusk, night", self.time_of_day))?;
         let floodlights = Floodlights::parse(&self.floodlights)
@@ -134,7 +134,7 @@ impl ViewArgs {
         let (lo, hi) = Conditions::VISIBILITY_RANGE_M;
         let visibility_m = self
             .visibility_m
-            .unwrap_or(gangway_sim::render::lighting::CLEAR_VISIBILITY_M);
+            .unwrap_or(gangway_sim::gui::render::lighting::CLEAR_VISIBILITY_M);
         if !(lo..=hi).contains(&visibility_m) {
             anyhow::bail!("--visibility-m {visibility_m}: must be {lo} to {hi} m");
         }

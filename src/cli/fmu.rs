@@ -55,13 +55,13 @@ pub(crate) fn run(cli: &Cli, a: &FmuArgs) -> Result<()> {
             None => Ok(builtin.to_string()),
         }
     };
-    let urdf = read(&cli.urdf, gangway_sim::DEFAULT_URDF)?;
-    let params = read(&cli.params, gangway_sim::params::DEFAULT_PARAMS_TOML)?;
+    let urdf = read(&cli.urdf, gangway_sim::model::DEFAULT_URDF)?;
+    let params = read(&cli.params, gangway_sim::config::params::DEFAULT_PARAMS_TOML)?;
     // the files must load as a scene here, not first in the master
-    gangway_sim::Scene::load(
+    gangway_sim::plant::scene::Scene::load(
         cli.urdf.as_deref(),
         cli.params.as_deref(),
-        &gangway_sim::vessel::VesselConfig::Still,
+        &gangway_sim::plant::vessel::VesselConfig::Still,
     )
     .context("loading the scene to package")?;
     let out = a

@@ -6,8 +6,8 @@ use anyhow::{Context, Result};
 use std::path::PathBuf;
 
 /// The URDF and parameter files the command line names (built-in otherwise).
-pub(crate) fn source(cli: &Cli) -> gangway_sim::scene::SceneSource {
-    gangway_sim::scene::SceneSource {
+pub(crate) fn source(cli: &Cli) -> gangway_sim::plant::scene::SceneSource {
+    gangway_sim::plant::scene::SceneSource {
         urdf: cli.urdf.clone(),
         params: cli.params.clone(),
     }
@@ -18,10 +18,10 @@ pub(crate) fn source(cli: &Cli) -> gangway_sim::scene::SceneSource {
 fn headless_setup(
     scenario: &str,
 ) -> Result<(
-    gangway_sim::scenario::Scenario,
+    gangway_sim::drive::scenario::Scenario,
     std::sync::Arc<std::sync::atomic::AtomicBool>,
 )> {
-    let scenario = gangway_sim::scenario::Scenario::load(scenario)?;
+    let scenario = gangway_sim::drive::scenario::Scenario::load(scenario)?;
     Ok((scenario, interrupt_flag()))
 }
 
@@ -45,7 +45,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let opts = gangway_sim::runner::RunOptions {
+    let opts = gangway_sim::drive::runner::RunOptions {
         out_dir: out.clone(),
         duration_s: a.duration,
         dt_s: a.dt,
@@ -58,23 +58,24 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
     };
     let recorder = match &a.record {
         Some(path) => {
-            let mut header = gangway_sim::record::Header::new(&scenario, &opts.scene, a.controller.clone(), a.dt)
-                .with_context(|| format!("{}: reading the model files", path.display()))?;
+            let mut header =
+                gangway_sim::drive::record::Header::new(&scenario, &opts.scene, a.controller.clone(), a.dt)
+                    .with_context(|| format!("{}: reading the model files", path.display()))?;
             header.duration_s = a.duration;
             header.sample_hz = Some(a.sample_hz);
-            let r = gangway_sim::record::Recorder::create(path, &header)?;
+            let r = gangway_sim::drive::record::Recorder::create(path, &header)?;
             Some(std::sync::Arc::new(std::sync::Mutex::new(r)))
         }
         None => None,
     };
     let mut attached = false;
-    let mut attach = gangway_sim::session::Before(|s: &mut gangway_sim::Session| {
+    let mut attach = gangway_sim::drive::session::Before(|s: &mut gangway_sim::drive::session::Session| {
         if let (Some(r), false) = (&recorder, attached) {
-            gangway_sim::record::Recorder::attach(r.clone(), s);
+            gangway_sim::drive::record::Recorder::attach(r.clone(), s);
             attached = true;
         }
     });
-    let result = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut attach]);
+    let result = gangway_sim::drive::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut attach]);
     // the recording is finished whatever became of the run
     if let Some(r) = recorder {
         if let Ok(Ok(r)) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
@@ -94,7 +95,7 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         summary.controller,
         out.display()
     );
-    for line in gangway_sim::trace::readout(&summary) {
+    for line in gangway_sim::output::trace::readout(&summary) {
         outln!("{line}");
     }
     Ok(())
@@ -106,7 +107,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", scenario.name)));
-    let opts = gangway_sim::runner::RunOptions {
+    let opts = gangway_sim::drive::runner::RunOptions {
         out_dir: out.clone(),
         duration_s: a.duration,
         dt_s: None,
@@ -117,7 +118,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         plots: true,
         exact_trace: false,
     };
-    let summaries = gangway_sim::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
+    let summaries = gangway_sim::drive::compare::compare(&scenario, &a.presets, &opts, &interrupt)?;
     outln!(
         "| preset | compensation x | compensation z | residual x (mm) | residual z (mm) | force min/mean/max (N) | conditions raised |"
     );
@@ -155,7 +156,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
 }
 
 pub(crate) fn sweep(cli: &Cli, a: &SweepArgs) -> Result<()> {
-    use gangway_sim::sweep::{self, Shard, SweepOptions, SweepSpec};
+    use gangway_sim::drive::sweep::{self, Shard, SweepOptions, SweepSpec};
     if a.inputs[0] == "merge" {
         let dirs: Vec<PathBuf> = a.inputs[1..].iter().map(PathBuf::from).collect();
         let done = sweep::merge(&dirs, &a.out)?;
@@ -232,7 +233,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
     // a window recording ran as long as its end says
     let dt = recorded_dt_s(&rec, &scene)?;
     let duration_s = rec.header.duration_s.or(rec.end_step.map(|n| n as f64 * dt));
-    let opts = gangway_sim::runner::RunOptions {
+    let opts = gangway_sim::drive::runner::RunOptions {
         out_dir: out.clone(),
         duration_s,
         dt_s: rec.header.dt_s,
@@ -244,7 +245,7 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         exact_trace: false,
     };
     let mut records = rec.checked_records();
-    let summary = gangway_sim::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut records])?;
+    let summary = gangway_sim::drive::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut records])?;
     let check = records.check;
     outln!(
         "{path}: replayed {} actions over {:.1} s ({:.0}x real time); outputs in {}",
@@ -277,8 +278,11 @@ pub(crate) fn open_recording(
     file: &std::path::Path,
     force: bool,
     doing: &str,
-) -> Result<(gangway_sim::record::Recording, gangway_sim::scene::SceneSource)> {
-    use gangway_sim::record::Recording;
+) -> Result<(
+    gangway_sim::drive::record::Recording,
+    gangway_sim::plant::scene::SceneSource,
+)> {
+    use gangway_sim::drive::record::Recording;
     let path = file.display().to_string();
     let rec = Recording::read(file)?;
     if let Some(where_) = &rec.stopped {
@@ -299,12 +303,12 @@ pub(crate) fn open_recording(
 
 /// The step a recording ran at: its own, or the parameter file's.
 pub(crate) fn recorded_dt_s(
-    rec: &gangway_sim::record::Recording,
-    scene: &gangway_sim::scene::SceneSource,
+    rec: &gangway_sim::drive::record::Recording,
+    scene: &gangway_sim::plant::scene::SceneSource,
 ) -> Result<f64> {
     let params_dt = match &scene.params {
-        Some(p) => gangway_sim::params::Params::from_file(p)?.simulation.dt_s,
-        None => gangway_sim::params::Params::builtin().simulation.dt_s,
+        Some(p) => gangway_sim::config::params::Params::from_file(p)?.simulation.dt_s,
+        None => gangway_sim::config::params::Params::builtin().simulation.dt_s,
     };
     Ok(rec.header.dt_s.unwrap_or(params_dt))
 }

@@ -2,7 +2,7 @@
 
 use super::Cli;
 use anyhow::{Context, Result};
-use gangway_sim::sim::modes::{self, LoopMode};
+use gangway_sim::plant::sim::modes::{self, LoopMode};
 
 #[derive(clap::Args, Debug, Clone)]
 pub(crate) struct ModesArgs {
@@ -38,15 +38,15 @@ pub(crate) struct ModesArgs {
 }
 
 pub(crate) fn run(cli: &Cli, a: &ModesArgs) -> Result<()> {
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let scenario = gangway_sim::drive::scenario::Scenario::load(&a.scenario)?;
     if !(a.at >= 0.0 && a.at.is_finite()) {
         anyhow::bail!("--at {}: must be a time of the run, s ≥ 0", a.at);
     }
-    let opts = gangway_sim::session::SessionOptions {
+    let opts = gangway_sim::drive::session::SessionOptions {
         dt_s: a.dt,
         controller: a.controller.clone(),
     };
-    let mut session = gangway_sim::Session::load(scenario, &super::headless::source(cli), &opts)?;
+    let mut session = gangway_sim::drive::session::Session::load(scenario, &super::headless::source(cli), &opts)?;
     // to the first control update at or after the time asked for
     let period_steps = session.step_at(session.rig().control_period_s()).max(1);
     let until = session.step_at(a.at).div_ceil(period_steps) * period_steps;
@@ -56,13 +56,13 @@ pub(crate) fn run(cli: &Cli, a: &ModesArgs) -> Result<()> {
     let part = match a.part.as_str() {
         "whole" => modes::Part::Whole,
         name => modes::Part::Axis(
-            gangway_sim::control::Axis::parse(name)
+            gangway_sim::plant::control::Axis::parse(name)
                 .with_context(|| format!("--part {name}: it is one of slew, luff, telescope, whole"))?,
         ),
     };
     let r = modes::report(session.rig(), part, &a.rates)?;
     if a.json {
-        outln!("{}", gangway_sim::trace::to_json_pretty(&r)?);
+        outln!("{}", gangway_sim::output::trace::to_json_pretty(&r)?);
         return Ok(());
     }
     let show = |title: &str, m: &[LoopMode]| {

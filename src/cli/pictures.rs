@@ -13,7 +13,7 @@ pub(crate) fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
     if let Some(file) = &a.suite {
         return suite(cli, a, file);
     }
-    let opts = gangway_sim::screenshot::ShotOptions {
+    let opts = gangway_sim::gui::screenshot::ShotOptions {
         time_s: a.time,
         camera: camera_preset(&a.camera)?,
         size: parse_size(&a.size)?,
@@ -31,11 +31,11 @@ pub(crate) fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         // a viewer's seat: the 3-D view of the live session's latest frame
         use gangway_sim::serve::{remote::RemoteView, view::Seat};
         let token = a.token.as_deref().context("--connect needs --token")?;
-        let opts = gangway_sim::screenshot::ShotOptions { ui: false, ..opts };
+        let opts = gangway_sim::gui::screenshot::ShotOptions { ui: false, ..opts };
         let mut view = RemoteView::connect(addr, token, Seat::Viewer)?;
         let frame = view.next_frame()?;
         view.close();
-        let shot = gangway_sim::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
+        let shot = gangway_sim::gui::screenshot::screenshot_of(&frame.sample, &frame.vessel(), &opts)?;
         // the instant with every digit: `screenshot SCENARIO --time T` draws it again
         save_shot(
             a,
@@ -45,8 +45,8 @@ pub(crate) fn screenshot(cli: &Cli, a: &ScreenshotArgs) -> Result<()> {
         )?;
         return judge(a, &shot.image, &tolerance);
     }
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
-    let shot = gangway_sim::screenshot::screenshot(&scenario, &opts)?;
+    let scenario = gangway_sim::drive::scenario::Scenario::load(&a.scenario)?;
+    let shot = gangway_sim::gui::screenshot::screenshot(&scenario, &opts)?;
     save_shot(
         a,
         &opts,
@@ -134,8 +134,8 @@ fn suite(cli: &Cli, a: &ScreenshotArgs, file: &Path) -> Result<()> {
 /// Writes the still and says what it shows.
 fn save_shot(
     a: &ScreenshotArgs,
-    opts: &gangway_sim::screenshot::ShotOptions,
-    shot: &gangway_sim::screenshot::Shot,
+    opts: &gangway_sim::gui::screenshot::ShotOptions,
+    shot: &gangway_sim::gui::screenshot::Shot,
     what: &str,
 ) -> Result<()> {
     shot.image
@@ -171,14 +171,14 @@ fn video_options(cli: &Cli, f: &VideoFlags) -> Result<VideoOptions> {
 }
 
 pub(crate) fn video(cli: &Cli, a: &VideoArgs) -> Result<()> {
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let scenario = gangway_sim::drive::scenario::Scenario::load(&a.scenario)?;
     let opts = video_options(cli, &a.video)?;
     render_video(&scenario, std::slice::from_ref(&a.controller), &opts, &a.out)
 }
 
 /// `compare --video FILE`: the presets side by side.
 pub(crate) fn compare_video(cli: &Cli, a: &CompareArgs, file: &Path) -> Result<()> {
-    let scenario = gangway_sim::scenario::Scenario::load(&a.scenario)?;
+    let scenario = gangway_sim::drive::scenario::Scenario::load(&a.scenario)?;
     let mut opts = video_options(cli, &a.video_flags)?;
     opts.to_s = opts.to_s.or(a.duration);
     let presets: Vec<Option<String>> = a.presets.iter().cloned().map(Some).collect();
@@ -186,7 +186,7 @@ pub(crate) fn compare_video(cli: &Cli, a: &CompareArgs, file: &Path) -> Result<(
 }
 
 fn render_video(
-    scenario: &gangway_sim::scenario::Scenario,
+    scenario: &gangway_sim::drive::scenario::Scenario,
     presets: &[Option<String>],
     opts: &VideoOptions,
     out: &Path,

@@ -2,9 +2,9 @@
 //! console beside a session.
 
 use anyhow::{Context, Result};
-use gangway_sim::app::sim_thread;
-use gangway_sim::exercise::Exercise;
-use gangway_sim::scenario::Scenario;
+use gangway_sim::drive::exercise::Exercise;
+use gangway_sim::drive::live::sim_thread;
+use gangway_sim::drive::scenario::Scenario;
 use gangway_sim::serve::{listen_address, Link, Server, Tokens, DEFAULT_ADDR};
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -48,6 +48,9 @@ impl Access {
 }
 
 impl ServeFlags {
+    /// The window's `--serve` flags: where its console listens and who may
+    /// connect, or `None` when it serves none.
+    #[cfg(feature = "gui")]
     pub(crate) fn config(&self) -> Result<Option<(SocketAddr, Tokens)>> {
         self.serve.as_deref().map(|a| self.access.config(Some(a))).transpose()
     }
@@ -76,7 +79,7 @@ pub(crate) struct ServeArgs {
 
 /// An exercise where the name is one, else a scenario.
 fn session_of(name: &str) -> Result<(Scenario, Option<Exercise>)> {
-    if gangway_sim::exercise::BUILTIN.iter().any(|(n, _)| *n == name) {
+    if gangway_sim::drive::exercise::BUILTIN.iter().any(|(n, _)| *n == name) {
         let e = Exercise::load(name)?;
         return Ok((e.scenario.clone(), Some(e)));
     }
@@ -93,13 +96,13 @@ fn session_of(name: &str) -> Result<(Scenario, Option<Exercise>)> {
 }
 
 /// `gangway-sim serve`: the session paced at 1× with no window, and the console.
-pub(crate) fn serve(source: gangway_sim::scene::SceneSource, a: &ServeArgs) -> Result<()> {
+pub(crate) fn serve(source: gangway_sim::plant::scene::SceneSource, a: &ServeArgs) -> Result<()> {
     if let Some(s) = a.for_s {
         anyhow::ensure!(s.is_finite() && s > 0.0, "--for-s {s}: a time in s, above 0");
     }
     let (addr, tokens) = a.access.config(Some(&a.addr))?;
     let (scenario, exercise) = session_of(&a.name)?;
-    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::record::DEFAULT_DIR));
+    let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::drive::record::DEFAULT_DIR));
     let sim = sim_thread::spawn(source, scenario, a.controller.clone(), record_dir, exercise, None)?;
     let server = Server::start(Link::of(&sim), addr, tokens)?;
     outln!("{}", server.banner().trim_end());

@@ -4,7 +4,7 @@
 use super::Cli;
 use crate::headless::open_recording;
 use anyhow::{Context, Result};
-use gangway_sim::exercise::{score::score_recording, Exercise};
+use gangway_sim::drive::exercise::{score::score_recording, Exercise};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug, Clone)]
@@ -31,7 +31,7 @@ pub fn score(cli: &Cli, a: &ScoreArgs) -> Result<()> {
         .with_context(|| format!("{path}: the recording is of no exercise; name one with --exercise"))?;
     let exercise = Exercise::load(&name)?;
     let report = score_recording(&rec, &path, &exercise, &scene)?;
-    outln!("{}", gangway_sim::trace::to_json_pretty(&report)?);
+    outln!("{}", gangway_sim::output::trace::to_json_pretty(&report)?);
     if !report.pass {
         std::process::exit(2);
     }
@@ -61,8 +61,8 @@ pub fn report(cli: &Cli, a: &ReportArgs) -> Result<()> {
         Some(name) => Some(Exercise::load(&name)?),
         None => None,
     };
-    let data = gangway_sim::report::collect(&rec, &path, &scene, exercise.as_ref())?;
-    let html = gangway_sim::report::render_html(&data)?;
+    let data = gangway_sim::drive::report::collect(&rec, &path, &scene, exercise.as_ref())?;
+    let html = gangway_sim::drive::report::render_html(&data)?;
     std::fs::write(&a.out, html).with_context(|| format!("{}: cannot write the report", a.out.display()))?;
     outln!(
         "{}: debrief of {} ({:.1} s, {} timeline entries{})",

@@ -63,7 +63,7 @@ mod tests {
     use super::*;
 
     fn params() -> JoystickParams {
-        crate::params::Params::builtin().joystick
+        crate::config::params::Params::builtin().joystick
     }
 
     #[test]

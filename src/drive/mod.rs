@@ -2,9 +2,13 @@
 //! their replay and playback, exercises and their score, the headless run,
 //! and operability sweeps.
 
+pub mod compare;
 pub mod exercise;
+pub mod live;
 pub mod playback;
 pub mod record;
+pub mod report;
 pub mod runner;
+pub mod scenario;
 pub mod session;
 pub mod sweep;

@@ -11,11 +11,11 @@
 //! from its start (another build's state layout, or other model files): its
 //! checkpoints are not trusted, and [`Playback::notice`] says so.
 
-use crate::record::{Record, Recording, RecordsDue, ReplayError};
-use crate::safety::{Level, LogEvent, LogSeverity, LogSubject, TrafficLight};
-use crate::session::{Chain, Ended, Flow, Session, Sink};
+use crate::drive::record::{Record, Recording, RecordsDue, ReplayError};
+use crate::drive::session::{Chain, Ended, Flow, Session, Sink};
+use crate::plant::safety::{Level, LogEvent, LogSeverity, LogSubject, TrafficLight};
 
-pub use crate::record::CHECKPOINT_EVERY_S;
+pub use crate::drive::record::CHECKPOINT_EVERY_S;
 
 /// Where a checkpoint's session comes from.
 enum Source {
@@ -61,7 +61,7 @@ pub struct Playback {
 /// Whether this build, running `rec` from `start` (its t = 0) to its first
 /// checkpoint, arrives at that checkpoint's state, bit for bit (`None`: it
 /// has no checkpoints).
-fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<bool>, crate::sim::SimError> {
+fn first_checkpoint_holds(rec: &Recording, start: &Session) -> Result<Option<bool>, crate::plant::sim::SimError> {
     let Some(first) = rec.checkpoints.first() else {
         return Ok(None);
     };
@@ -158,7 +158,7 @@ impl Playback {
             }
             None => (
                 start.checkpoint(),
-                Some(crate::record::checkpoint_every_steps(start.dt_s())),
+                Some(crate::drive::record::checkpoint_every_steps(start.dt_s())),
             ),
         };
         let mut pass = FirstPass {
@@ -181,7 +181,7 @@ impl Playback {
         s: &mut Session,
         step: u64,
         sinks: &mut [&mut dyn Sink],
-    ) -> Result<Ended, crate::sim::SimError> {
+    ) -> Result<Ended, crate::plant::sim::SimError> {
         let mut due = RecordsDue::from(&self.recording.records, self.next);
         let ended = s.run(step.min(self.end_step), &mut [&mut due, &mut Chain(sinks)]);
         self.next = due.next;

@@ -2,20 +2,20 @@
 //! `summary.json` and PNG plots. On an error or an interrupt the trace written so
 //! far is complete and flushed, and the summary says how the run ended.
 
-use crate::params::DT_MAX_S;
-use crate::plot::{plot_panels, Panel, PlotError};
-use crate::scenario::Scenario;
-use crate::session::{Chain, Ended, Flow, RunStatus, Session, SessionError, SessionOptions, Sink};
-use crate::sim::{Sample, SimError};
-use crate::trace::plots::PNG_PLOTS;
-use crate::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
+use crate::config::params::DT_MAX_S;
+use crate::drive::scenario::Scenario;
+use crate::drive::session::{Chain, Ended, Flow, RunStatus, Session, SessionError, SessionOptions, Sink};
+use crate::output::plot::{plot_panels, Panel, PlotError};
+use crate::output::trace::plots::PNG_PLOTS;
+use crate::output::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
+use crate::plant::sim::{Sample, SimError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use thiserror::Error;
 
-pub use crate::trace::{ConditionSource, ConditionStat, ForceStats, Range, Summary, SETTLE_S};
+pub use crate::output::trace::{ConditionSource, ConditionStat, ForceStats, Range, Summary, SETTLE_S};
 
 #[derive(Debug, Error)]
 pub enum RunError {
@@ -111,7 +111,7 @@ pub struct RunOptions {
     /// Controller preset, overriding the scenario's.
     pub controller: Option<String>,
     /// The URDF and parameter files (built-in by default).
-    pub scene: crate::scene::SceneSource,
+    pub scene: crate::plant::scene::SceneSource,
     /// Write the PNG plots (a sweep or a soak does not need them).
     pub plots: bool,
     /// Write every trace number with all its bits (the shortest text that
@@ -242,7 +242,7 @@ pub fn run_with(
     };
     let summary = summary.finish(run_info(&session, status, wall));
     let summary_path = out.join("summary.json");
-    let json = crate::trace::to_json_pretty(&summary).map_err(|e| output_error(&summary_path, e))?;
+    let json = crate::output::trace::to_json_pretty(&summary).map_err(|e| output_error(&summary_path, e))?;
     std::fs::File::create(&summary_path)
         .and_then(|mut f| f.write_all(json.as_bytes()))
         .map_err(|e| output_error(&summary_path, e))?;
@@ -407,7 +407,7 @@ mod tests {
 
     /// `p_luff_b_bar.max` of 120 s of `amc-irregular`/enhanced (the reference
     /// run) with the hydraulic solver's settings `solver`.
-    fn luff_rod_side_peak_bar(solver: crate::hydraulics::SolverSettings) -> f64 {
+    fn luff_rod_side_peak_bar(solver: crate::plant::hydraulics::SolverSettings) -> f64 {
         let sc = Scenario::load("amc-irregular").expect("built-in");
         let scratch = tempfile::Builder::new().prefix("gangway-peak-").tempdir().unwrap();
         let opts = RunOptions {
@@ -421,7 +421,7 @@ mod tests {
             plots: false,
             exact_trace: false,
         };
-        let mut solve = crate::session::Before(|s: &mut Session| s.rig_mut().plant.net.solver = solver);
+        let mut solve = crate::drive::session::Before(|s: &mut Session| s.rig_mut().plant.net.solver = solver);
         let summary = run_with(&sc, &opts, &AtomicBool::new(false), &mut |_| {}, &mut [&mut solve]).expect("runs");
         let v = serde_json::to_value(&summary).expect("serialises");
         v["p_luff_b_bar"]["max"].as_f64().expect("a peak")
@@ -435,8 +435,8 @@ mod tests {
     /// oracle: the tighter solve.
     #[test]
     fn the_default_solver_gives_the_converged_peak() {
-        let default = crate::hydraulics::SolverSettings::default();
-        let tight = crate::hydraulics::SolverSettings {
+        let default = crate::plant::hydraulics::SolverSettings::default();
+        let tight = crate::plant::hydraulics::SolverSettings {
             tolerance_pa: default.tolerance_pa / 100.0,
             residual_tolerance_pa: default.residual_tolerance_pa / 100.0,
             ..default

@@ -5,14 +5,14 @@
 
 use super::instance::{Category, FmuError, Instance, Message, Values};
 use super::variables::{self, Button, Role, Variable};
-use crate::control::Mode;
-use crate::safety::Fault;
-use crate::scenario::Scenario;
-use crate::scene::SceneSource;
-use crate::session::{Action, Session, SessionOptions};
-use crate::sim::Sample;
-use crate::trace::COLUMNS;
-use crate::vessel::HeldMotion;
+use crate::drive::scenario::Scenario;
+use crate::drive::session::{Action, Session, SessionOptions};
+use crate::output::trace::COLUMNS;
+use crate::plant::control::Mode;
+use crate::plant::safety::Fault;
+use crate::plant::scene::SceneSource;
+use crate::plant::sim::Sample;
+use crate::plant::vessel::HeldMotion;
 use std::path::{Component, Path, PathBuf};
 
 pub(super) struct GangwayRun {
@@ -40,7 +40,7 @@ pub(super) fn resource(resources: &Path, name: &str, var: &str) -> Result<PathBu
 /// The scenario named by a parameter: a built-in, or a file under
 /// `resources/scenarios`.
 pub(super) fn scenario_of(inst: &Instance, name: &str, var: &str) -> Result<Scenario, FmuError> {
-    let builtin: Vec<&str> = crate::scenario::BUILTIN.iter().map(|(n, _)| *n).collect();
+    let builtin: Vec<&str> = crate::drive::scenario::BUILTIN.iter().map(|(n, _)| *n).collect();
     if builtin.contains(&name) {
         return Scenario::load(name).map_err(|e| FmuError::new(format!("{var}: {e}")));
     }
@@ -66,7 +66,7 @@ impl GangwayRun {
         }
         let force = v.reals[at(Role::ForceTarget)];
         if force >= 0.0 {
-            let (lo, hi) = crate::session::FORCE_TARGET_RANGE_N;
+            let (lo, hi) = crate::drive::session::FORCE_TARGET_RANGE_N;
             if !(lo..=hi).contains(&force) {
                 return Err(FmuError::new(format!(
                     "force_target: {force} N is outside [{lo}, {hi}] N (or negative: the scenario's)"
@@ -85,7 +85,7 @@ impl GangwayRun {
         };
         let session = Session::load(scenario, &source, &opts).map_err(|e| {
             let text = e.to_string();
-            if matches!(e, crate::session::SessionError::Preset { .. }) {
+            if matches!(e, crate::drive::session::SessionError::Preset { .. }) {
                 FmuError::new(format!("controller: {text}"))
             } else {
                 FmuError::new(text)

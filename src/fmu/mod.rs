@@ -7,7 +7,7 @@
 //! and the package. The C entry points (`fmi2…`) are a thin layer over it in
 //! the `gangway-fmu` library (`fmu/`), which catches every panic.
 //!
-//! [`Session`]: crate::session::Session
+//! [`Session`]: crate::drive::session::Session
 
 pub mod description;
 mod gangway;

@@ -44,17 +44,17 @@ pub fn files(c: &Contents) -> Vec<(String, Vec<u8>)> {
         (format!("binaries/linux64/{}", library_file(c.kind)), c.library.to_vec()),
         (
             "resources/rao.toml".into(),
-            crate::vessel::DEFAULT_RAO_TOML.as_bytes().to_vec(),
+            crate::plant::vessel::DEFAULT_RAO_TOML.as_bytes().to_vec(),
         ),
     ];
     if c.kind == ModelKind::Gangway {
         out.push(("resources/gangway.urdf".into(), c.urdf.as_bytes().to_vec()));
         out.push(("resources/params.toml".into(), c.params.as_bytes().to_vec()));
-        for (name, text) in crate::exercise::BUILTIN {
+        for (name, text) in crate::drive::exercise::BUILTIN {
             out.push((format!("resources/exercises/{name}.toml"), text.as_bytes().to_vec()));
         }
     }
-    for (name, text) in crate::scenario::BUILTIN {
+    for (name, text) in crate::drive::scenario::BUILTIN {
         out.push((format!("resources/scenarios/{name}.toml"), text.as_bytes().to_vec()));
     }
     out

@@ -5,10 +5,10 @@
 //! enumeration or the flags it writes. The model description, the instance's
 //! getters and setters, and the book's variable table are all made from it.
 
-use crate::control::{Alarm, Axis, Mode};
-use crate::safety::{FaultKind, SafetyState, TrafficLight};
-use crate::trace::schema::Read;
-use crate::trace::COLUMNS;
+use crate::output::trace::schema::Read;
+use crate::output::trace::COLUMNS;
+use crate::plant::control::{Alarm, Axis, Mode};
+use crate::plant::safety::{FaultKind, SafetyState, TrafficLight};
 use std::sync::OnceLock;
 
 /// An FMI 2.0 base type (an enumeration is read and set as an Integer).
@@ -402,12 +402,12 @@ fn gangway_table() -> Vec<Variable> {
         .unit("kg")
         .describe("live load at the tip; negative: the scenario's")
         .start(Start::Real(-1.0))
-        .bounds(-1.0, crate::plant::limits::TIP_MASS_KG.hi);
+        .bounds(-1.0, crate::config::limits::TIP_MASS_KG.hi);
     t.push("force_target", Type::Real, Parameter, Role::ForceTarget)
         .unit("N")
         .describe("bumper-mode contact force target F_d; negative: the scenario's")
         .start(Start::Real(-1.0))
-        .bounds(-1.0, crate::plant::limits::FORCE_TARGET_N.hi);
+        .bounds(-1.0, crate::config::limits::FORCE_TARGET_N.hi);
     t.push(
         "vessel_source",
         Type::Enumeration(&VESSEL_SOURCE),
@@ -441,7 +441,7 @@ fn gangway_table() -> Vec<Variable> {
                 axis.name()
             ))
             .start(Start::Real(0.0))
-            .bounds(crate::plant::limits::JOYSTICK.lo, crate::plant::limits::JOYSTICK.hi);
+            .bounds(crate::config::limits::JOYSTICK.lo, crate::config::limits::JOYSTICK.hi);
     }
     for k in 0..3 {
         t.push(
@@ -457,8 +457,8 @@ fn gangway_table() -> Vec<Variable> {
         ))
         .start(Start::Real(0.0))
         .bounds(
-            crate::plant::limits::TIP_VELOCITY_M_S.lo,
-            crate::plant::limits::TIP_VELOCITY_M_S.hi,
+            crate::config::limits::TIP_VELOCITY_M_S.lo,
+            crate::config::limits::TIP_VELOCITY_M_S.hi,
         );
     }
     for (b, name, what) in [
@@ -617,7 +617,7 @@ fn push_motion(t: &mut Table, causality: Causality, roles: [fn(usize) -> Role; 3
 fn vessel_table() -> Vec<Variable> {
     use Causality::*;
     let mut t = Table(Vec::new());
-    let sea = crate::vessel::SEA_LIMITS;
+    let sea = crate::plant::vessel::SEA_LIMITS;
     t.push("scenario", Type::String, Parameter, Role::SeaScenario)
         .describe("the scenario whose sea moves the vessel: a built-in name or a file under resources/scenarios")
         .start(Start::String("amc-irregular".into()));
@@ -639,8 +639,8 @@ fn vessel_table() -> Vec<Variable> {
         .describe("direction the waves travel towards, from the vessel's +x axis (180 = head seas)")
         .start(Start::Real(180.0))
         .bounds(
-            crate::plant::limits::HEADING_DEG.lo,
-            crate::plant::limits::HEADING_DEG.hi,
+            crate::config::limits::HEADING_DEG.lo,
+            crate::config::limits::HEADING_DEG.hi,
         );
     t.push("sea.gamma", Type::Real, Parameter, Role::SeaGamma)
         .unit("1")

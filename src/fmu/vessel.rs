@@ -5,7 +5,7 @@
 use super::gangway::scenario_of;
 use super::instance::{FmuError, Instance};
 use super::variables::{self, Role};
-use crate::vessel::{IrregularConfig, IrregularSea, RaoTable, VesselConfig, VesselMotion, VesselState};
+use crate::plant::vessel::{IrregularConfig, IrregularSea, RaoTable, VesselConfig, VesselMotion, VesselState};
 use std::sync::Arc;
 
 #[derive(Clone)]

@@ -4,9 +4,9 @@
 //! centres its axes at once and is reported as lost, which the window turns
 //! into the session's operator-input alarm.
 
-use crate::control::Mode;
-use crate::joystick::JoystickParams;
-use crate::session::Action;
+use crate::config::joystick::JoystickParams;
+use crate::drive::session::Action;
+use crate::plant::control::Mode;
 use evdev::{AbsoluteAxisCode, Device, EventSummary, KeyCode};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -207,7 +207,7 @@ mod tests {
 
     #[test]
     fn every_built_in_name_is_an_evdev_name_and_a_bad_one_is_named() {
-        let mut p = crate::params::Params::builtin().joystick;
+        let mut p = crate::config::params::Params::builtin().joystick;
         assert!(Joystick::new(&p).is_ok());
         p.axes[2] = "ABS_Q".into();
         let e = Joystick::new(&p).err().expect("refused");
@@ -218,7 +218,7 @@ mod tests {
     fn no_stick_reads_no_axes_and_no_event() {
         let dir = std::env::temp_dir().join(format!("gangway-no-sticks-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("a folder");
-        let mut j = Joystick::in_folder(&crate::params::Params::builtin().joystick, &dir).expect("the mapping");
+        let mut j = Joystick::in_folder(&crate::config::params::Params::builtin().joystick, &dir).expect("the mapping");
         assert_eq!(j.poll(), (None, vec![]));
         assert_eq!(j.name(), None);
         let _ = std::fs::remove_dir(&dir);

@@ -1,12 +1,12 @@
 //! `gangway-sim screenshot`: run a scenario headless to a time, then render that
 //! instant offscreen (panels included unless asked not to) into a PNG.
 
-use crate::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
-use crate::scenario::Scenario;
-use crate::session::{Each, Flow, Session, SessionError, SessionOptions};
-use crate::sim::{Sample, SimError};
-use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
-use crate::ui::{headless, History, Status, UiState, VesselChoice};
+use crate::drive::scenario::Scenario;
+use crate::drive::session::{Each, Flow, Session, SessionError, SessionOptions};
+use crate::gui::render::{Camera, CameraPreset, MeshError, Offscreen, RenderError, SceneView};
+use crate::gui::ui::{headless, History, Status, UiState, VesselChoice};
+use crate::output::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
+use crate::plant::sim::{Sample, SimError};
 use nalgebra::Isometry3;
 use std::time::Instant;
 use thiserror::Error;
@@ -42,9 +42,9 @@ pub struct ShotOptions {
     /// Samples per pixel of the 3-D view (1 or 4).
     pub msaa: u32,
     /// The URDF and parameter files (built-in by default).
-    pub scene: crate::scene::SceneSource,
+    pub scene: crate::plant::scene::SceneSource,
     /// Time of day, floodlights, visibility.
-    pub conditions: crate::render::lighting::Conditions,
+    pub conditions: crate::gui::render::lighting::Conditions,
     /// With the panels: the tip's CCTV inset.
     pub cctv_inset: bool,
 }
@@ -126,11 +126,11 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
     state.inset_texture = Some(off.renderer.inset_texture());
     let painted = headless::paint(opts.size, 1.0, &mut state, &status, &history);
     frame.viewport = Some(painted.viewport);
-    frame.set_inset(crate::ui::view::inset_size_px(&state, 1.0));
+    frame.set_inset(crate::gui::ui::view::inset_size_px(&state, 1.0));
     let viewport_px = painted.viewport;
     let image = off.render(
         &frame.input(),
-        Some(crate::render::UiPaint {
+        Some(crate::gui::render::UiPaint {
             primitives: &painted.primitives,
             textures: painted.textures,
             pixels_per_point: painted.pixels_per_point,
@@ -152,7 +152,7 @@ pub fn screenshot(scenario: &Scenario, opts: &ShotOptions) -> Result<Shot, Scree
 /// screenshot without its panels and a remote one both draw.
 fn render_view(
     model: &crate::model::Model,
-    motion: &dyn crate::vessel::VesselMotion,
+    motion: &dyn crate::plant::vessel::VesselMotion,
     sample: &Sample,
     opts: &ShotOptions,
 ) -> Result<Shot, ScreenshotError> {
@@ -178,7 +178,7 @@ fn render_view(
 /// of `opts.scene`: the 3-D view, as a viewer's seat sees it.
 pub fn screenshot_of(
     sample: &Sample,
-    vessel: &crate::vessel::VesselConfig,
+    vessel: &crate::plant::vessel::VesselConfig,
     opts: &ShotOptions,
 ) -> Result<Shot, ScreenshotError> {
     let scene = opts

@@ -1,12 +1,18 @@
-//! The project's own kinematic tree, built from a URDF (see [`load_urdf_file`]).
+//! The project's own kinematic tree, built from a URDF (see [`load_urdf_file`]),
+//! and its forward and inverse kinematics ([`kinematics`]).
 //!
 //! Data flows one way: URDF → [`Model`] → dynamics, kinematics and the renderer.
 //! The model keeps every link (for forward kinematics and drawing) and, for the
 //! dynamics, the three moving bodies `slew`, `luff`, `telescope`, each with the
 //! inertia of every link rigidly fixed to it merged in.
 
+pub mod kinematics;
+
 mod error;
 mod urdf;
+
+/// The built-in scene URDF (`assets/gangway.urdf`), compiled in.
+pub const DEFAULT_URDF: &str = include_str!("../../assets/gangway.urdf");
 
 pub use error::ModelError;
 pub use urdf::{load_urdf_file, load_urdf_str};
@@ -218,7 +224,7 @@ pub struct Model {
     pub zero_pose: ZeroPose,
     /// The bodies' joints as matrices, for the frames at each q (computed on
     /// load, after the bodies).
-    pub chain: crate::kinematics::Chain,
+    pub chain: crate::model::kinematics::Chain,
 }
 
 /// Points of the model at q = 0, in the base frame {0}, m: where the inverse
@@ -238,9 +244,9 @@ pub struct ZeroPose {
 impl ZeroPose {
     /// The zero pose of `model` as its bodies are now.
     pub fn of(model: &Model) -> Self {
-        let q0 = crate::kinematics::JointVector::zeros();
-        let pivot = crate::kinematics::luff_pivot_in_base(model, &q0);
-        let tip = crate::kinematics::tip_in_base(model, &q0);
+        let q0 = crate::model::kinematics::JointVector::zeros();
+        let pivot = crate::model::kinematics::luff_pivot_in_base(model, &q0);
+        let tip = crate::model::kinematics::tip_in_base(model, &q0);
         let arm = tip - pivot;
         Self {
             luff_pivot_in_base: pivot,

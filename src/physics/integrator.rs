@@ -14,7 +14,7 @@
 //! simulation's closure holds the pose's geometry over the step:
 //! `plant::sim::mechanics`).
 
-use crate::kinematics::JointVector;
+use crate::model::kinematics::JointVector;
 
 /// Joint positions and velocities.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

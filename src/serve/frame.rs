@@ -4,9 +4,9 @@
 //! effect: the trainee finds them from what the machine senses.
 
 use super::tokens::Role;
-use crate::app::sim_thread::Published;
-use crate::safety::{readable_log, LogLine};
-use crate::sim::tip_excursion_m;
+use crate::drive::live::sim_thread::Published;
+use crate::plant::safety::{readable_log, LogLine};
+use crate::plant::sim::tip_excursion_m;
 use serde::Serialize;
 use std::collections::VecDeque;
 

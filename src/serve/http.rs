@@ -17,8 +17,8 @@ use super::protocol::{self, ClientMessage, Refused, SessionControl};
 use super::tokens::{Role, Tokens};
 use super::view::{Seat, ViewFrame};
 use super::Link;
-use crate::safety::FaultKind;
-use crate::ui::Command;
+use crate::drive::live::Command;
+use crate::plant::safety::FaultKind;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::{ConnectInfo, Query, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
@@ -573,7 +573,7 @@ fn record_seat(shared: &Shared, seat: Seat, role: Role, id: u64, peer: SocketAdd
     let _ = shared
         .link
         .commands
-        .send(Command::Session(crate::session::Action::Seat {
+        .send(Command::Session(crate::drive::session::Action::Seat {
             seat: seat.name().into(),
             by: format!("{role} #{id} from {peer}"),
             taken,
@@ -659,11 +659,11 @@ fn deck_message(shared: &Shared, role: Role, id: u64, peer: SocketAddr, text: &s
         return refusal(shared, role, id, peer, Refused::Rate(MESSAGES_PER_S));
     }
     match protocol::parse(text, Role::Instructor) {
-        Ok(ClientMessage::Action(crate::session::Action::ClearToLand)) => {
+        Ok(ClientMessage::Action(crate::drive::session::Action::ClearToLand)) => {
             let sent = shared
                 .link
                 .commands
-                .send(Command::Session(crate::session::Action::ClearToLand));
+                .send(Command::Session(crate::drive::session::Action::ClearToLand));
             if sent.is_err() {
                 return refusal(shared, role, id, peer, Refused::Range("the session has ended".into()));
             }

@@ -2,7 +2,7 @@
 //! process, beside the window or headless (`serve`). It is a front end on
 //! the one session: it reads the simulation thread's latest status and sends
 //! its commands through the same channel as the window's panels, so every
-//! console action is an [`Action`](crate::session::Action) on the session,
+//! console action is an [`Action`](crate::drive::session::Action) on the session,
 //! recorded and replayed like any other. The simulation never waits on it: a
 //! slow console loses frames, not the session's pace.
 //!
@@ -20,8 +20,8 @@ pub mod view;
 pub use http::{MESSAGES_PER_S, MESSAGE_BURST};
 pub use tokens::{Role, TokenError, Tokens};
 
-use crate::app::sim_thread::{latest_of, Latest, Published, SimHandle};
-use crate::ui::Command;
+use crate::drive::live::sim_thread::{latest_of, Latest, Published, SimHandle};
+use crate::drive::live::Command;
 use std::net::SocketAddr;
 use std::sync::mpsc::Sender;
 use std::sync::Arc;

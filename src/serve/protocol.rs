@@ -3,10 +3,10 @@
 //! ones the server sends back.
 
 use super::tokens::Role;
-use crate::plant::limits;
-use crate::session::Action;
-use crate::validate::Checker;
-use crate::vessel::SEA_LIMITS;
+use crate::config::limits;
+use crate::config::validate::Checker;
+use crate::drive::session::Action;
+use crate::plant::vessel::SEA_LIMITS;
 use serde::Deserialize;
 
 /// The largest message a console may send, bytes.

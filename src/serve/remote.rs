@@ -3,7 +3,7 @@
 //! from the operator's seat, sends the operator's actions.
 
 use super::view::{decode, Seat, ViewFrame};
-use crate::session::Action;
+use crate::drive::session::Action;
 use std::net::TcpStream;
 use std::time::Duration;
 use thiserror::Error;

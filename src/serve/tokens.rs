@@ -2,7 +2,7 @@
 //! presented token (in constant time, so its timing says nothing of how much
 //! of it was right).
 
-use crate::session::Action;
+use crate::drive::session::Action;
 use std::fmt;
 use std::path::Path;
 
@@ -200,7 +200,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::safety::{Fault, FaultKind};
+    use crate::plant::safety::{Fault, FaultKind};
 
     #[test]
     fn each_role_is_found_by_its_own_token_only() {

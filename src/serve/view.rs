@@ -12,8 +12,8 @@
 //! one action: the clear to land. The operator's and the deck's seats are
 //! recorded in the session as they are taken and left, for the debrief.
 
-use crate::sim::{Sample, SeaConfig};
-use crate::vessel::VesselConfig;
+use crate::plant::sim::{Sample, SeaConfig};
+use crate::plant::vessel::VesselConfig;
 use serde::{Deserialize, Serialize};
 
 /// What a remote window draws a frame from.
@@ -42,14 +42,14 @@ pub struct OperatorPanels {
     pub refusal: Option<String>,
     /// Why the simulation stopped, if it did.
     pub failure: Option<String>,
-    pub exercise: Option<crate::exercise::live::ExerciseView>,
-    pub safety: crate::ui::safety::SafetyView,
+    pub exercise: Option<crate::drive::exercise::live::ExerciseView>,
+    pub safety: crate::drive::live::SafetyView,
     pub paused: bool,
 }
 
 impl OperatorPanels {
     /// The operator's part of a session's `status`.
-    pub fn of(status: &crate::ui::Status) -> Self {
+    pub fn of(status: &crate::drive::live::Status) -> Self {
         Self {
             preset: status.preset.clone(),
             force_target_n: status.force_target_n,
@@ -62,7 +62,7 @@ impl OperatorPanels {
     }
 
     /// Writes itself into a window's `status`.
-    pub fn fill(&self, status: &mut crate::ui::Status) {
+    pub fn fill(&self, status: &mut crate::drive::live::Status) {
         status.preset = self.preset.clone();
         status.force_target_n = self.force_target_n;
         status.refusal = self.refusal.clone();
@@ -135,8 +135,8 @@ mod tests {
 
     #[test]
     fn a_frame_travels_bit_for_bit_and_a_corrupt_one_is_refused() {
-        let session = crate::session::Session::load(
-            crate::Scenario::load("amc").expect("built-in"),
+        let session = crate::drive::session::Session::load(
+            crate::drive::scenario::Scenario::load("amc").expect("built-in"),
             &Default::default(),
             &Default::default(),
         )
@@ -158,19 +158,20 @@ mod tests {
     /// refusal) and they arrive as they left.
     #[test]
     fn the_operators_panels_travel_whole() {
-        let ex = crate::exercise::Exercise::load("emergency").expect("built-in");
-        let mut session = crate::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default())
-            .expect("starts");
-        let trip = crate::safety::Fault::new(crate::safety::FaultKind::PumpTrip);
+        let ex = crate::drive::exercise::Exercise::load("emergency").expect("built-in");
+        let mut session =
+            crate::drive::session::Session::load(ex.scenario.clone(), &Default::default(), &Default::default())
+                .expect("starts");
+        let trip = crate::plant::safety::Fault::new(crate::plant::safety::FaultKind::PumpTrip);
         session
-            .apply(crate::session::Action::InjectFault(trip))
+            .apply(crate::drive::session::Action::InjectFault(trip))
             .expect("injected");
         for _ in 0..2000 {
             session.step().expect("steps");
         }
-        let mut status = crate::ui::Status::from_session(&session, crate::ui::VesselChoice::Scenario);
+        let mut status = crate::drive::live::Status::from_session(&session, crate::drive::live::VesselChoice::Scenario);
         status.refusal = Some("bumper mode needs contact".into());
-        status.exercise = Some(crate::exercise::live::ExerciseView {
+        status.exercise = Some(crate::drive::exercise::live::ExerciseView {
             name: ex.name.clone(),
             title: ex.title.clone(),
             briefing: ex.briefing.clone(),
@@ -194,7 +195,7 @@ mod tests {
         assert!(bytes.len() < 4096, "{} bytes", bytes.len());
         let back = decode(&bytes).expect("decodes");
         assert_eq!(back, frame);
-        let mut shown = crate::ui::Status::from_session(&session, crate::ui::VesselChoice::Scenario);
+        let mut shown = crate::drive::live::Status::from_session(&session, crate::drive::live::VesselChoice::Scenario);
         shown.safety = Default::default();
         back.panels.expect("panels").fill(&mut shown);
         assert_eq!(shown.safety, status.safety);

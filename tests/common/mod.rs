@@ -2,7 +2,7 @@
 //! that they are independent of the URDF and of the code under test.
 #![allow(dead_code)]
 
-use gangway_sim::kinematics::JointVector;
+use gangway_sim::model::kinematics::JointVector;
 use gangway_sim::model::{load_urdf_str, Model};
 use nalgebra::{Matrix3, Vector3};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -23,7 +23,7 @@ pub const I2: [f64; 3] = [2170.0, 212.0, 1973.0];
 pub const I3: [f64; 3] = [958.0, 888.0, 75.0];
 
 pub fn model() -> Model {
-    load_urdf_str(gangway_sim::DEFAULT_URDF, "assets/gangway.urdf").expect("built-in URDF loads")
+    load_urdf_str(gangway_sim::model::DEFAULT_URDF, "assets/gangway.urdf").expect("built-in URDF loads")
 }
 
 /// Thesis variables (θ1, θ2, d3) from URDF joint values.

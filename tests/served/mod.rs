@@ -149,11 +149,11 @@ pub fn recording_in(dir: &Path) -> PathBuf {
 
 /// When the recording's first injected fault reached the session: its step
 /// × the recording's step, s.
-pub fn fault_time_s(r: &gangway_sim::record::Recording) -> f64 {
+pub fn fault_time_s(r: &gangway_sim::drive::record::Recording) -> f64 {
     let fault = r
         .records
         .iter()
-        .find(|x| matches!(x.action, gangway_sim::Action::InjectFault(_)))
+        .find(|x| matches!(x.action, gangway_sim::drive::session::Action::InjectFault(_)))
         .expect("the fault is recorded");
     fault.step as f64 * r.header.dt_s.unwrap_or(0.002)
 }

@@ -4,7 +4,7 @@
 //! and the cross-field rules; a test walks every key of `assets/params.toml`
 //! and sets it just outside both ends of its range and to `nan`.
 
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 
 /// One key pattern's range: `lo ≤ v ≤ hi`, or strict where `open` says so.
 #[derive(Debug, Clone, Copy)]
@@ -106,7 +106,7 @@ pub fn check(doc: &toml::Table) -> Result<(), Invalid> {
 /// against the same ranges as the parameter file's
 /// `control.presets.NAME.…` keys; a gain that cannot be written as a number
 /// (a non-finite one serialises as `nan`/`inf` and is refused by its range).
-pub fn check_gains(gains: &crate::control::PresetParams) -> Result<(), Invalid> {
+pub fn check_gains(gains: &crate::config::params::control::PresetParams) -> Result<(), Invalid> {
     let table = toml::Table::try_from(gains).map_err(|e| Invalid {
         key: "control.presets.live".into(),
         value: String::new(),

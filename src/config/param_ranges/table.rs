@@ -2,7 +2,7 @@
 //! its unit and the reason for its bounds.
 
 use super::{closed, pos, KeyRange};
-use crate::vessel::SEA_LIMITS;
+use crate::config::sea_limits::SEA_LIMITS;
 
 const FLOW: &str = "a valve's nominal flow: positive, below ten times the pump's 320 l/min";
 const VOL: &str = "an oil volume: positive (a zero volume is an infinitely stiff node), below a 200 l tank";
@@ -16,7 +16,7 @@ pub static RANGES: &[KeyRange] = &[
     pos(
         "simulation.dt_s",
         0.0,
-        crate::params::DT_MAX_S,
+        crate::config::params::DT_MAX_S,
         "s",
         "a fixed step: positive, at most 10 ms (and below the oil-column limit the scene states)",
     ),

@@ -4,7 +4,7 @@
 //! the end).
 
 use super::{Exercise, ScoreReport, Scorer};
-use crate::session::{ActionQueue, Flow, Session, Sink};
+use crate::drive::session::{ActionQueue, Flow, Session, Sink};
 
 /// What the panels show of a running exercise.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

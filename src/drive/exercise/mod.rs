@@ -7,10 +7,10 @@
 pub mod live;
 pub mod score;
 
-use crate::control::Mode;
-use crate::safety::SafetyState;
-use crate::scenario::{Scenario, ScenarioError};
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
+use crate::drive::scenario::{Scenario, ScenarioError};
+use crate::plant::control::Mode;
+use crate::plant::safety::SafetyState;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;

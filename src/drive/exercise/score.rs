@@ -4,11 +4,11 @@
 //! objective list) and over a replayed recording (`gangway-sim score`).
 
 use super::{Condition, Exercise, Objective, Rule};
-use crate::control::Mode;
-use crate::record::{Recording, ReplayError, Replayed};
-use crate::safety::SafetyState;
-use crate::scene::SceneSource;
-use crate::session::{Action, AppliedAction, Session};
+use crate::drive::record::{Recording, ReplayError, Replayed};
+use crate::drive::session::{Action, AppliedAction, Session};
+use crate::plant::control::Mode;
+use crate::plant::safety::SafetyState;
+use crate::plant::scene::SceneSource;
 use serde::{Deserialize, Serialize};
 
 /// What a rule scores; every metric is better lower.

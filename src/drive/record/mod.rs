@@ -15,7 +15,7 @@
 //! - among them, every [`CHECKPOINT_EVERY_S`] of simulated time, a checkpoint
 //!   of the whole session after the step to `step`: `{"checkpoint": {"step":
 //!   5000, "fnv64": …, "state": "…"}}`, the state as hex of its bincode bytes
-//!   ([`crate::session::Session::state_bytes`]) and their FNV-1a 64. A
+//!   ([`crate::drive::session::Session::state_bytes`]) and their FNV-1a 64. A
 //!   playback seeks from them without running the session from the start;
 //!   `replay` checks that its session passes through each of them;
 //! - last, when the session ends (a window closed, a reset): `{"end_step": N}`,
@@ -26,7 +26,7 @@
 //! line and stops at the first truncated or corrupt one, saying where.
 //! Version 1 (no checkpoints) is read as well.
 
-use crate::session::{Action, Session};
+use crate::drive::session::{Action, Session};
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
@@ -110,7 +110,7 @@ pub struct Checkpoint {
     pub step: u64,
     /// The records before it (the index of the first one after it).
     pub next_record: usize,
-    /// [`crate::session::Session::state_bytes`] then.
+    /// [`crate::drive::session::Session::state_bytes`] then.
     pub state: Vec<u8>,
 }
 
@@ -191,7 +191,7 @@ pub enum RecordError {
     Scenario {
         path: String,
         #[source]
-        source: Box<crate::scenario::ScenarioError>,
+        source: Box<crate::drive::scenario::ScenarioError>,
     },
 }
 
@@ -202,14 +202,14 @@ pub fn fnv64(text: &str) -> String {
 }
 
 /// The texts of the URDF and parameter files a scene source reads.
-pub fn model_texts(source: &crate::scene::SceneSource) -> std::io::Result<(String, String)> {
+pub fn model_texts(source: &crate::plant::scene::SceneSource) -> std::io::Result<(String, String)> {
     let urdf = match &source.urdf {
         Some(p) => std::fs::read_to_string(p)?,
-        None => crate::DEFAULT_URDF.to_string(),
+        None => crate::model::DEFAULT_URDF.to_string(),
     };
     let params = match &source.params {
         Some(p) => std::fs::read_to_string(p)?,
-        None => crate::params::DEFAULT_PARAMS_TOML.to_string(),
+        None => crate::config::params::DEFAULT_PARAMS_TOML.to_string(),
     };
     Ok((urdf, params))
 }
@@ -217,8 +217,8 @@ pub fn model_texts(source: &crate::scene::SceneSource) -> std::io::Result<(Strin
 impl Header {
     /// The header of a session of `scenario` on `source`'s files.
     pub fn new(
-        scenario: &crate::Scenario,
-        source: &crate::scene::SceneSource,
+        scenario: &crate::drive::scenario::Scenario,
+        source: &crate::plant::scene::SceneSource,
         preset: Option<String>,
         dt_s: Option<f64>,
     ) -> std::io::Result<Self> {
@@ -514,7 +514,7 @@ impl Recording {
 
     /// Checks the recording against the files a replay would use; `Err`
     /// names what differs.
-    pub fn check_model(&self, source: &crate::scene::SceneSource, path: &str) -> Result<(), RecordError> {
+    pub fn check_model(&self, source: &crate::plant::scene::SceneSource, path: &str) -> Result<(), RecordError> {
         let (urdf, params) = model_texts(source).map_err(|e| RecordError::Io {
             path: path.into(),
             source: e,
@@ -536,12 +536,15 @@ impl Recording {
     }
 
     /// The embedded scenario.
-    pub fn scenario(&self, path: &str) -> Result<crate::Scenario, RecordError> {
-        let mut s = crate::Scenario::from_toml(&self.header.scenario_toml, &format!("{path} (embedded scenario)"))
-            .map_err(|source| RecordError::Scenario {
-                path: path.into(),
-                source: Box::new(source),
-            })?;
+    pub fn scenario(&self, path: &str) -> Result<crate::drive::scenario::Scenario, RecordError> {
+        let mut s = crate::drive::scenario::Scenario::from_toml(
+            &self.header.scenario_toml,
+            &format!("{path} (embedded scenario)"),
+        )
+        .map_err(|source| RecordError::Scenario {
+            path: path.into(),
+            source: Box::new(source),
+        })?;
         s.name = self.header.scenario_name.clone();
         Ok(s)
     }

@@ -2,12 +2,12 @@
 //! check of its checkpoints, and a headless replay with an observer.
 
 use super::{Record, RecordError, Recording};
-use crate::session::{Flow, Session, Sink};
+use crate::drive::session::{Flow, Session, Sink};
 use thiserror::Error;
 
 impl Recording {
     /// The records as a sink: each applied before the step it was recorded
-    /// at (for [`Session::run`] and [`crate::runner::run_with`]).
+    /// at (for [`Session::run`] and [`crate::drive::runner::run_with`]).
     pub fn records_due(&self) -> RecordsDue<'_> {
         RecordsDue::from(&self.records, 0)
     }
@@ -68,8 +68,8 @@ impl Recording {
 
     /// The recorded session at t = 0: the embedded scenario with the
     /// recorded step and preset, on the scene from `source`.
-    pub fn session(&self, path: &str, source: &crate::scene::SceneSource) -> Result<Session, ReplayError> {
-        let opts = crate::session::SessionOptions {
+    pub fn session(&self, path: &str, source: &crate::plant::scene::SceneSource) -> Result<Session, ReplayError> {
+        let opts = crate::drive::session::SessionOptions {
             dt_s: self.header.dt_s,
             controller: self.header.preset.clone(),
         };
@@ -146,7 +146,7 @@ pub enum Replayed<'a> {
     Start(&'a Session),
     /// An action the session received: a recorded one, or one of the
     /// scenario's own timeline.
-    Action(&'a crate::session::AppliedAction),
+    Action(&'a crate::drive::session::AppliedAction),
     /// The session after a step.
     Step(&'a Session),
 }
@@ -156,19 +156,19 @@ pub enum ReplayError {
     #[error(transparent)]
     Record(#[from] RecordError),
     #[error(transparent)]
-    Session(#[from] crate::session::SessionError),
+    Session(#[from] crate::drive::session::SessionError),
     #[error("{path}: the checkpoint at step {step}: {source}")]
     Checkpoint {
         path: String,
         step: u64,
         #[source]
-        source: Box<crate::session::StateError>,
+        source: Box<crate::drive::session::StateError>,
     },
     #[error("{path}: the replay stopped: {source}")]
     Step {
         path: String,
         #[source]
-        source: Box<crate::sim::SimError>,
+        source: Box<crate::plant::sim::SimError>,
     },
     #[error(
         "{path}: a recording of scenario '{recorded}', not of exercise '{exercise}' (whose scenario \
@@ -186,7 +186,7 @@ pub enum ReplayError {
 /// A replay's observer on the driver: the actions the session received
 /// before and during each step, then the session.
 struct Observed<'a, F: FnMut(Replayed<'_>)> {
-    applied: crate::session::ActionQueue,
+    applied: crate::drive::session::ActionQueue,
     on: &'a mut F,
 }
 
@@ -216,7 +216,7 @@ impl Recording {
     pub fn replay_observed(
         &self,
         path: &str,
-        source: &crate::scene::SceneSource,
+        source: &crate::plant::scene::SceneSource,
         mut on: impl FnMut(Replayed<'_>),
     ) -> Result<(), ReplayError> {
         let mut session = self.session(path, source)?;

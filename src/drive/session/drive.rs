@@ -6,7 +6,7 @@
 //! progress bar), so "apply what is due, step, look" is written once.
 
 use super::Session;
-use crate::sim::SimError;
+use crate::plant::sim::SimError;
 
 /// What a sink tells the driver after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -4,21 +4,19 @@
 //! The runner, `compare`, `screenshot` and the window's simulation thread only
 //! drive a session, so each input is seen, in order, in one place.
 
-mod action;
 mod drive;
 mod state;
-mod status;
 
-pub use action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
+pub use crate::output::run_status::RunStatus;
+pub use crate::plant::action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
 pub use drive::{Before, Chain, Each, Ended, Flow, Sink};
 pub use state::StateError;
-pub use status::RunStatus;
 
-use crate::control::ControlError;
-use crate::kinematics::JointVector;
-use crate::scenario::Scenario;
-use crate::scene::{Scene, SceneError, SceneSource};
-use crate::sim::{Rig, RigError, Sample, SimError, SimOptions};
+use crate::drive::scenario::Scenario;
+use crate::model::kinematics::JointVector;
+use crate::plant::control::ControlError;
+use crate::plant::scene::{Scene, SceneError, SceneSource};
+use crate::plant::sim::{Rig, RigError, Sample, SimError, SimOptions};
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -31,7 +29,7 @@ pub enum SessionError {
     Initial {
         file: String,
         #[source]
-        source: crate::validate::Invalid,
+        source: crate::config::validate::Invalid,
     },
     #[error(
         "a step of {dt_s} s does not resolve the stiffest mode (the {mode}, ω = {omega_rad_s:.0} rad/s, set by {key}): use dt < 2/ω = {dt_max_s:.5} s"
@@ -204,7 +202,7 @@ impl Session {
             }
             Action::RequestMode(m) => self.rig.request_mode(*m).map_err(Refusal::from),
             Action::SetPreset(p) => c.set_preset(p).map_err(Refusal::from),
-            Action::SetGains(g) => match crate::param_ranges::check_gains(g) {
+            Action::SetGains(g) => match crate::config::param_ranges::check_gains(g) {
                 Ok(()) => {
                     c.gains = (**g).clone();
                     Ok(())
@@ -224,7 +222,7 @@ impl Session {
                 if self.rig.clear_fault(*kind, *axis) {
                     Ok(())
                 } else {
-                    let label = crate::safety::Fault {
+                    let label = crate::plant::safety::Fault {
                         kind: *kind,
                         axis: *axis,
                         rate: 0.0,
@@ -288,7 +286,7 @@ impl Session {
     /// The vessel's motion from another model (a co-simulation master's
     /// inputs at this communication point, held until the next): the
     /// scenario's own sea is left behind.
-    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+    pub fn drive_vessel(&mut self, motion: crate::plant::vessel::HeldMotion) {
         self.rig.drive_vessel(motion);
     }
 
@@ -309,7 +307,9 @@ impl Session {
     pub fn sample(&self) -> Sample {
         let mut s = self.rig.sample();
         if self.input_lost.is_some() {
-            s.control.alarms.set(crate::control::Alarm::OperatorInputLost, true);
+            s.control
+                .alarms
+                .set(crate::plant::control::Alarm::OperatorInputLost, true);
         }
         s
     }
@@ -409,7 +409,7 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
         },
     })?;
     rig.set_sea_state(match &scenario.vessel {
-        crate::vessel::VesselConfig::Irregular(c) => Some(c.clone()),
+        crate::plant::vessel::VesselConfig::Irregular(c) => Some(c.clone()),
         _ => None,
     });
     rig.safety.set_auto_lift_off(scenario.safety.auto_lift_off);
@@ -422,7 +422,7 @@ fn check_initial(scenario: &Scenario, model: &crate::model::Model) -> Result<(),
     use crate::model::{LUFF, SLEW, TELESCOPE};
     let i = &scenario.initial;
     let lim = &model.limits;
-    let mut c = crate::validate::Checker::new("initial");
+    let mut c = crate::config::validate::Checker::new("initial");
     for (key, value, k, to_model, unit) in [
         ("slew_deg", i.slew_deg, SLEW, f64::to_radians as fn(f64) -> f64, "°"),
         ("luff_deg", i.luff_deg, LUFF, f64::to_radians, "°"),
@@ -455,7 +455,7 @@ fn check_initial(scenario: &Scenario, model: &crate::model::Model) -> Result<(),
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::Mode;
+    use crate::plant::control::Mode;
     use std::sync::{Arc, Mutex};
 
     const TOML: &str = r#"
@@ -521,7 +521,7 @@ mode = "bumper"
         sc.events.clear();
         let mut s = session(sc);
         let r = s.apply(Action::RequestMode(Mode::Bumper)).unwrap_err();
-        assert_eq!(r, Refusal::Mode(crate::control::ModeRefusal::NoPlatform));
+        assert_eq!(r, Refusal::Mode(crate::plant::control::ModeRefusal::NoPlatform));
         assert_eq!(s.refusals()[0].to_string(), format!("t = 0.000 s: {r}"));
         assert!(s.apply(Action::SetPreset("turbo".into())).is_err());
         assert_eq!(s.refusals().len(), 2);
@@ -594,7 +594,10 @@ mode = "bumper"
         assert_eq!(s.input_lost(), Some("Test Stick"));
         s.run(s.step_at(3.0), &mut []).expect("steps");
         let smp = s.sample();
-        assert!(smp.control.alarms.contains(crate::control::Alarm::OperatorInputLost));
+        assert!(smp
+            .control
+            .alarms
+            .contains(crate::plant::control::Alarm::OperatorInputLost));
         assert!(
             smp.valve_signals[0].abs() < 1e-3,
             "the valve closes: {}",
@@ -615,7 +618,7 @@ mode = "bumper"
             .sample()
             .control
             .alarms
-            .contains(crate::control::Alarm::OperatorInputLost));
+            .contains(crate::plant::control::Alarm::OperatorInputLost));
         let without = s.state_bytes().expect("encodes");
         // a checkpoint of the layout before the operator input (no last field)
         let mut old = session(scenario());

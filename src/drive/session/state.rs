@@ -6,7 +6,7 @@
 //! bits, so infinities and every last bit come back).
 
 use super::{Session, TimedRefusal};
-use crate::sim::{CheckpointError, RigState};
+use crate::plant::sim::{CheckpointError, RigState};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 

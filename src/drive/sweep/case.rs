@@ -3,13 +3,13 @@
 
 use super::light::{LightFigures, LightTally};
 use super::spec::{Case, Criteria, SweepMode, SweepSpec};
-use crate::control::MruConfig;
-use crate::safety::{Cond, Level};
-use crate::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
-use crate::scene::Scene;
-use crate::session::{Flow, RunStatus, Session, SessionOptions, Sink};
-use crate::trace::SummaryBuilder;
-use crate::vessel::VesselConfig;
+use crate::drive::scenario::{Event, Initial, Load, Platform, Scenario, ScenarioControl};
+use crate::drive::session::{Flow, RunStatus, Session, SessionOptions, Sink};
+use crate::output::trace::SummaryBuilder;
+use crate::plant::control::MruConfig;
+use crate::plant::safety::{Cond, Level};
+use crate::plant::scene::Scene;
+use crate::plant::vessel::VesselConfig;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -144,7 +144,7 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
         faults: Vec::new(),
         // an operability analysis asks what the compensation can do: the
         // safety system raises and logs, but does not lift off
-        safety: crate::scenario::ScenarioSafety { auto_lift_off: false },
+        safety: crate::drive::scenario::ScenarioSafety { auto_lift_off: false },
     }
 }
 
@@ -206,8 +206,8 @@ fn decided_failures(
 /// what those criteria find failed for good on its figures up to the stop
 /// (`None`: nothing, and the case must run again to be judged).
 pub fn still_decided(r: &CaseResult, spec: &SweepSpec, stopped_at_s: f64) -> Option<String> {
-    let settled_so_far_s = (stopped_at_s - crate::trace::SETTLE_S).max(0.0);
-    let settled_in_run_s = (spec.duration_s - crate::trace::SETTLE_S).max(0.0);
+    let settled_so_far_s = (stopped_at_s - crate::output::trace::SETTLE_S).max(0.0);
+    let settled_in_run_s = (spec.duration_s - crate::output::trace::SETTLE_S).max(0.0);
     // the prealarm's time so far, from its share of the settled time so far
     let prealarm_s = r.light_without_sea_limit.prealarm_fraction * settled_so_far_s;
     let decided = decided_failures(r, spec, prealarm_s, settled_in_run_s);
@@ -285,13 +285,21 @@ pub fn run_case(
         result.stopped_at_s = Some(t_s);
         result.stopped_by = by;
     }
-    let summary = figures.summary.finish(crate::runner::run_info(&session, status, 0.0));
+    let summary = figures
+        .summary
+        .finish(crate::drive::runner::run_info(&session, status, 0.0));
     fill(&mut result, &summary, &figures, f_d, spec);
     Some(judged(result, spec))
 }
 
 /// A case's figures from its run's summary and lights.
-fn fill(result: &mut CaseResult, summary: &crate::trace::Summary, figures: &CaseFigures, f_d: f64, spec: &SweepSpec) {
+fn fill(
+    result: &mut CaseResult,
+    summary: &crate::output::trace::Summary,
+    figures: &CaseFigures,
+    f_d: f64,
+    spec: &SweepSpec,
+) {
     let force = &summary.contact_force_after_settle_n;
     result.status = summary.status.clone();
     result.tip_excursion_m = summary.tip_excursion_max_m.unwrap_or(0.0);
@@ -340,7 +348,7 @@ impl CaseFigures<'_> {
         };
         let summary = self
             .summary
-            .finish(crate::runner::run_info(session, RunStatus::Completed, 0.0));
+            .finish(crate::drive::runner::run_info(session, RunStatus::Completed, 0.0));
         let mut partial = e.template.clone();
         fill(&mut partial, &summary, self, e.f_d, e.spec);
         let dt_s = session.dt_s();
@@ -354,7 +362,7 @@ impl CaseFigures<'_> {
 }
 
 impl CaseFigures<'_> {
-    fn add(&mut self, step: u64, s: &crate::sim::Sample) {
+    fn add(&mut self, step: u64, s: &crate::plant::sim::Sample) {
         self.light.add(step, &s.control.safety);
         self.light_without_sea_limit.add(step, &s.control.safety);
         self.summary.add(step, s);

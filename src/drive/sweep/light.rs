@@ -4,8 +4,8 @@
 //! would show with the in-service sea limit set aside (the compensation's
 //! own question: what can it do, whatever the sea limit says).
 
-use crate::safety::{Cond, Level, LiftOffCause, SafetyState};
-use crate::sim::SafetySample;
+use crate::plant::safety::{Cond, Level, LiftOffCause, SafetyState};
+use crate::plant::sim::SafetySample;
 use serde::{Deserialize, Serialize};
 
 /// The light over the settled part of a case.

@@ -20,7 +20,7 @@ pub mod spec;
 pub use case::CaseResult;
 pub use spec::{Case, Search, SpecError, SweepMode, SweepSpec};
 
-use crate::scene::{SceneError, SceneSource};
+use crate::plant::scene::{SceneError, SceneSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -59,7 +59,7 @@ pub enum SweepError {
     #[error("interrupted: {done} of {total} cases are on disk; run the same command again to finish")]
     Interrupted { done: usize, total: usize },
     #[error(transparent)]
-    Plot(#[from] crate::plot::PlotError),
+    Plot(#[from] crate::output::plot::PlotError),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
@@ -156,7 +156,7 @@ pub struct Manifest {
     /// The parameter file's in-service sea limit (`[safety.envelope] hs_m`),
     /// which the machine's verdict applies and the compensation's sets aside.
     #[serde(default)]
-    pub in_service_hs_m: Option<crate::safety::Limits>,
+    pub in_service_hs_m: Option<crate::plant::safety::Limits>,
     /// [`SweepSpec::cases_fingerprint`]: a folder of the same sweep is
     /// judged again when only its criteria change.
     #[serde(default)]
@@ -227,7 +227,7 @@ fn prepare(
     spec: &SweepSpec,
     text: &str,
     shard: Shard,
-    in_service_hs_m: crate::safety::Limits,
+    in_service_hs_m: crate::plant::safety::Limits,
 ) -> Result<Prepared, SweepError> {
     std::fs::create_dir_all(dir.join("cases")).map_err(io(dir))?;
     let manifest = Manifest {
@@ -335,7 +335,7 @@ pub fn run(
     interrupt: &AtomicBool,
 ) -> Result<SweepOutcome, SweepError> {
     // the scene once, to check the preset and fail early on a bad file
-    let probe = opts.scene.load(&crate::vessel::VesselConfig::Still)?;
+    let probe = opts.scene.load(&crate::plant::vessel::VesselConfig::Still)?;
     if let Some(p) = &spec.preset {
         if !probe.params.control.presets.contains_key(p) {
             return Err(SweepError::Preset(p.clone()));
@@ -369,7 +369,9 @@ pub fn run(
         if path.exists() {
             return read_case(&path).map(Some);
         }
-        let scene = opts.scene.load(&crate::vessel::VesselConfig::Irregular(spec.sea(c)))?;
+        let scene = opts
+            .scene
+            .load(&crate::plant::vessel::VesselConfig::Irregular(spec.sea(c)))?;
         let Some(r) = case::run_case(spec, c, scene, interrupt, opts.early_stop) else {
             return Ok(None);
         };

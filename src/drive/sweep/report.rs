@@ -4,8 +4,8 @@
 use super::case::{CaseResult, Question};
 use super::spec::SweepSpec;
 use super::SweepError;
-use crate::plot::{plot_polar, PolarPanel};
-use crate::safety::Limits;
+use crate::output::plot::{plot_polar, PolarPanel};
+use crate::plant::safety::Limits;
 use serde::Serialize;
 use std::path::Path;
 
@@ -258,10 +258,10 @@ pub fn write(
         compensation: answer(Question::Compensation),
     };
     let json = dir.join("operability.json");
-    std::fs::write(&json, crate::trace::to_json_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
+    std::fs::write(&json, crate::output::trace::to_json_pretty(&report).unwrap_or_default()).map_err(io(&json))?;
     // one line per Tp (radius 0 where not even the lowest Hs works), a
     // limit at the top of the grid marked "≥" and one below it "<"
-    let series = |limits: &[Limit]| -> Vec<(String, Vec<crate::plot::PolarPoint>)> {
+    let series = |limits: &[Limit]| -> Vec<(String, Vec<crate::output::plot::PolarPoint>)> {
         spec.tp_s
             .iter()
             .map(|tp| {

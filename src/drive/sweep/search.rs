@@ -168,7 +168,7 @@ pub fn monotone(group: &Group, results: &BTreeMap<usize, &CaseResult>, q: Questi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::case::judged;
+    use crate::drive::sweep::case::judged;
 
     /// A sweep of seven Hs, one period and heading, two seeds.
     fn spec() -> SweepSpec {

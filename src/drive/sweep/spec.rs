@@ -1,11 +1,11 @@
 //! The sweep file: the axes (Hs, Tp, heading, seeds), the set-up every case
 //! shares (mode, preset, tip load, duration) and the workability criteria.
 
-use crate::plant::limits;
-use crate::scenario::DURATION_MAX_S;
-use crate::trace::SETTLE_S;
-use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
-use crate::vessel::{IrregularConfig, SEA_LIMITS};
+use crate::config::limits;
+use crate::config::validate::{parse_toml, read_text, Checker, FileError, Invalid};
+use crate::drive::scenario::DURATION_MAX_S;
+use crate::output::trace::SETTLE_S;
+use crate::plant::vessel::{IrregularConfig, SEA_LIMITS};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -99,7 +99,7 @@ pub struct SweepSpec {
     /// The vessel's RAOs (`[vessel]`, as a scenario's `[vessel.rao]`;
     /// default: the default sea's table).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub vessel: Option<crate::vessel::RaoFileConfig>,
+    pub vessel: Option<crate::plant::vessel::RaoFileConfig>,
     /// `limits`: find each limiting Hs by search along the Hs axis;
     /// `grid` (the default): run every case.
     #[serde(default, skip_serializing_if = "Search::is_grid")]

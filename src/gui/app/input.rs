@@ -1,9 +1,9 @@
 //! The keyboard as the window reads it: one-shot keys through the key map
-//! ([`crate::ui::keys`]) and the held keys as the joystick's axes.
+//! ([`crate::gui::ui::keys`]) and the held keys as the joystick's axes.
 
 use super::Running;
-use crate::control::Mode;
-use crate::ui::{self, Command};
+use crate::gui::ui::{self, Command};
+use crate::plant::control::Mode;
 use winit::keyboard::KeyCode;
 
 impl Running {
@@ -122,7 +122,7 @@ mod tests {
             Equal, Minus, F1, F2, F3, F4, F5, F6, F7,
         ];
         let names: Vec<&str> = codes.iter().filter_map(|c| super::key_name(*c)).collect();
-        for b in crate::ui::keys::BINDINGS {
+        for b in crate::gui::ui::keys::BINDINGS {
             for k in b.keys {
                 assert!(names.contains(k), "no key code reads {k}");
             }

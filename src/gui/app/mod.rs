@@ -6,17 +6,16 @@ mod horn;
 mod input;
 #[cfg(feature = "server")]
 pub mod remote;
-pub mod sim_thread;
 
+use crate::drive::live::sim_thread::{self, SimHandle};
+use crate::drive::scenario::Scenario;
+use crate::drive::session::Action;
+use crate::gui::render::offscreen::{device, instance, RenderError};
+use crate::gui::render::{CameraPreset, CameraRig, OrbitCamera, Renderer, SceneView, UiPaint};
+use crate::gui::ui::{self, Command, History, UiState};
 use crate::model::Model;
-use crate::render::offscreen::{device, instance, RenderError};
-use crate::render::{CameraPreset, CameraRig, OrbitCamera, Renderer, SceneView, UiPaint};
-use crate::scenario::Scenario;
-use crate::scene::SceneSource;
-use crate::session::Action;
-use crate::ui::{self, Command, History, UiState};
-use crate::vessel::VesselMotion;
-use sim_thread::SimHandle;
+use crate::plant::scene::SceneSource;
+use crate::plant::vessel::VesselMotion;
 use std::collections::HashSet;
 use std::io::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -59,11 +58,11 @@ pub enum AppError {
     #[error(transparent)]
     Sim(#[from] sim_thread::SimThreadError),
     #[error(transparent)]
-    Scene(#[from] crate::scene::SceneError),
+    Scene(#[from] crate::plant::scene::SceneError),
     #[error(transparent)]
-    Mesh(#[from] crate::render::MeshError),
+    Mesh(#[from] crate::gui::render::MeshError),
     #[error(transparent)]
-    Sea(#[from] crate::vessel::RaoError),
+    Sea(#[from] crate::plant::vessel::RaoError),
     #[cfg(feature = "server")]
     #[error(transparent)]
     Serve(#[from] crate::serve::ServeError),
@@ -71,7 +70,7 @@ pub enum AppError {
     #[error(transparent)]
     Remote(#[from] crate::serve::remote::RemoteError),
     #[error(transparent)]
-    Session(#[from] crate::session::SessionError),
+    Session(#[from] crate::drive::session::SessionError),
     #[error("the parameter file's {0}")]
     Joystick(String),
 }
@@ -91,12 +90,12 @@ pub struct WindowOptions {
     pub record_dir: Option<std::path::PathBuf>,
     /// The session is this exercise (its scenario is `scenario`): the briefing
     /// shows first, the objectives and the score follow it.
-    pub exercise: Option<crate::exercise::Exercise>,
+    pub exercise: Option<crate::drive::exercise::Exercise>,
     /// Start from a recording: take over at a step (the session goes on live
     /// from the exact recorded state), or play it back with a timeline.
     pub from_recording: Option<sim_thread::FromRecording>,
     /// Time of day, floodlights and visibility at start (the panels change them).
-    pub conditions: crate::render::lighting::Conditions,
+    pub conditions: crate::gui::render::lighting::Conditions,
     /// Serve the instructor console beside the window, on this address with
     /// these tokens.
     #[cfg(feature = "server")]
@@ -185,7 +184,7 @@ struct Running {
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
     /// A lost device or an uncaptured GPU error, once one happens.
-    health: crate::render::DeviceHealth,
+    health: crate::gui::render::DeviceHealth,
     view: SceneView,
     model: Model,
     motion: Box<dyn VesselMotion>,
@@ -268,8 +267,8 @@ impl App {
         let msaa = self
             .opts
             .msaa
-            .unwrap_or(if software { 1 } else { crate::render::gpu::MSAA });
-        let health = crate::render::DeviceHealth::watch(&device);
+            .unwrap_or(if software { 1 } else { crate::gui::render::gpu::MSAA });
+        let health = crate::gui::render::DeviceHealth::watch(&device);
         let renderer = Renderer::new(device, queue, format, &view.geometry, &view.sea, msaa);
         let inset_texture = renderer.inset_texture();
         #[cfg(feature = "server")]
@@ -289,8 +288,9 @@ impl App {
         let sim = match remote {
             #[cfg(feature = "server")]
             Some(r) => {
-                let local = crate::session::Session::load(self.scenario.clone(), &self.source, &Default::default())?;
-                let template = crate::ui::Status::from_session(&local, crate::ui::VesselChoice::Scenario);
+                let local =
+                    crate::drive::session::Session::load(self.scenario.clone(), &self.source, &Default::default())?;
+                let template = crate::gui::ui::Status::from_session(&local, crate::gui::ui::VesselChoice::Scenario);
                 window.set_title(&format!("gangway-sim — {} seat on {}", r.seat.name(), r.addr));
                 remote::connect(&r, template)?
             }

@@ -3,10 +3,10 @@
 //! thread would, and, from the operator's seat, sends the operator's
 //! commands as actions. It steps nothing: the server is authoritative.
 
-use super::sim_thread::{Published, SimHandle};
+use crate::drive::live::sim_thread::{Published, SimHandle};
+use crate::gui::ui::{Command, Status, VesselChoice};
 use crate::serve::remote::{RemoteError, RemoteView};
 use crate::serve::view::Seat;
-use crate::ui::{Command, Status, VesselChoice};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::channel;
 use std::sync::{Arc, Mutex};
@@ -56,7 +56,7 @@ pub fn connect(opts: &RemoteOptions, template: Status) -> Result<SimHandle, Remo
                     // deck's, its clear to land
                     let send = match (seat, c) {
                         (Seat::Operator, Command::Session(a)) => Some(a),
-                        (Seat::Deck, Command::Session(a @ crate::session::Action::ClearToLand)) => Some(a),
+                        (Seat::Deck, Command::Session(a @ crate::drive::session::Action::ClearToLand)) => Some(a),
                         _ => None,
                     };
                     if let Some(a) = send {

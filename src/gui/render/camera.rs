@@ -70,9 +70,9 @@ impl CameraRig {
     pub fn new(
         model: &crate::model::Model,
         world_from_vessel: &Isometry3<f64>,
-        q: &crate::kinematics::JointVector,
+        q: &crate::model::kinematics::JointVector,
     ) -> Self {
-        let poses = crate::kinematics::link_poses_in_world(model, world_from_vessel, q);
+        let poses = crate::model::kinematics::link_poses_in_world(model, world_from_vessel, q);
         Self::from_poses(
             model,
             world_from_vessel,

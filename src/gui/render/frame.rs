@@ -6,9 +6,9 @@
 use super::builtin_meshes::BUILTIN_MESHES;
 use super::convert::mat4_from_isometry;
 use super::mesh::{resolve_mesh_path, Mesh, MeshError};
-use crate::kinematics::{link_poses_in_world, JointVector};
+use crate::model::kinematics::{link_poses_in_world, JointVector};
 use crate::model::{Geometry, Model};
-use crate::vessel::VesselMotion;
+use crate::plant::vessel::VesselMotion;
 use glam::{Mat4, Vec3};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::path::Path;
@@ -71,8 +71,8 @@ pub const TRAFFIC_LIGHT_IN_PEDESTAL_M: [f64; 3] = [-0.75, -1.2, 1.5];
 pub const TRAFFIC_LIGHT_RADIUS_M: f32 = 0.2;
 
 /// The lamp's colour for a light (display values, bright: it is lit from inside).
-pub fn traffic_light_rgba(light: crate::safety::TrafficLight) -> [f32; 4] {
-    use crate::safety::TrafficLight::*;
+pub fn traffic_light_rgba(light: crate::plant::safety::TrafficLight) -> [f32; 4] {
+    use crate::plant::safety::TrafficLight::*;
     match light {
         Green => [0.1, 1.0, 0.2, 1.0],
         Yellow => [1.0, 0.85, 0.0, 1.0],
@@ -82,7 +82,7 @@ pub fn traffic_light_rgba(light: crate::safety::TrafficLight) -> [f32; 4] {
 
 /// The lamp's colour at `t_s`: the light's, flashing white at 2 Hz while the
 /// alarm horn sounds (the strobe for a scene without audio).
-pub fn lamp_rgba(light: crate::safety::TrafficLight, horn: bool, t_s: f64) -> [f32; 4] {
+pub fn lamp_rgba(light: crate::plant::safety::TrafficLight, horn: bool, t_s: f64) -> [f32; 4] {
     if horn && (t_s * 2.0).fract() >= 0.5 {
         [1.0, 1.0, 1.0, 1.0]
     } else {
@@ -400,7 +400,7 @@ fn swell_direction(motion: &dyn VesselMotion, t_s: f64, xs: &[f64], ys: &[f64], 
 #[cfg(test)]
 mod lamp_tests {
     use super::*;
-    use crate::safety::TrafficLight;
+    use crate::plant::safety::TrafficLight;
 
     #[test]
     fn the_lamp_strobes_only_while_the_horn_sounds() {

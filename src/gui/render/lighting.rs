@@ -163,8 +163,11 @@ pub struct Lamp {
 pub fn floodlights(model: &crate::model::Model) -> Vec<Floodlight> {
     let walk_z = super::meshgen::walkway_in_king_z_m(model);
     // the face is fixed in the world: any joint values place it
-    let poses =
-        crate::kinematics::link_poses_in_world(model, &Isometry3::identity(), &crate::kinematics::JointVector::zeros());
+    let poses = crate::model::kinematics::link_poses_in_world(
+        model,
+        &Isometry3::identity(),
+        &crate::model::kinematics::JointVector::zeros(),
+    );
     let face = model
         .platform_face_link
         .map_or_else(|| Vector3::new(9.3, 0.0, 1.8), |i| poses[i].translation.vector);
@@ -382,9 +385,9 @@ impl Default for Lighting {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::JointVector;
-    use crate::scene::Scene;
-    use crate::vessel::VesselConfig;
+    use crate::model::kinematics::JointVector;
+    use crate::plant::scene::Scene;
+    use crate::plant::vessel::VesselConfig;
 
     fn rig(q: JointVector) -> (crate::model::Model, CameraRig) {
         let scene = Scene::builtin(&VesselConfig::Still).unwrap();
@@ -394,7 +397,7 @@ mod tests {
 
     /// Points along the luffing boom's walkway, 1 to 5 m from the pin.
     fn walkway(model: &crate::model::Model, q: &JointVector) -> Vec<(Point3<f64>, Vector3<f64>)> {
-        let poses = crate::kinematics::link_poses_in_world(model, &Isometry3::identity(), q);
+        let poses = crate::model::kinematics::link_poses_in_world(model, &Isometry3::identity(), q);
         let boom = poses[model.link_index("luff_boom").unwrap()];
         (1..=5)
             .map(|x| (boom * Point3::new(x as f64, 0.0, 0.41), boom * Vector3::z()))

@@ -7,8 +7,8 @@ use super::gpu::FrameInput;
 use super::lighting::{floodlights, Conditions, Floodlight, Lighting};
 use super::mesh::MeshError;
 use crate::model::Model;
-use crate::sim::Sample;
-use crate::vessel::{VesselMotion, VesselState};
+use crate::plant::sim::Sample;
+use crate::plant::vessel::{VesselMotion, VesselState};
 use nalgebra::Isometry3;
 
 /// The scene's meshes and the sea grid, made once.
@@ -85,7 +85,7 @@ impl SceneView {
     ) -> FrameData {
         let pose = Self::world_from_vessel(sample);
         let target = sample.control.target_in_world;
-        let poses = crate::kinematics::link_poses_in_world(model, &pose, &sample.joints.position);
+        let poses = crate::model::kinematics::link_poses_in_world(model, &pose, &sample.joints.position);
         let items = self.geometry.draw_items_at(
             model,
             &poses,

@@ -4,7 +4,7 @@
 //! can keep the folder as one artifact.
 
 use super::{describe, Outcome, SuiteReport};
-use crate::output::report::html::esc;
+use crate::drive::report::html::esc;
 use std::fmt::Write;
 use std::path::Path;
 

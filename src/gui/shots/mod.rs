@@ -7,9 +7,9 @@ pub mod html;
 pub mod junit;
 pub mod suite;
 
+use crate::drive::scenario::Scenario;
 use crate::gui::screenshot::{screenshot, ScreenshotError};
 use crate::output::image_diff::{self, DiffError, Difference, Tolerance};
-use crate::scenario::Scenario;
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

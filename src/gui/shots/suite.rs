@@ -139,7 +139,7 @@ pub struct Suite {
 impl Suite {
     /// Reads and checks `file`; the scene's files default to `scene` (the
     /// command line's) unless the suite names its own.
-    pub fn load(file: &Path, scene: &crate::scene::SceneSource) -> Result<Self, SuiteError> {
+    pub fn load(file: &Path, scene: &crate::plant::scene::SceneSource) -> Result<Self, SuiteError> {
         let text = std::fs::read_to_string(file).map_err(|e| SuiteError::Read {
             file: file.to_path_buf(),
             reason: e.to_string(),
@@ -148,7 +148,7 @@ impl Suite {
     }
 
     /// [`Suite::load`] of text already read.
-    pub fn parse(text: &str, file: &Path, scene: &crate::scene::SceneSource) -> Result<Self, SuiteError> {
+    pub fn parse(text: &str, file: &Path, scene: &crate::plant::scene::SceneSource) -> Result<Self, SuiteError> {
         let parse_err = |reason: String| SuiteError::Parse {
             file: file.to_path_buf(),
             reason,
@@ -158,7 +158,7 @@ impl Suite {
             return Err(parse_err("no [[shot]] in the suite".into()));
         }
         let dir = file.parent().unwrap_or(Path::new("")).to_path_buf();
-        let scene = crate::scene::SceneSource {
+        let scene = crate::plant::scene::SceneSource {
             urdf: raw.urdf.map(|p| dir.join(p)).or_else(|| scene.urdf.clone()),
             params: raw.params.map(|p| dir.join(p)).or_else(|| scene.params.clone()),
         };
@@ -192,7 +192,12 @@ impl Suite {
     }
 }
 
-fn resolve(s: ShotFile, dir: &Path, scene: &crate::scene::SceneSource, base: Tolerance) -> Result<SuiteShot, String> {
+fn resolve(
+    s: ShotFile,
+    dir: &Path,
+    scene: &crate::plant::scene::SceneSource,
+    base: Tolerance,
+) -> Result<SuiteShot, String> {
     let camera = CameraPreset::parse(&s.camera).ok_or_else(|| {
         let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
         format!("camera '{}': the presets are {}", s.camera, names.join(", "))

@@ -2,7 +2,7 @@
 //! they are met, and the score when the time is up.
 
 use super::{Command, Status};
-use crate::exercise::live::ExerciseView;
+use crate::drive::exercise::live::ExerciseView;
 
 const DONE: egui::Color32 = egui::Color32::from_rgb(90, 200, 110);
 const FAIL: egui::Color32 = egui::Color32::from_rgb(230, 70, 60);
@@ -89,7 +89,7 @@ pub fn score_window(ctx: &egui::Context, view: &ExerciseView, status: &Status, c
             ui.separator();
             egui::Grid::new("score-rules").striped(true).show(ui, |ui| {
                 for r in &report.rules {
-                    ui.label(crate::exercise::score::name(r.metric));
+                    ui.label(crate::drive::exercise::score::name(r.metric));
                     ui.label(r.value.map_or("—".into(), |v| format!("{v:.2} {}", r.unit)));
                     ui.label(format!("{:.1} / {:.0}", r.points, r.max_points));
                     ui.end_row();

@@ -3,9 +3,9 @@
 //! a test checks every key that a briefing or a panel names against it.
 
 use super::Command;
-use crate::control::Mode;
-use crate::render::CameraPreset;
-use crate::session::Action;
+use crate::drive::session::Action;
+use crate::gui::render::CameraPreset;
+use crate::plant::control::Mode;
 
 /// What a one-shot key does.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,116 +12,13 @@ pub mod replay;
 pub mod safety;
 pub mod view;
 
+pub use crate::drive::live::{Command, Status, VesselChoice, SPEED_RANGE};
 pub use plots::History;
 
-use crate::control::{Mode, PresetParams};
-use crate::render::CameraPreset;
-use crate::session::Action;
-use crate::sim::Sample;
-use crate::units::{pa_to_bar, rad_s_to_rpm};
-
-/// The simulation speeds the window offers, relative to wall time (slower than
-/// a quarter is a pause; faster than 4× outruns a software renderer's frames).
-pub const SPEED_RANGE: (f64, f64) = (0.25, 4.0);
-
-/// What the operator asks for; the simulation thread carries it out.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Command {
-    /// An input to the session (the mode, the joystick, gains, the safety
-    /// buttons, the instructor's faults and sea state): what is recorded.
-    Session(crate::session::Action),
-    /// The window's own transport, not recorded: pause or run.
-    Pause(bool),
-    SingleStep,
-    /// Simulation speed relative to wall time (0.25–4).
-    Speed(f64),
-    /// Restart with a scenario (built-in name) and a vessel motion.
-    Reset {
-        scenario: String,
-        vessel: VesselChoice,
-    },
-    /// Playback: go to this time of the recording, s.
-    Seek(f64),
-    /// Playback: go on live from here (a take-over).
-    TakeOver,
-    /// End the exercise now: its score as it stands, and the session holds.
-    EndExercise,
-}
-
-/// The vessel motions the panel offers.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum VesselChoice {
-    /// The scenario's own.
-    Scenario,
-    Still,
-    /// Spec §8's reference motion.
-    Regular,
-    Irregular {
-        hs_m: f64,
-        tp_s: f64,
-    },
-}
-
-/// What the panels show.
-#[derive(Debug, Clone)]
-pub struct Status {
-    pub sample: Sample,
-    pub preset: String,
-    pub presets: Vec<String>,
-    pub gains: PresetParams,
-    pub force_target_n: f64,
-    /// The last refused mode request, with its reason.
-    pub refusal: Option<String>,
-    /// Why the simulation stopped, if it did (its first line says what went
-    /// wrong, the rest is the state dump); the window offers a reset.
-    pub failure: Option<String>,
-    /// The exercise being run, if the session is one.
-    pub exercise: Option<crate::exercise::live::ExerciseView>,
-    /// The recording being played back, if one is.
-    pub replay: Option<crate::playback::ReplayView>,
-    pub paused: bool,
-    pub speed: f64,
-    pub scenario: String,
-    pub scenarios: Vec<String>,
-    pub vessel: VesselChoice,
-    /// Simulated time behind (+) or ahead of wall time × speed since the last reset, %.
-    pub drift_pct: f64,
-    pub fps: f32,
-    /// Whether a gamepad is connected (feature `gamepad`).
-    pub gamepad: Option<String>,
-    pub safety: safety::SafetyView,
-    /// The file the session is recorded into, or why it is not.
-    pub recording: Option<String>,
-}
-
-impl Status {
-    /// The status of `session` now, with its last refusal; the caller fills in
-    /// what only it knows (pause, speed, drift, frame rate, gamepad).
-    pub fn from_session(session: &crate::session::Session, vessel: VesselChoice) -> Self {
-        let c = &session.rig().controller;
-        Self {
-            sample: session.sample(),
-            preset: c.preset_name().to_string(),
-            presets: c.preset_names(),
-            gains: c.gains.clone(),
-            force_target_n: c.force_target_n,
-            refusal: session.refusals().last().map(|r| r.to_string()),
-            failure: None,
-            exercise: None,
-            replay: None,
-            paused: false,
-            speed: 1.0,
-            scenario: session.scenario().name.clone(),
-            scenarios: crate::scenario::BUILTIN.iter().map(|(n, _)| n.to_string()).collect(),
-            vessel,
-            drift_pct: 0.0,
-            fps: 0.0,
-            gamepad: None,
-            safety: safety::SafetyView::of(session),
-            recording: None,
-        }
-    }
-}
+use crate::drive::session::Action;
+use crate::gui::render::CameraPreset;
+use crate::math::units::{pa_to_bar, rad_s_to_rpm};
+use crate::plant::control::Mode;
 
 /// Which panels a window draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,11 +48,11 @@ pub struct UiState {
     pub exercise: exercise::ExerciseState,
     pub replay: replay::ReplayState,
     /// Time of day, floodlights, visibility.
-    pub conditions: crate::render::lighting::Conditions,
+    pub conditions: crate::gui::render::lighting::Conditions,
     /// Show the tip's CCTV camera as an inset.
     pub show_cctv: bool,
     /// The camera of the 3-D view this frame (for the cues drawn over it).
-    pub view_camera: Option<crate::render::Camera>,
+    pub view_camera: Option<crate::gui::render::Camera>,
     /// The renderer's texture the CCTV inset is drawn into (`None`: no renderer, no inset).
     pub inset_texture: Option<egui::TextureId>,
 }

@@ -1,8 +1,8 @@
 //! The live plots: a scrolling window of the last 30 s of the simulation.
 
-use crate::sim::Sample;
-use crate::trace::plots::LIVE_PLOTS;
-use crate::trace::Series;
+use crate::output::trace::plots::LIVE_PLOTS;
+use crate::output::trace::Series;
+use crate::plant::sim::Sample;
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints};
 use std::collections::VecDeque;
 

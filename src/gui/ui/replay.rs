@@ -2,8 +2,8 @@
 //! slider to seek with the alarms marked above it, and "Take over".
 
 use super::{Command, Status};
-use crate::playback::ReplayView;
-use crate::safety::TrafficLight;
+use crate::drive::playback::ReplayView;
+use crate::plant::safety::TrafficLight;
 
 /// The slider's value while it is dragged (a seek is sent on release).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -5,65 +5,10 @@
 //! alarm log.
 
 use super::Command;
-use crate::control::Axis;
-use crate::safety::{Cond, Fault, FaultKind, Level, LogEntry, SafetyState, TrafficLight};
-use crate::session::{Action, Session};
-
-/// What the panels show of the safety system.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct SafetyView {
-    /// Active conditions: the condition (its name and text), level, acknowledged.
-    pub active: Vec<(Cond, Level, bool)>,
-    /// The last entries of the alarm log, oldest first.
-    pub log_tail: Vec<LogEntry>,
-    /// Telescope stroke used from mid-stroke (1 = at the end stop).
-    pub stroke_usage: f64,
-    /// The force limit, N (the gauge's full scale).
-    pub force_limit_n: f64,
-    pub hs_m: Option<f64>,
-    /// The irregular sea's peak period, s, and heading, deg.
-    pub tp_s: Option<f64>,
-    pub heading_deg: Option<f64>,
-    /// Whether the lift-off has finished (a reset is possible).
-    pub lift_off_done: bool,
-    /// The emergency accumulator's pressure, bar absolute, and its falling
-    /// limits (prealarm, alarm, action).
-    pub accumulator_bar: f64,
-    pub accumulator_limits_bar: crate::safety::Limits,
-    /// The gauge's scale, bar: from the gas precharge (empty) to the pump's
-    /// setting (charged).
-    pub accumulator_scale_bar: (f64, f64),
-}
-
-/// Log entries the panels show.
-const LOG_SHOWN: usize = 40;
-
-impl SafetyView {
-    pub fn of(session: &Session) -> Self {
-        let rig = session.rig();
-        let lim = &rig.plant.scene.model.limits;
-        let params = &rig.plant.scene.params;
-        let log = rig.safety.log();
-        Self {
-            active: rig.safety.active().collect(),
-            log_tail: log[log.len().saturating_sub(LOG_SHOWN)..].to_vec(),
-            stroke_usage: lim
-                .usage(crate::model::TELESCOPE, rig.plant.mech.q[crate::model::TELESCOPE])
-                .min(1.0),
-            force_limit_n: rig.plant.scene.params.control.alarms.force_max_n,
-            hs_m: rig.hs_m(),
-            tp_s: rig.sea_state().map(|s| s.tp_s),
-            heading_deg: rig.sea_state().map(|s| s.heading_deg),
-            lift_off_done: rig.lift_off_done(),
-            accumulator_bar: rig.plant.net.x[crate::hydraulics::ACC] / crate::hydraulics::BAR,
-            accumulator_limits_bar: params.safety.envelope.accumulator_bar,
-            accumulator_scale_bar: (
-                params.hydraulics.accumulator.precharge_bar,
-                params.hydraulics.pump.p_set_bar + params.hydraulics.fluid.tank_pressure_bar,
-            ),
-        }
-    }
-}
+pub use crate::drive::live::SafetyView;
+use crate::drive::session::Action;
+use crate::plant::control::Axis;
+use crate::plant::safety::{Fault, FaultKind, Level, SafetyState, TrafficLight};
 
 /// The instructor station's edits in progress.
 #[derive(Debug, Clone)]
@@ -199,11 +144,10 @@ fn accumulator_gauge(ui: &mut egui::Ui, v: &SafetyView) {
     } else {
         ui.visuals().selection.bg_fill
     };
-    ui.add(
-        egui::ProgressBar::new(frac)
-            .fill(color)
-            .text(format!("accumulator {:.0} bar", v.accumulator_bar)),
-    );
+    // the label above the bar, not on it: no one text colour reads on both
+    // the yellow (or red) fill and the bar's dark empty part
+    ui.label(format!("accumulator {:.0} bar", v.accumulator_bar));
+    ui.add(egui::ProgressBar::new(frac).fill(color).desired_height(10.0));
     ui.small(format!(
         "low at {:.0} bar, alarm at {:.0}, lift-off reserve {:.0}",
         l.prealarm, l.alarm, l.action
@@ -367,7 +311,7 @@ fn instructor_body(ui: &mut egui::Ui, st: &mut InstructorState, status: &super::
     }
     ui.separator();
     ui.strong("Alarm log");
-    for l in crate::safety::readable_log(&status.safety.log_tail).iter().rev() {
+    for l in crate::plant::safety::readable_log(&status.safety.log_tail).iter().rev() {
         let count = if l.count > 1 {
             format!("  ×{}", l.count)
         } else {
@@ -380,7 +324,8 @@ fn instructor_body(ui: &mut egui::Ui, st: &mut InstructorState, status: &super::
 #[cfg(test)]
 pub(super) mod tests {
     use super::*;
-    use crate::ui::{draw, History, Status, UiState, VesselChoice};
+    use crate::drive::session::Session;
+    use crate::gui::ui::{draw, History, Status, UiState, VesselChoice};
 
     /// Every text the panels lay out for `status`, and the commands of the pass.
     fn texts(state: &mut UiState, status: &Status) -> (Vec<String>, Vec<Command>) {
@@ -410,13 +355,13 @@ pub(super) mod tests {
     /// A bumper session in alarm (a failed load cell), so that the safety
     /// block, the countdown and the alarm lists all show.
     pub(in crate::gui::ui) fn alarmed_session() -> Session {
-        let sc = crate::Scenario::load("bumper").expect("built-in");
+        let sc = crate::drive::scenario::Scenario::load("bumper").expect("built-in");
         let mut s = Session::load(sc, &Default::default(), &Default::default()).expect("starts");
         s.apply(Action::InjectFault(Fault::new(FaultKind::LoadCellFail)))
             .expect("fails");
-        let mut alarmed = crate::session::Each(|s: &Session| match s.rig().safety_state() {
-            SafetyState::Alarm => crate::session::Flow::Stop,
-            _ => crate::session::Flow::Continue,
+        let mut alarmed = crate::drive::session::Each(|s: &Session| match s.rig().safety_state() {
+            SafetyState::Alarm => crate::drive::session::Flow::Stop,
+            _ => crate::drive::session::Flow::Continue,
         });
         s.run(u64::MAX, &mut [&mut alarmed]).expect("steps");
         assert_eq!(s.rig().safety_state(), SafetyState::Alarm);
@@ -458,5 +403,73 @@ pub(super) mod tests {
             "the due one, once"
         );
         assert_eq!(state.instructor.scheduled.len(), 1, "the later one waits");
+    }
+
+    /// The WCAG 2 contrast ratio of two colours (1 to 21).
+    fn contrast(a: egui::Color32, b: egui::Color32) -> f64 {
+        let lum = |c: egui::Color32| {
+            let lin = |v: u8| {
+                let s = v as f64 / 255.0;
+                if s <= 0.04045 {
+                    s / 12.92
+                } else {
+                    ((s + 0.055) / 1.055).powf(2.4)
+                }
+            };
+            0.2126 * lin(c.r()) + 0.7152 * lin(c.g()) + 0.0722 * lin(c.b())
+        };
+        let (hi, lo) = {
+            let (x, y) = (lum(a), lum(b));
+            (x.max(y), x.min(y))
+        };
+        (hi + 0.05) / (lo + 0.05)
+    }
+
+    #[test]
+    fn the_accumulator_label_reads_at_every_level_and_colour() {
+        let session = alarmed_session();
+        let base = Status::from_session(&session, VesselChoice::Scenario);
+        let (empty, full) = base.safety.accumulator_scale_bar;
+        let l = base.safety.accumulator_limits_bar;
+        // charged, just under the prealarm (yellow), under the alarm (red), empty
+        for bar in [full, l.prealarm - 1.0, l.alarm - 1.0, empty] {
+            let mut status = base.clone();
+            status.safety.accumulator_bar = bar;
+            let mut state = UiState::new("bumper");
+            let (ctx, shapes) = crate::gui::ui::text_tests::last_pass(draw, &mut state, &status);
+            let label = format!("accumulator {bar:.0} bar");
+            let (k, text) = shapes
+                .iter()
+                .enumerate()
+                .find_map(|(k, s)| match &s.shape {
+                    egui::epaint::Shape::Text(t) if t.galley.job.text == label => Some((k, t)),
+                    _ => None,
+                })
+                .unwrap_or_else(|| panic!("no label {label:?} laid out"));
+            let section = text.galley.job.sections.first().expect("a section").format.color;
+            let ink = text
+                .override_text_color
+                .unwrap_or(if section == egui::Color32::PLACEHOLDER {
+                    text.fallback_color
+                } else {
+                    section
+                });
+            let at = text.visual_bounding_rect().center();
+            // what lies under it: the last filled rectangle painted before it
+            // there, else the panels' backdrop
+            let paper = shapes[..k]
+                .iter()
+                .rev()
+                .find_map(|s| match &s.shape {
+                    egui::epaint::Shape::Rect(r) if r.rect.contains(at) && r.fill.a() == 255 => Some(r.fill),
+                    _ => None,
+                })
+                .unwrap_or_else(|| crate::gui::ui::backdrop(&ctx));
+            let ratio = contrast(ink, paper);
+            assert!(
+                ratio >= 4.5,
+                "at {bar:.0} bar the label {ink:?} on {paper:?} has a contrast of {ratio:.2}:1 (WCAG AA asks 4.5:1)"
+            );
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! a briefing or a panel names is in the key map.
 
 use super::{draw, keys, History, Status, UiState, VesselChoice};
-use crate::exercise::live::ExerciseView;
+use crate::drive::exercise::live::ExerciseView;
 
 /// The texts of the panels' last pass for `status`, each with the font
 /// family of each of its sections; and the context that laid them out.
@@ -16,6 +16,27 @@ fn laid_out_by(
     state: &mut UiState,
     status: &Status,
 ) -> (egui::Context, Vec<(String, egui::FontFamily)>) {
+    let (ctx, shapes) = last_pass(panels, state, status);
+    let mut texts = Vec::new();
+    for s in shapes {
+        if let egui::epaint::Shape::Text(t) = s.shape {
+            let job = &t.galley.job;
+            for section in &job.sections {
+                let text = job.text[section.byte_range.start.0..section.byte_range.end.0].to_string();
+                texts.push((text, section.format.font_id.family.clone()));
+            }
+        }
+    }
+    (ctx, texts)
+}
+
+/// The shapes of the third pass of `panels` for `status` on a 1280 × 720
+/// screen (the first passes settle the layout), and the context.
+pub(in crate::gui::ui) fn last_pass(
+    panels: fn(&mut egui::Ui, &mut UiState, &Status, &History) -> Vec<super::Command>,
+    state: &mut UiState,
+    status: &Status,
+) -> (egui::Context, Vec<egui::epaint::ClippedShape>) {
     let ctx = egui::Context::default();
     super::headless::setup(&ctx);
     let mut out = None;
@@ -30,25 +51,15 @@ fn laid_out_by(
         o.textures_delta.clear();
         out = Some(o);
     }
-    let mut texts = Vec::new();
-    for s in out.expect("ran").shapes {
-        if let egui::epaint::Shape::Text(t) = s.shape {
-            let job = &t.galley.job;
-            for section in &job.sections {
-                let text = job.text[section.byte_range.start.0..section.byte_range.end.0].to_string();
-                texts.push((text, section.format.font_id.family.clone()));
-            }
-        }
-    }
-    (ctx, texts)
+    (ctx, out.expect("ran").shapes)
 }
 
 /// Each built-in exercise as the trainee's panels show it before the start.
 fn exercise_views() -> Vec<ExerciseView> {
-    crate::exercise::BUILTIN
+    crate::drive::exercise::BUILTIN
         .iter()
         .map(|(name, _)| {
-            let ex = crate::exercise::Exercise::load(name).expect("built-in");
+            let ex = crate::drive::exercise::Exercise::load(name).expect("built-in");
             ExerciseView {
                 name: ex.name.clone(),
                 title: ex.title.clone(),

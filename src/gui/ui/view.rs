@@ -3,8 +3,8 @@
 //! the console view and the CCTV inset's frame and caption.
 
 use super::{Status, UiState};
-use crate::render::lighting::{Conditions, Floodlights, TimeOfDay};
-use crate::render::{Camera, CameraPreset};
+use crate::gui::render::lighting::{Conditions, Floodlights, TimeOfDay};
+use crate::gui::render::{Camera, CameraPreset};
 
 /// The inset's width as a fraction of the 3-D view's, and its margin, points.
 const INSET_FRACTION: f32 = 0.3;

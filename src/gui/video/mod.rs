@@ -9,12 +9,12 @@
 pub mod encode;
 pub mod overlay;
 
+use crate::drive::scenario::Scenario;
+use crate::drive::session::{Session, SessionError, SessionOptions};
 use crate::gui::render::{CameraPreset, MeshError, Offscreen, RenderError, SceneView};
 use crate::output::trace::TraceWriter;
-use crate::scenario::Scenario;
-use crate::session::{Session, SessionError, SessionOptions};
-use crate::sim::{Sample, SimError};
-use crate::vessel::VesselConfig;
+use crate::plant::sim::{Sample, SimError};
+use crate::plant::vessel::VesselConfig;
 pub use encode::{EncodeError, EncoderChoice, Written};
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
@@ -64,7 +64,7 @@ pub struct VideoOptions {
     pub overlay: bool,
     /// Samples per pixel of the 3-D view (1 or 4).
     pub msaa: u32,
-    pub scene: crate::scene::SceneSource,
+    pub scene: crate::plant::scene::SceneSource,
     pub conditions: crate::gui::render::lighting::Conditions,
     pub encoder: EncoderChoice,
     /// A trace row (at every digit) per frame, for each preset in turn.
@@ -262,12 +262,12 @@ pub fn caption(session: &Session, sample: &Sample, name_the_preset: bool) -> Vec
     let excursion = sample
         .control
         .target_in_world
-        .map(|target| crate::sim::tip_excursion_m(sample.tip_in_world, target, sample.control.mode) * 1e3);
+        .map(|target| crate::plant::sim::tip_excursion_m(sample.tip_in_world, target, sample.control.mode) * 1e3);
     lines.push(match excursion {
         Some(mm) => format!("tip off its target {mm:6.1} mm"),
         None => "tip off its target    -".to_string(),
     });
-    if sample.control.mode == crate::control::Mode::Bumper || sample.contact_force_n > 0.0 {
+    if sample.control.mode == crate::plant::control::Mode::Bumper || sample.contact_force_n > 0.0 {
         lines.push(format!("bumper force {:6.2} kN", sample.contact_force_n / 1e3));
     }
     lines

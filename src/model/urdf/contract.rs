@@ -114,9 +114,9 @@ impl Builder<'_> {
     /// The sign pitfalls the mass matrix cannot see (spec §2): slew axis up,
     /// positive luff raises the tip, positive telescope lengthens the boom.
     pub(super) fn check_signs(&self, model: &Model) -> Result<(), ModelError> {
-        use crate::kinematics::tip_in_base;
+        use crate::model::kinematics::tip_in_base;
         let q0 = Vector3::new(0.0, 0.0, 0.0);
-        let up = crate::kinematics::joint_axes_in_base(model, &q0)[SLEW];
+        let up = crate::model::kinematics::joint_axes_in_base(model, &q0)[SLEW];
         if up.z < 1.0 - 1e-9 {
             return Err(self.invalid(
                 "joint",
@@ -138,7 +138,7 @@ impl Builder<'_> {
                 "positive luff lowers the tip; the contract needs + to raise it (flip the axis)",
             ));
         }
-        let pivot = crate::kinematics::luff_pivot_in_base(model, &q0);
+        let pivot = crate::model::kinematics::luff_pivot_in_base(model, &q0);
         let r0 = (tip(q0) - pivot).norm();
         let r1 = (tip(Vector3::new(0.0, 0.0, h)) - pivot).norm();
         if r1 <= r0 {

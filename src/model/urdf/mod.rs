@@ -239,7 +239,7 @@ impl Builder<'_> {
             zero_pose: Default::default(),
             chain: Default::default(),
         };
-        model.chain = crate::kinematics::Chain::new(&model);
+        model.chain = crate::model::kinematics::Chain::new(&model);
         model.zero_pose = super::ZeroPose::of(&model);
         self.check_signs(&model)?;
         Ok(model)

@@ -16,7 +16,7 @@ pub use schema::{column, Column, PanelSpec, Scale, Series, COLUMNS};
 pub use summary::{ConditionSource, ConditionStat, ForceStats, Range, RunInfo, Summary, SummaryBuilder, SETTLE_S};
 pub use thinned::Thinned;
 
-use crate::sim::Sample;
+use crate::plant::sim::Sample;
 use std::io::Write;
 
 /// Where a trace goes: appended to, and cut back to a length when a write
@@ -179,8 +179,8 @@ mod tests {
 
     #[test]
     fn a_full_disk_leaves_whole_rows_and_says_so() {
-        let session = crate::session::Session::load(
-            crate::Scenario::load("amc").expect("built-in"),
+        let session = crate::drive::session::Session::load(
+            crate::drive::scenario::Scenario::load("amc").expect("built-in"),
             &Default::default(),
             &Default::default(),
         )

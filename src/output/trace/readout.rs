@@ -4,7 +4,7 @@
 //! run that compensated, the contact force and every condition raised.
 
 use super::summary::Summary;
-use crate::safety::{LogEntry, LogEvent, LogSubject};
+use crate::plant::safety::{LogEntry, LogEvent, LogSubject};
 
 /// State changes listed at most; the rest are counted (all are in
 /// `summary.json`'s `alarm_log`).
@@ -126,7 +126,7 @@ fn safety(s: &Summary) -> Vec<String> {
 
 /// `lift_off (red)`.
 fn state_light(state: &str) -> String {
-    let light = crate::safety::SafetyState::ALL
+    let light = crate::plant::safety::SafetyState::ALL
         .iter()
         .find(|st| st.name() == state)
         .map_or("?", |st| st.light().name());

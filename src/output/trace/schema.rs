@@ -5,8 +5,8 @@
 //! plots all come from [`COLUMNS`].
 
 use super::decimal::Sci;
-use crate::sim::Sample;
-use crate::units::{pa_to_bar, rad_s_to_rpm};
+use crate::math::units::{pa_to_bar, rad_s_to_rpm};
+use crate::plant::sim::Sample;
 
 /// How a column is read from a sample.
 #[derive(Clone, Copy)]

@@ -3,12 +3,12 @@
 //! are the schema's ([`super::schema::Extreme`]).
 
 use super::schema::{Extreme, COLUMNS};
-use crate::control::Alarm;
 use crate::model::{JointLimits, LUFF, TELESCOPE};
-use crate::safety::{Cond, CondSource, Level, SafetyState};
-use crate::session::RunStatus;
-use crate::sim::tip_excursion_m;
-use crate::sim::Sample;
+use crate::output::run_status::RunStatus;
+use crate::plant::control::Alarm;
+use crate::plant::safety::{Cond, CondSource, Level, SafetyState};
+use crate::plant::sim::tip_excursion_m;
+use crate::plant::sim::Sample;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -182,7 +182,7 @@ pub struct Summary {
     pub lift_off_held_back_after_settle_s: f64,
     /// The alarm log: every raise, escalation, acknowledgement and clear, and
     /// every safety-state change, in time order.
-    pub alarm_log: Vec<crate::safety::LogEntry>,
+    pub alarm_log: Vec<crate::plant::safety::LogEntry>,
     /// Log entries past its capacity (counted, not kept).
     pub alarm_log_dropped: u64,
 }
@@ -216,7 +216,7 @@ pub struct RunInfo {
     pub unconverged_steps: u64,
     pub controller: String,
     pub refusals: Vec<String>,
-    pub alarm_log: Vec<crate::safety::LogEntry>,
+    pub alarm_log: Vec<crate::plant::safety::LogEntry>,
     pub alarm_log_dropped: u64,
 }
 

@@ -3,7 +3,7 @@
 //! one and doubles the stride. A run of any length plots from between
 //! `capacity` and `2 × capacity` evenly spaced samples, and memory stays flat.
 
-use crate::sim::Sample;
+use crate::plant::sim::Sample;
 
 pub struct Thinned {
     capacity: usize,
@@ -64,15 +64,15 @@ mod tests {
     use super::*;
 
     fn sample_at(t_s: f64) -> Sample {
-        let scene = crate::scene::Scene::builtin(&crate::vessel::VesselConfig::Still).expect("scene");
-        let q = crate::kinematics::JointVector::new(0.0, 0.0, 1.5);
-        let opts = crate::sim::SimOptions {
+        let scene = crate::plant::scene::Scene::builtin(&crate::plant::vessel::VesselConfig::Still).expect("scene");
+        let q = crate::model::kinematics::JointVector::new(0.0, 0.0, 1.5);
+        let opts = crate::plant::sim::SimOptions {
             dt_s: 0.002,
             tip_load_kg: 0.0,
             platform_face_x_m: None,
             contact_enabled: false,
         };
-        let sim = crate::sim::Simulation::new(scene, q, opts).expect("sim");
+        let sim = crate::plant::sim::Simulation::new(scene, q, opts).expect("sim");
         let mut s = sim.sample(Default::default());
         s.t_s = t_s;
         s

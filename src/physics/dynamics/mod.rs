@@ -8,7 +8,7 @@
 pub mod series;
 pub mod spatial;
 
-use crate::kinematics::{body_poses_in_base, Chain, Frames, JointVector};
+use crate::model::kinematics::{body_poses_in_base, Chain, Frames, JointVector};
 use crate::model::{JointKind, Model, NDOF};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3, Vector6};
 use series::MassSeries;

@@ -16,7 +16,7 @@
 //! against the algorithm at poses off the nodes; a chain it does not match
 //! (a joint of another kind, say) has none, and the algorithm is used.
 
-use crate::kinematics::JointVector;
+use crate::model::kinematics::JointVector;
 use crate::model::{JointKind, JointLimits, NDOF};
 use nalgebra::Matrix3;
 use std::f64::consts::TAU;
@@ -81,7 +81,7 @@ impl Basis {
     fn at(self, v: f64) -> [f64; TERMS] {
         match self {
             Self::Trig => {
-                let (s, c) = crate::trig::sin_cos(v);
+                let (s, c) = crate::math::trig::sin_cos(v);
                 [1.0, c, s, c * c - s * s, 2.0 * s * c]
             }
             Self::Poly { mid, half } => {

@@ -11,10 +11,12 @@
 //! preset adds a lead on the feedforward (K_ff · lead · S̈_d, for the
 //! hydraulics' lag), an integral term, and dead-band compensation.
 
-use super::params::PresetParams;
-use crate::kinematics::{inverse_kinematics_with_near, tip_jacobian_in_base, ActuatorMap, JointGeometry, JointVector};
+use crate::config::params::control::PresetParams;
+use crate::model::kinematics::{
+    inverse_kinematics_with_near, tip_jacobian_in_base, ActuatorMap, JointGeometry, JointVector,
+};
 use crate::model::{Model, NDOF};
-use crate::vessel::VesselState;
+use crate::plant::vessel::VesselState;
 use nalgebra::{Point3, Vector3};
 
 /// How far ahead (in time, at the operator's speed) the target's reach is checked, s.
@@ -251,7 +253,7 @@ impl AmcLoop {
             self.integral[k] = (self.integral[k] + a.k_i * e * inp.dt_s).clamp(-lim, lim);
             let p_l = inp.load_pressure_pa[k];
             self.pressure_low_pa[k] = super::joint::low_pass_by(self.pressure_low_pa[k], p_l, pressure_lag);
-            let p_high_bar = (p_l - self.pressure_low_pa[k]) / crate::units::BAR;
+            let p_high_bar = (p_l - self.pressure_low_pa[k]) / crate::math::units::BAR;
             let u = k_ff * (sd_d[k] + g.feedforward_lead_s * self.sdd_d[k])
                 + a.k_p * e
                 + a.k_d * (sd_d[k] - sd[k])

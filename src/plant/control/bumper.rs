@@ -7,7 +7,7 @@
 //! engaging the mode does not move the target.
 
 use super::joint::low_pass;
-use super::params::PresetParams;
+use crate::config::params::control::PresetParams;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ForceLoop {

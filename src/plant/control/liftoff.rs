@@ -4,7 +4,7 @@
 //! retracts to just above its lower limit and the slew holds; each axis is a
 //! proportional loop on its valve, bounded so that the motion is controlled.
 
-use crate::kinematics::JointVector;
+use crate::model::kinematics::JointVector;
 use crate::model::{LUFF, SLEW, TELESCOPE};
 
 /// Joint error at which each valve reaches its bound: rad (slew, luff), m (telescope).

@@ -12,15 +12,14 @@ pub mod bumper;
 pub mod joint;
 pub mod liftoff;
 pub mod mru;
-pub mod params;
 
+pub use crate::config::params::control::{ActuatorGains, AlarmParams, ControlParams, PresetParams};
 pub use alarms::{Alarm, Alarms};
 pub use mru::{Mru, MruConfig};
-pub use params::{ActuatorGains, AlarmParams, ControlParams, PresetParams};
 
-use crate::kinematics::{ActuatorMap, JointGeometry, JointVector};
+use crate::model::kinematics::{ActuatorMap, JointGeometry, JointVector};
 use crate::model::Model;
-use crate::vessel::VesselState;
+use crate::plant::vessel::VesselState;
 use amc::{AmcLoop, LoopInput};
 use bumper::ForceLoop;
 use nalgebra::{Point3, Vector3};

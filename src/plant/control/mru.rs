@@ -3,8 +3,8 @@
 //! and a sample-and-hold rate, so compensation can be tried with sensor faults.
 //! The noise is seeded, so a run is reproducible bit for bit.
 
-use crate::validate::{Checker, Invalid};
-use crate::vessel::{Dof6, VesselState};
+use crate::config::validate::{Checker, Invalid};
+use crate::plant::vessel::{Dof6, VesselState};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;

@@ -111,7 +111,7 @@ impl Accumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::{BAR, LITRE};
+    use crate::math::units::{BAR, LITRE};
 
     fn acc() -> Accumulator {
         Accumulator {

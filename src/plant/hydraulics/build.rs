@@ -3,9 +3,9 @@
 use super::network::{
     CylinderCircuit, Network, PowerUnit, SlewCircuit, State, LUFF_NODES, P1, P2, R, SLEW_NODES, TELE_NODES,
 };
-use super::params::{CbvSides, CylinderCircuitParams, HydraulicParams};
 use super::{Accumulator, Cbv, Cylinder, Dcv, Motor, Orifice, Pcv, Pipe, Pump, ReliefValve, BAR, L_MIN};
-use crate::units::{cm3_rev_to_m3_rad, cm3_to_m3, cst_to_m2_s, LITRE, S_PER_MIN};
+use crate::config::params::hydraulics::{CbvSides, CylinderCircuitParams, HydraulicParams};
+use crate::math::units::{cm3_rev_to_m3_rad, cm3_to_m3, cst_to_m2_s, LITRE, S_PER_MIN};
 
 impl Network {
     /// Builds the network; strokes of the luffing and telescopic cylinders come

@@ -7,22 +7,21 @@ mod build;
 mod cylinder;
 mod motor;
 mod network;
-mod params;
 mod pipe;
 mod pump;
 mod solve;
 mod valves;
 
+pub use crate::config::params::hydraulics::{
+    AccumulatorParams, CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams,
+    SlewParams,
+};
 pub use accumulator::Accumulator;
 pub use cylinder::Cylinder;
 pub use motor::Motor;
 pub use network::{
     node_circuit, node_name, ActuatorMotion, CylinderCircuit, HydraulicError, HydraulicFaults, Network, PowerUnit,
     SlewCircuit, SolverSettings, State, ACC, LUFF_NODES, N, P1, P2, QP, QR, R, SLEW_NODES, TELE_NODES,
-};
-pub use params::{
-    AccumulatorParams, CbvSides, CylinderCircuitParams, FluidParams, HydraulicParams, PipeParams, PumpParams,
-    SlewParams,
 };
 pub use pipe::Pipe;
 pub use pump::Pump;

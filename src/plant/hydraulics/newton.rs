@@ -358,9 +358,9 @@ const FULL_STEP_ITERATIONS: usize = 6;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
-    use crate::sim::{SimOptions, Simulation};
-    use crate::vessel::{RegularConfig, VesselConfig};
+    use crate::plant::scene::Scene;
+    use crate::plant::sim::{SimOptions, Simulation};
+    use crate::plant::vessel::{RegularConfig, VesselConfig};
 
     /// All three circuits flowing with the vessel heaving and surging: the
     /// plant, and the step's starting point (the network now, the predictor's

@@ -1,7 +1,7 @@
 //! Valves as variable orifices (spec §6): Q = ξ K √Δp sign(Δp), with the
 //! square root regularised below a small Δp so that its slope stays finite.
 
-pub use crate::units::{BAR, L_MIN};
+pub use crate::math::units::{BAR, L_MIN};
 
 /// A turbulent orifice Q = K · g(Δp) with g the signed square root, made
 /// linear-to-cubic below `laminar_dp_pa` (odd, C¹ at the join, slope 1.25/√Δp_l at 0).

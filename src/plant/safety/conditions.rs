@@ -1,7 +1,7 @@
 //! What the safety system can raise: the operating envelope's quantities and
 //! the fault detectors, each from the control system's own sensors.
 
-use crate::control::Axis;
+use crate::plant::control::Axis;
 use serde::Serialize;
 
 /// How serious a condition is. `Action` is past the action limit: the alarm

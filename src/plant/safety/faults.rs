@@ -1,8 +1,8 @@
 //! Faults an instructor can inject. Each is a physical or sensor effect on the
-//! plant ([`crate::sim::Rig`] applies it), never a scripted outcome: the
+//! plant ([`crate::plant::sim::Rig`] applies it), never a scripted outcome: the
 //! control system has to find it from its own sensors.
 
-use crate::control::Axis;
+use crate::plant::control::Axis;
 
 /// What fails.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
@@ -84,10 +84,10 @@ impl FaultKind {
     }
 
     /// The range a drift's rate is held to (`None`: the fault does not drift).
-    pub fn rate_range(self) -> Option<crate::plant::limits::InputRange> {
+    pub fn rate_range(self) -> Option<crate::config::limits::InputRange> {
         match self {
-            FaultKind::MruDrift => Some(crate::plant::limits::MRU_DRIFT_RATE_M_S),
-            FaultKind::LoadCellDrift => Some(crate::plant::limits::LOAD_CELL_DRIFT_RATE_N_S),
+            FaultKind::MruDrift => Some(crate::config::limits::MRU_DRIFT_RATE_M_S),
+            FaultKind::LoadCellDrift => Some(crate::config::limits::LOAD_CELL_DRIFT_RATE_N_S),
             _ => None,
         }
     }

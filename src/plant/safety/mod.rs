@@ -11,12 +11,11 @@
 mod conditions;
 mod faults;
 mod log;
-mod params;
 
+pub use crate::config::params::safety::{EnvelopeParams, Limits, SafetyParams};
 pub use conditions::{hard_limit, Cond, CondLevels, CondSource, Level, Readings};
 pub use faults::{ActiveFault, Fault, FaultKind, FaultSet, Faults};
 pub use log::{readable_log, LogEntry, LogEvent, LogLine, LogSeverity, LogSubject, StateCause, UnknownName};
-pub use params::{EnvelopeParams, Limits, SafetyParams};
 
 use serde::Serialize;
 use thiserror::Error;

@@ -1,7 +1,7 @@
 use super::*;
 
 fn params() -> SafetyParams {
-    crate::params::Params::builtin().safety
+    crate::config::params::Params::builtin().safety
 }
 
 fn quiet(t_s: f64) -> Readings {

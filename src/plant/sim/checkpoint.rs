@@ -14,12 +14,12 @@ use super::monitor::Monitor;
 use super::rig::Rig;
 use super::sensors::Sensors;
 use super::{PlantFaults, SeaFade, SeaScale, SimOptions, Simulation};
-use crate::contact::ContactFace;
-use crate::control::Controller;
-use crate::hydraulics::Network;
-use crate::integrator::MechState;
-use crate::safety::{Faults, SafetySystem};
-use crate::vessel::{HeldMotion, IrregularConfig, RegularConfig, VesselConfig, VesselMotion, VesselState};
+use crate::physics::integrator::MechState;
+use crate::plant::contact::ContactFace;
+use crate::plant::control::Controller;
+use crate::plant::hydraulics::Network;
+use crate::plant::safety::{Faults, SafetySystem};
+use crate::plant::vessel::{HeldMotion, IrregularConfig, RegularConfig, VesselConfig, VesselMotion, VesselState};
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -30,7 +30,7 @@ pub enum CheckpointError {
     #[error("the vessel's motion cannot name the config that builds it, so the session cannot be checkpointed")]
     UnnamedSea,
     #[error("the checkpoint's sea cannot be built again: {0}")]
-    Sea(#[from] crate::vessel::RaoError),
+    Sea(#[from] crate::plant::vessel::RaoError),
 }
 
 /// A [`Simulation`]'s state without its scene.

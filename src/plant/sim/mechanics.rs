@@ -3,12 +3,12 @@
 //! pose now that the sample, the sensors and the next step read.
 
 use super::{SimError, Simulation};
-use crate::dynamics::{Cholesky3, SingularMassMatrix};
-use crate::integrator::{rk4_step, MechState};
-use crate::kinematics::{Frames, JointGeometry, JointVector};
+use crate::model::kinematics::{Frames, JointGeometry, JointVector};
 use crate::model::TELESCOPE;
-use crate::scene::Scene;
-use crate::vessel::VesselState;
+use crate::physics::dynamics::{Cholesky3, SingularMassMatrix};
+use crate::physics::integrator::{rk4_step, MechState};
+use crate::plant::scene::Scene;
+use crate::plant::vessel::VesselState;
 use std::borrow::Cow;
 
 /// The chain's geometry at one pose: its frames, the tip and its Jacobian,
@@ -190,8 +190,8 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::SimOptions;
-    use crate::vessel::{RegularConfig, VesselConfig};
+    use crate::plant::sim::SimOptions;
+    use crate::plant::vessel::{RegularConfig, VesselConfig};
 
     /// A gangway moving on all three axes in the reference sea, 300 kg at
     /// the tip; with `contact`, the bumper pressed 10 mm into the platform

@@ -30,15 +30,15 @@ use sea::blend;
 pub use sea::{SeaFade, SeaScale};
 pub use sensors::{Reading, Sensors};
 
-use crate::contact::{ContactFace, ContactForce};
-use crate::dynamics::SingularMassMatrix;
-use crate::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
-use crate::integrator::MechState;
-use crate::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointGeometry, JointVector};
+use crate::math::units::pa_to_bar;
+use crate::model::kinematics::{tip_jacobian_in_base, within_limits, Frames, JointGeometry, JointVector};
 use crate::model::{LUFF, SLEW, TELESCOPE};
-use crate::scene::Scene;
-use crate::units::pa_to_bar;
-use crate::vessel::VesselState;
+use crate::physics::dynamics::SingularMassMatrix;
+use crate::physics::integrator::MechState;
+use crate::plant::contact::{ContactFace, ContactForce};
+use crate::plant::hydraulics::{ActuatorMotion, HydraulicError, Network, LUFF_NODES, P1, SLEW_NODES, TELE_NODES};
+use crate::plant::scene::Scene;
+use crate::plant::vessel::VesselState;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Vector3};
 use thiserror::Error;
 
@@ -69,7 +69,7 @@ pub enum Divergence {
     Dynamics(#[from] SingularMassMatrix),
     #[error("a joint state became non-finite")]
     NonFiniteJoints,
-    #[error("hydraulic node {node} ({}) reached {bar:.0} bar", crate::hydraulics::node_name(*node))]
+    #[error("hydraulic node {node} ({}) reached {bar:.0} bar", crate::plant::hydraulics::node_name(*node))]
     PressureBound { node: usize, bar: f64 },
 }
 
@@ -78,7 +78,7 @@ impl Divergence {
     pub fn likely_parameter(&self) -> String {
         match self {
             Divergence::PressureBound { node, .. } => {
-                let circuit = crate::hydraulics::node_circuit(*node);
+                let circuit = crate::plant::hydraulics::node_circuit(*node);
                 format!(
                     "simulation.dt_s against the {circuit} circuit's stiffness (hydraulics.{circuit}.end_stop_stiffness_n_m, hydraulics.fluid.bulk_modulus_pa, its volumes)"
                 )
@@ -108,7 +108,7 @@ pub struct SimOptions {
 }
 
 /// Mechanical and valve faults of the plant (the hydraulic ones are in
-/// [`crate::hydraulics::HydraulicFaults`]).
+/// [`crate::plant::hydraulics::HydraulicFaults`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PlantFaults {
     /// A spool frozen at this position, per axis.
@@ -254,8 +254,9 @@ impl Simulation {
     /// give the controller).
     pub fn load_pressures_pa(&self) -> [f64; 3] {
         let x = &self.net.x;
-        let cyl =
-            |c: &crate::hydraulics::Cylinder, a: usize, b: usize| x[a] - c.annulus_area_m2 / c.piston_area_m2 * x[b];
+        let cyl = |c: &crate::plant::hydraulics::Cylinder, a: usize, b: usize| {
+            x[a] - c.annulus_area_m2 / c.piston_area_m2 * x[b]
+        };
         [
             x[SLEW_NODES[1]] - x[SLEW_NODES[2]],
             cyl(&self.net.luff.cylinder, LUFF_NODES[2], LUFF_NODES[4]),
@@ -434,7 +435,7 @@ impl Simulation {
             .x
             .iter()
             .enumerate()
-            .find(|(i, p)| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR && **p > bound)
+            .find(|(i, p)| *i != crate::plant::hydraulics::QP && *i != crate::plant::hydraulics::QR && **p > bound)
         {
             return Err(self.diverged(Divergence::PressureBound {
                 node,
@@ -446,7 +447,7 @@ impl Simulation {
 
     /// How many equal RK4 substeps the mechanics takes over a step of `dt`
     /// at the pressures just solved: the stiffest damping rate c/m of the two
-    /// cylinders ([`crate::hydraulics::Cylinder::damping_n_s_m`] on the
+    /// cylinders ([`crate::plant::hydraulics::Cylinder::damping_n_s_m`] on the
     /// smallest mass each drives), times the substep, within
     /// [`MECH_RATE_STEP_MAX`] (RK4's real-axis limit is 2.785).
     pub fn mech_substeps(&self, dt: f64) -> u32 {
@@ -523,8 +524,8 @@ impl Simulation {
         let contact = self.contact_with(v, &tip, &(g.tip_jacobian * qd));
         let x = &self.net.x;
         let pressures = || {
-            (0..crate::hydraulics::N)
-                .filter(|i| *i != crate::hydraulics::QP && *i != crate::hydraulics::QR)
+            (0..crate::plant::hydraulics::N)
+                .filter(|i| *i != crate::plant::hydraulics::QP && *i != crate::plant::hydraulics::QR)
                 .map(|i| x[i])
         };
         let min_pa = pressures().fold(f64::INFINITY, f64::min);

@@ -6,10 +6,10 @@
 
 use super::sensors::Reading;
 use super::Simulation;
-use crate::control::{Axis, Controller, Hold, Measurements, Mode};
+use crate::math::units::BAR;
 use crate::model::{LUFF, SLEW, TELESCOPE};
-use crate::safety::{Cond, Level, Limits, Readings, SafetyParams};
-use crate::units::BAR;
+use crate::plant::control::{Axis, Controller, Hold, Measurements, Mode};
+use crate::plant::safety::{Cond, Level, Limits, Readings, SafetyParams};
 use nalgebra::Point3;
 use std::collections::VecDeque;
 
@@ -129,7 +129,7 @@ impl Monitor {
             (false, _) => None,
         };
         let target = c.target_in_world().filter(|_| tracking);
-        let tip = crate::control::tip_in_world(m);
+        let tip = crate::plant::control::tip_in_world(m);
         let tip_excursion_m = target.map(|g| tip_excursion_m(tip, g, c.mode()));
         let slew_deviation_deg = c
             .desired()

@@ -6,13 +6,13 @@
 use super::monitor::Monitor;
 use super::sensors::Sensors;
 use super::{ControlState, SafetySample, Sample, SimError, SimOptions, Simulation};
-use crate::control::liftoff::LiftOff;
-use crate::control::{Alarm, Alarms, ControlError, Controller, Hold, Mode, ModeRefusal, MruConfig};
-use crate::kinematics::JointVector;
+use crate::math::units::{bar_to_pa, m3_s_to_l_min, BAR};
+use crate::model::kinematics::JointVector;
 use crate::model::{LUFF, SLEW, TELESCOPE};
-use crate::safety::{Fault, FaultKind, Faults, LiftOffCause, SafetyRefusal, SafetyState, SafetySystem};
-use crate::scene::Scene;
-use crate::units::{bar_to_pa, m3_s_to_l_min, BAR};
+use crate::plant::control::liftoff::LiftOff;
+use crate::plant::control::{Alarm, Alarms, ControlError, Controller, Hold, Mode, ModeRefusal, MruConfig};
+use crate::plant::safety::{Fault, FaultKind, Faults, LiftOffCause, SafetyRefusal, SafetyState, SafetySystem};
+use crate::plant::scene::Scene;
 use thiserror::Error;
 
 /// The peak period a prescribed motion's first sea state takes unless the
@@ -44,7 +44,7 @@ pub struct Rig {
     pub(super) estop_failed: bool,
     /// The sea as scenario and instructor set it (`None`: a prescribed
     /// motion, not a sea state); its Hs is the base of the plant's scale.
-    pub(super) sea: Option<crate::vessel::IrregularConfig>,
+    pub(super) sea: Option<crate::plant::vessel::IrregularConfig>,
 }
 
 /// How long the `solver_unconverged` alarm stays up after such a step, s: one
@@ -87,13 +87,13 @@ impl Rig {
 
     /// The sea state the motion was made for (`vessel` an irregular sea):
     /// its Hs is monitored, and Hs, Tp and heading can change on the fly.
-    pub fn set_sea_state(&mut self, sea: Option<crate::vessel::IrregularConfig>) {
+    pub fn set_sea_state(&mut self, sea: Option<crate::plant::vessel::IrregularConfig>) {
         self.sea = sea;
     }
 
     /// The vessel moves as another model says from now on (see
     /// [`Simulation::drive_vessel`]); there is no sea state of ours to change.
-    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+    pub fn drive_vessel(&mut self, motion: crate::plant::vessel::HeldMotion) {
         self.plant.drive_vessel(motion);
         self.sea = None;
     }
@@ -112,7 +112,7 @@ impl Rig {
     }
 
     /// The irregular sea in effect (`None` for a prescribed motion).
-    pub fn sea_state(&self) -> Option<&crate::vessel::IrregularConfig> {
+    pub fn sea_state(&self) -> Option<&crate::plant::vessel::IrregularConfig> {
         self.sea.as_ref()
     }
 
@@ -145,7 +145,7 @@ impl Rig {
     }
 
     /// Clears a fault; whether it was active.
-    pub fn clear_fault(&mut self, kind: FaultKind, axis: Option<crate::control::Axis>) -> bool {
+    pub fn clear_fault(&mut self, kind: FaultKind, axis: Option<crate::plant::control::Axis>) -> bool {
         let was = self.faults.clear(kind, axis);
         self.apply_plant_faults();
         was
@@ -156,7 +156,7 @@ impl Rig {
         let f = &self.faults;
         let p = &mut self.plant;
         p.net.faults.pump_tripped = f.has(FaultKind::PumpTrip);
-        for axis in crate::control::Axis::ALL {
+        for axis in crate::plant::control::Axis::ALL {
             let k = axis as usize;
             p.net.faults.relief_stuck_open[k] = f.on_axis(FaultKind::ReliefStuckOpen, axis).is_some();
             let stuck = f.on_axis(FaultKind::DcvStuck, axis).is_some();
@@ -184,11 +184,14 @@ impl Rig {
         tp_s: Option<f64>,
         heading_deg: Option<f64>,
         ramp_s: f64,
-    ) -> Result<(), crate::session::Refusal> {
-        use crate::session::Refusal;
+    ) -> Result<(), crate::plant::action::Refusal> {
+        use crate::plant::action::Refusal;
         let (base, prescribed) = match self.sea.clone() {
             Some(b) => (b, false),
-            None => (crate::vessel::IrregularConfig::new(hs_m, PRESCRIBED_TO_SEA_TP_S), true),
+            None => (
+                crate::plant::vessel::IrregularConfig::new(hs_m, PRESCRIBED_TO_SEA_TP_S),
+                true,
+            ),
         };
         let mut next = base.clone();
         next.hs_m = hs_m;
@@ -200,7 +203,8 @@ impl Rig {
         if same_spectrum && base.hs_m > 0.0 {
             self.plant.ramp_sea(hs_m / base.hs_m, ramp_s);
         } else {
-            let sea = crate::vessel::IrregularSea::from_config(&next).map_err(|e| Refusal::SeaModel(e.to_string()))?;
+            let sea =
+                crate::plant::vessel::IrregularSea::from_config(&next).map_err(|e| Refusal::SeaModel(e.to_string()))?;
             self.plant.fade_sea(Box::new(sea), ramp_s);
             self.sea = Some(next);
         }
@@ -289,13 +293,13 @@ impl Rig {
         let reading = self.sensors.read(&self.plant, &self.faults, self.safety.params());
         let mut m = reading.measurements;
         // a load cell found implausible is replaced by the bumper's deflection
-        if self.safety.level(crate::safety::Cond::LoadCell).is_some() {
+        if self.safety.level(crate::plant::safety::Cond::LoadCell).is_some() {
             m.contact_force_n = reading.deflection_force_n.unwrap_or(0.0);
         }
         let scene = &self.plant.scene;
         let u = self.controller.update_with_dt(&m, &scene.model, &scene.actuators, dt);
         self.plant.u = u;
-        let acc_pa = self.plant.net.x[crate::hydraulics::ACC];
+        let acc_pa = self.plant.net.x[crate::plant::hydraulics::ACC];
         let hs_m = self.hs_m();
         let (readings, raw) = self.monitor.assess(
             &self.plant,
@@ -319,7 +323,7 @@ impl Rig {
         // the accumulator's isolating valve: open when the pump stops, closed
         // again once the pump has recharged it
         let net = &mut self.plant.net;
-        let line_pa = net.x[crate::hydraulics::P2];
+        let line_pa = net.x[crate::plant::hydraulics::P2];
         if readings.pump_running {
             if net.accumulator_valve_open && acc_pa >= line_pa - RECHARGED_PA {
                 net.accumulator_valve_open = false;

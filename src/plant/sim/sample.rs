@@ -1,8 +1,8 @@
 //! [`Sample`]: everything the trace, the summary, the plots, the renderer and
 //! the panels read about one instant, typed and grouped (SI units).
 
-use crate::control::{Alarms, Mode};
-use crate::kinematics::JointVector;
+use crate::model::kinematics::JointVector;
+use crate::plant::control::{Alarms, Mode};
 use nalgebra::Point3;
 
 /// The joints: slew (rad), luff (rad), telescope (m), in URDF coordinates.
@@ -109,20 +109,20 @@ pub struct ControlState {
 /// The safety system's state in a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SafetySample {
-    pub state: crate::safety::SafetyState,
+    pub state: crate::plant::safety::SafetyState,
     /// Time left to the automatic lift-off while `alarm` counts down, s.
     pub warning_remaining_s: Option<f64>,
     /// Faults in effect (the instructor's, not what the system has found).
-    pub faults: crate::safety::FaultSet,
+    pub faults: crate::plant::safety::FaultSet,
     /// The alarm horn sounds.
     pub horn: bool,
     /// Every safety condition's confirmed level (the envelope's and the
     /// fault detectors'; the machine's own alarms are `ControlState::alarms`).
     #[serde(default)]
-    pub conditions: crate::safety::CondLevels,
+    pub conditions: crate::plant::safety::CondLevels,
     /// A lift-off was due, for this cause, and the scenario's bypass held it back.
     #[serde(default)]
-    pub lift_off_held_back: Option<crate::safety::LiftOffCause>,
+    pub lift_off_held_back: Option<crate::plant::safety::LiftOffCause>,
 }
 
 /// One instant of the simulation.

@@ -2,7 +2,7 @@
 //! into another sea (a new Tp or heading), each smooth in the motion's rate.
 
 use super::Simulation;
-use crate::vessel::VesselState;
+use crate::plant::vessel::VesselState;
 
 /// A smooth ramp (smoothstep: no jump in the motion's rate) of the sea's
 /// scale from `from` at `t0_s` to `to` at `t1_s` (a linear sea: motions scale
@@ -47,7 +47,7 @@ impl SeaScale {
 /// √((1 − w)² + w²) of the two (0.71 at the middle), which a 1-minute fade hides.
 #[derive(Clone)]
 pub struct SeaFade {
-    pub next: std::sync::Arc<dyn crate::vessel::VesselMotion>,
+    pub next: std::sync::Arc<dyn crate::plant::vessel::VesselMotion>,
     pub t0_s: f64,
     pub t1_s: f64,
 }
@@ -85,7 +85,7 @@ impl Simulation {
 
     /// Fades the sea into `next` over `ramp_s` from now; the current scale
     /// holds for the old sea meanwhile, and `next` is taken at scale 1.
-    pub fn fade_sea(&mut self, next: Box<dyn crate::vessel::VesselMotion>, ramp_s: f64) {
+    pub fn fade_sea(&mut self, next: Box<dyn crate::plant::vessel::VesselMotion>, ramp_s: f64) {
         self.finish_fade();
         let k = self.sea_scale();
         self.sea = SeaScale {
@@ -115,7 +115,7 @@ impl Simulation {
     /// From now on the vessel moves as another model says (a co-simulation
     /// master's inputs, held over its communication step): any ramp or fade
     /// of the sea ends.
-    pub fn drive_vessel(&mut self, motion: crate::vessel::HeldMotion) {
+    pub fn drive_vessel(&mut self, motion: crate::plant::vessel::HeldMotion) {
         self.scene.vessel = std::sync::Arc::new(motion);
         self.fade = None;
         self.sea = SeaScale::ONE;

@@ -5,9 +5,9 @@
 
 use super::mechanics::same_bits;
 use super::Simulation;
-use crate::control::{Measurements, Mru, MruConfig};
-use crate::safety::{FaultKind, Faults, SafetyParams};
-use crate::vessel::{Dof6, VesselState};
+use crate::plant::control::{Measurements, Mru, MruConfig};
+use crate::plant::safety::{FaultKind, Faults, SafetyParams};
+use crate::plant::vessel::{Dof6, VesselState};
 use std::borrow::Cow;
 
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]

@@ -7,7 +7,7 @@
 //! are scaled so that 4 √m0 of the discrete spectrum equals Hs exactly.
 
 use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState, SEA_LIMITS};
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -73,7 +73,7 @@ impl IrregularConfig {
         SEA_LIMITS.check_hs(&mut c, "hs_m", self.hs_m);
         SEA_LIMITS.check_tp(&mut c, "tp_s", self.tp_s);
         SEA_LIMITS.check_gamma(&mut c, "gamma", self.gamma);
-        crate::plant::limits::HEADING_DEG.check(&mut c, "heading_deg", self.heading_deg);
+        crate::config::limits::HEADING_DEG.check(&mut c, "heading_deg", self.heading_deg);
         c.check_shown(
             "components",
             self.components,
@@ -207,7 +207,7 @@ fn sum_components_lanes(lanes: &[Lanes], t_s: f64) -> (Dof6, Dof6, Dof6) {
         let mut s = [0.0; LANES];
         let mut co = [0.0; LANES];
         for l in 0..LANES {
-            (s[l], co[l]) = crate::trig::sin_cos(c.omega[l] * t_s + c.phase_rad[l]);
+            (s[l], co[l]) = crate::math::trig::sin_cos(c.omega[l] * t_s + c.phase_rad[l]);
         }
         for j in 0..6 {
             for l in 0..LANES {

@@ -8,20 +8,19 @@ mod held;
 pub mod hull;
 mod irregular;
 mod knots;
-mod limits;
 mod rao;
 mod rao_files;
 mod regular;
 pub mod ship;
 
+pub use crate::config::sea_limits::{SeaLimits, SEA_LIMITS};
 pub use held::HeldMotion;
 pub use irregular::{IrregularConfig, IrregularSea, Jonswap};
-pub use limits::{SeaLimits, SEA_LIMITS};
 pub use rao::{RaoError, RaoFrame, RaoTable, DEFAULT_RAO_TOML, DOF_NAMES, SOV_RAO_TOML};
 pub use rao_files::{RaoFileConfig, RaoFormat};
 pub use regular::{Harmonic, RegularConfig, RegularMotion};
 
-use crate::dynamics::BaseMotion;
+use crate::physics::dynamics::BaseMotion;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Six DOF values (or rates, or accelerations): surge, sway, heave (m), roll,
@@ -139,7 +138,7 @@ pub enum VesselConfig {
 
 impl VesselConfig {
     /// Checks the motion's settings; keys are written `vessel.…`.
-    pub fn validate(&self) -> Result<(), crate::validate::Invalid> {
+    pub fn validate(&self) -> Result<(), crate::config::validate::Invalid> {
         match self {
             VesselConfig::Still => Ok(()),
             VesselConfig::Regular(c) => c.validate(),

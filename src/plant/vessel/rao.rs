@@ -21,7 +21,7 @@ pub const SOV_RAO_TOML: &str = include_str!("../../../assets/vessel/rao.toml");
 #[derive(Debug, Error)]
 pub enum RaoError {
     #[error(transparent)]
-    File(#[from] crate::validate::FileError),
+    File(#[from] crate::config::validate::FileError),
     #[error("{file}: {key}: {reason}")]
     Shape { file: String, key: String, reason: String },
     #[error("{file}: line {line}: {reason}")]
@@ -118,7 +118,7 @@ impl RaoTable {
 
     /// Parses and checks a table; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, RaoError> {
-        let raw: RaoFile = crate::validate::parse_toml(text, file)?;
+        let raw: RaoFile = crate::config::validate::parse_toml(text, file)?;
         let shape = |key: &str, reason: String| RaoError::Shape {
             file: file.into(),
             key: key.into(),

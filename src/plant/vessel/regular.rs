@@ -1,7 +1,7 @@
 //! Regular (harmonic) vessel motion: each DOF = A sin(2π t / T + φ).
 
 use super::{Dof6, VesselMotion, VesselState};
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 
@@ -29,7 +29,7 @@ impl Harmonic {
             return (0.0, 0.0, 0.0);
         }
         let w = TAU / self.period_s;
-        let (s, c) = crate::trig::sin_cos(w * t_s + self.phase_rad);
+        let (s, c) = crate::math::trig::sin_cos(w * t_s + self.phase_rad);
         (self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s)
     }
 }
@@ -107,9 +107,9 @@ impl RegularConfig {
         let mut c = Checker::new("vessel");
         for (k, (name, h)) in self.named().into_iter().enumerate() {
             let amplitude = if k < 3 {
-                crate::plant::limits::REGULAR_TRANSLATION_M
+                crate::config::limits::REGULAR_TRANSLATION_M
             } else {
-                crate::plant::limits::REGULAR_ROTATION_RAD
+                crate::config::limits::REGULAR_ROTATION_RAD
             };
             amplitude.check(&mut c, &format!("{name}.amplitude"), h.amplitude);
             c.finite(&format!("{name}.phase_rad"), h.phase_rad);
@@ -167,7 +167,7 @@ impl VesselMotion for RegularMotion {
     fn wave_elevation_m(&self, t_s: f64, x_m: f64, _y_m: f64) -> f64 {
         let h = &self.config.heave;
         let w = TAU / h.period_s;
-        let k = w * w / crate::vessel::irregular::STANDARD_GRAVITY_M_S2;
+        let k = w * w / crate::plant::vessel::irregular::STANDARD_GRAVITY_M_S2;
         h.amplitude * (w * t_s + h.phase_rad - k * x_m).sin()
     }
 }

@@ -62,7 +62,7 @@ impl Ship {
 
     /// Reads a mass file and its hull and checks the one against the other.
     pub fn from_texts(vessel_toml: &str, hull_gdf: &str, vessel_file: &str, hull_file: &str) -> Result<Self, RaoError> {
-        let spec: VesselSpec = crate::validate::parse_toml(vessel_toml, vessel_file)?;
+        let spec: VesselSpec = crate::config::validate::parse_toml(vessel_toml, vessel_file)?;
         let hull = Hull::from_gdf(hull_gdf, hull_file).map_err(|e| RaoError::Vessel(e.to_string()))?;
         let hydrostatics = hull.hydrostatics();
         let wrong = |key: &str, reason: String| RaoError::Shape {

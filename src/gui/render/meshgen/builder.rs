@@ -2,7 +2,7 @@
 //! tubes between two points, lofts through cross-sections and convex fills, and
 //! the OBJ text the URDF's visuals reference. Positions in m, in the link frame.
 
-use crate::render::mesh::Mesh;
+use crate::gui::render::mesh::Mesh;
 use glam::Vec3;
 use std::fmt::Write as _;
 

@@ -12,8 +12,8 @@ mod vessel;
 
 pub use builder::{to_obj, MeshBuilder};
 
+use crate::gui::render::mesh::Mesh;
 use crate::model::{Geometry, Model};
-use crate::render::mesh::Mesh;
 use glam::Vec3;
 use thiserror::Error;
 

@@ -7,7 +7,7 @@
 //! (box) and the joint `platform_face` (where the bumper pushes).
 
 use super::{push, Dims, GeneratedMesh, MeshBuilder, MeshGenError};
-use crate::render::frame::STILL_WATER_Z_M;
+use crate::gui::render::frame::STILL_WATER_Z_M;
 use glam::Vec3;
 
 /// Half-width of the gate in the railing, and of the marked landing zone, m.

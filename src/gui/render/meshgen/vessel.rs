@@ -24,7 +24,7 @@ fn hull_and_deck(h: &BoxEnv, out: &mut Vec<GeneratedMesh>) -> Result<(), MeshGen
     // `assets/vessel/hull.gdf` below the waterline and, above it, the
     // waterline carried straight up to the deck (the topsides of a wall-sided
     // hull, as the linear hydrostatics takes them), in the base frame {0}.
-    let ship = crate::vessel::ship::Ship::builtin();
+    let ship = crate::plant::vessel::ship::Ship::builtin();
     let p = ship.spec.pedestal_m;
     let to_base = |v: &[f64; 3]| Vec3::new((v[0] - p[0]) as f32, (v[1] - p[1]) as f32, (v[2] - p[2]) as f32);
     let deck = h.hi.z;

@@ -3,9 +3,9 @@
 //! central differences of its own update.
 
 use super::super::{Rig, SimError, Simulation};
-use crate::control::Measurements;
-use crate::hydraulics::{node_circuit, Network, N, QP, QR};
 use crate::model::DOF_NAMES;
+use crate::plant::control::Measurements;
+use crate::plant::hydraulics::{node_circuit, Network, N, QP, QR};
 use nalgebra::{DMatrix, DVector};
 
 /// Plant states: q (3), q̇ (3), the network's states, the 3 pilot lines.
@@ -234,6 +234,6 @@ pub fn plant_state_name(i: usize) -> String {
         0..=2 => format!("{} position", DOF_NAMES[i]),
         3..=5 => format!("{} rate", DOF_NAMES[i - 3]),
         _ if i >= PILOTS => ["luff CBV A pilot", "telescope CBV A pilot", "telescope CBV B pilot"][i - PILOTS].into(),
-        _ => crate::hydraulics::node_name(i - 6).into(),
+        _ => crate::plant::hydraulics::node_name(i - 6).into(),
     }
 }

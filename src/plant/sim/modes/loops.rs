@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 /// analysis of a valve-controlled actuator), or the whole machine.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Part {
-    Axis(crate::control::Axis),
+    Axis(crate::plant::control::Axis),
     Whole,
 }
 

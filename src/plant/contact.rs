@@ -6,8 +6,8 @@
 //! while δ > 0 the force on the tip is F·n with F = K_b δ + c δ̇, never pulling
 //! (F ≥ 0). With the reference scene n = −x_world, so F = K_b (x_tip − 9.29 m).
 
-use crate::params::ContactParams;
-use crate::vessel::VesselState;
+use crate::config::params::ContactParams;
+use crate::plant::vessel::VesselState;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// Bumper spring and damper.

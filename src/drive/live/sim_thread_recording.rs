@@ -3,16 +3,16 @@
 //! is.
 
 use super::{SimThread, SimThreadError};
-use crate::scenario::Scenario;
-use crate::session::Session;
-use crate::ui::{Command, VesselChoice};
+use crate::drive::live::{Command, VesselChoice};
+use crate::drive::scenario::Scenario;
+use crate::drive::session::Session;
 use std::sync::Arc;
 
 impl SimThread {
     /// Makes the session an exercise (call it before recording starts: the
     /// recording names the exercise). The session pauses when its time is up.
-    pub fn set_exercise(&mut self, exercise: Option<crate::exercise::Exercise>) {
-        self.exercise = exercise.map(|e| crate::exercise::live::LiveExercise::attach(e, &mut self.session));
+    pub fn set_exercise(&mut self, exercise: Option<crate::drive::exercise::Exercise>) {
+        self.exercise = exercise.map(|e| crate::drive::exercise::live::LiveExercise::attach(e, &mut self.session));
     }
 
     /// Records where recordings go (`None`: the window does not record).
@@ -33,20 +33,22 @@ impl SimThread {
             self.recording_note = Some("not recorded: the scenario has no text to embed".into());
             return;
         }
-        let path = crate::record::default_path(&dir, &self.session.scenario().name, std::time::SystemTime::now());
+        let path =
+            crate::drive::record::default_path(&dir, &self.session.scenario().name, std::time::SystemTime::now());
         let preset = Some(self.session.rig().controller.preset_name().to_string());
-        let header = crate::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
-            h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
-            h.references = self.references.clone();
-            h.follows = self.follows.clone();
-            h
-        });
+        let header =
+            crate::drive::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
+                h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
+                h.references = self.references.clone();
+                h.follows = self.follows.clone();
+                h
+            });
         match header
-            .map_err(|e| crate::record::RecordError::Io {
+            .map_err(|e| crate::drive::record::RecordError::Io {
                 path: path.display().to_string(),
                 source: e,
             })
-            .and_then(|h| crate::record::Recorder::create(&path, &h))
+            .and_then(|h| crate::drive::record::Recorder::create(&path, &h))
         {
             Ok(r) => {
                 self.recording_note = Some(match &self.follows {
@@ -54,7 +56,7 @@ impl SimThread {
                     None => format!("recording into {}", path.display()),
                 });
                 let r = Arc::new(std::sync::Mutex::new(r));
-                crate::record::Recorder::attach(r.clone(), &mut self.session);
+                crate::drive::record::Recorder::attach(r.clone(), &mut self.session);
                 self.recorder = Some(r);
             }
             Err(e) => self.recording_note = Some(format!("not recorded: {e}")),
@@ -70,14 +72,14 @@ impl SimThread {
     /// alone.
     pub fn take_over(
         &mut self,
-        rec: &crate::record::Recording,
+        rec: &crate::drive::record::Recording,
         rec_path: &str,
         step: u64,
     ) -> Result<(), SimThreadError> {
         let (scenario, start) = self.session_of(rec, rec_path)?;
         let exercise = match &rec.header.exercise {
             Some(name) => Some(
-                crate::exercise::Exercise::load(name)
+                crate::drive::exercise::Exercise::load(name)
                     .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the exercise it records: {e}")))?,
             ),
             None => None,
@@ -88,7 +90,7 @@ impl SimThread {
         let (mut session, next, mut live) = match exercise {
             Some(ex) => {
                 let mut session = start;
-                let live = crate::exercise::live::LiveExercise::attach(ex, &mut session);
+                let live = crate::drive::exercise::live::LiveExercise::attach(ex, &mut session);
                 (session, 0, Some(live))
             }
             None => {
@@ -98,7 +100,7 @@ impl SimThread {
                 (session, next, None)
             }
         };
-        let mut due = crate::record::RecordsDue::from(&rec.records, next);
+        let mut due = crate::drive::record::RecordsDue::from(&rec.records, next);
         let ran = match live.as_mut() {
             Some(e) => session.run(step, &mut [&mut due, e]),
             None => session.run(step, &mut [&mut due]),
@@ -136,7 +138,7 @@ impl SimThread {
 
     /// Goes on live from the session as it is, recording (if recording) into
     /// a new file that carries `carried` and names `original`.
-    pub(super) fn go_live(&mut self, original: &str, carried: &[crate::record::Record]) {
+    pub(super) fn go_live(&mut self, original: &str, carried: &[crate::drive::record::Record]) {
         self.references = Some(original.to_string());
         self.start_recording();
         if let Some(r) = &self.recorder {
@@ -153,7 +155,7 @@ impl SimThread {
     /// A recording's session at t = 0, with its scenario.
     pub(super) fn session_of(
         &self,
-        rec: &crate::record::Recording,
+        rec: &crate::drive::record::Recording,
         rec_path: &str,
     ) -> Result<(Scenario, Session), SimThreadError> {
         let session = rec
@@ -166,9 +168,9 @@ impl SimThread {
     /// t = 0, paused, with its checkpoints (the recording's own, or a first
     /// pass's) and alarm marks.
     /// Nothing is recorded while it plays; a take-over goes on live.
-    pub fn open_replay(&mut self, rec: crate::record::Recording, rec_path: &str) -> Result<(), SimThreadError> {
+    pub fn open_replay(&mut self, rec: crate::drive::record::Recording, rec_path: &str) -> Result<(), SimThreadError> {
         let (scenario, session) = self.session_of(&rec, rec_path)?;
-        let playback = crate::playback::Playback::prepare(rec, rec_path, &session)
+        let playback = crate::drive::playback::Playback::prepare(rec, rec_path, &session)
             .map_err(|e| SimThreadError::TakeOver(format!("{rec_path}: the replay stopped: {e}")))?;
         self.exercise = None;
         self.replace_session(session, VesselChoice::Scenario, Some(scenario));

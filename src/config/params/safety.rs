@@ -1,7 +1,7 @@
 //! `[safety]` in the parameter file: the countdown, the detectors' thresholds,
 //! the lift-off sequence and the operating envelope's limits.
 
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 use serde::Deserialize;
 
 /// Pre-alarm, alarm and action limits of one watched quantity, in its unit.
@@ -76,7 +76,7 @@ pub struct SafetyParams {
 
 impl SafetyParams {
     /// The rules across keys: each key's own range is in
-    /// [`crate::param_ranges`], checked before this.
+    /// [`crate::config::param_ranges`], checked before this.
     pub fn validate(&self) -> Result<(), Invalid> {
         let mut c = Checker::new("safety");
         let e = &self.envelope;

@@ -1,7 +1,11 @@
 //! The parameter file (`assets/params.toml`): every number of the model that the
 //! URDF does not carry, loaded and validated at start-up. Errors name the key.
 
-use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
+pub mod control;
+pub mod hydraulics;
+pub mod safety;
+
+use crate::config::validate::{parse_toml, read_text, Checker, FileError, Invalid};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -27,9 +31,9 @@ pub struct Params {
     pub environment: EnvironmentParams,
     pub actuators: ActuatorParams,
     pub contact: ContactParams,
-    pub hydraulics: crate::hydraulics::HydraulicParams,
-    pub control: crate::control::ControlParams,
-    pub safety: crate::safety::SafetyParams,
+    pub hydraulics: hydraulics::HydraulicParams,
+    pub control: control::ControlParams,
+    pub safety: safety::SafetyParams,
     pub joystick: super::joystick::JoystickParams,
 }
 
@@ -71,7 +75,7 @@ pub struct ContactParams {
 pub const DT_MAX_S: f64 = 0.01;
 
 /// The built-in parameter file, compiled in so the binary runs anywhere.
-pub const DEFAULT_PARAMS_TOML: &str = include_str!("../../assets/params.toml");
+pub const DEFAULT_PARAMS_TOML: &str = include_str!("../../../assets/params.toml");
 
 impl Params {
     /// The built-in parameters (`assets/params.toml`).
@@ -92,7 +96,7 @@ impl Params {
         let params: Params = parse_toml(text, file)?;
         // every number against its physical range, then the tables' own rules
         let doc: toml::Table = parse_toml(text, file)?;
-        crate::param_ranges::check(&doc).map_err(|source| ParamsError::Invalid {
+        crate::config::param_ranges::check(&doc).map_err(|source| ParamsError::Invalid {
             file: file.to_string(),
             source,
         })?;

@@ -2,9 +2,9 @@
 //! instructor or a scenario's timeline. A session is its scenario plus the
 //! actions it received, each at its step.
 
-pub use crate::control::Axis;
-use crate::control::{ControlError, Mode, ModeRefusal, PresetParams};
-use crate::safety::{Fault, FaultKind, SafetyRefusal};
+pub use crate::plant::control::Axis;
+use crate::plant::control::{ControlError, Mode, ModeRefusal, PresetParams};
+use crate::plant::safety::{Fault, FaultKind, SafetyRefusal};
 use thiserror::Error;
 
 /// An input to a [`super::Session`]. Its serde form is a recording's
@@ -80,8 +80,8 @@ pub enum Action {
 /// The force targets an operator can set, N: from a light touch to twice the
 /// contact parameters' rated force.
 pub const FORCE_TARGET_RANGE_N: (f64, f64) = (
-    crate::plant::limits::FORCE_TARGET_N.lo,
-    crate::plant::limits::FORCE_TARGET_N.hi,
+    crate::config::limits::FORCE_TARGET_N.lo,
+    crate::config::limits::FORCE_TARGET_N.hi,
 );
 
 /// Why an action was refused (nothing changed).
@@ -96,11 +96,11 @@ pub enum Refusal {
     #[error("no fault {0} is active to clear")]
     NoSuchFault(String),
     #[error("sea state refused: {0}")]
-    Sea(#[source] crate::validate::Invalid),
+    Sea(#[source] crate::config::validate::Invalid),
     #[error("sea state refused: {0}")]
     SeaModel(String),
     #[error("gains refused: {0}")]
-    Gains(#[source] crate::validate::Invalid),
+    Gains(#[source] crate::config::validate::Invalid),
 }
 
 /// A refusal and when it happened.

@@ -4,7 +4,7 @@
 //! these). The book's scenario reference quotes them, and a test holds every
 //! door to them.
 
-use crate::validate::Checker;
+use crate::config::validate::Checker;
 
 /// The closed range `[lo, hi]` of one input, in `unit`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,7 @@
 //! Control parameters (`[control]` in `assets/params.toml`): the controller's
 //! rates and smoothing, the alarm thresholds and the gain presets.
 
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

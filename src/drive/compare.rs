@@ -3,12 +3,12 @@
 //! motion and the contact force of every preset on the same axes (from the
 //! samples in memory, not re-read from the CSV).
 
-use crate::plot::{plot_panels, Panel};
-use crate::runner::{run_with, RunError, RunOptions, Summary};
-use crate::scenario::Scenario;
-use crate::sim::Sample;
-use crate::trace::plots::COMPARE_PLOTS;
-use crate::trace::{Series, Thinned, PLOT_POINTS};
+use crate::drive::runner::{run_with, RunError, RunOptions, Summary};
+use crate::drive::scenario::Scenario;
+use crate::output::plot::{plot_panels, Panel};
+use crate::output::trace::plots::COMPARE_PLOTS;
+use crate::output::trace::{Series, Thinned, PLOT_POINTS};
+use crate::plant::sim::Sample;
 use std::sync::atomic::AtomicBool;
 
 /// Runs `scenario` once per preset into `opts.out_dir/PRESET` and plots them together.

@@ -3,8 +3,8 @@
 //! envelope's Hs thresholds and the instructor's sea changes are checked
 //! against.
 
-use crate::plant::limits;
-use crate::validate::Checker;
+use crate::config::limits;
+use crate::config::validate::Checker;
 
 /// Closed ranges `[min, max]` of the sea-state parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

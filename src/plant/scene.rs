@@ -1,12 +1,12 @@
 //! A loaded scene: model, parameters and the derived physics objects, plus the
 //! passive (braked) evaluation the binary runs until the hydraulics exist.
 
-use crate::contact::{BumperContact, ContactFace, ContactForce};
-use crate::dynamics::Dynamics;
-use crate::kinematics::{link_poses_in_world, tip_jacobian_in_base, ActuatorMap, JointVector};
+use crate::config::params::{Params, ParamsError};
+use crate::model::kinematics::{link_poses_in_world, tip_jacobian_in_base, ActuatorMap, JointVector};
 use crate::model::{load_urdf_file, load_urdf_str, Model, ModelError};
-use crate::params::{Params, ParamsError};
-use crate::vessel::{RaoError, VesselConfig, VesselMotion, VesselState};
+use crate::physics::dynamics::Dynamics;
+use crate::plant::contact::{BumperContact, ContactFace, ContactForce};
+use crate::plant::vessel::{RaoError, VesselConfig, VesselMotion, VesselState};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::path::Path;
 use thiserror::Error;
@@ -20,13 +20,13 @@ pub enum SceneError {
     #[error(transparent)]
     Rao(#[from] RaoError),
     #[error("vessel motion: {0}")]
-    Vessel(#[from] crate::validate::Invalid),
+    Vessel(#[from] crate::config::validate::Invalid),
     /// A parameter that contradicts the model (URDF) it is used with.
     #[error("{file}: key {source}")]
     Mismatch {
         file: String,
         #[source]
-        source: crate::validate::Invalid,
+        source: crate::config::validate::Invalid,
     },
 }
 
@@ -98,7 +98,7 @@ impl Scene {
     pub fn load(urdf: Option<&Path>, params: Option<&Path>, vessel: &VesselConfig) -> Result<Self, SceneError> {
         let model = match urdf {
             Some(p) => load_urdf_file(p)?,
-            None => load_urdf_str(crate::DEFAULT_URDF, "assets/gangway.urdf")?,
+            None => load_urdf_str(crate::model::DEFAULT_URDF, "assets/gangway.urdf")?,
         };
         let params_file = params.map(|p| p.display().to_string());
         let params = match params {
@@ -127,9 +127,9 @@ impl Scene {
 
     /// The parameters that only make sense with the model: the end-stop
     /// margin against the strokes, and the step against the stiffest mode.
-    fn check_against_model(&self) -> Result<(), crate::validate::Invalid> {
+    fn check_against_model(&self) -> Result<(), crate::config::validate::Invalid> {
         use crate::model::{LUFF, TELESCOPE};
-        let mut c = crate::validate::Checker::new("");
+        let mut c = crate::config::validate::Checker::new("");
         let lim = &self.model.limits;
         let stroke = (lim.upper[LUFF] - lim.lower[LUFF]).min(lim.upper[TELESCOPE] - lim.lower[TELESCOPE]);
         let margin = self.params.control.alarms.end_stop_margin;
@@ -152,9 +152,9 @@ impl Scene {
         );
         // the cylinders' friction bands at a stop under the pump's full
         // pressure: the mechanics substeps for them, within its cap
-        let sub_max = crate::sim::MECH_SUBSTEPS_MAX as f64;
+        let sub_max = crate::plant::sim::MECH_SUBSTEPS_MAX as f64;
         for (name, rate) in self.friction_rates_per_s() {
-            let dt_max = sub_max * crate::sim::MECH_RATE_STEP_MAX / rate;
+            let dt_max = sub_max * crate::plant::sim::MECH_RATE_STEP_MAX / rate;
             c.check(
                 "simulation.dt_s",
                 dt,
@@ -171,11 +171,11 @@ impl Scene {
     /// The damping rate, 1/s, of each cylinder's friction band (and its end
     /// stop's damper) pressed into a stop under the pump's full pressure on
     /// the piston side, on the smallest mass it drives: the stiffest real
-    /// mode of the mechanics ([`crate::hydraulics::Cylinder::damping_n_s_m`]).
+    /// mode of the mechanics ([`crate::plant::hydraulics::Cylinder::damping_n_s_m`]).
     pub fn friction_rates_per_s(&self) -> [(&'static str, f64); 2] {
         let h = &self.params.hydraulics;
-        let net = crate::hydraulics::Network::new(h, 1.0, 1.0);
-        let bar = crate::units::BAR;
+        let net = crate::plant::hydraulics::Network::new(h, 1.0, 1.0);
+        let bar = crate::math::units::BAR;
         let p_full = (h.pump.p_set_bar + h.fluid.tank_pressure_bar) * bar;
         let tank = h.fluid.tank_pressure_bar * bar;
         let m = self.cylinder_masses_min_kg();
@@ -230,8 +230,9 @@ impl Scene {
                 "hydraulics.telescope.end_stop_stiffness_n_m",
             ),
         ] {
-            let (ap, ar) = crate::hydraulics::Cylinder::areas_from_diameters(c.piston_diameter_m, c.rod_diameter_m);
-            let v = (c.dead_volume_l + c.hose_volume_l) * crate::units::LITRE;
+            let (ap, ar) =
+                crate::plant::hydraulics::Cylinder::areas_from_diameters(c.piston_diameter_m, c.rod_diameter_m);
+            let v = (c.dead_volume_l + c.hose_volume_l) * crate::math::units::LITRE;
             modes.push((column, column_key, beta * (ap * ap + ar * ar) / v, mass(k)));
             modes.push((stop, stop_key, c.end_stop_stiffness_n_m, mass(k)));
         }

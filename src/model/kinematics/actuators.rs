@@ -6,8 +6,8 @@
 //! source; the spec's a1, b1, a2, b2 closed form is the test oracle.
 
 use super::{Frames, JointVector};
+use crate::config::params::ActuatorParams;
 use crate::model::{joint_from_child, Model, ModelError, LUFF, SLEW, TELESCOPE};
-use crate::params::ActuatorParams;
 use nalgebra::{Matrix3, Point3, Vector3};
 
 /// Actuator positions: motor angle (rad), luffing cylinder length (m), telescopic

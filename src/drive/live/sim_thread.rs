@@ -4,13 +4,13 @@
 //! simulation). [`SimThread`] is the thread's state: `handle(command)`,
 //! `advance()` and `publish()`; [`spawn`] runs it.
 
-use crate::scenario::{Scenario, ScenarioError};
-use crate::scene::SceneSource;
-use crate::session::{Action, Flow, Session, SessionError, SessionOptions, Sink};
-use crate::sim::Sample;
-use crate::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
-use crate::ui::{Command, Status, VesselChoice, SPEED_RANGE};
-use crate::vessel::{IrregularConfig, RegularConfig, VesselConfig};
+use crate::drive::live::{Command, Status, VesselChoice, SPEED_RANGE};
+use crate::drive::scenario::{Scenario, ScenarioError};
+use crate::drive::session::{Action, Flow, Session, SessionError, SessionOptions, Sink};
+use crate::output::trace::{decimation, PLOT_SAMPLE_PERIOD_S};
+use crate::plant::scene::SceneSource;
+use crate::plant::sim::Sample;
+use crate::plant::vessel::{IrregularConfig, RegularConfig, VesselConfig};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
@@ -67,8 +67,7 @@ impl SimHandle {
     /// A handle on a thread that is not a simulation of ours (a remote
     /// view's client): it publishes into `latest`, sends `samples`, takes
     /// `commands`, and ends when `stop` is set.
-    #[cfg(feature = "server")]
-    pub(crate) fn of_thread(
+    pub fn of_thread(
         commands: Sender<Command>,
         latest: Latest,
         samples: Receiver<Sample>,
@@ -143,7 +142,7 @@ pub struct SimThread {
     sample_every: u64,
     samples: Sender<Sample>,
     /// The session's recording (`recordings/DATE-SCENARIO.jsonl`), while one runs.
-    recorder: Option<Arc<std::sync::Mutex<crate::record::Recorder>>>,
+    recorder: Option<Arc<std::sync::Mutex<crate::drive::record::Recorder>>>,
     /// What the panel says of the recording: the file it goes into, or why
     /// there is none.
     recording_note: Option<String>,
@@ -152,11 +151,11 @@ pub struct SimThread {
     /// Where recordings go (`None`: not recorded).
     record_dir: Option<std::path::PathBuf>,
     /// The exercise the session is, scored as it runs.
-    exercise: Option<crate::exercise::live::LiveExercise>,
+    exercise: Option<crate::drive::exercise::live::LiveExercise>,
     /// The recording this session took over from (its new recording names it).
     references: Option<String>,
     /// A recording being played back (`window --replay`).
-    playback: Option<crate::playback::Playback>,
+    playback: Option<crate::drive::playback::Playback>,
 }
 
 impl SimThread {
@@ -423,14 +422,14 @@ fn start(
 pub enum FromRecording {
     /// Goes on live from the recorded state at `step`.
     TakeOver {
-        recording: crate::record::Recording,
+        recording: crate::drive::record::Recording,
         /// The recording's path (the new recording references it).
         path: String,
         step: u64,
     },
     /// Plays the recording back, with a timeline (a take-over on request).
     Replay {
-        recording: crate::record::Recording,
+        recording: crate::drive::record::Recording,
         path: String,
     },
 }
@@ -443,7 +442,7 @@ pub fn spawn(
     scenario: Scenario,
     controller: Option<String>,
     record_dir: Option<std::path::PathBuf>,
-    exercise: Option<crate::exercise::Exercise>,
+    exercise: Option<crate::drive::exercise::Exercise>,
     from_recording: Option<FromRecording>,
 ) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();

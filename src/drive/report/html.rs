@@ -2,7 +2,7 @@
 //! script and no external resource (it opens from a USB stick or an email).
 
 use super::{ReportData, ReportSample};
-use crate::plot::{svg_panels, Panel, PlotError};
+use crate::output::plot::{svg_panels, Panel, PlotError};
 use std::fmt::Write;
 
 /// Escapes text for HTML.
@@ -154,7 +154,7 @@ pub fn render(d: &ReportData) -> Result<String, PlotError> {
             let _ = writeln!(
                 h,
                 "<tr><td>{}</td><td>{}</td><td>{:.1} / {:.0}{}</td><td>{}</td></tr>",
-                esc(&crate::exercise::score::name(r.metric)),
+                esc(&crate::drive::exercise::score::name(r.metric)),
                 r.value.map_or("—".into(), |v| format!("{v:.2} {}", r.unit)),
                 r.points,
                 r.max_points,

@@ -1,12 +1,12 @@
 //! Scenario files: initial state, vessel motion, tip load, platform and a
 //! timeline of valve commands. Built-ins ship as `assets/scenarios/NAME.toml`.
 
-use crate::control::{Mode, MruConfig};
-use crate::plant::limits;
-use crate::safety::{Fault, FaultKind};
-use crate::session::{Action, Axis};
-use crate::validate::{parse_toml, read_text, Checker, FileError, Invalid};
-use crate::vessel::{IrregularConfig, VesselConfig, SEA_LIMITS};
+use crate::config::limits;
+use crate::config::validate::{parse_toml, read_text, Checker, FileError, Invalid};
+use crate::drive::session::{Action, Axis};
+use crate::plant::control::{Mode, MruConfig};
+use crate::plant::safety::{Fault, FaultKind};
+use crate::plant::vessel::{IrregularConfig, VesselConfig, SEA_LIMITS};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;

@@ -28,7 +28,7 @@ fn a_failed_step_is_shown_and_a_reset_recovers() {
     t.advance();
     assert_eq!(t.session.steps(), steps);
     assert!(t.recording().is_none());
-    let rec = crate::record::Recording::read(&recording).expect("a readable recording");
+    let rec = crate::drive::record::Recording::read(&recording).expect("a readable recording");
     assert_eq!(rec.end_step, Some(steps));
     // the reset from the failure window starts over, stepping again
     t.handle(Command::Reset {
@@ -47,8 +47,8 @@ fn record_demo(
     dir: &std::path::Path,
     steps: u64,
     live: &[(u64, Action)],
-) -> (crate::record::Recording, std::path::PathBuf, Vec<Sample>) {
-    use crate::record::{Header, Recorder, Recording};
+) -> (crate::drive::record::Recording, std::path::PathBuf, Vec<Sample>) {
+    use crate::drive::record::{Header, Recorder, Recording};
     let sc = Scenario::load("demo").unwrap();
     let source = SceneSource::default();
     let mut s = Session::load(sc.clone(), &source, &SessionOptions::default()).unwrap();
@@ -58,15 +58,15 @@ fn record_demo(
     ));
     Recorder::attach(rec.clone(), &mut s);
     let mut samples = vec![s.sample()];
-    let mut operator = crate::session::Before(|s: &mut Session| {
+    let mut operator = crate::drive::session::Before(|s: &mut Session| {
         let now = s.steps();
         for (_, a) in live.iter().filter(|(k, _)| *k == now) {
             s.apply(a.clone()).unwrap();
         }
     });
-    let mut sampled = crate::session::Each(|s: &Session| {
+    let mut sampled = crate::drive::session::Each(|s: &Session| {
         samples.push(s.sample());
-        crate::session::Flow::Continue
+        crate::drive::session::Flow::Continue
     });
     s.run(steps, &mut [&mut operator, &mut sampled]).unwrap();
     rec.lock().unwrap().end(s.steps());
@@ -89,7 +89,7 @@ fn scratch(name: &str) -> tempfile::TempDir {
 /// alone to the same end.
 #[test]
 fn a_take_over_goes_on_from_the_exact_recorded_state() {
-    use crate::record::Recording;
+    use crate::drive::record::Recording;
     let scratch = scratch("takeover");
     let dir = scratch.path().to_path_buf();
     // the original: demo (AMC, regular swell) with live joystick input
@@ -125,7 +125,7 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
     // the new recording replays alone to the same end
     let mut last = None;
     new.replay_observed("new", &SceneSource::default(), |r| {
-        if let crate::record::Replayed::Step(s) = r {
+        if let crate::drive::record::Replayed::Step(s) = r {
             last = Some(s.sample());
         }
     })
@@ -139,7 +139,7 @@ fn a_take_over_goes_on_from_the_exact_recorded_state() {
 /// into a new recording that carries the records before it.
 #[test]
 fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
-    use crate::record::Recording;
+    use crate::drive::record::Recording;
     let scratch = scratch("playback");
     let dir = scratch.path().to_path_buf();
     let live = [
@@ -204,7 +204,7 @@ fn a_replay_seeks_to_the_recorded_state_and_takes_over() {
 /// and live: the playback is over, and the new recording references nothing.
 #[test]
 fn a_reset_ends_a_playback_and_forgets_the_original() {
-    use crate::record::Recording;
+    use crate::drive::record::Recording;
     let scratch = scratch("reset-playback");
     let dir = scratch.path().to_path_buf();
     let (recording, path, _) = record_demo(&dir, 3000, &[(500, Action::Joystick([0.2, 0.0, 0.0]))]);
@@ -237,7 +237,7 @@ fn a_reset_ends_a_playback_and_forgets_the_original() {
 /// names the first), says where in the panel, and replays the new sea.
 #[test]
 fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
-    use crate::record::Recording;
+    use crate::drive::record::Recording;
     let scratch = scratch("reset-record");
     let dir = scratch.path().to_path_buf();
     let (tx, _rx) = channel();
@@ -282,11 +282,11 @@ fn a_reset_onto_another_sea_goes_on_recording_into_a_linked_file() {
 /// under the exercise's name, so that `score` takes the new file.
 #[test]
 fn a_take_over_from_an_exercise_recording_keeps_the_exercise() {
-    use crate::record::Recording;
+    use crate::drive::record::Recording;
     let scratch = scratch("takeover-exercise");
     let dir = scratch.path().to_path_buf();
     let (tx, _rx) = channel();
-    let ex = crate::exercise::Exercise::load("emergency").expect("built-in");
+    let ex = crate::drive::exercise::Exercise::load("emergency").expect("built-in");
     let mut t = SimThread::new(SceneSource::default(), ex.scenario.clone(), None, tx).expect("starts");
     t.set_exercise(Some(ex.clone()));
     t.set_record_dir(Some(dir.join("original")));

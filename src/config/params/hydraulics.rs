@@ -2,7 +2,7 @@
 //! tables (bar, l/min, cm³/rev, litres, as the key names say), converted to SI
 //! when the network is built.
 
-use crate::validate::{Checker, Invalid};
+use crate::config::validate::{Checker, Invalid};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]

@@ -8,11 +8,11 @@
 
 pub(crate) mod html;
 
-use crate::exercise::{score::ScoreReport, Exercise, Scorer};
-use crate::record::{Recording, ReplayError, Replayed};
-use crate::safety::{LogEvent, SafetyState};
-use crate::scene::SceneSource;
-use crate::session::{Action, Session};
+use crate::drive::exercise::{score::ScoreReport, Exercise, Scorer};
+use crate::drive::record::{Recording, ReplayError, Replayed};
+use crate::drive::session::{Action, Session};
+use crate::plant::safety::{LogEvent, SafetyState};
+use crate::plant::scene::SceneSource;
 
 /// Samples per simulated second kept for the plots (a 1-hour session: 36,000).
 pub const REPORT_SAMPLE_HZ: f64 = 10.0;
@@ -112,17 +112,17 @@ pub fn describe(a: &Action) -> String {
 
 fn sea_of(s: &Session) -> String {
     match &s.scenario().vessel {
-        crate::vessel::VesselConfig::Still => "still water".into(),
-        crate::vessel::VesselConfig::Regular(_) => "regular swell (spec §8's reference motion)".into(),
-        crate::vessel::VesselConfig::Irregular(c) => format!(
+        crate::plant::vessel::VesselConfig::Still => "still water".into(),
+        crate::plant::vessel::VesselConfig::Regular(_) => "regular swell (spec §8's reference motion)".into(),
+        crate::plant::vessel::VesselConfig::Irregular(c) => format!(
             "irregular sea: Hs {:.2} m, Tp {:.1} s, heading {:.0}°, JONSWAP γ {:.1}, seed {}",
             c.hs_m, c.tp_s, c.heading_deg, c.gamma, c.seed
         ),
-        crate::vessel::VesselConfig::Held(_) => "the vessel's motion from another model".into(),
+        crate::plant::vessel::VesselConfig::Held(_) => "the vessel's motion from another model".into(),
     }
 }
 
-fn sample_of(s: &Session, smp: &crate::sim::Sample) -> ReportSample {
+fn sample_of(s: &Session, smp: &crate::plant::sim::Sample) -> ReportSample {
     let lim = &s.scene().model.limits;
     let q = smp.joints.position;
     ReportSample {
@@ -155,7 +155,9 @@ pub fn collect(
         sea: String::new(),
         build: rec.header.build.clone(),
         duration_s: 0.0,
-        force_band_fraction: exercise.map_or(crate::exercise::DEFAULT_FORCE_BAND_FRACTION, |e| e.force_band_fraction),
+        force_band_fraction: exercise.map_or(crate::drive::exercise::DEFAULT_FORCE_BAND_FRACTION, |e| {
+            e.force_band_fraction
+        }),
         samples: Vec::new(),
         timeline: Vec::new(),
         notes: Vec::new(),
@@ -165,7 +167,7 @@ pub fn collect(
         log_dropped: 0,
     };
     if let Some(e) = exercise {
-        crate::exercise::score::check_is_of(rec, path, e)?;
+        crate::drive::exercise::score::check_is_of(rec, path, e)?;
     }
     let mut scorer: Option<Scorer> = None;
     let mut every = 1u64;
@@ -227,6 +229,6 @@ pub fn collect(
 }
 
 /// The report of `data` as one self-contained HTML document.
-pub fn render_html(data: &ReportData) -> Result<String, crate::plot::PlotError> {
+pub fn render_html(data: &ReportData) -> Result<String, crate::output::plot::PlotError> {
     html::render(data)
 }

@@ -73,7 +73,7 @@ impl Chain {
         for k in 0..NDOF {
             let (rot, origin) = match self.joint[k] {
                 JointKind::Revolute { .. } => {
-                    let (s, c) = crate::trig::sin_cos(q[k]);
+                    let (s, c) = crate::math::trig::sin_cos(q[k]);
                     let rot = self.joint_rotation[k]
                         + self.joint_rotation_sin[k] * s
                         + self.joint_rotation_versine[k] * (1.0 - c);
@@ -126,10 +126,10 @@ impl Chain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::body_poses_in_base;
+    use crate::model::kinematics::body_poses_in_base;
 
     fn model() -> Model {
-        crate::model::load_urdf_str(crate::DEFAULT_URDF, "assets/gangway.urdf").expect("the built-in URDF loads")
+        crate::model::load_urdf_str(crate::model::DEFAULT_URDF, "assets/gangway.urdf").expect("the built-in URDF loads")
     }
 
     /// The matrix frames and the quaternion poses are two formulations of the
@@ -165,7 +165,7 @@ mod tests {
     /// The luffing cylinder from the frames is the quaternion path's.
     #[test]
     fn the_luffing_cylinder_from_the_frames_is_the_direct_one() {
-        let scene = crate::scene::Scene::builtin(&crate::vessel::VesselConfig::Still).expect("scene");
+        let scene = crate::plant::scene::Scene::builtin(&crate::plant::vessel::VesselConfig::Still).expect("scene");
         let (m, act) = (&scene.model, &scene.actuators);
         let chain = Chain::new(m);
         for i in 0..40 {
