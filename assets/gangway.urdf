@@ -3,7 +3,7 @@
   gangway-sim scene: a motion-compensated offshore gangway on an ~80 m service
   operation vessel, and the wind-turbine tower with its landing platform.
 
-  Contract (../shared/spec/gangway-model.md section 2):
+  Contract (the book's model chapter, docs/src/model/overview.md):
   * root link `world` is the world frame {w}; with the vessel at rest it coincides
     with the base frame {0}: pedestal bottom centre, z up, boom along +x at slew = 0;
   * `slew` (about +z), `luff` (boom elevation, + raises the tip), `telescope`

@@ -31,7 +31,7 @@ fn moving_gangway() -> Simulation {
     sim
 }
 
-/// The spec §8 AMC / bumper set-up, 5 s into the run (past the start transient).
+/// The model equations §8 AMC / bumper set-up, 5 s into the run (past the start transient).
 fn compensating(preset: &str, mode: Mode) -> Rig {
     let scene = Scene::builtin(&VesselConfig::Regular(RegularConfig::reference())).unwrap();
     let opts = options(&scene, mode == Mode::Bumper);

@@ -170,6 +170,11 @@ fn record(exercise: &str, kind: &str, mut trainee: Trainee) -> Result<(), Box<dy
         session.step()?;
     }
     rec.lock().map_err(|_| "poisoned")?.end(session.steps());
+    // the test data keeps the header and the records alone: a replay makes
+    // its own checkpoints by a first pass, and the files stay small to read
+    let text = std::fs::read_to_string(&path)?;
+    let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("{\"checkpoint\"")).collect();
+    std::fs::write(&path, kept.join("\n") + "\n")?;
     println!("{}", path.display());
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! The bumper contact (spec §7) and the parameter file.
+//! The bumper contact (model equations §7) and the parameter file.
 
 use gangway_sim::config::params::Params;
 use gangway_sim::plant::contact::{BumperContact, ContactFace};

@@ -1,4 +1,4 @@
-//! Control (spec §7, §8): the reference scenarios with both presets, the mode
+//! Control (model equations §7 and §8): the reference scenarios with both presets, the mode
 //! interlocks, saturation at the workspace limits, the MRU, and the pieces of
 //! the enhanced controller against their own definitions.
 
@@ -54,7 +54,7 @@ fn amc_reference_compensates_95_percent_without_alarms() {
         let (cx, cz) = (s.compensation_x.unwrap(), s.compensation_z.unwrap());
         println!("{name} reference: x {:.2} %, z {:.2} %", 100.0 * cx, 100.0 * cz);
         assert!(cx >= 0.95 && cz >= 0.95, "{name}: compensation x {cx:.4}, z {cz:.4}");
-        // the vessel moved as spec §8 says: 1 m p-p surge, 2 m p-p heave
+        // the vessel moved as model equations §8 says: 1 m p-p surge, 2 m p-p heave
         assert!((s.vessel_range_x_m - 1.0).abs() < 0.01 && (s.vessel_range_z_m - 2.0).abs() < 0.01);
         assert!(s.conditions.is_empty(), "{name}: conditions {:?}", alarm_names(&s));
         assert!(s.refusals.is_empty());

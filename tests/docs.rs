@@ -306,3 +306,51 @@ fn the_readmes_headless_tour_runs_as_written() {
     );
     assert!(ran >= 2, "the README's tour has a run and a compare");
 }
+
+/// Every text file of the repository's own folders, relative to the root.
+fn repository_texts() -> Vec<(PathBuf, String)> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    let root = Path::new(ROOT);
+    let mut files = vec![root.join("README.md"), root.join("Cargo.toml")];
+    for dir in [
+        "src", "docs", "assets", "tests", "scripts", "benches", "examples", "fmu", "deploy", ".ci", "shaders",
+    ] {
+        walk(&root.join(dir), &mut files);
+    }
+    files
+        .into_iter()
+        .filter_map(|p| {
+            let text = std::fs::read_to_string(&p).ok()?; // binary files are skipped
+            Some((p.strip_prefix(root).expect("under the root").to_path_buf(), text))
+        })
+        .collect()
+}
+
+#[test]
+fn nothing_names_a_file_outside_the_repository_or_a_specification_section() {
+    // spelt in pieces so that this file does not name them itself
+    let outside = concat!("..", "/shared");
+    let section = concat!("spec ", "§");
+    let mut found = Vec::new();
+    for (path, text) in repository_texts() {
+        for (k, line) in text.lines().enumerate() {
+            if line.contains(outside) || line.contains(section) {
+                found.push(format!("{}:{}: {}", path.display(), k + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "the repository names what it does not hold (the book states the model):\n{}",
+        found.join("\n")
+    );
+}

@@ -1,4 +1,4 @@
-//! Rigid-body dynamics from the URDF against spec §5's closed forms, moving-base
+//! Rigid-body dynamics from the URDF against the closed forms of model equations §5, moving-base
 //! physics, a finite-difference Coriolis check and energy conservation.
 
 mod common;

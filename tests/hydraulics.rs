@@ -1,4 +1,4 @@
-//! Hydraulic components against first principles (spec §6), with every expected
+//! Hydraulic components against first principles (model equations §6), with every expected
 //! number computed from the parameter file.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Forward and inverse kinematics, Jacobian and actuator maps against spec §4.
+//! Forward and inverse kinematics, Jacobian and actuator maps against model equations §4.
 
 mod common;
 use common::*;
@@ -65,7 +65,7 @@ fn jacobian_matches_closed_form_and_finite_differences() {
             let fd = (tip_in_base(&m, &(q + dq)) - tip_in_base(&m, &(q - dq))) / (2.0 * h);
             assert!((fd - jac.column(k)).norm() < 1e-7, "column {k} at {q:?}");
         }
-        // The columns are orthogonal (spec §4), so J⁻¹ = diag(1/(ℓ² s2²), 1/ℓ², 1) Jᵀ.
+        // The columns are orthogonal (model equations §4), so J⁻¹ = diag(1/(ℓ² s2²), 1/ℓ², 1) Jᵀ.
         let jtj = jac.transpose() * jac;
         assert!(jtj[(0, 1)].abs() + jtj[(0, 2)].abs() + jtj[(1, 2)].abs() < 1e-9);
     }

@@ -1,4 +1,4 @@
-//! The open-loop scenarios of spec §8 against what the physics implies, every
+//! The open-loop scenarios of model equations §8 against what the physics implies, every
 //! expectation computed from the parameter file (not typed in).
 
 mod scratch;
@@ -199,7 +199,7 @@ fn slew_test_reaches_about_2_rpm_within_2_s() {
     );
 }
 
-/// The open-loop tests' key results (spec §8): steady speeds each way and the
+/// The open-loop tests' key results (model equations §8): steady speeds each way and the
 /// piston-side pressure held at the stop.
 fn key_results(name: &str, trace: &Trace) -> Vec<(String, f64)> {
     let median_between = |col: &str, t0: f64, t1: f64| {

@@ -62,9 +62,11 @@ fn the_report_holds_score_conditions_timeline_notes_and_plots() {
     assert!(html.contains(&format!("{:.1} of {:.0}", score.total, score.max)));
     // the conditions: sea, preset, the scenario's fault with its time
     assert!(
-        html.contains("regular swell") && html.contains("enhanced"),
+        html.contains("regular swell: surge 0.50 m at 12 s, heave 1.00 m at 12 s") && html.contains("enhanced"),
         "conditions"
     );
+    // the trainee reads of the swell, not of a document
+    assert!(!html.contains("spec"), "the report cites a specification");
     assert_eq!(data.faults.len(), 1);
     assert!((data.faults[0].0 - 30.0).abs() < 1e-6 && data.faults[0].1 == "pump_trip");
     assert!(html.contains("pump_trip at 30.0 s"));

@@ -98,7 +98,7 @@ fn wrong_joint_types() {
 
 #[test]
 fn limits_outside_the_contract() {
-    // written to four decimals: refused (spec §2 pitfall)
+    // written to four decimals: refused (model equations §2)
     let msg = error_of(&edited(r#"lower="-0.2617993877991494""#, r#"lower="-0.2618""#));
     assert_mentions(&msg, &["joint 'luff'", "limits", "full precision"]);
     let msg = error_of(&edited(

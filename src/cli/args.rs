@@ -450,7 +450,7 @@ pub(crate) struct PassiveArgs {
     /// Print interval, s
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub(crate) every: f64,
-    /// Vessel motion: the spec's reference regular motion, an irregular sea, or none
+    /// Vessel motion: the source's reference regular motion, an irregular sea, or none
     #[arg(long, value_enum, default_value_t = Sea::Regular)]
     pub(crate) sea: Sea,
     /// Significant wave height of the irregular sea, m

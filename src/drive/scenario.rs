@@ -238,7 +238,7 @@ impl Event {
 
 /// The longest scenario, s (a day: sessions longer than that are split).
 pub const DURATION_MAX_S: f64 = 86_400.0;
-/// The heaviest live load at the tip, kg (the spec's rated SWL is well below).
+/// The heaviest live load at the tip, kg (the source's rated SWL is well below).
 pub const TIP_LOAD_MAX_KG: f64 = limits::TIP_MASS_KG.hi;
 /// The joystick smoothing a scenario may set, s.
 pub const JOYSTICK_TAU_MAX_S: f64 = 5.0;

@@ -1,4 +1,4 @@
-//! The bumper contact (spec §7, with its errata): a one-sided spring, with
+//! The bumper contact (model equations §7, with the source's erratum): a one-sided spring, with
 //! optional damping, between the `tip` and the platform face.
 //!
 //! The face is a plane through the `platform_face` link's origin whose +x axis is

@@ -17,7 +17,7 @@ pub const M3: f64 = 321.2;
 pub const YC2: f64 = 3.48;
 pub const ZC3: f64 = 2.90;
 pub const G: f64 = 9.81;
-/// (Ixx, Iyy, Izz) of links 1–3 in their D-H frames (spec §3).
+/// (Ixx, Iyy, Izz) of links 1–3 in their D-H frames (model equations §3).
 pub const I1: [f64; 3] = [421.0, 331.0, 524.0];
 pub const I2: [f64; 3] = [2170.0, 212.0, 1973.0];
 pub const I3: [f64; 3] = [958.0, 888.0, 75.0];

@@ -48,7 +48,7 @@ pub struct AlarmParams {
     pub force_max_n: f64,
 }
 
-/// Gains of one actuator's position loop (spec §7): u = K_ff Ṡ_d + K_p e + K_d ė (+ K_i ∫e).
+/// Gains of one actuator's position loop (model equations §7): u = K_ff Ṡ_d + K_p e + K_d ė (+ K_i ∫e).
 #[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorGains {

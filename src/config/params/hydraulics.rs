@@ -1,4 +1,4 @@
-//! The `[hydraulics]` part of the parameter file, in the units of the spec's
+//! The `[hydraulics]` part of the parameter file, in the units of the source's
 //! tables (bar, l/min, cm³/rev, litres, as the key names say), converted to SI
 //! when the network is built.
 

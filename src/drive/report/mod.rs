@@ -110,10 +110,33 @@ pub fn describe(a: &Action) -> String {
     }
 }
 
+/// A regular swell as the debrief names it: each DOF that moves, with its
+/// amplitude and period (`surge 0.50 m, heave 1.00 m, 12 s`).
+fn regular_swell(r: &crate::plant::vessel::RegularConfig) -> String {
+    let dofs = [
+        ("surge", &r.surge, "m", 1.0),
+        ("sway", &r.sway, "m", 1.0),
+        ("heave", &r.heave, "m", 1.0),
+        ("roll", &r.roll, "°", 180.0 / std::f64::consts::PI),
+        ("pitch", &r.pitch, "°", 180.0 / std::f64::consts::PI),
+        ("yaw", &r.yaw, "°", 180.0 / std::f64::consts::PI),
+    ];
+    let moving: Vec<String> = dofs
+        .iter()
+        .filter(|(_, h, _, _)| h.amplitude != 0.0)
+        .map(|(name, h, unit, scale)| format!("{name} {:.2} {unit} at {:.0} s", h.amplitude * scale, h.period_s))
+        .collect();
+    if moving.is_empty() {
+        "a regular swell that moves nothing".into()
+    } else {
+        format!("regular swell: {}", moving.join(", "))
+    }
+}
+
 fn sea_of(s: &Session) -> String {
     match &s.scenario().vessel {
         crate::plant::vessel::VesselConfig::Still => "still water".into(),
-        crate::plant::vessel::VesselConfig::Regular(_) => "regular swell (spec §8's reference motion)".into(),
+        crate::plant::vessel::VesselConfig::Regular(r) => regular_swell(r),
         crate::plant::vessel::VesselConfig::Irregular(c) => format!(
             "irregular sea: Hs {:.2} m, Tp {:.1} s, heading {:.0}°, JONSWAP γ {:.1}, seed {}",
             c.hs_m, c.tp_s, c.heading_deg, c.gamma, c.seed

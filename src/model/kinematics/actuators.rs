@@ -1,9 +1,9 @@
-//! Joint space ↔ actuator space (spec §4): slew motor angle through the gear,
+//! Joint space ↔ actuator space (model equations §4): slew motor angle through the gear,
 //! luffing cylinder length between its two mounts, telescopic cylinder length.
 //!
 //! The luffing cylinder's mounts are the URDF links `luff_cyl_base_mount` (on the
 //! king) and `luff_cyl_rod_mount` (on the luffing boom), so the geometry has one
-//! source; the spec's a1, b1, a2, b2 closed form is the test oracle.
+//! source; the source's a1, b1, a2, b2 closed form is the test oracle.
 
 use super::{Frames, JointVector};
 use crate::config::params::ActuatorParams;

@@ -1,4 +1,4 @@
-//! Inverse kinematics of the tip position (spec §4 with its errata).
+//! Inverse kinematics of the tip position (model equations §4, with the source's erratum).
 //!
 //! The closed form θ1 = atan2(Y, X), elevation = atan2(Z − L1, r),
 //! ℓ = √(r² + (Z − L1)²) is exact for the contract's geometry; it is evaluated

@@ -1,5 +1,5 @@
 //! Forward kinematics of every link from the tree, the tip Jacobian, inverse
-//! kinematics (spec §4, with its errata) and the joint↔actuator maps.
+//! kinematics (model equations §4, with the source's erratum) and the joint↔actuator maps.
 //!
 //! Frames: `world` is {w}; the base frame {0} is the vessel link's frame (pedestal
 //! bottom centre). Joint vectors are `[slew_rad, luff_rad, telescope_m]`.

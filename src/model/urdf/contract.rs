@@ -1,4 +1,4 @@
-//! The URDF contract's rules on joints (spec §2): the DOF joints' types, their
+//! The URDF contract's rules on joints (model equations §2): the DOF joints' types, their
 //! limits written to full precision, and the sign conventions the mass matrix
 //! cannot see.
 
@@ -14,7 +14,7 @@ const LUFF_RANGE_RAD: [f64; 2] = [
 /// Telescope extension range of the contract, m: d3 ∈ [2.15, 5.15].
 const TELESCOPE_RANGE_M: [f64; 2] = [0.0, 3.0];
 /// How far a limit may stray from the contract: tight enough that a limit
-/// written to four decimals (0.2618 for 15°) is refused, as spec §2 asks.
+/// written to four decimals (0.2618 for 15°) is refused, as the URDF contract asks.
 const LIMIT_TOLERANCE: f64 = 1e-9;
 
 impl Builder<'_> {
@@ -111,7 +111,7 @@ impl Builder<'_> {
         })
     }
 
-    /// The sign pitfalls the mass matrix cannot see (spec §2): slew axis up,
+    /// The sign pitfalls the mass matrix cannot see (model equations §2): slew axis up,
     /// positive luff raises the tip, positive telescope lengthens the boom.
     pub(super) fn check_signs(&self, model: &Model) -> Result<(), ModelError> {
         use crate::model::kinematics::tip_in_base;

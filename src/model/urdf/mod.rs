@@ -1,5 +1,5 @@
 //! URDF → [`Model`]: parsing with urdf-rs, then every check of the URDF contract
-//! (spec §2) that would otherwise give a silently wrong machine.
+//! (model equations §2) that would otherwise give a silently wrong machine.
 //!
 //! `mod.rs` reads the tree (names, parents, order, visuals); [`topology`] finds
 //! the contract's chain in it; [`inertia`] checks inertias and merges fixed

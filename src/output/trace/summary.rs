@@ -12,7 +12,7 @@ use crate::plant::sim::Sample;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// The window the compensation figures skip (spec §8: after the first 3 s), s.
+/// The window the compensation figures skip (the source's measure: after the first 3 s), s.
 pub const SETTLE_S: f64 = 3.0;
 
 /// Peak values of one signal.

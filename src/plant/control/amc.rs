@@ -1,4 +1,4 @@
-//! Active motion compensation (spec §7): a task-space position loop that holds
+//! Active motion compensation (model equations §7): a task-space position loop that holds
 //! the tip at a world target while the vessel moves, mapped to the actuators.
 //!
 //!   P_tip,d = R_shipᵀ (P_target,w − p_ship),   V_tip,d = R_shipᵀ (v_op − v_ship − ω × (P_target,w − p_ship))

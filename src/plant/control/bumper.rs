@@ -1,4 +1,4 @@
-//! Bumper mode (spec §7): an outer force loop shifts the AMC target along world x
+//! Bumper mode (model equations §7): an outer force loop shifts the AMC target along world x
 //! so that the bumper presses on the platform with the force F_d.
 //!
 //!   X_f = F_d / K_b + K_f (F_d − F) + K_fi ∫ (F_d − F) dt,   Ẋ_f = −K_f Ḟ + K_fi (F_d − F)

@@ -1,4 +1,4 @@
-//! Joint mode (spec §7): each joystick axis, smoothed, drives its DCV directly.
+//! Joint mode (model equations §7): each joystick axis, smoothed, drives its DCV directly.
 //! Also the first-order smoothing that every valve signal goes through.
 
 /// One step of a first-order lag y' = (x − y)/τ, exact for x held over `dt_s`;

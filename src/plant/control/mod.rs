@@ -1,4 +1,4 @@
-//! The gangway's control system (spec §7): joint mode, active motion
+//! The gangway's control system (model equations §7): joint mode, active motion
 //! compensation (AMC) and bumper mode, the mode interlocks, the alarms, and the
 //! motion reference unit between the vessel and the controller.
 //!

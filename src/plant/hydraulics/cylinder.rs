@@ -1,5 +1,5 @@
 //! Hydraulic cylinder: two chambers whose volumes follow the piston, friction and
-//! stiff end stops (spec §6). Positions are piston strokes x ∈ [0, stroke] (m),
+//! stiff end stops (model equations §6). Positions are piston strokes x ∈ [0, stroke] (m),
 //! measured from fully retracted.
 
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Hydraulics (spec §6): one power unit feeding three circuits (slew, luff,
+//! Hydraulics (model equations §6): one power unit feeding three circuits (slew, luff,
 //! telescope), each PCV → 4/3 DCV → actuator with CBVs and relief valves.
 //! Pressures are absolute (Pa); the tank is 1 bar.
 

@@ -1,4 +1,4 @@
-//! Hydraulic slew motor: an ideal transformer with friction (spec §6).
+//! Hydraulic slew motor: an ideal transformer with friction (model equations §6).
 
 /// Motor and its friction law.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -1,4 +1,4 @@
-//! The three circuits on one power unit (spec §6), as a network of pressure nodes
+//! The three circuits on one power unit (model equations §6), as a network of pressure nodes
 //! joined by flow elements, advanced by a backward-Euler step.
 //!
 //! Each pressure node obeys ṗ = β_eff/V · (Σ Q_in − V̇); each pipe adds a flow

@@ -1,5 +1,5 @@
 //! Hydraulic pipe: two compressibility volumes (half the pipe each), one fluid
-//! inertance ρl/A and a Reynolds-dependent friction loss (spec §6).
+//! inertance ρl/A and a Reynolds-dependent friction loss (model equations §6).
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! Pressure-compensated pump with internal leakage (spec §6).
+//! Pressure-compensated pump with internal leakage (model equations §6).
 
 use super::valves::Orifice;
 

@@ -1,4 +1,4 @@
-//! Valves as variable orifices (spec §6): Q = ξ K √Δp sign(Δp), with the
+//! Valves as variable orifices (model equations §6): Q = ξ K √Δp sign(Δp), with the
 //! square root regularised below a small Δp so that its slope stays finite.
 
 pub use crate::math::units::{BAR, L_MIN};
@@ -102,7 +102,7 @@ impl Pcv {
 }
 
 /// 4/3 closed-centre directional control valve with a dead band; its four
-/// orifices are equal. Valve dynamics neglected (spec §6).
+/// orifices are equal. Valve dynamics neglected (model equations §6).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dcv {
     pub orifice: Orifice,

@@ -99,7 +99,7 @@ impl Divergence {
 pub struct SimOptions {
     /// Fixed step, s.
     pub dt_s: f64,
-    /// Live load at the tip, kg (acts as a force m·g downward, spec §7).
+    /// Live load at the tip, kg (acts as a force m·g downward).
     pub tip_load_kg: f64,
     /// The platform face's world x (m), overriding the URDF's; `None` keeps it.
     pub platform_face_x_m: Option<f64>,

@@ -60,7 +60,7 @@ pub struct Reliefs {
     pub flow_m3_s: [f64; 3],
 }
 
-/// The vessel's six degrees of freedom in the world (spec §2): surge, sway,
+/// The vessel's six degrees of freedom in the world (model equations §2): surge, sway,
 /// heave (m) and roll, pitch, yaw (rad).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VesselPose {

@@ -126,7 +126,7 @@ pub trait VesselMotion: Send + Sync {
 pub enum VesselConfig {
     /// No motion.
     Still,
-    /// Harmonic motion per DOF (spec §8's reference motion by default).
+    /// Harmonic motion per DOF (the source's reference motion by default).
     Regular(RegularConfig),
     /// JONSWAP sea state through response amplitude operators.
     Irregular(IrregularConfig),

@@ -40,8 +40,9 @@ impl Default for Harmonic {
     }
 }
 
-/// Harmonic motion of each DOF. Defaults: spec §8's reference motion, surge
-/// 0.5 m and heave 1 m at 12 s, nothing else.
+/// Harmonic motion of each DOF. Defaults: the source's reference motion
+/// (model equations §8), surge 0.5 m and heave 1 m at
+/// 12 s, nothing else.
 #[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RegularConfig {
