@@ -363,11 +363,11 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
 /// `--msaa`: the renderer draws 1 or 4 samples per pixel, nothing between
 /// (another count would be changed to one of these without a word).
 #[cfg(feature = "gui")]
-fn parse_msaa(s: &str) -> Result<u32, String> {
+fn parse_msaa(s: &str) -> Result<u32> {
     match s.trim() {
         "1" => Ok(1),
         "4" => Ok(4),
-        _ => Err("the 3-D view draws 1 or 4 samples per pixel".into()),
+        _ => anyhow::bail!("the 3-D view draws 1 or 4 samples per pixel"),
     }
 }
 

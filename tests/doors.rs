@@ -236,7 +236,7 @@ fn every_door_holds_every_input_to_the_one_range_table() {
         if let Some(action) = input.console {
             for v in outside(r) {
                 let e = gangway_sim::serve::protocol::check_action(&action(v)).expect_err(&format!("console {v}"));
-                assert!(e.contains(&r.text()), "console {v}: {e}");
+                assert!(e.to_string().contains(&r.text()), "console {v}: {e}");
             }
             for v in ends {
                 gangway_sim::serve::protocol::check_action(&action(v)).unwrap_or_else(|e| panic!("console {v}: {e}"));

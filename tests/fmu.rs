@@ -7,7 +7,8 @@
 
 mod scratch;
 
-use gangway_sim::fmu::variables::{self, Causality, Role, Type, COLUMN_NAMES};
+use gangway_sim::fmu::tables::COLUMN_NAMES;
+use gangway_sim::fmu::variables::{self, Causality, Role, Type};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -38,7 +38,7 @@ pub(crate) struct Access {
 impl Access {
     /// The address and the tokens for `asked`.
     pub(crate) fn config(&self, asked: Option<&str>) -> Result<(SocketAddr, Tokens)> {
-        let addr = listen_address(asked, self.allow_remote).map_err(anyhow::Error::msg)?;
+        let addr = listen_address(asked, self.allow_remote)?;
         let tokens = match &self.token_file {
             Some(f) => Tokens::from_file(f)?,
             None => Tokens::random()?,

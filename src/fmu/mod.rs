@@ -13,6 +13,7 @@ pub mod description;
 mod gangway;
 pub mod instance;
 pub mod package;
+pub mod tables;
 pub mod variables;
 mod vessel;
 

@@ -44,21 +44,35 @@ pub struct Joystick {
     next_scan: Instant,
 }
 
+/// A `[joystick]` name that is not an evdev code.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MappingError {
+    #[error("{key}: '{name}' is not an evdev absolute axis (ABS_X, ABS_Y, ABS_RY, …)")]
+    Axis { key: String, name: String },
+    #[error("{key}: '{name}' is not an evdev button (BTN_SOUTH, …)")]
+    Button { key: String, name: String },
+}
+
 impl Joystick {
     /// The mapping of `params` (each evdev name checked), reading the
     /// sticks under `/dev/input`.
-    pub fn new(params: &JoystickParams) -> Result<Self, String> {
+    pub fn new(params: &JoystickParams) -> Result<Self, MappingError> {
         Self::in_folder(params, Path::new("/dev/input"))
     }
 
     /// As [`Self::new`], reading the sticks under `folder`.
-    pub fn in_folder(params: &JoystickParams, folder: &Path) -> Result<Self, String> {
+    pub fn in_folder(params: &JoystickParams, folder: &Path) -> Result<Self, MappingError> {
         let axis = |key: &str, name: &str| {
-            AbsoluteAxisCode::from_str(name)
-                .map_err(|_| format!("{key}: '{name}' is not an evdev absolute axis (ABS_X, ABS_Y, ABS_RY, …)"))
+            AbsoluteAxisCode::from_str(name).map_err(|_| MappingError::Axis {
+                key: key.to_string(),
+                name: name.to_string(),
+            })
         };
         let button = |key: &str, name: &str| {
-            KeyCode::from_str(name).map_err(|_| format!("{key}: '{name}' is not an evdev button (BTN_SOUTH, …)"))
+            KeyCode::from_str(name).map_err(|_| MappingError::Button {
+                key: key.to_string(),
+                name: name.to_string(),
+            })
         };
         let axes = [
             axis("joystick.axes[0]", &params.axes[0])?,
@@ -210,7 +224,7 @@ mod tests {
         let mut p = crate::config::params::Params::builtin().joystick;
         assert!(Joystick::new(&p).is_ok());
         p.axes[2] = "ABS_Q".into();
-        let e = Joystick::new(&p).err().expect("refused");
+        let e = Joystick::new(&p).err().expect("refused").to_string();
         assert!(e.contains("joystick.axes[2]") && e.contains("ABS_Q"), "{e}");
     }
 

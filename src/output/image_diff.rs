@@ -38,15 +38,24 @@ impl Default for Tolerance {
 
 impl Tolerance {
     /// Checks the bounds (a share in 0 to 1, a finite mean of 0 to 255).
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ToleranceError> {
         if !(0.0..=1.0).contains(&self.max_share) {
-            return Err(format!("max share {}: must be 0 to 1", self.max_share));
+            return Err(ToleranceError::Share(self.max_share));
         }
         if !(self.max_mean.is_finite() && (0.0..=255.0).contains(&self.max_mean)) {
-            return Err(format!("max mean {}: must be 0 to 255 levels", self.max_mean));
+            return Err(ToleranceError::Mean(self.max_mean));
         }
         Ok(())
     }
+}
+
+/// A tolerance out of its bounds.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ToleranceError {
+    #[error("max share {0}: must be 0 to 1")]
+    Share(f64),
+    #[error("max mean {0}: must be 0 to 255 levels")]
+    Mean(f64),
 }
 
 /// The figures of one comparison.

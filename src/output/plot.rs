@@ -49,9 +49,9 @@ pub fn plot_panels_with(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
     register_font();
     let height = 40 + 260 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
-    draw_panels(&root, title, x_desc, panels).map_err(|message| PlotError {
+    draw_panels(&root, title, x_desc, panels).map_err(|e| PlotError {
         path: path.to_path_buf(),
-        message,
+        message: e.to_string(),
     })?;
     root.present().map_err(|e| PlotError {
         path: path.to_path_buf(),
@@ -71,7 +71,7 @@ pub fn svg_panels(title: &str, x_desc: &str, panels: &[Panel], panel_height: u32
             path: PathBuf::from("(svg)"),
             message,
         };
-        draw_panels(&root, title, x_desc, panels).map_err(err)?;
+        draw_panels(&root, title, x_desc, panels).map_err(|e| err(e.to_string()))?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
     Ok(svg)
@@ -83,10 +83,9 @@ fn draw_panels<DB: DrawingBackend>(
     title: &str,
     x_desc: &str,
     panels: &[Panel],
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| e.to_string();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| err(&e))?;
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 22))?;
     let areas = root.split_evenly((panels.len(), 1));
     let colours = COLOURS;
     for (area, panel) in areas.iter().zip(panels) {
@@ -107,19 +106,16 @@ fn draw_panels<DB: DrawingBackend>(
             .margin(8)
             .x_label_area_size(28)
             .y_label_area_size(70)
-            .build_cartesian_2d(t0..t1, y0..y1)
-            .map_err(|e| err(&e))?;
+            .build_cartesian_2d(t0..t1, y0..y1)?;
         chart
             .configure_mesh()
             .x_desc(x_desc)
             .label_style(("sans-serif", 12))
-            .draw()
-            .map_err(|e| err(&e))?;
+            .draw()?;
         for (k, (name, s)) in panel.series.iter().enumerate() {
             let c = colours[k % colours.len()];
             chart
-                .draw_series(LineSeries::new(s.iter().copied(), c.stroke_width(2)))
-                .map_err(|e| err(&e))?
+                .draw_series(LineSeries::new(s.iter().copied(), c.stroke_width(2)))?
                 .label(name.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
         }
@@ -128,8 +124,7 @@ fn draw_panels<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(|e| err(&e))?;
+            .draw()?;
     }
     Ok(())
 }

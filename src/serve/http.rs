@@ -507,7 +507,7 @@ async fn view(
         Ok(c) => c,
         Err(why) => {
             shared.event(format!("refused a second {} seat to {peer}: {why}", seat.name()));
-            return plain(StatusCode::CONFLICT, why);
+            return plain(StatusCode::CONFLICT, why.to_string());
         }
     };
     upgrade
@@ -517,6 +517,15 @@ async fn view(
 }
 
 /// A team seat held by one connection, freed when it is dropped.
+/// A team seat another connection holds.
+#[derive(Debug, thiserror::Error)]
+#[error("the {seat}'s seat is taken (connection #{held} from {at}); one at a time")]
+struct SeatTaken {
+    seat: &'static str,
+    held: u64,
+    at: SocketAddr,
+}
+
 struct SeatClaim {
     shared: Arc<Shared>,
     id: u64,
@@ -524,16 +533,17 @@ struct SeatClaim {
 
 impl SeatClaim {
     /// Claims `seat` for connection `id` (a viewer's seat needs no claim).
-    fn take(shared: &Arc<Shared>, seat: Seat, id: u64, peer: SocketAddr) -> Result<Option<SeatClaim>, String> {
+    fn take(shared: &Arc<Shared>, seat: Seat, id: u64, peer: SocketAddr) -> Result<Option<SeatClaim>, SeatTaken> {
         if seat == Seat::Viewer {
             return Ok(None);
         }
         let mut team = lock(&shared.team_seats);
         if let Some((_, held, at)) = team.iter().find(|(s, _, _)| *s == seat) {
-            return Err(format!(
-                "the {}'s seat is taken (connection #{held} from {at}); one at a time",
-                seat.name()
-            ));
+            return Err(SeatTaken {
+                seat: seat.name(),
+                held: *held,
+                at: *at,
+            });
         }
         team.push((seat, id, peer));
         Ok(Some(SeatClaim {

@@ -141,16 +141,23 @@ impl Drop for Server {
 
 /// Checks the address a user asked for: anything but this machine's own
 /// needs `allow_remote`, since the console then answers the network.
-pub fn listen_address(asked: Option<&str>, allow_remote: bool) -> Result<SocketAddr, String> {
+pub fn listen_address(asked: Option<&str>, allow_remote: bool) -> Result<SocketAddr, AddressError> {
     let text = asked.unwrap_or(DEFAULT_ADDR);
-    let addr: SocketAddr = text
-        .parse()
-        .map_err(|_| format!("{text:?} is not an address and port (as in {DEFAULT_ADDR})"))?;
+    let addr: SocketAddr = text.parse().map_err(|_| AddressError::NotAnAddress(text.to_string()))?;
     if !addr.ip().is_loopback() && !allow_remote {
-        return Err(format!(
-            "{addr} answers the network, not only this machine: add --allow-remote to listen there \
-             (and put TLS in front: see the book's instructor-console page)"
-        ));
+        return Err(AddressError::Remote(addr));
     }
     Ok(addr)
+}
+
+/// An address the console may not listen on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AddressError {
+    #[error("{0:?} is not an address and port (as in {DEFAULT_ADDR})")]
+    NotAnAddress(String),
+    #[error(
+        "{0} answers the network, not only this machine: add --allow-remote to listen there \
+         (and put TLS in front: see the book's instructor-console page)"
+    )]
+    Remote(SocketAddr),
 }

@@ -70,7 +70,7 @@ pub fn parse(text: &str, role: Role) -> Result<ClientMessage, Refused> {
                     what: action_name(a),
                 });
             }
-            check_action(a).map_err(Refused::Range)?;
+            check_action(a).map_err(|e| Refused::Range(e.to_string()))?;
         }
         ClientMessage::Control(c) => {
             if !role.controls_the_session() {
@@ -95,7 +95,7 @@ pub fn action_name(a: &Action) -> String {
 
 /// The ranges a file's values are held to, for an action from the network
 /// (checked by the files' own [`Checker`]).
-pub fn check_action(a: &Action) -> Result<(), String> {
+pub fn check_action(a: &Action) -> Result<(), crate::config::validate::Invalid> {
     let mut c = Checker::new("");
     match a {
         Action::Joystick(axes) => axes.iter().for_each(|v| limits::JOYSTICK.check(&mut c, "joystick", *v)),
@@ -177,7 +177,7 @@ pub fn check_action(a: &Action) -> Result<(), String> {
         // the server writes the seats; no message may
         Action::Seat { .. } => c.check_shown("seat", "a seat record", false, "the server records the seats itself"),
     }
-    c.finish().map_err(|e| e.to_string())
+    c.finish()
 }
 
 #[cfg(test)]

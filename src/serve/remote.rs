@@ -101,7 +101,7 @@ impl RemoteView {
             .get_ref()
             .set_read_timeout(Some(wait.max(Duration::from_millis(1))));
         let got = match self.socket.read() {
-            Ok(Message::Binary(b)) => Ok(Some(decode(&b).map_err(RemoteError::Protocol)?)),
+            Ok(Message::Binary(b)) => Ok(Some(decode(&b).map_err(|e| RemoteError::Protocol(e.to_string()))?)),
             Ok(Message::Text(t)) => {
                 self.replies.push(t.to_string());
                 Ok(None)

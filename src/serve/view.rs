@@ -88,12 +88,15 @@ pub fn encode(frame: &ViewFrame) -> Vec<u8> {
 }
 
 /// A frame from the stream's bytes.
-pub fn decode(bytes: &[u8]) -> Result<ViewFrame, String> {
+pub fn decode(bytes: &[u8]) -> Result<ViewFrame, DecodeError> {
     use bincode::Options;
-    codec()
-        .deserialize(bytes)
-        .map_err(|e| format!("a view frame does not decode: {e}"))
+    codec().deserialize(bytes).map_err(DecodeError)
 }
+
+/// Bytes that are not a view frame.
+#[derive(Debug, thiserror::Error)]
+#[error("a view frame does not decode: {0}")]
+pub struct DecodeError(#[source] bincode::Error);
 
 fn codec() -> impl bincode::Options {
     use bincode::Options;

@@ -123,16 +123,29 @@ fn to_hex(bytes: &[u8]) -> String {
     s
 }
 
-fn from_hex(text: &str) -> Result<Vec<u8>, String> {
+/// Why a checkpoint line cannot be used.
+#[derive(Debug, Error)]
+enum CheckpointLineError {
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    #[error("an odd number of hex digits")]
+    OddHex,
+    #[error("not hex at character {0}")]
+    NotHex(usize),
+    #[error("its state's fingerprint is {sum}, the line says {line}")]
+    Fingerprint { sum: String, line: String },
+}
+
+fn from_hex(text: &str) -> Result<Vec<u8>, CheckpointLineError> {
     if !text.len().is_multiple_of(2) {
-        return Err("an odd number of hex digits".into());
+        return Err(CheckpointLineError::OddHex);
     }
     (0..text.len())
         .step_by(2)
         .map(|i| {
             text.get(i..i + 2)
                 .and_then(|h| u8::from_str_radix(h, 16).ok())
-                .ok_or_else(|| format!("not hex at character {i}"))
+                .ok_or(CheckpointLineError::NotHex(i))
         })
         .collect()
 }
@@ -148,12 +161,12 @@ fn fnv64_bytes(bytes: &[u8]) -> String {
 }
 
 impl CheckpointLine {
-    fn decode(self) -> Result<(u64, Vec<u8>), String> {
+    fn decode(self) -> Result<(u64, Vec<u8>), CheckpointLineError> {
         let c = self.checkpoint;
         let state = from_hex(&c.state)?;
         let sum = fnv64_bytes(&state);
         if sum != c.fnv64 {
-            return Err(format!("its state's fingerprint is {sum}, the line says {}", c.fnv64));
+            return Err(CheckpointLineError::Fingerprint { sum, line: c.fnv64 });
         }
         Ok((c.step, state))
     }
@@ -466,7 +479,7 @@ impl Recording {
                 .unwrap_or(0);
             if line.starts_with("{\"checkpoint\"") {
                 let parsed = serde_json::from_str::<CheckpointLine>(&line)
-                    .map_err(|e| e.to_string())
+                    .map_err(CheckpointLineError::from)
                     .and_then(CheckpointLine::decode);
                 match parsed {
                     Ok((step, _)) if step < seen => {

@@ -69,6 +69,15 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
     }
 }
 
+/// Why a shard's K and N do not name a shard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+enum ShardRangeError {
+    #[error("N must be at least 1")]
+    NoShards,
+    #[error("K = {index} is out of range: the shards are 0 to {last}")]
+    OutOfRange { index: usize, last: usize },
+}
+
 /// The K-th of N deterministic slices: the cases whose index is K modulo N.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
@@ -88,18 +97,15 @@ impl Shard {
         let (k, n) = s.split_once('/').ok_or_else(|| bad("write it as K/N, e.g. 0/4"))?;
         let k: usize = k.trim().parse().map_err(|_| bad("K is not a whole number"))?;
         let n: usize = n.trim().parse().map_err(|_| bad("N is not a whole number"))?;
-        Self::new(k, n).map_err(|r| bad(&r))
+        Self::new(k, n).map_err(|r| bad(&r.to_string()))
     }
 
-    fn new(index: usize, count: usize) -> Result<Self, String> {
+    fn new(index: usize, count: usize) -> Result<Self, ShardRangeError> {
         if count == 0 {
-            return Err("N must be at least 1".into());
+            return Err(ShardRangeError::NoShards);
         }
         if index >= count {
-            return Err(format!(
-                "K = {index} is out of range: the shards are 0 to {}",
-                count - 1
-            ));
+            return Err(ShardRangeError::OutOfRange { index, last: count - 1 });
         }
         Ok(Self { index, count })
     }
@@ -121,7 +127,7 @@ impl Shard {
             match (k, n) {
                 (Some(k), Some(n)) => Self::new(k, n).map(Some).map_err(|reason| SweepError::Shard {
                     given: what.to_string(),
-                    reason,
+                    reason: reason.to_string(),
                 }),
                 _ => Ok(None),
             }

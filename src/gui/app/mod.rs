@@ -72,7 +72,7 @@ pub enum AppError {
     #[error(transparent)]
     Session(#[from] crate::drive::session::SessionError),
     #[error("the parameter file's {0}")]
-    Joystick(String),
+    Joystick(#[from] crate::gui::joystick::MappingError),
 }
 
 /// What the window opens on and how.
@@ -326,7 +326,7 @@ impl App {
         let published = sim.latest();
         let motion = published.vessel.build()?;
         #[cfg(target_os = "linux")]
-        let stick = crate::gui::joystick::Joystick::new(&scene.params.joystick).map_err(AppError::Joystick)?;
+        let stick = crate::gui::joystick::Joystick::new(&scene.params.joystick)?;
         Ok(Running {
             window,
             surface,

@@ -123,7 +123,7 @@ pub fn run_suite(
         // a diff of an earlier run must not stand beside this one's render
         let _ = std::fs::remove_file(&diff_path);
         let (outcome, rendered) = match render(shot) {
-            Err(e) => (Outcome::Error(e), false),
+            Err(e) => (Outcome::Error(e.to_string()), false),
             Ok(image) => match image_diff::write_png(&image, &render_path) {
                 Err(e) => (Outcome::Error(e.to_string()), false),
                 Ok(()) => match check(&image, &shot.golden, &diff_path, &shot.tolerance, update) {
@@ -153,11 +153,18 @@ pub fn run_suite(
     })
 }
 
-fn render(shot: &SuiteShot) -> Result<RgbaImage, String> {
-    let scenario = Scenario::load(&shot.scenario).map_err(|e| e.to_string())?;
-    screenshot(&scenario, &shot.options)
-        .map(|s| s.image)
-        .map_err(|e: ScreenshotError| e.to_string())
+/// Why a shot did not render.
+#[derive(Debug, thiserror::Error)]
+enum RenderError {
+    #[error(transparent)]
+    Scenario(#[from] crate::drive::scenario::ScenarioError),
+    #[error(transparent)]
+    Screenshot(#[from] ScreenshotError),
+}
+
+fn render(shot: &SuiteShot) -> Result<RgbaImage, RenderError> {
+    let scenario = Scenario::load(&shot.scenario)?;
+    Ok(screenshot(&scenario, &shot.options)?.image)
 }
 
 /// A one-line account of a result ("passed: 0.01 % of pixels …").

@@ -182,7 +182,7 @@ impl Suite {
             if shots.iter().any(|o| o.name == name) {
                 return Err(shot_err("a second shot of that name".into()));
             }
-            let shot = resolve(s, &dir, &scene, base).map_err(shot_err)?;
+            let shot = resolve(s, &dir, &scene, base).map_err(|e| shot_err(e.to_string()))?;
             shots.push(shot);
         }
         Ok(Self {
@@ -192,34 +192,74 @@ impl Suite {
     }
 }
 
+/// Why a shot of a suite file cannot be taken as written: the key and what
+/// is wrong with its value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShotFieldError {
+    #[error("camera '{given}': the presets are {presets}")]
+    Camera { given: String, presets: String },
+    #[error("size {0}")]
+    Size(#[from] SizeError),
+    #[error("msaa {0}: the 3-D view draws 1 or 4 samples per pixel")]
+    Msaa(u32),
+    #[error("time_of_day '{0}': it is one of day, dusk, night")]
+    TimeOfDay(String),
+    #[error("floodlights '{0}': it is one of auto, emergency, off")]
+    Floodlights(String),
+    #[error("visibility_m {value}: must be {lo} to {hi} m")]
+    Visibility { value: f64, lo: f64, hi: f64 },
+    #[error("time_s {0}: must be 0 or more")]
+    Time(f64),
+    #[error("tolerance: {0}")]
+    Tolerance(#[from] crate::output::image_diff::ToleranceError),
+}
+
+/// A size that is not `WIDTHxHEIGHT` in whole pixels.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SizeError {
+    #[error("{0}: write it as WIDTHxHEIGHT, e.g. 1280x720")]
+    Form(String),
+    #[error("{given}: width '{part}' is not a whole number")]
+    Width { given: String, part: String },
+    #[error("{given}: height '{part}' is not a whole number")]
+    Height { given: String, part: String },
+}
+
 fn resolve(
     s: ShotFile,
     dir: &Path,
     scene: &crate::plant::scene::SceneSource,
     base: Tolerance,
-) -> Result<SuiteShot, String> {
+) -> Result<SuiteShot, ShotFieldError> {
     let camera = CameraPreset::parse(&s.camera).ok_or_else(|| {
         let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
-        format!("camera '{}': the presets are {}", s.camera, names.join(", "))
+        ShotFieldError::Camera {
+            given: s.camera.clone(),
+            presets: names.join(", "),
+        }
     })?;
-    let size = parse_size(&s.size).map_err(|r| format!("size {r}"))?;
+    let size = parse_size(&s.size)?;
     if !matches!(s.msaa, 1 | 4) {
-        return Err(format!("msaa {}: the 3-D view draws 1 or 4 samples per pixel", s.msaa));
+        return Err(ShotFieldError::Msaa(s.msaa));
     }
-    let time_of_day = TimeOfDay::parse(&s.time_of_day)
-        .ok_or_else(|| format!("time_of_day '{}': it is one of day, dusk, night", s.time_of_day))?;
-    let floodlights = Floodlights::parse(&s.floodlights)
-        .ok_or_else(|| format!("floodlights '{}': it is one of auto, emergency, off", s.floodlights))?;
+    let time_of_day =
+        TimeOfDay::parse(&s.time_of_day).ok_or_else(|| ShotFieldError::TimeOfDay(s.time_of_day.clone()))?;
+    let floodlights =
+        Floodlights::parse(&s.floodlights).ok_or_else(|| ShotFieldError::Floodlights(s.floodlights.clone()))?;
     let visibility_m = s.visibility_m.unwrap_or(CLEAR_VISIBILITY_M);
     let (lo, hi) = Conditions::VISIBILITY_RANGE_M;
     if !(lo..=hi).contains(&visibility_m) {
-        return Err(format!("visibility_m {visibility_m}: must be {lo} to {hi} m"));
+        return Err(ShotFieldError::Visibility {
+            value: visibility_m,
+            lo,
+            hi,
+        });
     }
     if !(s.time_s.is_finite() && s.time_s >= 0.0) {
-        return Err(format!("time_s {}: must be 0 or more", s.time_s));
+        return Err(ShotFieldError::Time(s.time_s));
     }
     let tolerance = s.tolerance.over(base);
-    tolerance.validate().map_err(|r| format!("tolerance: {r}"))?;
+    tolerance.validate()?;
     // a scenario file beside the suite, or a built-in name
     let local = dir.join(&s.scenario);
     let scenario = if s.scenario.ends_with(".toml") || local.exists() {
@@ -256,18 +296,13 @@ fn resolve(
 }
 
 /// `WIDTHxHEIGHT` in pixels.
-pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("{s}: write it as WIDTHxHEIGHT, e.g. 1280x720"))?;
-    let w: u32 = w
-        .trim()
-        .parse()
-        .map_err(|_| format!("{s}: width '{w}' is not a whole number"))?;
-    let h: u32 = h
-        .trim()
-        .parse()
-        .map_err(|_| format!("{s}: height '{h}' is not a whole number"))?;
+pub fn parse_size(s: &str) -> Result<(u32, u32), SizeError> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| SizeError::Form(s.to_string()))?;
+    let part = |p: &str, bad: fn(String, String) -> SizeError| {
+        p.trim().parse::<u32>().map_err(|_| bad(s.to_string(), p.to_string()))
+    };
+    let w = part(w, |given, part| SizeError::Width { given, part })?;
+    let h = part(h, |given, part| SizeError::Height { given, part })?;
     Ok((w, h))
 }
 
