@@ -2,7 +2,7 @@
 //! model's variable table: units, log categories, the
 //! variables and the model structure (every output, in order).
 
-use super::instance::Category;
+use super::message::Category;
 use super::variables::{Causality, Start, Type, Variable};
 use super::ModelKind;
 use crate::output::xml::escape_attribute;

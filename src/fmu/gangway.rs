@@ -3,7 +3,8 @@
 //! steps; the inputs reach it as [`Action`]s when they change, and its
 //! outputs are read from the session's [`Sample`].
 
-use super::instance::{Category, FmuError, Instance, Message, Values};
+use super::instance::{Instance, Values};
+use super::message::{Category, FmuError, Message};
 use super::variables::{self, Button, Role, Variable};
 use crate::drive::scenario::Scenario;
 use crate::drive::session::{Action, Session, SessionOptions};

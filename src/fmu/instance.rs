@@ -4,62 +4,17 @@
 //! variable.
 
 use super::gangway::GangwayRun;
+use super::message::{FmuError, Message};
 use super::variables::{Base, Causality, Start, Type, Variable};
 use super::vessel::VesselRun;
 use super::ModelKind;
 use std::path::PathBuf;
-use thiserror::Error;
 
 /// The longest communication step an instance takes, s: an hour of simulated
 /// time, four seconds of wall time at the gangway's 900 times real time. A
 /// master exchanges values far more often, and a longer call could not be
 /// stopped (1e9 s would run for weeks).
 pub const MAX_COMMUNICATION_STEP_S: f64 = 3600.0;
-
-/// A log category of the model description.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
-    /// Actions applied and refused, the session's events.
-    Events,
-    Warning,
-    Error,
-}
-
-impl Category {
-    pub const ALL: [Category; 3] = [Category::Events, Category::Warning, Category::Error];
-    pub fn name(self) -> &'static str {
-        match self {
-            Category::Events => "logEvents",
-            Category::Warning => "logStatusWarning",
-            Category::Error => "logStatusError",
-        }
-    }
-    pub fn description(self) -> &'static str {
-        match self {
-            Category::Events => "the operator's and instructor's actions as the session takes or refuses them",
-            Category::Warning => "what the model did not do as asked, and why",
-            Category::Error => "why a call failed",
-        }
-    }
-}
-
-/// A message for the master's logger.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Message {
-    pub category: Category,
-    pub text: String,
-}
-
-/// Why a call failed (`fmi2Error`); the text names the variable or the rule.
-#[derive(Debug, Clone, Error, PartialEq)]
-#[error("{0}")]
-pub struct FmuError(pub String);
-
-impl FmuError {
-    pub fn new(text: impl Into<String>) -> Self {
-        Self(text.into())
-    }
-}
 
 /// FMI 2.0's phases of an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -12,12 +12,14 @@
 pub mod description;
 mod gangway;
 pub mod instance;
+mod message;
 pub mod package;
 pub mod tables;
 pub mod variables;
 mod vessel;
 
-pub use instance::{Category, FmuError, Instance, Message, Snapshot};
+pub use instance::{Instance, Snapshot};
+pub use message::{Category, FmuError, Message};
 
 /// The two models a package can hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,7 +3,8 @@
 //! 6-DOF motion of the vessel's origin with its rates and accelerations.
 
 use super::gangway::scenario_of;
-use super::instance::{FmuError, Instance};
+use super::instance::Instance;
+use super::message::FmuError;
 use super::variables::{self, Role};
 use crate::plant::vessel::{IrregularConfig, IrregularSea, RaoTable, VesselConfig, VesselMotion, VesselState};
 use std::sync::Arc;

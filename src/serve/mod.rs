@@ -14,6 +14,7 @@ pub mod frame;
 mod http;
 pub mod protocol;
 pub mod remote;
+mod seats;
 pub mod tokens;
 pub mod view;
 

@@ -43,7 +43,13 @@ const fn pos(pattern: &'static str, lo: f64, hi: f64, unit: &'static str, reason
 }
 
 mod table;
-pub use table::RANGES;
+mod table_control;
+
+/// Every key's range, in file order (the two parts of the table); the first
+/// matching pattern applies.
+pub fn ranges() -> impl Iterator<Item = &'static KeyRange> {
+    table::PLANT.iter().chain(table_control::CONTROL)
+}
 
 /// Whether `key` (dot-separated) matches `pattern` (`*` a whole segment, or a
 /// segment's prefix before `*`, as in `*_usage`).
@@ -71,7 +77,7 @@ pub fn matches(pattern: &str, key: &str) -> bool {
 
 /// The range that applies to `key`.
 pub fn range_of(key: &str) -> Option<&'static KeyRange> {
-    RANGES.iter().find(|r| matches(r.pattern, key))
+    ranges().find(|r| matches(r.pattern, key))
 }
 
 impl KeyRange {

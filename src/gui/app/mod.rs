@@ -6,6 +6,7 @@ mod horn;
 mod input;
 #[cfg(feature = "server")]
 pub mod remote;
+mod running;
 
 use crate::drive::live::sim_thread::{self, SimHandle};
 use crate::drive::scenario::Scenario;
@@ -16,6 +17,7 @@ use crate::gui::ui::{self, Command, History, UiState};
 use crate::model::Model;
 use crate::plant::scene::SceneSource;
 use crate::plant::vessel::VesselMotion;
+use running::Running;
 use std::collections::HashSet;
 use std::io::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -173,55 +175,6 @@ struct App {
     error: Option<AppError>,
     /// Set by Ctrl-C or SIGTERM: the window closes at the next pass.
     interrupted: Arc<AtomicBool>,
-}
-
-struct Running {
-    /// The instructor console's server, while the window is open.
-    #[cfg(feature = "server")]
-    _server: Option<crate::serve::Server>,
-    window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    renderer: Renderer,
-    /// A lost device or an uncaptured GPU error, once one happens.
-    health: crate::gui::render::DeviceHealth,
-    view: SceneView,
-    model: Model,
-    motion: Box<dyn VesselMotion>,
-    epoch: u64,
-    egui_ctx: egui::Context,
-    egui_state: egui_winit::State,
-    ui_state: UiState,
-    history: History,
-    /// Which panels are drawn (a remote seat's, or none).
-    panels: ui::Panels,
-    /// The operator's joystick (evdev), its axes at the last poll, and the
-    /// stick that went and has not come back.
-    #[cfg(target_os = "linux")]
-    stick: crate::gui::joystick::Joystick,
-    stick_axes: Option<[f64; 3]>,
-    stick_lost: Option<String>,
-    sim: SimHandle,
-    orbit: Option<OrbitCamera>,
-    keys: HashSet<KeyCode>,
-    modifiers: ModifiersState,
-    joystick: [f64; 3],
-    drag: Option<(MouseButton, (f64, f64))>,
-    cursor: (f64, f64),
-    frames: u32,
-    fps_since: Instant,
-    fps: f32,
-    started: Instant,
-    total_frames: u64,
-    /// Frames drawn since the surface last changed size (the bench reports it:
-    /// drawing resumed after a resize, a minimise or a lost surface).
-    frames_since_resize: u64,
-    /// Panel texture changes of frames that could not be drawn.
-    pending_textures: egui::TexturesDelta,
-    #[cfg(feature = "gamepad")]
-    gamepad: Option<gilrs::Gilrs>,
-    /// The alarm horn (feature `horn` and an audio device).
-    horn: Option<horn::Horn>,
 }
 
 impl App {
@@ -493,187 +446,5 @@ impl ApplicationHandler for App {
         if let Some(r) = &self.running {
             r.window.request_redraw();
         }
-    }
-}
-
-impl Running {
-    fn send(&self, c: Command) {
-        let _ = self.sim.commands.send(c);
-    }
-
-    /// The joystick's axes, buttons and plugging: a stick that goes is the
-    /// session's operator-input alarm (its axes centred), one that comes
-    /// back clears it.
-    #[cfg(target_os = "linux")]
-    fn poll_stick(&mut self) {
-        use crate::gui::joystick::StickEvent;
-        let (axes, events) = self.stick.poll();
-        self.stick_axes = axes;
-        for e in events {
-            match e {
-                StickEvent::Connected(device) => {
-                    if self.stick_lost.take().is_some() {
-                        self.send(Command::Session(Action::OperatorInput {
-                            connected: true,
-                            device,
-                        }));
-                    }
-                }
-                StickEvent::Lost(device) => {
-                    self.stick_lost = Some(device.clone());
-                    self.send(Command::Session(Action::OperatorInput {
-                        connected: false,
-                        device,
-                    }));
-                }
-                StickEvent::Action(a) => self.send(Command::Session(a)),
-            }
-        }
-    }
-
-    /// Switches from a preset to the mouse's orbit camera, seeing the same view.
-    fn ensure_orbit(&mut self) {
-        if self.orbit.is_none() {
-            let p = self.sim.latest();
-            let s = &p.status.sample;
-            let preset = self.ui_state.camera.unwrap_or(CameraPreset::Overview);
-            let rig = CameraRig::new(&self.model, &SceneView::world_from_vessel(s), &s.joints.position);
-            let cam = preset.camera(&rig);
-            self.orbit = Some(OrbitCamera::from_camera(&cam));
-            self.ui_state.camera = None;
-        }
-    }
-
-    fn frame(&mut self) {
-        let published = self.sim.latest();
-        if published.epoch != self.epoch {
-            if let Ok(m) = published.vessel.build() {
-                self.motion = m;
-            }
-            self.epoch = published.epoch;
-            self.history.clear();
-        }
-        while let Ok(s) = self.sim.samples.try_recv() {
-            self.history.push(s);
-        }
-        #[cfg(target_os = "linux")]
-        self.poll_stick();
-        let axes = self.joystick_axes(published.status.sample.control.mode);
-        if axes != self.joystick {
-            self.joystick = axes;
-            self.send(Command::Session(Action::Joystick(axes)));
-        }
-        let mut status = published.status.clone();
-        status.fps = self.fps;
-        if let Some(h) = self.horn.as_mut() {
-            h.set(status.sample.control.safety.horn);
-        }
-        #[cfg(target_os = "linux")]
-        {
-            status.gamepad = self.stick.name().map(String::from);
-        }
-        #[cfg(feature = "gamepad")]
-        {
-            status.gamepad = self
-                .gamepad
-                .as_ref()
-                .and_then(|g| g.gamepads().next().map(|(_, p)| p.name().to_string()));
-        }
-        let sample = status.sample;
-        let camera = match (&self.orbit, self.ui_state.camera) {
-            (Some(o), _) => {
-                let c = o.camera();
-                Box::new(move |_: &CameraRig| c) as Box<dyn FnOnce(&CameraRig) -> _>
-            }
-            (None, p) => {
-                let p = p.unwrap_or(CameraPreset::Overview);
-                Box::new(move |rig: &CameraRig| p.camera(rig))
-            }
-        };
-        let mut frame = self.view.frame(
-            &self.model,
-            self.motion.as_ref(),
-            &sample,
-            &self.ui_state.conditions,
-            camera,
-        );
-        self.ui_state.view_camera = Some(frame.camera);
-        // the panels
-        let input = self.egui_state.take_egui_input(&self.window);
-        let (ui_state, history) = (&mut self.ui_state, &self.history);
-        let mut cmds = Vec::new();
-        let panels = self.panels;
-        let mut out = self.egui_ctx.run_ui(input, |ui| match panels {
-            ui::Panels::All => cmds = ui::draw(ui, ui_state, &status, history),
-            ui::Panels::Operator => cmds = ui::operator::draw(ui, ui_state, &status, history),
-            ui::Panels::None => {}
-        });
-        if self.ui_state.camera.is_some() {
-            self.orbit = None;
-        }
-        for c in cmds {
-            self.send(c);
-        }
-        self.egui_state
-            .handle_platform_output(&self.window, out.platform_output);
-        let ppp = out.pixels_per_point;
-        frame.viewport = Some(ui::headless::central_viewport(
-            &self.ui_state,
-            (self.config.width, self.config.height),
-            ppp,
-        ));
-        // the CCTV feed at every second frame (the inset keeps the last image between)
-        if self.total_frames.is_multiple_of(2) {
-            frame.set_inset(ui::view::inset_size_px(&self.ui_state, ppp));
-        }
-        let primitives = self.egui_ctx.tessellate(out.shapes, ppp);
-        let textures = std::mem::take(&mut out.textures_delta);
-        let texture = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            other => {
-                // outdated or lost: reconfigure; timeout or occluded: try the next frame.
-                // The panel textures are kept for that frame.
-                if matches!(
-                    other,
-                    wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost
-                ) {
-                    self.surface.configure(&self.renderer.device, &self.config);
-                }
-                self.pending_textures.append(textures);
-                return;
-            }
-        };
-        let mut all = std::mem::take(&mut self.pending_textures);
-        all.append(textures);
-        let target = texture.texture.create_view(&Default::default());
-        self.renderer.render(
-            &target,
-            (self.config.width, self.config.height),
-            &frame.input(),
-            Some(UiPaint {
-                primitives: &primitives,
-                textures: all,
-                pixels_per_point: ppp,
-                backdrop: ui::backdrop(&self.egui_ctx),
-            }),
-        );
-        self.window.pre_present_notify();
-        self.renderer.queue.present(texture);
-        self.frames += 1;
-        self.total_frames += 1;
-        self.frames_since_resize += 1;
-        let el = self.fps_since.elapsed().as_secs_f32();
-        if el >= 1.0 {
-            self.fps = self.frames as f32 / el;
-            self.frames = 0;
-            self.fps_since = Instant::now();
-        }
-    }
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        // texture changes of undrawn frames are of no use once the window is gone
-        self.pending_textures.clear();
     }
 }

@@ -17,60 +17,12 @@ use nalgebra::{SMatrix, SVector};
 #[path = "newton.rs"]
 mod newton;
 pub use newton::SolverSettings;
-
-/// Number of implicit hydraulic states.
-pub const N: usize = 19;
-/// Pressure-pipe pump end, valve end, its flow; return-line valve end, its flow.
-pub const P1: usize = 0;
-pub const P2: usize = 1;
-pub const QP: usize = 2;
-pub const R: usize = 3;
-pub const QR: usize = 4;
-/// Slew circuit: PCV–DCV node, motor line A, line B.
-pub const SLEW_NODES: [usize; 3] = [5, 6, 7];
-/// Luff circuit: node, line A, chamber A (piston side), line B, chamber B (rod side).
-pub const LUFF_NODES: [usize; 5] = [8, 9, 10, 11, 12];
-/// Telescope circuit: as the luff circuit.
-pub const TELE_NODES: [usize; 5] = [13, 14, 15, 16, 17];
-/// The emergency accumulator's gas-side pressure (its oil port).
-pub const ACC: usize = 18;
-
-/// What a state of the network is, for messages.
-pub fn node_name(i: usize) -> &'static str {
-    const NAMES: [&str; N] = [
-        "pressure pipe, pump end",
-        "pressure pipe, valve end",
-        "pressure pipe flow",
-        "return line, valve end",
-        "return line flow",
-        "slew PCV-DCV node",
-        "slew motor line A",
-        "slew motor line B",
-        "luff PCV-DCV node",
-        "luff line A",
-        "luff chamber A (piston side)",
-        "luff line B",
-        "luff chamber B (rod side)",
-        "telescope PCV-DCV node",
-        "telescope line A",
-        "telescope chamber A (piston side)",
-        "telescope line B",
-        "telescope chamber B (rod side)",
-        "emergency accumulator",
-    ];
-    NAMES.get(i).copied().unwrap_or("unknown")
-}
-
-/// The circuit a state belongs to (`pump`, `slew`, `luff`, `telescope`, `accumulator`).
-pub fn node_circuit(i: usize) -> &'static str {
-    match i {
-        0..=4 => "pump",
-        5..=7 => "slew",
-        8..=12 => "luff",
-        13..=17 => "telescope",
-        _ => "accumulator",
-    }
-}
+#[path = "nodes.rs"]
+mod nodes;
+#[path = "stamps.rs"]
+mod stamps;
+pub use nodes::*;
+use stamps::{scale_row, Stamps};
 
 pub type State = SVector<f64, N>;
 pub(super) type Jac = SMatrix<f64, N, N>;
@@ -221,44 +173,6 @@ pub enum HydraulicError {
     Singular,
     #[error("a hydraulic state became non-finite")]
     NonFinite,
-}
-
-/// Net flow into each node and its Jacobian, accumulated by the elements.
-struct Stamps<'a> {
-    net: State,
-    /// The partial derivatives, where wanted (a residual-only evaluation skips them).
-    jac: Option<&'a mut Jac>,
-}
-
-impl Stamps<'_> {
-    /// An element carrying `q` from `from` to `to`, with its analytic partial
-    /// derivatives ∂q/∂x_j as `(j, slope)`.
-    #[inline]
-    fn flow(&mut self, from: Port, to: Port, q: f64, slopes: &[(usize, f64)]) {
-        if let Node(i) = from {
-            self.net[i] -= q;
-        }
-        if let Node(i) = to {
-            self.net[i] += q;
-        }
-        if let Some(jac) = self.jac.as_deref_mut() {
-            for &(j, slope) in slopes {
-                if let Node(i) = from {
-                    jac[(i, j)] -= slope;
-                }
-                if let Node(i) = to {
-                    jac[(i, j)] += slope;
-                }
-            }
-        }
-    }
-
-    /// An element whose flow depends on the drop x_a − x_b only, with slope
-    /// ∂q/∂(x_a − x_b).
-    #[inline]
-    fn drop_flow(&mut self, from: Port, to: Port, (a, b): (usize, usize), (q, slope): (f64, f64)) {
-        self.flow(from, to, q, &[(a, slope), (b, -slope)]);
-    }
 }
 
 /// What the node equations hold over a step, from the actuators' motion:
@@ -557,13 +471,6 @@ impl Network {
             stuck_open(self.tele.relief, stuck[2]).flow(self.x[TELE_NODES[2]] - self.x[R]),
         ]
     }
-}
-
-/// Scales row `i` of `jac` by `g` (column-major storage: one entry per
-/// column, N apart).
-#[inline]
-fn scale_row(jac: &mut Jac, i: usize, g: f64) {
-    jac.as_mut_slice().iter_mut().skip(i).step_by(N).for_each(|v| *v *= g);
 }
 
 /// The absolute pressure floor on every node (not the pipe flows): below it
