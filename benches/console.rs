@@ -13,7 +13,7 @@ use gangway_sim::drive::session::Action;
 use gangway_sim::plant::control::Mode;
 use gangway_sim::serve::remote::RemoteView;
 use gangway_sim::serve::view::{encode, Seat};
-use gangway_sim::serve::{Link, Role, Server, Tokens};
+use gangway_sim::serve::{Role, Server, SessionLink, Tokens};
 use serde_json::Value;
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
@@ -51,7 +51,7 @@ fn console(c: &mut Criterion) {
     )
     .unwrap();
     let tokens = Tokens::random().unwrap();
-    let server = Server::start(Link::of(&sim), "127.0.0.1:0".parse().unwrap(), tokens.clone()).unwrap();
+    let server = Server::start(SessionLink::of(&sim), "127.0.0.1:0".parse().unwrap(), tokens.clone()).unwrap();
     let stream = TcpStream::connect(server.addr()).unwrap();
     stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
     let url = format!("ws://{}/ws?token={}", server.addr(), tokens.token(Role::Instructor));

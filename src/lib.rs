@@ -14,7 +14,7 @@
 //! | [`plant`] | `scene`, `hydraulics`, `vessel`, `contact`, `control`, `safety`, `action`, `sim` | the machine on its vessel, stepped |
 //! | [`output`] | `trace`, `plot`, `run_status`, `image_diff`, `xml` | what a run writes, and how |
 //! | [`drive`] | `scenario`, `session`, `live`, `record`, `playback`, `exercise`, `runner`, `compare`, `report`, `sweep` | a session, its one driver and what drives it |
-//! | [`fmu`] | | the gangway and the vessel as FMI 2.0 co-simulation units |
+//! | [`fmi`] | | the gangway and the vessel as FMI 2.0 co-simulation units |
 //! | `serve` (feature `server`) | | the instructor console: HTTP + WebSocket |
 //! | `gui` (feature `gui`) | `app`, `render`, `ui`, `screenshot`, `shots`, `video` | the window, the renderer, the panels |
 //!
@@ -44,7 +44,7 @@ pub mod output;
 
 pub mod drive;
 
-pub mod fmu;
+pub mod fmi;
 
 #[cfg(feature = "server")]
 pub mod serve;

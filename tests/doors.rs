@@ -243,9 +243,9 @@ fn every_door_holds_every_input_to_the_one_range_table() {
             }
         }
         for name in input.fmu {
-            let var = gangway_sim::fmu::variables::gangway()
+            let var = gangway_sim::fmi::variables::gangway()
                 .iter()
-                .chain(gangway_sim::fmu::variables::vessel())
+                .chain(gangway_sim::fmi::variables::vessel())
                 .find(|v| v.name == *name)
                 .unwrap_or_else(|| panic!("no FMU variable {name}"));
             // a parameter's −1 means "the scenario's": its lower bound is that

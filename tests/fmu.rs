@@ -7,8 +7,8 @@
 
 mod scratch;
 
-use gangway_sim::fmu::tables::COLUMN_NAMES;
-use gangway_sim::fmu::variables::{self, Causality, Role, Type};
+use gangway_sim::fmi::tables::COLUMN_NAMES;
+use gangway_sim::fmi::variables::{self, Causality, Type, VariableRole};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -114,22 +114,22 @@ fn fmpy_gives_the_runs_trace_bit_for_bit_at_every_communication_point() {
         for (i, v) in outputs.iter().enumerate() {
             let got: f64 = f[i].parse().expect("a number");
             let want: f64 = match v.role {
-                Role::Column(c) => t[col(COLUMN_NAMES[c].0)].parse().expect("a number"),
-                Role::Mode => variables::MODE.value_of(&t[col("mode")]).expect("a mode") as f64,
-                Role::SafetyState => variables::SAFETY_STATE
+                VariableRole::Column(c) => t[col(COLUMN_NAMES[c].0)].parse().expect("a number"),
+                VariableRole::Mode => variables::MODE.value_of(&t[col("mode")]).expect("a mode") as f64,
+                VariableRole::SafetyState => variables::SAFETY_STATE
                     .value_of(&t[col("safety_state")])
                     .expect("a state") as f64,
-                Role::TrafficLight => variables::TRAFFIC_LIGHT
+                VariableRole::TrafficLight => variables::TRAFFIC_LIGHT
                     .value_of(&t[col("traffic_light")])
                     .expect("a light") as f64,
-                Role::WarningRemaining => t[col("warning_remaining_s")].parse().unwrap_or(0.0),
-                Role::ReliefOpen(a) => {
+                VariableRole::WarningRemaining => t[col("warning_remaining_s")].parse().unwrap_or(0.0),
+                VariableRole::ReliefOpen(a) => {
                     let open = &t[col("relief_open")];
                     open.split('+')
                         .any(|n| n == gangway_sim::plant::control::Axis::ALL[a].name()) as u8 as f64
                 }
-                Role::Alarm(a) => t[col("alarms")].split('+').any(|n| n == a.name()) as u8 as f64,
-                Role::FaultActive(..) => {
+                VariableRole::Alarm(a) => t[col("alarms")].split('+').any(|n| n == a.name()) as u8 as f64,
+                VariableRole::FaultActive(..) => {
                     let label = v
                         .name
                         .strip_prefix("fault_active.")
@@ -139,7 +139,7 @@ fn fmpy_gives_the_runs_trace_bit_for_bit_at_every_communication_point() {
                 }
                 other => panic!("{}: an output of role {other:?}", v.name),
             };
-            if v.role == Role::WarningRemaining {
+            if v.role == VariableRole::WarningRemaining {
                 // the trace writes it to the millisecond
                 assert!((got - want).abs() <= 5e-4, "row {k}, {}: {got} against {want}", v.name);
             } else if v.ty == Type::Real {

@@ -3,7 +3,7 @@
 
 mod scratch;
 
-use gangway_sim::fmu::{description::model_description, ModelKind};
+use gangway_sim::fmi::{description::model_description, ModelKind};
 use std::io::Read;
 use std::process::Command;
 

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers, bottom first.
 const ORDER: &[&str] = &[
-    "math", "config", "model", "physics", "plant", "output", "drive", "fmu", "serve", "gui",
+    "math", "config", "model", "physics", "plant", "output", "drive", "fmi", "serve", "gui",
 ];
 
 /// One import that breaks the order.

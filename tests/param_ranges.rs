@@ -225,3 +225,52 @@ fn live_gains_are_held_to_the_parameter_files_ranges() {
         s.step().expect("a step");
     }
 }
+
+/// The step is resolved by one rule wherever it comes from: a session's
+/// asked step (the command line's `--dt`, a recording's), and the parameter
+/// file's own, meet the same limits with the same reason.
+#[test]
+fn a_step_is_judged_by_one_rule_for_the_command_line_and_the_file() {
+    use gangway_sim::drive::session::{Session, SessionError, SessionOptions};
+    use gangway_sim::plant::scene::{Scene, StepError};
+    use gangway_sim::plant::vessel::VesselConfig;
+    let scene = Scene::builtin(&VesselConfig::Still).expect("the built-in scene");
+    let limit = scene.step_limit();
+    let too_long = limit.dt_max_s * 1.01;
+    assert!(too_long < gangway_sim::config::params::DT_MAX_S, "{limit:?}");
+    let judged = scene.check_step(too_long).expect_err("past the stiffest mode");
+    assert!(matches!(judged, StepError::Stiff { .. }), "{judged}");
+    // a session asked for it refuses it with that error
+    let scenario = gangway_sim::drive::scenario::Scenario::load("amc").expect("built-in");
+    let opts = SessionOptions {
+        dt_s: Some(too_long),
+        ..Default::default()
+    };
+    match Session::new(scenario.clone(), scene.clone(), &opts) {
+        Err(SessionError::Step(e)) => assert_eq!(e, judged),
+        Err(e) => panic!("refused for another reason: {e}"),
+        Ok(_) => panic!("a session ran at {too_long} s"),
+    }
+    // a parameter file that asks for it is refused with the same reason
+    let text = DEFAULT_PARAMS_TOML.replace("dt_s = 0.002", &format!("dt_s = {too_long}"));
+    assert!(text.contains(&format!("dt_s = {too_long}")), "the file names its step");
+    let dir = scratch("one-step-rule");
+    let file = dir.join("params.toml");
+    std::fs::write(&file, text).expect("written");
+    let err = Scene::load(None, Some(&file), &VesselConfig::Still)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("simulation.dt_s") && err.contains(&judged.reason()),
+        "{err}"
+    );
+    // no step asked: the file's, which passes
+    assert_eq!(scene.resolve_step(None), Ok(scene.params.simulation.dt_s));
+    let session = Session::new(scenario, scene.clone(), &SessionOptions::default()).expect("the file's step runs");
+    assert_eq!(session.dt_s(), scene.params.simulation.dt_s);
+    // and a step that is not positive, or over the ceiling, is out of range
+    for bad in [0.0, -0.001, f64::NAN, 0.02] {
+        assert!(matches!(scene.check_step(bad), Err(StepError::Range { .. })), "{bad}");
+    }
+}

@@ -35,7 +35,7 @@ fn marked<'a>(page: &'a str, name: &str) -> &'a str {
 
 #[test]
 fn the_books_fmu_variable_tables_are_the_models() {
-    use gangway_sim::fmu::{variables::markdown_table, ModelKind};
+    use gangway_sim::fmi::{variables::markdown_table, ModelKind};
     for (name, kind) in [
         ("gangway-variables", ModelKind::Gangway),
         ("vessel-variables", ModelKind::Vessel),

@@ -7,8 +7,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use gangway_fmu::component::{CallbackFunctions, FMI2_CO_SIMULATION, FMI2_OK};
 use gangway_fmu::*;
-use gangway_sim::fmu::variables::{Base, Causality};
-use gangway_sim::fmu::{package, ModelKind};
+use gangway_sim::fmi::variables::{Base, Causality};
+use gangway_sim::fmi::{package, ModelKind};
 use std::ffi::{c_int, CString};
 
 const SECONDS: f64 = 20.0;

@@ -3,7 +3,7 @@
 //! is refused, a panic becomes `fmi2Fatal`, and every message reaches the
 //! master's logger.
 
-use gangway_sim::fmu::{Category, FmuError, Instance, ModelKind};
+use gangway_sim::fmi::{Category, FmuError, Instance, ModelKind};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 

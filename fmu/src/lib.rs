@@ -1,5 +1,5 @@
 //! The FMI 2.0 co-simulation entry points of the gangway and vessel FMUs.
-//! Each is a thin C layer over [`gangway_sim::fmu::Instance`]: it checks its
+//! Each is a thin C layer over [`gangway_sim::fmi::Instance`]: it checks its
 //! pointers, runs inside [`component::guarded`] (a panic never unwinds into
 //! the master: it is `fmi2Fatal`), and logs why a call failed.
 //! Model-exchange and input-derivative functions are not supported; they
@@ -22,7 +22,7 @@
 pub mod component;
 
 use component::*;
-use gangway_sim::fmu::{Category, FmuError, Instance, Snapshot};
+use gangway_sim::fmi::{Category, FmuError, Instance, Snapshot};
 use std::ffi::{c_char, c_int, c_void, CString};
 
 type Comp = *mut c_void;
@@ -61,7 +61,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let refuse = |why: String| {
             // a component only to reach the logger with the reason
             let c = Component::new(
-                Instance::new(gangway_sim::fmu::ModelKind::Gangway, &name, Default::default()),
+                Instance::new(gangway_sim::fmi::ModelKind::Gangway, &name, Default::default()),
                 logger,
                 env,
                 true,

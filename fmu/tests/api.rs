@@ -5,8 +5,8 @@
 
 use gangway_fmu::component::{CallbackFunctions, Logger, FMI2_CO_SIMULATION, FMI2_ERROR, FMI2_OK};
 use gangway_fmu::*;
-use gangway_sim::fmu::variables::{Causality, Type, Variable};
-use gangway_sim::fmu::{package, ModelKind};
+use gangway_sim::fmi::variables::{Causality, Type, Variable};
+use gangway_sim::fmi::{package, ModelKind};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::Mutex;
 

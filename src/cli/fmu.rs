@@ -2,7 +2,7 @@
 
 use super::Cli;
 use anyhow::{bail, Context, Result};
-use gangway_sim::fmu::{package, variables::Causality, ModelKind};
+use gangway_sim::fmi::{package, variables::Causality, ModelKind};
 use std::path::PathBuf;
 
 /// The FMI library's file name as cargo builds it (`fmu/`).

@@ -306,9 +306,9 @@ pub(crate) fn recorded_dt_s(
     rec: &gangway_sim::drive::record::Recording,
     scene: &gangway_sim::plant::scene::SceneSource,
 ) -> Result<f64> {
-    let params_dt = match &scene.params {
-        Some(p) => gangway_sim::config::params::Params::from_file(p)?.simulation.dt_s,
-        None => gangway_sim::config::params::Params::builtin().simulation.dt_s,
+    let params = match &scene.params {
+        Some(p) => gangway_sim::config::params::Params::from_file(p)?,
+        None => gangway_sim::config::params::Params::builtin(),
     };
-    Ok(rec.header.dt_s.unwrap_or(params_dt))
+    Ok(params.step_s(rec.header.dt_s))
 }

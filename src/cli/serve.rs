@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use gangway_sim::drive::exercise::Exercise;
 use gangway_sim::drive::live::sim_thread;
 use gangway_sim::drive::scenario::Scenario;
-use gangway_sim::serve::{listen_address, Link, Server, Tokens, DEFAULT_ADDR};
+use gangway_sim::serve::{listen_address, Server, SessionLink, Tokens, DEFAULT_ADDR};
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -104,7 +104,7 @@ pub(crate) fn serve(source: gangway_sim::plant::scene::SceneSource, a: &ServeArg
     let (scenario, exercise) = session_of(&a.name)?;
     let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::drive::record::DEFAULT_DIR));
     let sim = sim_thread::spawn(source, scenario, a.controller.clone(), record_dir, exercise, None)?;
-    let server = Server::start(Link::of(&sim), addr, tokens)?;
+    let server = Server::start(SessionLink::of(&sim), addr, tokens)?;
     outln!("{}", server.banner().trim_end());
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();

@@ -12,7 +12,7 @@
 //! checkpoints are not trusted, and [`Playback::notice`] says so.
 
 use crate::drive::record::{Record, Recording, RecordsDue, ReplayError};
-use crate::drive::session::{Chain, Ended, Flow, Session, Sink};
+use crate::drive::session::{Ended, Flow, Session, Sink, SinkChain};
 use crate::plant::safety::{Level, LogEvent, LogSeverity, LogSubject, TrafficLight};
 
 pub use crate::drive::record::CHECKPOINT_EVERY_S;
@@ -183,7 +183,7 @@ impl Playback {
         sinks: &mut [&mut dyn Sink],
     ) -> Result<Ended, crate::plant::sim::SimError> {
         let mut due = RecordsDue::from(&self.recording.records, self.next);
-        let ended = s.run(step.min(self.end_step), &mut [&mut due, &mut Chain(sinks)]);
+        let ended = s.run(step.min(self.end_step), &mut [&mut due, &mut SinkChain(sinks)]);
         self.next = due.next;
         ended
     }

@@ -2,9 +2,8 @@
 //! `summary.json` and PNG plots. On an error or an interrupt the trace written so
 //! far is complete and flushed, and the summary says how the run ended.
 
-use crate::config::params::DT_MAX_S;
 use crate::drive::scenario::Scenario;
-use crate::drive::session::{Chain, Ended, Flow, RunStatus, Session, SessionError, SessionOptions, Sink};
+use crate::drive::session::{Ended, Flow, RunStatus, Session, SessionError, SessionOptions, Sink, SinkChain};
 use crate::output::plot::{plot_panels, Panel, PlotError};
 use crate::output::trace::plots::PNG_PLOTS;
 use crate::output::trace::{decimation, RunInfo, SummaryBuilder, Thinned, TraceWriter, PLOT_POINTS};
@@ -138,11 +137,10 @@ impl RunOptions {
     }
 }
 
+/// The options besides the step (which the session has resolved), against
+/// that step.
 fn check_options(opts: &RunOptions, dt: f64, duration: f64) -> Result<(), RunError> {
     let bad = |option, value, reason: String| Err(RunError::Option { option, value, reason });
-    if !(dt.is_finite() && dt > 0.0 && dt <= DT_MAX_S) {
-        return bad("--dt", dt, format!("the step must be in (0, {DT_MAX_S}] s"));
-    }
     if !(duration.is_finite() && duration > 0.0) {
         return bad("--duration", duration, "must be a positive number of seconds".into());
     }
@@ -192,13 +190,20 @@ pub fn run_with(
         dt_s: opts.dt_s,
         controller: opts.controller.clone(),
     };
-    // the options are checked once, against the step the run will take, before
-    // any rig is built on them
+    // the session resolves the step (a refused --dt is the option's error);
+    // the other options are checked against it before anything is written
     let scene = opts.scene.load(&scenario.vessel).map_err(SessionError::from)?;
-    let dt = opts.dt_s.unwrap_or(scene.params.simulation.dt_s);
+    let mut session = Session::new(scenario.clone(), scene, &session_opts).map_err(|e| match (e, opts.dt_s) {
+        (SessionError::Step(step), Some(dt)) => RunError::Option {
+            option: "--dt",
+            value: dt,
+            reason: step.reason(),
+        },
+        (e, _) => RunError::from(e),
+    })?;
+    let dt = session.dt_s();
     let duration = opts.duration_s.unwrap_or(scenario.duration_s);
     check_options(opts, dt, duration)?;
-    let mut session = Session::new(scenario.clone(), scene, &session_opts)?;
     let out = &opts.out_dir;
     std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
     let _lock = OutputLock::acquire(out)?;
@@ -224,7 +229,7 @@ pub fn run_with(
     rows.summary.add(session.steps(), &first);
     rows.record(first)?;
     let start = Instant::now();
-    let outcome = match session.run(steps, &mut [&mut Chain(sinks), &mut rows]) {
+    let outcome = match session.run(steps, &mut [&mut SinkChain(sinks), &mut rows]) {
         Ok(Ended::Reached) => Ok(()),
         Ok(Ended::Stopped) => Err(rows.error.take().unwrap_or(RunError::Interrupted(session.t_s()))),
         Err(e) => Err(e.into()),

@@ -49,6 +49,54 @@ pub struct StepLimit {
     pub dt_max_s: f64,
 }
 
+/// A fixed step a scene cannot run at, and the limit it breaks.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StepError {
+    #[error("a step of {dt_s} s: a step is a positive number of seconds, at most {max_s} s")]
+    Range { dt_s: f64, max_s: f64 },
+    #[error("a step of {dt_s} s: {}", stiff_reason(limit))]
+    Stiff { dt_s: f64, limit: StepLimit },
+    #[error("a step of {dt_s} s: {}", friction_reason(name, *rate_per_s, *dt_max_s))]
+    Friction {
+        dt_s: f64,
+        name: &'static str,
+        rate_per_s: f64,
+        dt_max_s: f64,
+    },
+}
+
+fn stiff_reason(l: &StepLimit) -> String {
+    format!(
+        "must resolve the stiffest mode: the {}, k = {:.3e} N/m ({}) on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
+        l.mode, l.stiffness_n_m, l.key, l.mass_kg, l.omega_rad_s, l.dt_max_s
+    )
+}
+
+fn friction_reason(name: &str, rate_per_s: f64, dt_max_s: f64) -> String {
+    format!(
+        "must resolve the {name} cylinder's friction band at a stop under the pump's pressure \
+         (a damping rate of {rate_per_s:.0} 1/s) within {} substeps: dt <= {dt_max_s:.5} s",
+        crate::plant::sim::MECH_SUBSTEPS_MAX
+    )
+}
+
+impl StepError {
+    /// What the step breaks, without the step itself (a file's checker
+    /// names the key and the value).
+    pub fn reason(&self) -> String {
+        match self {
+            StepError::Range { max_s, .. } => format!("a step is a positive number of seconds, at most {max_s} s"),
+            StepError::Stiff { limit, .. } => stiff_reason(limit),
+            StepError::Friction {
+                name,
+                rate_per_s,
+                dt_max_s,
+                ..
+            } => friction_reason(name, *rate_per_s, *dt_max_s),
+        }
+    }
+}
+
 /// Model, parameters and physics of one scene.
 #[derive(Clone)]
 pub struct Scene {
@@ -139,31 +187,9 @@ impl Scene {
             margin < 0.25 * stroke,
             format!("must be below a quarter of the model's shortest joint range ({stroke:.4} rad or m)"),
         );
-        let col = self.step_limit();
         let dt = self.params.simulation.dt_s;
-        c.check(
-            "simulation.dt_s",
-            dt,
-            dt < col.dt_max_s,
-            format!(
-                "must resolve the stiffest mode: the {}, k = {:.3e} N/m ({}) on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
-                col.mode, col.stiffness_n_m, col.key, col.mass_kg, col.omega_rad_s, col.dt_max_s
-            ),
-        );
-        // the cylinders' friction bands at a stop under the pump's full
-        // pressure: the mechanics substeps for them, within its cap
-        let sub_max = crate::plant::sim::MECH_SUBSTEPS_MAX as f64;
-        for (name, rate) in self.friction_rates_per_s() {
-            let dt_max = sub_max * crate::plant::sim::MECH_RATE_STEP_MAX / rate;
-            c.check(
-                "simulation.dt_s",
-                dt,
-                dt <= dt_max,
-                format!(
-                    "must resolve the {name} cylinder's friction band at a stop under the pump's pressure \
-                     (a damping rate of {rate:.0} 1/s) within {sub_max} substeps: dt <= {dt_max:.5} s"
-                ),
-            );
+        if let Err(e) = self.check_step(dt) {
+            c.check("simulation.dt_s", dt, false, e.reason());
         }
         c.finish()
     }
@@ -183,6 +209,44 @@ impl Scene {
             ("luffing", net.luff.cylinder.damping_n_s_m(p_full, tank, -1.0) / m[0]),
             ("telescopic", net.tele.cylinder.damping_n_s_m(p_full, tank, -1.0) / m[1]),
         ]
+    }
+
+    /// The step a session on this scene takes: `asked`, else the parameter
+    /// file's ([`Params::step_s`]), checked once against every limit
+    /// ([`Self::check_step`]). Every front end's step comes from here.
+    pub fn resolve_step(&self, asked: Option<f64>) -> Result<f64, StepError> {
+        let dt_s = self.params.step_s(asked);
+        self.check_step(dt_s)?;
+        Ok(dt_s)
+    }
+
+    /// Every limit a fixed step keeps on this scene, the first it breaks: a
+    /// positive step of at most [`DT_MAX_S`](crate::config::params::DT_MAX_S);
+    /// below the stiffest mode's stability limit ([`Self::step_limit`]); and
+    /// the cylinders' friction bands at a stop resolved within the mechanics'
+    /// substep cap.
+    pub fn check_step(&self, dt_s: f64) -> Result<(), StepError> {
+        let max_s = crate::config::params::DT_MAX_S;
+        if !(dt_s.is_finite() && dt_s > 0.0 && dt_s <= max_s) {
+            return Err(StepError::Range { dt_s, max_s });
+        }
+        let limit = self.step_limit();
+        if dt_s >= limit.dt_max_s {
+            return Err(StepError::Stiff { dt_s, limit });
+        }
+        let sub_max = crate::plant::sim::MECH_SUBSTEPS_MAX as f64;
+        for (name, rate_per_s) in self.friction_rates_per_s() {
+            let dt_max_s = sub_max * crate::plant::sim::MECH_RATE_STEP_MAX / rate_per_s;
+            if dt_s > dt_max_s {
+                return Err(StepError::Friction {
+                    dt_s,
+                    name,
+                    rate_per_s,
+                    dt_max_s,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The stiffest mechanical mode of the scene, each on the joint's inertia

@@ -18,11 +18,11 @@ pub type PlotPoint = (f64, f64, f64);
 
 /// The plots' last [`HISTORY_S`], at the frame rate.
 #[derive(Debug, Default)]
-pub struct History {
+pub struct PlotHistory {
     points: VecDeque<PlotPoint>,
 }
 
-impl History {
+impl PlotHistory {
     /// Adds the point of `p` (a restart, whose time goes back, starts over).
     pub fn push(&mut self, p: PlotPoint) {
         if self.points.back().is_some_and(|last| p.0 < last.0) {
@@ -58,7 +58,7 @@ pub struct FaultShown {
 }
 
 #[derive(Debug, Clone, Serialize)]
-pub struct Objective {
+pub struct ObjectiveFrame {
     pub text: String,
     pub met_at_s: Option<f64>,
 }
@@ -68,7 +68,7 @@ pub struct ExerciseShown {
     pub name: String,
     pub title: String,
     pub briefing: String,
-    pub objectives: Vec<Objective>,
+    pub objectives: Vec<ObjectiveFrame>,
     pub duration_s: f64,
     pub t_s: f64,
     pub points: f64,
@@ -144,7 +144,7 @@ impl Frame {
                 objectives: e
                     .objectives
                     .iter()
-                    .map(|(text, met)| Objective {
+                    .map(|(text, met)| ObjectiveFrame {
                         text: text.clone(),
                         met_at_s: *met,
                     })

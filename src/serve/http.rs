@@ -11,12 +11,12 @@
 //!   and its seats ([`super::seats`]).
 
 use super::console::{CONSOLE_CSS, CONSOLE_JS, INDEX_HTML};
-use super::frame::{Client, Frame, History, PlotPoint};
+use super::frame::{Client, Frame, PlotHistory, PlotPoint};
 use super::protocol::{self, ClientMessage, Refused, SessionControl};
 use super::seats::{seats_missing, view};
 use super::tokens::{Role, Tokens};
 use super::view::{Seat, ViewFrame};
-use super::Link;
+use super::SessionLink;
 use crate::drive::live::Command;
 use crate::plant::safety::FaultKind;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
@@ -70,10 +70,10 @@ impl Frames {
 
 /// What every connection shares.
 pub struct Shared {
-    pub(super) link: Link,
+    pub(super) link: SessionLink,
     pub(super) tokens: Tokens,
     pub(super) frames: watch::Sender<Arc<Frames>>,
-    pub(super) history: Mutex<History>,
+    pub(super) history: Mutex<PlotHistory>,
     /// Who is connected: each with when it came and its address.
     pub(super) clients: Mutex<Vec<(Client, Instant, IpAddr)>>,
     pub(super) events: Mutex<VecDeque<String>>,
@@ -84,12 +84,12 @@ pub struct Shared {
 }
 
 impl Shared {
-    pub fn new(link: Link, tokens: Tokens) -> Arc<Self> {
+    pub fn new(link: SessionLink, tokens: Tokens) -> Arc<Self> {
         Arc::new(Self {
             link,
             tokens,
             frames: watch::channel(Arc::new(Frames::default())).0,
-            history: Mutex::new(History::default()),
+            history: Mutex::new(PlotHistory::default()),
             clients: Mutex::new(Vec::new()),
             events: Mutex::new(VecDeque::new()),
             admissions: Mutex::new(HashMap::new()),

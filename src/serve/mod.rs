@@ -49,12 +49,12 @@ pub enum ServeError {
 /// What the server needs of the simulation thread: its command channel and
 /// its latest status.
 #[derive(Clone)]
-pub struct Link {
+pub struct SessionLink {
     pub commands: Sender<Command>,
     pub latest: Latest,
 }
 
-impl Link {
+impl SessionLink {
     pub fn of(sim: &SimHandle) -> Self {
         Self {
             commands: sim.commands.clone(),
@@ -77,7 +77,7 @@ pub struct Server {
 
 impl Server {
     /// Listens on `addr` with `tokens` and serves the session behind `link`.
-    pub fn start(link: Link, addr: SocketAddr, tokens: Tokens) -> Result<Self, ServeError> {
+    pub fn start(link: SessionLink, addr: SocketAddr, tokens: Tokens) -> Result<Self, ServeError> {
         let listener = std::net::TcpListener::bind(addr).map_err(|source| ServeError::Bind { addr, source })?;
         listener
             .set_nonblocking(true)

@@ -78,6 +78,13 @@ pub const DT_MAX_S: f64 = 0.01;
 pub const DEFAULT_PARAMS_TOML: &str = include_str!("../../../assets/params.toml");
 
 impl Params {
+    /// The fixed step a session takes, s: `asked` (a command line's or a
+    /// recording's), else this file's `simulation.dt_s`. A scene checks it
+    /// ([`Scene::resolve_step`](crate::plant::scene::Scene::resolve_step)).
+    pub fn step_s(&self, asked: Option<f64>) -> f64 {
+        asked.unwrap_or(self.simulation.dt_s)
+    }
+
     /// The built-in parameters (`assets/params.toml`).
     pub fn builtin() -> Self {
         Self::from_toml(DEFAULT_PARAMS_TOML, "assets/params.toml")

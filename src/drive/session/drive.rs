@@ -58,9 +58,9 @@ impl<F: FnMut(&mut Session)> Sink for Before<F> {
 
 /// Several sinks as one, in their order (a caller's sinks ahead of a front
 /// end's own).
-pub struct Chain<'a, 'b>(pub &'a mut [&'b mut dyn Sink]);
+pub struct SinkChain<'a, 'b>(pub &'a mut [&'b mut dyn Sink]);
 
-impl Sink for Chain<'_, '_> {
+impl Sink for SinkChain<'_, '_> {
     fn before_step(&mut self, session: &mut Session) {
         for s in self.0.iter_mut() {
             s.before_step(session);
@@ -85,7 +85,7 @@ impl Session {
     /// The session is unchanged when it is already at or past `until_step`.
     pub fn run(&mut self, until_step: u64, sinks: &mut [&mut dyn Sink]) -> Result<Ended, SimError> {
         while self.steps() < until_step {
-            let mut all = Chain(sinks);
+            let mut all = SinkChain(sinks);
             all.before_step(self);
             self.step()?;
             if all.after_step(self) == Flow::Stop {

@@ -9,7 +9,7 @@ mod state;
 
 pub use crate::output::run_status::RunStatus;
 pub use crate::plant::action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
-pub use drive::{Before, Chain, Each, Ended, Flow, Sink};
+pub use drive::{Before, Each, Ended, Flow, Sink, SinkChain};
 pub use state::StateError;
 
 use crate::drive::scenario::Scenario;
@@ -31,16 +31,8 @@ pub enum SessionError {
         #[source]
         source: crate::config::validate::Invalid,
     },
-    #[error(
-        "a step of {dt_s} s does not resolve the stiffest mode (the {mode}, ω = {omega_rad_s:.0} rad/s, set by {key}): use dt < 2/ω = {dt_max_s:.5} s"
-    )]
-    Step {
-        dt_s: f64,
-        mode: &'static str,
-        key: &'static str,
-        omega_rad_s: f64,
-        dt_max_s: f64,
-    },
+    #[error(transparent)]
+    Step(#[from] crate::plant::scene::StepError),
     #[error("scenario '{scenario}': control.preset: {source}")]
     Preset {
         scenario: String,
@@ -365,22 +357,13 @@ impl Session {
 /// scenario's control settings and the preset.
 fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<Rig, SessionError> {
     check_initial(scenario, &scene.model)?;
-    if let Some(dt_s) = opts.dt_s {
-        let col = scene.step_limit();
-        if !(dt_s > 0.0 && dt_s < col.dt_max_s) {
-            return Err(SessionError::Step {
-                dt_s,
-                mode: col.mode,
-                key: col.key,
-                omega_rad_s: col.omega_rad_s,
-                dt_max_s: col.dt_max_s,
-            });
-        }
-    }
+    // the step is resolved here, once: the asked one or the file's, checked
+    // against every limit of the scene
+    let dt_s = scene.resolve_step(opts.dt_s)?;
     let i = &scenario.initial;
     let q0 = JointVector::new(i.slew_deg.to_radians(), i.luff_deg.to_radians(), i.telescope_m);
     let options = SimOptions {
-        dt_s: opts.dt_s.unwrap_or(scene.params.simulation.dt_s),
+        dt_s,
         tip_load_kg: scenario.load.tip_mass_kg,
         platform_face_x_m: match scenario.platform.face_gap_m {
             Some(gap_m) => Some(scene.braked_sample(0.0, &q0).tip_in_world.x + gap_m),

@@ -259,7 +259,7 @@ impl App {
         #[cfg(feature = "server")]
         let server = match self.opts.serve.take() {
             Some((addr, tokens)) => {
-                let s = crate::serve::Server::start(crate::serve::Link::of(&sim), addr, tokens)?;
+                let s = crate::serve::Server::start(crate::serve::SessionLink::of(&sim), addr, tokens)?;
                 print!("{}", s.banner());
                 let _ = std::io::stdout().flush();
                 Some(s)

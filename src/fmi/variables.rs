@@ -182,7 +182,7 @@ pub enum Button {
 
 /// What a variable is in the instance.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Role {
+pub enum VariableRole {
     // gangway parameters
     Scenario,
     Controller,
@@ -247,7 +247,7 @@ pub struct Variable {
     /// Bounds a value set must keep (Reals and Integers).
     pub min: Option<f64>,
     pub max: Option<f64>,
-    pub role: Role,
+    pub role: VariableRole,
 }
 
 impl Variable {
@@ -270,7 +270,7 @@ impl Variable {
 }
 
 /// The value reference of the variable with `role` in `vars`.
-pub fn index_of(vars: &[Variable], role: Role) -> usize {
+pub fn index_of(vars: &[Variable], role: VariableRole) -> usize {
     vars.iter()
         .position(|v| v.role == role)
         .expect("every role a model reads is in its table")
@@ -342,7 +342,7 @@ pub fn mode_value(m: Mode) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmu::tables::COLUMN_NAMES;
+    use crate::fmi::tables::COLUMN_NAMES;
     use crate::output::trace::COLUMNS;
 
     #[test]

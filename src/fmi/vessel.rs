@@ -5,7 +5,7 @@
 use super::gangway::scenario_of;
 use super::instance::Instance;
 use super::message::FmuError;
-use super::variables::{self, Role};
+use super::variables::{self, VariableRole};
 use crate::plant::vessel::{IrregularConfig, IrregularSea, RaoTable, VesselConfig, VesselMotion, VesselState};
 use std::sync::Arc;
 
@@ -23,17 +23,17 @@ impl VesselRun {
         let vars = variables::vessel();
         let at = |role| variables::index_of(vars, role);
         let v = &inst.values;
-        let config = match variables::VESSEL_MOTION.item(v.ints[at(Role::SeaMotion)]) {
+        let config = match variables::VESSEL_MOTION.item(v.ints[at(VariableRole::SeaMotion)]) {
             Some("irregular") => {
-                let seed = v.ints[at(Role::SeaSeed)];
-                let mut c = IrregularConfig::new(v.reals[at(Role::SeaHs)], v.reals[at(Role::SeaTp)]);
-                c.heading_deg = v.reals[at(Role::SeaHeading)];
-                c.gamma = v.reals[at(Role::SeaGamma)];
+                let seed = v.ints[at(VariableRole::SeaSeed)];
+                let mut c = IrregularConfig::new(v.reals[at(VariableRole::SeaHs)], v.reals[at(VariableRole::SeaTp)]);
+                c.heading_deg = v.reals[at(VariableRole::SeaHeading)];
+                c.gamma = v.reals[at(VariableRole::SeaGamma)];
                 c.seed = u64::try_from(seed).map_err(|_| FmuError::new(format!("sea.seed: {seed} is negative")))?;
                 c.validate().map_err(|e| FmuError::new(e.to_string()))?;
                 VesselConfig::Irregular(c)
             }
-            _ => scenario_of(inst, &v.strings[at(Role::SeaScenario)], "scenario")?.vessel,
+            _ => scenario_of(inst, &v.strings[at(VariableRole::SeaScenario)], "scenario")?.vessel,
         };
         let motion: Arc<dyn VesselMotion> = match &config {
             VesselConfig::Irregular(c) => {
@@ -70,12 +70,12 @@ impl VesselRun {
         Ok(())
     }
 
-    pub(super) fn real(&self, role: Role) -> f64 {
+    pub(super) fn real(&self, role: VariableRole) -> f64 {
         match role {
-            Role::OutDof(k) => self.now.dof[k],
-            Role::OutRate(k) => self.now.dof_rate[k],
-            Role::OutAcc(k) => self.now.dof_acc[k],
-            Role::WaveElevation => self.motion.wave_elevation_m(self.t_s, self.now.dof[0], self.now.dof[1]),
+            VariableRole::OutDof(k) => self.now.dof[k],
+            VariableRole::OutRate(k) => self.now.dof_rate[k],
+            VariableRole::OutAcc(k) => self.now.dof_acc[k],
+            VariableRole::WaveElevation => self.motion.wave_elevation_m(self.t_s, self.now.dof[0], self.now.dof[1]),
             _ => f64::NAN,
         }
     }

@@ -72,7 +72,7 @@ const ACC_BOUND: f64 = 1e3;
 struct Table(Vec<Variable>);
 
 impl Table {
-    fn push(&mut self, name: impl Into<String>, ty: Type, causality: Causality, role: Role) -> &mut Variable {
+    fn push(&mut self, name: impl Into<String>, ty: Type, causality: Causality, role: VariableRole) -> &mut Variable {
         let vr = self.0.len() as u32;
         self.0.push(Variable {
             vr,
@@ -129,18 +129,18 @@ pub(super) fn gangway_table() -> Vec<Variable> {
     use Causality::*;
     let mut t = Table(Vec::new());
     // parameters
-    t.push("scenario", Type::String, Parameter, Role::Scenario)
+    t.push("scenario", Type::String, Parameter, VariableRole::Scenario)
         .describe("the scenario: a built-in name or a file under the FMU's resources/scenarios")
         .start(Start::String("amc".into()));
-    t.push("controller", Type::String, Parameter, Role::Controller)
+    t.push("controller", Type::String, Parameter, VariableRole::Controller)
         .describe("the controller preset (reference, enhanced); empty: the scenario's")
         .start(Start::String(String::new()));
-    t.push("tip_mass", Type::Real, Parameter, Role::TipMass)
+    t.push("tip_mass", Type::Real, Parameter, VariableRole::TipMass)
         .unit("kg")
         .describe("live load at the tip; negative: the scenario's")
         .start(Start::Real(-1.0))
         .bounds(-1.0, crate::config::limits::TIP_MASS_KG.hi);
-    t.push("force_target", Type::Real, Parameter, Role::ForceTarget)
+    t.push("force_target", Type::Real, Parameter, VariableRole::ForceTarget)
         .unit("N")
         .describe("bumper-mode contact force target F_d; negative: the scenario's")
         .start(Start::Real(-1.0))
@@ -149,7 +149,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
         "vessel_source",
         Type::Enumeration(&VESSEL_SOURCE),
         Parameter,
-        Role::VesselSource,
+        VariableRole::VesselSource,
     )
     .describe("where the vessel's motion comes from")
     .start(Start::Integer(1));
@@ -157,7 +157,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
         "vessel_acceleration",
         Type::Enumeration(&VESSEL_ACCELERATION),
         Parameter,
-        Role::VesselAcceleration,
+        VariableRole::VesselAcceleration,
     )
     .describe("where the vessel's accelerations come from when vessel_source = inputs")
     .start(Start::Integer(1));
@@ -166,26 +166,31 @@ pub(super) fn gangway_table() -> Vec<Variable> {
         "command.mode",
         Type::Enumeration(&MODE_REQUEST),
         Input,
-        Role::ModeRequest,
+        VariableRole::ModeRequest,
     )
     .describe("the mode asked for, acted on when it changes")
     .start(Start::Integer(0));
     for (k, axis) in Axis::ALL.iter().enumerate() {
-        t.push(format!("command.joystick[{k}]"), Type::Real, Input, Role::Joystick(k))
-            .unit("1")
-            .describe(format!(
-                "joystick axis {} in [-1, 1] (joint mode: its valve; AMC: the tip target's velocity)",
-                axis.name()
-            ))
-            .start(Start::Real(0.0))
-            .bounds(crate::config::limits::JOYSTICK.lo, crate::config::limits::JOYSTICK.hi);
+        t.push(
+            format!("command.joystick[{k}]"),
+            Type::Real,
+            Input,
+            VariableRole::Joystick(k),
+        )
+        .unit("1")
+        .describe(format!(
+            "joystick axis {} in [-1, 1] (joint mode: its valve; AMC: the tip target's velocity)",
+            axis.name()
+        ))
+        .start(Start::Real(0.0))
+        .bounds(crate::config::limits::JOYSTICK.lo, crate::config::limits::JOYSTICK.hi);
     }
     for k in 0..3 {
         t.push(
             format!("command.tip_velocity[{k}]"),
             Type::Real,
             Input,
-            Role::TipVelocity(k),
+            VariableRole::TipVelocity(k),
         )
         .unit("m/s")
         .describe(format!(
@@ -214,7 +219,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
             "resets a finished lift-off or an E-stop",
         ),
     ] {
-        t.push(format!("command.{name}"), Type::Boolean, Input, Role::Button(b))
+        t.push(format!("command.{name}"), Type::Boolean, Input, VariableRole::Button(b))
             .describe(format!("a button: its rise to true {what}"))
             .start(Start::Boolean(false));
     }
@@ -224,7 +229,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
             format!("fault.{}{}", kind.name(), axis_suffix(axis)),
             Type::Boolean,
             Input,
-            Role::Fault(kind, axis),
+            VariableRole::Fault(kind, axis),
         )
         .describe("fault switch: true injects the fault, false clears it")
         .start(Start::Boolean(false));
@@ -235,7 +240,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
             format!("fault.{}.rate", kind.name()),
             Type::Real,
             Input,
-            Role::DriftRate(kind),
+            VariableRole::DriftRate(kind),
         )
         .unit(range.unit)
         .describe("growth rate of the drift, taken when its switch turns on")
@@ -246,7 +251,11 @@ pub(super) fn gangway_table() -> Vec<Variable> {
     push_motion(
         &mut t,
         Input,
-        [Role::VesselDof, Role::VesselRate, Role::VesselAcc],
+        [
+            VariableRole::VesselDof,
+            VariableRole::VesselRate,
+            VariableRole::VesselAcc,
+        ],
         [
             " (used when vessel_source = inputs)",
             "",
@@ -258,12 +267,12 @@ pub(super) fn gangway_table() -> Vec<Variable> {
         let name = COLUMN_NAMES[i].1;
         match (c.read, c.name) {
             (Read::Number(_), _) => {
-                t.push(name, Type::Real, Output, Role::Column(i))
+                t.push(name, Type::Real, Output, VariableRole::Column(i))
                     .unit(c.unit)
                     .describe(c.meaning);
             }
             (Read::Text(_), "mode") => {
-                t.push(name, Type::Enumeration(&MODE), Output, Role::Mode)
+                t.push(name, Type::Enumeration(&MODE), Output, VariableRole::Mode)
                     .describe("operating mode");
             }
             (Read::Text(_), "relief_open") => {
@@ -272,27 +281,42 @@ pub(super) fn gangway_table() -> Vec<Variable> {
                         format!("{name}.{}", axis.name()),
                         Type::Boolean,
                         Output,
-                        Role::ReliefOpen(k),
+                        VariableRole::ReliefOpen(k),
                     )
                     .describe(format!("the {} relief valve passes flow", axis.name()));
                 }
             }
             (Read::Text(_), "alarms") => {
                 for a in Alarm::ALL {
-                    t.push(format!("{name}.{}", a.name()), Type::Boolean, Output, Role::Alarm(a))
-                        .describe("the alarm is active");
+                    t.push(
+                        format!("{name}.{}", a.name()),
+                        Type::Boolean,
+                        Output,
+                        VariableRole::Alarm(a),
+                    )
+                    .describe("the alarm is active");
                 }
             }
             (Read::Text(_), "safety_state") => {
-                t.push(name, Type::Enumeration(&SAFETY_STATE), Output, Role::SafetyState)
-                    .describe("the safety system's state");
+                t.push(
+                    name,
+                    Type::Enumeration(&SAFETY_STATE),
+                    Output,
+                    VariableRole::SafetyState,
+                )
+                .describe("the safety system's state");
             }
             (Read::Text(_), "traffic_light") => {
-                t.push(name, Type::Enumeration(&TRAFFIC_LIGHT), Output, Role::TrafficLight)
-                    .describe(c.meaning);
+                t.push(
+                    name,
+                    Type::Enumeration(&TRAFFIC_LIGHT),
+                    Output,
+                    VariableRole::TrafficLight,
+                )
+                .describe(c.meaning);
             }
             (Read::Text(_), "warning_remaining_s") => {
-                t.push(name, Type::Real, Output, Role::WarningRemaining)
+                t.push(name, Type::Real, Output, VariableRole::WarningRemaining)
                     .unit("s")
                     .describe("s to the automatic lift-off while alarm counts down (0 otherwise)");
             }
@@ -302,7 +326,7 @@ pub(super) fn gangway_table() -> Vec<Variable> {
                         format!("{name}.{}{}", kind.name(), axis_suffix(axis)),
                         Type::Boolean,
                         Output,
-                        Role::FaultActive(kind, axis),
+                        VariableRole::FaultActive(kind, axis),
                     )
                     .describe("the fault is in effect");
                 }
@@ -332,7 +356,7 @@ fn acc_unit(unit: &str) -> &'static str {
 /// The vessel's motion at its origin: `vessel.dof[k]`, `vessel.dof_rate[k]`
 /// and `vessel.dof_acc[k]` (inputs with start 0 and bounds, or outputs),
 /// each description followed by its `notes` entry.
-fn push_motion(t: &mut Table, causality: Causality, roles: [fn(usize) -> Role; 3], notes: [&str; 3]) {
+fn push_motion(t: &mut Table, causality: Causality, roles: [fn(usize) -> VariableRole; 3], notes: [&str; 3]) {
     for (d, prefix) in ["dof", "dof_rate", "dof_acc"].into_iter().enumerate() {
         for (k, (dof, unit)) in DOF_NAMES.iter().enumerate() {
             let (unit, what, bound) = match d {
@@ -355,23 +379,28 @@ pub(super) fn vessel_table() -> Vec<Variable> {
     use Causality::*;
     let mut t = Table(Vec::new());
     let sea = crate::plant::vessel::SEA_LIMITS;
-    t.push("scenario", Type::String, Parameter, Role::SeaScenario)
+    t.push("scenario", Type::String, Parameter, VariableRole::SeaScenario)
         .describe("the scenario whose sea moves the vessel: a built-in name or a file under resources/scenarios")
         .start(Start::String("amc-irregular".into()));
-    t.push("motion", Type::Enumeration(&VESSEL_MOTION), Parameter, Role::SeaMotion)
-        .describe("the scenario's sea, or the sea.* parameters'")
-        .start(Start::Integer(1));
-    t.push("sea.hs", Type::Real, Parameter, Role::SeaHs)
+    t.push(
+        "motion",
+        Type::Enumeration(&VESSEL_MOTION),
+        Parameter,
+        VariableRole::SeaMotion,
+    )
+    .describe("the scenario's sea, or the sea.* parameters'")
+    .start(Start::Integer(1));
+    t.push("sea.hs", Type::Real, Parameter, VariableRole::SeaHs)
         .unit("m")
         .describe("significant wave height (motion = irregular)")
         .start(Start::Real(2.0))
         .bounds(sea.hs_m.0, sea.hs_m.1);
-    t.push("sea.tp", Type::Real, Parameter, Role::SeaTp)
+    t.push("sea.tp", Type::Real, Parameter, VariableRole::SeaTp)
         .unit("s")
         .describe("peak period (motion = irregular)")
         .start(Start::Real(8.0))
         .bounds(sea.tp_s.0, sea.tp_s.1);
-    t.push("sea.heading", Type::Real, Parameter, Role::SeaHeading)
+    t.push("sea.heading", Type::Real, Parameter, VariableRole::SeaHeading)
         .unit("deg")
         .describe("direction the waves travel towards, from the vessel's +x axis (180 = head seas)")
         .start(Start::Real(180.0))
@@ -379,22 +408,22 @@ pub(super) fn vessel_table() -> Vec<Variable> {
             crate::config::limits::HEADING_DEG.lo,
             crate::config::limits::HEADING_DEG.hi,
         );
-    t.push("sea.gamma", Type::Real, Parameter, Role::SeaGamma)
+    t.push("sea.gamma", Type::Real, Parameter, VariableRole::SeaGamma)
         .unit("1")
         .describe("JONSWAP peak enhancement factor")
         .start(Start::Real(3.3))
         .bounds(sea.gamma.0, sea.gamma.1);
-    t.push("sea.seed", Type::Integer, Parameter, Role::SeaSeed)
+    t.push("sea.seed", Type::Integer, Parameter, VariableRole::SeaSeed)
         .describe("seed of the random phases: the same seed gives the same sea")
         .start(Start::Integer(0))
         .bounds(0.0, i32::MAX as f64);
     push_motion(
         &mut t,
         Output,
-        [Role::OutDof, Role::OutRate, Role::OutAcc],
+        [VariableRole::OutDof, VariableRole::OutRate, VariableRole::OutAcc],
         ["", "", ""],
     );
-    t.push("wave.elevation", Type::Real, Output, Role::WaveElevation)
+    t.push("wave.elevation", Type::Real, Output, VariableRole::WaveElevation)
         .unit("m")
         .describe("sea-surface elevation at the vessel's origin");
     t.0

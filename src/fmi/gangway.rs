@@ -5,7 +5,7 @@
 
 use super::instance::{Instance, Values};
 use super::message::{Category, FmuError, Message};
-use super::variables::{self, Button, Role, Variable};
+use super::variables::{self, Button, Variable, VariableRole};
 use crate::drive::scenario::Scenario;
 use crate::drive::session::{Action, Session, SessionOptions};
 use crate::output::trace::COLUMNS;
@@ -59,13 +59,13 @@ impl GangwayRun {
     pub(super) fn start(inst: &Instance) -> Result<Self, FmuError> {
         let v = &inst.values;
         let at = |role| variables::index_of(variables::gangway(), role);
-        let name = &v.strings[at(Role::Scenario)];
+        let name = &v.strings[at(VariableRole::Scenario)];
         let mut scenario = scenario_of(inst, name, "scenario")?;
-        let tip_mass = v.reals[at(Role::TipMass)];
+        let tip_mass = v.reals[at(VariableRole::TipMass)];
         if tip_mass >= 0.0 {
             scenario.load.tip_mass_kg = tip_mass;
         }
-        let force = v.reals[at(Role::ForceTarget)];
+        let force = v.reals[at(VariableRole::ForceTarget)];
         if force >= 0.0 {
             let (lo, hi) = crate::drive::session::FORCE_TARGET_RANGE_N;
             if !(lo..=hi).contains(&force) {
@@ -75,7 +75,7 @@ impl GangwayRun {
             }
             scenario.control.force_target_n = Some(force);
         }
-        let controller = v.strings[at(Role::Controller)].clone();
+        let controller = v.strings[at(VariableRole::Controller)].clone();
         let source = SceneSource {
             urdf: Some(inst.resources.join("gangway.urdf")),
             params: Some(inst.resources.join("params.toml")),
@@ -97,8 +97,9 @@ impl GangwayRun {
             session,
             applied: v.clone(),
             prev_rates: None,
-            inputs_drive_vessel: variables::VESSEL_SOURCE.item(v.ints[at(Role::VesselSource)]) == Some("inputs"),
-            acceleration_from_rates: variables::VESSEL_ACCELERATION.item(v.ints[at(Role::VesselAcceleration)])
+            inputs_drive_vessel: variables::VESSEL_SOURCE.item(v.ints[at(VariableRole::VesselSource)])
+                == Some("inputs"),
+            acceleration_from_rates: variables::VESSEL_ACCELERATION.item(v.ints[at(VariableRole::VesselAcceleration)])
                 == Some("from_rates"),
             sample,
         })
@@ -130,9 +131,9 @@ impl GangwayRun {
         for var in vars {
             let x = v.reals[var.vr as usize];
             match var.role {
-                Role::VesselDof(k) => held.dof[k] = x,
-                Role::VesselRate(k) => held.dof_rate[k] = x,
-                Role::VesselAcc(k) if !self.acceleration_from_rates => held.dof_acc[k] = x,
+                VariableRole::VesselDof(k) => held.dof[k] = x,
+                VariableRole::VesselRate(k) => held.dof_rate[k] = x,
+                VariableRole::VesselAcc(k) if !self.acceleration_from_rates => held.dof_acc[k] = x,
                 _ => {}
             }
         }
@@ -162,7 +163,7 @@ impl GangwayRun {
         for var in vars.iter().filter(|var| changed(var)) {
             let k = var.vr as usize;
             match var.role {
-                Role::ModeRequest => {
+                VariableRole::ModeRequest => {
                     let mode = variables::MODE_REQUEST
                         .item(v.ints[k])
                         .and_then(|n| Mode::ALL.into_iter().find(|m| m.name() == n));
@@ -170,9 +171,9 @@ impl GangwayRun {
                         out.push((var.name.clone(), Action::RequestMode(m)));
                     }
                 }
-                Role::Joystick(_) => joystick = true,
-                Role::TipVelocity(_) => tip = true,
-                Role::Button(b) if v.bools[k] => {
+                VariableRole::Joystick(_) => joystick = true,
+                VariableRole::TipVelocity(_) => tip = true,
+                VariableRole::Button(b) if v.bools[k] => {
                     let a = match b {
                         Button::Engage => Action::RequestMode(Mode::Amc),
                         Button::Acknowledge => Action::Acknowledge,
@@ -183,12 +184,12 @@ impl GangwayRun {
                     };
                     out.push((var.name.clone(), a));
                 }
-                Role::Fault(kind, axis) => {
+                VariableRole::Fault(kind, axis) => {
                     let a = if v.bools[k] {
                         let mut f = Fault::new(kind);
                         f.axis = axis;
                         if kind.rate_unit().is_some() {
-                            f.rate = real(Role::DriftRate(kind));
+                            f.rate = real(VariableRole::DriftRate(kind));
                         }
                         Action::InjectFault(f)
                     } else {
@@ -200,11 +201,11 @@ impl GangwayRun {
             }
         }
         if joystick {
-            let axes = std::array::from_fn(|k| real(Role::Joystick(k)));
+            let axes = std::array::from_fn(|k| real(VariableRole::Joystick(k)));
             out.push(("command.joystick".into(), Action::Joystick(axes)));
         }
         if tip {
-            let vel = std::array::from_fn(|k| real(Role::TipVelocity(k)));
+            let vel = std::array::from_fn(|k| real(VariableRole::TipVelocity(k)));
             out.push(("command.tip_velocity".into(), Action::TipVelocity(vel)));
         }
         out
@@ -252,31 +253,31 @@ impl GangwayRun {
         Ok(())
     }
 
-    pub(super) fn real(&self, role: Role) -> f64 {
+    pub(super) fn real(&self, role: VariableRole) -> f64 {
         let s = &self.sample;
         match role {
-            Role::Column(i) => COLUMNS[i].number(s).unwrap_or(f64::NAN),
-            Role::WarningRemaining => s.control.safety.warning_remaining_s.unwrap_or(0.0),
+            VariableRole::Column(i) => COLUMNS[i].number(s).unwrap_or(f64::NAN),
+            VariableRole::WarningRemaining => s.control.safety.warning_remaining_s.unwrap_or(0.0),
             _ => f64::NAN,
         }
     }
 
-    pub(super) fn integer(&self, role: Role) -> i32 {
+    pub(super) fn integer(&self, role: VariableRole) -> i32 {
         let s = &self.sample;
         match role {
-            Role::Mode => variables::mode_value(s.control.mode),
-            Role::SafetyState => variables::safety_state_value(s.control.safety.state),
-            Role::TrafficLight => variables::light_value(s.control.safety.state.light()),
+            VariableRole::Mode => variables::mode_value(s.control.mode),
+            VariableRole::SafetyState => variables::safety_state_value(s.control.safety.state),
+            VariableRole::TrafficLight => variables::light_value(s.control.safety.state.light()),
             _ => 0,
         }
     }
 
-    pub(super) fn boolean(&self, role: Role) -> bool {
+    pub(super) fn boolean(&self, role: VariableRole) -> bool {
         let s = &self.sample;
         match role {
-            Role::ReliefOpen(k) => s.reliefs.open[k],
-            Role::Alarm(a) => s.control.alarms.contains(a),
-            Role::FaultActive(kind, axis) => s.control.safety.faults.contains(kind, axis),
+            VariableRole::ReliefOpen(k) => s.reliefs.open[k],
+            VariableRole::Alarm(a) => s.control.alarms.contains(a),
+            VariableRole::FaultActive(kind, axis) => s.control.safety.faults.contains(kind, axis),
             _ => false,
         }
     }
