@@ -106,18 +106,14 @@ fn settled_session(scenario: &str, preset: Option<&str>) -> gangway_sim::drive::
         ..Default::default()
     };
     let mut s = gangway_sim::drive::session::Session::load(sc, &Default::default(), &opts).unwrap();
-    for _ in 0..2500 {
-        s.step().unwrap();
-    }
+    s.run(2500, &mut []).unwrap();
     s
 }
 
 /// One simulated second of a session.
 fn one_second(mut s: gangway_sim::drive::session::Session) -> gangway_sim::drive::session::Session {
-    let steps = (1.0 / s.dt_s()).round() as usize;
-    for _ in 0..steps {
-        s.step().unwrap();
-    }
+    let steps = (1.0 / s.dt_s()).round() as u64;
+    s.run(s.steps() + steps, &mut []).unwrap();
     s
 }
 
@@ -183,7 +179,7 @@ fn seek(c: &mut Criterion) {
                 .unwrap(),
             _ => {}
         }
-        live.step().unwrap();
+        live.run(live.steps() + 1, &mut []).unwrap();
     }
     rec.lock().unwrap().end(live.steps());
     drop(live);

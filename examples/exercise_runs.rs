@@ -167,7 +167,7 @@ fn record(exercise: &str, kind: &str, mut trainee: Trainee) -> Result<(), Box<dy
         for a in trainee(&session) {
             let _ = session.apply(a);
         }
-        session.step()?;
+        session.run(session.steps() + 1, &mut [])?;
     }
     rec.lock().map_err(|_| "poisoned")?.end(session.steps());
     // the test data keeps the header and the records alone: a replay makes

@@ -13,7 +13,7 @@ fn main() -> anyhow::Result<()> {
     let duration = sc.duration_s;
     let mut s = Session::load(sc, &SceneSource::default(), &opts)?;
     while s.t_s() < duration {
-        s.step()?;
+        s.run(s.steps() + 1, &mut [])?;
     }
     for e in s.rig().safety.log() {
         println!(

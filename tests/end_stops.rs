@@ -56,7 +56,7 @@ fn run_hold(sc: Scenario, joint: usize) -> Held {
     };
     let mut q_at_20 = None;
     for _ in 0..steps {
-        s.step()
+        s.run(s.steps() + 1, &mut [])
             .unwrap_or_else(|e| panic!("{} held at its stop: {e}", DOF_NAMES[joint]));
         let plant = &s.rig().plant;
         let q = plant.mech.q[joint];
@@ -139,7 +139,7 @@ fn the_mechanics_substeps_only_where_the_friction_band_is_stiff() {
     let dt = s.dt_s();
     assert_eq!(s.rig().plant.mech_substeps(dt), 1, "at rest mid-stroke");
     while s.t_s() < 10.0 {
-        s.step().expect("steps");
+        s.run(s.steps() + 1, &mut []).expect("steps");
     }
     assert!(
         s.rig().plant.mech_substeps(dt) >= 2,

@@ -190,7 +190,7 @@ fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
             .unwrap();
     let (mut yellow, mut red, mut countdown, mut lift_off) = (None, None, None, None);
     while s.t_s() < ex.scenario.duration_s - 1e-9 {
-        s.step().unwrap();
+        s.run(s.steps() + 1, &mut []).unwrap();
         let t = s.t_s();
         let safety = s.sample().control.safety;
         match safety.state {

@@ -200,7 +200,7 @@ fn loaded_mutants_start_a_session_or_are_refused() {
             match Session::load(sc, &source, &SessionOptions::default()) {
                 Ok(mut s) => {
                     for _ in 0..50 {
-                        if let Err(e) = s.step() {
+                        if let Err(e) = s.run(s.steps() + 1, &mut []) {
                             return Err(e.to_string());
                         }
                     }

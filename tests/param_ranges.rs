@@ -222,7 +222,7 @@ fn live_gains_are_held_to_the_parameter_files_ranges() {
     g.luff.k_p = 1e4;
     s.apply(Action::SetGains(Box::new(g))).expect("in range");
     for _ in 0..100 {
-        s.step().expect("a step");
+        s.run(s.steps() + 1, &mut []).expect("a step");
     }
 }
 

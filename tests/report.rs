@@ -45,7 +45,7 @@ fn recorded_with_note(dir: &Path) -> PathBuf {
             s.apply(Action::Acknowledge).unwrap();
             s.apply(Action::LiftOff).unwrap();
         }
-        s.step().unwrap();
+        s.run(s.steps() + 1, &mut []).unwrap();
     }
     rec.lock().unwrap().end(s.steps());
     path

@@ -52,7 +52,7 @@ fn session(sc: Scenario) -> Session {
 /// Runs to `until_s`, checking every sample is finite; `on_step` may act.
 fn run_to(s: &mut Session, until_s: f64, mut on_step: impl FnMut(&mut Session)) {
     while s.t_s() < until_s - 1e-9 {
-        s.step().expect("no divergence");
+        s.run(s.steps() + 1, &mut []).expect("no divergence");
         let smp = s.sample();
         let q = smp.joints.position;
         assert!(

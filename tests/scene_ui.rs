@@ -27,7 +27,7 @@ fn session_at(t_s: f64) -> Session {
     let sc = Scenario::from_toml(&text, "amc-platform.toml").unwrap();
     let mut s = Session::load(sc, &SceneSource::default(), &SessionOptions::default()).unwrap();
     while s.sample().t_s < t_s - 1e-9 {
-        s.step().unwrap();
+        s.run(s.steps() + 1, &mut []).unwrap();
     }
     s
 }

@@ -169,9 +169,7 @@ mod tests {
         session
             .apply(crate::drive::session::Action::InjectFault(trip))
             .expect("injected");
-        for _ in 0..2000 {
-            session.step().expect("steps");
-        }
+        session.run(session.steps() + 2000, &mut []).expect("steps");
         let mut status = crate::drive::live::Status::from_session(&session, crate::drive::live::VesselChoice::Scenario);
         status.refusal = Some("bumper mode needs contact".into());
         status.exercise = Some(crate::drive::exercise::live::ExerciseView {

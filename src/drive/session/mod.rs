@@ -156,7 +156,7 @@ impl Session {
 
     /// Advances one fixed step, then applies the scenario's events that have
     /// become due.
-    pub fn step(&mut self) -> Result<(), SimError> {
+    pub(super) fn step(&mut self) -> Result<(), SimError> {
         self.rig.step()?;
         self.steps += 1;
         self.apply_due_events();
