@@ -70,6 +70,29 @@ pub enum Question {
 pub const SEA_LIMIT: Cond = Cond::SeaState;
 
 impl CaseResult {
+    /// `case` before its run: completed, with no figures, no alarm and no
+    /// verdict yet.
+    pub fn before_run(case: Case) -> Self {
+        Self {
+            case,
+            status: RunStatus::Completed,
+            tip_excursion_m: 0.0,
+            force_deviation_fraction: 0.0,
+            stroke_usage: 0.0,
+            alarms: Vec::new(),
+            prealarms: Vec::new(),
+            unconverged_steps: 0,
+            light: LightFigures::default(),
+            light_without_sea_limit: LightFigures::default(),
+            workable: false,
+            failing: String::new(),
+            compensation_workable: false,
+            compensation_failing: String::new(),
+            stopped_at_s: None,
+            stopped_by: String::new(),
+        }
+    }
+
     /// The light a question reads.
     pub fn light_for(&self, q: Question) -> LightFigures {
         match q {
@@ -230,24 +253,7 @@ pub fn run_case(
     early_stop: bool,
 ) -> Option<CaseResult> {
     let f_d = spec.force_target_n.unwrap_or(scene.params.control.force_target_n);
-    let mut result = CaseResult {
-        case: *case,
-        status: RunStatus::Completed,
-        tip_excursion_m: 0.0,
-        force_deviation_fraction: 0.0,
-        stroke_usage: 0.0,
-        alarms: Vec::new(),
-        prealarms: Vec::new(),
-        unconverged_steps: 0,
-        light: LightFigures::default(),
-        light_without_sea_limit: LightFigures::default(),
-        workable: false,
-        failing: String::new(),
-        compensation_workable: false,
-        compensation_failing: String::new(),
-        stopped_at_s: None,
-        stopped_by: String::new(),
-    };
+    let mut result = CaseResult::before_run(*case);
     let opts = SessionOptions::default();
     let mut session = match Session::new(scenario(spec, case), scene, &opts) {
         Ok(s) => s,

@@ -4,28 +4,17 @@ use super::*;
 
 fn result(tip: f64, force: f64, stroke: f64, alarms: &[&str]) -> CaseResult {
     CaseResult {
-        case: Case {
+        tip_excursion_m: tip,
+        force_deviation_fraction: force,
+        stroke_usage: stroke,
+        alarms: alarms.iter().map(|a| a.to_string()).collect(),
+        ..CaseResult::before_run(Case {
             index: 0,
             hs_m: 1.0,
             tp_s: 8.0,
             heading_deg: 180.0,
             seed: 1,
-        },
-        status: RunStatus::Completed,
-        tip_excursion_m: tip,
-        force_deviation_fraction: force,
-        stroke_usage: stroke,
-        alarms: alarms.iter().map(|a| a.to_string()).collect(),
-        prealarms: Vec::new(),
-        unconverged_steps: 0,
-        light: LightFigures::default(),
-        light_without_sea_limit: LightFigures::default(),
-        workable: false,
-        failing: String::new(),
-        compensation_workable: false,
-        compensation_failing: String::new(),
-        stopped_at_s: None,
-        stopped_by: String::new(),
+        })
     }
 }
 

@@ -183,14 +183,7 @@ mod tests {
     /// A result that fails the compensation's question above `comp` m and
     /// the machine's above `machine` m (by the sea limit's alarm).
     fn result(spec: &SweepSpec, c: &Case, comp: f64, machine: f64) -> CaseResult {
-        let mut r: CaseResult = serde_json::from_value(serde_json::json!({
-            "case": c, "status": "completed", "tip_excursion_m": 0.0, "force_deviation_fraction": 0.0,
-            "stroke_usage": 0.0, "alarms": [], "prealarms": [], "unconverged_steps": 0,
-            "light": {"red_s": 0.0, "prealarm_fraction": 0.0},
-            "light_without_sea_limit": {"red_s": 0.0, "prealarm_fraction": 0.0},
-            "workable": false, "failing": "", "compensation_workable": false, "compensation_failing": ""
-        }))
-        .unwrap();
+        let mut r = CaseResult::before_run(*c);
         if c.hs_m > comp {
             r.tip_excursion_m = 1.0;
         }
