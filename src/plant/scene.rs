@@ -51,12 +51,16 @@ pub struct StepLimit {
 
 /// A fixed step a scene cannot run at, and the limit it breaks.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[error("a step of {} s: {}", self.dt_s(), self.reason())]
 pub enum StepError {
-    #[error("a step of {dt_s} s: a step is a positive number of seconds, at most {max_s} s")]
-    Range { dt_s: f64, max_s: f64 },
-    #[error("a step of {dt_s} s: {}", stiff_reason(limit))]
-    Stiff { dt_s: f64, limit: StepLimit },
-    #[error("a step of {dt_s} s: {}", friction_reason(name, *rate_per_s, *dt_max_s))]
+    Range {
+        dt_s: f64,
+        max_s: f64,
+    },
+    Stiff {
+        dt_s: f64,
+        limit: StepLimit,
+    },
     Friction {
         dt_s: f64,
         name: &'static str,
@@ -65,34 +69,33 @@ pub enum StepError {
     },
 }
 
-fn stiff_reason(l: &StepLimit) -> String {
-    format!(
-        "must resolve the stiffest mode: the {}, k = {:.3e} N/m ({}) on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
-        l.mode, l.stiffness_n_m, l.key, l.mass_kg, l.omega_rad_s, l.dt_max_s
-    )
-}
-
-fn friction_reason(name: &str, rate_per_s: f64, dt_max_s: f64) -> String {
-    format!(
-        "must resolve the {name} cylinder's friction band at a stop under the pump's pressure \
-         (a damping rate of {rate_per_s:.0} 1/s) within {} substeps: dt <= {dt_max_s:.5} s",
-        crate::plant::sim::MECH_SUBSTEPS_MAX
-    )
-}
-
 impl StepError {
+    /// The step refused, s.
+    pub fn dt_s(&self) -> f64 {
+        match self {
+            StepError::Range { dt_s, .. } | StepError::Stiff { dt_s, .. } | StepError::Friction { dt_s, .. } => *dt_s,
+        }
+    }
+
     /// What the step breaks, without the step itself (a file's checker
     /// names the key and the value).
     pub fn reason(&self) -> String {
         match self {
             StepError::Range { max_s, .. } => format!("a step is a positive number of seconds, at most {max_s} s"),
-            StepError::Stiff { limit, .. } => stiff_reason(limit),
+            StepError::Stiff { limit: l, .. } => format!(
+                "must resolve the stiffest mode: the {}, k = {:.3e} N/m ({}) on {:.0} kg, ω = {:.0} rad/s, needs dt < 2/ω = {:.5} s",
+                l.mode, l.stiffness_n_m, l.key, l.mass_kg, l.omega_rad_s, l.dt_max_s
+            ),
             StepError::Friction {
                 name,
                 rate_per_s,
                 dt_max_s,
                 ..
-            } => friction_reason(name, *rate_per_s, *dt_max_s),
+            } => format!(
+                "must resolve the {name} cylinder's friction band at a stop under the pump's pressure \
+                 (a damping rate of {rate_per_s:.0} 1/s) within {} substeps: dt <= {dt_max_s:.5} s",
+                crate::plant::sim::MECH_SUBSTEPS_MAX
+            ),
         }
     }
 }
