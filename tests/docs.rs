@@ -15,21 +15,29 @@ use std::process::Command;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const BIN: &str = env!("CARGO_BIN_EXE_gangway-sim");
 
-/// Every Markdown page of the book, relative to `docs/src`.
-fn book_pages() -> Vec<PathBuf> {
-    fn walk(dir: &Path, base: &Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(dir).expect("docs/src reads").flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, base, out);
-            } else if p.extension().is_some_and(|x| x == "md") {
-                out.push(p.strip_prefix(base).expect("under docs/src").to_path_buf());
-            }
+/// Every file under `dir`, at any depth (none if it does not exist).
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(files_under(&p));
+        } else {
+            out.push(p);
         }
     }
+    out
+}
+
+/// Every Markdown page of the book, relative to `docs/src`.
+fn book_pages() -> Vec<PathBuf> {
     let base = Path::new(ROOT).join("docs/src");
-    let mut out = Vec::new();
-    walk(&base, &base, &mut out);
+    assert!(base.is_dir(), "docs/src reads");
+    let mut out: Vec<PathBuf> = files_under(&base)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|x| x == "md"))
+        .map(|p| p.strip_prefix(&base).expect("under docs/src").to_path_buf())
+        .collect();
     out.sort();
     out
 }
@@ -309,22 +317,12 @@ fn the_readmes_headless_tour_runs_as_written() {
 
 /// Every text file of the repository's own folders, relative to the root.
 fn repository_texts() -> Vec<(PathBuf, String)> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else {
-                out.push(p);
-            }
-        }
-    }
     let root = Path::new(ROOT);
     let mut files = vec![root.join("README.md"), root.join("Cargo.toml")];
     for dir in [
         "src", "docs", "assets", "tests", "scripts", "benches", "examples", "fmu", "deploy", ".ci", "shaders",
     ] {
-        walk(&root.join(dir), &mut files);
+        files.extend(files_under(&root.join(dir)));
     }
     files
         .into_iter()
