@@ -61,6 +61,17 @@ fn production_code(text: &str) -> String {
             let end = text[i + 2..].find("*/").map_or(bytes.len(), |k| i + 2 + k + 2);
             blank(&mut out, i, end);
             i = end;
+        } else if let Some(end) = raw_string_end(bytes, i) {
+            blank(&mut out, i, end);
+            i = end;
+        } else if bytes[i] == b'\'' {
+            // a char literal ('"', '\'', '\u{22}') is skipped whole; a
+            // lifetime ('a) is one quote
+            i += match (bytes.get(i + 1), bytes.get(i + 2)) {
+                (Some(b'\\'), _) => bytes[i + 2..].iter().position(|b| *b == b'\'').map_or(1, |k| k + 3),
+                (Some(_), Some(b'\'')) => 3,
+                _ => 1,
+            };
         } else if bytes[i] == b'"' {
             let mut k = i + 1;
             while k < bytes.len() && bytes[k] != b'"' {
@@ -97,6 +108,29 @@ fn production_code(text: &str) -> String {
         }
     }
     String::from_utf8(out).expect("only ASCII bytes were replaced")
+}
+
+/// Where the raw string (`r"…"`, `r#"…"#`, `br"…"`) starting at `i` ends,
+/// if one starts there.
+fn raw_string_end(bytes: &[u8], i: usize) -> Option<usize> {
+    let ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    if bytes[i] != b'r' || (i > 0 && ident(bytes[i - 1]) && bytes[i - 1] != b'b') {
+        return None;
+    }
+    if i > 1 && bytes[i - 1] == b'b' && ident(bytes[i - 2]) {
+        return None;
+    }
+    let hashes = bytes[i + 1..].iter().take_while(|b| **b == b'#').count();
+    if bytes.get(i + 1 + hashes) != Some(&b'"') {
+        return None;
+    }
+    let body = i + 2 + hashes;
+    let close: Vec<u8> = std::iter::once(b'"').chain(std::iter::repeat_n(b'#', hashes)).collect();
+    let end = bytes[body..]
+        .windows(close.len())
+        .position(|w| w == close.as_slice())
+        .map_or(bytes.len(), |k| body + k + close.len());
+    Some(end)
 }
 
 /// The first segment of each path that `crate::` starts at `text[at..]`:
@@ -251,6 +285,16 @@ fn each_item_of_a_group_is_judged() {
     let found = violations(&src);
     assert_eq!(found.len(), 1, "{found:?}");
     assert_eq!(found[0].path, "crate::gui");
+    let _ = fs::remove_dir_all(&src);
+}
+
+#[test]
+fn a_quote_in_a_char_or_a_raw_string_does_not_hide_an_import() {
+    let text = "const Q: u8 = b'\"';\nconst R: &str = r#\"say \"crate::gui\" \"#;\nfn f<'a>(x: &'a str) -> &'a str { x }\nuse crate::drive::session::Session;\n";
+    let src = scratch("plant/quotes.rs", text);
+    let found = violations(&src);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!((found[0].line, found[0].path.as_str()), (4, "crate::drive"));
     let _ = fs::remove_dir_all(&src);
 }
 
