@@ -160,15 +160,13 @@ fn rss_kb() -> u64 {
 /// seek to 35 min 59.998 s, the farthest past a checkpoint, is timed.
 fn seek(c: &mut Criterion) {
     use gangway_sim::drive::record::{Header, Recorder, Recording};
-    use std::sync::{Arc, Mutex};
     let sc = gangway_sim::drive::scenario::Scenario::load("amc-irregular").unwrap();
     let source = Default::default();
     let path = std::env::temp_dir().join(format!("gangway-bench-seek-{}.jsonl", std::process::id()));
     let mut header = Header::new(&sc, &source, None, None).unwrap();
     header.duration_s = Some(3600.0);
-    let rec = Arc::new(Mutex::new(Recorder::create(&path, &header).unwrap()));
+    let mut rec = Recorder::create(&path, &header).unwrap();
     let mut live = gangway_sim::drive::session::Session::load(sc.clone(), &source, &Default::default()).unwrap();
-    Recorder::attach(rec.clone(), &mut live);
     while live.steps() < 1_800_000 {
         match live.steps() {
             1000 => live
@@ -179,9 +177,9 @@ fn seek(c: &mut Criterion) {
                 .unwrap(),
             _ => {}
         }
-        live.run(live.steps() + 1, &mut []).unwrap();
+        live.run(live.steps() + 1, &mut [&mut rec]).unwrap();
     }
-    rec.lock().unwrap().end(live.steps());
+    rec.end(live.steps());
     drop(live);
     let size_mb = std::fs::metadata(&path).map_or(0.0, |m| m.len() as f64 / 1e6);
     let before = rss_kb();

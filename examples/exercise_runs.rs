@@ -8,7 +8,6 @@ use gangway_sim::drive::record::{Header, Recorder};
 use gangway_sim::drive::session::{Action, Session, SessionOptions};
 use gangway_sim::plant::control::Mode;
 use gangway_sim::plant::scene::SceneSource;
-use std::sync::{Arc, Mutex};
 
 /// A trainee: what to do at this state (an empty list: nothing new).
 type Trainee = Box<dyn FnMut(&Session) -> Vec<Action>>;
@@ -160,16 +159,15 @@ fn record(exercise: &str, kind: &str, mut trainee: Trainee) -> Result<(), Box<dy
     header.exercise = Some(ex.name.clone());
     let path = std::path::PathBuf::from(format!("tests/data/exercises/{exercise}-{kind}.jsonl"));
     std::fs::create_dir_all("tests/data/exercises")?;
-    let rec = Arc::new(Mutex::new(Recorder::create(&path, &header)?));
-    Recorder::attach(rec.clone(), &mut session);
+    let mut rec = Recorder::create(&path, &header)?;
     let steps = (ex.scenario.duration_s / session.dt_s()).round() as u64;
     while session.steps() < steps {
         for a in trainee(&session) {
             let _ = session.apply(a);
         }
-        session.run(session.steps() + 1, &mut [])?;
+        session.run(session.steps() + 1, &mut [&mut rec])?;
     }
-    rec.lock().map_err(|_| "poisoned")?.end(session.steps());
+    rec.end(session.steps());
     // the test data keeps the header and the records alone: a replay makes
     // its own checkpoints by a first pass, and the files stay small to read
     let text = std::fs::read_to_string(&path)?;

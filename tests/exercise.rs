@@ -229,8 +229,8 @@ fn the_emergency_reaches_the_accumulator_alarm_and_the_countdown_in_its_time() {
 #[test]
 fn bumper_mode_before_the_clear_to_land_is_unsafe_in_the_team_exercise() {
     use gangway_sim::drive::exercise::{Exercise, Scorer};
+    use gangway_sim::drive::session::{Action, ActionLog, Session};
     use gangway_sim::plant::control::Mode;
-    use gangway_sim::{drive::session::Action, drive::session::Session};
     let ex = Exercise::load("approach-and-connect-team").expect("built-in");
     assert_eq!(ex.seats, ["operator", "deck"]);
     assert!(ex.clear_to_land);
@@ -244,17 +244,18 @@ fn bumper_mode_before_the_clear_to_land_is_unsafe_in_the_team_exercise() {
     let ex = Exercise::from_toml(&text, "team-near", "team-near.toml").expect("valid");
     let unsafe_ones = |clear_first: bool| {
         let mut s = Session::load(ex.scenario.clone(), &Default::default(), &Default::default()).unwrap();
-        let queue = s.queue_actions();
+        let mut log = ActionLog::default();
         let mut scorer = Scorer::new(&ex, &s);
         s.apply(Action::RequestMode(Mode::Amc)).unwrap();
         if clear_first {
             s.apply(Action::ClearToLand).unwrap();
         }
-        s.run(s.step_at(0.1), &mut []).unwrap();
+        s.run(s.step_at(0.1), &mut [&mut log]).unwrap();
         s.apply(Action::RequestMode(Mode::Bumper))
             .expect("bumper mode near the platform");
-        for a in queue.take() {
-            scorer.observe_action(&a);
+        s.hand_over(&mut [&mut log]);
+        for a in &log.0 {
+            scorer.observe_action(a);
         }
         scorer.observe(&s);
         scorer.report(&ex).unsafe_actions

@@ -21,7 +21,7 @@ fn running(steps: u64, finish: bool) -> (Status, ExerciseView) {
         ex.scenario.duration_s = steps as f64 * 0.002;
     }
     let mut s = Session::load(ex.scenario.clone(), &SceneSource::default(), &SessionOptions::default()).unwrap();
-    let mut live = LiveExercise::attach(ex, &mut s);
+    let mut live = LiveExercise::attach(ex, &s);
     s.apply(Action::RequestMode(Mode::Amc)).unwrap();
     s.run(steps, &mut [&mut live]).unwrap();
     let mut st = Status::from_session(&s, VesselChoice::Scenario);

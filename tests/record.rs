@@ -17,7 +17,6 @@ use gangway_sim::{drive::scenario::Scenario, drive::session::Action, drive::sess
 use scratch::{scratch, Scratch};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use std::sync::{Arc, Mutex};
 
 fn opts(out: &Path, duration_s: f64) -> RunOptions {
     RunOptions {
@@ -86,25 +85,21 @@ fn live_with(
     let mut header = Header::new(scenario, &o.scene, None, None).unwrap();
     header.duration_s = Some(duration_s);
     header.sample_hz = Some(o.sample_hz);
-    let recorder = Arc::new(Mutex::new(Recorder::create(rec, &header).unwrap()));
-    let mut attached = false;
+    let mut recorder = Recorder::create(rec, &header).unwrap();
     let mut drive = Before(|s: &mut Session| {
-        if !attached {
-            Recorder::attach(recorder.clone(), s);
-            attached = true;
-        }
         for a in input(s.steps()) {
             let _ = s.apply(a);
         }
     });
-    let summary = run_with(scenario, &o, &AtomicBool::new(false), &mut |_| {}, &mut [&mut drive]).unwrap();
-    Arc::try_unwrap(recorder)
-        .ok()
-        .expect("the run let go of the recorder")
-        .into_inner()
-        .unwrap()
-        .finish()
-        .unwrap();
+    let summary = run_with(
+        scenario,
+        &o,
+        &AtomicBool::new(false),
+        &mut |_| {},
+        &mut [&mut drive, &mut recorder],
+    )
+    .unwrap();
+    recorder.finish().unwrap();
     serde_json::to_value(summary).unwrap()
 }
 

@@ -12,7 +12,6 @@ use gangway_sim::drive::report::{collect, render_html};
 use gangway_sim::drive::session::{Action, Session, SessionOptions};
 use scratch::{scratch, Scratch};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 
 fn tmp(name: &str) -> Scratch {
     scratch(&format!("report-{name}"))
@@ -34,8 +33,7 @@ fn recorded_with_note(dir: &Path) -> PathBuf {
     let mut header = Header::new(&ex.scenario, &source, None, None).unwrap();
     header.exercise = Some("emergency".into());
     let path = dir.join("note.jsonl");
-    let rec = Arc::new(Mutex::new(Recorder::create(&path, &header).unwrap()));
-    Recorder::attach(rec.clone(), &mut s);
+    let mut rec = Recorder::create(&path, &header).unwrap();
     while s.t_s() < 40.0 {
         if s.steps() == 16_000 {
             s.apply(Action::InstructorNote("watch the <light> & the countdown".into()))
@@ -45,9 +43,9 @@ fn recorded_with_note(dir: &Path) -> PathBuf {
             s.apply(Action::Acknowledge).unwrap();
             s.apply(Action::LiftOff).unwrap();
         }
-        s.run(s.steps() + 1, &mut []).unwrap();
+        s.run(s.steps() + 1, &mut [&mut rec]).unwrap();
     }
-    rec.lock().unwrap().end(s.steps());
+    rec.end(s.steps());
     path
 }
 

@@ -413,7 +413,7 @@ pub(crate) struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) dt: Option<f64>,
     /// Trace rows per simulated second
-    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = gangway_sim::drive::runner::TRACE_SAMPLE_HZ, allow_negative_numbers = true)]
     pub(crate) sample_hz: f64,
     /// Write no PNG plots (trace and summary only)
     #[arg(long)]

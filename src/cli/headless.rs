@@ -56,31 +56,25 @@ pub(crate) fn run_scenario(cli: &Cli, a: &RunArgs) -> Result<()> {
         plots: !a.no_plots,
         exact_trace: a.exact_trace,
     };
-    let recorder = match &a.record {
+    let mut recorder = match &a.record {
         Some(path) => {
             let mut header =
                 gangway_sim::drive::record::Header::new(&scenario, &opts.scene, a.controller.clone(), a.dt)
                     .with_context(|| format!("{}: reading the model files", path.display()))?;
             header.duration_s = a.duration;
             header.sample_hz = Some(a.sample_hz);
-            let r = gangway_sim::drive::record::Recorder::create(path, &header)?;
-            Some(std::sync::Arc::new(std::sync::Mutex::new(r)))
+            Some(gangway_sim::drive::record::Recorder::create(path, &header)?)
         }
         None => None,
     };
-    let mut attached = false;
-    let mut attach = gangway_sim::drive::session::Before(|s: &mut gangway_sim::drive::session::Session| {
-        if let (Some(r), false) = (&recorder, attached) {
-            gangway_sim::drive::record::Recorder::attach(r.clone(), s);
-            attached = true;
-        }
-    });
-    let result = gangway_sim::drive::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut [&mut attach]);
+    let mut sinks: Vec<&mut dyn gangway_sim::drive::session::Sink> = Vec::new();
+    if let Some(r) = recorder.as_mut() {
+        sinks.push(r);
+    }
+    let result = gangway_sim::drive::runner::run_with(&scenario, &opts, &interrupt, &mut |_| {}, &mut sinks);
     // the recording is finished whatever became of the run
     if let Some(r) = recorder {
-        if let Ok(Ok(r)) = std::sync::Arc::try_unwrap(r).map(|m| m.into_inner()) {
-            r.finish()?;
-        }
+        r.finish()?;
     }
     let summary = result?;
     for r in &summary.refusals {
@@ -111,7 +105,7 @@ pub(crate) fn compare(cli: &Cli, a: &CompareArgs) -> Result<()> {
         out_dir: out.clone(),
         duration_s: a.duration,
         dt_s: None,
-        sample_hz: 100.0,
+        sample_hz: gangway_sim::drive::runner::TRACE_SAMPLE_HZ,
         progress: true,
         controller: None,
         scene: source(cli),
@@ -237,7 +231,10 @@ pub(crate) fn replay(cli: &Cli, a: &ReplayArgs) -> Result<()> {
         out_dir: out.clone(),
         duration_s,
         dt_s: rec.header.dt_s,
-        sample_hz: rec.header.sample_hz.unwrap_or(100.0),
+        sample_hz: rec
+            .header
+            .sample_hz
+            .unwrap_or(gangway_sim::drive::runner::TRACE_SAMPLE_HZ),
         progress: true,
         controller: rec.header.preset.clone(),
         scene,

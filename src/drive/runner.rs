@@ -98,6 +98,11 @@ fn output_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) 
     }
 }
 
+/// Trace rows per simulated second that the command line writes unless told
+/// (`run --sample-hz`), and that a replay of a recording which names none
+/// writes (every fifth step at the default 2 ms step).
+pub const TRACE_SAMPLE_HZ: f64 = 100.0;
+
 /// How to run a scenario.
 #[derive(Debug, Clone)]
 pub struct RunOptions {

@@ -4,7 +4,7 @@
 //! the end).
 
 use super::{Exercise, ScoreReport, Scorer};
-use crate::drive::session::{ActionQueue, Flow, Session, Sink};
+use crate::drive::session::{AppliedAction, Flow, Session, Sink};
 
 /// What the panels show of a running exercise.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -30,19 +30,17 @@ pub struct ExerciseView {
 pub struct LiveExercise {
     exercise: Exercise,
     scorer: Scorer,
-    actions: ActionQueue,
     finished: Option<ScoreReport>,
 }
 
 impl LiveExercise {
-    /// Starts following `session` (at its start) for `exercise`.
-    pub fn attach(exercise: Exercise, session: &mut Session) -> Self {
-        let actions = session.queue_actions();
+    /// Starts following `session` (at its start) for `exercise`; it sees
+    /// the session's actions and steps as a sink on its driver.
+    pub fn attach(exercise: Exercise, session: &Session) -> Self {
         let scorer = Scorer::new(&exercise, session);
         Self {
             exercise,
             scorer,
-            actions,
             finished: None,
         }
     }
@@ -51,16 +49,10 @@ impl LiveExercise {
         &self.exercise
     }
 
-    fn drain(&mut self) {
-        for a in self.actions.take() {
-            self.scorer.observe_action(&a);
-        }
-    }
-
     /// Ends the exercise now (the instructor's "end"): the score as it
-    /// stands is the final one. Nothing once it has finished.
+    /// stands is the final one (with the actions the driver has handed
+    /// over). Nothing once it has finished.
     pub fn end_now(&mut self) {
-        self.drain();
         if self.finished.is_none() {
             self.finished = Some(self.scorer.report(&self.exercise));
         }
@@ -87,16 +79,15 @@ impl LiveExercise {
     }
 }
 
-/// On the driver: the actions applied since the last step before each step,
-/// the session's new state after it, and the score once the time is up (the
-/// run stops there, at the step that ends the exercise).
+/// On the driver: each action the session receives, the session's new state
+/// after each step, and the score once the time is up (the run stops there,
+/// at the step that ends the exercise).
 impl Sink for LiveExercise {
-    fn before_step(&mut self, _session: &mut Session) {
-        self.drain();
+    fn action(&mut self, _session: &Session, applied: &AppliedAction) {
+        self.scorer.observe_action(applied);
     }
 
     fn after_step(&mut self, session: &Session) -> Flow {
-        self.drain();
         self.scorer.observe(session);
         if self.finished.is_none() && session.t_s() >= self.exercise.scenario.duration_s - 0.5 * session.dt_s() {
             self.finished = Some(self.scorer.report(&self.exercise));

@@ -142,7 +142,7 @@ pub struct SimThread {
     sample_every: u64,
     samples: Sender<Sample>,
     /// The session's recording (`recordings/DATE-SCENARIO.jsonl`), while one runs.
-    recorder: Option<Arc<std::sync::Mutex<crate::drive::record::Recorder>>>,
+    recorder: Option<crate::drive::record::Recorder>,
     /// What the panel says of the recording: the file it goes into, or why
     /// there is none.
     recording_note: Option<String>,
@@ -258,8 +258,23 @@ impl SimThread {
             if self.session.apply(a).is_ok() && mode_or_preset {
                 self.notice = None;
             }
+            // recorded and scored at once, as a step's actions are
+            self.hand_over();
             self.note_refusals();
         }
+    }
+
+    /// Hands the actions applied since the last run to the session's sinks
+    /// (its exercise and its recording) without a step.
+    fn hand_over(&mut self) {
+        let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(2);
+        if let Some(e) = self.exercise.as_mut() {
+            sinks.push(e);
+        }
+        if let Some(r) = self.recorder.as_mut() {
+            sinks.push(r);
+        }
+        self.session.hand_over(&mut sinks);
     }
 
     fn reset(&mut self, name: &str, vessel: VesselChoice) {
@@ -316,9 +331,12 @@ impl SimThread {
         // must not take the window with it; the session is not used again
         let session = &mut self.session;
         let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(2);
+            let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(3);
             if let Some(e) = self.exercise.as_mut() {
                 sinks.push(e);
+            }
+            if let Some(r) = self.recorder.as_mut() {
+                sinks.push(r);
             }
             sinks.push(&mut feed);
             match self.playback.as_mut() {

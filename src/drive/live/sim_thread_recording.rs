@@ -6,13 +6,13 @@ use super::{SimThread, SimThreadError};
 use crate::drive::live::{Command, VesselChoice};
 use crate::drive::scenario::Scenario;
 use crate::drive::session::Session;
-use std::sync::Arc;
 
 impl SimThread {
     /// Makes the session an exercise (call it before recording starts: the
     /// recording names the exercise). The session pauses when its time is up.
     pub fn set_exercise(&mut self, exercise: Option<crate::drive::exercise::Exercise>) {
-        self.exercise = exercise.map(|e| crate::drive::exercise::live::LiveExercise::attach(e, &mut self.session));
+        self.hand_over();
+        self.exercise = exercise.map(|e| crate::drive::exercise::live::LiveExercise::attach(e, &self.session));
     }
 
     /// Records where recordings go (`None`: the window does not record).
@@ -55,8 +55,6 @@ impl SimThread {
                     Some(before) => format!("recording into {} (after {before})", path.display()),
                     None => format!("recording into {}", path.display()),
                 });
-                let r = Arc::new(std::sync::Mutex::new(r));
-                crate::drive::record::Recorder::attach(r.clone(), &mut self.session);
                 self.recorder = Some(r);
             }
             Err(e) => self.recording_note = Some(format!("not recorded: {e}")),
@@ -89,8 +87,8 @@ impl SimThread {
         // session starts from the last checkpoint before `step`
         let (mut session, next, mut live) = match exercise {
             Some(ex) => {
-                let mut session = start;
-                let live = crate::drive::exercise::live::LiveExercise::attach(ex, &mut session);
+                let session = start;
+                let live = crate::drive::exercise::live::LiveExercise::attach(ex, &session);
                 (session, 0, Some(live))
             }
             None => {
@@ -141,11 +139,9 @@ impl SimThread {
     pub(super) fn go_live(&mut self, original: &str, carried: &[crate::drive::record::Record]) {
         self.references = Some(original.to_string());
         self.start_recording();
-        if let Some(r) = &self.recorder {
-            if let Ok(mut r) = r.lock() {
-                for b in carried {
-                    r.record(b.step, &b.action);
-                }
+        if let Some(r) = self.recorder.as_mut() {
+            for b in carried {
+                r.record(b.step, &b.action);
             }
         }
         self.refusals_seen = self.session.refusals().len();
@@ -218,8 +214,8 @@ impl SimThread {
 
     /// Ends the recording (if one runs) at the session's step; returns its file.
     pub fn stop_recording(&mut self) -> Option<std::path::PathBuf> {
-        let r = self.recorder.take()?;
-        let mut r = r.lock().ok()?;
+        self.hand_over();
+        let mut r = self.recorder.take()?;
         r.end(self.session.steps());
         self.recording_note = None;
         Some(r.path().to_path_buf())
@@ -227,8 +223,6 @@ impl SimThread {
 
     /// The file the session is being recorded into.
     pub fn recording(&self) -> Option<std::path::PathBuf> {
-        self.recorder
-            .as_ref()
-            .and_then(|r| r.lock().ok().map(|r| r.path().to_path_buf()))
+        self.recorder.as_ref().map(|r| r.path().to_path_buf())
     }
 }

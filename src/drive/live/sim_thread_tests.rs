@@ -53,10 +53,7 @@ fn record_demo(
     let source = SceneSource::default();
     let mut s = Session::load(sc.clone(), &source, &SessionOptions::default()).unwrap();
     let path = dir.join("original.jsonl");
-    let rec = Arc::new(Mutex::new(
-        Recorder::create(&path, &Header::new(&sc, &source, None, None).unwrap()).unwrap(),
-    ));
-    Recorder::attach(rec.clone(), &mut s);
+    let mut rec = Recorder::create(&path, &Header::new(&sc, &source, None, None).unwrap()).unwrap();
     let mut samples = vec![s.sample()];
     let mut operator = crate::drive::session::Before(|s: &mut Session| {
         let now = s.steps();
@@ -68,8 +65,8 @@ fn record_demo(
         samples.push(s.sample());
         crate::drive::session::Flow::Continue
     });
-    s.run(steps, &mut [&mut operator, &mut sampled]).unwrap();
-    rec.lock().unwrap().end(s.steps());
+    s.run(steps, &mut [&mut operator, &mut sampled, &mut rec]).unwrap();
+    rec.end(s.steps());
     (Recording::read(&path).unwrap(), path, samples)
 }
 

@@ -182,6 +182,9 @@ pub struct Recorder {
     last_flush: Instant,
     /// The first write error, kept for [`Recorder::finish`].
     error: Option<std::io::Error>,
+    /// Whether the session's state can be checkpointed (not when its vessel
+    /// motion cannot name its config: a playback then runs from the start).
+    can_checkpoint: bool,
 }
 
 impl Recorder {
@@ -199,6 +202,7 @@ impl Recorder {
             path: path.to_path_buf(),
             last_flush: Instant::now(),
             error: None,
+            can_checkpoint: true,
         };
         r.line(&serde_json::to_string(header).map_err(|e| io(e.into()))?);
         r.flush();
@@ -280,35 +284,26 @@ impl Recorder {
             None => Ok(()),
         }
     }
+}
 
-    /// Records every live action `session` receives from now on, and a
-    /// checkpoint every [`CHECKPOINT_EVERY_S`]; the recorder is shared with
-    /// the caller, who finishes it. A session whose state cannot be
-    /// checkpointed (a vessel motion that cannot name its config) is
-    /// recorded without checkpoints: a playback then runs it from the start.
-    pub fn attach(recorder: std::sync::Arc<std::sync::Mutex<Recorder>>, session: &mut Session) {
-        let every = checkpoint_every_steps(session.dt_s());
-        let for_steps = recorder.clone();
-        session.observe(Box::new(move |a| {
-            if a.live {
-                if let Ok(mut r) = recorder.lock() {
-                    r.record(a.step, &a.action);
-                }
+/// On the driver, a recorder records every live action the session receives
+/// and a checkpoint every [`CHECKPOINT_EVERY_S`]; its owner ends and finishes
+/// it.
+impl crate::drive::session::Sink for Recorder {
+    fn action(&mut self, _session: &Session, applied: &crate::drive::session::AppliedAction) {
+        if applied.live {
+            self.record(applied.step, &applied.action);
+        }
+    }
+
+    fn after_step(&mut self, session: &Session) -> crate::drive::session::Flow {
+        if self.can_checkpoint && session.steps().is_multiple_of(checkpoint_every_steps(session.dt_s())) {
+            match session.state_bytes() {
+                Ok(state) => self.checkpoint(session.steps(), &state),
+                Err(_) => self.can_checkpoint = false,
             }
-        }));
-        let mut can_checkpoint = true;
-        session.observe_steps(Box::new(move |s| {
-            if can_checkpoint && s.steps().is_multiple_of(every) {
-                match s.state_bytes() {
-                    Ok(state) => {
-                        if let Ok(mut r) = for_steps.lock() {
-                            r.checkpoint(s.steps(), &state);
-                        }
-                    }
-                    Err(_) => can_checkpoint = false,
-                }
-            }
-        }));
+        }
+        crate::drive::session::Flow::Continue
     }
 }
 

@@ -186,25 +186,15 @@ pub enum ReplayError {
 /// A replay's observer on the driver: the actions the session received
 /// before and during each step, then the session.
 struct Observed<'a, F: FnMut(Replayed<'_>)> {
-    applied: crate::drive::session::ActionQueue,
     on: &'a mut F,
 }
 
-impl<F: FnMut(Replayed<'_>)> Observed<'_, F> {
-    fn deliver(&mut self) {
-        for a in &self.applied.take() {
-            (self.on)(Replayed::Action(a));
-        }
-    }
-}
-
 impl<F: FnMut(Replayed<'_>)> Sink for Observed<'_, F> {
-    fn before_step(&mut self, _s: &mut Session) {
-        self.deliver();
+    fn action(&mut self, _s: &Session, applied: &crate::drive::session::AppliedAction) {
+        (self.on)(Replayed::Action(applied));
     }
 
     fn after_step(&mut self, s: &Session) -> Flow {
-        self.deliver();
         (self.on)(Replayed::Step(s));
         Flow::Continue
     }
@@ -220,12 +210,11 @@ impl Recording {
         mut on: impl FnMut(Replayed<'_>),
     ) -> Result<(), ReplayError> {
         let mut session = self.session(path, source)?;
-        let applied = session.queue_actions();
         on(Replayed::Start(&session));
         let duration_s = self.header.duration_s.unwrap_or(session.scenario().duration_s);
         let steps = self.end_step.unwrap_or_else(|| session.step_at(duration_s));
         let mut due = self.records_due();
-        let mut observed = Observed { applied, on: &mut on };
+        let mut observed = Observed { on: &mut on };
         session
             .run(steps, &mut [&mut due, &mut observed])
             .map(|_| ())

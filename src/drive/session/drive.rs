@@ -4,8 +4,16 @@
 //! checkpoint check, a scorer, a sweep case's figures, the window's sample
 //! feed. A front end keeps only what is its own (the window's pacing, the
 //! progress bar), so "apply what is due, step, look" is written once.
+//!
+//! The actions a session receives reach the sinks the same way: the session
+//! keeps each one it applies (a sink's, a front end's between runs, its
+//! timeline's) until the driver hands it to every sink, once, in order:
+//! those applied before a step ahead of that step, those the step made due
+//! after it. A front end that applies actions outside a run hands them over
+//! with a run to the step it is at ([`Session::hand_over`]).
 
 use super::Session;
+use crate::plant::action::AppliedAction;
 use crate::plant::sim::SimError;
 
 /// What a sink tells the driver after a step.
@@ -32,9 +40,24 @@ pub trait Sink {
     /// here (a recording's records, an exercise's marks).
     fn before_step(&mut self, _session: &mut Session) {}
 
+    /// Each action the session received, once, in the order it was applied
+    /// (after the sinks' `before_step` for those they applied, before the
+    /// step's `after_step` for those the step made due).
+    fn action(&mut self, _session: &Session, _applied: &AppliedAction) {}
+
     /// After each step, in sink order, with the session as it now is.
     fn after_step(&mut self, _session: &Session) -> Flow {
         Flow::Continue
+    }
+}
+
+/// A sink that keeps every action it is handed (a test's or a tool's log).
+#[derive(Debug, Default)]
+pub struct ActionLog(pub Vec<AppliedAction>);
+
+impl Sink for ActionLog {
+    fn action(&mut self, _session: &Session, applied: &AppliedAction) {
+        self.0.push(applied.clone());
     }
 }
 
@@ -67,6 +90,12 @@ impl Sink for SinkChain<'_, '_> {
         }
     }
 
+    fn action(&mut self, session: &Session, applied: &AppliedAction) {
+        for s in self.0.iter_mut() {
+            s.action(session, applied);
+        }
+    }
+
     fn after_step(&mut self, session: &Session) -> Flow {
         let mut flow = Flow::Continue;
         for s in self.0.iter_mut() {
@@ -81,18 +110,43 @@ impl Sink for SinkChain<'_, '_> {
 impl Session {
     /// Steps the session until it has taken `until_step` steps in all, or a
     /// sink stops it: before each step every sink may feed it, after each
-    /// step every sink sees it (all of them, even after one asked to stop).
-    /// The session is unchanged when it is already at or past `until_step`.
+    /// step every sink sees it (all of them, even after one asked to stop),
+    /// and every action the session receives is handed to every sink. The
+    /// session is not stepped when it is already at or past `until_step`;
+    /// the actions applied since the last run are handed over all the same.
     pub fn run(&mut self, until_step: u64, sinks: &mut [&mut dyn Sink]) -> Result<Ended, SimError> {
+        let mut all = SinkChain(sinks);
+        self.hand_over_to(&mut all);
         while self.steps() < until_step {
-            let mut all = SinkChain(sinks);
             all.before_step(self);
+            self.hand_over_to(&mut all);
             self.step()?;
+            self.hand_over_to(&mut all);
             if all.after_step(self) == Flow::Stop {
                 return Ok(Ended::Stopped);
             }
         }
         Ok(Ended::Reached)
+    }
+
+    /// Hands the actions applied since the last run to `sinks`, without a
+    /// step (a front end that applies its commands between runs, before it
+    /// ends a recording or an exercise).
+    pub fn hand_over(&mut self, sinks: &mut [&mut dyn Sink]) {
+        self.hand_over_to(&mut SinkChain(sinks));
+    }
+
+    fn hand_over_to(&mut self, sink: &mut dyn Sink) {
+        if self.unseen.is_empty() {
+            return;
+        }
+        let mut unseen = std::mem::take(&mut self.unseen);
+        for a in &unseen {
+            sink.action(self, a);
+        }
+        // the buffer is kept for the next step's (a sink cannot apply)
+        unseen.clear();
+        self.unseen = unseen;
     }
 
     /// The step count at which the session's clock reads `t_s` (to the

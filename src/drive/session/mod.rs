@@ -1,6 +1,7 @@
 //! [`Session`]: one run of the simulator. It holds the loaded scene (inside its
 //! rig), the scenario, the event cursor and the refusals; it advances with one
-//! [`Session::step`] and takes every input through one [`Session::apply`].
+//! driver, [`Session::run`], and takes every input through one
+//! [`Session::apply`].
 //! The runner, `compare`, `screenshot` and the window's simulation thread only
 //! drive a session, so each input is seen, in order, in one place.
 
@@ -9,7 +10,7 @@ mod state;
 
 pub use crate::output::run_status::RunStatus;
 pub use crate::plant::action::{Action, AppliedAction, Axis, Refusal, TimedRefusal, FORCE_TARGET_RANGE_N};
-pub use drive::{Before, Each, Ended, Flow, Sink, SinkChain};
+pub use drive::{ActionLog, Before, Each, Ended, Flow, Sink, SinkChain};
 pub use state::StateError;
 
 use crate::drive::scenario::Scenario;
@@ -51,28 +52,6 @@ pub struct SessionOptions {
     pub controller: Option<String>,
 }
 
-/// Something that wants to see every action a session receives (a recorder).
-pub type ActionObserver = Box<dyn FnMut(&AppliedAction) + Send>;
-
-/// Something that wants to see the session after every step (a recorder's
-/// checkpoints).
-pub type StepObserver = Box<dyn FnMut(&Session) + Send>;
-
-/// The actions a session received since they were last taken (for a reader
-/// that steps the session itself: a scorer, a replay's observer).
-#[derive(Clone, Default)]
-pub struct ActionQueue(std::sync::Arc<std::sync::Mutex<Vec<AppliedAction>>>);
-
-impl ActionQueue {
-    /// The actions queued so far, in order; the queue is left empty.
-    pub fn take(&self) -> Vec<AppliedAction> {
-        match self.0.lock() {
-            Ok(mut v) => std::mem::take(&mut *v),
-            Err(poisoned) => std::mem::take(&mut *poisoned.into_inner()),
-        }
-    }
-}
-
 pub struct Session {
     scenario: Scenario,
     rig: Rig,
@@ -84,8 +63,9 @@ pub struct Session {
     steps: u64,
     /// The operator's input device that went and has not come back.
     input_lost: Option<String>,
-    observers: Vec<ActionObserver>,
-    step_observers: Vec<StepObserver>,
+    /// The actions applied since the driver last handed them to its sinks
+    /// ([`Sink::action`]), in order.
+    unseen: Vec<AppliedAction>,
 }
 
 impl Session {
@@ -107,16 +87,18 @@ impl Session {
             refusals: Vec::new(),
             steps: 0,
             input_lost: None,
-            observers: Vec::new(),
-            step_observers: Vec::new(),
+            unseen: Vec::new(),
         };
         s.apply_due_events();
+        // the start is the session's, before anything can watch it
+        s.unseen.clear();
         Ok(s)
     }
 
     /// A copy of the session as it is now, a checkpoint: stepping the copy
-    /// gives what stepping this one would, bit for bit. It has no observers
-    /// (a recorder of this one does not record the copy).
+    /// gives what stepping this one would, bit for bit. The actions not yet
+    /// handed to sinks stay with this one (a recorder of this one does not
+    /// record the copy).
     pub fn checkpoint(&self) -> Self {
         Self {
             scenario: self.scenario.clone(),
@@ -126,32 +108,8 @@ impl Session {
             refusals: self.refusals.clone(),
             steps: self.steps,
             input_lost: self.input_lost.clone(),
-            observers: Vec::new(),
-            step_observers: Vec::new(),
+            unseen: Vec::new(),
         }
-    }
-
-    /// Every action from now on is also queued, for the caller to take.
-    pub fn queue_actions(&mut self) -> ActionQueue {
-        let queue = ActionQueue::default();
-        let sink = queue.0.clone();
-        self.observe(Box::new(move |a| {
-            if let Ok(mut v) = sink.lock() {
-                v.push(a.clone());
-            }
-        }));
-        queue
-    }
-
-    /// Every action from now on is also given to `observer` (after those
-    /// already watching: a recorder, a scorer).
-    pub fn observe(&mut self, observer: ActionObserver) {
-        self.observers.push(observer);
-    }
-
-    /// `observer` sees the session after every step from now on.
-    pub fn observe_steps(&mut self, observer: StepObserver) {
-        self.step_observers.push(observer);
     }
 
     /// Advances one fixed step, then applies the scenario's events that have
@@ -160,13 +118,6 @@ impl Session {
         self.rig.step()?;
         self.steps += 1;
         self.apply_due_events();
-        if !self.step_observers.is_empty() {
-            let mut observers = std::mem::take(&mut self.step_observers);
-            for obs in &mut observers {
-                obs(self);
-            }
-            self.step_observers = observers;
-        }
         Ok(())
     }
 
@@ -260,18 +211,13 @@ impl Session {
                 refusal: r.clone(),
             });
         }
-        if !self.observers.is_empty() {
-            let applied = AppliedAction {
-                step: self.steps,
-                t_s: self.rig.t_s(),
-                action,
-                outcome: outcome.clone(),
-                live,
-            };
-            for obs in &mut self.observers {
-                obs(&applied);
-            }
-        }
+        self.unseen.push(AppliedAction {
+            step: self.steps,
+            t_s: self.rig.t_s(),
+            action,
+            outcome: outcome.clone(),
+            live,
+        });
         outcome
     }
 

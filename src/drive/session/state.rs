@@ -60,8 +60,8 @@ impl Session {
             refusals,
             steps,
             input_lost,
-            observers: _,
-            step_observers: _,
+            // not state: the actions not yet handed to the driver's sinks
+            unseen: _,
         } = self;
         let state = SessionState {
             rig: rig.state()?,

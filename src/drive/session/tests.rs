@@ -2,7 +2,6 @@
 
 use super::*;
 use crate::plant::control::Mode;
-use std::sync::{Arc, Mutex};
 
 const TOML: &str = r#"
 name = "t"
@@ -34,20 +33,13 @@ fn session(sc: Scenario) -> Session {
     Session::load(sc, &SceneSource::default(), &SessionOptions::default()).expect("starts")
 }
 
-fn log_of(s: &mut Session) -> Arc<Mutex<Vec<AppliedAction>>> {
-    let log = Arc::new(Mutex::new(Vec::new()));
-    let sink = log.clone();
-    s.observe(Box::new(move |a| sink.lock().expect("log").push(a.clone())));
-    log
-}
-
 #[test]
 fn events_arrive_as_actions_at_their_step_and_refusals_are_kept() {
     let mut s = session(scenario());
     assert_eq!(s.rig().controller.mode(), Mode::Amc, "the t = 0 event applied at start");
-    let log = log_of(&mut s);
-    s.run(s.step_at(1.2), &mut []).expect("steps");
-    let log = log.lock().expect("log");
+    let mut log = ActionLog::default();
+    s.run(s.step_at(1.2), &mut [&mut log]).expect("steps");
+    let log = log.0;
     let dt = s.dt_s();
     assert_eq!(log.len(), 2, "{log:?}");
     assert_eq!(log[0].action, Action::TipVelocity([0.0, 0.0, 0.05]));
@@ -59,6 +51,33 @@ fn events_arrive_as_actions_at_their_step_and_refusals_are_kept() {
     assert!((s.refusals()[0].t_s - 1.0).abs() < 1e-9, "{}", s.refusals()[0]);
     assert_eq!(s.refusals()[0].refusal, r);
     assert_eq!(s.rig().controller.mode(), Mode::Amc, "a refusal changes nothing");
+}
+
+/// Every sink on the driver is handed each action once, in the order it was
+/// applied, whoever applied it: of the session's start nothing (its t = 0
+/// events are its own), an action applied between runs with the next run or
+/// a hand-over, a sink's and the timeline's as the driver steps.
+#[test]
+fn every_sink_is_handed_each_action_once_in_order() {
+    let mut s = session(scenario());
+    let (mut a, mut b) = (ActionLog::default(), ActionLog::default());
+    s.apply(Action::Joystick([0.1, 0.0, 0.0])).expect("between runs");
+    let mut fed = Before(|s: &mut Session| {
+        if s.steps() == 100 {
+            s.apply(Action::Joystick([0.2, 0.0, 0.0])).expect("a sink's");
+        }
+    });
+    s.run(s.step_at(0.6), &mut [&mut fed, &mut a, &mut b]).expect("steps");
+    s.apply(Action::Acknowledge).expect("after the run");
+    s.hand_over(&mut [&mut a, &mut b]);
+    let steps_of = |l: &ActionLog| l.0.iter().map(|x| (x.step, x.live)).collect::<Vec<_>>();
+    let half = (0.5 / s.dt_s()).round() as u64;
+    let at = s.steps();
+    assert_eq!(steps_of(&a), [(0, true), (100, true), (half, false), (at, true)]);
+    assert_eq!(steps_of(&a), steps_of(&b), "every sink sees the same");
+    // handed over once: another run with the same logs adds only what is new
+    s.run(at, &mut [&mut a]).expect("no step");
+    assert_eq!(a.0.len(), 4);
 }
 
 #[test]
@@ -77,7 +96,7 @@ fn a_refused_action_is_logged_with_its_reason() {
 fn the_actions_a_session_received_replay_it_bit_for_bit() {
     // live: the scenario's events plus an operator's joystick input
     let mut live = session(scenario());
-    let log = log_of(&mut live);
+    let mut log = ActionLog::default();
     let mut samples = Vec::new();
     let mut operator = Before(|s: &mut Session| {
         if s.steps() == 300 {
@@ -88,12 +107,13 @@ fn the_actions_a_session_received_replay_it_bit_for_bit() {
         samples.push(s.sample());
         Flow::Continue
     });
-    live.run(800, &mut [&mut operator, &mut sampled]).expect("steps");
+    live.run(800, &mut [&mut operator, &mut sampled, &mut log])
+        .expect("steps");
     // replay: the same scenario without its timeline, fed the logged actions
     let mut sc = scenario();
     sc.events.retain(|e| e.t_s == 0.0);
     let mut replay = session(sc);
-    let log = log.lock().expect("log").clone();
+    let log = log.0;
     let mut next = 0;
     let mut logged = Before(|s: &mut Session| {
         while next < log.len() && log[next].step == s.steps() {
@@ -128,9 +148,9 @@ fn a_lost_joystick_centres_the_valves_and_stands_as_an_alarm_until_it_is_back() 
     let mut sc = scenario();
     sc.events.clear();
     let mut s = session(sc);
-    let log = log_of(&mut s);
+    let mut log = ActionLog::default();
     s.apply(Action::Joystick([0.8, 0.0, 0.0])).expect("joystick");
-    s.run(s.step_at(1.0), &mut []).expect("steps");
+    s.run(s.step_at(1.0), &mut [&mut log]).expect("steps");
     assert!(s.sample().valve_signals[0] > 0.5, "the slew valve opens");
     let lost = Action::OperatorInput {
         connected: false,
@@ -138,7 +158,7 @@ fn a_lost_joystick_centres_the_valves_and_stands_as_an_alarm_until_it_is_back() 
     };
     s.apply(lost.clone()).expect("taken");
     assert_eq!(s.input_lost(), Some("Test Stick"));
-    s.run(s.step_at(3.0), &mut []).expect("steps");
+    s.run(s.step_at(3.0), &mut [&mut log]).expect("steps");
     let smp = s.sample();
     assert!(smp
         .control
@@ -171,8 +191,5 @@ fn a_lost_joystick_centres_the_valves_and_stands_as_an_alarm_until_it_is_back() 
     old.restore_state(&without[..without.len() - 1])
         .expect("an older checkpoint decodes");
     assert_eq!(old.input_lost(), None);
-    assert!(
-        log.lock().expect("log").iter().any(|a| a.action == lost),
-        "recorded as an action"
-    );
+    assert!(log.0.iter().any(|a| a.action == lost), "recorded as an action");
 }
