@@ -1,7 +1,7 @@
 //! Writes the scripted trainee runs of each built-in exercise, one good and
 //! one bad, as recordings in `tests/data/exercises/` (what `tests/exercise.rs`
 //! scores). Run it after a change of the model's answers or of an exercise:
-//! `cargo run --release --example exercise_runs`.
+//! `cargo run --release --example exercise_runs` (`-- NAME`: one exercise's).
 
 use gangway_sim::drive::exercise::Exercise;
 use gangway_sim::drive::record::{Header, Recorder};
@@ -178,13 +178,24 @@ fn record(exercise: &str, kind: &str, mut trainee: Trainee) -> Result<(), Box<dy
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    record("approach-and-connect", "good", approach(0.05, true))?;
-    record("approach-and-connect", "bad", approach(0.25, false))?;
-    record("hold-for-transfer", "good", acknowledge_after(2.0))?;
-    record("hold-for-transfer", "bad", lift_off_at(60.0))?;
-    record("disconnect-and-stow", "good", stow(true))?;
-    record("disconnect-and-stow", "bad", stow(false))?;
-    record("emergency", "good", react(1.5))?;
-    record("emergency", "bad", idle())?;
+    // `-- NAME`: that exercise's runs only
+    let only = std::env::args().nth(1);
+    let runs: Vec<(&str, &str, Trainee)> = vec![
+        ("approach-and-connect", "good", approach(0.05, true)),
+        ("approach-and-connect", "bad", approach(0.25, false)),
+        ("hold-for-transfer", "good", acknowledge_after(2.0)),
+        ("hold-for-transfer", "bad", lift_off_at(60.0)),
+        ("disconnect-and-stow", "good", stow(true)),
+        ("disconnect-and-stow", "bad", stow(false)),
+        ("emergency", "good", react(1.5)),
+        ("emergency", "bad", idle()),
+        ("drift-off", "good", react(1.5)),
+        ("drift-off", "bad", idle()),
+    ];
+    for (exercise, kind, trainee) in runs {
+        if only.as_deref().is_none_or(|o| o == exercise) {
+            record(exercise, kind, trainee)?;
+        }
+    }
     Ok(())
 }

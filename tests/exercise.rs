@@ -114,6 +114,33 @@ fn the_emergency_needs_a_reaction_before_the_countdown() {
 }
 
 #[test]
+fn the_drift_off_needs_a_lift_off_before_the_telescope_runs_out() {
+    let good = score("drift-off-good.jsonl");
+    assert!(good.pass, "{:?}", good.failing);
+    let (reaction, pts) = points(&good, Metric::ReactionTimeS);
+    assert!(reaction.unwrap() <= 2.0 && pts == 40.0, "{reaction:?}");
+    // the thrust goes at 47 s (the briefing does not say when)
+    assert!(good.objectives[0].met_at_s.unwrap() > 47.0);
+    // a trainee who waits gets the automatic lift-off at the countdown's
+    // end, with more of the telescope's stroke used, and fails on reaction
+    let bad = score("drift-off-bad.jsonl");
+    assert!(!bad.pass);
+    let auto = bad.objectives[0].met_at_s.expect("the automatic lift-off");
+    assert!(auto > 56.0 && auto < 58.0, "lift-off at {auto} s");
+    let (used_good, _) = points(&good, Metric::TelescopeUsage);
+    let (used_bad, _) = points(&bad, Metric::TelescopeUsage);
+    assert!(
+        used_bad.unwrap() > used_good.unwrap(),
+        "{used_bad:?} against {used_good:?}"
+    );
+    assert!(
+        bad.failing.iter().any(|f| f.starts_with("reaction_time_s")),
+        "{:?}",
+        bad.failing
+    );
+}
+
+#[test]
 fn a_rule_scores_linearly_between_its_marks() {
     let r = Rule {
         metric: Metric::LandingPeakForceN,

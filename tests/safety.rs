@@ -45,6 +45,28 @@ mode = "{mode}"
     Scenario::from_toml(&toml, "safety.toml").expect("test scenario")
 }
 
+/// [`scenario`] on DP in the design wind and current (from ahead).
+fn on_dp(mode: &str, duration_s: f64) -> Scenario {
+    let mut sc = scenario(mode, duration_s);
+    sc.station = Some(gangway_sim::plant::station::StationConfig {
+        dp: true,
+        wind_m_s: 15.0,
+        wind_from_deg: 0.0,
+        current_m_s: 0.5,
+        current_from_deg: 0.0,
+        seed: 3,
+    });
+    sc
+}
+
+/// Whether a fault is the vessel's station keeping's.
+fn station_fault(kind: FaultKind) -> bool {
+    matches!(
+        kind,
+        FaultKind::DpDriftOff | FaultKind::DpDriveOff | FaultKind::PositionReferenceJump
+    )
+}
+
 fn session(sc: Scenario) -> Session {
     Session::load(sc, &SceneSource::default(), &SessionOptions::default()).expect("starts")
 }
@@ -102,6 +124,12 @@ fn expected(kind: FaultKind) -> (Expect, Expect) {
         SlewMotorLoss => (Some(("valve_saturation", 2.0)), Some(("valve_saturation", 2.0))),
         ReliefStuckOpen => (Some(("valve_saturation", 2.0)), Some(("contact_force", 2.0))),
         EstopFail => (Some(("estop_failed", 0.01)), Some(("estop_failed", 0.01))),
+        // the station-keeping faults, on the vessel on DP (`on_dp`): red at
+        // the DP's next cycle when the thrust goes or the reference jumps,
+        // a drive-off the DP does not see: the telescope's stroke warns first
+        DpDriftOff => (Some(("dp_status", 0.3)), Some(("dp_status", 0.3))),
+        DpDriveOff => (Some(("telescope_stroke", 10.0)), Some(("telescope_stroke", 10.0))),
+        PositionReferenceJump => (Some(("dp_status", 0.3)), Some(("dp_status", 0.3))),
     }
 }
 
@@ -128,7 +156,8 @@ fn every_fault(secs: f64) {
     for kind in FaultKind::ALL {
         let (amc, bumper) = expected(kind);
         for (mode, want) in [("amc", amc), ("bumper", bumper)] {
-            let mut s = session(scenario(mode, FAULT_T_S + secs));
+            let make = if station_fault(kind) { on_dp } else { scenario };
+            let mut s = session(make(mode, FAULT_T_S + secs));
             run_to(&mut s, FAULT_T_S, |_| {});
             assert_eq!(
                 s.rig().safety_state(),

@@ -37,7 +37,7 @@ fn reader_keys() -> BTreeSet<String> {
         // the tables' own keys are listed below
         if !matches!(
             k.as_str(),
-            "initial" | "vessel" | "load" | "platform" | "control" | "mru" | "events" | "faults" | "safety"
+            "initial" | "vessel" | "load" | "platform" | "control" | "mru" | "events" | "faults" | "safety" | "station"
         ) {
             keys.insert(k);
         }
@@ -52,6 +52,7 @@ fn reader_keys() -> BTreeSet<String> {
         ("[control]", "control"),
         ("[mru]", "mru"),
         ("[safety]", "safety"),
+        ("[station]", "station"),
         ("[[events]]", "events[]"),
         ("[[faults]]", "faults[]"),
     ] {

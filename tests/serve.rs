@@ -65,11 +65,14 @@ fn roles_hold_and_an_instructors_fault_reaches_the_session_within_100_ms() {
     assert_eq!(reply(&mut operator)["type"], "refused", "an operator injects no fault");
     let mut instructor = s.ws(token("instructor")).unwrap();
     let hello = next(&mut instructor, "hello");
-    assert_eq!(
-        hello["faults"].as_array().unwrap().len(),
-        12,
-        "the twelve faults are offered"
-    );
+    let offered = hello["faults"].as_array().unwrap();
+    assert_eq!(offered.len(), 15, "the fifteen faults are offered");
+    let station: Vec<&str> = offered
+        .iter()
+        .filter(|f| f["needs_station_keeping"] == true)
+        .map(|f| f["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(station, ["dp_drift_off", "dp_drive_off", "position_reference_jump"]);
     // run past the first checkpoint, then trip the pump
     let mut frame = next(&mut instructor, "state");
     while frame["frame"]["t_s"].as_f64().unwrap() < 11.0 {

@@ -47,6 +47,7 @@ function hello(m) {
     const b = document.createElement("button");
     b.textContent = f.kind.replaceAll("_", " ");
     b.dataset.fault = f.kind;
+    if (f.needs_station_keeping) b.dataset.station = "1";
     b.onclick = () => {
       const axis = f.needs_axis ? $("fault-axis").value : null;
       const rate = f.rate_unit ? Number($("fault-rate").value) : 0;
@@ -68,6 +69,8 @@ function draw(f) {
   text($("scenario"), f.scenario);
   text($("paused"), f.paused ? "PAUSED" : "");
   text($("time"), f.t_s.toFixed(1) + " s" + (f.failure ? " — stopped: " + f.failure : ""));
+  text($("dp"), f.dp ? `${f.dp.status.toUpperCase()}, offset ${f.dp.offset_m.toFixed(1)} m, wind ${f.dp.wind_m_s.toFixed(0)} m/s` : "no station keeping");
+  for (const b of document.querySelectorAll("button[data-station]")) b.disabled = !f.dp;
   text($("sea"), f.hs_m === null ? "prescribed motion" : `Hs ${f.hs_m.toFixed(2)} m, Tp ${fmt(f.tp_s, 1, "s")}, heading ${fmt(f.heading_deg, 0, "°")}`);
   text($("horn"), f.horn ? "SOUNDING" : "quiet");
   const last = history.length ? history[history.length - 1] : null;

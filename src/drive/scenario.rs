@@ -80,6 +80,11 @@ pub struct Scenario {
     pub faults: Vec<ScenarioFault>,
     #[serde(default)]
     pub safety: ScenarioSafety,
+    /// The vessel's station keeping: its DP and the wind and current it
+    /// holds against (absent: the vessel moves only with the waves, about a
+    /// fixed point).
+    #[serde(default)]
+    pub station: Option<crate::plant::station::StationConfig>,
 }
 
 fn still() -> VesselConfig {
@@ -123,6 +128,9 @@ impl Scenario {
             limits::FORCE_TARGET_N.check(&mut c, "control.force_target_n", f);
         }
         c.nested(self.vessel.validate());
+        if let Some(s) = &self.station {
+            c.nested(s.validate());
+        }
         let mut last = 0.0;
         for (k, e) in self.events.iter().enumerate() {
             let key = |f: &str| format!("events[{k}].{f}");
@@ -195,6 +203,12 @@ impl Scenario {
             &f.kind,
             kind.is_some(),
             format!("unknown fault; the faults are {}", names.join(", ")),
+        );
+        c.check_shown(
+            &key("kind"),
+            &f.kind,
+            !kind.is_some_and(|k| k.needs_station_keeping()) || self.station.is_some(),
+            "a station-keeping fault needs the vessel on station keeping: add a [station] table",
         );
         c.check(
             &key("t_s"),

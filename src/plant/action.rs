@@ -101,6 +101,9 @@ pub enum Refusal {
     SeaModel(String),
     #[error("gains refused: {0}")]
     Gains(#[source] crate::config::validate::Invalid),
+    /// Last, so that the refusals in older checkpoints decode as they were.
+    #[error("fault {0} refused: the vessel is not on station keeping")]
+    NoStation(String),
 }
 
 /// A refusal and when it happened.

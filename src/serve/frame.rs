@@ -95,6 +95,8 @@ pub struct Frame {
     pub tip_excursion_m: Option<f64>,
     pub contact_force_n: f64,
     pub force_target_n: f64,
+    /// The vessel's station keeping (`None`: it has none).
+    pub dp: Option<crate::plant::station::DpView>,
     pub drift_pct: f64,
     pub log: Vec<LogLine>,
     pub exercise: Option<ExerciseShown>,
@@ -135,6 +137,7 @@ impl Frame {
             tip_excursion_m: target.map(|g| tip_excursion_m(s.tip_in_world, g, s.control.mode)),
             contact_force_n: s.contact_force_n,
             force_target_n: st.force_target_n,
+            dp: st.safety.dp,
             drift_pct: st.drift_pct,
             log: readable_log(&st.safety.log_tail),
             exercise: st.exercise.as_ref().map(|e| ExerciseShown {

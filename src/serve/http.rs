@@ -323,6 +323,7 @@ fn fault_catalogue() -> serde_json::Value {
                 "kind": k.name(),
                 "needs_axis": k.needs_axis(),
                 "rate_unit": k.rate_unit(),
+                "needs_station_keeping": k.needs_station_keeping(),
             })
         })
         .collect()

@@ -18,7 +18,7 @@ use thiserror::Error;
 pub use score::{Metric, RuleScore, ScoreReport, Scorer};
 
 /// The built-in exercises, by name.
-pub const BUILTIN: [(&str, &str); 5] = [
+pub const BUILTIN: [(&str, &str); 6] = [
     (
         "approach-and-connect",
         include_str!("../../../assets/exercises/approach-and-connect.toml"),
@@ -36,6 +36,7 @@ pub const BUILTIN: [(&str, &str); 5] = [
         "approach-and-connect-team",
         include_str!("../../../assets/exercises/approach-and-connect-team.toml"),
     ),
+    ("drift-off", include_str!("../../../assets/exercises/drift-off.toml")),
 ];
 
 #[derive(Debug, Error)]

@@ -31,6 +31,10 @@ pub enum Metric {
     /// Lift-off while the light is green in bumper mode (people may be
     /// crossing), or an E-stop during a transfer with no alarm or fault.
     UnsafeActions,
+    /// The largest telescope stroke usage while the bumper was on the face
+    /// (0 at mid-stroke, 1 at a stop, as the safety system measures it;
+    /// never on the face: not measured).
+    TelescopeUsage,
 }
 
 impl Metric {
@@ -38,6 +42,7 @@ impl Metric {
         match self {
             Metric::TimeToCompleteS | Metric::OutsideForceBandS | Metric::ReactionTimeS => "s",
             Metric::LandingPeakForceN => "N",
+            Metric::TelescopeUsage => "",
             Metric::Prealarms | Metric::Alarms | Metric::UnsafeActions => "",
         }
     }
@@ -135,6 +140,10 @@ pub struct Scorer {
     /// Bumper mode waits for the deck crew's clear to land (a team exercise).
     needs_clear_to_land: bool,
     cleared_to_land: bool,
+    /// The joints' limits, and the largest telescope stroke usage on the
+    /// face so far.
+    limits: crate::model::JointLimits,
+    telescope_usage: f64,
 }
 
 impl Scorer {
@@ -160,6 +169,8 @@ impl Scorer {
             unsafe_actions: Vec::new(),
             needs_clear_to_land: exercise.clear_to_land,
             cleared_to_land: false,
+            limits: session.rig().plant.scene.model.limits,
+            telescope_usage: f64::NEG_INFINITY,
         };
         s.observe(session);
         s
@@ -258,6 +269,11 @@ impl Scorer {
         } else if self.clear_since.is_none() {
             self.clear_since = Some(k);
         }
+        if contact {
+            let k = crate::model::TELESCOPE;
+            let used = self.limits.usage(k, smp.joints.position[k]);
+            self.telescope_usage = self.telescope_usage.max(used);
+        }
         // the force band in bumper mode, after its engagement transient
         if mode == Mode::Bumper {
             let since = *self.bumper_since.get_or_insert(k);
@@ -320,6 +336,7 @@ impl Scorer {
             Metric::Alarms => self.alarms as f64,
             Metric::ReactionTimeS => self.reaction_times_s().fold(0.0, f64::max),
             Metric::UnsafeActions => self.unsafe_actions.len() as f64,
+            Metric::TelescopeUsage => return self.telescope_usage.is_finite().then_some(self.telescope_usage),
         })
     }
 

@@ -96,6 +96,9 @@ pub struct SafetyView {
     /// The gauge's scale, bar: from the gas precharge (empty) to the pump's
     /// setting (charged).
     pub accumulator_scale_bar: (f64, f64),
+    /// The vessel's station keeping, if it has one.
+    #[serde(default)]
+    pub dp: Option<crate::plant::station::DpView>,
 }
 
 /// Log entries the panels show.
@@ -124,6 +127,7 @@ impl SafetyView {
                 params.hydraulics.accumulator.precharge_bar,
                 params.hydraulics.pump.p_set_bar + params.hydraulics.fluid.tank_pressure_bar,
             ),
+            dp: rig.plant.station().map(|s| s.view(rig.t_s())),
         }
     }
 }

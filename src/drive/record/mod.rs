@@ -2,8 +2,8 @@
 //! each at its step, so a recording of those *is* the session (the model is
 //! deterministic).
 //!
-//! Format `gangway-recording`, version 2: UTF-8 JSON lines, append-only.
-//! - line 1, the header: `{"format": "gangway-recording", "version": 2,
+//! Format `gangway-recording`, version 3: UTF-8 JSON lines, append-only.
+//! - line 1, the header: `{"format": "gangway-recording", "version": 3,
 //!   "build": "0.1.0", "scenario_name": …, "scenario_toml": …, "urdf_fnv64": …,
 //!   "params_fnv64": …, "preset": …, "dt_s": …, "references": …}`: the
 //!   scenario embedded whole (its seeds with it), the FNV-1a 64 fingerprints
@@ -24,7 +24,11 @@
 //! The recorder flushes at least every second of wall time and at the end,
 //! so a crash loses at most the last second. A reader takes every complete
 //! line and stops at the first truncated or corrupt one, saying where.
-//! Version 1 (no checkpoints) is read as well.
+//! Versions 1 (no checkpoints) and 2 are read as well. A version 2 file's
+//! checkpoints hold the session's state as it was before the station keeping
+//! and the DP alert (the safety system's conditions grew by one), so they are
+//! skipped: its records replay it, and a playback makes its own checkpoints
+//! by a first pass, as for version 1.
 
 use crate::drive::session::{Action, Session};
 use serde::{Deserialize, Serialize};
@@ -45,7 +49,9 @@ pub use replay::{CheckedRecords, CheckpointCheck, RecordsDue, ReplayError, Repla
 pub const FORMAT: &str = "gangway-recording";
 /// The folder the window records into.
 pub const DEFAULT_DIR: &str = "recordings";
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
+/// The first version whose checkpoints this build's session reads.
+pub const CHECKPOINTS_SINCE: u32 = 3;
 /// The oldest version this build reads.
 pub const OLDEST_VERSION: u32 = 1;
 
@@ -393,6 +399,9 @@ impl Recording {
                 .max(checkpoints.last().map(|c| c.step))
                 .unwrap_or(0);
             if line.starts_with("{\"checkpoint\"") {
+                if header.version < CHECKPOINTS_SINCE {
+                    continue;
+                }
                 let parsed = serde_json::from_str::<CheckpointLine>(&line)
                     .map_err(CheckpointLineError::from)
                     .and_then(CheckpointLine::decode);

@@ -157,6 +157,9 @@ impl Session {
                 c.force_target_n = f.clamp(lo, hi);
                 Ok(())
             }
+            Action::InjectFault(f) if f.kind.needs_station_keeping() && self.rig.plant.station().is_none() => {
+                Err(Refusal::NoStation(f.label()))
+            }
             Action::InjectFault(f) => {
                 self.rig.inject(*f);
                 Ok(())
@@ -337,6 +340,26 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
             source,
         },
     })?;
+    if let Some(config) = &scenario.station {
+        let sea = match &scenario.vessel {
+            crate::plant::vessel::VesselConfig::Irregular(c) => Some((
+                crate::plant::vessel::Jonswap {
+                    hs_m: c.hs_m,
+                    tp_s: c.tp_s,
+                    gamma: c.gamma,
+                },
+                c.heading_deg,
+            )),
+            _ => None,
+        };
+        let station = crate::plant::station::Station::new(
+            std::sync::Arc::new(crate::plant::station::StationParams::builtin()),
+            config.clone(),
+            crate::plant::station::Hull::builtin(),
+            sea,
+        );
+        rig.plant.set_station(Some(station));
+    }
     rig.set_sea_state(match &scenario.vessel {
         crate::plant::vessel::VesselConfig::Irregular(c) => Some(c.clone()),
         _ => None,

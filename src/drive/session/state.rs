@@ -26,17 +26,9 @@ struct SessionState {
     next_event: usize,
     refusals: Vec<TimedRefusal>,
     steps: u64,
-    /// Last: a checkpoint written before it decodes as [`SessionStateV1`].
     input_lost: Option<String>,
-}
-
-/// A session's state as the checkpoints before the operator-input alarm hold it.
-#[derive(Deserialize)]
-struct SessionStateV1 {
-    rig: RigState,
-    next_event: usize,
-    refusals: Vec<TimedRefusal>,
-    steps: u64,
+    /// The vessel's station keeping (`None`: it has none).
+    station: Option<crate::plant::station::StationState>,
 }
 
 /// bincode 1 with fixed-size integers, no trailing bytes, and a limit (a
@@ -69,6 +61,7 @@ impl Session {
             refusals: refusals.clone(),
             steps: *steps,
             input_lost: input_lost.clone(),
+            station: rig.plant.station().map(|s| s.state().clone()),
         };
         bincode::Options::serialize(codec(), &state).map_err(|e| StateError::Encode(e.to_string()))
     }
@@ -76,19 +69,15 @@ impl Session {
     /// Takes the state `bytes` (from [`Self::state_bytes`] of a session of
     /// the same scenario and files); on an error the session is unchanged.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), StateError> {
-        let state: SessionState = match bincode::Options::deserialize(codec(), bytes) {
-            Ok(s) => s,
-            Err(e) => match bincode::Options::deserialize::<SessionStateV1>(codec(), bytes) {
-                Ok(v1) => SessionState {
-                    rig: v1.rig,
-                    next_event: v1.next_event,
-                    refusals: v1.refusals,
-                    steps: v1.steps,
-                    input_lost: None,
-                },
-                Err(_) => return Err(StateError::Decode(e.to_string())),
-            },
-        };
+        // (a recording older than this layout has its checkpoints skipped
+        // when read: see the recording's format)
+        let state: SessionState =
+            bincode::Options::deserialize(codec(), bytes).map_err(|e| StateError::Decode(e.to_string()))?;
+        if state.station.is_some() != self.rig.plant.station().is_some() {
+            return Err(StateError::Decode(
+                "the checkpoint's station keeping is not the session's".into(),
+            ));
+        }
         if state.next_event > self.timeline.len() {
             return Err(StateError::Decode(format!(
                 "event {} of a timeline of {}",
@@ -98,6 +87,9 @@ impl Session {
         }
         let mut rig = self.rig.clone();
         rig.restore(state.rig)?;
+        if let (Some(st), Some(s)) = (state.station, rig.plant.station_mut()) {
+            s.restore(st);
+        }
         self.rig = rig;
         self.next_event = state.next_event;
         self.refusals = state.refusals;

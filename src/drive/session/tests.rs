@@ -186,10 +186,12 @@ fn a_lost_joystick_centres_the_valves_and_stands_as_an_alarm_until_it_is_back() 
         .alarms
         .contains(crate::plant::control::Alarm::OperatorInputLost));
     let without = s.state_bytes().expect("encodes");
-    // a checkpoint of the layout before the operator input (no last field)
-    let mut old = session(scenario());
-    old.restore_state(&without[..without.len() - 1])
-        .expect("an older checkpoint decodes");
-    assert_eq!(old.input_lost(), None);
+    let mut back = session(scenario());
+    back.restore_state(&without).expect("decodes");
+    assert_eq!(back.input_lost(), None);
+    // a checkpoint cut short is refused, and the session left as it was
+    let before = back.state_bytes().expect("encodes");
+    assert!(back.restore_state(&without[..without.len() - 1]).is_err());
+    assert_eq!(back.state_bytes().expect("encodes"), before);
     assert!(log.0.iter().any(|a| a.action == lost), "recorded as an action");
 }

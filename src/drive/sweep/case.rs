@@ -168,6 +168,12 @@ pub fn scenario(spec: &SweepSpec, case: &Case) -> Scenario {
         // an operability analysis asks what the compensation can do: the
         // safety system raises and logs, but does not lift off
         safety: crate::drive::scenario::ScenarioSafety { auto_lift_off: false },
+        // the weather's gusts and the position reference's noise vary with
+        // the case's seed, as its waves do
+        station: spec.station.clone().map(|mut s| {
+            s.seed = case.seed;
+            s
+        }),
     }
 }
 

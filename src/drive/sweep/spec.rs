@@ -104,6 +104,10 @@ pub struct SweepSpec {
     /// `grid` (the default): run every case.
     #[serde(default, skip_serializing_if = "Search::is_grid")]
     pub search: Search,
+    /// The vessel on DP in this wind and current in every case (`[station]`,
+    /// as a scenario's; its seed is each case's); absent: no station keeping.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub station: Option<crate::plant::station::StationConfig>,
     pub criteria: Criteria,
 }
 
@@ -164,6 +168,9 @@ impl SweepSpec {
             format!("must be in ({SETTLE_S}, {DURATION_MAX_S}] s (the figures start after {SETTLE_S} s)"),
         );
         limits::TIP_MASS_KG.check(&mut c, "tip_mass_kg", self.tip_mass_kg);
+        if let Some(s) = &self.station {
+            c.nested(s.validate());
+        }
         if let Some(f) = self.force_target_n {
             limits::FORCE_TARGET_N.check(&mut c, "force_target_n", f);
         }

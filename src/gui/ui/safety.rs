@@ -71,6 +71,19 @@ pub fn trainee_panel(ui: &mut egui::Ui, status: &super::Status, cmds: &mut Vec<C
     // no word of the injected faults: the trainee finds them from what the
     // machine senses (the instructor station lists them)
     ui.add(egui::ProgressBar::new(v.stroke_usage as f32).text(format!("stroke {:.0} %", v.stroke_usage * 100.0)));
+    // the vessel's DP status, as its DP operator raises it (not a fault name)
+    if let Some(dp) = &v.dp {
+        let colour = match dp.status {
+            crate::plant::station::DpStatus::Green => TrafficLight::Green,
+            crate::plant::station::DpStatus::Yellow => TrafficLight::Yellow,
+            crate::plant::station::DpStatus::Red => TrafficLight::Red,
+        };
+        ui.horizontal(|ui| {
+            ui.label("DP");
+            ui.colored_label(light_color(colour), dp.status.name().to_uppercase());
+            ui.label(format!("offset {:.1} m, wind {:.0} m/s", dp.offset_m, dp.wind_m_s));
+        });
+    }
     let f = status.sample.contact_force_n;
     let frac = (f / v.force_limit_n.max(1.0)).clamp(0.0, 1.0) as f32;
     ui.add(egui::ProgressBar::new(frac).text(format!(
@@ -229,8 +242,11 @@ fn instructor_body(ui: &mut egui::Ui, st: &mut InstructorState, status: &super::
     egui::ComboBox::new("fault-kind", "fault")
         .selected_text(st.kind.name())
         .show_ui(ui, |ui| {
+            // the station-keeping faults only on a vessel that keeps station
             for k in FaultKind::ALL {
-                ui.selectable_value(&mut st.kind, k, k.name());
+                if !k.needs_station_keeping() || status.safety.dp.is_some() {
+                    ui.selectable_value(&mut st.kind, k, k.name());
+                }
             }
         });
     if st.kind.needs_axis() {

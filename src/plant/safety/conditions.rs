@@ -48,10 +48,14 @@ pub enum Cond {
     Valve(Axis),
     TelescopeStalled,
     EstopFailed,
+    /// The vessel's DP status, as its DP operator raises it: yellow (off
+    /// position past the first footprint) an alarm, red (past the second,
+    /// or the thrust lost) the action: disconnect.
+    DpStatus,
 }
 
 impl Cond {
-    pub const COUNT: usize = 18;
+    pub const COUNT: usize = 19;
     pub const ALL: [Cond; Cond::COUNT] = [
         Cond::TelescopeStroke,
         Cond::LuffAngle,
@@ -71,6 +75,7 @@ impl Cond {
         Cond::Valve(Axis::Telescope),
         Cond::TelescopeStalled,
         Cond::EstopFailed,
+        Cond::DpStatus,
     ];
 
     pub fn index(self) -> usize {
@@ -98,6 +103,7 @@ impl Cond {
             Cond::Valve(Axis::Telescope) => "valve_telescope_not_following",
             Cond::TelescopeStalled => "telescope_stalled",
             Cond::EstopFailed => "estop_failed",
+            Cond::DpStatus => "dp_status",
         }
     }
 
@@ -122,6 +128,7 @@ impl Cond {
             Cond::Valve(Axis::Telescope) => "telescope valve not following its command",
             Cond::TelescopeStalled => "telescope not moving when commanded",
             Cond::EstopFailed => "E-stop pressed but the valves are still live",
+            Cond::DpStatus => "vessel DP alert: off position or thrust lost",
         }
     }
 }
@@ -260,6 +267,8 @@ pub struct Readings {
     pub valve_command: [f64; 3],
     pub spool_feedback: [f64; 3],
     pub telescope_rate_m_s: f64,
+    /// The vessel's DP status (`None`: no station keeping).
+    pub dp_status: Option<crate::plant::station::DpStatus>,
 }
 
 /// A hard limit ahead: an end stop or the force limit within the horizon.

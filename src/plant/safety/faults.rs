@@ -33,10 +33,19 @@ pub enum FaultKind {
     ReliefStuckOpen,
     /// The E-stop circuit does nothing when pressed.
     EstopFail,
+    /// The vessel's DP loses all thrust: it drifts with the weather (a
+    /// drift-off). Nothing without station keeping.
+    DpDriftOff,
+    /// A thruster runs at full thrust astern, away from the platform,
+    /// whatever the DP asks (a drive-off).
+    DpDriveOff,
+    /// The DP's position reference jumps ahead; the DP takes the jump for
+    /// the vessel's motion and drives it astern to make up for it.
+    PositionReferenceJump,
 }
 
 impl FaultKind {
-    pub const ALL: [FaultKind; 12] = [
+    pub const ALL: [FaultKind; 15] = [
         FaultKind::MruLoss,
         FaultKind::MruFreeze,
         FaultKind::MruDrift,
@@ -49,6 +58,9 @@ impl FaultKind {
         FaultKind::SlewMotorLoss,
         FaultKind::ReliefStuckOpen,
         FaultKind::EstopFail,
+        FaultKind::DpDriftOff,
+        FaultKind::DpDriveOff,
+        FaultKind::PositionReferenceJump,
     ];
 
     /// The name used in scenario files, the trace and the panels.
@@ -66,11 +78,23 @@ impl FaultKind {
             FaultKind::SlewMotorLoss => "slew_motor_loss",
             FaultKind::ReliefStuckOpen => "relief_stuck_open",
             FaultKind::EstopFail => "estop_fail",
+            FaultKind::DpDriftOff => "dp_drift_off",
+            FaultKind::DpDriveOff => "dp_drive_off",
+            FaultKind::PositionReferenceJump => "position_reference_jump",
         }
     }
 
     pub fn parse(s: &str) -> Option<FaultKind> {
         FaultKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// Whether the fault is the vessel's station keeping's (refused on a
+    /// vessel without it: there is nothing for it to hit).
+    pub fn needs_station_keeping(self) -> bool {
+        matches!(
+            self,
+            FaultKind::DpDriftOff | FaultKind::DpDriveOff | FaultKind::PositionReferenceJump
+        )
     }
 
     /// Whether the fault hits one axis, which must be named.

@@ -354,7 +354,7 @@ impl SafetySystem {
     fn confirm_s(&self, c: Cond) -> f64 {
         match c {
             // a status flag, a contactor, an E-stop circuit: at once
-            Cond::MruLost | Cond::PumpStopped | Cond::EstopFailed => 0.0,
+            Cond::MruLost | Cond::PumpStopped | Cond::EstopFailed | Cond::DpStatus => 0.0,
             // the envelope's values are physical and filtered by the plant
             Cond::TelescopeStroke
             | Cond::LuffAngle

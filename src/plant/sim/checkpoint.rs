@@ -124,6 +124,9 @@ impl Simulation {
             // a constant of the scene, made again with it
             cylinder_mass_min_kg: _,
             pose_now,
+            // the session's state carries it, last, so that the checkpoints
+            // written before it decode as they were (`station_state`)
+            station: _,
         } = self;
         let fade = match fade {
             Some(f) => Some((config_of(f.next.as_ref())?, f.t0_s, f.t1_s)),

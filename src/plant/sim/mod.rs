@@ -149,6 +149,9 @@ pub struct Simulation {
     /// last step's held geometry carried to its end, or exact where the
     /// joints were set.
     pose_now: mechanics::PoseNow,
+    /// The vessel's station keeping (`None`: the waves' motion about a fixed
+    /// point, as before there was any).
+    station: Option<crate::plant::station::Station>,
 }
 
 /// The largest damping rate × substep the mechanics takes (RK4 is stable to
@@ -207,6 +210,7 @@ impl Simulation {
             fade: None,
             cylinder_mass_min_kg,
             pose_now,
+            station: None,
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -270,8 +274,37 @@ impl Simulation {
         self.vessel_now
     }
 
-    /// The vessel's state at `t_s` with the sea's scale and any fade applied.
+    /// The vessel's station keeping, if it has one.
+    pub fn station(&self) -> Option<&crate::plant::station::Station> {
+        self.station.as_ref()
+    }
+
+    pub fn station_mut(&mut self) -> Option<&mut crate::plant::station::Station> {
+        self.station.as_mut()
+    }
+
+    /// Puts the vessel on station keeping (at the plant's time: a session
+    /// does it at t = 0) or takes it off.
+    pub fn set_station(&mut self, station: Option<crate::plant::station::Station>) {
+        self.station = station;
+        if let Some(s) = self.station.as_mut() {
+            s.advance(self.t_s, self.t_s);
+        }
+        self.vessel_now = self.vessel_at(self.t_s);
+    }
+
+    /// The vessel's state at `t_s`: the waves' motion, carried by the slow
+    /// motion of its station keeping where it has one.
     fn vessel_at(&self, t_s: f64) -> VesselState {
+        let wave = self.wave_motion_at(t_s);
+        match &self.station {
+            None => wave,
+            Some(s) => s.carry(t_s, &wave),
+        }
+    }
+
+    /// The waves' motion at `t_s` with the sea's scale and any fade applied.
+    fn wave_motion_at(&self, t_s: f64) -> VesselState {
         if self.sea == SeaScale::ONE && self.fade.is_none() {
             // the plain sea, returned in place
             return self.scene.vessel.state(t_s);

@@ -10,6 +10,7 @@ use crate::math::units::BAR;
 use crate::model::{LUFF, SLEW, TELESCOPE};
 use crate::plant::control::{Axis, Controller, Hold, Measurements, Mode};
 use crate::plant::safety::{Cond, Level, Limits, Readings, SafetyParams};
+use crate::plant::station::DpStatus;
 use nalgebra::Point3;
 use std::collections::VecDeque;
 
@@ -158,6 +159,7 @@ impl Monitor {
             valve_command: command,
             spool_feedback: spools,
             telescope_rate_m_s: m.qd[TELESCOPE],
+            dp_status: plant.station().map(|s| s.status()),
         };
         let e = &sp.envelope;
         let when = |on: bool, l: Level| on.then_some(l);
@@ -197,6 +199,11 @@ impl Monitor {
                     Level::Alarm,
                 ),
                 Cond::EstopFailed => when(estop_failed, Level::Alarm),
+                Cond::DpStatus => match readings.dp_status {
+                    Some(DpStatus::Yellow) => Some(Level::Alarm),
+                    Some(DpStatus::Red) => Some(Level::Action),
+                    _ => None,
+                },
             };
             (cond, level)
         });

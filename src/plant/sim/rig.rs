@@ -171,6 +171,18 @@ impl Rig {
             p.lock_telescope(jam);
         }
         p.faults.slew_torque_lost = f.has(FaultKind::SlewMotorLoss);
+        if let Some(s) = p.station_mut() {
+            let jump = s.params().dp.reference_jump_m;
+            s.set_faults(crate::plant::station::DpFaults {
+                thrust_lost: f.has(FaultKind::DpDriftOff),
+                drive_off: f.has(FaultKind::DpDriveOff),
+                reference_offset_m: if f.has(FaultKind::PositionReferenceJump) {
+                    [jump, 0.0]
+                } else {
+                    [0.0; 2]
+                },
+            });
+        }
     }
 
     /// Changes the sea over `ramp_s`: Hs alone is a ramp of the same sea's

@@ -116,6 +116,10 @@ impl Simulation {
         let t0 = self.t_s;
         // the RK4 stages' times, written as `rk4_step` computes them
         let (t_half, t_end) = (t0 + dt / 2.0, t0 + dt);
+        if let Some(s) = self.station.as_mut() {
+            // the slow motion known over the whole step
+            s.advance(t0, t_end);
+        }
         let (v_half, v_end) = (self.vessel_at(t_half), self.vessel_at(t_end));
         let stages = [(t0, &self.vessel_now), (t_half, &v_half), (t_end, &v_end)];
         // the cylinders' friction and end-stop dampers are real modes whose
