@@ -270,3 +270,56 @@ kind = "position_reference_jump"
     let e = Scenario::from_toml(&bad, "wind.toml").unwrap_err().to_string();
     assert!(e.contains("station.wind_m_s") && e.contains("90"), "{e}");
 }
+
+/// AMC clear of the platform (the controller holds the slew against the
+/// wind), no tip load, on DP in a wind of 9 m/s from port: the only external
+/// load on the joints is the wind's. (The slew's cross-port reliefs crack at
+/// 50 bar, 8 kN·m at the slewing ring: a beam wind much past 11 m/s turns the
+/// gangway with it.)
+fn beam_wind() -> Session {
+    let mut sc = on_dp(4.0, true);
+    sc.load.tip_mass_kg = 0.0;
+    sc.platform.contact = false;
+    sc.events[0].mode = Some("amc".into());
+    if let Some(st) = sc.station.as_mut() {
+        st.wind_m_s = 9.0;
+        st.wind_from_deg = 90.0;
+    }
+    session(sc)
+}
+
+#[test]
+fn the_winds_drag_on_the_gangway_loads_the_slew_by_its_lever_and_raises_the_wind_alarm() {
+    let mut s = beam_wind();
+    s.run(s.step_at(2.0), &mut []).expect("steps");
+    let plant = &s.rig().plant;
+    let st = plant.station().expect("on DP");
+    // across the boom (pointing forward), to starboard: ¼ ρ C A U² at the tip
+    let u = st.wind_m_s(s.t_s() - s.dt_s());
+    let w = &st.params().wind;
+    let want = 0.25 * w.air_density_kg_m3 * w.gangway_drag * w.gangway_area_m2 * u * u;
+    let [fx, fy] = plant.gangway_wind_on_tip_n();
+    assert!(
+        fy < 0.0 && (fy.abs() - want).abs() < 0.01 * want,
+        "{fy} N against {want} N"
+    );
+    assert!(fx.abs() < 0.05 * want, "{fx}");
+    // on the joints: the slew takes its moment about its axis, x F_y − y F_x
+    // with the tip in the base frame
+    let v = plant.vessel_state();
+    let tip = v.world_from_vessel.inverse() * s.sample().tip_in_world;
+    let f = v.world_from_vessel.rotation.inverse() * nalgebra::Vector3::new(fx, fy, 0.0);
+    let slew = plant.external_joint_forces_now()[0];
+    let lever = tip.x * f.y - tip.y * f.x;
+    assert!((slew - lever).abs() < 1e-6 * lever.abs(), "{slew} N·m against {lever}");
+    assert!(slew.abs() > 1000.0, "{slew} N·m");
+    // 22 m/s from ahead, with its gusts: the wind's warning; 15 m/s is
+    // inside the limits
+    let raised = |s: &Session| s.rig().safety.log().iter().any(|e| e.name.name() == "wind");
+    let mut windy = session(on_dp_in(4.0, true, 22.0));
+    windy.run(windy.step_at(2.0), &mut []).expect("steps");
+    assert!(raised(&windy), "the wind warning");
+    let mut calm = session(on_dp(4.0, true));
+    calm.run(calm.step_at(2.0), &mut []).expect("steps");
+    assert!(!raised(&calm), "15 m/s is inside the limits");
+}

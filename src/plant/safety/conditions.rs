@@ -52,10 +52,12 @@ pub enum Cond {
     /// position past the first footprint) an alarm, red (past the second,
     /// or the thrust lost) the action: disconnect.
     DpStatus,
+    /// The wind at the reference height past the gangway's limits.
+    Wind,
 }
 
 impl Cond {
-    pub const COUNT: usize = 19;
+    pub const COUNT: usize = 20;
     pub const ALL: [Cond; Cond::COUNT] = [
         Cond::TelescopeStroke,
         Cond::LuffAngle,
@@ -76,6 +78,7 @@ impl Cond {
         Cond::TelescopeStalled,
         Cond::EstopFailed,
         Cond::DpStatus,
+        Cond::Wind,
     ];
 
     pub fn index(self) -> usize {
@@ -104,6 +107,7 @@ impl Cond {
             Cond::TelescopeStalled => "telescope_stalled",
             Cond::EstopFailed => "estop_failed",
             Cond::DpStatus => "dp_status",
+            Cond::Wind => "wind",
         }
     }
 
@@ -129,6 +133,7 @@ impl Cond {
             Cond::TelescopeStalled => "telescope not moving when commanded",
             Cond::EstopFailed => "E-stop pressed but the valves are still live",
             Cond::DpStatus => "vessel DP alert: off position or thrust lost",
+            Cond::Wind => "wind above the gangway's limit",
         }
     }
 }
@@ -153,7 +158,8 @@ impl Cond {
             | Cond::ValveSaturation
             | Cond::TipExcursion
             | Cond::SeaState
-            | Cond::AccumulatorLow => CondSource::Envelope,
+            | Cond::AccumulatorLow
+            | Cond::Wind => CondSource::Envelope,
             _ => CondSource::FaultDetector,
         }
     }
@@ -269,6 +275,8 @@ pub struct Readings {
     pub telescope_rate_m_s: f64,
     /// The vessel's DP status (`None`: no station keeping).
     pub dp_status: Option<crate::plant::station::DpStatus>,
+    /// The wind at the reference height, m/s (`None`: no weather).
+    pub wind_m_s: Option<f64>,
 }
 
 /// A hard limit ahead: an end stop or the force limit within the horizon.

@@ -361,7 +361,8 @@ impl SafetySystem {
             | Cond::ContactForce
             | Cond::ValveSaturation
             | Cond::SeaState
-            | Cond::AccumulatorLow => 0.0,
+            | Cond::AccumulatorLow
+            | Cond::Wind => 0.0,
             _ => self.params.confirm_s,
         }
     }

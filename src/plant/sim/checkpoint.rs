@@ -127,6 +127,9 @@ impl Simulation {
             // the session's state carries it, last, so that the checkpoints
             // written before it decode as they were (`station_state`)
             station: _,
+            // derived from the time, the pose and the station at each step's
+            // start, before any use
+            wind_on_tip_n: _,
         } = self;
         let fade = match fade {
             Some(f) => Some((config_of(f.next.as_ref())?, f.t0_s, f.t1_s)),

@@ -152,6 +152,10 @@ pub struct Simulation {
     /// The vessel's station keeping (`None`: the waves' motion about a fixed
     /// point, as before there was any).
     station: Option<crate::plant::station::Station>,
+    /// The wind's drag on the gangway as the equivalent force at its tip in
+    /// the world (x, y, N), held over a step (taken at its start: the gusts
+    /// are below 0.5 Hz); zero without station keeping.
+    wind_on_tip_n: [f64; 2],
 }
 
 /// The largest damping rate × substep the mechanics takes (RK4 is stable to
@@ -211,6 +215,7 @@ impl Simulation {
             cylinder_mass_min_kg,
             pose_now,
             station: None,
+            wind_on_tip_n: [0.0; 2],
         };
         // static preload: the joint forces that hold the pose, as cylinder forces
         let vessel = sim.vessel_now;
@@ -291,6 +296,23 @@ impl Simulation {
             s.advance(self.t_s, self.t_s);
         }
         self.vessel_now = self.vessel_at(self.t_s);
+        self.wind_on_tip_n = self.gangway_wind_now();
+    }
+
+    /// The wind's drag on the gangway at the plant's time, at its tip (x, y, N).
+    pub(super) fn gangway_wind_now(&self) -> [f64; 2] {
+        match &self.station {
+            None => [0.0; 2],
+            Some(s) => {
+                let boom = self.vessel_now.dof[5] + self.mech.q[crate::model::SLEW];
+                s.gangway_wind_on_tip_n(self.t_s, boom)
+            }
+        }
+    }
+
+    /// The wind's drag on the gangway now, at its tip in the world (x, y, N).
+    pub fn gangway_wind_on_tip_n(&self) -> [f64; 2] {
+        self.wind_on_tip_n
     }
 
     /// The vessel's state at `t_s`: the waves' motion, carried by the slow

@@ -160,6 +160,7 @@ impl Monitor {
             spool_feedback: spools,
             telescope_rate_m_s: m.qd[TELESCOPE],
             dp_status: plant.station().map(|s| s.status()),
+            wind_m_s: plant.station().map(|s| s.wind_m_s(t)),
         };
         let e = &sp.envelope;
         let when = |on: bool, l: Level| on.then_some(l);
@@ -199,6 +200,17 @@ impl Monitor {
                     Level::Alarm,
                 ),
                 Cond::EstopFailed => when(estop_failed, Level::Alarm),
+                Cond::Wind => plant.station().zip(readings.wind_m_s).and_then(|(s, w)| {
+                    let [prealarm, alarm, action] = s.params().wind.gangway_limits_m_s;
+                    rising(
+                        w,
+                        &Limits {
+                            prealarm,
+                            alarm,
+                            action,
+                        },
+                    )
+                }),
                 Cond::DpStatus => match readings.dp_status {
                     Some(DpStatus::Yellow) => Some(Level::Alarm),
                     Some(DpStatus::Red) => Some(Level::Action),

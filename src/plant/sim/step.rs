@@ -52,7 +52,13 @@ impl Simulation {
             .tip_force(self.face.as_ref(), v, tip_in_base, tip_rate_in_base)
     }
 
-    /// Joint forces of the contact and the tip load: Jᵀ F (base frame).
+    /// The joint forces of the contact, the tip load and the wind on the
+    /// gangway now: Jᵀ F (N·m on the slew and the luff, N on the telescope).
+    pub fn external_joint_forces_now(&self) -> JointVector {
+        self.external_joint_forces(&self.vessel_now, &self.mech.q, &self.mech.qd)
+    }
+
+    /// Joint forces of the contact, the tip load and the wind: Jᵀ F (base frame).
     pub(super) fn external_joint_forces(&self, v: &VesselState, q: &JointVector, qd: &JointVector) -> JointVector {
         self.external_joint_forces_with(v, tip_jacobian_in_base(&self.scene.model, q), qd)
     }
@@ -65,7 +71,8 @@ impl Simulation {
         qd: &JointVector,
     ) -> JointVector {
         let contact = self.contact_with(v, &tip, &(jac * qd));
-        let load = Vector3::new(0.0, 0.0, -self.options.tip_load_kg * self.gravity());
+        let [wx, wy] = self.wind_on_tip_n;
+        let load = Vector3::new(wx, wy, -self.options.tip_load_kg * self.gravity());
         let f_base = v.world_from_vessel.rotation.inverse() * (contact.force_on_tip_in_world + load);
         jac.transpose() * f_base
     }
@@ -120,6 +127,7 @@ impl Simulation {
             // the slow motion known over the whole step
             s.advance(t0, t_end);
         }
+        self.wind_on_tip_n = self.gangway_wind_now();
         let (v_half, v_end) = (self.vessel_at(t_half), self.vessel_at(t_end));
         let stages = [(t0, &self.vessel_now), (t_half, &v_half), (t_end, &v_end)];
         // the cylinders' friction and end-stop dampers are real modes whose

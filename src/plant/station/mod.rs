@@ -265,6 +265,20 @@ impl Station {
         (self.config.wind_m_s + self.gust.at(t_s)).max(0.0)
     }
 
+    /// The wind's drag on the gangway at `t_s`, as the equivalent force at
+    /// its tip in the world (x, y, N), for a boom pointing `boom_rad` in the
+    /// world (the vessel's heading plus the slew).
+    pub fn gangway_wind_on_tip_n(&self, t_s: f64, boom_rad: f64) -> [f64; 2] {
+        // the wind's direction is the world's: the scenario gives it off the
+        // bow at the set point
+        wind::on_gangway_tip(
+            &self.params.wind,
+            self.wind_m_s(t_s),
+            self.config.wind_from_deg.to_radians(),
+            boom_rad,
+        )
+    }
+
     /// The thrust commanded now (surge N, sway N, yaw N·m).
     pub fn thrust(&self) -> [f64; 3] {
         self.state.thrust

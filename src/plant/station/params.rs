@@ -33,6 +33,10 @@ pub struct WindParams {
     pub lateral_centre_x_m: f64,
     pub gust_components: usize,
     pub gust_band_hz: [f64; 2],
+    pub gangway_area_m2: f64,
+    pub gangway_drag: f64,
+    /// Prealarm, alarm, action, m/s.
+    pub gangway_limits_m_s: [f64; 3],
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -125,6 +129,15 @@ impl StationParams {
             lo,
             lo > 0.0 && hi > lo && hi <= 10.0,
             "must be [lo, hi] with 0 < lo < hi ≤ 10 Hz",
+        );
+        c.within("gangway_area_m2", w.gangway_area_m2, 0.0, 1000.0, "m²");
+        c.within("gangway_drag", w.gangway_drag, 0.0, 3.0, "");
+        let [p, a, x] = w.gangway_limits_m_s;
+        c.check(
+            "gangway_limits_m_s",
+            p,
+            p > 0.0 && a > p && x > a && x <= 60.0,
+            "must be [prealarm, alarm, action], rising, above 0 and at most 60 m/s",
         );
         let r = c.finish();
         let mut c = Checker::new("dp");

@@ -82,6 +82,21 @@ pub fn load(p: &WindParams, speed_m_s: f64, from_rel_rad: f64) -> [f64; 3] {
     [x, y, y * p.lateral_centre_x_m]
 }
 
+/// The wind's drag on the gangway, in the world (N, horizontal), for a wind
+/// of `speed_m_s` coming from `from_rad` (world, from +x, positive to +y) on a
+/// boom pointing `boom_rad` (world): the component across the boom, squared,
+/// on its side area; half of it, the equivalent at the tip.
+pub fn on_gangway_tip(p: &WindParams, speed_m_s: f64, from_rad: f64, boom_rad: f64) -> [f64; 2] {
+    let q = 0.5 * p.air_density_kg_m3 * speed_m_s * speed_m_s;
+    let towards = [-libm::cos(from_rad), -libm::sin(from_rad)];
+    let boom = [libm::cos(boom_rad), libm::sin(boom_rad)];
+    let along = towards[0] * boom[0] + towards[1] * boom[1];
+    let across = [towards[0] - along * boom[0], towards[1] - along * boom[1]];
+    let size = libm::hypot(across[0], across[1]);
+    let k = 0.5 * q * p.gangway_drag * p.gangway_area_m2 * size;
+    [k * across[0], k * across[1]]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,5 +160,20 @@ mod tests {
         // ½ ρ C A V²
         let want = 0.5 * p.air_density_kg_m3 * p.sway_coefficient * p.lateral_area_m2 * 225.0;
         assert!((y + want).abs() < 1e-6 * want);
+    }
+
+    #[test]
+    fn the_gangways_drag_is_across_its_boom_and_goes_as_the_sine_squared() {
+        let p = params();
+        let full = 0.25 * p.air_density_kg_m3 * p.gangway_drag * p.gangway_area_m2 * 400.0;
+        // boom forward, wind from port: all of it across, to starboard
+        let [x, y] = on_gangway_tip(&p, 20.0, std::f64::consts::FRAC_PI_2, 0.0);
+        assert!(x.abs() < 1e-9 && (y + full).abs() < 1e-9 * full, "{x} {y}");
+        // along the boom: nothing
+        let [x, y] = on_gangway_tip(&p, 20.0, 0.0, 0.0);
+        assert!(x.abs() < 1e-9 && y.abs() < 1e-9);
+        // at 30° off the boom: sin² 30° = 1/4 of it, across the boom
+        let [x, y] = on_gangway_tip(&p, 20.0, 30f64.to_radians(), 0.0);
+        assert!(x.abs() < 1e-9 && (y.abs() - 0.25 * full).abs() < 1e-9 * full, "{y}");
     }
 }
