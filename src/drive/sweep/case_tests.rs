@@ -86,3 +86,26 @@ fn the_light_fails_a_case_and_the_compensation_sets_the_sea_limit_aside() {
     nan.light.prealarm_fraction = f64::NAN;
     assert_eq!(both(&nan).0, ["prealarm"]);
 }
+
+/// A sweep file's `[station]` puts every case's vessel on DP in that weather,
+/// its gusts and reference noise seeded by the case's seed; a bad value is
+/// named with its key; without the table no case has station keeping.
+#[test]
+fn a_sweeps_station_table_reaches_each_case_with_the_cases_seed() {
+    let text = crate::drive::sweep::spec::BUILTIN[0].1;
+    assert_eq!(text.matches("[criteria]").count(), 1);
+    let with = text.replace(
+        "[criteria]",
+        "[station]\nwind_m_s = 15.0\ncurrent_m_s = 0.5\n[criteria]",
+    );
+    let spec = SweepSpec::from_toml(&with, "dp.toml").expect("a sweep on DP");
+    let cases = spec.cases();
+    let sc = scenario(&spec, &cases[1]);
+    let st = sc.station.expect("on DP");
+    assert_eq!((st.wind_m_s, st.current_m_s, st.seed), (15.0, 0.5, cases[1].seed));
+    let bad = with.replace("wind_m_s = 15.0", "wind_m_s = -1.0");
+    let e = SweepSpec::from_toml(&bad, "dp.toml").unwrap_err().to_string();
+    assert!(e.contains("station.wind_m_s"), "{e}");
+    let plain = SweepSpec::from_toml(text, "standard.toml").unwrap();
+    assert!(scenario(&plain, &plain.cases()[0]).station.is_none());
+}
