@@ -59,14 +59,6 @@ fn on_dp(mode: &str, duration_s: f64) -> Scenario {
     sc
 }
 
-/// Whether a fault is the vessel's station keeping's.
-fn station_fault(kind: FaultKind) -> bool {
-    matches!(
-        kind,
-        FaultKind::DpDriftOff | FaultKind::DpDriveOff | FaultKind::PositionReferenceJump
-    )
-}
-
 fn session(sc: Scenario) -> Session {
     Session::load(sc, &SceneSource::default(), &SessionOptions::default()).expect("starts")
 }
@@ -156,7 +148,7 @@ fn every_fault(secs: f64) {
     for kind in FaultKind::ALL {
         let (amc, bumper) = expected(kind);
         for (mode, want) in [("amc", amc), ("bumper", bumper)] {
-            let make = if station_fault(kind) { on_dp } else { scenario };
+            let make = if kind.needs_station_keeping() { on_dp } else { scenario };
             let mut s = session(make(mode, FAULT_T_S + secs));
             run_to(&mut s, FAULT_T_S, |_| {});
             assert_eq!(

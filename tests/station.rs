@@ -58,6 +58,11 @@ fn session(sc: Scenario) -> Session {
 
 const FAULT_T_S: f64 = 30.0;
 
+/// The station-keeping faults: drift-off, drive-off, reference jump.
+fn station_faults() -> impl Iterator<Item = FaultKind> {
+    FaultKind::ALL.into_iter().filter(|k| k.needs_station_keeping())
+}
+
 /// The fault at 30 s with no lift-off: when the safety system first raised
 /// a condition after it, and when the telescope reached its end stop (s
 /// after the fault; `None`: not within `secs`).
@@ -98,11 +103,7 @@ fn detection_and_end_stop(kind: FaultKind, secs: f64) -> (Option<f64>, Option<f6
 
 #[test]
 fn each_station_keeping_fault_is_raised_before_the_telescope_reaches_its_stop() {
-    for kind in [
-        FaultKind::DpDriftOff,
-        FaultKind::DpDriveOff,
-        FaultKind::PositionReferenceJump,
-    ] {
+    for kind in station_faults() {
         let (seen, stop, raised) = detection_and_end_stop(kind, 90.0);
         eprintln!("{}: end stop at {stop:?} s; raised {raised:?}", kind.name());
         let seen = seen.unwrap_or_else(|| panic!("{}: nothing raised", kind.name()));
@@ -113,11 +114,7 @@ fn each_station_keeping_fault_is_raised_before_the_telescope_reaches_its_stop() 
 
 #[test]
 fn with_the_lift_off_on_no_station_keeping_fault_takes_the_telescope_to_its_stop_connected() {
-    for kind in [
-        FaultKind::DpDriftOff,
-        FaultKind::DpDriveOff,
-        FaultKind::PositionReferenceJump,
-    ] {
+    for kind in station_faults() {
         let mut s = session(on_dp(FAULT_T_S + 40.0, true));
         s.run(s.step_at(FAULT_T_S), &mut []).expect("steps");
         s.apply(Action::InjectFault(Fault::new(kind))).expect("injects");

@@ -124,6 +124,34 @@ mod tests {
     }
 }
 
+/// A data file that could not be read or parsed, or whose values break a
+/// rule: the file, and what is wrong (a sweep file, the station file).
+#[derive(Debug, Error)]
+pub enum DataError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error("{file}: {source}")]
+    Invalid {
+        file: String,
+        #[source]
+        source: Invalid,
+    },
+}
+
+/// Parses `text` (read from `file`) and checks it with `validate`.
+pub fn parse_checked<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+    validate: impl FnOnce(&T) -> Result<(), Invalid>,
+) -> Result<T, DataError> {
+    let value: T = parse_toml(text, file)?;
+    validate(&value).map_err(|source| DataError::Invalid {
+        file: file.to_string(),
+        source,
+    })?;
+    Ok(value)
+}
+
 /// A data file that could not be read or parsed (the scenario, the parameter
 /// file, a sweep file, the RAO table): the file, and the reader's own error.
 #[derive(Debug, Error)]

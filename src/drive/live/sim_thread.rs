@@ -267,14 +267,8 @@ impl SimThread {
     /// Hands the actions applied since the last run to the session's sinks
     /// (its exercise and its recording) without a step.
     fn hand_over(&mut self) {
-        let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(2);
-        if let Some(e) = self.exercise.as_mut() {
-            sinks.push(e);
-        }
-        if let Some(r) = self.recorder.as_mut() {
-            sinks.push(r);
-        }
-        self.session.hand_over(&mut sinks);
+        self.session
+            .hand_over(&mut session_sinks(&mut self.exercise, &mut self.recorder));
     }
 
     fn reset(&mut self, name: &str, vessel: VesselChoice) {
@@ -331,13 +325,7 @@ impl SimThread {
         // must not take the window with it; the session is not used again
         let session = &mut self.session;
         let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(3);
-            if let Some(e) = self.exercise.as_mut() {
-                sinks.push(e);
-            }
-            if let Some(r) = self.recorder.as_mut() {
-                sinks.push(r);
-            }
+            let mut sinks = session_sinks(&mut self.exercise, &mut self.recorder);
             sinks.push(&mut feed);
             match self.playback.as_mut() {
                 Some(p) => p.run_to(session, until, &mut sinks),
@@ -431,6 +419,22 @@ mod recording;
 mod spawn;
 use spawn::start;
 pub use spawn::{spawn, FromRecording};
+
+/// The sinks of the session itself, whatever front end shows it: its
+/// exercise's scorer and its recording (each where it has one).
+fn session_sinks<'a>(
+    exercise: &'a mut Option<crate::drive::exercise::live::LiveExercise>,
+    recorder: &'a mut Option<crate::drive::record::Recorder>,
+) -> Vec<&'a mut dyn Sink> {
+    let mut sinks: Vec<&mut dyn Sink> = Vec::with_capacity(3);
+    if let Some(e) = exercise.as_mut() {
+        sinks.push(e);
+    }
+    if let Some(r) = recorder.as_mut() {
+        sinks.push(r);
+    }
+    sinks
+}
 
 /// The window's plot history on the driver: a sample every `every` steps.
 struct SampleFeed<'a> {

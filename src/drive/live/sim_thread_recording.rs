@@ -87,9 +87,8 @@ impl SimThread {
         // session starts from the last checkpoint before `step`
         let (mut session, next, mut live) = match exercise {
             Some(ex) => {
-                let session = start;
-                let live = crate::drive::exercise::live::LiveExercise::attach(ex, &session);
-                (session, 0, Some(live))
+                let live = crate::drive::exercise::live::LiveExercise::attach(ex, &start);
+                (start, 0, Some(live))
             }
             None => {
                 let (session, next) = rec

@@ -2,24 +2,14 @@
 //! shares (mode, preset, tip load, duration) and the workability criteria.
 
 use crate::config::limits;
-use crate::config::validate::{parse_toml, read_text, Checker, FileError, Invalid};
+use crate::config::validate::{read_text, Checker, Invalid};
 use crate::drive::scenario::DURATION_MAX_S;
 use crate::output::trace::SETTLE_S;
 use crate::plant::vessel::{IrregularConfig, SEA_LIMITS};
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
-#[derive(Debug, Error)]
-pub enum SpecError {
-    #[error(transparent)]
-    File(#[from] FileError),
-    #[error("{file}: {source}")]
-    Invalid {
-        file: String,
-        #[source]
-        source: Invalid,
-    },
-}
+/// Why a sweep file was refused.
+pub type SpecError = crate::config::validate::DataError;
 
 /// What the gangway does in every case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -150,12 +140,7 @@ impl SweepSpec {
     }
 
     pub fn from_toml(text: &str, file: &str) -> Result<Self, SpecError> {
-        let spec: SweepSpec = parse_toml(text, file)?;
-        spec.validate().map_err(|source| SpecError::Invalid {
-            file: file.to_string(),
-            source,
-        })?;
-        Ok(spec)
+        crate::config::validate::parse_checked(text, file, SweepSpec::validate)
     }
 
     fn validate(&self) -> Result<(), Invalid> {

@@ -4,8 +4,9 @@
 //! The noise is seeded, so a run is reproducible bit for bit.
 
 use crate::config::validate::{Checker, Invalid};
+use crate::math::random::gaussian;
 use crate::plant::vessel::{Dof6, VesselState};
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 use std::collections::VecDeque;
@@ -128,11 +129,4 @@ impl Mru {
         }
         VesselState::from_dofs(dof, rate, s.dof_acc)
     }
-}
-
-/// A standard normal deviate (Box–Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let uniform = |r: &mut ChaCha8Rng| ((r.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
-    let (u1, u2) = (uniform(rng), uniform(rng));
-    (-2.0 * libm::log(u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2)
 }

@@ -18,7 +18,7 @@ pub use dp::{DpFaults, DpStatus};
 pub use params::{StationParams, STATION_TOML};
 
 use crate::config::validate::{Checker, Invalid};
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -90,6 +90,38 @@ pub struct StationState {
     /// From the last cycle at or before the plant's time to the first at or
     /// after the end of its step.
     knots: Vec<Knot>,
+}
+
+/// A heading's sine and cosine: what turns a vector in the vessel's axes
+/// into the world's (x, y) and back.
+#[derive(Debug, Clone, Copy)]
+struct Turn {
+    s: f64,
+    c: f64,
+}
+
+impl Turn {
+    fn of(heading_rad: f64) -> Self {
+        Self {
+            s: libm::sin(heading_rad),
+            c: libm::cos(heading_rad),
+        }
+    }
+
+    fn to_world(self, v: [f64; 2]) -> [f64; 2] {
+        [self.c * v[0] - self.s * v[1], self.s * v[0] + self.c * v[1]]
+    }
+
+    fn to_body(self, v: [f64; 2]) -> [f64; 2] {
+        [self.c * v[0] + self.s * v[1], -self.s * v[0] + self.c * v[1]]
+    }
+
+    /// η̇ = R(ψ) ν: the world rates of (x, y, ψ) for the velocities ν in the
+    /// vessel's axes.
+    fn eta_dot(self, nu: [f64; 3]) -> [f64; 3] {
+        let [x, y] = self.to_world([nu[0], nu[1]]);
+        [x, y, nu[2]]
+    }
 }
 
 /// The running station keeping of one vessel.
@@ -210,7 +242,7 @@ impl Station {
             return;
         }
         let p = &self.params;
-        let (_, nu_dot) = self.rates_without_gusts([0.0; 3], [0.0; 3]);
+        let (_, nu_dot) = self.rates_in(self.config.wind_m_s, [0.0; 3], [0.0; 3], [0.0; 3]);
         let mut steady: [f64; 3] = std::array::from_fn(|i| nu_dot[i] * self.inertia[i]);
         if p.dp.wind_feedforward {
             let w = wind::load(&p.wind, self.config.wind_m_s, self.config.wind_from_deg.to_radians());
@@ -225,13 +257,6 @@ impl Station {
                 self.state.integral[i] = steady[i].clamp(-limit, limit) / self.gains.ki[i];
             }
         }
-    }
-
-    /// [`Self::rates`] at rest in the mean wind, no thrust.
-    fn rates_without_gusts(&self, eta: [f64; 3], nu: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-        let mut calm = self.clone();
-        calm.gust = wind::Gust::none();
-        calm.rates(0.0, eta, nu, [0.0; 3])
     }
 
     pub fn config(&self) -> &StationConfig {
@@ -332,37 +357,38 @@ impl Station {
         dp::status(&self.params.dp, self.sensed_offset_m(), &self.state.faults)
     }
 
-    /// The slow pose's environment and hull loads plus `thrust`, in the
-    /// vessel's axes, and the resulting rates of (η, ν) at `t_s`.
+    /// The rates of (η, ν) at `t_s`: [`Self::rates_in`] the wind then.
     fn rates(&self, t_s: f64, eta: [f64; 3], nu: [f64; 3], thrust: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        self.rates_in(self.wind_m_s(t_s), eta, nu, thrust)
+    }
+
+    /// The slow pose's environment and hull loads in a wind of `wind_m_s`
+    /// plus `thrust`, in the vessel's axes, and the resulting rates of (η, ν).
+    fn rates_in(&self, wind_m_s: f64, eta: [f64; 3], nu: [f64; 3], thrust: [f64; 3]) -> ([f64; 3], [f64; 3]) {
         let psi = eta[2];
-        let (s, c) = (libm::sin(psi), libm::cos(psi));
+        let turn = Turn::of(psi);
         // the current in the vessel's axes, and the hull's speed through the water
         let from_c = self.config.current_from_deg.to_radians();
         let vc = [
             -self.config.current_m_s * libm::cos(from_c),
             -self.config.current_m_s * libm::sin(from_c),
         ];
-        let vc_body = [c * vc[0] + s * vc[1], -s * vc[0] + c * vc[1]];
+        let vc_body = turn.to_body(vc);
         let rel = [nu[0] - vc_body[0], nu[1] - vc_body[1], nu[2]];
         let drag = hull_loads::drag(&self.params.hull, self.rho_kg_m3, rel);
         let wind = wind::load(
             &self.params.wind,
-            self.wind_m_s(t_s),
+            wind_m_s,
             self.config.wind_from_deg.to_radians() - psi,
         );
-        let drift = [
-            c * self.drift_n[0] + s * self.drift_n[1],
-            -s * self.drift_n[0] + c * self.drift_n[1],
-            0.0,
-        ];
+        let [dx, dy] = turn.to_body(self.drift_n);
+        let drift = [dx, dy, 0.0];
         // the linear damping stands for the wave-drift damping and acts on the
         // speed over the ground; the current's load is the quadratic drag's
         let nu_dot = std::array::from_fn(|i| {
             (thrust[i] + drag[i] - self.linear_damping[i] * nu[i] + wind[i] + drift[i]) / self.inertia[i]
         });
-        let eta_dot = [c * nu[0] - s * nu[1], s * nu[0] + c * nu[1], nu[2]];
-        (eta_dot, nu_dot)
+        (turn.eta_dot(nu), nu_dot)
     }
 
     /// One DP cycle: the controller's thrust from what it senses, held over
@@ -390,15 +416,14 @@ impl Station {
         let decay = libm::exp(-h / p.reference_noise_time_s);
         let kick = p.reference_noise_m * libm::sqrt(1.0 - decay * decay);
         for i in 0..2 {
-            let n = gaussian(&mut self.state.rng);
+            let n = crate::math::random::gaussian(&mut self.state.rng);
             self.state.noise_m[i] = decay * self.state.noise_m[i] + kick * n;
         }
         let (eta, nu) = (self.state.eta, self.state.nu);
-        let (s, c) = (libm::sin(eta[2]), libm::cos(eta[2]));
         self.state.knots.push(Knot {
             t_s: self.state.cycles as f64 * h,
             eta,
-            eta_dot: [c * nu[0] - s * nu[1], s * nu[0] + c * nu[1], nu[2]],
+            eta_dot: Turn::of(eta[2]).eta_dot(nu),
         });
     }
 
@@ -424,9 +449,8 @@ impl Station {
             return [0.0; 3];
         }
         let psi = self.state.eta[2];
-        let (s, c) = (libm::sin(psi), libm::cos(psi));
-        let [x, y] = self.sensed_xy();
-        let error = [c * x + s * y, -s * x + c * y, psi];
+        let [x, y] = Turn::of(psi).to_body(self.sensed_xy());
+        let error = [x, y, psi];
         let ff = if p.wind_feedforward {
             let w = wind::load(
                 &self.params.wind,
@@ -459,13 +483,6 @@ impl Station {
             k.drain(..first_kept);
         }
     }
-}
-
-/// A standard normal deviate (Box–Muller, libm: the same bits everywhere).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let uniform = |r: &mut ChaCha8Rng| ((r.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
-    let (u1, u2) = (uniform(rng), uniform(rng));
-    libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(std::f64::consts::TAU * u2)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The slow pose between the DP's cycles, and the waves' motion it carries.
 
-use super::Station;
+use super::{Station, Turn};
 use crate::plant::vessel::VesselState;
 
 impl Station {
@@ -47,14 +47,14 @@ impl Station {
     /// moved with it (exact in the heading, its rate and acceleration).
     pub fn carry(&self, t_s: f64, wave: &VesselState) -> VesselState {
         let (eta, eta_d, eta_dd) = self.pose_at(t_s);
-        let (s, c) = (libm::sin(eta[2]), libm::cos(eta[2]));
+        let turn = Turn::of(eta[2]);
         let (r, rdd) = (eta_d[2], eta_dd[2]);
         let o = self.pivot_m;
         // d: the base frame from the pivot, in the frame the slow heading turns
         let d = [wave.dof[0] - o[0], wave.dof[1] - o[1]];
         let dd = [wave.dof_rate[0], wave.dof_rate[1]];
         let ddd = [wave.dof_acc[0], wave.dof_acc[1]];
-        let rot = |v: [f64; 2]| [c * v[0] - s * v[1], s * v[0] + c * v[1]];
+        let rot = |v: [f64; 2]| turn.to_world(v);
         // Rz'(ψ) v = Rz(ψ) (−v_y, v_x)
         let perp = |v: [f64; 2]| rot([-v[1], v[0]]);
         let (rd0, pd, pd_dot) = (rot(d), perp(d), perp(dd));

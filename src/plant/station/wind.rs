@@ -3,7 +3,7 @@
 //! and its load on the vessel's windage.
 
 use super::params::WindParams;
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// The NPD (Frøya) spectrum's exponent n.
@@ -45,16 +45,11 @@ impl Gust {
                 // the band's midpoint in log frequency, its variance by the midpoint rule
                 let f = libm::sqrt(a * b);
                 let variance = npd_spectrum(f, u0_m_s, p.reference_height_m) * (b - a);
-                let phase = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU;
+                let phase = crate::math::random::uniform(&mut rng) * std::f64::consts::TAU;
                 (libm::sqrt(2.0 * variance), std::f64::consts::TAU * f, phase)
             })
             .collect();
         Self { components }
-    }
-
-    /// No gust: the mean wind alone.
-    pub fn none() -> Self {
-        Self { components: Vec::new() }
     }
 
     /// The gust's speed along the mean wind at `t_s`, m/s.

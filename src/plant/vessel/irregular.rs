@@ -8,7 +8,7 @@
 
 use super::{Dof6, RaoError, RaoTable, VesselMotion, VesselState, SEA_LIMITS};
 use crate::config::validate::{Checker, Invalid};
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 use std::f64::consts::TAU;
@@ -249,7 +249,7 @@ impl IrregularSea {
         let n = config.components.max(1);
         let dw = (w_hi - w_lo) / n as f64;
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-        let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut uniform = move || crate::math::random::uniform(&mut rng);
         let mut components: Vec<Component> = (0..n)
             .map(|i| {
                 let omega = w_lo + dw * (i as f64 + uniform());
