@@ -4,10 +4,12 @@
 //! condition (Hs 2.5 m, Tp 8 s, head seas) with the DP's cycle halved and
 //! quartered (without the reference noise, which each cycle draws anew). The book's station-keeping chapter quotes it.
 //!
-//! `cargo run --release --example station_footprint`
+//! `cargo run --release --example station_footprint [-- SCALE]`: SCALE
+//! multiplies the DP's closed-loop natural periods (1: the file's), to show
+//! how the footprint depends on the DP's tuning.
 
 use gangway_sim::plant::station::{Hull, Station, StationConfig, StationParams};
-use gangway_sim::plant::vessel::Jonswap;
+use gangway_sim::plant::vessel::{IrregularConfig, IrregularSea, RaoTable};
 use std::sync::Arc;
 
 /// Settled after ten minutes; judged over the next `judged_s`.
@@ -22,13 +24,16 @@ fn footprint(params: &StationParams, hs_m: f64, tp_s: f64, travel_deg: f64, seed
         current_from_deg: 0.0,
         seed,
     };
-    let sea = Jonswap { hs_m, tp_s, gamma: 3.3 };
-    let mut s = Station::new(
-        Arc::new(params.clone()),
-        config,
-        Hull::builtin(),
-        Some((sea, travel_deg)),
-    );
+    let sea = IrregularSea::new(
+        &IrregularConfig {
+            heading_deg: travel_deg,
+            seed,
+            ..IrregularConfig::new(hs_m, tp_s)
+        },
+        &RaoTable::builtin(),
+    )
+    .expect("a sea of the standard sweep");
+    let mut s = Station::new(Arc::new(params.clone()), config, Hull::builtin(), Some(&sea));
     let dt = 0.1;
     let (mut peak, mut thrust) = (0.0_f64, 0.0_f64);
     let n = ((SETTLE_S + judged_s) / dt).round() as u64;
@@ -44,7 +49,18 @@ fn footprint(params: &StationParams, hs_m: f64, tp_s: f64, travel_deg: f64, seed
 }
 
 fn main() {
-    let params = StationParams::builtin();
+    let mut params = StationParams::builtin();
+    if let Some(a) = std::env::args().nth(1) {
+        let scale: f64 = match a.parse() {
+            Ok(v) if v > 0.0 => v,
+            _ => {
+                eprintln!("SCALE '{a}' is not a positive number");
+                std::process::exit(2);
+            }
+        };
+        params.dp.natural_period_s = params.dp.natural_period_s.map(|t| t * scale);
+        println!("the DP's natural periods: {:?} s", params.dp.natural_period_s);
+    }
     println!("sea (Hs m, Tp s, waves towards deg): footprint m over 20 min after 10 min, peak surge thrust / capacity");
     for tp in [6.0, 8.0, 10.0] {
         for heading in [150.0, 180.0, 210.0] {

@@ -486,3 +486,55 @@ fn the_panels_ground_is_the_renderers_clear() {
     assert_eq!(mode(1060, 1280, 0, 720), expect, "right (status) panel");
     assert_ne!(mode(300, 1000, 100, 400), expect, "the 3-D view");
 }
+
+fn is_orange(p: Rgba<u8>) -> bool {
+    let (r, g, b) = (p[0] as f32, p[1] as f32, p[2] as f32);
+    r > 120.0 && g < 0.75 * r && b < 0.35 * r
+}
+
+/// How many orange pixels lie within 1 pixel of `at`.
+fn orange_near(img: &RgbaImage, (x, y): (f32, f32)) -> usize {
+    let mut n = 0;
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            n += usize::from(is_orange(pixel(img, (x + dx as f32, y + dy as f32))));
+        }
+    }
+    n
+}
+
+#[test]
+fn the_platforms_wind_sock_streams_downwind() {
+    use gangway_sim::gui::render::wind_sock::{sock_axis_in_world, MAST_HEIGHT_M, ON_PLATFORM_M};
+    use gangway_sim::plant::station::WindSample;
+    let size = (1920, 1080);
+    // a 12 m/s wind from the port quarter or the starboard bow: the sock is
+    // straight out, across the overview camera's line of sight
+    let at = |from_deg: f64| {
+        let text = format!(
+            "{}\n[station]\nwind_m_s = 12.0\nwind_from_deg = {from_deg}\ncurrent_m_s = 0.0\nseed = 3\n",
+            include_str!("../assets/scenarios/bumper.toml")
+        );
+        let sc = Scenario::from_toml(&text, "windy.toml").unwrap();
+        shot(&sc, 4.0, CameraPreset::Overview, size, false)
+    };
+    // the middle (orange) stripe's centre, 0.9 m along the sock from the mast's top
+    let stripe = |s: &Shot, from_deg: f64| {
+        let wind = s.sample.wind.expect("a station's wind in the sample");
+        assert!(wind.speed_m_s > 7.7, "the sock streams out: {} m/s", wind.speed_m_s);
+        let dir = sock_axis_in_world(&WindSample {
+            from_rad: from_deg.to_radians(),
+            ..wind
+        });
+        let [x, y, z] = ON_PLATFORM_M;
+        let top = point_on(s, "platform", [x, y, z + MAST_HEIGHT_M]);
+        s.camera.project(&(top + dir * 0.9), size.0, size.1).expect("in view")
+    };
+    let (quarter, bow) = (at(135.0), at(315.0));
+    for (s, from, other) in [(&quarter, 135.0, 315.0), (&bow, 315.0, 135.0)] {
+        let here = orange_near(&s.image, stripe(s, from));
+        assert!(here > 0, "the sock downwind of a wind from {from}°: no orange pixel");
+        let there = orange_near(&s.image, stripe(s, other));
+        assert_eq!(there, 0, "no sock upwind of a wind from {from}°");
+    }
+}

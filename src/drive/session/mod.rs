@@ -341,22 +341,18 @@ fn rig_for(scenario: &Scenario, scene: Scene, opts: &SessionOptions) -> Result<R
         },
     })?;
     if let Some(config) = &scenario.station {
+        // the waves that move the vessel drift it too: the same components
         let sea = match &scenario.vessel {
-            crate::plant::vessel::VesselConfig::Irregular(c) => Some((
-                crate::plant::vessel::Jonswap {
-                    hs_m: c.hs_m,
-                    tp_s: c.tp_s,
-                    gamma: c.gamma,
-                },
-                c.heading_deg,
-            )),
+            crate::plant::vessel::VesselConfig::Irregular(c) => {
+                Some(crate::plant::vessel::IrregularSea::from_config(c).map_err(|e| SessionError::Scene(e.into()))?)
+            }
             _ => None,
         };
         let station = crate::plant::station::Station::new(
             std::sync::Arc::new(crate::plant::station::StationParams::builtin()),
             config.clone(),
             crate::plant::station::Hull::builtin(),
-            sea,
+            sea.as_ref(),
         );
         rig.plant.set_station(Some(station));
     }

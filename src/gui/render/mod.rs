@@ -13,6 +13,7 @@ pub mod mesh;
 pub mod meshgen;
 pub mod offscreen;
 pub mod view;
+pub mod wind_sock;
 
 pub use camera::{Camera, CameraPreset, CameraRig, OrbitCamera};
 pub use frame::{

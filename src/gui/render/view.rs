@@ -86,7 +86,7 @@ impl SceneView {
         let pose = Self::world_from_vessel(sample);
         let target = sample.control.target_in_world;
         let poses = crate::model::kinematics::link_poses_in_world(model, &pose, &sample.joints.position);
-        let items = self.geometry.draw_items_at(
+        let mut items = self.geometry.draw_items_at(
             model,
             &poses,
             target.as_ref(),
@@ -96,6 +96,20 @@ impl SceneView {
                 sample.t_s,
             )),
         );
+        if let Some(wind) = &sample.wind {
+            items.extend(super::wind_sock::wind_sock_items(
+                &poses[model.vessel_link],
+                super::wind_sock::ON_VESSEL_M,
+                wind,
+            ));
+            if let Some(platform) = model.link_index("platform") {
+                items.extend(super::wind_sock::wind_sock_items(
+                    &poses[platform],
+                    super::wind_sock::ON_PLATFORM_M,
+                    wind,
+                ));
+            }
+        }
         let sea = self
             .sea
             .surface(motion, sample.t_s, pose.translation.x, pose.translation.y);

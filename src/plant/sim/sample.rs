@@ -148,4 +148,7 @@ pub struct Sample {
     /// unconverged (it was accepted; see `summary.json`'s `unconverged_at_s`).
     pub solver_unconverged: bool,
     pub control: ControlState,
+    /// The wind where the vessel keeps station (`None`: no station keeping).
+    #[serde(default)]
+    pub wind: Option<crate::plant::station::WindSample>,
 }

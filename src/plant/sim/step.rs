@@ -290,6 +290,7 @@ impl Simulation {
             gap_to_face_m: self.face.map(|_| -contact.penetration_m),
             solver_unconverged: self.last_step_unconverged,
             control,
+            wind: self.station.as_ref().map(|s| s.wind_at(self.t_s)),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Station keeping: the vessel's slow motion in surge, sway and yaw beside
 //! the waves' motion that the RAOs give (the two-time-scale ship model),
-//! under the wind, the current and the mean wave drift, held by its DP.
+//! under the wind, the current and the wave drift (mean and slowly varying),
+//! held by its DP.
 //!
 //! The slow motion is integrated on the DP's own cycle (RK4, thrust held
 //! over a cycle), so it is the same whatever the gangway's step; between two
@@ -137,8 +138,8 @@ pub struct Station {
     /// The ship's origin in the world at rest (x, y), m: the point the slow
     /// heading turns the base frame about.
     pivot_m: [f64; 2],
-    /// The mean wave drift in the world (x, y), N.
-    drift_n: [f64; 2],
+    /// The wave drift, mean and slowly varying, of the sea's own waves.
+    drift: hull_loads::WaveDrift,
     gust: wind::Gust,
     state: StationState,
 }
@@ -153,6 +154,22 @@ pub struct DpView {
     pub wind_m_s: f64,
     /// The largest axis's thrust over its capacity (0 to 1).
     pub thrust_fraction: f64,
+}
+
+/// The wind at one instant: what a wind sock shows.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WindSample {
+    /// At the reference height, mean and gust, m/s (≥ 0).
+    pub speed_m_s: f64,
+    /// The direction it comes from in the world, from +x towards +y, rad.
+    pub from_rad: f64,
+}
+
+impl WindSample {
+    /// The horizontal unit vector the wind blows towards, world (x, y).
+    pub fn towards_in_world(&self) -> [f64; 2] {
+        [-libm::cos(self.from_rad), -libm::sin(self.from_rad)]
+    }
 }
 
 /// The vessel's mass properties the slow motion needs.
@@ -180,26 +197,21 @@ impl Hull {
 }
 
 impl Station {
-    /// The station keeping at t = 0, on station; `sea` is the waves' spectrum
-    /// S(ω) and direction of travel (deg from the bow), for the drift.
+    /// The station keeping at t = 0, on station; `sea` is the sea whose
+    /// waves drift the hull (`None`: no wave drift).
     pub fn new(
         params: Arc<StationParams>,
         config: StationConfig,
         hull: Hull,
-        sea: Option<(crate::plant::vessel::Jonswap, f64)>,
+        sea: Option<&crate::plant::vessel::IrregularSea>,
     ) -> Self {
         let rho = hull.water_density_kg_m3;
         let inertia = hull_loads::inertia(&params.hull, hull.mass_kg, hull.yaw_inertia_kg_m2, rho);
         let linear_damping = std::array::from_fn(|i| inertia[i] / params.hull.linear_damping_time_s[i]);
         let gains = dp::Gains::new(&params.dp, inertia, linear_damping);
-        let drift_n = match sea {
-            Some((spectrum, travel_deg)) => {
-                let travel = travel_deg.to_radians();
-                let f = hull_loads::mean_drift_n(&params.hull, rho, travel, |w| spectrum.density(w));
-                [f * libm::cos(travel), f * libm::sin(travel)]
-            }
-            None => [0.0; 2],
-        };
+        let drift = sea.map_or_else(hull_loads::WaveDrift::default, |sea| {
+            hull_loads::WaveDrift::new(&params.hull, rho, sea.travel_rad(), sea.waves())
+        });
         let gust = wind::Gust::new(config.wind_m_s, &params.wind, config.seed);
         let state = StationState {
             cycles: 0,
@@ -225,7 +237,7 @@ impl Station {
             gains,
             rho_kg_m3: rho,
             pivot_m: [-hull.pedestal_m[0], -hull.pedestal_m[1]],
-            drift_n,
+            drift,
             gust,
             state,
         };
@@ -242,7 +254,7 @@ impl Station {
             return;
         }
         let p = &self.params;
-        let (_, nu_dot) = self.rates_in(self.config.wind_m_s, [0.0; 3], [0.0; 3], [0.0; 3]);
+        let (_, nu_dot) = self.rates_in(self.config.wind_m_s, self.drift.mean(), [0.0; 3], [0.0; 3], [0.0; 3]);
         let mut steady: [f64; 3] = std::array::from_fn(|i| nu_dot[i] * self.inertia[i]);
         if p.dp.wind_feedforward {
             let w = wind::load(&p.wind, self.config.wind_m_s, self.config.wind_from_deg.to_radians());
@@ -288,6 +300,15 @@ impl Station {
     /// The wind at the reference height at `t_s`, m/s (mean and gust).
     pub fn wind_m_s(&self, t_s: f64) -> f64 {
         (self.config.wind_m_s + self.gust.at(t_s)).max(0.0)
+    }
+
+    /// The wind at `t_s` as the scene shows it: its speed at the reference
+    /// height (mean and gust) and the world direction it comes from.
+    pub fn wind_at(&self, t_s: f64) -> WindSample {
+        WindSample {
+            speed_m_s: self.wind_m_s(t_s),
+            from_rad: self.config.wind_from_deg.to_radians(),
+        }
     }
 
     /// The wind's drag on the gangway at `t_s`, as the equivalent force at
@@ -357,14 +378,23 @@ impl Station {
         dp::status(&self.params.dp, self.sensed_offset_m(), &self.state.faults)
     }
 
-    /// The rates of (η, ν) at `t_s`: [`Self::rates_in`] the wind then.
+    /// The rates of (η, ν) at `t_s`: [`Self::rates_in`] the wind and the
+    /// wave drift then.
     fn rates(&self, t_s: f64, eta: [f64; 3], nu: [f64; 3], thrust: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-        self.rates_in(self.wind_m_s(t_s), eta, nu, thrust)
+        self.rates_in(self.wind_m_s(t_s), self.drift.at(t_s), eta, nu, thrust)
     }
 
     /// The slow pose's environment and hull loads in a wind of `wind_m_s`
-    /// plus `thrust`, in the vessel's axes, and the resulting rates of (η, ν).
-    fn rates_in(&self, wind_m_s: f64, eta: [f64; 3], nu: [f64; 3], thrust: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    /// and a wave drift of `drift_n` (world x, y, N), plus `thrust`, in the
+    /// vessel's axes, and the resulting rates of (η, ν).
+    fn rates_in(
+        &self,
+        wind_m_s: f64,
+        drift_n: [f64; 2],
+        eta: [f64; 3],
+        nu: [f64; 3],
+        thrust: [f64; 3],
+    ) -> ([f64; 3], [f64; 3]) {
         let psi = eta[2];
         let turn = Turn::of(psi);
         // the current in the vessel's axes, and the hull's speed through the water
@@ -381,7 +411,7 @@ impl Station {
             wind_m_s,
             self.config.wind_from_deg.to_radians() - psi,
         );
-        let [dx, dy] = turn.to_body(self.drift_n);
+        let [dx, dy] = turn.to_body(drift_n);
         let drift = [dx, dy, 0.0];
         // the linear damping stands for the wave-drift damping and acts on the
         // speed over the ground; the current's load is the quadratic drag's

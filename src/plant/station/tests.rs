@@ -1,14 +1,16 @@
 //! The tests of `mod.rs`.
 
 use super::*;
-use crate::plant::vessel::{Jonswap, VesselMotion};
+use crate::plant::vessel::{IrregularConfig, IrregularSea, RaoTable, VesselMotion};
 
-/// Hs 2.5 m, Tp 8 s: the design sea.
-const SEA_2_5_8: Jonswap = Jonswap {
-    hs_m: 2.5,
-    tp_s: 8.0,
-    gamma: 3.3,
-};
+/// Hs 2.5 m, Tp 8 s, head seas (travelling towards 180°), seed 1: the design sea.
+fn design_sea() -> IrregularSea {
+    let config = IrregularConfig {
+        seed: 1,
+        ..IrregularConfig::new(2.5, 8.0)
+    };
+    IrregularSea::new(&config, &RaoTable::builtin()).expect("the design sea")
+}
 
 fn calm() -> StationConfig {
     StationConfig {
@@ -29,10 +31,10 @@ fn design() -> Station {
         current_m_s: 0.5,
         ..calm()
     };
-    station(config, Some((SEA_2_5_8, 180.0)))
+    station(config, Some(&design_sea()))
 }
 
-fn station(config: StationConfig, sea: Option<(Jonswap, f64)>) -> Station {
+fn station(config: StationConfig, sea: Option<&IrregularSea>) -> Station {
     Station::new(Arc::new(StationParams::builtin()), config, Hull::builtin(), sea)
 }
 
@@ -124,7 +126,7 @@ fn the_dp_holds_the_design_condition_inside_its_first_footprint() {
 
 #[test]
 fn a_drift_off_starts_at_the_thrust_it_lost_over_the_mass() {
-    // steady loads only (current and drift; no gusts): once the thrust is
+    // steady loads only (the current; no gusts, no waves): once the thrust is
     // lost the hull accelerates at a = F/M, F the loads at the state it had,
     // from its speed u₀; as it gathers speed the damping and the drag's
     // change, c = d + 2k|u_r| per m/s, take some back: with τ = M/c,
@@ -134,7 +136,7 @@ fn a_drift_off_starts_at_the_thrust_it_lost_over_the_mass() {
             current_m_s: 0.5,
             ..calm()
         },
-        Some((SEA_2_5_8, 180.0)),
+        None,
     );
     run(&mut s, 0.0, 1800.0, 0.25);
     assert_eq!(s.status(), DpStatus::Green);
@@ -156,8 +158,8 @@ fn a_drift_off_starts_at_the_thrust_it_lost_over_the_mass() {
     assert!(a < 0.0, "the loads push astern: {a}");
     assert!((dx - want).abs() < 1e-3 * want.abs(), "{dx} against {want}");
     // and it goes on: astern, away from the platform
-    run(&mut s, 1810.0, 1900.0, 0.25);
-    assert!(s.state.eta[0] < x0 - 1.0, "{}", s.state.eta[0]);
+    run(&mut s, 1810.0, 2100.0, 0.25);
+    assert!(s.state.eta[0] < x0 - 1.0, "{} from {x0}", s.state.eta[0]);
 }
 
 #[test]

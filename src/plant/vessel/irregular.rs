@@ -267,6 +267,17 @@ impl IrregularSea {
         Ok(Self::of(components, config.heading_deg))
     }
 
+    /// Its wave components: (ω rad/s, amplitude m, phase rad), each
+    /// elevation a cos(ω t + ε − k·x) along the direction of travel.
+    pub fn waves(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
+        self.components.iter().map(|c| (c.omega, c.amplitude_m, c.phase_rad))
+    }
+
+    /// The waves' direction of travel in the world, rad.
+    pub fn travel_rad(&self) -> f64 {
+        self.heading_rad
+    }
+
     /// The sea of these components along `heading_deg`.
     fn of(components: Vec<Component>, heading_deg: f64) -> Self {
         let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
