@@ -48,6 +48,7 @@ fn console(c: &mut Criterion) {
         None,
         None,
         None,
+        None,
     )
     .unwrap();
     let tokens = Tokens::random().unwrap();

@@ -66,6 +66,17 @@ if ! "$fmu_venv/bin/python" -c "import fmpy, libcosimpy" >/dev/null 2>&1; then
     { python3 -m venv "$fmu_venv" && "$fmu_venv/bin/pip" install -q --disable-pip-version-check fmpy==0.3.32 libcosimpy==0.0.6; } \
         || { rm -rf "$fmu_venv"; echo "scripts/test.sh: the FMU tests' venv could not be made; they will be skipped" >&2; }
 fi
+# The training record's xAPI statements are judged by the Learning Locker
+# project's validator, the npm package xapi-validation (tests/records.rs).
+best_effort "xAPI validation test" "node npm" nodejs npm
+xapi_node=target/xapi-node
+if command -v npm >/dev/null 2>&1 && [ ! -d "$xapi_node/node_modules/xapi-validation" ]; then
+    echo "scripts/test.sh: installing the npm package xapi-validation into $xapi_node" >&2
+    mkdir -p "$xapi_node"
+    [ -f "$xapi_node/package.json" ] || echo '{"name": "xapi-check", "private": true}' >"$xapi_node/package.json"
+    (cd "$xapi_node" && npm install --no-audit --no-fund --silent xapi-validation@2.1.4) \
+        || echo "scripts/test.sh: xapi-validation could not be installed; its test will fail in CI, and be skipped elsewhere" >&2
+fi
 # winit and Mesa warn without a runtime directory; give them a private one
 if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
     XDG_RUNTIME_DIR="$(mktemp -d)"
@@ -106,6 +117,11 @@ if [ "$#" = 0 ]; then
     tool_tests "report browser test" "chromium" --test report
     tool_tests "console browser test" "chromium" --test console_browser
     tool_tests "video tests (ffmpeg, ffprobe)" "ffmpeg ffprobe" --test video
+    if [ -d "$xapi_node/node_modules/xapi-validation" ] || [ -n "${CI:-}" ]; then
+        tool_tests "xAPI validation test" "node" --test records
+    else
+        echo "scripts/test.sh: SKIPPED the xAPI validation test (xapi-validation is not in $xapi_node)" >&2
+    fi
     # a virtual joystick made with uinput: only where the kernel offers it
     # (reported skipped elsewhere, CI included: a CI machine may have none)
     if [ -w /dev/uinput ]; then

@@ -37,6 +37,8 @@ mod modes;
 #[path = "cli/pictures.rs"]
 #[cfg(feature = "gui")]
 mod pictures;
+#[path = "cli/records.rs"]
+mod records;
 #[path = "cli/serve.rs"]
 #[cfg(feature = "server")]
 mod serve;
@@ -93,6 +95,7 @@ fn run(mut cli: Cli) -> Result<()> {
         Command::Replay(a) => replay(&cli, a),
         Command::Score(a) => training::score(&cli, a),
         Command::Report(a) => training::report(&cli, a),
+        Command::Records(a) => records::records(&cli, a),
         Command::Compare(a) => compare(&cli, a),
         Command::Sweep(a) => sweep(&cli, a),
         Command::Modes(a) => modes::run(&cli, a),
@@ -317,6 +320,7 @@ fn window(cli: &Cli, a: &WindowArgs) -> Result<()> {
             instructor: a.instructor,
             record_dir,
             exercise: None,
+            trainee: None,
             from_recording: take_over,
             conditions: a.view.conditions()?,
             #[cfg(feature = "server")]
@@ -351,6 +355,7 @@ fn exercise(cli: &Cli, a: &ExerciseArgs) -> Result<()> {
             instructor: a.instructor,
             record_dir,
             exercise: Some(exercise),
+            trainee: a.trainee.trainee()?,
             conditions: a.view.conditions()?,
             #[cfg(feature = "server")]
             serve: a.serve.config()?,

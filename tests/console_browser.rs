@@ -244,3 +244,76 @@ fn a_click_on_pump_trip_in_the_browser_trips_the_pump_within_100_ms_and_the_ligh
     // or after the page's time, never before it
     assert!((0.0..=0.1).contains(&lag_s), "{lag_s:.3} s after the click");
 }
+
+#[test]
+#[ignore = "needs Chromium: scripts/test.sh runs it where it is, and fails in CI where it is not"]
+fn the_instructors_records_page_shows_a_trainees_attempts_their_debriefs_and_each_rules_points() {
+    use gangway_sim::drive::exercise::{score::score_recording, Exercise};
+    use gangway_sim::drive::records::{AttemptStart, Person, Records};
+    assert!(
+        Command::new("chromium").arg("--version").output().is_ok(),
+        "chromium is not installed"
+    );
+    // a record with two scored attempts of one trainee, each with its recording
+    let d = scratch("records");
+    let db = d.join("records.sqlite");
+    let r = Records::open(&db).unwrap();
+    let exercise = Exercise::load("drift-off").unwrap();
+    let ada = Person::new("T-042", Some("Ada Lovelace")).unwrap();
+    let mut outcomes = Vec::new();
+    for which in ["bad", "good"] {
+        let rec = d.join(format!("{which}.jsonl"));
+        std::fs::copy(
+            format!(
+                "{}/tests/data/exercises/drift-off-{which}.jsonl",
+                env!("CARGO_MANIFEST_DIR")
+            ),
+            &rec,
+        )
+        .unwrap();
+        let read = gangway_sim::drive::record::Recording::read(&rec).unwrap();
+        let report = score_recording(&read, &rec.display().to_string(), &exercise, &Default::default()).unwrap();
+        let what = AttemptStart {
+            exercise: "drift-off".into(),
+            exercise_title: exercise.title.clone(),
+            recording: Some(rec),
+            ..Default::default()
+        };
+        let id = r.start_attempt(&ada, None, &what).unwrap();
+        r.finish_attempt(id, &report).unwrap();
+        outcomes.push(if report.pass { "passed" } else { "failed" });
+    }
+    let db_arg = db.display().to_string();
+    let s = Served::start_with("amc", 60.0, &["--records", &db_arg]);
+    // the record is the instructor's: another role is refused
+    let refused = http_get(&s.addr, &format!("/records?token={}", token("viewer")));
+    assert!(refused.starts_with("HTTP/1.1 403"), "{refused}");
+    let url = format!("http://{}/?token={}", s.addr, token("instructor"));
+    let mut b = Browser::open(&url);
+    b.wait_for(
+        "document.querySelectorAll('#records-attempts tbody tr').length === 2",
+        "the trainee's two attempts",
+    );
+    let trainee = b.eval("document.getElementById('records-trainee').selectedOptions[0].textContent");
+    assert!(trainee.as_str().unwrap().contains("Ada Lovelace (T-042)"), "{trainee}");
+    let shown = b
+        .eval("[...document.querySelectorAll('#records-attempts tbody tr td:nth-child(3)')].map(td => td.textContent)");
+    assert_eq!(shown, json!(outcomes));
+    // one line per rule over the two attempts
+    let lines = b.eval(
+        "[...document.querySelectorAll('#records-plot polyline')].map(l => l.getAttribute('points').split(' ').length)",
+    );
+    let lines = lines.as_array().unwrap();
+    assert_eq!(lines.len(), exercise.rules.len(), "{lines:?}");
+    assert!(lines.iter().all(|n| n == &json!(2)), "{lines:?}");
+    // each attempt's debrief, from its recording
+    let link = b.eval("document.querySelector('#records-attempts tbody tr a').getAttribute('href')");
+    let page = http_get(&s.addr, link.as_str().unwrap());
+    assert!(page.starts_with("HTTP/1.1 200"), "{}", &page[..page.len().min(300)]);
+    assert!(
+        page.contains("Debrief") && page.contains(&exercise.title),
+        "not the debrief"
+    );
+    drop(b);
+    s.stop();
+}

@@ -260,6 +260,22 @@ fn every_documented_command_names_a_real_command_and_real_options() {
         if sub == "sweep" && words.get(i + 1).is_some_and(|w| w == "merge") {
             path.push("merge".into());
         }
+        // a command with commands of its own (`records export`): its own help
+        let own = helps
+            .entry(path.clone())
+            .or_insert_with(|| help(&path.iter().map(String::as_str).collect::<Vec<_>>()))
+            .clone();
+        if let (Some(list), Some(next)) = (own.split("Commands:").nth(1), words.get(i + 1)) {
+            let named = list
+                .split("Options:")
+                .next()
+                .unwrap_or("")
+                .lines()
+                .any(|l| l.split_whitespace().next() == Some(next.as_str()));
+            if named {
+                path.push(next.clone());
+            }
+        }
         let text = helps
             .entry(path.clone())
             .or_insert_with(|| help(&path.iter().map(String::as_str).collect::<Vec<_>>()));

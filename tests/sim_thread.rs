@@ -33,6 +33,7 @@ fn commands_drive_the_simulation_thread() {
         None,
         None,
         None,
+        None,
     )
     .unwrap();
     wait_for(&h, "time to advance", |p| p.status.sample.t_s > 0.05);
@@ -96,7 +97,7 @@ fn commands_drive_the_simulation_thread() {
 fn a_scenario_that_cannot_start_is_an_error_not_a_hang() {
     let text = "duration_s = 5.0\n[initial]\nslew_deg = 0.0\nluff_deg = 0.0\ntelescope_m = 1.5\n[control]\npreset = \"turbo\"\n";
     let sc = Scenario::from_toml(text, "bad.toml").unwrap();
-    let err = spawn(Default::default(), sc, None, None, None, None)
+    let err = spawn(Default::default(), sc, None, None, None, None, None)
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
@@ -109,6 +110,7 @@ fn a_scenario_file_can_be_reset_to() {
     let h = spawn(
         Default::default(),
         Scenario::from_toml(text, "mine.toml").unwrap(),
+        None,
         None,
         None,
         None,
@@ -140,6 +142,7 @@ fn the_window_records_every_live_action_into_its_recordings_folder() {
         Scenario::load("demo").unwrap(),
         None,
         Some(dir.to_path_buf()),
+        None,
         None,
         None,
     )
@@ -197,6 +200,7 @@ fn an_exercise_waits_for_its_briefing_scores_live_and_its_recording_scores_the_s
         None,
         Some(dir.join("rec")),
         Some(ex.clone()),
+        None,
         None,
     )
     .unwrap();

@@ -41,6 +41,7 @@ function hello(m) {
   document.body.className = "role-" + role;
   text($("role"), role + " #" + m.id);
   history = m.history || [];
+  if (role === "instructor" && !record) loadRecords();
   const box = $("fault-buttons");
   box.replaceChildren();
   for (const f of m.faults) {
@@ -188,3 +189,92 @@ $("note-form").onsubmit = (ev) => {
   $("note").value = "";
 };
 connect();
+
+// The training record (the instructor's page): the trainees, the chosen
+// trainee's attempts with a link to each debrief, and each rule's points
+// over their attempts.
+const RULE_COLOURS = ["#4cc46a", "#f0c419", "#8fc3ff", "#e5463b", "#c792ea", "#ff9e64", "#9aa3ad"];
+let record = null;
+
+function loadRecords() {
+  fetch(`/records?token=${encodeURIComponent(token)}`, { cache: "no-store" })
+    .then((r) => r.ok ? r.json() : r.text().then((t) => { throw new Error(t.trim()); }))
+    .then((data) => { record = data; showTrainees(); })
+    .catch((e) => text($("records-status"), "no training record: " + e.message));
+}
+
+function showTrainees() {
+  const sel = $("records-trainee");
+  const chosen = sel.value;
+  sel.replaceChildren();
+  for (const t of record.trainees) {
+    const o = document.createElement("option");
+    o.value = t.id;
+    o.textContent = `${t.display_name} (${t.id}): ${t.attempts} attempts, ${t.passed} passed`;
+    sel.appendChild(o);
+  }
+  if (record.trainees.some((t) => t.id === chosen)) sel.value = chosen;
+  showAttempts();
+}
+
+function showAttempts() {
+  const id = $("records-trainee").value;
+  const rows = record ? record.attempts.filter((a) => a.trainee === id) : [];
+  text($("records-status"), record.trainees.length ? `${rows.length} attempts` : "no trainee in the record yet");
+  const body = $("records-attempts").tBodies[0];
+  body.replaceChildren();
+  for (const a of rows) {
+    const tr = document.createElement("tr");
+    tr.dataset.attempt = a.id;
+    const cell = (s, cls) => { const td = document.createElement("td"); td.textContent = s; if (cls) td.className = cls; tr.appendChild(td); };
+    cell(a.started.replace("T", " ").slice(0, 19));
+    cell(a.exercise_title || a.exercise);
+    cell(a.outcome, "outcome-" + a.outcome);
+    cell(a.total === null ? "–" : `${a.total.toFixed(1)} of ${a.max.toFixed(0)}`);
+    const td = document.createElement("td");
+    if (a.recording_path) {
+      const link = document.createElement("a");
+      link.href = `/records/report?attempt=${a.id}&token=${encodeURIComponent(token)}`;
+      link.target = "_blank";
+      link.rel = "noopener";
+      link.textContent = "report";
+      td.appendChild(link);
+    } else td.textContent = "not recorded";
+    tr.appendChild(td);
+    body.appendChild(tr);
+  }
+  plotRules(rows.filter((a) => a.rules.length));
+}
+
+// one polyline per rule: its points over max, attempt by attempt
+function plotRules(rows) {
+  const svg = $("records-plot");
+  svg.replaceChildren();
+  const legend = $("records-legend");
+  legend.replaceChildren();
+  const ns = "http://www.w3.org/2000/svg";
+  const names = [...new Set(rows.flatMap((a) => a.rules.map((r) => r.metric)))];
+  const x = (i) => rows.length < 2 ? 280 : 20 + i * 520 / (rows.length - 1);
+  const y = (f) => 150 - 140 * Math.max(0, Math.min(1, f));
+  names.forEach((name, k) => {
+    const pts = [];
+    rows.forEach((a, i) => {
+      const r = a.rules.find((r) => r.metric === name);
+      if (r && r.max_points > 0) pts.push(`${x(i).toFixed(1)},${y(r.points / r.max_points).toFixed(1)}`);
+    });
+    const line = document.createElementNS(ns, "polyline");
+    line.setAttribute("points", pts.join(" "));
+    line.setAttribute("fill", "none");
+    line.setAttribute("stroke", RULE_COLOURS[k % RULE_COLOURS.length]);
+    line.setAttribute("stroke-width", "2");
+    line.dataset.rule = name;
+    svg.appendChild(line);
+    const li = document.createElement("li");
+    li.textContent = name.replaceAll("_", " ");
+    li.style.color = RULE_COLOURS[k % RULE_COLOURS.length];
+    legend.appendChild(li);
+  });
+}
+
+$("records-trainee").onchange = showAttempts;
+$("records-reload").onclick = loadRecords;

@@ -5,7 +5,7 @@
 use crate::parse_msaa;
 #[cfg(feature = "server")]
 use crate::serve;
-use crate::{modes, training};
+use crate::{modes, records, training};
 #[cfg(feature = "gui")]
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -46,6 +46,10 @@ pub(crate) enum Command {
     /// The debrief report of a recording: one self-contained HTML file (score,
     /// conditions, timeline, notes, plots)
     Report(training::ReportArgs),
+    /// The training record: `records [trainees]`, `records show ID`,
+    /// `records attempts [--exercise NAME] [--since DATE]`, `records forget ID`,
+    /// `records export --xapi FILE --home-page URL`
+    Records(records::RecordsArgs),
     /// Run a scenario once per controller preset: DIR/PRESET/… and DIR/compare.png
     Compare(CompareArgs),
     /// The closed loop's linear modes at an instant of a scenario: continuous,
@@ -101,6 +105,8 @@ pub(crate) struct ExerciseArgs {
     /// Quit after this many seconds of wall time (the `--bench` report)
     #[arg(long)]
     pub(crate) bench: Option<f64>,
+    #[command(flatten)]
+    pub(crate) trainee: records::TraineeFlags,
     #[command(flatten)]
     pub(crate) view: ViewArgs,
     #[cfg(feature = "server")]

@@ -75,6 +75,8 @@ pub(crate) struct ServeArgs {
     /// Stop after this many seconds of wall time (default: at Ctrl-C or SIGTERM)
     #[arg(long, value_name = "S")]
     pub(crate) for_s: Option<f64>,
+    #[command(flatten)]
+    pub(crate) trainee: crate::records::TraineeFlags,
 }
 
 /// An exercise where the name is one, else a scenario.
@@ -103,8 +105,27 @@ pub(crate) fn serve(source: gangway_sim::plant::scene::SceneSource, a: &ServeArg
     let (addr, tokens) = a.access.config(Some(&a.addr))?;
     let (scenario, exercise) = session_of(&a.name)?;
     let record_dir = (!a.no_record).then(|| PathBuf::from(gangway_sim::drive::record::DEFAULT_DIR));
-    let sim = sim_thread::spawn(source, scenario, a.controller.clone(), record_dir, exercise, None)?;
-    let server = Server::start(SessionLink::of(&sim), addr, tokens)?;
+    let trainee = a.trainee.trainee()?;
+    anyhow::ensure!(
+        trainee.is_none() || exercise.is_some(),
+        "--trainee: {} is a scenario, not an exercise; only an exercise's attempts go into the training record",
+        a.name
+    );
+    let sim = sim_thread::spawn(
+        source,
+        scenario,
+        a.controller.clone(),
+        record_dir,
+        exercise,
+        trainee,
+        None,
+    )?;
+    // the console's records page reads the record an attempt would go into
+    let link = SessionLink {
+        records: a.trainee.records.path().ok(),
+        ..SessionLink::of(&sim)
+    };
+    let server = Server::start(link, addr, tokens)?;
     outln!("{}", server.banner().trim_end());
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();

@@ -18,6 +18,11 @@ pub struct ScoreArgs {
     /// Score even if the URDF or parameter file differs from the recording's (with a warning)
     #[arg(long)]
     pub force: bool,
+    /// Keep the new score in the training record's attempt of this recording
+    #[arg(long)]
+    pub update_record: bool,
+    #[command(flatten)]
+    pub records: crate::records::RecordsFile,
 }
 
 /// Prints the score as JSON; exit status 0 when it passed, 2 when it failed.
@@ -32,6 +37,25 @@ pub fn score(cli: &Cli, a: &ScoreArgs) -> Result<()> {
     let exercise = Exercise::load(&name)?;
     let report = score_recording(&rec, &path, &exercise, &scene)?;
     outln!("{}", gangway_sim::output::trace::to_json_pretty(&report)?);
+    if a.update_record {
+        let db = a.records.path()?;
+        let records = gangway_sim::drive::records::Records::open(&db)?;
+        let id = records.attempt_of_recording(&a.file)?.with_context(|| {
+            format!(
+                "{path}: no attempt in the training record {} was recorded into it",
+                db.display()
+            )
+        })?;
+        records.finish_attempt(id, &report)?;
+        eprintln!(
+            "{path}: attempt {} in {} now has this score ({:.1} of {:.0}, {})",
+            id.0,
+            db.display(),
+            report.total,
+            report.max,
+            if report.pass { "passed" } else { "failed" }
+        );
+    }
     if !report.pass {
         std::process::exit(2);
     }

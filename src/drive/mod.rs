@@ -7,6 +7,7 @@ pub mod exercise;
 pub mod live;
 pub mod playback;
 pub mod record;
+pub mod records;
 pub mod report;
 pub mod runner;
 pub mod scenario;

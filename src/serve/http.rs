@@ -207,6 +207,8 @@ pub async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>, stop: t
         .route("/state", get(state))
         .route("/ws", get(ws))
         .route("/view", get(view))
+        .route("/records", get(super::records::records))
+        .route("/records/report", get(super::records::report))
         .with_state(shared);
     let served = axum::serve(listener, app.into_make_service_with_connect_info::<SocketAddr>())
         .with_graceful_shutdown(async {

@@ -13,6 +13,7 @@ mod console;
 pub mod frame;
 mod http;
 pub mod protocol;
+mod records;
 pub mod remote;
 mod seats;
 pub mod tokens;
@@ -52,6 +53,8 @@ pub enum ServeError {
 pub struct SessionLink {
     pub commands: Sender<Command>,
     pub latest: Latest,
+    /// The training record the console's records page reads (`None`: it has none).
+    pub records: Option<std::path::PathBuf>,
 }
 
 impl SessionLink {
@@ -59,6 +62,7 @@ impl SessionLink {
         Self {
             commands: sim.commands.clone(),
             latest: sim.latest.clone(),
+            records: None,
         }
     }
 

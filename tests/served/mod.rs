@@ -31,12 +31,18 @@ pub struct Served {
 
 impl Served {
     pub fn start(name: &str, for_s: f64) -> Self {
+        Self::start_with(name, for_s, &[])
+    }
+
+    /// As [`Self::start`], with more arguments for `serve`.
+    pub fn start_with(name: &str, for_s: f64, more: &[&str]) -> Self {
         let dir = scratch("serve");
         let tokens: String = TOKENS.iter().map(|(r, t)| format!("{r} = \"{t}\"\n")).collect();
         std::fs::write(dir.join("tokens.toml"), tokens).unwrap();
         let mut child = Command::new(BIN)
             .args(["serve", name, "--serve", "127.0.0.1:0", "--token-file", "tokens.toml"])
             .args(["--for-s", &for_s.to_string()])
+            .args(more)
             .current_dir(&*dir)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())

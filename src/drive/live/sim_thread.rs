@@ -156,6 +156,10 @@ pub struct SimThread {
     references: Option<String>,
     /// A recording being played back (`window --replay`).
     playback: Option<crate::drive::playback::Playback>,
+    /// Who trains in the exercise sessions, and where their attempts go.
+    trainee: Option<Trainee>,
+    /// The attempt the running exercise is, in the training record.
+    attempt: Option<attempts::LiveAttempt>,
 }
 
 impl SimThread {
@@ -190,6 +194,8 @@ impl SimThread {
             exercise: None,
             references: None,
             playback: None,
+            trainee: None,
+            attempt: None,
         };
         t.note_refusals();
         Ok(t)
@@ -224,6 +230,7 @@ impl SimThread {
                         e.end_now();
                         self.paused = true;
                         self.reanchor();
+                        self.score_attempt();
                     }
                     None => self.notice = Some("no exercise is running".into()),
                 }
@@ -353,9 +360,10 @@ impl SimThread {
             return;
         }
         if !was_finished && self.exercise.as_ref().is_some_and(|e| e.is_finished()) {
-            // the time is up: the score is shown, the session holds
+            // the time is up: the score is shown (and kept in the record), the session holds
             self.paused = true;
             self.reanchor();
+            self.score_attempt();
         }
     }
 
@@ -413,10 +421,13 @@ impl SimThread {
 #[path = "sim_thread_tests.rs"]
 mod tests;
 
+#[path = "sim_thread_attempts.rs"]
+mod attempts;
 #[path = "sim_thread_recording.rs"]
 mod recording;
 #[path = "sim_thread_spawn.rs"]
 mod spawn;
+pub use attempts::Trainee;
 use spawn::start;
 pub use spawn::{spawn, FromRecording};
 

@@ -25,7 +25,14 @@ impl SimThread {
     /// Starts recording the session into the recording folder. A session on
     /// another sea than its scenario's is not recorded (its scenario text
     /// would not be the session's), and says so.
+    /// An exercise with a trainee starts its attempt in the training record
+    /// here, with the recording (or without one, where nothing is recorded).
     pub(super) fn start_recording(&mut self) {
+        self.start_recording_file();
+        self.begin_attempt();
+    }
+
+    fn start_recording_file(&mut self) {
         let Some(dir) = self.record_dir.clone() else {
             return;
         };
@@ -39,6 +46,10 @@ impl SimThread {
         let header =
             crate::drive::record::Header::new(self.session.scenario(), &self.source, preset, None).map(|mut h| {
                 h.exercise = self.exercise.as_ref().map(|e| e.exercise().source.clone());
+                if h.exercise.is_some() {
+                    h.trainee = self.trainee.as_ref().map(|t| t.trainee.clone());
+                    h.instructor = self.trainee.as_ref().and_then(|t| t.instructor.clone());
+                }
                 h.references = self.references.clone();
                 h.follows = self.follows.clone();
                 h
@@ -212,12 +223,16 @@ impl SimThread {
     }
 
     /// Ends the recording (if one runs) at the session's step; returns its file.
+    /// Ends the recording and the attempt it is (see [`Self::end_attempt`]).
     pub fn stop_recording(&mut self) -> Option<std::path::PathBuf> {
         self.hand_over();
-        let mut r = self.recorder.take()?;
-        r.end(self.session.steps());
+        let path = self.recorder.take().map(|mut r| {
+            r.end(self.session.steps());
+            r.path().to_path_buf()
+        });
         self.recording_note = None;
-        Some(r.path().to_path_buf())
+        self.end_attempt();
+        path
     }
 
     /// The file the session is being recorded into.

@@ -36,13 +36,15 @@ pub enum FromRecording {
 
 /// Starts the thread on `scenario` with the scene from `source`; fails (with the
 /// reason) if the session cannot be built.
-/// `record_dir`: where the sessions are recorded (`None`: not recorded).
+/// `record_dir`: where the sessions are recorded (`None`: not recorded);
+/// `trainee`: who trains in an exercise session, and the record it goes into.
 pub fn spawn(
     source: SceneSource,
     scenario: Scenario,
     controller: Option<String>,
     record_dir: Option<std::path::PathBuf>,
     exercise: Option<crate::drive::exercise::Exercise>,
+    trainee: Option<Trainee>,
     from_recording: Option<FromRecording>,
 ) -> Result<SimHandle, SimThreadError> {
     let (cmd_tx, cmd_rx) = channel::<Command>();
@@ -65,6 +67,7 @@ pub fn spawn(
                 t.paused = true;
             }
             t.set_exercise(exercise);
+            t.trainee = trainee;
             t.record_dir = record_dir;
             let started = match from_recording {
                 Some(FromRecording::TakeOver { recording, path, step }) => t.take_over(&recording, &path, step),

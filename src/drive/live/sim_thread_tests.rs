@@ -312,3 +312,84 @@ fn a_take_over_from_an_exercise_recording_keeps_the_exercise() {
         Some(original.display().to_string().as_str())
     );
 }
+
+/// An exercise with a trainee is an attempt from its start, and its end
+/// keeps the score that `score` gives its recording, bit for bit.
+#[test]
+fn an_exercise_with_a_trainee_is_an_attempt_scored_as_its_recording_is() {
+    use crate::drive::records::{Person, Records};
+    let scratch = scratch("attempt");
+    let dir = scratch.path().to_path_buf();
+    let db = dir.join("records.sqlite");
+    let (tx, _rx) = channel();
+    let ex = crate::drive::exercise::Exercise::load("emergency").expect("built-in");
+    let mut t = SimThread::new(SceneSource::default(), ex.scenario.clone(), None, tx).expect("starts");
+    t.set_exercise(Some(ex.clone()));
+    t.set_trainee(Some(Trainee {
+        trainee: Person::new("T-042", Some("Ada Lovelace")).unwrap(),
+        instructor: Some(Person::new("I-1", None).unwrap()),
+        records: db.clone(),
+    }));
+    t.set_record_dir(Some(dir.join("recordings")));
+    let id = t.attempt().expect("an attempt from the start");
+    let running = Records::open(&db).unwrap().attempt(id).unwrap().unwrap();
+    assert_eq!(
+        (running.outcome.as_str(), running.exercise.as_str()),
+        ("running", "emergency")
+    );
+    let recording = t.recording().expect("recording");
+    t.run_until(u64::MAX);
+    assert!(t
+        .publish()
+        .status
+        .exercise
+        .as_ref()
+        .is_some_and(|e| e.finished.is_some()));
+    t.stop_recording();
+    let rec = crate::drive::record::Recording::read(&recording).unwrap();
+    assert_eq!(
+        rec.header.trainee.as_ref().map(|p| p.display_name.as_str()),
+        Some("Ada Lovelace")
+    );
+    assert_eq!(rec.header.instructor.as_ref().map(|p| p.id.as_str()), Some("I-1"));
+    // the debrief names them
+    let data = crate::drive::report::collect(
+        &rec,
+        &recording.display().to_string(),
+        &SceneSource::default(),
+        Some(&ex),
+    )
+    .unwrap();
+    let html = crate::drive::report::render_html(&data).unwrap();
+    assert!(html.contains("Ada Lovelace (T-042)") && html.contains("I-1 (I-1)"));
+    let want = crate::drive::exercise::score::score_recording(
+        &rec,
+        &recording.display().to_string(),
+        &ex,
+        &SceneSource::default(),
+    )
+    .unwrap();
+    let a = Records::open(&db).unwrap().attempt(id).unwrap().unwrap();
+    assert_eq!(a.outcome, if want.pass { "passed" } else { "failed" });
+    assert_eq!(
+        a.total.map(f64::to_bits),
+        Some(want.total.to_bits()),
+        "{:?} against {}",
+        a.total,
+        want.total
+    );
+    assert_eq!(
+        a.recording_path.as_deref(),
+        Some(recording.display().to_string().as_str())
+    );
+    let bytes = std::fs::read(&recording).unwrap();
+    assert_eq!(a.recording_fnv64, Some(crate::drive::record::fnv64_bytes(&bytes)));
+    // a session that ends before its exercise does leaves it abandoned
+    let name = t.original.name.clone();
+    t.reset(&name, VesselChoice::Scenario);
+    let again = t.attempt().expect("the next attempt");
+    assert_ne!(again, id);
+    t.stop_recording();
+    let b = Records::open(&db).unwrap().attempt(again).unwrap().unwrap();
+    assert_eq!(b.outcome, "abandoned");
+}

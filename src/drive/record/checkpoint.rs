@@ -65,7 +65,7 @@ pub(super) fn from_hex(text: &str) -> Result<Vec<u8>, CheckpointLineError> {
 }
 
 /// FNV-1a 64 of bytes, in hex.
-pub(super) fn fnv64_bytes(bytes: &[u8]) -> String {
+pub fn fnv64_bytes(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= *b as u64;

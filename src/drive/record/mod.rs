@@ -40,8 +40,8 @@ use thiserror::Error;
 mod checkpoint;
 mod paths;
 mod replay;
-pub use checkpoint::Checkpoint;
 use checkpoint::*;
+pub use checkpoint::{fnv64_bytes, Checkpoint};
 
 pub use paths::{default_path, utc_stamp};
 pub use replay::{CheckedRecords, CheckpointCheck, RecordsDue, ReplayError, Replayed};
@@ -90,6 +90,11 @@ pub struct Header {
     /// (the window's sessions in order: each file names the one before).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub follows: Option<String>,
+    /// Who was at the controls, and who instructed (an exercise with `--trainee`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trainee: Option<crate::drive::records::Person>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub instructor: Option<crate::drive::records::Person>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -140,6 +145,27 @@ pub fn fnv64(text: &str) -> String {
     fnv64_bytes(text.as_bytes())
 }
 
+/// Takes trainee `id`'s name out of the header of the recording at `path`
+/// (the first line; the file is written again whole, through a temporary
+/// file beside it). Returns whether the header named them.
+pub fn scrub_person(path: &Path, id: &str) -> std::io::Result<bool> {
+    let text = std::fs::read_to_string(path)?;
+    let (first, rest) = text.split_once('\n').unwrap_or((&text, ""));
+    let mut header: serde_json::Value =
+        serde_json::from_str(first).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    let named = header.get("trainee").and_then(|t| t.get("id")).and_then(|v| v.as_str()) == Some(id);
+    if !named {
+        return Ok(false);
+    }
+    if let Some(h) = header.as_object_mut() {
+        h.remove("trainee");
+    }
+    let tmp = path.with_extension("jsonl.scrub");
+    std::fs::write(&tmp, format!("{header}\n{rest}"))?;
+    std::fs::rename(&tmp, path)?;
+    Ok(true)
+}
+
 /// The texts of the URDF and parameter files a scene source reads.
 pub fn model_texts(source: &crate::plant::scene::SceneSource) -> std::io::Result<(String, String)> {
     let urdf = match &source.urdf {
@@ -177,6 +203,8 @@ impl Header {
             references: None,
             exercise: None,
             follows: None,
+            trainee: None,
+            instructor: None,
         })
     }
 }

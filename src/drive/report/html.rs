@@ -191,7 +191,13 @@ pub fn render(d: &ReportData) -> Result<String, PlotError> {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    let person = |p: &Option<crate::drive::records::Person>| {
+        p.as_ref()
+            .map_or("not named".to_string(), |p| format!("{} ({})", p.display_name, p.id))
+    };
     for (k, v) in [
+        ("trainee", person(&d.trainee)),
+        ("instructor", person(&d.instructor)),
         ("scenario", d.scenario.clone()),
         ("sea", d.sea.clone()),
         ("controller preset", d.preset.clone()),

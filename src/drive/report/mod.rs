@@ -61,6 +61,9 @@ pub struct ReportData {
     pub faults: Vec<(f64, String)>,
     pub score: Option<ScoreReport>,
     pub exercise_title: Option<String>,
+    /// Who trained, and who instructed, as the recording's header names them.
+    pub trainee: Option<crate::drive::records::Person>,
+    pub instructor: Option<crate::drive::records::Person>,
     /// Entries the safety log dropped (its cap), if any.
     pub log_dropped: u64,
 }
@@ -133,7 +136,7 @@ fn regular_swell(r: &crate::plant::vessel::RegularConfig) -> String {
     }
 }
 
-fn sea_of(s: &Session) -> String {
+pub(crate) fn sea_of(s: &Session) -> String {
     match &s.scenario().vessel {
         crate::plant::vessel::VesselConfig::Still => "still water".into(),
         crate::plant::vessel::VesselConfig::Regular(r) => regular_swell(r),
@@ -187,6 +190,8 @@ pub fn collect(
         faults: Vec::new(),
         score: None,
         exercise_title: exercise.map(|e| e.title.clone()),
+        trainee: rec.header.trainee.clone(),
+        instructor: rec.header.instructor.clone(),
         log_dropped: 0,
     };
     if let Some(e) = exercise {

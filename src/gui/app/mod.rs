@@ -93,6 +93,8 @@ pub struct WindowOptions {
     /// The session is this exercise (its scenario is `scenario`): the briefing
     /// shows first, the objectives and the score follow it.
     pub exercise: Option<crate::drive::exercise::Exercise>,
+    /// Who trains in the exercise, and the training record its attempt goes into.
+    pub trainee: Option<sim_thread::Trainee>,
     /// Start from a recording: take over at a step (the session goes on live
     /// from the exact recorded state), or play it back with a timeline.
     pub from_recording: Option<sim_thread::FromRecording>,
@@ -253,13 +255,18 @@ impl App {
                 self.opts.controller.clone(),
                 self.opts.record_dir.clone(),
                 self.opts.exercise.clone(),
+                self.opts.trainee.clone(),
                 self.opts.from_recording.take(),
             )?,
         };
         #[cfg(feature = "server")]
         let server = match self.opts.serve.take() {
             Some((addr, tokens)) => {
-                let s = crate::serve::Server::start(crate::serve::SessionLink::of(&sim), addr, tokens)?;
+                let link = crate::serve::SessionLink {
+                    records: self.opts.trainee.as_ref().map(|t| t.records.clone()),
+                    ..crate::serve::SessionLink::of(&sim)
+                };
+                let s = crate::serve::Server::start(link, addr, tokens)?;
                 print!("{}", s.banner());
                 let _ = std::io::stdout().flush();
                 Some(s)
