@@ -52,10 +52,15 @@ fn the_briefing_waits_for_begin() {
         "window and panel"
     );
     assert!(h.query_by_label_contains("Engage motion compensation").is_some());
+    assert!(h.query_by_label("Trainee ID").is_some(), "the trainee's field");
     h.get_by_label("Begin the exercise").click();
     h.step();
     h.step();
     assert!(cmds.borrow().contains(&Command::Pause(false)), "{:?}", cmds.borrow());
+    assert!(
+        !cmds.borrow().iter().any(|c| matches!(c, Command::Trainee { .. })),
+        "no trainee named: none sent"
+    );
     assert!(h.query_by_label("Begin the exercise").is_none(), "the briefing closes");
 }
 

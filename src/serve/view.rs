@@ -183,6 +183,7 @@ mod tests {
             points_max: ex.max_points(),
             finished: None,
             seats: ex.seats.clone(),
+            trainee: None,
         });
         assert!(!status.safety.active.is_empty(), "the pump trip raises a condition");
         let frame = ViewFrame {

@@ -24,6 +24,9 @@ pub struct ExerciseView {
     pub finished: Option<ScoreReport>,
     /// The seats it needs connected before it starts.
     pub seats: Vec<String>,
+    /// Who trains, when the session names them (the training record's).
+    #[serde(default)]
+    pub trainee: Option<crate::drive::records::Person>,
 }
 
 /// A scorer following a live session.
@@ -75,6 +78,7 @@ impl LiveExercise {
             points_now: self.scorer.report(&self.exercise).total,
             points_max: self.exercise.max_points(),
             finished: self.finished.clone(),
+            trainee: None,
         }
     }
 }

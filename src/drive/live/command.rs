@@ -29,6 +29,12 @@ pub enum Command {
     TakeOver,
     /// End the exercise now: its score as it stands, and the session holds.
     EndExercise,
+    /// Names the trainee (identifier and display name) of an exercise that has
+    /// not begun: its attempt goes into the training record.
+    Trainee {
+        id: String,
+        name: String,
+    },
 }
 
 /// The vessel motions the panel offers.

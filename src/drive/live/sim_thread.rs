@@ -236,6 +236,10 @@ impl SimThread {
                 }
                 None
             }
+            Command::Trainee { id, name } => {
+                self.name_trainee(&id, &name);
+                None
+            }
             Command::Seek(_) | Command::TakeOver => {
                 self.notice = Some("no recording is playing".into());
                 None
@@ -394,7 +398,11 @@ impl SimThread {
         status.refusal = self.notice.clone();
         status.recording = self.recording_note.clone();
         status.failure = self.failure.clone();
-        status.exercise = self.exercise.as_ref().map(|e| e.view());
+        status.exercise = self.exercise.as_ref().map(|e| {
+            let mut v = e.view();
+            v.trainee = self.trainee.as_ref().map(|t| t.trainee.clone());
+            v
+        });
         status.replay = self.playback.as_ref().map(|p| p.view(self.session.dt_s()));
         status.paused = self.paused;
         status.speed = self.speed;

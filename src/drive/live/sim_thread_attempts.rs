@@ -29,6 +29,65 @@ impl SimThread {
         self.begin_attempt();
     }
 
+    /// Names the trainee of an exercise that has not begun (the briefing's
+    /// field): the recording starts again with them in its header, carrying
+    /// what the first one held, and the attempt starts. The record is the
+    /// one already named, or the default one.
+    pub(super) fn name_trainee(&mut self, id: &str, name: &str) {
+        let person = match Person::new(id, Some(name)) {
+            Ok(p) => p,
+            Err(e) => {
+                self.notice = Some(format!("trainee: {e}"));
+                return;
+            }
+        };
+        if self.trainee.as_ref().is_some_and(|t| t.trainee == person) {
+            return;
+        }
+        let ready = self.exercise.as_ref().is_some_and(|e| !e.is_finished()) && self.session.steps() == 0;
+        if !ready || self.playback.is_some() {
+            self.notice = Some("a trainee is named before the exercise begins".into());
+            return;
+        }
+        let Some(records) = self
+            .trainee
+            .as_ref()
+            .map(|t| t.records.clone())
+            .or_else(crate::drive::records::default_path)
+        else {
+            self.notice = Some("no folder for the training record: start with --records PATH".into());
+            return;
+        };
+        let instructor = self.trainee.as_ref().and_then(|t| t.instructor.clone());
+        // the attempt of someone else (named before) never began: it goes
+        if let Some(a) = self.attempt.take() {
+            if let Err(e) = a.records.discard_attempt(a.id) {
+                self.notice = Some(format!("the training record: {e}"));
+            }
+        }
+        let first = self.stop_recording();
+        self.trainee = Some(Trainee {
+            trainee: person,
+            instructor,
+            records,
+        });
+        let carried = first
+            .as_ref()
+            .and_then(|p| crate::drive::record::Recording::read(p).ok())
+            .map(|r| r.records)
+            .unwrap_or_default();
+        self.start_recording();
+        if let Some(r) = self.recorder.as_mut() {
+            for b in &carried {
+                r.record(b.step, &b.action);
+            }
+        }
+        // the first recording named nobody and holds nothing the new one lacks
+        if let (Some(p), true) = (first, self.recorder.is_some()) {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+
     /// The attempt the session is, once its exercise has started with a trainee.
     pub fn attempt(&self) -> Option<AttemptId> {
         self.attempt.as_ref().map(|a| a.id)

@@ -393,3 +393,57 @@ fn an_exercise_with_a_trainee_is_an_attempt_scored_as_its_recording_is() {
     let b = Records::open(&db).unwrap().attempt(again).unwrap().unwrap();
     assert_eq!(b.outcome, "abandoned");
 }
+
+/// The briefing names the trainee before "Begin": the recording starts again
+/// with them in its header (one file, the actions so far carried), and the
+/// attempt starts; once the exercise runs, a trainee is no longer named.
+#[test]
+fn a_trainee_named_in_the_briefing_is_in_the_recording_and_the_record() {
+    use crate::drive::records::Records;
+    let scratch = scratch("briefing-trainee");
+    let dir = scratch.path().to_path_buf();
+    let db = dir.join("records.sqlite");
+    let (tx, _rx) = channel();
+    let ex = crate::drive::exercise::Exercise::load("emergency").expect("built-in");
+    let mut t = SimThread::new(SceneSource::default(), ex.scenario.clone(), None, tx).expect("starts");
+    t.set_exercise(Some(ex));
+    // a trainee named on the command line, then another in the briefing
+    t.set_trainee(Some(Trainee {
+        trainee: crate::drive::records::Person::new("T-1", None).unwrap(),
+        instructor: None,
+        records: db.clone(),
+    }));
+    t.set_record_dir(Some(dir.join("recordings")));
+    let first = t.attempt().expect("the command line's trainee's attempt");
+    t.handle(Command::Session(Action::RequestMode(crate::plant::control::Mode::Amc)));
+    t.handle(Command::Trainee {
+        id: "T-9".into(),
+        name: "Ada".into(),
+    });
+    let id = t.attempt().expect("the attempt starts");
+    let files: Vec<_> = std::fs::read_dir(dir.join("recordings")).unwrap().collect();
+    assert_eq!(files.len(), 1, "one recording: {files:?}");
+    let path = t.recording().unwrap();
+    t.step_once();
+    t.handle(Command::Trainee {
+        id: "T-10".into(),
+        name: String::new(),
+    });
+    assert!(t
+        .notice
+        .as_deref()
+        .is_some_and(|n| n.contains("before the exercise begins")));
+    t.stop_recording();
+    let rec = crate::drive::record::Recording::read(&path).unwrap();
+    assert_eq!(rec.header.trainee.as_ref().map(|p| p.id.as_str()), Some("T-9"));
+    assert_eq!(rec.records.len(), 1, "the mode request made before the name is carried");
+    let r = Records::open(&db).unwrap();
+    let a = r.attempt(id).unwrap().unwrap();
+    assert_eq!((a.trainee.as_str(), a.outcome.as_str()), ("T-9", "abandoned"));
+    assert_eq!(a.recording_path.as_deref(), Some(path.display().to_string().as_str()));
+    assert_ne!(first, id);
+    assert!(
+        r.attempt(first).unwrap().is_none(),
+        "the replaced trainee's attempt never began"
+    );
+}

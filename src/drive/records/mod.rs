@@ -282,6 +282,15 @@ impl Records {
         Ok(())
     }
 
+    /// Removes an attempt that is still running and never began: its
+    /// trainee was replaced in the briefing, before the exercise started.
+    pub fn discard_attempt(&self, id: AttemptId) -> Result<(), RecordsError> {
+        self.conn
+            .execute("DELETE FROM attempts WHERE id = ?1 AND outcome = 'running'", [id.0])
+            .map_err(|e| self.sql(e))?;
+        Ok(())
+    }
+
     /// Keeps the fingerprint (FNV-1a, 64 bits) of the attempt's recording as
     /// it stands now, once it has ended.
     pub fn seal_recording(&self, id: AttemptId) -> Result<(), RecordsError> {

@@ -7,7 +7,8 @@ use rusqlite_migration::{Migrations, M};
 /// The migrations in order; the schema's version is their count.
 const STEPS: &[&str] = &[
     // 1: trainees and instructors, each attempt at an exercise, the
-    // instructor's notes on an attempt
+    // instructor's notes on an attempt (AUTOINCREMENT: an erased attempt's
+    // id is never given to another)
     "CREATE TABLE trainees (
         id TEXT PRIMARY KEY,
         display_name TEXT NOT NULL,
@@ -19,7 +20,7 @@ const STEPS: &[&str] = &[
         created TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
     );
     CREATE TABLE attempts (
-        id INTEGER PRIMARY KEY,
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
         uuid TEXT NOT NULL UNIQUE,
         trainee TEXT NOT NULL REFERENCES trainees(id) ON DELETE CASCADE,
         instructor TEXT REFERENCES instructors(id) ON DELETE SET NULL,
@@ -45,7 +46,7 @@ const STEPS: &[&str] = &[
     CREATE INDEX attempts_by_trainee ON attempts (trainee, started);
     CREATE INDEX attempts_by_exercise ON attempts (exercise, started);
     CREATE TABLE notes (
-        id INTEGER PRIMARY KEY,
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
         attempt INTEGER NOT NULL REFERENCES attempts(id) ON DELETE CASCADE,
         author TEXT,
         written TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),

@@ -173,4 +173,7 @@ fn forgetting_a_trainee_removes_their_rows_and_their_name_from_their_recordings(
     assert_eq!(read.header.trainee, None);
     assert!(!std::fs::read_to_string(&rec).unwrap().contains("Lovelace"));
     assert!(matches!(r.forget("T-001"), Err(RecordsError::NoTrainee(_))));
+    // an erased attempt's id is never given to another
+    let next = r.start_attempt(&ada(), None, &at("drift-off", None)).unwrap();
+    assert!(next.0 > other.0 && next.0 > id.0, "{next:?}");
 }

@@ -7,19 +7,60 @@ use crate::drive::exercise::live::ExerciseView;
 const DONE: egui::Color32 = egui::Color32::from_rgb(90, 200, 110);
 const FAIL: egui::Color32 = egui::Color32::from_rgb(230, 70, 60);
 
-/// Whether the trainee has read the briefing and begun.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// Whether the trainee has read the briefing and begun, and who they are.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ExerciseState {
     pub begun: bool,
+    /// The briefing's trainee fields (filled from the session's trainee once).
+    pub trainee_id: String,
+    pub trainee_name: String,
+    pub trainee_filled: bool,
 }
 
-/// The briefing, centred, until "Begin" (the session waits, paused).
+/// The briefing, centred, until "Begin" (the session waits, paused), with
+/// the trainee's identifier and name for the training record.
 pub fn briefing_window(ctx: &egui::Context, state: &mut ExerciseState, view: &ExerciseView, cmds: &mut Vec<Command>) {
     if state.begun {
         return;
     }
+    if !state.trainee_filled {
+        state.trainee_filled = true;
+        if let Some(p) = &view.trainee {
+            state.trainee_id = p.id.clone();
+            state.trainee_name = p.display_name.clone();
+        }
+    }
     briefing_shell(ctx, view, |ui| {
-        if ui.button("Begin the exercise").clicked() {
+        ui.separator();
+        ui.horizontal(|ui| {
+            let id_label = ui.label("Trainee ID");
+            ui.add(egui::TextEdit::singleline(&mut state.trainee_id).desired_width(120.0))
+                .labelled_by(id_label.id);
+            let name_label = ui.label("name");
+            ui.add(egui::TextEdit::singleline(&mut state.trainee_name).desired_width(160.0))
+                .labelled_by(name_label.id);
+        });
+        let id = state.trainee_id.trim();
+        let checked = (!id.is_empty()).then(|| crate::drive::records::Person::new(id, Some(&state.trainee_name)));
+        match &checked {
+            Some(Err(e)) => {
+                ui.colored_label(FAIL, e.to_string());
+            }
+            Some(Ok(_)) => {
+                ui.label("the attempt goes into the training record");
+            }
+            None => {
+                ui.label("no trainee named: the attempt is not in the training record");
+            }
+        }
+        let ok = !matches!(checked, Some(Err(_)));
+        if ui.add_enabled(ok, egui::Button::new("Begin the exercise")).clicked() {
+            if let Some(Ok(p)) = checked {
+                cmds.push(Command::Trainee {
+                    id: p.id,
+                    name: p.display_name,
+                });
+            }
             state.begun = true;
             cmds.push(Command::Pause(false));
         }

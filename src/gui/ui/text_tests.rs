@@ -71,6 +71,7 @@ fn exercise_views() -> Vec<ExerciseView> {
                 points_max: ex.max_points(),
                 finished: None,
                 seats: ex.seats.clone(),
+                trainee: None,
             }
         })
         .collect()
