@@ -166,15 +166,11 @@ fn print_attempts(rows: &[AttemptRow]) {
 
 pub(crate) fn records(_cli: &Cli, a: &RecordsArgs) -> Result<()> {
     let r = RecordsFile { path: a.file.clone() }.open()?;
-    let json = |v: &dyn erased::Json| -> Result<()> {
-        outln!("{}", v.pretty()?);
-        Ok(())
-    };
     match a.what.as_ref().unwrap_or(&RecordsCommand::Trainees) {
         RecordsCommand::Trainees => {
             let t = r.trainees()?;
             if a.json {
-                return json(&t);
+                return print_json(&t);
             }
             outln!(
                 "{:<12} {:<32} {:>8} {:>7}  last started (UTC)",
@@ -203,7 +199,7 @@ pub(crate) fn records(_cli: &Cli, a: &RecordsArgs) -> Result<()> {
                 ..Default::default()
             })?;
             if a.json {
-                return json(&serde_json::json!({ "trainee": person, "attempts": rows }));
+                return print_json(&serde_json::json!({ "trainee": person, "attempts": rows }));
             }
             outln!("{} ({}): {} attempts", person.display_name, person.id, rows.len());
             print_attempts(&rows);
@@ -229,12 +225,12 @@ pub(crate) fn records(_cli: &Cli, a: &RecordsArgs) -> Result<()> {
         }
         RecordsCommand::Attempts { exercise, since } => {
             let rows = r.attempts(&AttemptFilter {
-                trainee: None,
                 exercise: exercise.clone(),
                 since: since.as_deref().map(date).transpose()?,
+                ..Default::default()
             })?;
             if a.json {
-                return json(&rows);
+                return print_json(&rows);
             }
             print_attempts(&rows);
         }
@@ -273,7 +269,7 @@ pub(crate) fn records(_cli: &Cli, a: &RecordsArgs) -> Result<()> {
         RecordsCommand::Forget { id } => {
             let gone = r.forget(id)?;
             if a.json {
-                return json(&gone);
+                return print_json(&gone);
             }
             outln!(
                 "forgot trainee {}: {} attempts and {} notes removed from {}; their name taken out of {} recordings",
@@ -294,16 +290,10 @@ pub(crate) fn records(_cli: &Cli, a: &RecordsArgs) -> Result<()> {
     Ok(())
 }
 
-/// JSON output of whatever the command prints.
-mod erased {
-    pub trait Json {
-        fn pretty(&self) -> serde_json::Result<String>;
-    }
-    impl<T: serde::Serialize> Json for T {
-        fn pretty(&self) -> serde_json::Result<String> {
-            serde_json::to_string_pretty(self)
-        }
-    }
+/// What a `--json` command prints: the rows, pretty.
+fn print_json(v: &impl serde::Serialize) -> Result<()> {
+    outln!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
 }
 
 #[cfg(test)]

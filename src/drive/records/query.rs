@@ -56,6 +56,8 @@ pub struct AttemptRow {
 /// Which attempts to list.
 #[derive(Debug, Clone, Default)]
 pub struct AttemptFilter {
+    /// Only this attempt.
+    pub id: Option<i64>,
     pub trainee: Option<String>,
     pub exercise: Option<String>,
     /// Started on or after this date or instant (UTC, `YYYY-MM-DD` or ISO 8601).
@@ -141,12 +143,12 @@ impl Records {
                         build, (julianday(ended) - julianday(started)) * 86400.0
                  FROM attempts
                  WHERE (?1 IS NULL OR trainee = ?1) AND (?2 IS NULL OR exercise = ?2)
-                   AND (?3 IS NULL OR started >= ?3)
+                   AND (?3 IS NULL OR started >= ?3) AND (?4 IS NULL OR id = ?4)
                  ORDER BY started, id",
             )
             .map_err(|e| self.sql(e))?;
         let mut rows: Vec<AttemptRow> = stmt
-            .query_map(params![filter.trainee, filter.exercise, filter.since], |r| {
+            .query_map(params![filter.trainee, filter.exercise, filter.since, filter.id], |r| {
                 Ok(AttemptRow {
                     id: r.get(0)?,
                     uuid: r.get(1)?,
@@ -187,8 +189,11 @@ impl Records {
 
     /// One attempt by id.
     pub fn attempt(&self, id: AttemptId) -> Result<Option<AttemptRow>, RecordsError> {
-        let all = self.attempts(&AttemptFilter::default())?;
-        Ok(all.into_iter().find(|a| a.id == id.0))
+        let one = AttemptFilter {
+            id: Some(id.0),
+            ..Default::default()
+        };
+        Ok(self.attempts(&one)?.pop())
     }
 
     /// The attempt recorded into the file at `recording` (the same file,

@@ -131,6 +131,7 @@ fn two_writers_on_one_record_each_see_the_others_attempts() {
         assert_eq!(r.attempts(&AttemptFilter::default()).unwrap().len(), 20);
     }
     let only = AttemptFilter {
+        id: None,
         trainee: Some("T-002".into()),
         exercise: Some("emergency".into()),
         since: Some("2000-01-01".into()),
